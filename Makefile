@@ -1,0 +1,81 @@
+# colimpact - build, test, benchmark, run.  See README.md.
+#   make deps      install the Debian packages (only those missing)
+#   make / all     build build/colimpact, the core library and the tests
+#   make test      deps + build + every test
+#   make sanitize  the whole suite under AddressSanitizer + UBSan
+#   make bench     benchmarks (median times, accuracy against the reference)
+#   make run       deps + build + the README's worked example
+#   make clean
+
+CC      ?= cc
+BUILD   ?= build
+CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
+WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+OPT     ?= -O2 -g
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
+LDLIBS   = -lgsl -lgslcblas -lm
+APP_LIBS = -lcjson $(LDLIBS)
+
+DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libmicrohttpd-dev \
+           libcriterion-dev libgsl-dev
+
+CORE_SRC   = $(wildcard core/*.c)
+SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
+TEST_SRC   = $(wildcard tests/test_*.c)
+CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
+SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
+TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
+HEADERS    = $(wildcard core/*.h server/*.h tests/*.h)
+
+.PHONY: all deps test check sanitize bench run clean
+
+all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve
+
+deps:
+	@missing=""; for p in $(DEB_PKGS); do \
+	  dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+$(BUILD)/%.o: %.c $(HEADERS)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/libcolimpact.a: $(CORE_OBJ)
+	ar rcs $@ $^
+
+$(BUILD)/colimpact: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ $(APP_LIBS) $(LDFLAGS) -o $@
+
+$(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ -lcriterion $(APP_LIBS) $(LDFLAGS) -o $@
+
+$(BUILD)/bench_solve: $(BUILD)/bench/bench_solve.o $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
+
+# Tests find the binary and the examples through these variables.
+check: $(BUILD)/colimpact $(BUILD)/test_all
+	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
+
+test: deps
+	$(MAKE) all
+	$(MAKE) check
+
+sanitize: deps
+	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
+	  LDFLAGS="-fsanitize=address,undefined" check
+
+bench: deps
+	$(MAKE) all
+	$(BUILD)/bench_solve
+
+run: deps
+	$(MAKE) $(BUILD)/colimpact
+	$(BUILD)/colimpact solve api/examples/solve_first_order.json
+
+clean:
+	rm -rf build build-san

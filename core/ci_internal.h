@@ -1,0 +1,102 @@
+/* ci_internal.h - shared inside core/: the first-order system, the result
+ * recorder every model drives, error helper.  Not part of the public API. */
+#ifndef CI_INTERNAL_H
+#define CI_INTERNAL_H
+
+#include "colimpact.h"
+
+#include <stdarg.h>
+
+#define CI_PI 3.14159265358979323846
+
+ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* ---- one point of a response, any model ------------------------------ */
+typedef struct {
+    double tau, u0, du0, f, df; /* state */
+    double P, P1;               /* average and wall-end load (P1 = 0 off the wall) */
+    int contact;
+} ci_point;
+
+/* ---- the result recorder (results.c) ---------------------------------- *
+ * Integrators report events and accepted steps; the recorder turns them
+ * into C_R, contacts, peaks, energies, histories.  One per solve. */
+typedef struct {
+    ci_result *res;
+    double m, v, e, a, s;      /* parameters, s = (-1)^N */
+    double H0, H_ref;          /* initial energy; reference of the current phase */
+    double hist_dt;            /* sample spacing; samples at k*hist_dt */
+    int hist_next;             /* next sample index */
+    int in_contact;
+    int cr_done, liftoff_done;
+    int drift_reset_on_contact; /* 1 when H is conserved only in contact */
+} ci_rec;
+
+/* Allocates the history for n_hist samples over [0, tau_hist_end]. */
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
+                   double tau_hist_end, ci_error *err);
+double rec_H(const ci_rec *r, const ci_point *pt);
+void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *out);
+void rec_contact_start(ci_rec *r, const ci_point *pt);
+void rec_contact_end(ci_rec *r, const ci_point *pt);   /* lift-off: P reaches 0 */
+void rec_p1_zero(ci_rec *r, const ci_point *pt);       /* P1 back to 0 from compression */
+void rec_velocity_zero(ci_rec *r, const ci_point *pt); /* u0' reaches 0 */
+void rec_load(ci_rec *r, const ci_point *pt);          /* a load value to track peaks */
+void rec_step(ci_rec *r, const ci_point *pt, double damping_work);
+/* Next sample time wanted (returns 0 when the history is complete). */
+int rec_want_sample(const ci_rec *r, double *tau);
+void rec_sample(ci_rec *r, const ci_point *pt);
+void rec_finish(ci_rec *r, const ci_point *last);
+void rec_warn(ci_result *res, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* ---- first-order model (fo_model.c) ----------------------------------- */
+typedef struct {
+    double m, v, e, a, s, v2;
+    double c_u, c_f;
+} fo_sys;
+
+typedef struct { double u0, f, du0, df; } fo_state;
+
+void fo_sys_init(fo_sys *sy, const ci_params *p, const ci_options *o);
+/* Wall-end position at zero load, uR = u0 + (f^2 - e^2)/4. */
+static inline double fo_uR(const fo_sys *sy, double u0, double f)
+{
+    return u0 + 0.25 * (f * f - sy->e * sy->e);
+}
+/* Accelerations of the contact (contact=1) or free equations.  Damping is
+ * taken implicitly: q' = w + h/2 q'' (h = 0 gives q' = w).  dfv is the
+ * flexural velocity used in the free-flight f'^2 term; extra2 is added to
+ * the right-hand side of the f equation (the paper's lagged alpha v^2 u1'').
+ * Returns -1 when the mass matrix is singular. */
+int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf,
+             double h, double dfv, double extra2, double *au, double *af);
+/* Largest |omega^2| of the tangent system (contact or free). */
+double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f);
+/* Energy H and the point (P, P1) of a state. */
+void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_point *pt);
+/* Permanent-separation bound at a lift-off: returns 1 and sets *tau_proof
+ * when, from state x at tau on, the wall end provably never returns; 0 when
+ * no proof (mass moving toward the wall, or model not covered); -1 when the
+ * free-flight orbit reaches the singular point a f ~ 1. */
+int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double *tau_proof);
+
+/* ---- solvers ------------------------------------------------------------ */
+ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
+                    ci_result *res, ci_error *err);
+ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
+                           ci_result *res, ci_error *err);
+ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_min_end,
+                            ci_result *res, ci_error *err);
+
+/* Upper end of integration when separation cannot be proven. */
+double ci_tau_cap(const ci_params *p, double tau_min_end);
+
+#endif

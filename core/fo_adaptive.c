@@ -1,0 +1,202 @@
+/* fo_adaptive.c - the first-order model's converged reference: GSL's
+ * embedded Runge-Kutta-Prince-Dormand 8(9) with step control, every event
+ * located by re-stepping from the start of the accepted step (a one-step
+ * method needs no history, so a single step of any length inside the
+ * accepted one is as accurate as the step itself). */
+#include "ci_internal.h"
+#include "fo_events.h"
+#include "roots.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <math.h>
+
+typedef struct {
+    const fo_sys *sy;
+    int contact;
+} ad_sys;
+
+/* y = (u0, f, u0', f', damping work) */
+static int ad_rhs(double t, const double y[], double dy[], void *params)
+{
+    (void)t;
+    const ad_sys *as = params;
+    double au, af;
+    if (fo_accel(as->sy, as->contact, y[0], y[1], y[2], y[3], 0.0, y[3], 0.0, &au, &af))
+        return GSL_EBADFUNC;
+    dy[0] = y[2];
+    dy[1] = y[3];
+    dy[2] = au;
+    dy[3] = af;
+    dy[4] = as->sy->c_u * y[2] * y[2] + as->sy->c_f * y[3] * y[3];
+    return GSL_SUCCESS;
+}
+
+typedef struct {
+    gsl_odeiv2_step *st;
+    gsl_odeiv2_system *sys;
+    double t0;
+    double y0[5];
+    const fo_sys *sy;
+    double sign; /* for the switch function */
+} ad_seg;
+
+static void ad_state(ad_seg *sg, double tau, double y[5])
+{
+    double yerr[5];
+    for (int i = 0; i < 5; i++)
+        y[i] = sg->y0[i];
+    if (tau == sg->t0)
+        return;
+    gsl_odeiv2_step_reset(sg->st);
+    gsl_odeiv2_step_apply(sg->st, sg->t0, tau - sg->t0, y, yerr, NULL, NULL, sg->sys);
+}
+
+static void ad_eval(void *ctx, double tau, fo_state *x)
+{
+    double y[5];
+    ad_state(ctx, tau, y);
+    x->u0 = y[0];
+    x->f = y[1];
+    x->du0 = y[2];
+    x->df = y[3];
+}
+
+static double ad_switch_g(double tau, void *ctx)
+{
+    ad_seg *sg = ctx;
+    double y[5];
+    ad_state(sg, tau, y);
+    return sg->sign * fo_uR(sg->sy, y[0], y[1]);
+}
+
+ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_min_end,
+                            ci_result *res, ci_error *err)
+{
+    fo_sys sy;
+    fo_sys_init(&sy, p, o);
+    ci_rec rec;
+    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    if (st != CI_OK)
+        return st;
+    ad_sys as = {&sy, 1};
+    gsl_odeiv2_system sys = {ad_rhs, NULL, 5, &as};
+    gsl_odeiv2_step *step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 5);
+    gsl_odeiv2_step *step2 = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 5);
+    gsl_odeiv2_control *ctl = gsl_odeiv2_control_y_new(o->tolerance, o->tolerance);
+    gsl_odeiv2_evolve *ev = gsl_odeiv2_evolve_alloc(5);
+    if (!step || !step2 || !ctl || !ev) {
+        st = ci_fail(err, CI_ENOMEM, "options.integrator", "cannot allocate the ODE solver");
+        goto out;
+    }
+    double y[5] = {0.0, p->e, -1.0, 2.0 * p->alpha, 0.0};
+    double t = 0.0;
+    double w2 = fo_omega2_max(&sy, 1, y[0], y[1]);
+    res->step_limit = 2.0 / sqrt(w2);
+    double h = 0.01 / sqrt(w2);
+    const double cap = ci_tau_cap(p, tau_min_end);
+    int contact = 1, have_proof = 0;
+    double tau_proof = 0.0;
+    long steps = 0;
+    double hmax = 0.0;
+    ci_point pt;
+    fo_state x = {y[0], y[1], y[2], y[3]};
+    fo_point(&sy, 1, 0.0, &x, &pt);
+    rec_step(&rec, &pt, 0.0);
+    rec_load(&rec, &pt);
+    double ts;
+    if (rec_want_sample(&rec, &ts))
+        rec_sample(&rec, &pt);
+    for (;;) {
+        if (steps >= o->max_steps) {
+            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
+                         "the solve needs more than max_steps = %ld steps (at tau = %.6g)",
+                         o->max_steps, t);
+            goto out;
+        }
+        ad_seg sg = {step2, &sys, t, {0}, &sy, contact ? 1.0 : -1.0};
+        for (int i = 0; i < 5; i++)
+            sg.y0[i] = y[i];
+        /* A step spans at most half a radian of the fastest mode, so no
+           event function changes sign twice inside it. */
+        w2 = fo_omega2_max(&sy, contact, y[0], y[1]);
+        double hlim = 0.5 / sqrt(w2);
+        if (h > hlim)
+            h = hlim;
+        double t1 = t;
+        int gs = gsl_odeiv2_evolve_apply(ev, ctl, step, &sys, &t1, t + hlim, &h, y);
+        steps++;
+        if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
+            st = ci_fail(err, CI_EMODEL, "params",
+                         "the ODE solver failed at tau = %.6g (%s)", t, gsl_strerror(gs));
+            goto out;
+        }
+        if (t1 - t > hmax)
+            hmax = t1 - t;
+        double uR = fo_uR(&sy, y[0], y[1]);
+        int crossing = contact ? uR > 0.0 : uR < 0.0;
+        double tb = t1;
+        if (crossing) {
+            double g0 = fmin(ad_switch_g(t, &sg), -1e-300);
+            tb = ci_root(ad_switch_g, &sg, t, t1, g0, sg.sign * uR, 1e-14 * (1.0 + t1));
+            ad_state(&sg, tb, y);
+        }
+        fo_state xa = {sg.y0[0], sg.y0[1], sg.y0[2], sg.y0[3]};
+        fo_state xb = {y[0], y[1], y[2], y[3]};
+        fo_segment seg = {&sy, &rec, ad_eval, &sg, contact, t, tb, xa, xb};
+        fo_segment_events(&seg);
+        t = tb;
+        if (crossing) {
+            ci_point ps;
+            fo_point(&sy, contact, t, &xb, &ps);
+            if (contact) {
+                rec_contact_end(&rec, &ps);
+                int b = fo_separation_bound(&sy, t, &xb, &tau_proof);
+                if (b < 0) {
+                    st = ci_fail(err, CI_EMODEL, "params.alpha",
+                                 "after lift-off at tau = %.6g the flexural orbit reaches "
+                                 "alpha f = 1, where the first-order model breaks down", t);
+                    goto out;
+                }
+                have_proof = b;
+            } else {
+                rec_contact_start(&rec, &ps);
+                have_proof = 0;
+            }
+            contact = !contact;
+            as.contact = contact;
+            gsl_odeiv2_evolve_reset(ev);
+            gsl_odeiv2_step_reset(step);
+        }
+        x = xb;
+        fo_point(&sy, contact, t, &x, &pt);
+        rec_step(&rec, &pt, y[4]);
+        if (!contact && have_proof && t >= tau_proof && t >= tau_min_end)
+            break;
+        if (t >= cap && t >= tau_min_end) {
+            rec_warn(res, "separation not proven by tau = %.6g (%s at the end)", t,
+                     contact ? "in contact" : "in free flight");
+            break;
+        }
+    }
+    res->separated = !contact && have_proof;
+    res->tau_proof = have_proof ? tau_proof : 0.0;
+    res->steps = steps;
+    res->step_used = hmax;
+    res->model = CI_MODEL_FIRST_ORDER;
+    res->integrator = CI_INT_ADAPTIVE;
+    rec_finish(&rec, &pt);
+    st = CI_OK;
+out:
+    if (st != CI_OK)
+        ci_result_free(res);
+    if (ev)
+        gsl_odeiv2_evolve_free(ev);
+    if (ctl)
+        gsl_odeiv2_control_free(ctl);
+    if (step)
+        gsl_odeiv2_step_free(step);
+    if (step2)
+        gsl_odeiv2_step_free(step2);
+    return st;
+}

@@ -1,0 +1,110 @@
+/* fo_events.c - event location inside an accepted step of the first-order
+ * model: P1 back to zero (C_R), mass velocity zero (deformation phase),
+ * load extrema (peaks), and history samples.  The step is seen through an
+ * evaluator, so the stepper (Hermite interpolant) and the adaptive path
+ * (re-stepping the ODE) share the logic. */
+#include "fo_events.h"
+#include "roots.h"
+
+#include <math.h>
+
+enum { EV_P1, EV_DU0, EV_PEAK, EV_COUNT };
+
+static double ev_value(const fo_segment *sg, int kind, double tau, const fo_state *x)
+{
+    ci_point pt;
+    switch (kind) {
+    case EV_P1:
+        fo_point(sg->sy, sg->contact, tau, x, &pt);
+        return pt.P1;
+    case EV_DU0:
+        return x->du0;
+    default: /* dP/dtau in contact: u0' + f f'/2 */
+        return x->du0 + 0.5 * x->f * x->df;
+    }
+}
+
+typedef struct {
+    const fo_segment *sg;
+    int kind;
+} ev_ctx;
+
+static double ev_at(double tau, void *vctx)
+{
+    const ev_ctx *c = vctx;
+    fo_state x;
+    c->sg->eval(c->sg->ctx, tau, &x);
+    return ev_value(c->sg, c->kind, tau, &x);
+}
+
+void fo_segment_events(const fo_segment *sg)
+{
+    ci_rec *rec = sg->rec;
+    double when[EV_COUNT];
+    int kind_of[EV_COUNT], n = 0;
+    for (int k = 0; k < EV_COUNT; k++) {
+        if (k == EV_P1 && (!sg->contact || rec->cr_done))
+            continue;
+        if (k == EV_DU0 && rec->res->deformation_found)
+            continue;
+        if (k == EV_PEAK && !sg->contact)
+            continue;
+        double ga = ev_value(sg, k, sg->ta, &sg->xa), gb = ev_value(sg, k, sg->tb, &sg->xb);
+        if (ga < 0.0 && gb >= 0.0) {
+            ev_ctx c = {sg, k};
+            when[n] = ci_root(ev_at, &c, sg->ta, sg->tb, ga, gb, 1e-14 * (1.0 + fabs(sg->tb)));
+            kind_of[n] = k;
+            n++;
+        }
+    }
+    /* Process in time order: a peak after the C_R moment is not primary. */
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && when[j] < when[j - 1]; j--) {
+            double t = when[j];
+            when[j] = when[j - 1];
+            when[j - 1] = t;
+            int k = kind_of[j];
+            kind_of[j] = kind_of[j - 1];
+            kind_of[j - 1] = k;
+        }
+    for (int i = 0; i < n; i++) {
+        fo_state x;
+        ci_point pt;
+        sg->eval(sg->ctx, when[i], &x);
+        fo_point(sg->sy, sg->contact, when[i], &x, &pt);
+        if (kind_of[i] == EV_P1)
+            rec_p1_zero(rec, &pt);
+        else if (kind_of[i] == EV_DU0)
+            rec_velocity_zero(rec, &pt);
+        else
+            rec_load(rec, &pt);
+    }
+    double ts;
+    while (rec_want_sample(rec, &ts) && ts <= sg->tb) {
+        fo_state x;
+        ci_point pt;
+        if (ts <= sg->ta)
+            x = sg->xa;
+        else
+            sg->eval(sg->ctx, ts, &x);
+        fo_point(sg->sy, sg->contact, ts, &x, &pt);
+        rec_sample(rec, &pt);
+    }
+    ci_point pb;
+    fo_point(sg->sy, sg->contact, sg->tb, &sg->xb, &pb);
+    if (sg->contact)
+        rec_load(rec, &pb);
+}
+
+void fo_hermite_eval(void *ctx, double tau, fo_state *x)
+{
+    const fo_hermite *hm = ctx;
+    double t = (tau - hm->ta) / hm->h, h = hm->h;
+    double t2 = t * t, t3 = t2 * t;
+    double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
+           h11 = t3 - t2;
+    x->u0 = h00 * hm->xa.u0 + h10 * h * hm->xa.du0 + h01 * hm->xb.u0 + h11 * h * hm->xb.du0;
+    x->f = h00 * hm->xa.f + h10 * h * hm->xa.df + h01 * hm->xb.f + h11 * h * hm->xb.df;
+    x->du0 = h00 * hm->xa.du0 + h10 * h * hm->aua + h01 * hm->xb.du0 + h11 * h * hm->aub;
+    x->df = h00 * hm->xa.df + h10 * h * hm->afa + h01 * hm->xb.df + h11 * h * hm->afb;
+}

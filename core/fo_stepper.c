@@ -1,0 +1,249 @@
+/* fo_stepper.c - fixed-form explicit time marching of the first-order model:
+ *   paper:    the recursion of Eqs. 29-31 as published (contact by the sign
+ *             of uR at each step, u1'' lagged one step as a predictor);
+ *   explicit: the same central-difference recursion with the free-flight
+ *             accelerations solved exactly, the step chosen from the
+ *             stability limit and the accuracy target, and the contact switch
+ *             hit exactly by shortening the step that crosses it.
+ * Both locate C_R, velocity zeros and load peaks inside the step (Hermite). */
+#include "ci_internal.h"
+#include "fo_events.h"
+#include "roots.h"
+
+#include <math.h>
+
+typedef struct {
+    const fo_sys *sy;
+    fo_state x;
+    double au, af;
+    double sign; /* +1: crossing out of contact, -1: into contact */
+} switch_ctx;
+
+/* uR along the scheme's position update q + t q' + t^2/2 q'' (exact for any t). */
+static double switch_g(double t, void *vctx)
+{
+    const switch_ctx *c = vctx;
+    double u0 = c->x.u0 + t * c->x.du0 + 0.5 * t * t * c->au;
+    double f = c->x.f + t * c->x.df + 0.5 * t * t * c->af;
+    return c->sign * fo_uR(c->sy, u0, f);
+}
+
+/* Accuracy target -> step as a fraction of 1/omega_max. */
+static double kappa_of(double tol)
+{
+    double k = 4.0 * sqrt(tol);
+    return fmin(0.5, fmax(1e-4, k));
+}
+
+typedef struct {
+    const fo_sys *sy;
+    fo_hermite hm;
+    double sign;
+} herm_switch_ctx;
+
+static double herm_switch_g(double tau, void *vctx)
+{
+    const herm_switch_ctx *c = vctx;
+    fo_state x;
+    fo_hermite_eval((void *)&c->hm, tau, &x);
+    return c->sign * fo_uR(c->sy, x.u0, x.f);
+}
+
+ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
+                           ci_result *res, ci_error *err)
+{
+    const int paper = o->integrator == CI_INT_PAPER;
+    fo_sys sy;
+    fo_sys_init(&sy, p, o);
+    ci_rec rec;
+    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    if (st != CI_OK)
+        return st;
+
+    fo_state x = {0.0, p->e, -1.0, 2.0 * p->alpha};
+    int contact = 1;
+    double tau = 0.0, au, af, W = 0.0;
+    if (fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af)) {
+        ci_result_free(res);
+        return ci_fail(err, CI_EMODEL, "params.alpha", "singular mass matrix at impact");
+    }
+    double w2 = fo_omega2_max(&sy, 1, x.u0, x.f);
+    res->step_limit = 2.0 / sqrt(w2);
+    const double fixed = o->step;
+    if (fixed > res->step_limit && !o->allow_unstable) {
+        ci_result_free(res);
+        return ci_fail(err, CI_EUNSTABLE, "options.step",
+                       "step %g exceeds the stability limit 2/omega_max = %.6g at impact",
+                       fixed, res->step_limit);
+    }
+    const double kappa = kappa_of(o->tolerance);
+    /* The paper's scheme runs at one step, from the impact frequency when not given. */
+    const double h_paper = fixed > 0.0 ? fixed : kappa / sqrt(w2);
+    const double cap = ci_tau_cap(p, tau_min_end);
+    ci_point pt;
+    fo_point(&sy, contact, tau, &x, &pt);
+    rec_step(&rec, &pt, 0.0);
+    rec_load(&rec, &pt);
+    double ts;
+    if (rec_want_sample(&rec, &ts))
+        rec_sample(&rec, &pt);
+
+    int have_proof = 0;
+    double tau_proof = 0.0;
+    double u1dd = 0.0; /* paper: lagged wall-end acceleration */
+    long steps = 0;
+    double hmax = 0.0;
+    for (;;) {
+        if (steps >= o->max_steps) {
+            ci_result_free(res);
+            return ci_fail(err, CI_ELIMIT, "options.max_steps",
+                           "the solve needs more than max_steps = %ld steps (stopped at tau = "
+                           "%.6g of at least %.6g)", o->max_steps, tau,
+                           have_proof ? tau_proof : cap);
+        }
+        w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
+        double h;
+        if (paper)
+            h = h_paper;
+        else if (fixed > 0.0)
+            h = fixed;
+        else
+            h = fmin(kappa, 1.8) / sqrt(w2);
+        if (h * h * w2 > 4.0 && !o->allow_unstable) {
+            ci_result_free(res);
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "step %g exceeds the stability limit 2/omega_max = %.6g reached at "
+                           "tau = %.6g", h, 2.0 / sqrt(w2), tau);
+        }
+        double u0n = x.u0 + h * x.du0 + 0.5 * h * h * au;
+        double fn = x.f + h * x.df + 0.5 * h * h * af;
+        double uRn = fo_uR(&sy, u0n, fn);
+        int crossing = contact ? uRn > 0.0 : uRn < 0.0;
+        if (crossing && !paper) {
+            /* Shorten the step to land on uR = 0: the switch is exact. */
+            switch_ctx sc = {&sy, x, au, af, contact ? 1.0 : -1.0};
+            double g0 = fmin(switch_g(0.0, &sc), -1e-300);
+            h = ci_root(switch_g, &sc, 0.0, h, g0, switch_g(h, &sc), 1e-15 * (1.0 + tau));
+            u0n = x.u0 + h * x.du0 + 0.5 * h * h * au;
+            fn = x.f + h * x.df + 0.5 * h * h * af;
+        }
+        double wu = x.du0 + 0.5 * h * au, wf = x.df + 0.5 * h * af, aun, afn;
+        int rc;
+        if (paper) {
+            /* Eq. 30-31: contact mass matrix, F2 = e/2 + alpha v^2 u1''_{i}. */
+            rc = fo_accel(&sy, 1, u0n, fn, wu, wf, h, 0.0, sy.a * sy.v2 * u1dd, &aun, &afn);
+        } else {
+            double dfv = x.df + h * af;
+            rc = fo_accel(&sy, contact, u0n, fn, wu, wf, h, dfv, 0.0, &aun, &afn);
+            if (!contact && sy.a != 0.0)
+                for (int k = 0; k < 2 && !rc; k++) {
+                    dfv = wf + 0.5 * h * afn;
+                    rc = fo_accel(&sy, 0, u0n, fn, wu, wf, h, dfv, 0.0, &aun, &afn);
+                }
+        }
+        if (rc) {
+            ci_result_free(res);
+            return ci_fail(err, CI_EMODEL, "params.alpha",
+                           "the free-flight mass matrix became singular at tau = %.6g "
+                           "(alpha f = %.3g reaches 1: the first-order model needs |alpha f| "
+                           "small)", tau, sy.a * fn);
+        }
+        fo_state xn = {u0n, fn, wu + 0.5 * h * aun, wf + 0.5 * h * afn};
+        W += 0.5 * h * (sy.c_u * (x.du0 * x.du0 + xn.du0 * xn.du0) +
+                        sy.c_f * (x.df * x.df + xn.df * xn.df));
+        if (h > hmax)
+            hmax = h;
+        steps++;
+
+        fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
+        int new_contact = contact;
+        double tau_switch = tau + h;
+        if (paper) {
+            new_contact = fo_uR(&sy, u0n, fn) < 0.0;
+            if (new_contact != contact) {
+                herm_switch_ctx hc = {&sy, hm, contact ? 1.0 : -1.0};
+                double g0 = fmin(herm_switch_g(tau, &hc), -1e-300);
+                tau_switch = ci_root(herm_switch_g, &hc, tau, tau + h, g0,
+                                     fmax(herm_switch_g(tau + h, &hc), 0.0),
+                                     1e-14 * (1.0 + tau));
+            }
+        } else if (crossing) {
+            new_contact = !contact;
+        }
+        /* Events of the old phase up to the switch, then of the new one. */
+        fo_segment sg = {&sy, &rec, fo_hermite_eval, &hm, contact, tau, tau_switch, x, xn};
+        fo_state xs = xn;
+        if (tau_switch < tau + h)
+            fo_hermite_eval(&hm, tau_switch, &xs);
+        sg.xb = xs;
+        fo_segment_events(&sg);
+        if (new_contact != contact) {
+            ci_point ps;
+            fo_point(&sy, contact, tau_switch, &xs, &ps);
+            if (contact) {
+                rec_contact_end(&rec, &ps);
+                int b = fo_separation_bound(&sy, tau_switch, &xs, &tau_proof);
+                if (b < 0) {
+                    ci_result_free(res);
+                    return ci_fail(err, CI_EMODEL, "params.alpha",
+                                   "after lift-off at tau = %.6g the flexural orbit reaches "
+                                   "alpha f = 1, where the first-order model breaks down",
+                                   tau_switch);
+                }
+                have_proof = b;
+            } else {
+                rec_contact_start(&rec, &ps);
+                have_proof = 0;
+            }
+            contact = new_contact;
+            if (tau_switch < tau + h) {
+                fo_segment sg2 = {&sy, &rec, fo_hermite_eval, &hm, contact, tau_switch,
+                                  tau + h, xs, xn};
+                fo_segment_events(&sg2);
+            }
+        }
+        tau += h;
+        if (!paper && crossing) {
+            /* New phase: accelerations of the new equations at the switch state. */
+            if (fo_accel(&sy, contact, xn.u0, xn.f, xn.du0, xn.df, 0.0, xn.df, 0.0, &aun,
+                         &afn)) {
+                ci_result_free(res);
+                return ci_fail(err, CI_EMODEL, "params.alpha",
+                               "singular mass matrix at tau = %.6g", tau);
+            }
+        }
+        if (paper)
+            u1dd = new_contact ? 0.0 : aun + 0.5 * (xn.df * xn.df + xn.f * afn);
+        x = xn;
+        au = aun;
+        af = afn;
+        fo_point(&sy, contact, tau, &x, &pt);
+        double H = rec_H(&rec, &pt);
+        if (!isfinite(H) || !isfinite(x.u0) || H > 1e6 * (rec.H0 + 1.0)) {
+            ci_result_free(res);
+            if (fixed > 0.0 && fixed > 2.0 / sqrt(w2))
+                return ci_fail(err, CI_EUNSTABLE, "options.step",
+                               "the solution diverged at tau = %.6g: step %g exceeds the "
+                               "stability limit 2/omega_max = %.6g", tau, fixed,
+                               2.0 / sqrt(w2));
+            return ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
+                           tau);
+        }
+        rec_step(&rec, &pt, W);
+        if (!contact && have_proof && tau >= tau_proof && tau >= tau_min_end)
+            break;
+        if (tau >= cap && tau >= tau_min_end) {
+            rec_warn(res, "separation not proven by tau = %.6g (%s at the end)", tau,
+                     contact ? "in contact" : "in free flight");
+            break;
+        }
+    }
+    res->separated = !contact && have_proof && tau >= tau_proof;
+    res->tau_proof = have_proof ? tau_proof : 0.0;
+    res->steps = steps;
+    res->step_used = hmax;
+    res->model = CI_MODEL_FIRST_ORDER;
+    res->integrator = o->integrator;
+    rec_finish(&rec, &pt);
+    return CI_OK;
+}

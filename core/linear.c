@@ -1,0 +1,252 @@
+/* linear.c - the linear solution (model spec Section 4).  Each phase is a
+ * constant-coefficient 2-DOF system M q'' + K q = F solved exactly by modal
+ * superposition (for alpha = 0 it is the closed form
+ * u0 = -v sqrt(m) sin(tau / (v sqrt(m)))); contact ends when P = u0 returns
+ * to zero and resumes when the end (u1 = u0) comes back to the wall. */
+#include "ci_internal.h"
+#include "roots.h"
+
+#include <math.h>
+
+/* Exact solution of q'' = -A (q - qs) from (q0, dq0) at t0. */
+typedef struct {
+    double t0;
+    double qs[2];
+    double phi[2][2];  /* columns: mode shapes */
+    double lam[2];     /* eigenvalues of A = M^-1 K */
+    double eta0[2], deta0[2];
+} lin_phase;
+
+static void lin_phase_init(lin_phase *ph, const double M[2][2], const double K[2][2],
+                           const double qs[2], double t0, const double q0[2],
+                           const double dq0[2])
+{
+    double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+    /* A = M^-1 K */
+    double A00 = (M[1][1] * K[0][0] - M[0][1] * K[1][0]) / det;
+    double A01 = (M[1][1] * K[0][1] - M[0][1] * K[1][1]) / det;
+    double A10 = (-M[1][0] * K[0][0] + M[0][0] * K[1][0]) / det;
+    double A11 = (-M[1][0] * K[0][1] + M[0][0] * K[1][1]) / det;
+    double tr = A00 + A11, dt = A00 * A11 - A01 * A10;
+    double disc = fmax(0.0, 0.25 * tr * tr - dt);
+    double l1 = 0.5 * tr + sqrt(disc), l2 = 0.5 * tr - sqrt(disc);
+    double scale = fabs(A00) + fabs(A01) + fabs(A10) + fabs(A11);
+    ph->t0 = t0;
+    ph->qs[0] = qs[0];
+    ph->qs[1] = qs[1];
+    if (fabs(A01) <= 1e-15 * scale && fabs(A10) <= 1e-15 * scale) {
+        /* uncoupled (alpha = 0): the closed form */
+        ph->lam[0] = A00;
+        ph->lam[1] = A11;
+        ph->phi[0][0] = 1.0; ph->phi[1][0] = 0.0;
+        ph->phi[0][1] = 0.0; ph->phi[1][1] = 1.0;
+    } else {
+        double lam[2] = {l1, l2};
+        for (int k = 0; k < 2; k++) {
+            double x, y;
+            if (fabs(A01) >= fabs(A10)) { x = A01; y = lam[k] - A00; }
+            else { x = lam[k] - A11; y = A10; }
+            double n = hypot(x, y);
+            ph->phi[0][k] = x / n;
+            ph->phi[1][k] = y / n;
+            ph->lam[k] = lam[k];
+        }
+    }
+    double y0[2] = {q0[0] - qs[0], q0[1] - qs[1]};
+    double pd = ph->phi[0][0] * ph->phi[1][1] - ph->phi[0][1] * ph->phi[1][0];
+    ph->eta0[0] = (ph->phi[1][1] * y0[0] - ph->phi[0][1] * y0[1]) / pd;
+    ph->eta0[1] = (-ph->phi[1][0] * y0[0] + ph->phi[0][0] * y0[1]) / pd;
+    ph->deta0[0] = (ph->phi[1][1] * dq0[0] - ph->phi[0][1] * dq0[1]) / pd;
+    ph->deta0[1] = (-ph->phi[1][0] * dq0[0] + ph->phi[0][0] * dq0[1]) / pd;
+}
+
+static void lin_phase_eval(const lin_phase *ph, double t, double q[2], double dq[2])
+{
+    double s = t - ph->t0, eta[2], deta[2];
+    for (int k = 0; k < 2; k++) {
+        double l = ph->lam[k];
+        if (l > 1e-300) {
+            double w = sqrt(l), c = cos(w * s), sn = sin(w * s);
+            eta[k] = ph->eta0[k] * c + ph->deta0[k] / w * sn;
+            deta[k] = -ph->eta0[k] * w * sn + ph->deta0[k] * c;
+        } else if (l < -1e-300) {
+            double w = sqrt(-l), c = cosh(w * s), sn = sinh(w * s);
+            eta[k] = ph->eta0[k] * c + ph->deta0[k] / w * sn;
+            deta[k] = ph->eta0[k] * w * sn + ph->deta0[k] * c;
+        } else {
+            eta[k] = ph->eta0[k] + ph->deta0[k] * s;
+            deta[k] = ph->deta0[k];
+        }
+    }
+    for (int i = 0; i < 2; i++) {
+        q[i] = ph->qs[i] + ph->phi[i][0] * eta[0] + ph->phi[i][1] * eta[1];
+        dq[i] = ph->phi[i][0] * deta[0] + ph->phi[i][1] * deta[1];
+    }
+}
+
+static void lin_point(const lin_phase *ph, int contact, double t, ci_point *pt)
+{
+    double q[2], dq[2];
+    lin_phase_eval(ph, t, q, dq);
+    pt->tau = t;
+    pt->u0 = q[0];
+    pt->f = q[1];
+    pt->du0 = dq[0];
+    pt->df = dq[1];
+    pt->contact = contact;
+    pt->P = contact ? fmin(0.0, q[0]) : 0.0; /* P = u0 - u1, u1 = 0 in contact */
+    pt->P1 = pt->P;
+}
+
+typedef struct {
+    const lin_phase *ph;
+    int which;   /* 0: u0, 1: u0' */
+    double sign;
+} lin_g_ctx;
+
+static double lin_g(double t, void *vctx)
+{
+    const lin_g_ctx *c = vctx;
+    double q[2], dq[2];
+    lin_phase_eval(c->ph, t, q, dq);
+    return c->sign * (c->which ? dq[0] : q[0]);
+}
+
+static double lin_root(const lin_phase *ph, int which, double sign, double a, double b)
+{
+    lin_g_ctx c = {ph, which, sign};
+    return ci_root(lin_g, &c, a, b, fmin(lin_g(a, &c), -1e-300), lin_g(b, &c),
+                   1e-14 * (1.0 + fabs(b)));
+}
+
+double ci_tau_cap(const ci_params *p, double tau_min_end)
+{
+    return fmax(tau_min_end, 0.0) + fmax(200.0, 60.0 * CI_PI * p->v * sqrt(p->m));
+}
+
+ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
+                    ci_result *res, ci_error *err)
+{
+    ci_rec rec;
+    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    if (st != CI_OK)
+        return st;
+    const double m = p->m, v2 = p->v * p->v, a = p->alpha;
+    const double s = (p->N % 2 == 0) ? 1.0 : -1.0;
+    const double Mc[2][2] = {{m * v2, s * a * v2}, {s * a * v2, 0.5 * v2}};
+    const double Kc[2][2] = {{1.0, 0.0}, {0.0, 0.5}};
+    const double Mf[2][2] = {{m * v2, s * a * v2}, {(s - 1.0) * a * v2, 0.5 * v2}};
+    const double Kf[2][2] = {{0.0, 0.0}, {0.0, 0.5}};
+    const double qs[2] = {0.0, p->e};
+    double q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * a};
+    if (o->c_u != 0.0 || o->c_f != 0.0)
+        rec_warn(res, "the linear model ignores damping");
+    int contact = 1, have_proof = 0;
+    double t = 0.0, tau_proof = 0.0;
+    const double cap = ci_tau_cap(p, tau_min_end);
+    long steps = 0;
+    lin_phase ph;
+    lin_phase_init(&ph, Mc, Kc, qs, 0.0, q0, dq0);
+    ci_point pt;
+    lin_point(&ph, 1, 0.0, &pt);
+    rec_step(&rec, &pt, 0.0);
+    double ts;
+    if (rec_want_sample(&rec, &ts))
+        rec_sample(&rec, &pt);
+    for (;;) {
+        /* Scan the exact phase solution at a fraction of its shortest period
+           for sign changes, then refine each on the exact solution. */
+        double wmax = sqrt(fmax(fabs(ph.lam[0]), fabs(ph.lam[1])));
+        double dt = 0.05 * 2.0 * CI_PI / wmax;
+        double tb = t + dt;
+        ci_point pa = pt, pb;
+        lin_point(&ph, contact, tb, &pb);
+        steps++;
+        double ua = pa.u0, ub = pb.u0;
+        int leaves = contact ? (ua < 0.0 || t == ph.t0) && ub >= 0.0 && t + dt > ph.t0
+                             : ua >= 0.0 && ub < 0.0;
+        if (contact && t == ph.t0 && ub >= 0.0)
+            leaves = 1;
+        double tsw = tb;
+        if (leaves) {
+            tsw = lin_root(&ph, 0, contact ? 1.0 : -1.0, t, tb);
+            lin_point(&ph, contact, tsw, &pb);
+        }
+        if (contact && pa.du0 < 0.0 && pb.du0 >= 0.0) {
+            ci_point pe;
+            lin_point(&ph, 1, lin_root(&ph, 1, 1.0, t, tsw), &pe);
+            rec_velocity_zero(&rec, &pe);
+            rec_load(&rec, &pe);
+        } else if (!res->deformation_found && pa.du0 < 0.0 && pb.du0 >= 0.0) {
+            ci_point pe;
+            lin_point(&ph, contact, lin_root(&ph, 1, 1.0, t, tsw), &pe);
+            rec_velocity_zero(&rec, &pe);
+        }
+        while (rec_want_sample(&rec, &ts) && ts <= tsw) {
+            ci_point psm;
+            lin_point(&ph, contact, ts, &psm);
+            rec_sample(&rec, &psm);
+        }
+        if (contact)
+            rec_load(&rec, &pb);
+        rec_step(&rec, &pb, 0.0);
+        t = tsw;
+        pt = pb;
+        if (leaves) {
+            q0[0] = pb.u0; q0[1] = pb.f; dq0[0] = pb.du0; dq0[1] = pb.df;
+            if (contact) {
+                rec_p1_zero(&rec, &pb); /* P1 = P in the linear model */
+                rec_contact_end(&rec, &pb);
+                lin_phase_init(&ph, Mf, Kf, qs, t, q0, dq0);
+                /* Bound: u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R. */
+                double pm = (m * pb.du0 + s * a * pb.df) / m;
+                double R = 0.0;
+                for (int k = 0; k < 2; k++)
+                    if (ph.lam[k] > 1e-300)
+                        R += fabs(ph.phi[1][k]) * hypot(ph.eta0[k], ph.deta0[k] / sqrt(ph.lam[k]));
+                double lo = fmin(-(s * a / m) * (p->e - R), -(s * a / m) * (p->e + R));
+                double base = pb.u0 + (s * a / m) * pb.f + lo;
+                have_proof = pm > 0.0;
+                tau_proof = have_proof ? t + fmax(0.0, -base + 1e-12) / pm : 0.0;
+            } else {
+                rec_contact_start(&rec, &pb);
+                lin_phase_init(&ph, Mc, Kc, qs, t, q0, dq0);
+                have_proof = 0;
+            }
+            contact = !contact;
+            pt.contact = contact;
+            pt.P = pt.P1 = 0.0;
+        }
+        if (!contact && have_proof && t >= tau_proof && t >= tau_min_end)
+            break;
+        if (t >= cap && t >= tau_min_end) {
+            rec_warn(res, "separation not proven by tau = %.6g", t);
+            break;
+        }
+        if (steps > o->max_steps) {
+            ci_result_free(res);
+            return ci_fail(err, CI_ELIMIT, "options.max_steps",
+                           "the linear solution needs more than %ld evaluations", o->max_steps);
+        }
+    }
+    res->separated = !contact && have_proof;
+    res->tau_proof = tau_proof;
+    res->steps = steps;
+    res->model = CI_MODEL_LINEAR;
+    rec_finish(&rec, &pt);
+    res->linear_peak_load = res->peak_load_primary;
+    return CI_OK;
+}
+
+double ci_linear_peak_load(const ci_params *p)
+{
+    if (p->alpha == 0.0)
+        return p->v * sqrt(p->m);
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    ci_result r;
+    if (lin_solve(p, &o, 0.0, &r, NULL) != CI_OK)
+        return -1.0;
+    return r.peak_load_primary;
+}

@@ -1,0 +1,239 @@
+/* results.c - the results every solve reports (model spec Section 5), built
+ * from the events and steps any model reports: C_R, region, peaks, phases,
+ * contacts, rebounds, energies, drift, warnings and the sampled history. */
+#include "ci_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+double rec_H(const ci_rec *r, const ci_point *pt)
+{
+    ci_energy en;
+    rec_energy_at(r, pt, &en);
+    return en.H;
+}
+
+void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
+{
+    double v2 = r->v * r->v;
+    en->tau = pt->tau;
+    en->T_m = 0.5 * r->m * v2 * pt->du0 * pt->du0;
+    en->T_f = 0.25 * v2 * pt->df * pt->df;
+    en->T_c = r->s * r->a * v2 * pt->du0 * pt->df;
+    en->U_f = 0.25 * (pt->f - r->e) * (pt->f - r->e);
+    en->U_a = 0.5 * pt->P * pt->P;
+    en->H = en->T_m + en->T_f + en->T_c + en->U_f + en->U_a;
+}
+
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
+                   double tau_hist_end, ci_error *err)
+{
+    memset(r, 0, sizeof *r);
+    memset(res, 0, sizeof *res);
+    r->res = res;
+    r->m = p->m;
+    r->v = p->v;
+    r->e = p->e;
+    r->a = p->alpha;
+    r->s = (p->N % 2 == 0) ? 1.0 : -1.0;
+    r->drift_reset_on_contact = p->alpha != 0.0;
+    ci_point p0 = {0.0, 0.0, -1.0, p->e, 2.0 * p->alpha, 0.0, 0.0, 1};
+    rec_energy_at(r, &p0, &res->energy_initial);
+    r->H0 = res->energy_initial.H;
+    r->H_ref = r->H0;
+    r->in_contact = 1;
+    res->n_contacts = 1;
+    res->contacts[0].start = 0.0;
+    if (n_hist > 0) {
+        if (n_hist < 2 || n_hist > CI_HISTORY_MAX)
+            return ci_fail(err, CI_EINVAL, "options.history", "history must be 0 or in [2, %d]",
+                           CI_HISTORY_MAX);
+        size_t n = (size_t)n_hist;
+        double *blk = malloc(n * (6 * sizeof(double) + 1));
+        if (!blk)
+            return ci_fail(err, CI_ENOMEM, "options.history", "cannot allocate %d samples",
+                           n_hist);
+        res->h_tau = blk;
+        res->h_u0 = blk + n;
+        res->h_du0 = blk + 2 * n;
+        res->h_f = blk + 3 * n;
+        res->h_P = blk + 4 * n;
+        res->h_P1 = blk + 5 * n;
+        res->h_contact = (unsigned char *)(blk + 6 * n);
+        res->n_hist = n_hist;
+        r->hist_dt = tau_hist_end / (n_hist - 1);
+    }
+    return CI_OK;
+}
+
+void ci_result_free(ci_result *res)
+{
+    if (!res)
+        return;
+    free(res->h_tau); /* one block holds every history array */
+    res->h_tau = res->h_u0 = res->h_du0 = res->h_f = res->h_P = res->h_P1 = NULL;
+    res->h_contact = NULL;
+    res->n_hist = 0;
+}
+
+void rec_warn(ci_result *res, const char *fmt, ...)
+{
+    if (res->n_warnings >= CI_MAX_WARNINGS)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(res->warnings[res->n_warnings], CI_WARNING_LEN, fmt, ap);
+    va_end(ap);
+    res->n_warnings++;
+}
+
+static ci_contact *current_contact(ci_rec *r)
+{
+    int i = r->res->n_contacts - 1;
+    return (i >= 0 && i < CI_MAX_CONTACTS) ? &r->res->contacts[i] : NULL;
+}
+
+void rec_contact_start(ci_rec *r, const ci_point *pt)
+{
+    ci_result *res = r->res;
+    r->in_contact = 1;
+    res->n_contacts++;
+    ci_contact *c = current_contact(r);
+    if (c) {
+        c->start = pt->tau;
+        c->end = pt->tau;
+        c->peak_load = 0.0;
+        c->tau_peak = pt->tau;
+    }
+    if (r->drift_reset_on_contact)
+        r->H_ref = rec_H(r, pt) + res->damping_work;
+}
+
+void rec_contact_end(ci_rec *r, const ci_point *pt)
+{
+    ci_result *res = r->res;
+    ci_contact *c = current_contact(r);
+    if (c)
+        c->end = pt->tau;
+    r->in_contact = 0;
+    res->rebounds++;
+    res->tau_separation = pt->tau;
+    if (!r->liftoff_done) {
+        r->liftoff_done = 1;
+        res->cr_liftoff = pt->du0;
+        res->tau_liftoff = pt->tau;
+        rec_energy_at(r, pt, &res->energy_rebound);
+    }
+    if (!r->cr_done) {
+        r->cr_done = 1;
+        res->cr_found = 1;
+        res->cr_by_p1 = 0;
+        res->cr_raw = pt->du0;
+        res->tau_cr = pt->tau;
+    }
+}
+
+void rec_p1_zero(ci_rec *r, const ci_point *pt)
+{
+    if (r->cr_done)
+        return;
+    r->cr_done = 1;
+    r->res->cr_found = 1;
+    r->res->cr_by_p1 = 1;
+    r->res->cr_raw = pt->du0;
+    r->res->tau_cr = pt->tau;
+}
+
+void rec_velocity_zero(ci_rec *r, const ci_point *pt)
+{
+    if (r->res->deformation_found)
+        return;
+    r->res->deformation_found = 1;
+    r->res->tau_deformation = pt->tau;
+}
+
+void rec_load(ci_rec *r, const ci_point *pt)
+{
+    ci_result *res = r->res;
+    double c = -pt->P;
+    ci_contact *ct = current_contact(r);
+    if (ct && c > ct->peak_load) {
+        ct->peak_load = c;
+        ct->tau_peak = pt->tau;
+    }
+    if (c > res->peak_load) {
+        res->peak_load = c;
+        res->tau_peak = pt->tau;
+    }
+    if (!r->cr_done && c > res->peak_load_primary) {
+        res->peak_load_primary = c;
+        res->tau_peak_primary = pt->tau;
+    }
+}
+
+void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
+{
+    ci_result *res = r->res;
+    res->damping_work = damping_work;
+    if (r->drift_reset_on_contact && !pt->contact)
+        return; /* H is conserved only in contact when alpha != 0 */
+    double d = fabs(rec_H(r, pt) + damping_work - r->H_ref) / r->H0;
+    if (d > res->energy_drift)
+        res->energy_drift = d;
+}
+
+int rec_want_sample(const ci_rec *r, double *tau)
+{
+    if (r->hist_next >= r->res->n_hist)
+        return 0;
+    *tau = (r->hist_next == r->res->n_hist - 1) ? r->hist_dt * (r->res->n_hist - 1)
+                                                 : r->hist_dt * r->hist_next;
+    return 1;
+}
+
+void rec_sample(ci_rec *r, const ci_point *pt)
+{
+    ci_result *res = r->res;
+    int i = r->hist_next++;
+    res->h_tau[i] = pt->tau;
+    res->h_u0[i] = pt->u0;
+    res->h_du0[i] = pt->du0;
+    res->h_f[i] = pt->f;
+    res->h_P[i] = pt->P;
+    res->h_P1[i] = pt->P1;
+    res->h_contact[i] = (unsigned char)(pt->contact != 0);
+}
+
+void rec_finish(ci_rec *r, const ci_point *last)
+{
+    ci_result *res = r->res;
+    res->final_velocity = last->du0;
+    res->tau_end = last->tau;
+    rec_energy_at(r, last, &res->energy_final);
+    if (r->in_contact) {
+        ci_contact *c = current_contact(r);
+        if (c)
+            c->end = last->tau;
+    }
+    if (!res->cr_found) {
+        res->cr_raw = last->du0;
+        res->tau_cr = last->tau;
+        rec_warn(res, "the column end never left the wall up to tau = %.6g: C_R is the mass "
+                      "velocity there", last->tau);
+    }
+    res->cr = fmin(1.0, fmax(0.0, res->cr_raw));
+    res->region = ci_region_of(res->cr_raw);
+    if (res->n_contacts > CI_MAX_CONTACTS)
+        rec_warn(res, "%d contact intervals; only the first %d are itemised", res->n_contacts,
+                 CI_MAX_CONTACTS);
+    /* Samples lost to rounding at the very end take the last point. */
+    double ts;
+    while (rec_want_sample(r, &ts) && ts - last->tau <= 1e-9 * (1.0 + last->tau)) {
+        ci_point p = *last;
+        p.tau = ts;
+        rec_sample(r, &p);
+    }
+    res->n_hist = r->hist_next < res->n_hist ? r->hist_next : res->n_hist;
+}

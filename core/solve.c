@@ -1,0 +1,93 @@
+/* solve.c - ci_solve: model choice (auto), the two passes (the first finds
+ * where the response ends, the second samples the history over it), the
+ * linear prediction beside every answer, validity warnings (spec Section 6). */
+#include "ci_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static ci_status run_model(ci_model model, const ci_params *p, const ci_options *o,
+                           double tau_min_end, ci_result *res, ci_error *err)
+{
+    if (model == CI_MODEL_LINEAR)
+        return lin_solve(p, o, tau_min_end, res, err);
+    if (o->integrator == CI_INT_ADAPTIVE)
+        return fo_solve_adaptive(p, o, tau_min_end, res, err);
+    return fo_solve_stepper(p, o, tau_min_end, res, err);
+}
+
+static void validity_warnings(const ci_params *p, ci_result *res)
+{
+    if (res->model != CI_MODEL_FIRST_ORDER && res->model != CI_MODEL_LINEAR)
+        return;
+    double a2m = p->alpha * p->alpha / p->m;
+    if (a2m > 0.01)
+        rec_warn(res, "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
+    if (p->eps_E > 0.0) {
+        double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
+        double transits = sqrt(p->m) / (p->N * sqrt(p->eps_E));
+        if (w > 0.1)
+            rec_warn(res, "axial wave parameter w = N pi v sqrt(eps_E) = %.3g: the impact "
+                          "stress wave is not small against the Euler strain, axial inertia "
+                          "(neglected here) matters", w);
+        if (transits < 5.0)
+            rec_warn(res, "only %.3g axial wave transits per contact: axial inertia "
+                          "(neglected here) matters", transits);
+    }
+    if (res->model == CI_MODEL_LINEAR && (p->e != 0.0 || p->alpha != 0.0))
+        rec_warn(res, "the linear solution ignores the flexural nonlinearity: exact only for "
+                      "e = alpha = 0, within about 2%% on C_R in the linear region");
+}
+
+ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci_result *res,
+                   ci_error *err)
+{
+    ci_status st;
+    memset(res, 0, sizeof *res);
+    if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
+        return st;
+    char reason[sizeof res->reason] = "";
+    if (model == CI_MODEL_FE)
+        return ci_fail(err, CI_ENOTIMPL, "model",
+                       "the finite element model is not available in this version");
+    if (model == CI_MODEL_AUTO) {
+        if (p->e == 0.0 && p->alpha == 0.0) {
+            model = CI_MODEL_LINEAR;
+            snprintf(reason, sizeof reason,
+                     "auto: e = alpha = 0, so the linear solution is exact for the "
+                     "first-order model (C_R = 1)");
+        } else {
+            model = CI_MODEL_FIRST_ORDER;
+            snprintf(reason, sizeof reason,
+                     "auto: e = %g, alpha = %g make flexure couple with the axial motion, "
+                     "so the first-order nonlinear model is needed (axial inertia assumed "
+                     "negligible%s)", p->e, p->alpha,
+                     p->eps_E > 0.0 ? "" : "; give eps_E to check that");
+        }
+    } else if (model == CI_MODEL_LINEAR) {
+        snprintf(reason, sizeof reason, "requested: linear");
+    } else {
+        snprintf(reason, sizeof reason, "requested: first_order, %s integrator",
+                 ci_integrator_name(opt->integrator));
+    }
+    /* Pass 1 without history finds the end; pass 2 samples [0, end]. */
+    ci_options o = *opt;
+    o.history = 0;
+    if ((st = run_model(model, p, &o, opt->tau_end, res, err)))
+        return st;
+    if (opt->history > 0) {
+        double end = res->tau_end;
+        ci_result_free(res);
+        if ((st = run_model(model, p, opt, end, res, err)))
+            return st;
+    }
+    res->model = model;
+    snprintf(res->reason, sizeof res->reason, "%s", reason);
+    if (model == CI_MODEL_FIRST_ORDER) {
+        double lp = ci_linear_peak_load(p);
+        res->linear_peak_load = lp > 0.0 ? lp : 0.0;
+    }
+    validity_warnings(p, res);
+    return CI_OK;
+}
