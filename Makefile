@@ -21,7 +21,7 @@ DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libmicrohttpd-dev \
 
 CORE_SRC   = $(wildcard core/*.c)
 SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
-TEST_SRC   = $(wildcard tests/test_*.c)
+TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)

@@ -9,6 +9,9 @@
 
 #define CI_PI 3.14159265358979323846
 
+/* min(0, x) without a libm call in hot loops (x is never NaN there). */
+static inline double ci_min0(double x) { return x < 0.0 ? x : 0.0; }
+
 ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
@@ -47,6 +50,8 @@ void rec_p1_zero(ci_rec *r, const ci_point *pt);       /* P1 back to 0 from comp
 void rec_velocity_zero(ci_rec *r, const ci_point *pt); /* u0' reaches 0 */
 void rec_load(ci_rec *r, const ci_point *pt);          /* a load value to track peaks */
 void rec_step(ci_rec *r, const ci_point *pt, double damping_work);
+/* The same with H of the point already computed (hot loops). */
+void rec_step_h(ci_rec *r, int contact, double H, double damping_work);
 /* Next sample time wanted (returns 0 when the history is complete). */
 int rec_want_sample(const ci_rec *r, double *tau);
 void rec_sample(ci_rec *r, const ci_point *pt);

@@ -44,7 +44,7 @@
 #define CI_E_MAX 100.0
 #define CI_TAU_END_MAX 1e6
 #define CI_ALPHA_MAX 10.0
-#define CI_TOLERANCE_DEFAULT 1e-6
+#define CI_TOLERANCE_DEFAULT 3e-5 /* explicit: target C_R error; adaptive: rtol */
 #define CI_CR_LINEAR 0.98      /* region boundary linear / transition */
 
 /* Status codes of every core call. */
@@ -181,7 +181,7 @@ typedef struct {
     unsigned char *h_contact;
 } ci_result;
 
-/* Defaults: explicit integrator, automatic step, tolerance 1e-6,
+/* Defaults: explicit integrator, automatic step, tolerance CI_TOLERANCE_DEFAULT,
    history CI_HISTORY_DEFAULT, no damping, max_steps CI_STEPS_DEFAULT_MAX. */
 void ci_options_default(ci_options *opt);
 

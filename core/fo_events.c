@@ -8,20 +8,10 @@
 
 #include <math.h>
 
-enum { EV_P1, EV_DU0, EV_PEAK, EV_COUNT };
-
 static double ev_value(const fo_segment *sg, int kind, double tau, const fo_state *x)
 {
-    ci_point pt;
-    switch (kind) {
-    case EV_P1:
-        fo_point(sg->sy, sg->contact, tau, x, &pt);
-        return pt.P1;
-    case EV_DU0:
-        return x->du0;
-    default: /* dP/dtau in contact: u0' + f f'/2 */
-        return x->du0 + 0.5 * x->f * x->df;
-    }
+    (void)tau;
+    return fo_event_value(sg->sy, sg->contact, kind, x);
 }
 
 typedef struct {
@@ -40,14 +30,10 @@ static double ev_at(double tau, void *vctx)
 void fo_segment_events(const fo_segment *sg)
 {
     ci_rec *rec = sg->rec;
-    double when[EV_COUNT];
-    int kind_of[EV_COUNT], n = 0;
-    for (int k = 0; k < EV_COUNT; k++) {
-        if (k == EV_P1 && (!sg->contact || rec->cr_done))
-            continue;
-        if (k == EV_DU0 && rec->res->deformation_found)
-            continue;
-        if (k == EV_PEAK && !sg->contact)
+    double when[FO_EV_COUNT];
+    int kind_of[FO_EV_COUNT], n = 0;
+    for (int k = 0; k < FO_EV_COUNT; k++) {
+        if (!fo_event_armed(rec, sg->contact, k))
             continue;
         double ga = ev_value(sg, k, sg->ta, &sg->xa), gb = ev_value(sg, k, sg->tb, &sg->xb);
         if (ga < 0.0 && gb >= 0.0) {
@@ -72,9 +58,9 @@ void fo_segment_events(const fo_segment *sg)
         ci_point pt;
         sg->eval(sg->ctx, when[i], &x);
         fo_point(sg->sy, sg->contact, when[i], &x, &pt);
-        if (kind_of[i] == EV_P1)
+        if (kind_of[i] == FO_EV_P1)
             rec_p1_zero(rec, &pt);
-        else if (kind_of[i] == EV_DU0)
+        else if (kind_of[i] == FO_EV_DU0)
             rec_velocity_zero(rec, &pt);
         else
             rec_load(rec, &pt);

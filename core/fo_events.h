@@ -21,6 +21,48 @@ typedef struct {
  * history samples inside it, then the end point's load. */
 void fo_segment_events(const fo_segment *sg);
 
+enum { FO_EV_P1, FO_EV_DU0, FO_EV_PEAK, FO_EV_COUNT };
+
+/* The event functions; each fires where it crosses from < 0 to >= 0. */
+static inline double fo_event_value(const fo_sys *sy, int contact, int kind, const fo_state *x)
+{
+    switch (kind) {
+    case FO_EV_P1: { /* P1 = P + (f^2 - e^2)/4, 0 off the wall */
+        if (!contact)
+            return 0.0;
+        double d = 0.25 * (x->f * x->f - sy->e * sy->e), uR = x->u0 + d;
+        return (uR < 0.0 ? uR : 0.0) + d;
+    }
+    case FO_EV_DU0:
+        return x->du0;
+    default: /* dP/dtau in contact: u0' + f f'/2 */
+        return x->du0 + 0.5 * x->f * x->df;
+    }
+}
+
+/* Is event kind watched in this segment? */
+static inline int fo_event_armed(const ci_rec *rec, int contact, int kind)
+{
+    if (kind == FO_EV_P1)
+        return contact && !rec->cr_done;
+    if (kind == FO_EV_DU0)
+        return !rec->res->deformation_found;
+    return contact;
+}
+
+/* 1 when the segment holds no event and no history sample: the caller can
+ * skip fo_segment_events and only track the end point's load. */
+static inline int fo_segment_quiet(const fo_segment *sg)
+{
+    for (int k = 0; k < FO_EV_COUNT; k++)
+        if (fo_event_armed(sg->rec, sg->contact, k) &&
+            fo_event_value(sg->sy, sg->contact, k, &sg->xa) < 0.0 &&
+            fo_event_value(sg->sy, sg->contact, k, &sg->xb) >= 0.0)
+            return 0;
+    double ts;
+    return !(rec_want_sample(sg->rec, &ts) && ts <= sg->tb);
+}
+
 /* Cubic Hermite interpolation of a stepper's step: positions from positions
  * and velocities, velocities from velocities and accelerations. */
 typedef struct {

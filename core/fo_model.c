@@ -25,8 +25,9 @@ static int solve2(double a11, double a12, double a21, double a22, double b1, dou
     double scale = fabs(a11 * a22) + fabs(a12 * a21);
     if (!(fabs(det) > 1e-13 * scale))
         return -1;
-    *x1 = (b1 * a22 - a12 * b2) / det;
-    *x2 = (a11 * b2 - a21 * b1) / det;
+    double inv = 1.0 / det;
+    *x1 = (b1 * a22 - a12 * b2) * inv;
+    *x2 = (a11 * b2 - a21 * b1) * inv;
     return 0;
 }
 
@@ -35,7 +36,7 @@ int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, doub
 {
     double v2 = sy->v2, m11 = sy->m * v2, m12 = sy->s * sy->a * v2, m21, m22, r1, r2;
     if (contact) {
-        double P = fmin(0.0, fo_uR(sy, u0, f));
+        double P = ci_min0(fo_uR(sy, u0, f));
         m21 = m12;
         m22 = 0.5 * v2;
         r1 = -P;
@@ -63,7 +64,7 @@ double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)
     double v2 = sy->v2, M11 = sy->m * v2, M12 = sy->s * sy->a * v2, M21, M22;
     double K11, K12, K21, K22;
     if (contact) {
-        double P = fmin(0.0, fo_uR(sy, u0, f));
+        double P = ci_min0(fo_uR(sy, u0, f));
         M21 = M12;
         M22 = 0.5 * v2;
         K11 = 1.0;
@@ -82,8 +83,8 @@ double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)
     double disc = B * B - 4.0 * A * C;
     if (disc >= 0.0) {
         double sq = sqrt(disc);
-        double l1 = fabs((B + sq) / (2.0 * A)), l2 = fabs((B - sq) / (2.0 * A));
-        return fmax(l1, l2);
+        /* largest modulus: the root whose sign matches B */
+        return (fabs(B) + sq) / (2.0 * fabs(A));
     }
     return sqrt(fabs(C / A)); /* complex pair: its modulus */
 }
@@ -97,7 +98,7 @@ void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_p
     pt->df = x->df;
     pt->contact = contact;
     if (contact) {
-        pt->P = fmin(0.0, fo_uR(sy, x->u0, x->f));
+        pt->P = ci_min0(fo_uR(sy, x->u0, x->f));
         pt->P1 = pt->P + 0.25 * (x->f * x->f - sy->e * sy->e);
     } else {
         pt->P = 0.0;

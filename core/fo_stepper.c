@@ -49,6 +49,64 @@ static double herm_switch_g(double tau, void *vctx)
     return c->sign * fo_uR(c->sy, x.u0, x.f);
 }
 
+/* Free flight for alpha = 0 without damping is known exactly:
+ * u0 = u0s + V t, f = e + A cos(t/v) + B sin(t/v). */
+typedef struct {
+    const fo_sys *sy;
+    double t0, u0, V, A, B, w;
+} ff_exact;
+
+static void ff_eval(void *ctx, double tau, fo_state *x)
+{
+    const ff_exact *ff = ctx;
+    double t = tau - ff->t0, c = cos(ff->w * t), sn = sin(ff->w * t);
+    x->u0 = ff->u0 + ff->V * t;
+    x->du0 = ff->V;
+    x->f = ff->sy->e + ff->A * c + ff->B * sn;
+    x->df = ff->w * (ff->B * c - ff->A * sn);
+}
+
+static double ff_g(double tau, void *ctx) /* > 0 once the end is back at the wall */
+{
+    const ff_exact *ff = ctx;
+    fo_state x;
+    ff_eval((void *)ctx, tau, &x);
+    return -fo_uR(ff->sy, x.u0, x.f);
+}
+
+/* Fly from (*tau, *x) to the next contact (returns 1) or to stop (returns
+ * 0), reporting samples on the way.  The scan advances by uR/D, where D
+ * bounds |uR'|, so no contact longer than 0.01 v is stepped over. */
+static int ff_fly(const fo_sys *sy, ci_rec *rec, double *tau, fo_state *x, double stop,
+                  long *steps)
+{
+    ff_exact ff = {sy, *tau, x->u0, x->du0, x->f - sy->e, x->df * sy->v, 1.0 / sy->v};
+    double R = hypot(ff.A, ff.B);
+    double D = fabs(ff.V) + 0.5 * (fabs(sy->e) + R) * R * ff.w;
+    double dmin = 0.01 * sy->v, t = *tau, g = ff_g(t, &ff), te = stop;
+    int back = 0;
+    while (t < stop) {
+        double tn = t + fmax(dmin, -g / D);
+        if (tn > stop)
+            tn = stop;
+        double gn = ff_g(tn, &ff);
+        (*steps)++;
+        if (gn > 0.0) {
+            te = ci_root(ff_g, &ff, t, tn, fmin(g, -1e-300), gn, 1e-15 * (1.0 + tn));
+            back = 1;
+            break;
+        }
+        t = tn;
+        g = gn;
+    }
+    fo_state xa = *x;
+    ff_eval(&ff, te, x);
+    fo_segment sg = {sy, rec, ff_eval, &ff, 0, *tau, te, xa, *x};
+    fo_segment_events(&sg);
+    *tau = te;
+    return back;
+}
+
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
                            ci_result *res, ci_error *err)
 {
@@ -77,6 +135,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                        fixed, res->step_limit);
     }
     const double kappa = kappa_of(o->tolerance);
+    const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
     /* The paper's scheme runs at one step, from the impact frequency when not given. */
     const double h_paper = fixed > 0.0 ? fixed : kappa / sqrt(w2);
     const double cap = ci_tau_cap(p, tau_min_end);
@@ -155,26 +214,35 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             hmax = h;
         steps++;
 
-        fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
         int new_contact = contact;
-        double tau_switch = tau + h;
-        if (paper) {
+        if (paper)
             new_contact = fo_uR(&sy, u0n, fn) < 0.0;
-            if (new_contact != contact) {
-                herm_switch_ctx hc = {&sy, hm, contact ? 1.0 : -1.0};
-                double g0 = fmin(herm_switch_g(tau, &hc), -1e-300);
-                tau_switch = ci_root(herm_switch_g, &hc, tau, tau + h, g0,
-                                     fmax(herm_switch_g(tau + h, &hc), 0.0),
-                                     1e-14 * (1.0 + tau));
-            }
-        } else if (crossing) {
+        else if (crossing)
             new_contact = !contact;
+        /* Most steps hold no event: track the load and go on. */
+        fo_segment sg = {&sy, &rec, fo_hermite_eval, NULL, contact, tau, tau + h, x, xn};
+        if (new_contact == contact && fo_segment_quiet(&sg)) {
+            if (contact) {
+                ci_point pq = {tau + h, xn.u0, xn.du0, xn.f, xn.df, 0.0, 0.0, 1};
+                pq.P = ci_min0(fo_uR(&sy, xn.u0, xn.f));
+                rec_load(&rec, &pq);
+            }
+            goto step_done;
+        }
+        fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
+        sg.ctx = &hm;
+        double tau_switch = tau + h;
+        if (paper && new_contact != contact) {
+            herm_switch_ctx hc = {&sy, hm, contact ? 1.0 : -1.0};
+            double g0 = fmin(herm_switch_g(tau, &hc), -1e-300);
+            tau_switch = ci_root(herm_switch_g, &hc, tau, tau + h, g0,
+                                 fmax(herm_switch_g(tau + h, &hc), 0.0), 1e-14 * (1.0 + tau));
         }
         /* Events of the old phase up to the switch, then of the new one. */
-        fo_segment sg = {&sy, &rec, fo_hermite_eval, &hm, contact, tau, tau_switch, x, xn};
         fo_state xs = xn;
         if (tau_switch < tau + h)
             fo_hermite_eval(&hm, tau_switch, &xs);
+        sg.tb = tau_switch;
         sg.xb = xs;
         fo_segment_events(&sg);
         if (new_contact != contact) {
@@ -202,6 +270,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                 fo_segment_events(&sg2);
             }
         }
+    step_done:
         tau += h;
         if (!paper && crossing) {
             /* New phase: accelerations of the new equations at the switch state. */
@@ -217,8 +286,18 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         x = xn;
         au = aun;
         af = afn;
+        if (!paper && crossing && !contact && exact_free &&
+            ff_fly(&sy, &rec, &tau, &x, have_proof ? fmax(tau_proof, tau_min_end) : cap,
+                   &steps)) {
+            contact = 1;
+            have_proof = 0;
+            fo_point(&sy, contact, tau, &x, &pt);
+            rec_contact_start(&rec, &pt);
+            fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af);
+        }
         fo_point(&sy, contact, tau, &x, &pt);
         double H = rec_H(&rec, &pt);
+        rec_step_h(&rec, contact, H, W);
         if (!isfinite(H) || !isfinite(x.u0) || H > 1e6 * (rec.H0 + 1.0)) {
             ci_result_free(res);
             if (fixed > 0.0 && fixed > 2.0 / sqrt(w2))
@@ -229,7 +308,6 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             return ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
                            tau);
         }
-        rec_step(&rec, &pt, W);
         if (!contact && have_proof && tau >= tau_proof && tau >= tau_min_end)
             break;
         if (tau >= cap && tau >= tau_min_end) {

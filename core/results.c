@@ -10,9 +10,10 @@
 
 double rec_H(const ci_rec *r, const ci_point *pt)
 {
-    ci_energy en;
-    rec_energy_at(r, pt, &en);
-    return en.H;
+    double v2 = r->v * r->v, fe = pt->f - r->e;
+    return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) +
+                 0.25 * pt->df * pt->df) +
+           0.25 * fe * fe + 0.5 * pt->P * pt->P;
 }
 
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
@@ -173,15 +174,20 @@ void rec_load(ci_rec *r, const ci_point *pt)
     }
 }
 
-void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
+void rec_step_h(ci_rec *r, int contact, double H, double damping_work)
 {
     ci_result *res = r->res;
     res->damping_work = damping_work;
-    if (r->drift_reset_on_contact && !pt->contact)
+    if (r->drift_reset_on_contact && !contact)
         return; /* H is conserved only in contact when alpha != 0 */
-    double d = fabs(rec_H(r, pt) + damping_work - r->H_ref) / r->H0;
+    double d = fabs(H + damping_work - r->H_ref) / r->H0;
     if (d > res->energy_drift)
         res->energy_drift = d;
+}
+
+void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
+{
+    rec_step_h(r, pt->contact, rec_H(r, pt), damping_work);
 }
 
 int rec_want_sample(const ci_rec *r, double *tau)

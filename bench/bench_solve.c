@@ -1,0 +1,114 @@
+/* bench_solve.c - speed and accuracy of each first-order integrator on a
+ * fixed set of scenes spread over the three regions and alpha in {0, 0.05}:
+ * median and maximum microseconds per full solve (no history), and the C_R
+ * error against the adaptive reference at tolerance 1e-12.  `make bench`. */
+#include "colimpact.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct {
+    const char *name;
+    ci_model model;
+    ci_integrator integ;
+    double tol;
+} method;
+
+#define NPTS 64
+
+int main(void)
+{
+    gsl_set_error_handler_off();
+    const double ms[] = {1, 4.5, 10, 30}, vs[] = {0.3, 1, 3}, as[] = {0, 0.05};
+    ci_params pts[NPTS];
+    double ref[NPTS];
+    int n = 0, count[3] = {0, 0, 0};
+    for (int ia = 0; ia < 2; ia++)
+        for (int iv = 0; iv < 3; iv++)
+            for (int im = 0; im < 4; im++) {
+                ci_params p = {ms[im], vs[iv], 0.01, as[ia], 1, 0.0};
+                ci_options o;
+                ci_options_default(&o);
+                o.history = 0;
+                o.integrator = CI_INT_ADAPTIVE;
+                o.tolerance = 1e-12;
+                ci_result r;
+                ci_error e;
+                if (ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e) != CI_OK) {
+                    printf("skipped m=%g v=%g alpha=%g: %s\n", p.m, p.v, p.alpha, e.message);
+                    continue;
+                }
+                pts[n] = p;
+                ref[n] = r.cr_raw;
+                count[r.region]++;
+                n++;
+            }
+    printf("%d scenes (e = 0.01; m in {1, 4.5, 10, 30}, v in {0.3, 1, 3}, alpha in {0, 0.05}):"
+           " %d linear, %d transition, %d collapse\n\n", n, count[0], count[1], count[2]);
+    const method meth[] = {
+        {"explicit (default)", CI_MODEL_FIRST_ORDER, CI_INT_EXPLICIT, 0},
+        {"explicit tol 1e-6", CI_MODEL_FIRST_ORDER, CI_INT_EXPLICIT, 1e-6},
+        {"paper (default step)", CI_MODEL_FIRST_ORDER, CI_INT_PAPER, 0},
+        {"adaptive (default)", CI_MODEL_FIRST_ORDER, CI_INT_ADAPTIVE, 0},
+        {"adaptive tol 1e-10", CI_MODEL_FIRST_ORDER, CI_INT_ADAPTIVE, 1e-10},
+        {"linear", CI_MODEL_LINEAR, CI_INT_EXPLICIT, 0},
+    };
+    const int nm = (int)(sizeof meth / sizeof meth[0]);
+    double med[16];
+    printf("%-22s %10s %10s %12s %12s %10s\n", "method", "median_us", "max_us", "median_steps",
+           "worst_CRerr", "vs_default");
+    for (int k = 0; k < nm; k++) {
+        double us[NPTS], steps[NPTS], worst = 0.0;
+        for (int i = 0; i < n; i++) {
+            ci_options o;
+            ci_options_default(&o);
+            o.history = 0;
+            o.integrator = meth[k].integ;
+            if (meth[k].tol > 0)
+                o.tolerance = meth[k].tol;
+            ci_result r;
+            ci_error e;
+            long reps = 0;
+            double t0 = now_s(), t1;
+            do {
+                if (ci_solve(meth[k].model, &pts[i], &o, &r, &e) != CI_OK) {
+                    printf("  %s failed at m=%g v=%g: %s\n", meth[k].name, pts[i].m, pts[i].v,
+                           e.message);
+                    break;
+                }
+                reps++;
+                t1 = now_s();
+            } while (t1 - t0 < 0.01 || reps < 5);
+            us[i] = 1e6 * (now_s() - t0) / (double)(reps ? reps : 1);
+            steps[i] = (double)r.steps;
+            double err = fabs(r.cr_raw - ref[i]);
+            if (err > worst)
+                worst = err;
+        }
+        qsort(us, (size_t)n, sizeof us[0], cmp_d);
+        qsort(steps, (size_t)n, sizeof steps[0], cmp_d);
+        med[k] = n % 2 ? us[n / 2] : 0.5 * (us[n / 2 - 1] + us[n / 2]);
+        double ms_ = n % 2 ? steps[n / 2] : 0.5 * (steps[n / 2 - 1] + steps[n / 2]);
+        printf("%-22s %10.2f %10.2f %12.0f %12.2e %10.2f\n", meth[k].name, med[k], us[n - 1], ms_,
+               worst, med[k] / med[0]);
+    }
+    printf("\ntarget (issue 2): default integrator median under 20 us at C_R error under 1e-4\n");
+    return 0;
+}
