@@ -66,6 +66,9 @@ void rec_warn(ci_result *res, const char *fmt, ...)
 typedef struct {
     double m, v, e, a, s, v2;
     double c_u, c_f;
+    /* Contact mass matrix is constant: its inverse (used when undamped) and
+       1/(2 det M) for the tangent frequencies, computed once. */
+    double ci11, ci12, ci22, half_inv_det;
 } fo_sys;
 
 typedef struct { double u0, f, du0, df; } fo_state;

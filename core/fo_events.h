@@ -51,25 +51,28 @@ static inline int fo_event_armed(const ci_rec *rec, int contact, int kind)
 }
 
 /* 1 when the segment holds no event and no history sample: the caller can
- * skip fo_segment_events and only track the end point's load. */
-static inline int fo_segment_quiet(const fo_segment *sg)
+ * skip fo_segment_events and only track the end point's load.  ga holds the
+ * event values at the start (from the previous step); gb receives them at
+ * the end. */
+static inline int fo_segment_quiet(const fo_segment *sg, const double ga[FO_EV_COUNT],
+                                   double gb[FO_EV_COUNT])
 {
-    for (int k = 0; k < FO_EV_COUNT; k++)
-        if (fo_event_armed(sg->rec, sg->contact, k) &&
-            fo_event_value(sg->sy, sg->contact, k, &sg->xa) < 0.0 &&
-            fo_event_value(sg->sy, sg->contact, k, &sg->xb) >= 0.0)
-            return 0;
+    int quiet = 1;
+    for (int k = 0; k < FO_EV_COUNT; k++) {
+        gb[k] = fo_event_value(sg->sy, sg->contact, k, &sg->xb);
+        if (ga[k] < 0.0 && gb[k] >= 0.0 && fo_event_armed(sg->rec, sg->contact, k))
+            quiet = 0;
+    }
     double ts;
-    return !(rec_want_sample(sg->rec, &ts) && ts <= sg->tb);
+    return quiet && !(rec_want_sample(sg->rec, &ts) && ts <= sg->tb);
 }
 
-/* Cubic Hermite interpolation of a stepper's step: positions from positions
- * and velocities, velocities from velocities and accelerations. */
-typedef struct {
-    double ta, h;
-    fo_state xa, xb;
-    double aua, afa, aub, afb; /* accelerations at both ends */
-} fo_hermite;
-void fo_hermite_eval(void *ctx, double tau, fo_state *x);
+/* The event values of a state (to seed fo_segment_quiet). */
+static inline void fo_event_values(const fo_sys *sy, int contact, const fo_state *x,
+                                   double g[FO_EV_COUNT])
+{
+    for (int k = 0; k < FO_EV_COUNT; k++)
+        g[k] = fo_event_value(sy, contact, k, x);
+}
 
 #endif

@@ -15,6 +15,12 @@ void fo_sys_init(fo_sys *sy, const ci_params *p, const ci_options *o)
     sy->s = (p->N % 2 == 0) ? 1.0 : -1.0;
     sy->c_u = o ? o->c_u : 0.0;
     sy->c_f = o ? o->c_f : 0.0;
+    double m11 = sy->m * sy->v2, m12 = sy->s * sy->a * sy->v2, m22 = 0.5 * sy->v2;
+    double det = m11 * m22 - m12 * m12; /* > 0: ci_params_check demands 2 alpha^2 < m */
+    sy->ci11 = m22 / det;
+    sy->ci12 = -m12 / det;
+    sy->ci22 = m11 / det;
+    sy->half_inv_det = 0.5 / det;
 }
 
 /* Solve [[a11 a12][a21 a22]] x = b; -1 if (nearly) singular. */
@@ -37,10 +43,16 @@ int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, doub
     double v2 = sy->v2, m11 = sy->m * v2, m12 = sy->s * sy->a * v2, m21, m22, r1, r2;
     if (contact) {
         double P = ci_min0(fo_uR(sy, u0, f));
+        r1 = -P;
+        r2 = 0.5 * sy->e - 0.5 * (1.0 + P) * f + extra2;
+        if (sy->c_u == 0.0 && sy->c_f == 0.0) { /* the common case: no solve */
+            *au = sy->ci11 * r1 + sy->ci12 * r2;
+            *af = sy->ci12 * r1 + sy->ci22 * r2;
+            return 0;
+        }
+        r2 -= extra2;
         m21 = m12;
         m22 = 0.5 * v2;
-        r1 = -P;
-        r2 = 0.5 * sy->e - 0.5 * (1.0 + P) * f;
     } else {
         /* u1'' = u0'' + (f'^2 + f f'')/2 moved to the left-hand side. */
         m21 = (sy->s - 1.0) * sy->a * v2;
@@ -81,12 +93,10 @@ double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)
     double B = K11 * M22 + K22 * M11 - K12 * M21 - K21 * M12;
     double C = K11 * K22 - K12 * K21;
     double disc = B * B - 4.0 * A * C;
-    if (disc >= 0.0) {
-        double sq = sqrt(disc);
-        /* largest modulus: the root whose sign matches B */
-        return (fabs(B) + sq) / (2.0 * fabs(A));
-    }
-    return sqrt(fabs(C / A)); /* complex pair: its modulus */
+    double half_inv = contact ? sy->half_inv_det : 0.5 / A;
+    if (disc >= 0.0) /* largest modulus: the root whose sign matches B */
+        return (fabs(B) + sqrt(disc)) * fabs(half_inv);
+    return sqrt(fabs(2.0 * C * half_inv)); /* complex pair: its modulus */
 }
 
 void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_point *pt)

@@ -107,6 +107,13 @@ static int ff_fly(const fo_sys *sy, ci_rec *rec, double *tau, fo_state *x, doubl
     return back;
 }
 
+static ci_status diverged(ci_error *err, double tau, double h, double limit)
+{
+    return ci_fail(err, CI_EUNSTABLE, "options.step",
+                   "the solution diverged at tau = %.6g: step %g exceeds the stability "
+                   "limit 2/omega_max = %.6g", tau, h, limit);
+}
+
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
                            ci_result *res, ci_error *err)
 {
@@ -147,8 +154,11 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     if (rec_want_sample(&rec, &ts))
         rec_sample(&rec, &pt);
 
-    int have_proof = 0;
-    double tau_proof = 0.0;
+    int have_proof = 0, over_limit = 0;
+    double h_auto = 0.0;
+    double gprev[FO_EV_COUNT];
+    int refresh_g = 1;
+    double tau_proof = 0.0, limit_seen = 0.0;
     double u1dd = 0.0; /* paper: lagged wall-end acceleration */
     long steps = 0;
     double hmax = 0.0;
@@ -160,14 +170,23 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                            "%.6g of at least %.6g)", o->max_steps, tau,
                            have_proof ? tau_proof : cap);
         }
-        w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
         double h;
-        if (paper)
-            h = h_paper;
-        else if (fixed > 0.0)
-            h = fixed;
-        else
-            h = fmin(kappa, 1.8) / sqrt(w2);
+        if (paper || fixed > 0.0) {
+            w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
+            h = paper ? h_paper : fixed;
+        } else {
+            /* The automatic step follows omega_max; it changes little over a
+               few steps of kappa/omega (kappa <= 0.5), so refresh it every 2. */
+            if ((steps & 1) == 0 || h_auto == 0.0) {
+                w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
+                h_auto = kappa / sqrt(w2);
+            }
+            h = h_auto;
+        }
+        if (h * h * w2 > 4.0 && o->allow_unstable && !over_limit) {
+            over_limit = 1; /* forced past the limit: any failure is divergence */
+            limit_seen = 2.0 / sqrt(w2);
+        }
         if (h * h * w2 > 4.0 && !o->allow_unstable) {
             ci_result_free(res);
             return ci_fail(err, CI_EUNSTABLE, "options.step",
@@ -195,14 +214,14 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             double dfv = x.df + h * af;
             rc = fo_accel(&sy, contact, u0n, fn, wu, wf, h, dfv, 0.0, &aun, &afn);
             if (!contact && sy.a != 0.0)
-                for (int k = 0; k < 2 && !rc; k++) {
+                for (int k = 0; k < 1 && !rc; k++) { /* one corrector keeps order 2 */
                     dfv = wf + 0.5 * h * afn;
                     rc = fo_accel(&sy, 0, u0n, fn, wu, wf, h, dfv, 0.0, &aun, &afn);
                 }
         }
         if (rc) {
             ci_result_free(res);
-            return ci_fail(err, CI_EMODEL, "params.alpha",
+            return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
                            "the free-flight mass matrix became singular at tau = %.6g "
                            "(alpha f = %.3g reaches 1: the first-order model needs |alpha f| "
                            "small)", tau, sy.a * fn);
@@ -221,7 +240,10 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             new_contact = !contact;
         /* Most steps hold no event: track the load and go on. */
         fo_segment sg = {&sy, &rec, fo_hermite_eval, NULL, contact, tau, tau + h, x, xn};
-        if (new_contact == contact && fo_segment_quiet(&sg)) {
+        double gnext[FO_EV_COUNT];
+        if (new_contact == contact && fo_segment_quiet(&sg, gprev, gnext)) {
+            for (int k = 0; k < FO_EV_COUNT; k++)
+                gprev[k] = gnext[k];
             if (contact) {
                 ci_point pq = {tau + h, xn.u0, xn.du0, xn.f, xn.df, 0.0, 0.0, 1};
                 pq.P = ci_min0(fo_uR(&sy, xn.u0, xn.f));
@@ -229,6 +251,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             }
             goto step_done;
         }
+        refresh_g = 1;
         fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
         sg.ctx = &hm;
         double tau_switch = tau + h;
@@ -253,7 +276,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                 int b = fo_separation_bound(&sy, tau_switch, &xs, &tau_proof);
                 if (b < 0) {
                     ci_result_free(res);
-                    return ci_fail(err, CI_EMODEL, "params.alpha",
+                    return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
                                    "after lift-off at tau = %.6g the flexural orbit reaches "
                                    "alpha f = 1, where the first-order model breaks down",
                                    tau_switch);
@@ -273,11 +296,12 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     step_done:
         tau += h;
         if (!paper && crossing) {
+            h_auto = 0.0; /* new phase, new frequencies */
             /* New phase: accelerations of the new equations at the switch state. */
             if (fo_accel(&sy, contact, xn.u0, xn.f, xn.du0, xn.df, 0.0, xn.df, 0.0, &aun,
                          &afn)) {
                 ci_result_free(res);
-                return ci_fail(err, CI_EMODEL, "params.alpha",
+                return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
                                "singular mass matrix at tau = %.6g", tau);
             }
         }
@@ -296,16 +320,17 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af);
         }
         fo_point(&sy, contact, tau, &x, &pt);
+        if (refresh_g) { /* after an event step or a switch */
+            fo_event_values(&sy, contact, &x, gprev);
+            refresh_g = 0;
+        }
         double H = rec_H(&rec, &pt);
         rec_step_h(&rec, contact, H, W);
         if (!isfinite(H) || !isfinite(x.u0) || H > 1e6 * (rec.H0 + 1.0)) {
             ci_result_free(res);
             if (fixed > 0.0 && fixed > 2.0 / sqrt(w2))
-                return ci_fail(err, CI_EUNSTABLE, "options.step",
-                               "the solution diverged at tau = %.6g: step %g exceeds the "
-                               "stability limit 2/omega_max = %.6g", tau, fixed,
-                               2.0 / sqrt(w2));
-            return ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
+                return diverged(err, tau, fixed, 2.0 / sqrt(w2));
+            return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
                            tau);
         }
         if (!contact && have_proof && tau >= tau_proof && tau >= tau_min_end)

@@ -172,7 +172,9 @@ Test(first_order, default_explicit_accuracy)
                           p.m, p.v, p.alpha, r.cr_raw, ref.cr_raw);
                 cr_assert_eq(r.region, ref.region);
                 cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
-                          1e-4 * ref.peak_load_primary);
+                              1e-4 * ref.peak_load_primary,
+                          "m=%g v=%g a=%g: primary peak %.8f vs %.8f", p.m, p.v, p.alpha,
+                          r.peak_load_primary, ref.peak_load_primary);
             }
 }
 
