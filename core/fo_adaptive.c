@@ -95,8 +95,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     res->step_limit = 2.0 / sqrt(w2);
     double h = 0.01 / sqrt(w2);
     const double cap = ci_tau_cap(p, tau_min_end);
-    int contact = 1, have_proof = 0;
-    double tau_proof = 0.0;
+    fo_phase ph = {1, 0, 0.0};
     long steps = 0;
     double hmax = 0.0;
     ci_point pt;
@@ -114,12 +113,12 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
                          o->max_steps, t);
             goto out;
         }
-        ad_seg sg = {step2, &sys, t, {0}, &sy, contact ? 1.0 : -1.0};
+        ad_seg sg = {step2, &sys, t, {0}, &sy, ph.contact ? 1.0 : -1.0};
         for (int i = 0; i < 5; i++)
             sg.y0[i] = y[i];
         /* A step spans at most half a radian of the fastest mode, so no
            event function changes sign twice inside it. */
-        w2 = fo_omega2_max(&sy, contact, y[0], y[1]);
+        w2 = fo_omega2_max(&sy, ph.contact, y[0], y[1]);
         double hlim = 0.5 / sqrt(w2);
         if (h > hlim)
             h = hlim;
@@ -134,7 +133,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         if (t1 - t > hmax)
             hmax = t1 - t;
         double uR = fo_uR(&sy, y[0], y[1]);
-        int crossing = contact ? uR > 0.0 : uR < 0.0;
+        int crossing = ph.contact ? uR > 0.0 : uR < 0.0;
         double tb = t1;
         if (crossing) {
             double g0 = fmin(ad_switch_g(t, &sg), -1e-300);
@@ -143,49 +142,23 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         }
         fo_state xa = {sg.y0[0], sg.y0[1], sg.y0[2], sg.y0[3]};
         fo_state xb = {y[0], y[1], y[2], y[3]};
-        fo_segment seg = {&sy, &rec, ad_eval, &sg, contact, t, tb, xa, xb};
+        fo_segment seg = {&sy, &rec, ad_eval, &sg, ph.contact, t, tb, xa, xb};
         fo_segment_events(&seg);
         t = tb;
         if (crossing) {
-            ci_point ps;
-            fo_point(&sy, contact, t, &xb, &ps);
-            if (contact) {
-                rec_contact_end(&rec, &ps);
-                int b = fo_separation_bound(&sy, t, &xb, &tau_proof);
-                if (b < 0) {
-                    st = ci_fail(err, CI_EMODEL, "params.alpha",
-                                 "after lift-off at tau = %.6g the flexural orbit reaches "
-                                 "alpha f = 1, where the first-order model breaks down", t);
-                    goto out;
-                }
-                have_proof = b;
-            } else {
-                rec_contact_start(&rec, &ps);
-                have_proof = 0;
-            }
-            contact = !contact;
-            as.contact = contact;
+            if ((st = fo_phase_switch(&sy, &rec, &ph, t, &xb, err)))
+                goto out;
+            as.contact = ph.contact;
             gsl_odeiv2_evolve_reset(ev);
             gsl_odeiv2_step_reset(step);
         }
         x = xb;
-        fo_point(&sy, contact, t, &x, &pt);
+        fo_point(&sy, ph.contact, t, &x, &pt);
         rec_step(&rec, &pt, y[4]);
-        if (!contact && have_proof && t >= tau_proof && t >= tau_min_end)
+        if (fo_phase_done(&rec, &ph, t, tau_min_end, cap))
             break;
-        if (t >= cap && t >= tau_min_end) {
-            rec_warn(res, "separation not proven by tau = %.6g (%s at the end)", t,
-                     contact ? "in contact" : "in free flight");
-            break;
-        }
     }
-    res->separated = !contact && have_proof;
-    res->tau_proof = have_proof ? tau_proof : 0.0;
-    res->steps = steps;
-    res->step_used = hmax;
-    res->model = CI_MODEL_FIRST_ORDER;
-    res->integrator = CI_INT_ADAPTIVE;
-    rec_finish(&rec, &pt);
+    fo_phase_finish(&rec, &ph, t, &pt, steps, hmax, CI_INT_ADAPTIVE);
     st = CI_OK;
 out:
     if (st != CI_OK)

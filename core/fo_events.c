@@ -94,3 +94,51 @@ void fo_hermite_eval(void *ctx, double tau, fo_state *x)
     x->du0 = h00 * hm->xa.du0 + h10 * h * hm->aua + h01 * hm->xb.du0 + h11 * h * hm->aub;
     x->df = h00 * hm->xa.df + h10 * h * hm->afa + h01 * hm->xb.df + h11 * h * hm->afb;
 }
+
+ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double tau,
+                          const fo_state *x, ci_error *err)
+{
+    ci_point pt;
+    fo_point(sy, ph->contact, tau, x, &pt);
+    if (ph->contact) {
+        rec_contact_end(rec, &pt);
+        int b = fo_separation_bound(sy, tau, x, &ph->tau_proof);
+        if (b < 0)
+            return ci_fail(err, CI_EMODEL, "params.alpha",
+                           "after lift-off at tau = %.6g the flexural orbit reaches alpha f = 1, "
+                           "where the first-order model breaks down", tau);
+        ph->have_proof = b;
+    } else {
+        rec_contact_start(rec, &pt);
+        ph->have_proof = 0;
+    }
+    ph->contact = !ph->contact;
+    return CI_OK;
+}
+
+int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_end, double cap)
+{
+    if (tau < tau_min_end)
+        return 0;
+    if (!ph->contact && ph->have_proof && tau >= ph->tau_proof)
+        return 1;
+    if (tau >= cap) {
+        rec_warn(rec->res, "separation not proven by tau = %.6g (%s at the end)", tau,
+                 ph->contact ? "in contact" : "in free flight");
+        return 1;
+    }
+    return 0;
+}
+
+void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last,
+                     long steps, double hmax, ci_integrator integ)
+{
+    ci_result *res = rec->res;
+    res->separated = !ph->contact && ph->have_proof && tau >= ph->tau_proof;
+    res->tau_proof = ph->have_proof ? ph->tau_proof : 0.0;
+    res->steps = steps;
+    res->step_used = hmax;
+    res->model = CI_MODEL_FIRST_ORDER;
+    res->integrator = integ;
+    rec_finish(rec, last);
+}

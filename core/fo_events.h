@@ -75,4 +75,32 @@ static inline void fo_event_values(const fo_sys *sy, int contact, const fo_state
         g[k] = fo_event_value(sy, contact, k, x);
 }
 
+/* Where a first-order run stands between steps: the phase and the proof. */
+typedef struct {
+    int contact;      /* 1 while the end is on the wall */
+    int have_proof;   /* separation proven from tau_proof on */
+    double tau_proof;
+} fo_phase;
+
+/* The wall switch at tau in state x: lift-off (then the separation bound)
+ * or re-contact.  CI_EMODEL (err set) when the free-flight orbit reaches
+ * alpha f = 1, where the model breaks down. */
+ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double tau,
+                          const fo_state *x, ci_error *err);
+/* 1 when the run ends at tau: separation proven and tau >= tau_min_end, or
+ * tau past the cap (with a warning). */
+int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_end, double cap);
+/* Close the result: separation, steps, model fields, then rec_finish. */
+void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last,
+                     long steps, double hmax, ci_integrator integ);
+
+/* Cubic Hermite interpolation of a stepper's step: positions from positions
+ * and velocities, velocities from velocities and accelerations. */
+typedef struct {
+    double ta, h;
+    fo_state xa, xb;
+    double aua, afa, aub, afb; /* accelerations at both ends */
+} fo_hermite;
+void fo_hermite_eval(void *ctx, double tau, fo_state *x);
+
 #endif

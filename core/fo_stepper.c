@@ -126,7 +126,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         return st;
 
     fo_state x = {0.0, p->e, -1.0, 2.0 * p->alpha};
-    int contact = 1;
+    fo_phase ph = {1, 0, 0.0};
+    int contact = 1; /* mirrors ph.contact */
     double tau = 0.0, au, af, W = 0.0;
     if (fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af)) {
         ci_result_free(res);
@@ -154,11 +155,11 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     if (rec_want_sample(&rec, &ts))
         rec_sample(&rec, &pt);
 
-    int have_proof = 0, over_limit = 0;
+    int over_limit = 0;
     double h_auto = 0.0;
     double gprev[FO_EV_COUNT];
     int refresh_g = 1;
-    double tau_proof = 0.0, limit_seen = 0.0;
+    double limit_seen = 0.0;
     double u1dd = 0.0; /* paper: lagged wall-end acceleration */
     long steps = 0;
     double hmax = 0.0;
@@ -168,7 +169,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             return ci_fail(err, CI_ELIMIT, "options.max_steps",
                            "the solve needs more than max_steps = %ld steps (stopped at tau = "
                            "%.6g of at least %.6g)", o->max_steps, tau,
-                           have_proof ? tau_proof : cap);
+                           ph.have_proof ? ph.tau_proof : cap);
         }
         double h;
         if (paper || fixed > 0.0) {
@@ -269,24 +270,11 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         sg.xb = xs;
         fo_segment_events(&sg);
         if (new_contact != contact) {
-            ci_point ps;
-            fo_point(&sy, contact, tau_switch, &xs, &ps);
-            if (contact) {
-                rec_contact_end(&rec, &ps);
-                int b = fo_separation_bound(&sy, tau_switch, &xs, &tau_proof);
-                if (b < 0) {
-                    ci_result_free(res);
-                    return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
-                                   "after lift-off at tau = %.6g the flexural orbit reaches "
-                                   "alpha f = 1, where the first-order model breaks down",
-                                   tau_switch);
-                }
-                have_proof = b;
-            } else {
-                rec_contact_start(&rec, &ps);
-                have_proof = 0;
+            if ((st = fo_phase_switch(&sy, &rec, &ph, tau_switch, &xs, err))) {
+                ci_result_free(res);
+                return over_limit ? diverged(err, tau, h, limit_seen) : st;
             }
-            contact = new_contact;
+            contact = ph.contact;
             if (tau_switch < tau + h) {
                 fo_segment sg2 = {&sy, &rec, fo_hermite_eval, &hm, contact, tau_switch,
                                   tau + h, xs, xn};
@@ -311,12 +299,10 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         au = aun;
         af = afn;
         if (!paper && crossing && !contact && exact_free &&
-            ff_fly(&sy, &rec, &tau, &x, have_proof ? fmax(tau_proof, tau_min_end) : cap,
+            ff_fly(&sy, &rec, &tau, &x, ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap,
                    &steps)) {
-            contact = 1;
-            have_proof = 0;
-            fo_point(&sy, contact, tau, &x, &pt);
-            rec_contact_start(&rec, &pt);
+            fo_phase_switch(&sy, &rec, &ph, tau, &x, err); /* re-contact: cannot fail */
+            contact = ph.contact;
             fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af);
         }
         fo_point(&sy, contact, tau, &x, &pt);
@@ -333,20 +319,9 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
                            tau);
         }
-        if (!contact && have_proof && tau >= tau_proof && tau >= tau_min_end)
+        if (fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
-        if (tau >= cap && tau >= tau_min_end) {
-            rec_warn(res, "separation not proven by tau = %.6g (%s at the end)", tau,
-                     contact ? "in contact" : "in free flight");
-            break;
-        }
     }
-    res->separated = !contact && have_proof && tau >= tau_proof;
-    res->tau_proof = have_proof ? tau_proof : 0.0;
-    res->steps = steps;
-    res->step_used = hmax;
-    res->model = CI_MODEL_FIRST_ORDER;
-    res->integrator = o->integrator;
-    rec_finish(&rec, &pt);
+    fo_phase_finish(&rec, &ph, tau, &pt, steps, hmax, o->integrator);
     return CI_OK;
 }
