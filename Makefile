@@ -11,7 +11,7 @@ CC      ?= cc
 BUILD   ?= build
 CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
-OPT     ?= -O2 -g
+OPT     ?= -O2 -g -fno-math-errno
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
 LDLIBS   = -lgsl -lgslcblas -lm
 APP_LIBS = -lcjson $(LDLIBS)

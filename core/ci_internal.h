@@ -42,16 +42,13 @@ typedef struct {
 /* Allocates the history for n_hist samples over [0, tau_hist_end]. */
 ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
                    double tau_hist_end, ci_error *err);
-double rec_H(const ci_rec *r, const ci_point *pt);
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *out);
 void rec_contact_start(ci_rec *r, const ci_point *pt);
 void rec_contact_end(ci_rec *r, const ci_point *pt);   /* lift-off: P reaches 0 */
 void rec_p1_zero(ci_rec *r, const ci_point *pt);       /* P1 back to 0 from compression */
 void rec_velocity_zero(ci_rec *r, const ci_point *pt); /* u0' reaches 0 */
-void rec_load(ci_rec *r, const ci_point *pt);          /* a load value to track peaks */
 void rec_step(ci_rec *r, const ci_point *pt, double damping_work);
-/* The same with H of the point already computed (hot loops). */
-void rec_step_h(ci_rec *r, int contact, double H, double damping_work);
+
 /* Next sample time wanted (returns 0 when the history is complete). */
 int rec_want_sample(const ci_rec *r, double *tau);
 void rec_sample(ci_rec *r, const ci_point *pt);
@@ -61,6 +58,57 @@ void rec_warn(ci_result *res, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+
+/* Hot-loop pieces of the recorder, inline. */
+#include <math.h>
+
+/* H of a point (model spec Section 3). */
+static inline double rec_H(const ci_rec *r, const ci_point *pt)
+{
+    double v2 = r->v * r->v, fe = pt->f - r->e;
+    return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) +
+                 0.25 * pt->df * pt->df) +
+           0.25 * fe * fe + 0.5 * pt->P * pt->P;
+}
+
+static inline ci_contact *current_contact(ci_rec *r)
+{
+    int i = r->res->n_contacts - 1;
+    return (i >= 0 && i < CI_MAX_CONTACTS) ? &r->res->contacts[i] : NULL;
+}
+
+/* A load value to track the peaks of the contact, the response, the primary phase. */
+static inline void rec_load(ci_rec *r, const ci_point *pt)
+{
+    ci_result *res = r->res;
+    double c = -pt->P;
+    ci_contact *ct = current_contact(r);
+    if (ct && c > ct->peak_load) {
+        ct->peak_load = c;
+        ct->tau_peak = pt->tau;
+    }
+    if (c > res->peak_load) {
+        res->peak_load = c;
+        res->tau_peak = pt->tau;
+    }
+    if (!r->cr_done && c > res->peak_load_primary) {
+        res->peak_load_primary = c;
+        res->tau_peak_primary = pt->tau;
+    }
+}
+
+/* Energy drift with H of the point already computed. */
+static inline void rec_step_h(ci_rec *r, int contact, double H, double damping_work)
+{
+    ci_result *res = r->res;
+    res->damping_work = damping_work;
+    if (r->drift_reset_on_contact && !contact)
+        return; /* H is conserved only in contact when alpha != 0 */
+    double d = fabs(H + damping_work - r->H_ref) / r->H0;
+    if (d > res->energy_drift)
+        res->energy_drift = d;
+}
 
 /* ---- first-order model (fo_model.c) ----------------------------------- */
 typedef struct {

@@ -143,7 +143,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                        fixed, res->step_limit);
     }
     const double kappa = kappa_of(o->tolerance);
-    const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
+    const int undamped = o->c_u == 0.0 && o->c_f == 0.0;
+    const int exact_free = p->alpha == 0.0 && undamped;
     /* The paper's scheme runs at one step, from the impact frequency when not given. */
     const double h_paper = fixed > 0.0 ? fixed : kappa / sqrt(w2);
     const double cap = ci_tau_cap(p, tau_min_end);
@@ -176,13 +177,17 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
             h = paper ? h_paper : fixed;
         } else {
-            /* The automatic step follows omega_max; it changes little over a
-               few steps of kappa/omega (kappa <= 0.5), so refresh it every 2. */
-            if ((steps & 1) == 0 || h_auto == 0.0) {
+            /* The automatic step follows omega_max, which changes little over
+               a step of kappa/omega (kappa <= 0.5): this step uses the value
+               of the previous state, so that its square root and division
+               run beside the step instead of ahead of it. */
+            if (h_auto == 0.0) {
                 w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
                 h_auto = kappa / sqrt(w2);
             }
             h = h_auto;
+            w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
+            h_auto = kappa / sqrt(w2);
         }
         if (h * h * w2 > 4.0 && o->allow_unstable && !over_limit) {
             over_limit = 1; /* forced past the limit: any failure is divergence */
@@ -228,8 +233,9 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                            "small)", tau, sy.a * fn);
         }
         fo_state xn = {u0n, fn, wu + 0.5 * h * aun, wf + 0.5 * h * afn};
-        W += 0.5 * h * (sy.c_u * (x.du0 * x.du0 + xn.du0 * xn.du0) +
-                        sy.c_f * (x.df * x.df + xn.df * xn.df));
+        if (!undamped)
+            W += 0.5 * h * (sy.c_u * (x.du0 * x.du0 + xn.du0 * xn.du0) +
+                            sy.c_f * (x.df * x.df + xn.df * xn.df));
         if (h > hmax)
             hmax = h;
         steps++;
@@ -319,8 +325,21 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
                            tau);
         }
-        if (fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
+        if ((ph.have_proof || tau >= cap) && fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
+    }
+    if (over_limit) {
+        /* Forced past the limit: energy growth is divergence; otherwise the
+           numbers stand with a warning. */
+        if (res->energy_drift > 0.01) {
+            ci_result_free(res);
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "the solution diverged (energy grew by %.3g of the impact energy): "
+                           "step %g exceeds the stability limit 2/omega_max = %.6g",
+                           res->energy_drift, fixed, limit_seen);
+        }
+        rec_warn(res, "step %g exceeded the stability limit 2/omega_max = %.6g: results are "
+                      "not reliable", fixed, limit_seen);
     }
     fo_phase_finish(&rec, &ph, tau, &pt, steps, hmax, o->integrator);
     return CI_OK;

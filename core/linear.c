@@ -124,8 +124,9 @@ double ci_tau_cap(const ci_params *p, double tau_min_end)
     return fmax(tau_min_end, 0.0) + fmax(200.0, 60.0 * CI_PI * p->v * sqrt(p->m));
 }
 
-ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
-                    ci_result *res, ci_error *err)
+/* first_only: stop at the first lift-off (all the linear peak load needs). */
+static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min_end,
+                         int first_only, ci_result *res, ci_error *err)
 {
     ci_rec rec;
     ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
@@ -197,6 +198,8 @@ ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
             if (contact) {
                 rec_p1_zero(&rec, &pb); /* P1 = P in the linear model */
                 rec_contact_end(&rec, &pb);
+                if (first_only)
+                    break;
                 lin_phase_init(&ph, Mf, Kf, qs, t, q0, dq0);
                 /* Bound: u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R. */
                 double pm = (m * pb.du0 + s * a * pb.df) / m;
@@ -238,6 +241,12 @@ ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
     return CI_OK;
 }
 
+ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
+                    ci_result *res, ci_error *err)
+{
+    return lin_run(p, o, tau_min_end, 0, res, err);
+}
+
 double ci_linear_peak_load(const ci_params *p)
 {
     if (p->alpha == 0.0)
@@ -246,7 +255,7 @@ double ci_linear_peak_load(const ci_params *p)
     ci_options_default(&o);
     o.history = 0;
     ci_result r;
-    if (lin_solve(p, &o, 0.0, &r, NULL) != CI_OK)
+    if (lin_run(p, &o, 0.0, 1, &r, NULL) != CI_OK)
         return -1.0;
     return r.peak_load_primary;
 }

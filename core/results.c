@@ -8,13 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-double rec_H(const ci_rec *r, const ci_point *pt)
-{
-    double v2 = r->v * r->v, fe = pt->f - r->e;
-    return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) +
-                 0.25 * pt->df * pt->df) +
-           0.25 * fe * fe + 0.5 * pt->P * pt->P;
-}
 
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
 {
@@ -90,11 +83,6 @@ void rec_warn(ci_result *res, const char *fmt, ...)
     res->n_warnings++;
 }
 
-static ci_contact *current_contact(ci_rec *r)
-{
-    int i = r->res->n_contacts - 1;
-    return (i >= 0 && i < CI_MAX_CONTACTS) ? &r->res->contacts[i] : NULL;
-}
 
 void rec_contact_start(ci_rec *r, const ci_point *pt)
 {
@@ -155,35 +143,7 @@ void rec_velocity_zero(ci_rec *r, const ci_point *pt)
     r->res->tau_deformation = pt->tau;
 }
 
-void rec_load(ci_rec *r, const ci_point *pt)
-{
-    ci_result *res = r->res;
-    double c = -pt->P;
-    ci_contact *ct = current_contact(r);
-    if (ct && c > ct->peak_load) {
-        ct->peak_load = c;
-        ct->tau_peak = pt->tau;
-    }
-    if (c > res->peak_load) {
-        res->peak_load = c;
-        res->tau_peak = pt->tau;
-    }
-    if (!r->cr_done && c > res->peak_load_primary) {
-        res->peak_load_primary = c;
-        res->tau_peak_primary = pt->tau;
-    }
-}
 
-void rec_step_h(ci_rec *r, int contact, double H, double damping_work)
-{
-    ci_result *res = r->res;
-    res->damping_work = damping_work;
-    if (r->drift_reset_on_contact && !contact)
-        return; /* H is conserved only in contact when alpha != 0 */
-    double d = fabs(H + damping_work - r->H_ref) / r->H0;
-    if (d > res->energy_drift)
-        res->energy_drift = d;
-}
 
 void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
 {

@@ -44,7 +44,8 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
                    ci_error *err)
 {
     ci_status st;
-    memset(res, 0, sizeof *res);
+    res->h_tau = NULL; /* nothing owned until a model fills it */
+    res->n_hist = 0;
     if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
         return st;
     char reason[sizeof res->reason] = "";

@@ -9,6 +9,13 @@ void tu_setup(void)
     gsl_set_error_handler_off();
 }
 
+/* Every test process (forked from the runner) inherits this. */
+ReportHook(PRE_ALL)(struct criterion_test_set *set)
+{
+    (void)set;
+    gsl_set_error_handler_off();
+}
+
 ci_result tu_solve(ci_model model, ci_params p, ci_integrator integ, double step, double tol,
                    int history)
 {

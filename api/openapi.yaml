@@ -1,0 +1,491 @@
+openapi: 3.0.3
+info:
+  title: colimpact
+  version: 0.1.0
+  description: |
+    An elastic column of N bays with a mass at one end strikes a rigid wall.
+    colimpact computes the coefficient of restitution C_R, the response
+    region, loads, phases, contacts, energies and time histories with the
+    linear solution or the first-order nonlinear 2-DOF model (model spec:
+    shared/spec/model.md; names that must not drift: shared/spec/interface.md).
+
+    The command line runs the same handler on the same JSON:
+    `colimpact solve [FILE|-]` prints the response (or the error object) on
+    stdout and exits 0 on success (200), 2 for a bad request (400, 413) and
+    1 when the computation failed (422, 500).
+
+    Units. Times are in tau and loads in units of the Euler load P_E
+    whatever the input (model spec Section 2); for physical input the SI
+    values are added under names that say so (`derived`, `history_si`,
+    `..._s`, `..._N`, `..._ms`).
+
+    Strictness. The body must be strict RFC 8259 JSON of at most 1 MiB
+    (1048576 bytes): no leading zeros, NaN, Infinity, trailing commas,
+    comments, byte order mark, control characters or `\u0000` in strings,
+    invalid UTF-8, numbers longer than 63 characters or nesting deeper than
+    64. Every object accepts exactly the keys listed here (an unknown key is
+    a 400 `unknown_field`, a repeated key a 400 `duplicate_field`); every
+    value must have the listed type (a number given as a string is refused);
+    numbers must be finite (`1e999` is refused); integer fields accept any
+    spelling of an integer (`6`, `6.0`, `6e0`) within the 32-bit range.
+    Key order and number spelling do not change the answer.
+
+    Numbers in responses read back to exactly the double the service
+    computed (shortest of 15, 16 or 17 significant digits); a value that is
+    not finite is written as null.
+  license:
+    name: see the repository
+servers:
+  - url: http://127.0.0.1:8080
+    description: "`colimpact serve` (a later issue; the command line works now)"
+paths:
+  /v1/solve:
+    post:
+      summary: Solve one impact
+      operationId: solve
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SolveRequest'
+            examples:
+              first_order:
+                summary: The README's worked example (api/examples/solve_first_order.json)
+                value: {"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01, "alpha": 0}}
+              linear:
+                summary: Linear solution, C_R = 1 (api/examples/solve_linear.json)
+                value: {"model": "linear", "params": {"m": 6, "v": 1, "e": 0, "alpha": 0}}
+              oblique:
+                summary: Oblique impact, alpha_bar = 0.05 (api/examples/solve_alpha.json)
+                value: {"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01, "alpha": 0.05, "N": 1}}
+              collapse:
+                summary: Collapse region, the paper's Fig. 15 (api/examples/solve_collapse.json)
+                value: {"model": "first_order", "params": {"m": 15, "v": 1, "e": 0.01}}
+              physical:
+                summary: Aluminium tube in SI units (api/examples/solve_physical.json); m = 0.372, v = 9.93
+                value:
+                  model: auto
+                  physical: {"E": 7.0e+10, "rho": 2700, "A": 1.0e-4, "r": 0.01, "L": 1, "N": 1,
+                             "mass": 10, "v0": 5, "angle_deg": 10, "imperfection": 1.0e-4}
+              adaptive:
+                summary: Adaptive integrator, 50 history samples (api/examples/solve_options.json)
+                value:
+                  model: first_order
+                  params: {"m": 6, "v": 1, "e": 0.01, "alpha": 0}
+                  options: {"integrator": "adaptive", "history": 50, "tolerance": 1.0e-9}
+              paper:
+                summary: The paper's integrator with a fixed step, no history (api/examples/solve_paper.json)
+                value:
+                  model: first_order
+                  params: {"m": 6, "v": 1, "e": 0.01, "alpha": 0}
+                  options: {"integrator": "paper", "step": 0.001, "history": 0}
+      responses:
+        '200':
+          description: The solution.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SolveResponse'
+        '400':
+          description: |
+            Malformed or invalid request (command line: exit 2). Codes:
+            `bad_json` (field `body`: not strict JSON, empty body),
+            `invalid_type` (a value of the wrong JSON type; field `body` when
+            the top level is not an object), `unknown_field`,
+            `duplicate_field`, `missing_field`, `invalid_value` (not finite,
+            not an integer, not one of the allowed names, both or neither of
+            two exclusive fields), `invalid_request` (a value outside the
+            model's limits, as the core checks them), `io_error` (command
+            line only: the file cannot be read; field `file`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              examples:
+                unknown_field:
+                  value: {"error": {"code": "unknown_field", "field": "params.mass",
+                                    "message": "unknown field \"params.mass\"; params accepts: m, v, e, alpha, N, eps_E"}}
+                out_of_range:
+                  value: {"error": {"code": "invalid_request", "field": "params.m",
+                                    "message": "params.m = 0 must be > 0"}}
+        '413':
+          description: Body larger than 1 MiB (code `too_large`, field `body`; command line exit 2).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '422':
+          description: |
+            A valid request the model cannot answer (command line: exit 1).
+            Codes: `unstable_step` (options.step above the stability limit
+            2/omega_max of the explicit or paper integrator, field
+            `options.step`), `limit_exceeded` (the solve needs more than
+            options.max_steps steps, field `options.max_steps`),
+            `model_error` (for instance a singular mass matrix in free
+            flight), `not_implemented` (model `fe` in this version, field
+            `model`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              examples:
+                unstable:
+                  value: {"error": {"code": "unstable_step", "field": "options.step",
+                                    "message": "step 5 exceeds the stability limit 2/omega_max = 1.99994 at impact"}}
+        '500':
+          description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+components:
+  schemas:
+    SolveRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of `params` and `physical` (both or neither is a 400 with field `params`).
+      properties:
+        model:
+          type: string
+          enum: [auto, linear, first_order, fe]
+          default: auto
+          description: |
+            `auto` takes the linear solution when e = alpha = 0 (exact there
+            for the first-order model) and the first-order model otherwise,
+            and says why in `reason`. `fe` (finite elements) is not
+            available in this version (422 `not_implemented`).
+        params:
+          $ref: '#/components/schemas/Params'
+        physical:
+          $ref: '#/components/schemas/Physical'
+        options:
+          $ref: '#/components/schemas/Options'
+    Params:
+      type: object
+      additionalProperties: false
+      required: [m, v]
+      description: Nondimensional parameters (model spec Section 2).
+      properties:
+        m:
+          type: number
+          description: Mass parameter (N pi)^2 eps_E (m_a / m_c) / cos^2(alpha); 1e-6 <= m <= 1e6.
+        v:
+          type: number
+          description: Velocity parameter v0 cos(alpha) / (N pi c eps_E^1.5); 1e-6 <= v <= 1e3.
+        e:
+          type: number
+          default: 0
+          description: Imperfection parameter e_bar = e / r; |e| <= 100.
+        alpha:
+          type: number
+          default: 0
+          description: |
+            Impact-angle parameter alpha_bar = sqrt(eps_E) tan(alpha);
+            0 <= alpha <= 10 and 2 alpha^2 < m (the first-order model
+            assumes alpha^2 << m; a warning above alpha^2/m = 0.01).
+        N:
+          type: integer
+          default: 1
+          minimum: 1
+          maximum: 1000
+          description: Number of bays; enters only through s = (-1)^N.
+        eps_E:
+          type: number
+          default: 0
+          description: |
+            Euler strain (N pi r / l)^2, 0 < eps_E < 1, or 0 when unknown.
+            Only used for the validity warnings (axial-wave parameter w and
+            axial transits per contact).
+    Physical:
+      type: object
+      additionalProperties: false
+      required: [E, rho, A, L, mass, v0]
+      description: |
+        Physical input in SI units (model spec Section 1). Exactly one of `I`
+        and `r` (both, or neither, is a 400 with field `physical.I`). Every
+        length, modulus and mass is > 0 and at most 1e30. The derived
+        nondimensional parameters must lie within the limits of `Params`;
+        if not, the error names the physical input they come from
+        (m: `physical.mass`, v: `physical.v0`, e: `physical.imperfection`,
+        alpha: `physical.angle_deg`). The Euler strain (N pi r / L)^2 must be
+        below 1 (else field `physical.L`).
+      properties:
+        E: {type: number, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, description: "Number of bays."}
+        mass: {type: number, description: "Attached mass m_a, kg (> 0)."}
+        v0: {type: number, description: "Impact speed, m/s (> 0)."}
+        angle_deg:
+          type: number
+          default: 0
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 90
+          description: Angle between the column axis and the wall normal, degrees, in [0, 90).
+        imperfection:
+          type: number
+          default: 0
+          description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
+    Options:
+      type: object
+      additionalProperties: false
+      properties:
+        history:
+          type: integer
+          default: 400
+          minimum: 0
+          maximum: 100000
+          description: |
+            Samples in the returned histories, uniformly spaced in tau over
+            [0, tau_end]; 0 = no history. 1 is refused (0 or at least 2).
+        integrator:
+          type: string
+          enum: [explicit, paper, adaptive]
+          default: explicit
+          description: |
+            First-order model only. `explicit`: second-order explicit scheme
+            with exact 2x2 accelerations and automatic step control.
+            `paper`: the paper's recursive scheme (Eqs. 29-30) with the
+            lagged u1'' predictor. `adaptive`: high-accuracy adaptive path
+            with exact event location, the converged reference.
+        step:
+          type: number
+          exclusiveMinimum: true
+          minimum: 0
+          maximum: 1000
+          description: |
+            Fixed step dtau (explicit, paper), 0 < step <= 1000; omit it for
+            the automatic step. A step above the stability limit 2/omega_max
+            is refused with 422 `unstable_step` unless allow_unstable.
+        tolerance:
+          type: number
+          default: 1.0e-6
+          minimum: 1.0e-13
+          maximum: 0.1
+          description: Accuracy target (explicit step control; adaptive relative tolerance).
+        tau_end:
+          type: number
+          default: 0
+          minimum: 0
+          maximum: 1000000
+          description: Integrate at least to this tau; 0 = stop once separation is proven.
+        max_steps:
+          type: integer
+          default: 2000000
+          minimum: 1
+          maximum: 20000000
+          description: Refuse (422 `limit_exceeded`) a solve needing more time steps.
+        allow_unstable:
+          type: boolean
+          default: false
+          description: Run a step above the stability limit anyway (for stability studies).
+        damping:
+          $ref: '#/components/schemas/Damping'
+    Damping:
+      type: object
+      additionalProperties: false
+      description: |
+        Viscous damping C = diag(c_u, c_f) (model spec Section 3), given
+        either as coefficients {c_u, c_f} or as ratios {zeta_u, zeta_f}, with
+        c_u = 2 zeta_u v sqrt(m) and c_f = zeta_f v; an omitted member is 0.
+        Mixing the two forms is a 400 with field `options.damping`. The
+        resulting coefficients must lie in [0, 1e6]. Default: no damping.
+      properties:
+        c_u: {type: number, minimum: 0, maximum: 1000000}
+        c_f: {type: number, minimum: 0, maximum: 1000000}
+        zeta_u: {type: number, minimum: 0}
+        zeta_f: {type: number, minimum: 0}
+    SolveResponse:
+      type: object
+      required: [model, reason, params, cr, cr_raw, cr_by, tau_cr, region, cr_liftoff,
+                 tau_liftoff, peak_load, tau_peak, peak_load_primary, tau_peak_primary,
+                 linear_peak_load, tau_deformation, contacts, n_contacts, contacts_truncated,
+                 rebounds, tau_separation, separated, tau_proof, final_velocity, tau_end,
+                 energy, warnings, cost, cached, versions]
+      properties:
+        model:
+          type: string
+          enum: [linear, first_order, fe]
+          description: The model that produced the result.
+        model_requested:
+          type: string
+          enum: [auto, linear, first_order, fe]
+        integrator:
+          type: string
+          enum: [explicit, paper, adaptive]
+          description: Present only when model is first_order.
+        reason: {type: string, description: "Why this model (for auto: why it suffices)."}
+        params:
+          allOf: [{$ref: '#/components/schemas/Params'}]
+          description: The nondimensional parameters used (derived ones for physical input); eps_E only when > 0.
+        derived:
+          $ref: '#/components/schemas/Derived'
+        cr:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: Primary coefficient of restitution C_R, clipped to [0, 1].
+        cr_raw:
+          type: number
+          description: |
+            Raw C_R: the mass velocity u0' at the first moment after impact
+            that the column end loses contact (P1 back to zero, or P reaching
+            zero first); negative in the collapse region.
+        cr_by:
+          type: string
+          enum: [P1, P, none]
+          description: What marked the C_R moment; none if the end was never released (then cr_raw is the final u0').
+        tau_cr: {type: number, description: "When C_R was taken, tau."}
+        region:
+          type: string
+          enum: [linear, transition, collapse]
+          description: linear if C_R >= 0.98, collapse if C_R <= 0, else transition.
+        cr_liftoff: {type: number, description: "u0' when P first reaches zero (compare with a finite element C_R)."}
+        tau_liftoff: {type: number}
+        peak_load: {type: number, description: "Largest compression over the whole response, units of P_E."}
+        tau_peak: {type: number}
+        peak_load_primary: {type: number, description: "Largest compression before the C_R moment, units of P_E."}
+        tau_peak_primary: {type: number}
+        linear_peak_load: {type: number, description: "The linear model's peak load for the same parameters, units of P_E."}
+        tau_deformation:
+          type: number
+          nullable: true
+          description: Deformation phase, impact to the first zero of u0' (null if none).
+        contacts:
+          type: array
+          maxItems: 64
+          description: Contact intervals, the first 64 of n_contacts.
+          items:
+            type: object
+            required: [start, end, peak_load, tau_peak]
+            properties:
+              start: {type: number}
+              end: {type: number}
+              peak_load: {type: number, description: "Units of P_E."}
+              tau_peak: {type: number}
+        n_contacts: {type: integer}
+        contacts_truncated: {type: boolean, description: "n_contacts > 64."}
+        rebounds: {type: integer, description: "Lift-offs (one per contact interval that ended)."}
+        tau_separation: {type: number, description: "Start of the last free flight."}
+        separated: {type: boolean, description: "Separation proven permanent by a bound."}
+        tau_proof: {type: number, description: "From here on the bound excludes re-contact."}
+        final_velocity: {type: number, description: "u0' at the end."}
+        tau_end: {type: number, description: "Where the integration stopped."}
+        energy:
+          type: object
+          required: [initial, rebound, final, drift, damping_work]
+          description: Energy terms of H in units of E A l eps_E^2 (model spec Section 3).
+          properties:
+            initial: {$ref: '#/components/schemas/Energy'}
+            rebound: {$ref: '#/components/schemas/Energy'}
+            final: {$ref: '#/components/schemas/Energy'}
+            drift: {type: number, description: "max |H - H_ref| / H_0 over conservative phases."}
+            damping_work: {type: number}
+        warnings:
+          type: array
+          maxItems: 8
+          items: {type: string}
+          description: Validity checks (model spec Section 6), with numbers.
+        history:
+          $ref: '#/components/schemas/History'
+        history_si:
+          $ref: '#/components/schemas/HistorySI'
+        peak_load_N: {type: number, description: "Physical input only: peak_load * P_E, N."}
+        peak_load_primary_N: {type: number, description: "Physical input only, N."}
+        t_deformation_s: {type: number, nullable: true, description: "Physical input only, s."}
+        t_separation_s: {type: number, description: "Physical input only, s."}
+        rebound_velocity_ms: {type: number, description: "Physical input only: cr_raw * v0, m/s."}
+        cost:
+          type: object
+          required: [steps, step, step_limit, compute_ms]
+          properties:
+            steps: {type: integer, description: "Time steps (or ODE steps) taken."}
+            step: {type: number, description: "The largest dtau used."}
+            step_limit: {type: number, description: "Stability limit 2/omega_max at impact."}
+            compute_ms: {type: number, description: "Wall time of the core solve, ms."}
+        cached: {type: boolean, description: "true when the answer came from the cache (HTTP header X-Cache: hit)."}
+        versions:
+          type: object
+          required: [service, model]
+          properties:
+            service: {type: string, example: 0.1.0}
+            model: {type: string, example: fo-1, description: "Version of the model's numbers (lin-1, fo-1)."}
+    Derived:
+      type: object
+      description: Physical input only. Derived quantities and the nondimensional -> SI factors.
+      required: [r_m, c_ms, m_c_kg, eps_E, P_E_N, w, time_s, disp_m, flex_m, vel_ms, load_N]
+      properties:
+        r_m: {type: number, description: "Radius of gyration r, m."}
+        c_ms: {type: number, description: "Wave speed sqrt(E/rho), m/s."}
+        m_c_kg: {type: number, description: "Column mass rho A l, kg."}
+        eps_E: {type: number, description: "Euler strain (N pi r / l)^2."}
+        P_E_N: {type: number, description: "Euler load E A eps_E, N."}
+        w: {type: number, description: "Axial-wave (Hoff) parameter v0 cos(alpha) / (c eps_E)."}
+        time_s: {type: number, description: "Seconds per unit tau: l eps_E / (v0 cos alpha)."}
+        disp_m: {type: number, description: "Metres per unit u_bar: l eps_E / cos alpha."}
+        flex_m: {type: number, description: "Metres per unit f_bar: r."}
+        vel_ms: {type: number, description: "m/s per unit u_bar': v0."}
+        load_N: {type: number, description: "Newtons per unit P_bar: P_E."}
+    Energy:
+      type: object
+      required: [tau, T_m, T_f, T_c, U_f, U_a, H]
+      properties:
+        tau: {type: number}
+        T_m: {type: number, description: "Mass kinetic, m v^2 u0'^2 / 2."}
+        T_f: {type: number, description: "Flexural kinetic, v^2 f'^2 / 4."}
+        T_c: {type: number, description: "Inertial coupling, s alpha v^2 u0' f'."}
+        U_f: {type: number, description: "Flexural strain, (f - e)^2 / 4."}
+        U_a: {type: number, description: "Axial strain, P^2 / 2."}
+        H: {type: number, description: "Sum."}
+    History:
+      type: object
+      description: Present when options.history > 0. Arrays of equal length, uniformly spaced in tau.
+      required: [tau, u0, du0, f, P, P1, contact]
+      properties:
+        tau: {type: array, items: {type: number}}
+        u0: {type: array, items: {type: number}, description: "Mass-end axial displacement u_bar."}
+        du0: {type: array, items: {type: number}, description: "Mass velocity u0'."}
+        f: {type: array, items: {type: number}, description: "Flexural amplitude f / r."}
+        P: {type: array, items: {type: number}, description: "Average axial load / P_E (negative = compression)."}
+        P1: {type: array, items: {type: number}, description: "Wall-end load / P_E (0 off the wall)."}
+        contact: {type: array, items: {type: integer, enum: [0, 1]}}
+    HistorySI:
+      type: object
+      description: Physical input with options.history > 0. The history times the factors in `derived`.
+      required: [t_s, u0_m, du0_ms, f_m, P_N, P1_N, contact]
+      properties:
+        t_s: {type: array, items: {type: number}, description: "tau * time_s."}
+        u0_m: {type: array, items: {type: number}, description: "u0 * disp_m."}
+        du0_ms: {type: array, items: {type: number}, description: "du0 * vel_ms."}
+        f_m: {type: array, items: {type: number}, description: "f * flex_m."}
+        P_N: {type: array, items: {type: number}, description: "P * load_N."}
+        P1_N: {type: array, items: {type: number}, description: "P1 * load_N."}
+        contact: {type: array, items: {type: integer, enum: [0, 1]}}
+    Error:
+      type: object
+      required: [error]
+      additionalProperties: false
+      properties:
+        error:
+          type: object
+          required: [code, message, field]
+          additionalProperties: false
+          properties:
+            code:
+              type: string
+              enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
+                     invalid_value, invalid_request, io_error, too_large, unstable_step,
+                     limit_exceeded, model_error, not_implemented, out_of_memory, internal]
+            message: {type: string, description: "What is wrong, for a person."}
+            field:
+              type: string
+              nullable: true
+              description: |
+                The offending field as a dotted path (`params.m`,
+                `options.damping.zeta_u`, `modle` for an unknown top-level
+                key), `body` for the body as a whole, or null.

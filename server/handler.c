@@ -1,0 +1,98 @@
+/*
+ * handler.c - the solve request handler: request -> core -> reply, and the
+ * mapping of failures to HTTP statuses and exit codes.  See handler.h.
+ */
+#include "handler.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+int hd_exit_code(int http_status)
+{
+    if (http_status >= 200 && http_status < 300)
+        return 0;
+    /* 422: a valid request the model cannot answer is a failed computation. */
+    if (http_status >= 400 && http_status < 500 && http_status != 422)
+        return 2;
+    return 1;
+}
+
+void hd_reply_error(hd_reply *out, int http_status, const char *code, const char *field,
+                    const char *fmt, ...)
+{
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    out->body = hd_error_body(code, msg, field);
+    out->http_status = out->body ? http_status : 500;
+}
+
+void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
+{
+    static const struct {
+        ci_status status;
+        int http;
+        const char *code;
+    } map[] = {
+        {CI_EINVAL, 400, "invalid_request"},   {CI_EUNSTABLE, 422, "unstable_step"},
+        {CI_ELIMIT, 422, "limit_exceeded"},    {CI_EMODEL, 422, "model_error"},
+        {CI_ENOTIMPL, 422, "not_implemented"}, {CI_ENOMEM, 500, "out_of_memory"},
+    };
+    char field[sizeof err->field + 1], message[sizeof err->message + 1];
+    int http = 500;
+    const char *code = "internal";
+
+    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++) {
+        if (map[i].status == status) {
+            http = map[i].http;
+            code = map[i].code;
+        }
+    }
+    /* The core's strings need not be NUL-terminated at full length. */
+    snprintf(field, sizeof field, "%.*s", (int)sizeof err->field, err->field);
+    snprintf(message, sizeof message, "%.*s", (int)sizeof err->message, err->message);
+    if (!message[0])
+        snprintf(message, sizeof message, "the core failed (%s)", ci_status_name(status));
+    hd_reply_error(out, http, code, field, "%s", message);
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+void hd_solve(const char *json, size_t len, hd_reply *out)
+{
+    hd_solve_req req;
+    ci_result res;
+    ci_error err;
+    ci_status st;
+    double t0, ms;
+
+    out->http_status = 500;
+    out->body = NULL;
+    if (hd_parse_solve(json, len, &req, out) != 0)
+        return;
+
+    memset(&res, 0, sizeof res);
+    memset(&err, 0, sizeof err);
+    t0 = now_ms();
+    st = ci_solve(req.model, &req.params, &req.options, &res, &err);
+    ms = now_ms() - t0;
+    if (st != CI_OK) {
+        hd_reply_core_error(out, st, &err);
+        return;
+    }
+    out->body = hd_solve_response(&req, &res, ms);
+    ci_result_free(&res);
+    if (out->body)
+        out->http_status = 200;
+    else
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+}

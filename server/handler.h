@@ -1,0 +1,99 @@
+/*
+ * handler.h - the one solve request handler of colimpact.
+ *
+ * Both transports (the command line now, HTTP later) call hd_solve() on the
+ * request body and send back hd_reply.body with hd_reply.http_status (the
+ * command line turns the status into its exit code with hd_exit_code()).
+ * The contract is api/openapi.yaml; the names that must not drift are in
+ * shared/spec/interface.md.
+ *
+ * The work is split in three steps so that a cache can sit between them:
+ *
+ *   hd_parse_solve()        JSON text -> validated hd_solve_req   (request.c)
+ *   hd_canonical_request()  hd_solve_req -> canonical text, a cache key
+ *   ci_solve()              the core
+ *   hd_solve_response()     request + result -> response JSON     (response.c)
+ *
+ * Errors are JSON objects {"error": {"code", "message", "field"}} with an HTTP
+ * status: 400 malformed or invalid request, 413 body over HD_MAX_BODY, 422
+ * valid request the model cannot answer, 500 out of memory.
+ *
+ * Thread-safe: no global state (cJSON's global error pointer is not used).
+ * Never calls setlocale: the number parser relies on the "C" locale.
+ */
+#ifndef COLIMPACT_HANDLER_H
+#define COLIMPACT_HANDLER_H
+
+#include <stddef.h>
+#include "colimpact.h"
+
+#define HD_MAX_BODY (1024u * 1024u) /* bytes of a request body (413 above) */
+
+/* A reply: HTTP status and a malloc'd JSON text (no trailing newline) that
+   the caller releases with free().  body is NULL only when even the error
+   text could not be allocated (then http_status is 500). */
+typedef struct {
+    int http_status;
+    char *body;
+} hd_reply;
+
+/* A validated solve request: everything ci_solve() needs, defaults filled. */
+typedef struct {
+    ci_model model;      /* as requested; CI_MODEL_AUTO lets the core choose */
+    ci_params params;    /* validated; derived from phys when physical != 0 */
+    ci_options options;  /* validated; damping resolved to c_u, c_f */
+    int physical;        /* 1: the request gave "physical" (SI) input */
+    ci_physical phys;    /* the SI input (when physical) */
+    ci_scales scales;    /* nondimensional -> SI factors (when physical) */
+} hd_solve_req;
+
+/* The whole solve: parse and validate json[0..len) (not necessarily
+   NUL-terminated), run the core, write the response.  Always fills *out;
+   the caller frees out->body. */
+void hd_solve(const char *json, size_t len, hd_reply *out);
+
+/* Exit code of the command line for an HTTP status: 2xx -> 0; 400, 413 and
+   other 4xx -> 2 (bad request); 422, 5xx and anything else -> 1 (the
+   computation failed). */
+int hd_exit_code(int http_status);
+
+/* Parse and validate a solve request.  Returns 0 with *req filled, or -1
+   with *err set to the error reply (400, or 413 if len > HD_MAX_BODY; 500
+   with a NULL body if even the error text could not be allocated); *err is
+   untouched on success. */
+int hd_parse_solve(const char *json, size_t len, hd_solve_req *req,
+                   hd_reply *err);
+
+/* Canonical text of a validated request: fixed key order, every default
+   written out, numbers in their shortest exact form, the service and model
+   versions included.  Two requests get the same text exactly when they ask
+   the core the same question (key order, number spelling, omitted defaults
+   and damping ratios versus coefficients do not matter).  malloc'd; NULL if
+   out of memory. */
+char *hd_canonical_request(const hd_solve_req *req);
+
+/* Response JSON (status 200) for a request and the core's result, with the
+   measured compute time.  malloc'd; NULL if out of memory.  Does not free
+   res. */
+char *hd_solve_response(const hd_solve_req *req, const ci_result *res,
+                        double compute_ms);
+
+/* Error JSON text {"error":{"code":code,"message":message,"field":field}};
+   field NULL or "" gives null.  malloc'd; NULL if out of memory. */
+char *hd_error_body(const char *code, const char *message, const char *field);
+
+/* Fill *out with an error reply (printf-style message). */
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 6)))
+#endif
+void hd_reply_error(hd_reply *out, int http_status, const char *code,
+                    const char *field, const char *fmt, ...);
+
+/* Fill *out with the reply for a failed core call: CI_EINVAL -> 400
+   "invalid_request", CI_EUNSTABLE -> 422 "unstable_step", CI_ELIMIT -> 422
+   "limit_exceeded", CI_EMODEL -> 422 "model_error", CI_ENOTIMPL -> 422
+   "not_implemented", CI_ENOMEM -> 500 "out_of_memory"; the field and message
+   are the core's. */
+void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err);
+
+#endif

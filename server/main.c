@@ -1,0 +1,140 @@
+/*
+ * main.c - the colimpact command line.
+ *
+ *   colimpact solve [FILE|-]     solve request (stdin without FILE or with -)
+ *   colimpact --version
+ *
+ * The response goes to stdout with a trailing newline; exit 0 on success,
+ * 2 for a bad request (the same error object as HTTP 400/413), 1 when the
+ * computation failed.  regions, sweep and serve come in later issues.
+ */
+#include "handler.h"
+
+#include <gsl/gsl_errno.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_text[] =
+    "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
+    "       colimpact regions [FILE|-]   (not implemented yet)\n"
+    "       colimpact sweep   [FILE|-]   (not implemented yet)\n"
+    "       colimpact serve   [...]      (not implemented yet)\n"
+    "       colimpact --version\n"
+    "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
+
+/* Print the reply body and return the exit code for its status. */
+static int emit(const hd_reply *r)
+{
+    static const char oom[] =
+        "{\"error\":{\"code\":\"out_of_memory\",\"message\":\"out of memory\",\"field\":null}}";
+    const char *body = r->body ? r->body : oom;
+    if (fputs(body, stdout) == EOF || fputc('\n', stdout) == EOF || fflush(stdout) != 0) {
+        fprintf(stderr, "colimpact: cannot write the response: %s\n", strerror(errno));
+        return 1;
+    }
+    return hd_exit_code(r->body ? r->http_status : 500);
+}
+
+/* Read at most HD_MAX_BODY + 1 bytes of path ("-" = stdin): enough for the
+   handler to refuse a larger body with its 413 reply.  Returns 0, or -1
+   with *err filled. */
+static int read_request(const char *path, char **buf, size_t *len, hd_reply *err)
+{
+    int is_stdin = strcmp(path, "-") == 0;
+    FILE *f = is_stdin ? stdin : fopen(path, "rb");
+    size_t cap = HD_MAX_BODY + 1, n = 0;
+    char *b;
+
+    if (!f) {
+        hd_reply_error(err, 400, "io_error", "file", "cannot open %s: %s", path,
+                       strerror(errno));
+        return -1;
+    }
+    b = malloc(cap);
+    if (!b) {
+        if (!is_stdin)
+            fclose(f);
+        hd_reply_error(err, 500, "out_of_memory", NULL, "cannot allocate the input buffer");
+        return -1;
+    }
+    while (n < cap) {
+        size_t got = fread(b + n, 1, cap - n, f);
+        if (got == 0)
+            break;
+        n += got;
+    }
+    if (ferror(f)) {
+        int e = errno;
+        free(b);
+        if (!is_stdin)
+            fclose(f);
+        hd_reply_error(err, 400, "io_error", "file", "cannot read %s: %s",
+                       is_stdin ? "stdin" : path, strerror(e));
+        return -1;
+    }
+    if (!is_stdin)
+        fclose(f);
+    *buf = b;
+    *len = n;
+    return 0;
+}
+
+static int cmd_solve(int argc, char **argv)
+{
+    hd_reply reply = {0, NULL};
+    char *buf = NULL;
+    size_t len = 0;
+    int rc;
+
+    if (argc > 3) {
+        fputs(usage_text, stderr);
+        return 2;
+    }
+    if (read_request(argc == 3 ? argv[2] : "-", &buf, &len, &reply) == 0) {
+        hd_solve(buf, len, &reply);
+        free(buf);
+    }
+    rc = emit(&reply);
+    free(reply.body);
+    return rc;
+}
+
+static int cmd_later(const char *name)
+{
+    hd_reply reply = {0, NULL};
+    int rc;
+    hd_reply_error(&reply, 501, "not_implemented", NULL,
+                   "colimpact %s is not implemented in this version", name);
+    rc = emit(&reply);
+    free(reply.body);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    gsl_set_error_handler_off(); /* GSL reports errors to the core instead of aborting */
+    if (argc < 2) {
+        fputs(usage_text, stderr);
+        return 2;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("colimpact %s (models %s, %s)\n", CI_VERSION, CI_MODEL_VERSION_LINEAR,
+               CI_MODEL_VERSION_FO);
+        return fflush(stdout) == 0 ? 0 : 1;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        fputs(usage_text, stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "solve") == 0)
+        return cmd_solve(argc, argv);
+    if (strcmp(argv[1], "regions") == 0 || strcmp(argv[1], "sweep") == 0 ||
+        strcmp(argv[1], "serve") == 0)
+        return cmd_later(argv[1]);
+    fprintf(stderr, "colimpact: unknown command '%s'\n", argv[1]);
+    fputs(usage_text, stderr);
+    return 2;
+}
