@@ -74,9 +74,10 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
                             ci_result *res, ci_error *err)
 {
     fo_sys sy;
-    fo_sys_init(&sy, p, o);
     ci_rec rec;
-    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    fo_state x;
+    ci_point pt;
+    ci_status st = fo_run_begin(p, o, tau_min_end, &sy, &rec, res, &x, &pt, err);
     if (st != CI_OK)
         return st;
     ad_sys as = {&sy, 1};
@@ -89,7 +90,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         st = ci_fail(err, CI_ENOMEM, "options.integrator", "cannot allocate the ODE solver");
         goto out;
     }
-    double y[5] = {0.0, p->e, -1.0, 2.0 * p->alpha, 0.0};
+    double y[5] = {x.u0, x.f, x.du0, x.df, 0.0};
     double t = 0.0;
     double w2 = fo_omega2_max(&sy, 1, y[0], y[1]);
     res->step_limit = 2.0 / sqrt(w2);
@@ -98,14 +99,6 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     fo_phase ph = {1, 0, 0.0};
     long steps = 0;
     double hmax = 0.0;
-    ci_point pt;
-    fo_state x = {y[0], y[1], y[2], y[3]};
-    fo_point(&sy, 1, 0.0, &x, &pt);
-    rec_step(&rec, &pt, 0.0);
-    rec_load(&rec, &pt);
-    double ts;
-    if (rec_want_sample(&rec, &ts))
-        rec_sample(&rec, &pt);
     for (;;) {
         if (steps >= o->max_steps) {
             st = ci_fail(err, CI_ELIMIT, "options.max_steps",

@@ -142,3 +142,21 @@ void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point
     res->integrator = integ;
     rec_finish(rec, last);
 }
+
+ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_end, fo_sys *sy,
+                       ci_rec *rec, ci_result *res, fo_state *x0, ci_point *pt0, ci_error *err)
+{
+    fo_sys_init(sy, p, o);
+    ci_status st = rec_init(rec, res, p, o->history, tau_min_end, err);
+    if (st != CI_OK)
+        return st;
+    /* Impact (model spec Section 3): u0 = 0, u0' = -1, f = e, f' = 2 alpha. */
+    *x0 = (fo_state){0.0, p->e, -1.0, 2.0 * p->alpha};
+    fo_point(sy, 1, 0.0, x0, pt0);
+    rec_step(rec, pt0, 0.0);
+    rec_load(rec, pt0);
+    double ts;
+    if (rec_want_sample(rec, &ts))
+        rec_sample(rec, pt0);
+    return CI_OK;
+}

@@ -82,6 +82,11 @@ typedef struct {
     double tau_proof;
 } fo_phase;
 
+/* Start a first-order run: the system, the recorder and the impact state
+ * x0 (reported as the first point).  On failure res owns nothing. */
+ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_end, fo_sys *sy,
+                       ci_rec *rec, ci_result *res, fo_state *x0, ci_point *pt0, ci_error *err);
+
 /* The wall switch at tau in state x: lift-off (then the separation bound)
  * or re-contact.  CI_EMODEL (err set) when the free-flight orbit reaches
  * alpha f = 1, where the model breaks down. */

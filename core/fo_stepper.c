@@ -119,13 +119,12 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
 {
     const int paper = o->integrator == CI_INT_PAPER;
     fo_sys sy;
-    fo_sys_init(&sy, p, o);
     ci_rec rec;
-    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    fo_state x;
+    ci_point pt;
+    ci_status st = fo_run_begin(p, o, tau_min_end, &sy, &rec, res, &x, &pt, err);
     if (st != CI_OK)
         return st;
-
-    fo_state x = {0.0, p->e, -1.0, 2.0 * p->alpha};
     fo_phase ph = {1, 0, 0.0};
     int contact = 1; /* mirrors ph.contact */
     double tau = 0.0, au, af, W = 0.0;
@@ -148,13 +147,6 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     /* The paper's scheme runs at one step, from the impact frequency when not given. */
     const double h_paper = fixed > 0.0 ? fixed : kappa / sqrt(w2);
     const double cap = ci_tau_cap(p, tau_min_end);
-    ci_point pt;
-    fo_point(&sy, contact, tau, &x, &pt);
-    rec_step(&rec, &pt, 0.0);
-    rec_load(&rec, &pt);
-    double ts;
-    if (rec_want_sample(&rec, &ts))
-        rec_sample(&rec, &pt);
 
     int over_limit = 0;
     double h_auto = 0.0;

@@ -379,3 +379,32 @@ Test(cli, computation_failures_exit_1)
     expect_error("fe", &r, 1, "not_implemented", "model");
     tp_run_free(&r);
 }
+
+/* The README's worked example (issue 2, "Done when"): the default answer's
+ * C_R agrees with the adaptive reference to 1e-4 and the region is
+ * transition. */
+Test(cli, worked_example_matches_reference)
+{
+    const char *def = "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01,"
+                      "\"alpha\":0}}";
+    const char *ref = "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01,"
+                      "\"alpha\":0},\"options\":{\"integrator\":\"adaptive\","
+                      "\"tolerance\":1e-12,\"history\":0}}";
+    const char *args[] = {"solve", NULL};
+    double cr[2];
+    const char *reqs[2] = {def, ref};
+    for (int k = 0; k < 2; k++) {
+        tp_run_result r;
+        tp_run(args, reqs[k], strlen(reqs[k]), &r);
+        cr_assert_eq(r.status, 0, "exit %d: %.300s", r.status, r.out);
+        cJSON *o = cJSON_Parse(r.out);
+        cr_assert_not_null(o);
+        const cJSON *c = tp_get(o, "cr"), *reg = tp_get(o, "region");
+        cr_assert(cJSON_IsNumber(c) && cJSON_IsString(reg));
+        cr[k] = c->valuedouble;
+        cr_assert_str_eq(reg->valuestring, "transition");
+        cJSON_Delete(o);
+        tp_run_free(&r);
+    }
+    cr_assert(fabs(cr[0] - cr[1]) < 1e-4, "default %.8f vs adaptive %.8f", cr[0], cr[1]);
+}
