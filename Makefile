@@ -5,6 +5,7 @@
 #   make sanitize  the whole suite under AddressSanitizer + UBSan
 #   make bench     benchmarks (median times, accuracy against the reference)
 #   make run       deps + build + the README's worked example
+#   make format    clang-format every C file (.clang-format)
 #   make clean
 
 CC      ?= cc
@@ -27,7 +28,7 @@ SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 HEADERS    = $(wildcard core/*.h server/*.h tests/*.h)
 
-.PHONY: all deps test check sanitize bench run clean
+.PHONY: all deps test check sanitize bench run clean format
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve
 
@@ -77,5 +78,8 @@ run: deps
 	$(MAKE) $(BUILD)/colimpact
 	$(BUILD)/colimpact solve api/examples/solve_first_order.json
 
+format:
+	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c
+
 clean:
-	rm -rf build build-san
+	rm -rf build build-san build-clang

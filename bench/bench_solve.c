@@ -62,7 +62,8 @@ int main(void)
                 n++;
             }
     printf("%d scenes (e = 0.01; m in {1, 4.5, 10, 30}, v in {0.3, 1, 3}, alpha in {0, 0.05}):"
-           " %d linear, %d transition, %d collapse\n\n", n, count[0], count[1], count[2]);
+           " %d linear, %d transition, %d collapse\n\n",
+           n, count[0], count[1], count[2]);
     const method meth[] = {
         {"explicit (default)", CI_MODEL_FIRST_ORDER, CI_INT_EXPLICIT, 0},
         {"explicit tol 1e-6", CI_MODEL_FIRST_ORDER, CI_INT_EXPLICIT, 1e-6},
@@ -95,8 +96,8 @@ int main(void)
                 double t0 = now_s(), t1;
                 do {
                     if (ci_solve(meth[k].model, &pts[i], &o, &r, &e) != CI_OK) {
-                        printf("  %s failed at m=%g v=%g alpha=%g: %s\n", meth[k].name,
-                               pts[i].m, pts[i].v, pts[i].alpha, e.message);
+                        printf("  %s failed at m=%g v=%g alpha=%g: %s\n", meth[k].name, pts[i].m,
+                               pts[i].v, pts[i].alpha, e.message);
                         ok = 0;
                         break;
                     }

@@ -10,7 +10,10 @@
 #define CI_PI 3.14159265358979323846
 
 /* min(0, x) without a libm call in hot loops (x is never NaN there). */
-static inline double ci_min0(double x) { return x < 0.0 ? x : 0.0; }
+static inline double ci_min0(double x)
+{
+    return x < 0.0 ? x : 0.0;
+}
 
 ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -30,18 +33,18 @@ typedef struct {
  * into C_R, contacts, peaks, energies, histories.  One per solve. */
 typedef struct {
     ci_result *res;
-    double m, v, e, a, s;      /* parameters, s = (-1)^N */
-    double H0, H_ref;          /* initial energy; reference of the current phase */
-    double hist_dt;            /* sample spacing; samples at k*hist_dt */
-    int hist_next;             /* next sample index */
+    double m, v, e, a, s; /* parameters, s = (-1)^N */
+    double H0, H_ref;     /* initial energy; reference of the current phase */
+    double hist_dt;       /* sample spacing; samples at k*hist_dt */
+    int hist_next;        /* next sample index */
     int in_contact;
     int cr_done, liftoff_done;
     int drift_reset_on_contact; /* 1 when H is conserved only in contact */
 } ci_rec;
 
 /* Allocates the history for n_hist samples over [0, tau_hist_end]. */
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
-                   double tau_hist_end, ci_error *err);
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist, double tau_hist_end,
+                   ci_error *err);
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *out);
 void rec_contact_start(ci_rec *r, const ci_point *pt);
 void rec_contact_end(ci_rec *r, const ci_point *pt);   /* lift-off: P reaches 0 */
@@ -59,7 +62,6 @@ void rec_warn(ci_result *res, const char *fmt, ...)
 #endif
     ;
 
-
 /* Hot-loop pieces of the recorder, inline. */
 #include <math.h>
 
@@ -67,8 +69,7 @@ void rec_warn(ci_result *res, const char *fmt, ...)
 static inline double rec_H(const ci_rec *r, const ci_point *pt)
 {
     double v2 = r->v * r->v, fe = pt->f - r->e;
-    return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) +
-                 0.25 * pt->df * pt->df) +
+    return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) + 0.25 * pt->df * pt->df) +
            0.25 * fe * fe + 0.5 * pt->P * pt->P;
 }
 
@@ -119,7 +120,9 @@ typedef struct {
     double ci11, ci12, ci22, half_inv_det;
 } fo_sys;
 
-typedef struct { double u0, f, du0, df; } fo_state;
+typedef struct {
+    double u0, f, du0, df;
+} fo_state;
 
 void fo_sys_init(fo_sys *sy, const ci_params *p, const ci_options *o);
 /* Wall-end position at zero load, uR = u0 + (f^2 - e^2)/4. */
@@ -132,8 +135,8 @@ static inline double fo_uR(const fo_sys *sy, double u0, double f)
  * flexural velocity used in the free-flight f'^2 term; extra2 is added to
  * the right-hand side of the f equation (the paper's lagged alpha v^2 u1'').
  * Returns -1 when the mass matrix is singular. */
-int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf,
-             double h, double dfv, double extra2, double *au, double *af);
+int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf, double h,
+             double dfv, double extra2, double *au, double *af);
 /* Largest |omega^2| of the tangent system (contact or free). */
 double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f);
 /* Energy H and the point (P, P1) of a state. */
@@ -145,8 +148,8 @@ void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_p
 int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double *tau_proof);
 
 /* ---- solvers ------------------------------------------------------------ */
-ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
-                    ci_result *res, ci_error *err);
+ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
+                    ci_error *err);
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
                            ci_result *res, ci_error *err);
 ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_min_end,

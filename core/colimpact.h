@@ -26,26 +26,26 @@
 #define CI_VERSION "0.1.0"
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
-#define CI_MODEL_VERSION_FO "fo-1"
+#define CI_MODEL_VERSION_FO     "fo-1"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */
-#define CI_HISTORY_MAX 100000     /* samples in a returned history */
-#define CI_HISTORY_DEFAULT 400
-#define CI_MAX_CONTACTS 64        /* contact intervals itemised in a result */
-#define CI_MAX_WARNINGS 8
-#define CI_WARNING_LEN 240
-#define CI_STEPS_DEFAULT_MAX 2000000L   /* time steps of one solve */
-#define CI_STEPS_HARD_MAX 20000000L
-#define CI_N_MAX 1000
-#define CI_M_MAX 1e6
-#define CI_M_MIN 1e-6
-#define CI_V_MAX 1e3
-#define CI_V_MIN 1e-6
-#define CI_E_MAX 100.0
-#define CI_TAU_END_MAX 1e6
-#define CI_ALPHA_MAX 10.0
+#define CI_HISTORY_MAX       100000 /* samples in a returned history */
+#define CI_HISTORY_DEFAULT   400
+#define CI_MAX_CONTACTS      64 /* contact intervals itemised in a result */
+#define CI_MAX_WARNINGS      8
+#define CI_WARNING_LEN       240
+#define CI_STEPS_DEFAULT_MAX 2000000L /* time steps of one solve */
+#define CI_STEPS_HARD_MAX    20000000L
+#define CI_N_MAX             1000
+#define CI_M_MAX             1e6
+#define CI_M_MIN             1e-6
+#define CI_V_MAX             1e3
+#define CI_V_MIN             1e-6
+#define CI_E_MAX             100.0
+#define CI_TAU_END_MAX       1e6
+#define CI_ALPHA_MAX         10.0
 #define CI_TOLERANCE_DEFAULT 3e-5 /* explicit: target C_R error; adaptive: rtol */
-#define CI_CR_LINEAR 0.98      /* region boundary linear / transition */
+#define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
 
 /* Status codes of every core call. */
 typedef enum {
@@ -67,12 +67,12 @@ typedef struct {
 
 /* Nondimensional parameters (model spec Section 2). */
 typedef struct {
-    double m;      /* mass parameter, > 0 */
-    double v;      /* velocity parameter, > 0 */
-    double e;      /* imperfection e_bar = e/r */
-    double alpha;  /* impact-angle parameter alpha_bar = sqrt(eps_E) tan(alpha), >= 0 */
-    int N;         /* number of bays, >= 1; enters only through s = (-1)^N */
-    double eps_E;  /* Euler strain, 0 < eps_E < 1, or 0 when unknown */
+    double m;     /* mass parameter, > 0 */
+    double v;     /* velocity parameter, > 0 */
+    double e;     /* imperfection e_bar = e/r */
+    double alpha; /* impact-angle parameter alpha_bar = sqrt(eps_E) tan(alpha), >= 0 */
+    int N;        /* number of bays, >= 1; enters only through s = (-1)^N */
+    double eps_E; /* Euler strain, 0 < eps_E < 1, or 0 when unknown */
 } ci_params;
 
 /* Physical input in SI units (model spec Section 1). Give I or r (the other 0). */
@@ -92,11 +92,11 @@ typedef struct {
 
 /* Conversion factors nondimensional -> SI, filled from a ci_physical. */
 typedef struct {
-    double time_s;     /* seconds per unit tau: l eps_E / (v0 cos alpha) */
-    double disp_m;     /* metres per unit u_bar: l eps_E / cos alpha */
-    double flex_m;     /* metres per unit f_bar: r */
-    double vel_ms;     /* m/s per unit u_bar' : v0 */
-    double load_N;     /* newtons per unit P_bar: P_E */
+    double time_s;                   /* seconds per unit tau: l eps_E / (v0 cos alpha) */
+    double disp_m;                   /* metres per unit u_bar: l eps_E / cos alpha */
+    double flex_m;                   /* metres per unit f_bar: r */
+    double vel_ms;                   /* m/s per unit u_bar' : v0 */
+    double load_N;                   /* newtons per unit P_bar: P_E */
     double r, c, m_c, eps_E, P_E, w; /* radius of gyration m, wave speed m/s,
                                         column mass kg, Euler strain, Euler load N,
                                         Hoff parameter w = v0 cos(alpha)/(c eps_E) */
@@ -108,43 +108,43 @@ typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE } ci_integrato
 /* Solve options; ci_options_default() gives the documented defaults. */
 typedef struct {
     ci_integrator integrator; /* first-order integrator, default explicit */
-    double step;        /* fixed step dtau; 0 = automatic (explicit, paper) */
-    double tolerance;   /* accuracy target: explicit step control / adaptive rtol */
-    double tau_end;     /* integrate at least to here; 0 = stop once separation is proven */
-    int history;        /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
-    double c_u, c_f;    /* viscous damping coefficients (model spec Section 3), >= 0 */
-    long max_steps;     /* refuse (CI_ELIMIT) a solve needing more steps */
-    int allow_unstable; /* 1: run an unstable step anyway and report divergence */
+    double step;              /* fixed step dtau; 0 = automatic (explicit, paper) */
+    double tolerance;         /* accuracy target: explicit step control / adaptive rtol */
+    double tau_end;           /* integrate at least to here; 0 = stop once separation is proven */
+    int history;              /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
+    double c_u, c_f;          /* viscous damping coefficients (model spec Section 3), >= 0 */
+    long max_steps;           /* refuse (CI_ELIMIT) a solve needing more steps */
+    int allow_unstable;       /* 1: run an unstable step anyway and report divergence */
 } ci_options;
 
 typedef struct {
-    double start, end;  /* tau */
-    double peak_load;   /* largest compression in the interval, units of P_E */
+    double start, end; /* tau */
+    double peak_load;  /* largest compression in the interval, units of P_E */
     double tau_peak;
 } ci_contact;
 
 /* Energy terms of H (model spec Section 3), in units of E A l eps_E^2. */
 typedef struct {
     double tau;
-    double T_m;        /* mass kinetic, m v^2 u0'^2 / 2 */
-    double T_f;        /* flexural kinetic, v^2 f'^2 / 4 */
-    double T_c;        /* inertial coupling, s alpha v^2 u0' f' */
-    double U_f;        /* flexural strain, (f - e)^2 / 4 */
-    double U_a;        /* axial strain, P^2 / 2 */
-    double H;          /* sum */
+    double T_m; /* mass kinetic, m v^2 u0'^2 / 2 */
+    double T_f; /* flexural kinetic, v^2 f'^2 / 4 */
+    double T_c; /* inertial coupling, s alpha v^2 u0' f' */
+    double U_f; /* flexural strain, (f - e)^2 / 4 */
+    double U_a; /* axial strain, P^2 / 2 */
+    double H;   /* sum */
 } ci_energy;
 
 typedef enum { CI_REGION_LINEAR = 0, CI_REGION_TRANSITION, CI_REGION_COLLAPSE } ci_region;
 
 typedef struct {
-    ci_model model;            /* the model that produced this result */
-    ci_integrator integrator;  /* for first_order */
-    char reason[256];          /* why this model (auto) */
+    ci_model model;           /* the model that produced this result */
+    ci_integrator integrator; /* for first_order */
+    char reason[256];         /* why this model (auto) */
 
-    double cr, cr_raw;         /* primary C_R clipped to [0,1], and raw */
-    double tau_cr;             /* when C_R was taken */
-    int cr_by_p1;              /* 1: P1 returned to zero first; 0: P reached zero */
-    int cr_found;              /* 0 if the end was never released (then cr_raw = final u0') */
+    double cr, cr_raw;              /* primary C_R clipped to [0,1], and raw */
+    double tau_cr;                  /* when C_R was taken */
+    int cr_by_p1;                   /* 1: P1 returned to zero first; 0: P reached zero */
+    int cr_found;                   /* 0 if the end was never released (then cr_raw = final u0') */
     double cr_liftoff, tau_liftoff; /* u0' when P first reaches zero */
     ci_region region;
 
@@ -152,27 +152,27 @@ typedef struct {
     double peak_load_primary, tau_peak_primary; /* before the C_R moment */
     double linear_peak_load;                    /* linear model's peak, same params */
 
-    double tau_deformation;    /* first zero of u0' (0 and flag unset if none) */
+    double tau_deformation; /* first zero of u0' (0 and flag unset if none) */
     int deformation_found;
     ci_contact contacts[CI_MAX_CONTACTS];
-    int n_contacts;            /* all intervals, may exceed CI_MAX_CONTACTS */
-    int rebounds;              /* lift-offs (one per contact interval that ended) */
-    double tau_separation;     /* start of the last free flight */
-    int separated;             /* 1: separation proven permanent by a bound */
-    double tau_proof;          /* from here on the bound excludes re-contact */
-    double final_velocity;     /* u0' at the end */
-    double tau_end;            /* where the integration stopped */
+    int n_contacts;        /* all intervals, may exceed CI_MAX_CONTACTS */
+    int rebounds;          /* lift-offs (one per contact interval that ended) */
+    double tau_separation; /* start of the last free flight */
+    int separated;         /* 1: separation proven permanent by a bound */
+    double tau_proof;      /* from here on the bound excludes re-contact */
+    double final_velocity; /* u0' at the end */
+    double tau_end;        /* where the integration stopped */
 
     ci_energy energy_initial, energy_rebound, energy_final;
-    double energy_drift;       /* max |H - H_ref| / H_0 over conservative phases */
-    double damping_work;       /* energy removed by damping */
+    double energy_drift; /* max |H - H_ref| / H_0 over conservative phases */
+    double damping_work; /* energy removed by damping */
 
     char warnings[CI_MAX_WARNINGS][CI_WARNING_LEN];
     int n_warnings;
 
-    long steps;                /* time steps (or ODE steps) taken */
-    double step_used;          /* the largest dtau used */
-    double step_limit;         /* stability limit 2/omega_max at impact */
+    long steps;        /* time steps (or ODE steps) taken */
+    double step_used;  /* the largest dtau used */
+    double step_limit; /* stability limit 2/omega_max at impact */
 
     /* History: n_hist samples uniformly spaced in tau over [0, tau_end].
        Arrays owned by the result; NULL when n_hist == 0. */
@@ -194,14 +194,13 @@ ci_status ci_options_check(const ci_options *opt, ci_error *err);
 
 /* Physical SI input -> nondimensional parameters and SI scales.
    Validates every field ("physical.<name>").  p and sc may not be NULL. */
-ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p,
-                                ci_scales *sc, ci_error *err);
+ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *sc, ci_error *err);
 
 /* Solve the scene with the given model (AUTO picks one and says why in
    res->reason).  On CI_OK res is filled and may own history arrays.
    On failure res holds no allocation and err says why.  Thread-safe. */
-ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt,
-                   ci_result *res, ci_error *err);
+ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci_result *res,
+                   ci_error *err);
 
 /* Release the history arrays of a result (safe on a zeroed result). */
 void ci_result_free(ci_result *res);

@@ -119,8 +119,8 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         int gs = gsl_odeiv2_evolve_apply(ev, ctl, step, &sys, &t1, t + hlim, &h, y);
         steps++;
         if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
-            st = ci_fail(err, CI_EMODEL, "params",
-                         "the ODE solver failed at tau = %.6g (%s)", t, gsl_strerror(gs));
+            st = ci_fail(err, CI_EMODEL, "params", "the ODE solver failed at tau = %.6g (%s)", t,
+                         gsl_strerror(gs));
             goto out;
         }
         if (t1 - t > hmax)

@@ -87,8 +87,7 @@ void fo_hermite_eval(void *ctx, double tau, fo_state *x)
     const fo_hermite *hm = ctx;
     double t = (tau - hm->ta) / hm->h, h = hm->h;
     double t2 = t * t, t3 = t2 * t;
-    double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
-           h11 = t3 - t2;
+    double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
     x->u0 = h00 * hm->xa.u0 + h10 * h * hm->xa.du0 + h01 * hm->xb.u0 + h11 * h * hm->xb.du0;
     x->f = h00 * hm->xa.f + h10 * h * hm->xa.df + h01 * hm->xb.f + h11 * h * hm->xb.df;
     x->du0 = h00 * hm->xa.du0 + h10 * h * hm->aua + h01 * hm->xb.du0 + h11 * h * hm->aub;
@@ -106,7 +105,8 @@ ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double ta
         if (b < 0)
             return ci_fail(err, CI_EMODEL, "params.alpha",
                            "after lift-off at tau = %.6g the flexural orbit reaches alpha f = 1, "
-                           "where the first-order model breaks down", tau);
+                           "where the first-order model breaks down",
+                           tau);
         ph->have_proof = b;
     } else {
         rec_contact_start(rec, &pt);
@@ -130,8 +130,8 @@ int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_en
     return 0;
 }
 
-void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last,
-                     long steps, double hmax, ci_integrator integ)
+void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last, long steps,
+                     double hmax, ci_integrator integ)
 {
     ci_result *res = rec->res;
     res->separated = !ph->contact && ph->have_proof && tau >= ph->tau_proof;

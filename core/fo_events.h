@@ -12,7 +12,7 @@ typedef struct {
     ci_rec *rec;
     fo_eval_fn eval;
     void *ctx;
-    int contact;       /* phase of the whole segment */
+    int contact; /* phase of the whole segment */
     double ta, tb;
     fo_state xa, xb;
 } fo_segment;
@@ -77,8 +77,8 @@ static inline void fo_event_values(const fo_sys *sy, int contact, const fo_state
 
 /* Where a first-order run stands between steps: the phase and the proof. */
 typedef struct {
-    int contact;      /* 1 while the end is on the wall */
-    int have_proof;   /* separation proven from tau_proof on */
+    int contact;    /* 1 while the end is on the wall */
+    int have_proof; /* separation proven from tau_proof on */
     double tau_proof;
 } fo_phase;
 
@@ -96,8 +96,8 @@ ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double ta
  * tau past the cap (with a warning). */
 int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_end, double cap);
 /* Close the result: separation, steps, model fields, then rec_finish. */
-void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last,
-                     long steps, double hmax, ci_integrator integ);
+void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last, long steps,
+                     double hmax, ci_integrator integ);
 
 /* Cubic Hermite interpolation of a stepper's step: positions from positions
  * and velocities, velocities from velocities and accelerations. */

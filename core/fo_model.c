@@ -24,8 +24,8 @@ void fo_sys_init(fo_sys *sy, const ci_params *p, const ci_options *o)
 }
 
 /* Solve [[a11 a12][a21 a22]] x = b; -1 if (nearly) singular. */
-static int solve2(double a11, double a12, double a21, double a22, double b1, double b2,
-                  double *x1, double *x2)
+static int solve2(double a11, double a12, double a21, double a22, double b1, double b2, double *x1,
+                  double *x2)
 {
     double det = a11 * a22 - a12 * a21;
     double scale = fabs(a11 * a22) + fabs(a12 * a21);
@@ -37,8 +37,8 @@ static int solve2(double a11, double a12, double a21, double a22, double b1, dou
     return 0;
 }
 
-int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf,
-             double h, double dfv, double extra2, double *au, double *af)
+int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf, double h,
+             double dfv, double extra2, double *au, double *af)
 {
     double v2 = sy->v2, m11 = sy->m * v2, m12 = sy->s * sy->a * v2, m21, m22, r1, r2;
     if (contact) {
@@ -152,8 +152,9 @@ int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double 
         double R = sqrt((x->f - e) * (x->f - e) + v2 * x->df * x->df);
         fmin_ = e - R;
         fmax_ = e + R;
-        double L = (fmin_ <= 0.0 && fmax_ >= 0.0) ? -0.25 * e * e
-                                                  : 0.25 * (fmin(fmin_ * fmin_, fmax_ * fmax_) - e * e);
+        double L = (fmin_ <= 0.0 && fmax_ >= 0.0)
+                       ? -0.25 * e * e
+                       : 0.25 * (fmin(fmin_ * fmin_, fmax_ * fmax_) - e * e);
         double V = x->du0;
         if (!(V > 0.0))
             return 0;

@@ -77,8 +77,7 @@ static double ff_g(double tau, void *ctx) /* > 0 once the end is back at the wal
 /* Fly from (*tau, *x) to the next contact (returns 1) or to stop (returns
  * 0), reporting samples on the way.  The scan advances by uR/D, where D
  * bounds |uR'|, so no contact longer than 0.01 v is stepped over. */
-static int ff_fly(const fo_sys *sy, ci_rec *rec, double *tau, fo_state *x, double stop,
-                  long *steps)
+static int ff_fly(const fo_sys *sy, ci_rec *rec, double *tau, fo_state *x, double stop, long *steps)
 {
     ff_exact ff = {sy, *tau, x->u0, x->du0, x->f - sy->e, x->df * sy->v, 1.0 / sy->v};
     double R = hypot(ff.A, ff.B);
@@ -111,7 +110,8 @@ static ci_status diverged(ci_error *err, double tau, double h, double limit)
 {
     return ci_fail(err, CI_EUNSTABLE, "options.step",
                    "the solution diverged at tau = %.6g: step %g exceeds the stability "
-                   "limit 2/omega_max = %.6g", tau, h, limit);
+                   "limit 2/omega_max = %.6g",
+                   tau, h, limit);
 }
 
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
@@ -138,8 +138,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     if (fixed > res->step_limit && !o->allow_unstable) {
         ci_result_free(res);
         return ci_fail(err, CI_EUNSTABLE, "options.step",
-                       "step %g exceeds the stability limit 2/omega_max = %.6g at impact",
-                       fixed, res->step_limit);
+                       "step %g exceeds the stability limit 2/omega_max = %.6g at impact", fixed,
+                       res->step_limit);
     }
     const double kappa = kappa_of(o->tolerance);
     const int undamped = o->c_u == 0.0 && o->c_f == 0.0;
@@ -161,8 +161,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             ci_result_free(res);
             return ci_fail(err, CI_ELIMIT, "options.max_steps",
                            "the solve needs more than max_steps = %ld steps (stopped at tau = "
-                           "%.6g of at least %.6g)", o->max_steps, tau,
-                           ph.have_proof ? ph.tau_proof : cap);
+                           "%.6g of at least %.6g)",
+                           o->max_steps, tau, ph.have_proof ? ph.tau_proof : cap);
         }
         double h;
         if (paper || fixed > 0.0) {
@@ -189,7 +189,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             ci_result_free(res);
             return ci_fail(err, CI_EUNSTABLE, "options.step",
                            "step %g exceeds the stability limit 2/omega_max = %.6g reached at "
-                           "tau = %.6g", h, 2.0 / sqrt(w2), tau);
+                           "tau = %.6g",
+                           h, 2.0 / sqrt(w2), tau);
         }
         double u0n = x.u0 + h * x.du0 + 0.5 * h * h * au;
         double fn = x.f + h * x.df + 0.5 * h * h * af;
@@ -219,15 +220,19 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         }
         if (rc) {
             ci_result_free(res);
-            return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
-                           "the free-flight mass matrix became singular at tau = %.6g "
-                           "(alpha f = %.3g reaches 1: the first-order model needs |alpha f| "
-                           "small)", tau, sy.a * fn);
+            return over_limit
+                       ? diverged(err, tau, h, limit_seen)
+                       : ci_fail(err, CI_EMODEL, "params.alpha",
+                                 "the free-flight mass matrix became singular at tau = %.6g "
+                                 "(alpha f = %.3g reaches 1: the first-order model needs |alpha f| "
+                                 "small)",
+                                 tau, sy.a * fn);
         }
         fo_state xn = {u0n, fn, wu + 0.5 * h * aun, wf + 0.5 * h * afn};
         if (!undamped)
-            W += 0.5 * h * (sy.c_u * (x.du0 * x.du0 + xn.du0 * xn.du0) +
-                            sy.c_f * (x.df * x.df + xn.df * xn.df));
+            W += 0.5 * h *
+                 (sy.c_u * (x.du0 * x.du0 + xn.du0 * xn.du0) +
+                  sy.c_f * (x.df * x.df + xn.df * xn.df));
         if (h > hmax)
             hmax = h;
         steps++;
@@ -274,8 +279,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             }
             contact = ph.contact;
             if (tau_switch < tau + h) {
-                fo_segment sg2 = {&sy, &rec, fo_hermite_eval, &hm, contact, tau_switch,
-                                  tau + h, xs, xn};
+                fo_segment sg2 = {&sy, &rec, fo_hermite_eval, &hm, contact, tau_switch, tau + h,
+                                  xs,  xn};
                 fo_segment_events(&sg2);
             }
         }
@@ -284,11 +289,11 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         if (!paper && crossing) {
             h_auto = 0.0; /* new phase, new frequencies */
             /* New phase: accelerations of the new equations at the switch state. */
-            if (fo_accel(&sy, contact, xn.u0, xn.f, xn.du0, xn.df, 0.0, xn.df, 0.0, &aun,
-                         &afn)) {
+            if (fo_accel(&sy, contact, xn.u0, xn.f, xn.du0, xn.df, 0.0, xn.df, 0.0, &aun, &afn)) {
                 ci_result_free(res);
-                return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params.alpha",
-                               "singular mass matrix at tau = %.6g", tau);
+                return over_limit ? diverged(err, tau, h, limit_seen)
+                                  : ci_fail(err, CI_EMODEL, "params.alpha",
+                                            "singular mass matrix at tau = %.6g", tau);
             }
         }
         if (paper)
@@ -314,8 +319,9 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             ci_result_free(res);
             if (fixed > 0.0 && fixed > 2.0 / sqrt(w2))
                 return diverged(err, tau, fixed, 2.0 / sqrt(w2));
-            return over_limit ? diverged(err, tau, h, limit_seen) : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g",
-                           tau);
+            return over_limit ? diverged(err, tau, h, limit_seen)
+                              : ci_fail(err, CI_EMODEL, "params",
+                                        "the solution diverged at tau = %.6g", tau);
         }
         if ((ph.have_proof || tau >= cap) && fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
@@ -330,8 +336,10 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                            "step %g exceeds the stability limit 2/omega_max = %.6g",
                            res->energy_drift, fixed, limit_seen);
         }
-        rec_warn(res, "step %g exceeded the stability limit 2/omega_max = %.6g: results are "
-                      "not reliable", fixed, limit_seen);
+        rec_warn(res,
+                 "step %g exceeded the stability limit 2/omega_max = %.6g: results are "
+                 "not reliable",
+                 fixed, limit_seen);
     }
     fo_phase_finish(&rec, &ph, tau, &pt, steps, hmax, o->integrator);
     return CI_OK;

@@ -12,14 +12,13 @@
 typedef struct {
     double t0;
     double qs[2];
-    double phi[2][2];  /* columns: mode shapes */
-    double lam[2];     /* eigenvalues of A = M^-1 K */
+    double phi[2][2]; /* columns: mode shapes */
+    double lam[2];    /* eigenvalues of A = M^-1 K */
     double eta0[2], deta0[2];
 } lin_phase;
 
 static void lin_phase_init(lin_phase *ph, const double M[2][2], const double K[2][2],
-                           const double qs[2], double t0, const double q0[2],
-                           const double dq0[2])
+                           const double qs[2], double t0, const double q0[2], const double dq0[2])
 {
     double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
     /* A = M^-1 K */
@@ -38,14 +37,21 @@ static void lin_phase_init(lin_phase *ph, const double M[2][2], const double K[2
         /* uncoupled (alpha = 0): the closed form */
         ph->lam[0] = A00;
         ph->lam[1] = A11;
-        ph->phi[0][0] = 1.0; ph->phi[1][0] = 0.0;
-        ph->phi[0][1] = 0.0; ph->phi[1][1] = 1.0;
+        ph->phi[0][0] = 1.0;
+        ph->phi[1][0] = 0.0;
+        ph->phi[0][1] = 0.0;
+        ph->phi[1][1] = 1.0;
     } else {
         double lam[2] = {l1, l2};
         for (int k = 0; k < 2; k++) {
             double x, y;
-            if (fabs(A01) >= fabs(A10)) { x = A01; y = lam[k] - A00; }
-            else { x = lam[k] - A11; y = A10; }
+            if (fabs(A01) >= fabs(A10)) {
+                x = A01;
+                y = lam[k] - A00;
+            } else {
+                x = lam[k] - A11;
+                y = A10;
+            }
             double n = hypot(x, y);
             ph->phi[0][k] = x / n;
             ph->phi[1][k] = y / n;
@@ -100,7 +106,7 @@ static void lin_point(const lin_phase *ph, int contact, double t, ci_point *pt)
 
 typedef struct {
     const lin_phase *ph;
-    int which;   /* 0: u0, 1: u0' */
+    int which; /* 0: u0, 1: u0' */
     double sign;
 } lin_g_ctx;
 
@@ -194,7 +200,10 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
         t = tsw;
         pt = pb;
         if (leaves) {
-            q0[0] = pb.u0; q0[1] = pb.f; dq0[0] = pb.du0; dq0[1] = pb.df;
+            q0[0] = pb.u0;
+            q0[1] = pb.f;
+            dq0[0] = pb.du0;
+            dq0[1] = pb.df;
             if (contact) {
                 rec_p1_zero(&rec, &pb); /* P1 = P in the linear model */
                 rec_contact_end(&rec, &pb);
@@ -241,8 +250,8 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
     return CI_OK;
 }
 
-ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
-                    ci_result *res, ci_error *err)
+ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
+                    ci_error *err)
 {
     return lin_run(p, o, tau_min_end, 0, res, err);
 }

@@ -31,8 +31,8 @@ ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fm
 }
 
 /* A number that must be finite and within [lo, hi]. */
-static ci_status check_range(ci_error *err, const char *field, double x,
-                             double lo, double hi, int lo_open)
+static ci_status check_range(ci_error *err, const char *field, double x, double lo, double hi,
+                             int lo_open)
 {
     if (!isfinite(x))
         return ci_fail(err, CI_EINVAL, field, "%s must be a finite number", field);
@@ -50,13 +50,13 @@ ci_status ci_params_check(const ci_params *p, ci_error *err)
     if ((st = check_range(err, "params.m", p->m, 0.0, CI_M_MAX, 1)))
         return st;
     if (p->m < CI_M_MIN)
-        return ci_fail(err, CI_EINVAL, "params.m", "params.m = %g is below the limit %g",
-                       p->m, CI_M_MIN);
+        return ci_fail(err, CI_EINVAL, "params.m", "params.m = %g is below the limit %g", p->m,
+                       CI_M_MIN);
     if ((st = check_range(err, "params.v", p->v, 0.0, CI_V_MAX, 1)))
         return st;
     if (p->v < CI_V_MIN)
-        return ci_fail(err, CI_EINVAL, "params.v", "params.v = %g is below the limit %g",
-                       p->v, CI_V_MIN);
+        return ci_fail(err, CI_EINVAL, "params.v", "params.v = %g is below the limit %g", p->v,
+                       CI_V_MIN);
     if ((st = check_range(err, "params.e", p->e, -CI_E_MAX, CI_E_MAX, 0)))
         return st;
     if ((st = check_range(err, "params.alpha", p->alpha, 0.0, CI_ALPHA_MAX, 0)))
@@ -89,8 +89,8 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     if ((st = check_range(err, "options.tau_end", o->tau_end, 0.0, CI_TAU_END_MAX, 0)))
         return st;
     if (o->history < 0 || o->history > CI_HISTORY_MAX)
-        return ci_fail(err, CI_EINVAL, "options.history",
-                       "options.history = %d must be in [0, %d]", o->history, CI_HISTORY_MAX);
+        return ci_fail(err, CI_EINVAL, "options.history", "options.history = %d must be in [0, %d]",
+                       o->history, CI_HISTORY_MAX);
     if (o->history == 1)
         return ci_fail(err, CI_EINVAL, "options.history",
                        "options.history must be 0 (none) or at least 2 samples");
@@ -105,8 +105,7 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     return CI_OK;
 }
 
-ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *sc,
-                                ci_error *err)
+ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *sc, ci_error *err)
 {
     ci_status st;
     const double BIG = 1e30;
@@ -126,7 +125,8 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
                        "physical.N = %d must be an integer in [1, %d]", ph->N, CI_N_MAX);
     int have_I = ph->I != 0.0, have_r = ph->r != 0.0;
     if (have_I == have_r)
-        return ci_fail(err, CI_EINVAL, "physical.I", "give exactly one of physical.I and physical.r");
+        return ci_fail(err, CI_EINVAL, "physical.I",
+                       "give exactly one of physical.I and physical.r");
     double r;
     if (have_I) {
         if ((st = check_range(err, "physical.I", ph->I, 0.0, BIG, 1)))
@@ -146,7 +146,8 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
     if (!(eps_E > 0.0) || eps_E >= 1.0)
         return ci_fail(err, CI_EINVAL, "physical.L",
                        "Euler strain (N pi r / L)^2 = %g must be below 1: the column is too "
-                       "short for its radius of gyration", eps_E);
+                       "short for its radius of gyration",
+                       eps_E);
     double Npi = ph->N * CI_PI;
     p->v = ph->v0 * ca / (Npi * c * pow(eps_E, 1.5));
     p->m = Npi * Npi * eps_E * (ph->mass / m_c) / (ca * ca);
@@ -183,9 +184,12 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
 const char *ci_region_name(ci_region r)
 {
     switch (r) {
-    case CI_REGION_LINEAR: return "linear";
-    case CI_REGION_TRANSITION: return "transition";
-    case CI_REGION_COLLAPSE: return "collapse";
+    case CI_REGION_LINEAR:
+        return "linear";
+    case CI_REGION_TRANSITION:
+        return "transition";
+    case CI_REGION_COLLAPSE:
+        return "collapse";
     }
     return "unknown";
 }
@@ -193,10 +197,14 @@ const char *ci_region_name(ci_region r)
 const char *ci_model_name(ci_model m)
 {
     switch (m) {
-    case CI_MODEL_AUTO: return "auto";
-    case CI_MODEL_LINEAR: return "linear";
-    case CI_MODEL_FIRST_ORDER: return "first_order";
-    case CI_MODEL_FE: return "fe";
+    case CI_MODEL_AUTO:
+        return "auto";
+    case CI_MODEL_LINEAR:
+        return "linear";
+    case CI_MODEL_FIRST_ORDER:
+        return "first_order";
+    case CI_MODEL_FE:
+        return "fe";
     }
     return "unknown";
 }
@@ -204,9 +212,12 @@ const char *ci_model_name(ci_model m)
 const char *ci_integrator_name(ci_integrator i)
 {
     switch (i) {
-    case CI_INT_EXPLICIT: return "explicit";
-    case CI_INT_PAPER: return "paper";
-    case CI_INT_ADAPTIVE: return "adaptive";
+    case CI_INT_EXPLICIT:
+        return "explicit";
+    case CI_INT_PAPER:
+        return "paper";
+    case CI_INT_ADAPTIVE:
+        return "adaptive";
     }
     return "unknown";
 }
@@ -214,13 +225,20 @@ const char *ci_integrator_name(ci_integrator i)
 const char *ci_status_name(ci_status s)
 {
     switch (s) {
-    case CI_OK: return "ok";
-    case CI_EINVAL: return "invalid_request";
-    case CI_EUNSTABLE: return "unstable_step";
-    case CI_ELIMIT: return "limit_exceeded";
-    case CI_EMODEL: return "model_error";
-    case CI_ENOMEM: return "out_of_memory";
-    case CI_ENOTIMPL: return "not_implemented";
+    case CI_OK:
+        return "ok";
+    case CI_EINVAL:
+        return "invalid_request";
+    case CI_EUNSTABLE:
+        return "unstable_step";
+    case CI_ELIMIT:
+        return "limit_exceeded";
+    case CI_EMODEL:
+        return "model_error";
+    case CI_ENOMEM:
+        return "out_of_memory";
+    case CI_ENOTIMPL:
+        return "not_implemented";
     }
     return "unknown";
 }

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
 {
     double v2 = r->v * r->v;
@@ -21,8 +20,8 @@ void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
     en->H = en->T_m + en->T_f + en->T_c + en->U_f + en->U_a;
 }
 
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
-                   double tau_hist_end, ci_error *err)
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist, double tau_hist_end,
+                   ci_error *err)
 {
     memset(r, 0, sizeof *r);
     memset(res, 0, sizeof *res);
@@ -47,8 +46,7 @@ ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist,
         size_t n = (size_t)n_hist;
         double *blk = malloc(n * (6 * sizeof(double) + 1));
         if (!blk)
-            return ci_fail(err, CI_ENOMEM, "options.history", "cannot allocate %d samples",
-                           n_hist);
+            return ci_fail(err, CI_ENOMEM, "options.history", "cannot allocate %d samples", n_hist);
         res->h_tau = blk;
         res->h_u0 = blk + n;
         res->h_du0 = blk + 2 * n;
@@ -82,7 +80,6 @@ void rec_warn(ci_result *res, const char *fmt, ...)
     va_end(ap);
     res->n_warnings++;
 }
-
 
 void rec_contact_start(ci_rec *r, const ci_point *pt)
 {
@@ -143,8 +140,6 @@ void rec_velocity_zero(ci_rec *r, const ci_point *pt)
     r->res->tau_deformation = pt->tau;
 }
 
-
-
 void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
 {
     rec_step_h(r, pt->contact, rec_H(r, pt), damping_work);
@@ -155,7 +150,7 @@ int rec_want_sample(const ci_rec *r, double *tau)
     if (r->hist_next >= r->res->n_hist)
         return 0;
     *tau = (r->hist_next == r->res->n_hist - 1) ? r->hist_dt * (r->res->n_hist - 1)
-                                                 : r->hist_dt * r->hist_next;
+                                                : r->hist_dt * r->hist_next;
     return 1;
 }
 
@@ -186,8 +181,10 @@ void rec_finish(ci_rec *r, const ci_point *last)
     if (!res->cr_found) {
         res->cr_raw = last->du0;
         res->tau_cr = last->tau;
-        rec_warn(res, "the column end never left the wall up to tau = %.6g: C_R is the mass "
-                      "velocity there", last->tau);
+        rec_warn(res,
+                 "the column end never left the wall up to tau = %.6g: C_R is the mass "
+                 "velocity there",
+                 last->tau);
     }
     res->cr = fmin(1.0, fmax(0.0, res->cr_raw));
     res->region = ci_region_of(res->cr_raw);

@@ -28,12 +28,16 @@ static void validity_warnings(const ci_params *p, ci_result *res)
         double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
         double transits = sqrt(p->m) / (p->N * sqrt(p->eps_E));
         if (w > 0.1)
-            rec_warn(res, "axial wave parameter w = N pi v sqrt(eps_E) = %.3g: the impact "
-                          "stress wave is not small against the Euler strain, axial inertia "
-                          "(neglected here) matters", w);
+            rec_warn(res,
+                     "axial wave parameter w = N pi v sqrt(eps_E) = %.3g: the impact "
+                     "stress wave is not small against the Euler strain, axial inertia "
+                     "(neglected here) matters",
+                     w);
         if (transits < 5.0)
-            rec_warn(res, "only %.3g axial wave transits per contact: axial inertia "
-                          "(neglected here) matters", transits);
+            rec_warn(res,
+                     "only %.3g axial wave transits per contact: axial inertia "
+                     "(neglected here) matters",
+                     transits);
     }
     if (res->model == CI_MODEL_LINEAR && (p->e != 0.0 || p->alpha != 0.0))
         rec_warn(res, "the linear solution ignores the flexural nonlinearity: exact only for "
@@ -63,8 +67,8 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
             snprintf(reason, sizeof reason,
                      "auto: e = %g, alpha = %g make flexure couple with the axial motion, "
                      "so the first-order nonlinear model is needed (axial inertia assumed "
-                     "negligible%s)", p->e, p->alpha,
-                     p->eps_E > 0.0 ? "" : "; give eps_E to check that");
+                     "negligible%s)",
+                     p->e, p->alpha, p->eps_E > 0.0 ? "" : "; give eps_E to check that");
         }
     } else if (model == CI_MODEL_LINEAR) {
         snprintf(reason, sizeof reason, "requested: linear");

@@ -39,12 +39,12 @@ typedef struct {
 
 /* A validated solve request: everything ci_solve() needs, defaults filled. */
 typedef struct {
-    ci_model model;      /* as requested; CI_MODEL_AUTO lets the core choose */
-    ci_params params;    /* validated; derived from phys when physical != 0 */
-    ci_options options;  /* validated; damping resolved to c_u, c_f */
-    int physical;        /* 1: the request gave "physical" (SI) input */
-    ci_physical phys;    /* the SI input (when physical) */
-    ci_scales scales;    /* nondimensional -> SI factors (when physical) */
+    ci_model model;     /* as requested; CI_MODEL_AUTO lets the core choose */
+    ci_params params;   /* validated; derived from phys when physical != 0 */
+    ci_options options; /* validated; damping resolved to c_u, c_f */
+    int physical;       /* 1: the request gave "physical" (SI) input */
+    ci_physical phys;   /* the SI input (when physical) */
+    ci_scales scales;   /* nondimensional -> SI factors (when physical) */
 } hd_solve_req;
 
 /* The whole solve: parse and validate json[0..len) (not necessarily
@@ -61,8 +61,7 @@ int hd_exit_code(int http_status);
    with *err set to the error reply (400, or 413 if len > HD_MAX_BODY; 500
    with a NULL body if even the error text could not be allocated); *err is
    untouched on success. */
-int hd_parse_solve(const char *json, size_t len, hd_solve_req *req,
-                   hd_reply *err);
+int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *err);
 
 /* Canonical text of a validated request: fixed key order, every default
    written out, numbers in their shortest exact form, the service and model
@@ -75,8 +74,7 @@ char *hd_canonical_request(const hd_solve_req *req);
 /* Response JSON (status 200) for a request and the core's result, with the
    measured compute time.  malloc'd; NULL if out of memory.  Does not free
    res. */
-char *hd_solve_response(const hd_solve_req *req, const ci_result *res,
-                        double compute_ms);
+char *hd_solve_response(const hd_solve_req *req, const ci_result *res, double compute_ms);
 
 /* Error JSON text {"error":{"code":code,"message":message,"field":field}};
    field NULL or "" gives null.  malloc'd; NULL if out of memory. */

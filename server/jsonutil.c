@@ -68,12 +68,16 @@ static int scan_utf8(scan *p)
         extra = 1;
     } else if (c >= 0xE0 && c <= 0xEF) {
         extra = 2;
-        if (c == 0xE0) lo = 0xA0;
-        if (c == 0xED) hi = 0x9F;
+        if (c == 0xE0)
+            lo = 0xA0;
+        if (c == 0xED)
+            hi = 0x9F;
     } else if (c >= 0xF0 && c <= 0xF4) {
         extra = 3;
-        if (c == 0xF0) lo = 0x90;
-        if (c == 0xF4) hi = 0x8F;
+        if (c == 0xF0)
+            lo = 0x90;
+        if (c == 0xF4)
+            hi = 0x8F;
     } else {
         return scan_fail(p, "invalid UTF-8 in string");
     }
@@ -120,8 +124,7 @@ static int scan_string(scan *p)
                 p->i += 5;
                 if (u >= 0xD800 && u <= 0xDBFF) {
                     long lo = -1;
-                    if (p->n - p->i >= 6 && p->s[p->i] == '\\' &&
-                        p->s[p->i + 1] == 'u')
+                    if (p->n - p->i >= 6 && p->s[p->i] == '\\' && p->s[p->i + 1] == 'u')
                         lo = hex4(p->s + p->i + 2);
                     if (lo < 0xDC00 || lo > 0xDFFF)
                         return scan_fail(p, "unpaired UTF-16 surrogate in \\u escape");
@@ -216,16 +219,14 @@ static int scan_container(scan *p, unsigned char open)
             return -1;
         skip_ws(p);
         if (p->i >= p->n)
-            return scan_fail(p, open == '{' ? "unterminated object"
-                                            : "unterminated array");
+            return scan_fail(p, open == '{' ? "unterminated object" : "unterminated array");
         if (p->s[p->i] == close) {
             p->i++;
             p->depth--;
             return 0;
         }
         if (p->s[p->i] != ',')
-            return scan_fail(p, open == '{' ? "',' or '}' expected"
-                                            : "',' or ']' expected");
+            return scan_fail(p, open == '{' ? "',' or '}' expected" : "',' or ']' expected");
         p->i++;
         skip_ws(p);
     }
@@ -268,8 +269,10 @@ int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why)
             rc = scan_fail(&p, "unexpected text after the JSON value");
     }
     if (rc != 0) {
-        if (off) *off = p.i;
-        if (why) *why = p.why;
+        if (off)
+            *off = p.i;
+        if (why)
+            *why = p.why;
     }
     return rc;
 }
@@ -362,8 +365,7 @@ cJSON *ju_add_array(cJSON *obj, const char *name)
 
 /* Text of "[e0,e1,...]" built by put(i, buf) for each element. */
 static int add_raw_array(cJSON *obj, const char *name, int n, size_t width,
-                         int (*put)(const void *ctx, int i, char *buf),
-                         const void *ctx)
+                         int (*put)(const void *ctx, int i, char *buf), const void *ctx)
 {
     size_t cap = 3 + (size_t)(n > 0 ? n : 0) * (width + 1), len = 0;
     char *text = malloc(cap);
@@ -401,15 +403,13 @@ static int put_flag(const void *ctx, int i, char *buf)
     return 1;
 }
 
-int ju_add_number_array(cJSON *obj, const char *name, const double *x,
-                        int n, double scale)
+int ju_add_number_array(cJSON *obj, const char *name, const double *x, int n, double scale)
 {
     scaled s = {x, scale};
     return add_raw_array(obj, name, n, JU_NUMBER_BUF, put_scaled, &s);
 }
 
-int ju_add_flag_array(cJSON *obj, const char *name,
-                      const unsigned char *flags, int n)
+int ju_add_flag_array(cJSON *obj, const char *name, const unsigned char *flags, int n)
 {
     return add_raw_array(obj, name, n, 1, put_flag, flags);
 }

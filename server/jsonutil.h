@@ -18,9 +18,9 @@
 #include <stddef.h>
 #include <cjson/cJSON.h>
 
-#define JU_MAX_DEPTH 64    /* nesting of objects and arrays accepted */
-#define JU_MAX_NUMBER 63   /* characters of one number (cJSON reads no more) */
-#define JU_NUMBER_BUF 32   /* room for ju_format_number's output */
+#define JU_MAX_DEPTH  64 /* nesting of objects and arrays accepted */
+#define JU_MAX_NUMBER 63 /* characters of one number (cJSON reads no more) */
+#define JU_NUMBER_BUF 32 /* room for ju_format_number's output */
 
 /* Strict RFC 8259 check: s[0..len) must hold exactly one JSON value with
    optional whitespace around it; strings must be valid UTF-8 without
@@ -50,10 +50,8 @@ cJSON *ju_add_array(cJSON *obj, const char *name);
 
 /* name: [x[0]*scale, ..., x[n-1]*scale], written in one text block (no
    cJSON node per element, so a 100000-sample history stays cheap). */
-int ju_add_number_array(cJSON *obj, const char *name, const double *x,
-                        int n, double scale);
+int ju_add_number_array(cJSON *obj, const char *name, const double *x, int n, double scale);
 /* name: [0, 1, ...] from flags (any non-zero byte is 1). */
-int ju_add_flag_array(cJSON *obj, const char *name,
-                      const unsigned char *flags, int n);
+int ju_add_flag_array(cJSON *obj, const char *name, const unsigned char *flags, int n);
 
 #endif

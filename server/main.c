@@ -49,8 +49,7 @@ static int read_request(const char *path, char **buf, size_t *len, hd_reply *err
     char *b;
 
     if (!f) {
-        hd_reply_error(err, 400, "io_error", "file", "cannot open %s: %s", path,
-                       strerror(errno));
+        hd_reply_error(err, 400, "io_error", "file", "cannot open %s: %s", path, strerror(errno));
         return -1;
     }
     b = malloc(cap);

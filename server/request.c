@@ -18,22 +18,23 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FIELD_LEN 160   /* a dotted field path */
-#define KEY_SHOWN 64    /* bytes of an unknown key echoed back */
+#define FIELD_LEN 160 /* a dotted field path */
+#define KEY_SHOWN 64  /* bytes of an unknown key echoed back */
 
 static const char *const top_keys[] = {"model", "params", "physical", "options", NULL};
 static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", NULL};
-static const char *const physical_keys[] = {"E", "rho", "A", "I", "r", "L", "N", "mass",
-                                            "v0", "angle_deg", "imperfection", NULL};
-static const char *const options_keys[] = {"history", "integrator", "step", "tolerance",
-                                           "tau_end", "max_steps", "allow_unstable",
-                                           "damping", NULL};
+static const char *const physical_keys[] = {
+    "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
+static const char *const options_keys[] = {"history",        "integrator", "step",
+                                           "tolerance",      "tau_end",    "max_steps",
+                                           "allow_unstable", "damping",    NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))
 #endif
-static int bad(hd_reply *err, const char *code, const char *field, const char *fmt, ...)
+static int
+bad(hd_reply *err, const char *code, const char *field, const char *fmt, ...)
 {
     char msg[512];
     va_list ap;
@@ -61,18 +62,23 @@ static void join(char *out, const char *path, const char *key)
 
 static const char *type_name(const cJSON *v)
 {
-    if (cJSON_IsString(v)) return "a string";
-    if (cJSON_IsBool(v)) return "a boolean";
-    if (cJSON_IsNull(v)) return "null";
-    if (cJSON_IsArray(v)) return "an array";
-    if (cJSON_IsObject(v)) return "an object";
-    if (cJSON_IsNumber(v)) return "a number";
+    if (cJSON_IsString(v))
+        return "a string";
+    if (cJSON_IsBool(v))
+        return "a boolean";
+    if (cJSON_IsNull(v))
+        return "null";
+    if (cJSON_IsArray(v))
+        return "an array";
+    if (cJSON_IsObject(v))
+        return "an object";
+    if (cJSON_IsNumber(v))
+        return "a number";
     return "an invalid value";
 }
 
 /* Refuse keys of obj not in known, and repeated keys (cJSON keeps both). */
-static int check_keys(const cJSON *obj, const char *path, const char *const known[],
-                      hd_reply *err)
+static int check_keys(const cJSON *obj, const char *path, const char *const known[], hd_reply *err)
 {
     for (const cJSON *c = obj->child; c; c = c->next) {
         const char *key = c->string ? c->string : "";
@@ -88,8 +94,8 @@ static int check_keys(const cJSON *obj, const char *path, const char *const know
                 strcat(list, k ? ", " : "");
                 strcat(list, known[k]);
             }
-            return bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s",
-                       field, *path ? path : "the request", list);
+            return bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s", field,
+                       *path ? path : "the request", list);
         }
         for (const cJSON *d = obj->child; d != c; d = d->next)
             if (d->string && strcmp(d->string, key) == 0)
@@ -100,8 +106,8 @@ static int check_keys(const cJSON *obj, const char *path, const char *const know
 
 /* Member key of obj, checked to be an object when present.
    Returns 1 present, 0 absent, -1 error. */
-static int get_object(const cJSON *obj, const char *path, const char *key,
-                      const cJSON **out, hd_reply *err)
+static int get_object(const cJSON *obj, const char *path, const char *key, const cJSON **out,
+                      hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN];
@@ -109,8 +115,7 @@ static int get_object(const cJSON *obj, const char *path, const char *key,
         return 0;
     join(field, path, key);
     if (!cJSON_IsObject(v))
-        return bad(err, "invalid_type", field, "%s must be an object, not %s", field,
-                   type_name(v));
+        return bad(err, "invalid_type", field, "%s must be an object, not %s", field, type_name(v));
     *out = v;
     return 1;
 }
@@ -129,8 +134,7 @@ static int get_number(const cJSON *obj, const char *path, const char *key, int r
         return 0;
     }
     if (!cJSON_IsNumber(v))
-        return bad(err, "invalid_type", field, "%s must be a number, not %s", field,
-                   type_name(v));
+        return bad(err, "invalid_type", field, "%s must be a number, not %s", field, type_name(v));
     if (!isfinite(v->valuedouble))
         return bad(err, "invalid_value", field,
                    "%s must be a finite number (this one overflows a double)", field);
@@ -139,8 +143,7 @@ static int get_number(const cJSON *obj, const char *path, const char *key, int r
 }
 
 /* Member key as an integer that fits an int (6, 6.0 and 6e0 are all 6). */
-static int get_int(const cJSON *obj, const char *path, const char *key, int *out,
-                   hd_reply *err)
+static int get_int(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
 {
     double x = 0;
     char field[FIELD_LEN];
@@ -156,8 +159,7 @@ static int get_int(const cJSON *obj, const char *path, const char *key, int *out
     return 1;
 }
 
-static int get_bool(const cJSON *obj, const char *path, const char *key, int *out,
-                    hd_reply *err)
+static int get_bool(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN];
@@ -186,8 +188,8 @@ static int get_choice(const cJSON *obj, const char *path, const char *key, int c
     }
     strcat(list, "\"");
     if (!cJSON_IsString(v))
-        return bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s",
-                   field, list, type_name(v));
+        return bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
+                   list, type_name(v));
     for (int i = 0; i < count; i++) {
         if (strcmp(v->valuestring, name(i)) == 0) {
             *out = i;
@@ -197,8 +199,14 @@ static int get_choice(const cJSON *obj, const char *path, const char *key, int c
     return bad(err, "invalid_value", field, "%s must be one of %s", field, list);
 }
 
-static const char *model_name(int i) { return ci_model_name((ci_model)i); }
-static const char *integrator_name(int i) { return ci_integrator_name((ci_integrator)i); }
+static const char *model_name(int i)
+{
+    return ci_model_name((ci_model)i);
+}
+static const char *integrator_name(int i)
+{
+    return ci_integrator_name((ci_integrator)i);
+}
 
 static int parse_params(const cJSON *o, ci_params *p, hd_reply *err)
 {
@@ -207,8 +215,7 @@ static int parse_params(const cJSON *o, ci_params *p, hd_reply *err)
     p->alpha = 0;
     p->N = 1;
     p->eps_E = 0;
-    if (check_keys(o, path, params_keys, err) < 0 ||
-        get_number(o, path, "m", 1, &p->m, err) < 0 ||
+    if (check_keys(o, path, params_keys, err) < 0 || get_number(o, path, "m", 1, &p->m, err) < 0 ||
         get_number(o, path, "v", 1, &p->v, err) < 0 ||
         get_number(o, path, "e", 0, &p->e, err) < 0 ||
         get_number(o, path, "alpha", 0, &p->alpha, err) < 0 ||
@@ -230,8 +237,7 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
         get_number(o, path, "A", 1, &ph->A, err) < 0 ||
         (has_I = get_number(o, path, "I", 0, &ph->I, err)) < 0 ||
         (has_r = get_number(o, path, "r", 0, &ph->r, err)) < 0 ||
-        get_number(o, path, "L", 1, &ph->L, err) < 0 ||
-        get_int(o, path, "N", &ph->N, err) < 0 ||
+        get_number(o, path, "L", 1, &ph->L, err) < 0 || get_int(o, path, "N", &ph->N, err) < 0 ||
         get_number(o, path, "mass", 1, &ph->mass, err) < 0 ||
         get_number(o, path, "v0", 1, &ph->v0, err) < 0 ||
         get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
@@ -290,8 +296,8 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
     int has_max = 0, has_step = 0, has_damping = 0;
     if (check_keys(o, path, options_keys, err) < 0 ||
         get_int(o, path, "history", &opt->history, err) < 0 ||
-        get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator,
-                   err) < 0 ||
+        get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator, err) <
+            0 ||
         (has_step = get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
         get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
         get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||

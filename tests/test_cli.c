@@ -49,16 +49,21 @@ static const char *str(const cJSON *o, const char *key)
 /* The interface's fields of a solve response (shared/spec/interface.md). */
 static void check_solve_response(const char *name, const cJSON *o)
 {
-    static const char *const numbers[] = {"cr", "cr_raw", "cr_liftoff", "peak_load",
-                                          "peak_load_primary", "linear_peak_load", "tau_peak",
-                                          "rebounds", "tau_separation", "final_velocity",
+    static const char *const numbers[] = {"cr",
+                                          "cr_raw",
+                                          "cr_liftoff",
+                                          "peak_load",
+                                          "peak_load_primary",
+                                          "linear_peak_load",
+                                          "tau_peak",
+                                          "rebounds",
+                                          "tau_separation",
+                                          "final_velocity",
                                           NULL};
     for (int i = 0; numbers[i]; i++)
-        cr_expect(is_number(o, numbers[i]), "%s: %s is not a finite number", name,
-                  numbers[i]);
+        cr_expect(is_number(o, numbers[i]), "%s: %s is not a finite number", name, numbers[i]);
     cr_expect(cJSON_IsString(tp_get(o, "model")), "%s: no model", name);
-    cr_expect(cJSON_IsString(tp_get(o, "reason")) && str(o, "reason")[0],
-              "%s: no reason", name);
+    cr_expect(cJSON_IsString(tp_get(o, "reason")) && str(o, "reason")[0], "%s: no reason", name);
 
     const cJSON *p = tp_get(o, "params");
     cr_expect(cJSON_IsObject(p), "%s: params is not an object", name);
@@ -71,8 +76,7 @@ static void check_solve_response(const char *name, const cJSON *o)
 
     double cr = num(o, "cr");
     cr_expect(cr >= 0 && cr <= 1, "%s: cr = %g outside [0, 1]", name, cr);
-    cr_expect(cr == fmax(0.0, fmin(1.0, num(o, "cr_raw"))), "%s: cr is not cr_raw clipped",
-              name);
+    cr_expect(cr == fmax(0.0, fmin(1.0, num(o, "cr_raw"))), "%s: cr is not cr_raw clipped", name);
     const char *region = str(o, "region");
     cr_expect(strcmp(region, "linear") == 0 || strcmp(region, "transition") == 0 ||
                   strcmp(region, "collapse") == 0,
@@ -87,11 +91,11 @@ static void check_solve_response(const char *name, const cJSON *o)
     cr_expect(cJSON_IsArray(contacts) && cJSON_GetArraySize(contacts) >= 1,
               "%s: contacts is not a non-empty array", name);
     const cJSON *c;
-    cJSON_ArrayForEach(c, contacts) {
+    cJSON_ArrayForEach(c, contacts)
+    {
         cr_expect(is_number(c, "start") && is_number(c, "end") && is_number(c, "peak_load"),
                   "%s: a contact lacks start, end or peak_load", name);
-        cr_expect(num(c, "end") >= num(c, "start"), "%s: a contact ends before it starts",
-                  name);
+        cr_expect(num(c, "end") >= num(c, "start"), "%s: a contact ends before it starts", name);
     }
     cr_expect(cJSON_IsBool(tp_get(o, "separated")), "%s: separated is not a boolean", name);
 
@@ -105,8 +109,7 @@ static void check_solve_response(const char *name, const cJSON *o)
 
     const cJSON *w = tp_get(o, "warnings");
     cr_expect(cJSON_IsArray(w), "%s: warnings is not an array", name);
-    cJSON_ArrayForEach(c, w)
-        cr_expect(cJSON_IsString(c), "%s: a warning is not a string", name);
+    cJSON_ArrayForEach(c, w) cr_expect(cJSON_IsString(c), "%s: a warning is not a string", name);
 
     const cJSON *cost = tp_get(o, "cost");
     cr_expect(cJSON_IsObject(cost) && is_number(cost, "steps") && is_number(cost, "compute_ms"),
@@ -155,10 +158,9 @@ static void check_example(const char *file, const cJSON *o)
 Test(cli, examples_solve)
 {
     char dir[PATH_LEN], path[2 * PATH_LEN];
-    const char *const required[] = {"solve_first_order.json", "solve_linear.json",
-                                    "solve_alpha.json",       "solve_collapse.json",
-                                    "solve_physical.json",    "solve_options.json",
-                                    "solve_paper.json",       NULL};
+    const char *const required[] = {
+        "solve_first_order.json", "solve_linear.json",  "solve_alpha.json", "solve_collapse.json",
+        "solve_physical.json",    "solve_options.json", "solve_paper.json", NULL};
     int seen[7] = {0}, count = 0;
     struct dirent *de;
     DIR *d;
@@ -180,8 +182,8 @@ Test(cli, examples_solve)
         const char *args[] = {"solve", path, NULL};
         tp_run_result r;
         tp_run(args, NULL, 0, &r);
-        cr_expect_eq(r.status, 0, "%s: exit %d, stdout %.400s stderr %.200s", de->d_name,
-                     r.status, r.out, r.err);
+        cr_expect_eq(r.status, 0, "%s: exit %d, stdout %.400s stderr %.200s", de->d_name, r.status,
+                     r.out, r.err);
         cJSON *o = parse_output(de->d_name, &r);
         if (o && r.status == 0) {
             check_solve_response(de->d_name, o);
@@ -234,7 +236,8 @@ Test(cli, bad_requests_catalogue)
     cr_expect_geq(cJSON_GetArraySize(cat), 35);
 
     const cJSON *e;
-    cJSON_ArrayForEach(e, cat) {
+    cJSON_ArrayForEach(e, cat)
+    {
         const char *name = str(e, "name"), *field = str(e, "field");
         const cJSON *req = tp_get(e, "request"), *code = tp_get(e, "code");
         cr_assert(cJSON_IsString(req) && name[0] && field[0], "malformed catalogue entry");
@@ -242,8 +245,7 @@ Test(cli, bad_requests_catalogue)
         const char *args[] = {"solve", NULL};
         tp_run_result r;
         tp_run(args, req->valuestring, strlen(req->valuestring), &r);
-        cr_expect_eq(r.status, 2, "%s: exit %d (expected 2), stdout %.300s", name, r.status,
-                     r.out);
+        cr_expect_eq(r.status, 2, "%s: exit %d (expected 2), stdout %.300s", name, r.status, r.out);
         cJSON *o = parse_output(name, &r);
         const cJSON *err = tp_get(o, "error");
         cr_expect(cJSON_IsObject(err), "%s: no error object in %.300s", name, r.out);
@@ -264,11 +266,11 @@ Test(cli, bad_requests_catalogue)
 }
 
 /* An error object on stdout with the given exit code, code and field. */
-static void expect_error(const char *what, const tp_run_result *r, int status,
-                         const char *code, const char *field)
+static void expect_error(const char *what, const tp_run_result *r, int status, const char *code,
+                         const char *field)
 {
-    cr_expect_eq(r->status, status, "%s: exit %d, expected %d (%.300s)", what, r->status,
-                 status, r->out);
+    cr_expect_eq(r->status, status, "%s: exit %d, expected %d (%.300s)", what, r->status, status,
+                 r->out);
     cJSON *o = parse_output(what, r);
     const cJSON *err = tp_get(o, "error");
     cr_expect(cJSON_IsObject(err), "%s: no error object", what);

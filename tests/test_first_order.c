@@ -19,8 +19,8 @@ Test(first_order, reduces_to_linear_without_imperfection)
             ci_params p = {ms[i], vs[i], 0.0, 0.0, 1, 0.0};
             ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, ALL[k], 0, 1e-8, 0);
             double T = p.v * sqrt(p.m);
-            cr_assert(fabs(r.cr_raw - 1.0) < 1e-5, "%s m=%g: C_R %.10f",
-                      ci_integrator_name(ALL[k]), p.m, r.cr_raw);
+            cr_assert(fabs(r.cr_raw - 1.0) < 1e-5, "%s m=%g: C_R %.10f", ci_integrator_name(ALL[k]),
+                      p.m, r.cr_raw);
             cr_assert(fabs(r.contacts[0].end - CI_PI_T * T) < 1e-5 * T, "contact %.10f vs %.10f",
                       r.contacts[0].end, CI_PI_T * T);
             cr_assert(fabs(r.peak_load - T) < 1e-5 * T);
@@ -44,17 +44,32 @@ static void check_order(ci_params p, ci_integrator integ)
         double oc = tu_order(ec[i], ec[i + 1]), op = tu_order(ep[i], ep[i + 1]);
         cr_assert(oc > 1.8 && oc < 2.2, "%s alpha=%g: C_R order %.3f (errors %g, %g)",
                   ci_integrator_name(integ), p.alpha, oc, ec[i], ec[i + 1]);
-        cr_assert(op > 1.8 && op < 2.2, "%s alpha=%g: peak order %.3f",
-                  ci_integrator_name(integ), p.alpha, op);
+        cr_assert(op > 1.8 && op < 2.2, "%s alpha=%g: peak order %.3f", ci_integrator_name(integ),
+                  p.alpha, op);
     }
     cr_assert(ec[3] < 1e-5);
 }
 
-Test(first_order, second_order_paper_normal)   { check_order((ci_params){6, 1, 0.01, 0.0, 1, 0}, CI_INT_PAPER); }
-Test(first_order, second_order_paper_oblique)  { check_order((ci_params){6, 1, 0.01, 0.05, 1, 0}, CI_INT_PAPER); }
-Test(first_order, second_order_explicit_normal){ check_order((ci_params){6, 1, 0.01, 0.0, 1, 0}, CI_INT_EXPLICIT); }
-Test(first_order, second_order_explicit_oblique){ check_order((ci_params){6, 1, 0.01, 0.05, 1, 0}, CI_INT_EXPLICIT); }
-Test(first_order, second_order_explicit_collapse){ check_order((ci_params){15, 1, 0.01, 0.0, 1, 0}, CI_INT_EXPLICIT); }
+Test(first_order, second_order_paper_normal)
+{
+    check_order((ci_params){6, 1, 0.01, 0.0, 1, 0}, CI_INT_PAPER);
+}
+Test(first_order, second_order_paper_oblique)
+{
+    check_order((ci_params){6, 1, 0.01, 0.05, 1, 0}, CI_INT_PAPER);
+}
+Test(first_order, second_order_explicit_normal)
+{
+    check_order((ci_params){6, 1, 0.01, 0.0, 1, 0}, CI_INT_EXPLICIT);
+}
+Test(first_order, second_order_explicit_oblique)
+{
+    check_order((ci_params){6, 1, 0.01, 0.05, 1, 0}, CI_INT_EXPLICIT);
+}
+Test(first_order, second_order_explicit_collapse)
+{
+    check_order((ci_params){15, 1, 0.01, 0.0, 1, 0}, CI_INT_EXPLICIT);
+}
 
 /* The adaptive path converges with its tolerance: it is the reference. */
 Test(first_order, adaptive_converges_with_tolerance)
@@ -69,8 +84,8 @@ Test(first_order, adaptive_converges_with_tolerance)
 /* H drift (model spec Section 3): bounded and shrinking with the step. */
 Test(first_order, energy_drift_shrinks_with_step)
 {
-    const ci_params ps[] = {{6, 1, 0.01, 0.0, 1, 0}, {15, 1, 0.01, 0.0, 1, 0},
-                            {6, 1, 0.01, 0.05, 1, 0}};
+    const ci_params ps[] = {
+        {6, 1, 0.01, 0.0, 1, 0}, {15, 1, 0.01, 0.0, 1, 0}, {6, 1, 0.01, 0.05, 1, 0}};
     for (int i = 0; i < 3; i++) {
         double prev = 0.0;
         for (double h = 0.04; h > 0.004; h /= 2) {
@@ -134,8 +149,10 @@ Test(first_order, unstable_step_is_an_error)
  * further contact. */
 Test(first_order, separation_proof_holds)
 {
-    const ci_params ps[] = {{4.5, 1, 0.01, 0, 1, 0}, {10.1, 1, 0.01, 0, 1, 0},
-                            {6, 1, 0.01, 0.05, 1, 0}, {6, 1, 0.01, 0.05, 2, 0},
+    const ci_params ps[] = {{4.5, 1, 0.01, 0, 1, 0},
+                            {10.1, 1, 0.01, 0, 1, 0},
+                            {6, 1, 0.01, 0.05, 1, 0},
+                            {6, 1, 0.01, 0.05, 2, 0},
                             {30, 0.3, 0.01, 0, 1, 0}};
     for (int i = 0; i < 5; i++) {
         ci_result a = tu_reference(ps[i]);
@@ -168,8 +185,8 @@ Test(first_order, default_explicit_accuracy)
                     continue; /* reaches alpha f ~ 1: the model's own limit (see below) */
                 ci_result ref = tu_reference(p);
                 ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
-                cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g v=%g a=%g: %.8f vs %.8f",
-                          p.m, p.v, p.alpha, r.cr_raw, ref.cr_raw);
+                cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g v=%g a=%g: %.8f vs %.8f", p.m,
+                          p.v, p.alpha, r.cr_raw, ref.cr_raw);
                 cr_assert_eq(r.region, ref.region);
                 cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
                               1e-4 * ref.peak_load_primary,

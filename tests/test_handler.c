@@ -16,7 +16,7 @@
 #include "test_proc.h"
 
 #define PATH_LEN 4096
-#define PI 3.14159265358979323846
+#define PI       3.14159265358979323846
 
 static char *read_example(const char *name)
 {
@@ -81,8 +81,14 @@ Test(handler, physical_matches_nondimensional)
 
     cr_expect_str_eq(tp_get(a, "model")->valuestring, tp_get(b, "model")->valuestring);
     cr_expect_str_eq(tp_get(a, "region")->valuestring, tp_get(b, "region")->valuestring);
-    const char *same[] = {"cr", "cr_raw", "peak_load", "peak_load_primary", "tau_deformation",
-                          "tau_separation", "final_velocity", "n_contacts"};
+    const char *same[] = {"cr",
+                          "cr_raw",
+                          "peak_load",
+                          "peak_load_primary",
+                          "tau_deformation",
+                          "tau_separation",
+                          "final_velocity",
+                          "n_contacts"};
     for (int i = 0; i < 8; i++)
         expect_close(same[i], num(a, same[i]), num(b, same[i]), 1e-9);
     cr_expect_null(tp_get(b, "derived"), "nondimensional input gave derived");
@@ -101,8 +107,7 @@ Test(handler, physical_derived_values)
 {
     char *text = read_example("solve_physical.json");
     cJSON *req = cJSON_Parse(text), *o = solve_json(text);
-    const cJSON *ph = tp_get(req, "physical"), *p = tp_get(o, "params"),
-                *d = tp_get(o, "derived");
+    const cJSON *ph = tp_get(req, "physical"), *p = tp_get(o, "params"), *d = tp_get(o, "derived");
     cr_assert(ph && p && d);
     double E = num(ph, "E"), rho = num(ph, "rho"), A = num(ph, "A"), r = num(ph, "r"),
            L = num(ph, "L"), N = num(ph, "N"), ma = num(ph, "mass"), v0 = num(ph, "v0"),
@@ -132,17 +137,19 @@ Test(handler, history_si_is_scaled_history)
 {
     char *text = read_example("solve_physical.json");
     cJSON *req = cJSON_Parse(text), *o = solve_json(text);
-    const cJSON *h = tp_get(o, "history"), *hs = tp_get(o, "history_si"),
-                *d = tp_get(o, "derived");
+    const cJSON *h = tp_get(o, "history"), *hs = tp_get(o, "history_si"), *d = tp_get(o, "derived");
     cr_assert(cJSON_IsObject(h) && cJSON_IsObject(hs) && cJSON_IsObject(d));
     double v0 = num(tp_get(req, "physical"), "v0");
     struct {
         const char *nd, *si;
         double scale;
     } pairs[] = {
-        {"tau", "t_s", num(d, "time_s")}, {"u0", "u0_m", num(d, "disp_m")},
-        {"du0", "du0_ms", v0},            {"f", "f_m", num(d, "flex_m")},
-        {"P", "P_N", num(d, "P_E_N")},    {"P1", "P1_N", num(d, "P_E_N")},
+        {"tau", "t_s", num(d, "time_s")},
+        {"u0", "u0_m", num(d, "disp_m")},
+        {"du0", "du0_ms", v0},
+        {"f", "f_m", num(d, "flex_m")},
+        {"P", "P_N", num(d, "P_E_N")},
+        {"P1", "P1_N", num(d, "P_E_N")},
     };
     int n = cJSON_GetArraySize(tp_get(h, "tau"));
     cr_expect_eq(n, CI_HISTORY_DEFAULT, "default history has %d samples", n);
@@ -157,8 +164,8 @@ Test(handler, history_si_is_scaled_history)
         for (int i = 0; i < n; i++, xi = xi->next, yi = yi->next)
             if (!tp_close(xi->valuedouble * pairs[k].scale, yi->valuedouble, 1e-12))
                 bad++;
-        cr_expect_eq(bad, 0, "%s: %d samples differ from %s * %g", pairs[k].si, bad,
-                     pairs[k].nd, pairs[k].scale);
+        cr_expect_eq(bad, 0, "%s: %d samples differ from %s * %g", pairs[k].si, bad, pairs[k].nd,
+                     pairs[k].scale);
     }
     char *c1 = cJSON_PrintUnformatted(tp_get(h, "contact"));
     char *c2 = cJSON_PrintUnformatted(tp_get(hs, "contact"));
@@ -241,7 +248,8 @@ Test(handler, canonical_request)
                             "\"v\":1,\"e\":0.01},\"options\":{\"history\":20}}");
     cr_expect_str_neq(other, ref);
     free(other);
-    char *autom = canonical("{\"params\":{\"m\":6,\"v\":1,\"e\":0.01},\"options\":{\"history\":20}}");
+    char *autom =
+        canonical("{\"params\":{\"m\":6,\"v\":1,\"e\":0.01},\"options\":{\"history\":20}}");
     cr_expect_str_neq(autom, ref, "auto and first_order share a key");
     free(autom);
 
@@ -274,9 +282,8 @@ static void expect_reply(const hd_reply *r, int status, const char *code, const 
     cr_assert(cJSON_IsObject(e), "no error object in %s", r->body ? r->body : "");
     cr_expect_str_eq(tp_get(e, "code")->valuestring, code);
     if (field)
-        cr_expect_str_eq(cJSON_IsString(tp_get(e, "field")) ? tp_get(e, "field")->valuestring
-                                                           : "(null)",
-                         field);
+        cr_expect_str_eq(
+            cJSON_IsString(tp_get(e, "field")) ? tp_get(e, "field")->valuestring : "(null)", field);
     else
         cr_expect(cJSON_IsNull(tp_get(e, "field")), "field is not null");
     cJSON_Delete(o);
@@ -338,8 +345,8 @@ Test(handler, core_status_mapping)
         int http;
         const char *code;
     } t[] = {
-        {CI_EINVAL, 400, "invalid_request"}, {CI_EUNSTABLE, 422, "unstable_step"},
-        {CI_ELIMIT, 422, "limit_exceeded"},  {CI_EMODEL, 422, "model_error"},
+        {CI_EINVAL, 400, "invalid_request"},   {CI_EUNSTABLE, 422, "unstable_step"},
+        {CI_ELIMIT, 422, "limit_exceeded"},    {CI_EMODEL, 422, "model_error"},
         {CI_ENOTIMPL, 422, "not_implemented"}, {CI_ENOMEM, 500, "out_of_memory"},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
@@ -378,8 +385,7 @@ Test(handler, non_finite_results_are_null)
     res.tau_deformation = NAN;
     char *body = hd_solve_response(&req, &res, 0.0);
     cr_assert_not_null(body);
-    cr_expect_eq(ju_check_syntax(body, strlen(body), NULL, NULL), 0, "not strict JSON: %s",
-                 body);
+    cr_expect_eq(ju_check_syntax(body, strlen(body), NULL, NULL), 0, "not strict JSON: %s", body);
     cJSON *o = cJSON_Parse(body);
     cr_assert_not_null(o);
     const char *nulls[] = {"cr", "cr_raw", "peak_load", "tau_deformation"};

@@ -15,7 +15,7 @@ static int syntax_ok(const char *s, size_t n)
     return ju_check_syntax(s, n, NULL, NULL) == 0;
 }
 
-#define OK(lit) cr_expect(syntax_ok(lit, sizeof lit - 1), "refused valid JSON: %s", lit)
+#define OK(lit)  cr_expect(syntax_ok(lit, sizeof lit - 1), "refused valid JSON: %s", lit)
 #define BAD(lit) cr_expect(!syntax_ok(lit, sizeof lit - 1), "accepted invalid JSON: %s", lit)
 
 Test(json, accepts_rfc8259)
@@ -99,8 +99,7 @@ Test(json, limits)
     char num[80];
     memset(num, '1', sizeof num);
     cr_expect(syntax_ok(num, JU_MAX_NUMBER), "%d-digit number refused", JU_MAX_NUMBER);
-    cr_expect(!syntax_ok(num, JU_MAX_NUMBER + 1), "%d-digit number accepted",
-              JU_MAX_NUMBER + 1);
+    cr_expect(!syntax_ok(num, JU_MAX_NUMBER + 1), "%d-digit number accepted", JU_MAX_NUMBER + 1);
 
     size_t off = 99;
     const char *why = NULL;
@@ -141,8 +140,8 @@ Test(json, numbers_round_trip_exactly)
 {
     char buf[JU_NUMBER_BUF];
     int bad = 0, tried = 0;
-    double special[] = {5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
-                        0.1, 1.0 / 3.0, 2.0 / 3.0, 123456789.12345678};
+    double special[] = {5e-324,    2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 1.0 / 3.0,
+                        2.0 / 3.0, 123456789.12345678};
     for (size_t i = 0; i < sizeof special / sizeof special[0]; i++) {
         ju_format_number(special[i], buf);
         cr_expect_eq(strtod(buf, NULL), special[i], "%s", buf);
@@ -155,8 +154,7 @@ Test(json, numbers_round_trip_exactly)
             continue;
         tried++;
         int len = ju_format_number(x, buf);
-        if (strtod(buf, NULL) != x || (size_t)len != strlen(buf) ||
-            !syntax_ok(buf, (size_t)len))
+        if (strtod(buf, NULL) != x || (size_t)len != strlen(buf) || !syntax_ok(buf, (size_t)len))
             bad++;
     }
     cr_expect_eq(bad, 0, "%d of %d doubles do not round-trip", bad, tried);

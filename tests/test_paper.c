@@ -17,8 +17,8 @@ Test(paper, figs_4_to_7_rebounds_and_region)
     for (int k = 0; k < 2; k++)
         for (int i = 0; i < 4; i++) {
             ci_params p = {ms[i], 1.0, 0.01, 0.0, 1, 0};
-            ci_result r = k ? tu_reference(p)
-                            : tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
+            ci_result r =
+                k ? tu_reference(p) : tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
             cr_assert_eq(r.region, CI_REGION_TRANSITION, "m=%g C_R %g", ms[i], r.cr_raw);
             cr_assert(r.separated);
             int faint = 0; /* contacts whose peak is under 5% of the first */
@@ -57,12 +57,11 @@ Test(paper, fig_15_collapse)
 {
     ci_params p = {15.0, 1.0, 0.01, 0.0, 1, 0};
     for (int k = 0; k < 2; k++) {
-        ci_result r = k ? tu_reference(p)
-                        : tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
+        ci_result r =
+            k ? tu_reference(p) : tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
         cr_assert_eq(r.region, CI_REGION_COLLAPSE);
         cr_assert(r.cr_raw < 0.0);
-        cr_assert(fabs(r.tau_deformation - 8.3) < 0.1, "deformation phase %g",
-                  r.tau_deformation);
+        cr_assert(fabs(r.tau_deformation - 8.3) < 0.1, "deformation phase %g", r.tau_deformation);
         cr_assert(fabs(0.5 * CI_PI_T * sqrt(15.0) - 6.1) <= 0.05); /* the paper's 6.1, rounded */
         cr_assert(r.rebounds >= 3, "%d rebounds", r.rebounds);
         cr_assert(r.tau_separation > 15.5 && r.tau_separation < 19.0, "contact %g",

@@ -139,9 +139,12 @@ int tp_run(const char *const *args, const char *in, size_t in_len, tp_run_result
     r->out = read_fd(fout, &r->out_len);
     r->err = read_fd(ferr, NULL);
 done:
-    if (fin >= 0) close(fin);
-    if (fout >= 0) close(fout);
-    if (ferr >= 0) close(ferr);
+    if (fin >= 0)
+        close(fin);
+    if (fout >= 0)
+        close(fout);
+    if (ferr >= 0)
+        close(ferr);
     if (!r->out)
         r->out = calloc(1, 1);
     if (!r->err)

@@ -23,10 +23,10 @@ char *tp_read_file(const char *path, size_t *len);
 
 /* One run of the binary. */
 typedef struct {
-    int status;    /* exit code; 128 + signal if killed; -1 if it could not run */
-    char *out;     /* stdout, NUL-terminated, malloc'd */
+    int status; /* exit code; 128 + signal if killed; -1 if it could not run */
+    char *out;  /* stdout, NUL-terminated, malloc'd */
     size_t out_len;
-    char *err;     /* stderr, NUL-terminated, malloc'd */
+    char *err; /* stderr, NUL-terminated, malloc'd */
 } tp_run_result;
 
 /* Run tp_bin() with the NULL-terminated args (argv[1..]), stdin read from a
