@@ -2,9 +2,9 @@
 #   make deps      install the Debian packages (only those missing)
 #   make / all     build build/colimpact, the core library and the tests
 #   make test      deps + build + every test
-#   make sanitize  the whole suite under AddressSanitizer + UBSan
-#   make bench     benchmarks (median times, accuracy against the reference)
-#   make run       deps + build + the README's worked example
+#   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
+#   make bench     benchmarks: solve speed and accuracy, HTTP throughput (wrk)
+#   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make format    clang-format every C file (.clang-format)
 #   make clean
 
@@ -15,10 +15,12 @@ WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototyp
 OPT     ?= -O2 -g -fno-math-errno
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
 LDLIBS   = -lgsl -lgslcblas -lm
-APP_LIBS = -lcjson $(LDLIBS)
+APP_LIBS = -lmicrohttpd -lsqlite3 -lcjson -lpthread $(LDLIBS)
 
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libmicrohttpd-dev \
-           libcriterion-dev libgsl-dev
+           libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml
+BENCH_PKGS = wrk
+PYTHON   = /usr/bin/python3
 
 CORE_SRC   = $(wildcard core/*.c)
 SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
@@ -33,7 +35,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h)
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve
 
 deps:
-	@missing=""; for p in $(DEB_PKGS); do \
+	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
 	  dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \
@@ -58,9 +60,12 @@ $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 $(BUILD)/bench_solve: $(BUILD)/bench/bench_solve.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
-# Tests find the binary and the examples through these variables.
+# Tests find the binary and the examples through these variables.  The
+# Criterion suite, then the HTTP integration tests against the real server.
 check: $(BUILD)/colimpact $(BUILD)/test_all
 	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) PYTHONDONTWRITEBYTECODE=1 \
+	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration
 
 test: deps
 	$(MAKE) all
@@ -68,15 +73,18 @@ test: deps
 
 sanitize: deps
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
-	  LDFLAGS="-fsanitize=address,undefined" check
+	  LDFLAGS="-fsanitize=address,undefined" TEST_ARGS=--no-early-exit check
 
-bench: deps
+bench:
+	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
 	$(MAKE) all
 	$(BUILD)/bench_solve
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact bash bench/bench_http.sh
 
+# Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps
 	$(MAKE) $(BUILD)/colimpact
-	$(BUILD)/colimpact solve api/examples/solve_first_order.json
+	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
 
 format:
 	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c

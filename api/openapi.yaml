@@ -37,7 +37,7 @@ info:
     name: see the repository
 servers:
   - url: http://127.0.0.1:8080
-    description: "`colimpact serve` (a later issue; the command line works now)"
+    description: "`colimpact serve` (`make run`)"
 paths:
   /v1/solve:
     post:
@@ -82,7 +82,17 @@ paths:
                   options: {"integrator": "paper", "step": 0.001, "history": 0}
       responses:
         '200':
-          description: The solution.
+          description: |
+            The solution.  Results are cached in SQLite, keyed by the
+            canonical validated request (fixed field order, defaults filled
+            in, numbers in their shortest exact form) and the service and
+            model versions: a repeated question is answered from the cache
+            with `X-Cache: hit` and `"cached": true`, byte for byte the
+            first answer otherwise (its `cost` included).
+          headers:
+            X-Cache:
+              description: "`hit` (from the cache) or `miss` (computed now and stored)."
+              schema: {type: string, enum: [hit, miss]}
           content:
             application/json:
               schema:
@@ -133,13 +143,103 @@ paths:
                 unstable:
                   value: {"error": {"code": "unstable_step", "field": "options.step",
                                     "message": "step 5 exceeds the stability limit 2/omega_max = 1.99994 at impact"}}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '500':
           description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '503':
+          description: |
+            More solves in progress than the server's `--max-inflight`
+            (default: its thread count); code `overloaded`.  Retry after the
+            `Retry-After` seconds.
+          headers:
+            Retry-After:
+              schema: {type: integer}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+  /healthz:
+    get:
+      summary: Liveness
+      operationId: healthz
+      responses:
+        '200':
+          description: The server answers.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status]
+                additionalProperties: false
+                properties:
+                  status: {type: string, enum: [ok]}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+  /v1/version:
+    get:
+      summary: Versions of the service and of each model (part of every cache key)
+      operationId: version
+      responses:
+        '200':
+          description: Versions.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [service, api, models]
+                additionalProperties: false
+                properties:
+                  service: {type: string}
+                  api: {type: string, enum: [v1]}
+                  models:
+                    type: object
+                    required: [linear, first_order]
+                    additionalProperties: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+  /v1/regions:
+    post:
+      summary: Region boundaries (interaction curves) -- not available yet
+      operationId: regions
+      responses:
+        '404':
+          $ref: '#/components/responses/NotYet'
+  /v1/sweep:
+    post:
+      summary: C_R and peak-load sweeps -- not available yet
+      operationId: sweep
+      responses:
+        '404':
+          $ref: '#/components/responses/NotYet'
+  /v1/classify:
+    get:
+      summary: Region of a point from the cached boundaries -- not available yet
+      operationId: classify
+      responses:
+        '404':
+          $ref: '#/components/responses/NotYet'
 components:
+  responses:
+    NotYet:
+      description: The endpoint is reserved and answers code `not_implemented` until it lands.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+    MethodNotAllowed:
+      description: The path exists with another method (code `method_not_allowed`; see `Allow`).
+      headers:
+        Allow:
+          schema: {type: string}
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
   schemas:
     SolveRequest:
       type: object
@@ -480,7 +580,8 @@ components:
               type: string
               enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
                      invalid_value, invalid_request, io_error, too_large, unstable_step,
-                     limit_exceeded, model_error, not_implemented, out_of_memory, internal]
+                     limit_exceeded, model_error, not_implemented, out_of_memory, internal,
+                     not_found, method_not_allowed, overloaded]
             message: {type: string, description: "What is wrong, for a person."}
             field:
               type: string

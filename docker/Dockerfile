@@ -1,16 +1,14 @@
-# colimpact image.  Build from the repository root:
+# colimpact service image.  From the repository root:
 #   docker build -t colimpact -f docker/Dockerfile .
-#   docker run --rm -i colimpact solve - < api/examples/solve_first_order.json
+#   docker run -d -p 8080:8080 -v colimpact-data:/data colimpact
+#   curl -s localhost:8080/healthz
 #
-# Stage 1 builds with the -dev packages and runs the test suite; stage 2 keeps
-# only the binary and its three runtime libraries (Debian 12 names, checked
-# with apt-cache and `ldd build/colimpact`).
+# The build steps are the Makefile's (make deps, make all), so running them
+# outside Docker -- tests/integration/test_docker.py checks that they exist
+# and that the runtime packages below provide every library the binary links
+# -- keeps this file honest.
 
 FROM debian:bookworm-slim AS build
-RUN apt-get update \
- && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      gcc libc6-dev make pkg-config libcjson-dev libgsl-dev libcriterion-dev \
- && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY Makefile ./
 COPY core/ core/
@@ -18,18 +16,24 @@ COPY server/ server/
 COPY tests/ tests/
 COPY bench/ bench/
 COPY api/ api/
-RUN make all && make check
+RUN apt-get update && apt-get install -y --no-install-recommends make
+RUN make deps
+RUN make all
 
 FROM debian:bookworm-slim
-# The HTTP server (`colimpact serve`, a later issue) will also need
-# libmicrohttpd12 and libsqlite3-0 here, an EXPOSE 8080 and a CMD that
-# starts it bound to 0.0.0.0; until then the image runs the command line.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libcjson1 libgsl27 libgslcblas0 \
+      libcjson1 libgsl27 libgslcblas0 libmicrohttpd12 libsqlite3-0 \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --no-create-home --shell /usr/sbin/nologin colimpact
+ && useradd --system --home-dir /data --shell /usr/sbin/nologin colimpact \
+ && mkdir -p /data && chown colimpact /data
 COPY --from=build /src/build/colimpact /usr/local/bin/colimpact
 USER colimpact
+WORKDIR /data
+VOLUME /data
+EXPOSE 8080
+# No curl in the slim image: bash's /dev/tcp asks /healthz.
+HEALTHCHECK --interval=30s --timeout=3s --start-period=5s --retries=3 \
+  CMD bash -c 'exec 3<>/dev/tcp/127.0.0.1/8080 && printf "GET /healthz HTTP/1.0\r\n\r\n" >&3 && grep -q "\"ok\"" <&3'
 ENTRYPOINT ["/usr/local/bin/colimpact"]
-CMD ["--version"]
+CMD ["serve", "--bind", "0.0.0.0", "--port", "8080", "--db", "/data/colimpact.db"]

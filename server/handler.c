@@ -4,8 +4,11 @@
  */
 #include "handler.h"
 
+#include "cache.h"
+
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -67,18 +70,52 @@ static double now_ms(void)
     return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
-void hd_solve(const char *json, size_t len, hd_reply *out)
+/* The stored body says "cached":false; a hit answers it with true.  The
+ * flag is a top-level field written after every history, so its last
+ * occurrence is the one. */
+static char *mark_cached(char *body)
+{
+    static const char from[] = "\"cached\":false", to[] = "\"cached\":true";
+    char *at = NULL, *p = body;
+    while ((p = strstr(p, from)) != NULL)
+        at = p++;
+    if (!at)
+        return body;
+    memcpy(at, to, sizeof to - 1);
+    memmove(at + sizeof to - 1, at + sizeof from - 1, strlen(at + sizeof from - 1) + 1);
+    return body;
+}
+
+void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
+                     hd_cache_state *state)
 {
     hd_solve_req req;
     ci_result res;
     ci_error err;
     ci_status st;
     double t0, ms;
+    char *key = NULL;
 
+    if (state)
+        *state = HD_CACHE_NONE;
     out->http_status = 500;
     out->body = NULL;
     if (hd_parse_solve(json, len, &req, out) != 0)
         return;
+    if (db && (key = hd_canonical_request(&req)) != NULL) {
+        char *hit = NULL;
+        size_t hit_len = 0;
+        if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
+            free(key);
+            out->body = mark_cached(hit);
+            out->http_status = 200;
+            if (state)
+                *state = HD_CACHE_HIT;
+            return;
+        }
+        if (state)
+            *state = HD_CACHE_MISS;
+    }
 
     memset(&res, 0, sizeof res);
     memset(&err, 0, sizeof err);
@@ -86,13 +123,24 @@ void hd_solve(const char *json, size_t len, hd_reply *out)
     st = ci_solve(req.model, &req.params, &req.options, &res, &err);
     ms = now_ms() - t0;
     if (st != CI_OK) {
+        free(key);
         hd_reply_core_error(out, st, &err);
         return;
     }
     out->body = hd_solve_response(&req, &res, ms);
     ci_result_free(&res);
-    if (out->body)
+    if (out->body) {
         out->http_status = 200;
-    else
+        /* A failed cache write still answers the request. */
+        if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
+            *state = HD_CACHE_WRITE_FAILED;
+    } else {
         hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+    }
+    free(key);
+}
+
+void hd_solve(const char *json, size_t len, hd_reply *out)
+{
+    hd_solve_cached(json, len, NULL, out, NULL);
 }

@@ -52,6 +52,22 @@ typedef struct {
    the caller frees out->body. */
 void hd_solve(const char *json, size_t len, hd_reply *out);
 
+struct cache_db;
+
+/* What the cache did for one request. */
+typedef enum {
+    HD_CACHE_NONE = 0,    /* no cache, or the request failed before a lookup */
+    HD_CACHE_HIT,         /* answered from the cache ("cached":true) */
+    HD_CACHE_MISS,        /* computed and stored */
+    HD_CACHE_WRITE_FAILED /* computed; the store failed (answered all the same) */
+} hd_cache_state;
+
+/* hd_solve with a result cache (db may be NULL: then it is hd_solve).  The
+   key is hd_canonical_request; a hit returns the stored body with
+   "cached":true, byte for byte otherwise. */
+void hd_solve_cached(const char *json, size_t len, struct cache_db *db, hd_reply *out,
+                     hd_cache_state *state);
+
 /* Exit code of the command line for an HTTP status: 2xx -> 0; 400, 413 and
    other 4xx -> 2 (bad request); 422, 5xx and anything else -> 1 (the
    computation failed). */

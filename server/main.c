@@ -6,9 +6,11 @@
  *
  * The response goes to stdout with a trailing newline; exit 0 on success,
  * 2 for a bad request (the same error object as HTTP 400/413), 1 when the
- * computation failed.  regions, sweep and serve come in later issues.
+ * computation failed.  serve runs the HTTP server (http.h); regions and sweep
+ * come in a later issue.
  */
 #include "handler.h"
+#include "http.h"
 
 #include <gsl/gsl_errno.h>
 
@@ -21,7 +23,8 @@ static const char usage_text[] =
     "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
     "       colimpact regions [FILE|-]   (not implemented yet)\n"
     "       colimpact sweep   [FILE|-]   (not implemented yet)\n"
-    "       colimpact serve   [...]      (not implemented yet)\n"
+    "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
+    "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
     "       colimpact --version\n"
     "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
 
@@ -112,6 +115,54 @@ static int cmd_later(const char *name)
     return rc;
 }
 
+/* A whole decimal number in [lo, hi], or -1. */
+static long parse_count(const char *s, long lo, long hi)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < lo || v > hi)
+        return -1;
+    return v;
+}
+
+static int cmd_serve(int argc, char **argv)
+{
+    http_config cfg;
+    http_config_default(&cfg);
+    for (int i = 2; i < argc; i++) {
+        const char *opt = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        long n = 0;
+        if (strcmp(opt, "--help") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+        if (!val) {
+            fprintf(stderr, "colimpact serve: %s needs a value\n", opt);
+            return 2;
+        }
+        i++;
+        if (strcmp(opt, "--bind") == 0)
+            cfg.bind = val;
+        else if (strcmp(opt, "--db") == 0)
+            cfg.db = val;
+        else if (strcmp(opt, "--port") == 0 && (n = parse_count(val, 0, 65535)) >= 0)
+            cfg.port = (int)n;
+        else if (strcmp(opt, "--threads") == 0 && (n = parse_count(val, 1, 64)) >= 0)
+            cfg.threads = (int)n;
+        else if (strcmp(opt, "--max-inflight") == 0 && (n = parse_count(val, 1, 4096)) >= 0)
+            cfg.max_inflight = (int)n;
+        else if (strcmp(opt, "--cache-rows") == 0 && (n = parse_count(val, 1, 100000000L)) >= 0)
+            cfg.cache_rows = n;
+        else {
+            fprintf(stderr, "colimpact serve: bad option or value: %s %s\n", opt, val);
+            fputs(usage_text, stderr);
+            return 2;
+        }
+    }
+    return http_serve(&cfg);
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off(); /* GSL reports errors to the core instead of aborting */
@@ -130,8 +181,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "solve") == 0)
         return cmd_solve(argc, argv);
-    if (strcmp(argv[1], "regions") == 0 || strcmp(argv[1], "sweep") == 0 ||
-        strcmp(argv[1], "serve") == 0)
+    if (strcmp(argv[1], "serve") == 0)
+        return cmd_serve(argc, argv);
+    if (strcmp(argv[1], "regions") == 0 || strcmp(argv[1], "sweep") == 0)
         return cmd_later(argv[1]);
     fprintf(stderr, "colimpact: unknown command '%s'\n", argv[1]);
     fputs(usage_text, stderr);

@@ -314,10 +314,32 @@ Test(cli, usage_errors)
     tp_run_free(&r);
 }
 
+/* serve with a bad option refuses to start (exit 2) instead of serving. */
+Test(cli, serve_bad_options)
+{
+    const char *const bad[][3] = {{"--port", "70000", NULL},
+                                  {"--threads", "0", NULL},
+                                  {"--bogus", "1", NULL},
+                                  {"--port", NULL, NULL},
+                                  {"--bind", "not-an-ip", NULL}};
+    const int want[] = {2, 2, 2, 2, 1};
+    for (int i = 0; i < 5; i++) {
+        const char *args[] = {"serve", bad[i][0], bad[i][1], "--db", "/tmp/ci-never.db", NULL};
+        if (!bad[i][1]) {
+            args[2] = NULL;
+        }
+        tp_run_result r;
+        tp_run(args, NULL, 0, &r);
+        cr_expect_eq(r.status, want[i], "serve %s %s: exit %d, stderr %.200s", bad[i][0],
+                     bad[i][1] ? bad[i][1] : "", r.status, r.err);
+        tp_run_free(&r);
+    }
+}
+
 Test(cli, later_subcommands)
 {
-    const char *names[] = {"regions", "sweep", "serve"};
-    for (int i = 0; i < 3; i++) {
+    const char *names[] = {"regions", "sweep"};
+    for (int i = 0; i < 2; i++) {
         const char *args[] = {names[i], NULL};
         tp_run_result r;
         tp_run(args, "{}", 2, &r);

@@ -1,0 +1,697 @@
+/*
+ * cache.c - the SQLite result cache (see cache.h).
+ *
+ * Schema (version CACHE_SCHEMA_VERSION):
+ *   results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL,
+ *           created INTEGER NOT NULL)
+ *   meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)   -- 'schema_version' -> '1'
+ *
+ * A put is INSERT OR REPLACE: a new or replaced key gets a fresh id, larger than
+ * every id in the table (SQLite's rowid is max(rowid) + 1), so ids are the
+ * insertion order and the oldest rows are the lowest ids.
+ *
+ * Eviction, on the hot path, costs one O(log n) lookup: inside the put's write
+ * transaction, with new = the id just inserted and old = min(id), the table
+ * holds at most new - old + 1 rows (the ids are distinct).  When that bound
+ * exceeds max_rows, every row with id <= new - keep is deleted (keep = 90% of
+ * max_rows), a batch of about 10% of the rows.  The bound is computed from the
+ * shared table inside the write lock, so it holds across any number of
+ * connections and processes, with no counter to keep in step.  The amortised
+ * cost is one row deleted per put, in batches (the put that triggers one also
+ * frees about max_rows / 10 rows).  Replacements leave gaps in the ids; the
+ * bound then overestimates the rows and an eviction may leave fewer than 90%
+ * of max_rows, never more than max_rows: what is kept is always the newest
+ * rows.  (The service puts after a miss, so replacements are rare.)
+ *
+ * Corruption is detected at cache_prepare: a file SQLite refuses
+ * (SQLITE_NOTADB, SQLITE_CORRUPT), a schema that is not exactly ours (the
+ * stored CREATE texts and the meta version), or PRAGMA integrity_check not
+ * "ok".  Only those move the file aside; any other failure (busy, I/O,
+ * permissions, read-only) leaves it alone and returns -1, so that a healthy
+ * cache is never thrown away for a transient reason.
+ *
+ * No global mutable state; one cache_db per thread.
+ */
+#include "cache.h"
+
+#include <errno.h>
+#include <sqlite3.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define CACHE_SCHEMA_VERSION "1"
+#define CACHE_BUSY_MS        5000
+#define CACHE_ERR_LEN        512
+
+#define RESULTS_DEF                                                                                \
+    "results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL, "               \
+    "created INTEGER NOT NULL)"
+#define META_DEF "meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)"
+
+struct cache_db {
+    sqlite3 *db;
+    sqlite3_stmt *get, *put, *oldest, *count, *evict, *begin, *commit, *rollback;
+    long max_rows;
+    long keep; /* rows left after an eviction */
+    char err[CACHE_ERR_LEN];
+};
+
+/* ---------------------------------------------------------------- helpers */
+
+static void put_str(char *buf, size_t len, const char *s)
+{
+    if (buf && len > 0)
+        snprintf(buf, len, "%s", s);
+}
+
+/* printf into warn (when there is room), flattened to one line. */
+static void one_line(char *s);
+__attribute__((format(printf, 3, 4))) static void warnf(char *warn, size_t len, const char *fmt,
+                                                        ...)
+{
+    if (!warn || len == 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(warn, len, fmt, ap);
+    va_end(ap);
+    one_line(warn);
+}
+
+/* Replaces control characters (newlines in SQLite messages) by spaces. */
+static void one_line(char *s)
+{
+    for (; s && *s; s++)
+        if ((unsigned char)*s < 0x20)
+            *s = ' ';
+}
+
+/* "<SQLite message> (<OS error>)" when SQLite saw an OS error. */
+static void sqlite_reason(sqlite3 *db, char *buf, size_t len)
+{
+    int sys = db ? sqlite3_system_errno(db) : 0;
+    const char *msg = db ? sqlite3_errmsg(db) : "out of memory";
+    if (sys != 0) {
+        char os[128];
+        if (strerror_r(sys, os, sizeof os) != 0)
+            snprintf(os, sizeof os, "errno %d", sys);
+        snprintf(buf, len, "%s (%s)", msg, os);
+    } else {
+        snprintf(buf, len, "%s", msg);
+    }
+}
+
+static int is_corrupt_code(int rc)
+{
+    rc &= 0xff;
+    return rc == SQLITE_CORRUPT || rc == SQLITE_NOTADB;
+}
+
+static char *path_with(const char *path, const char *suffix)
+{
+    size_t a = strlen(path), b = strlen(suffix);
+    char *s = malloc(a + b + 1);
+    if (s) {
+        memcpy(s, path, a);
+        memcpy(s + a, suffix, b + 1);
+    }
+    return s;
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+/* Runs a statement that returns at most one text value (a PRAGMA that
+   answers, or a SELECT); copies the first column of the first row into out
+   ("" when no row).  Returns the SQLite result code (SQLITE_OK on success). */
+static int query_text(sqlite3 *db, const char *sql, char *out, size_t outlen)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
+    if (rc != SQLITE_OK)
+        return rc;
+    out[0] = '\0';
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        const unsigned char *t = sqlite3_column_text(st, 0);
+        snprintf(out, outlen, "%s", t ? (const char *)t : "");
+        rc = SQLITE_OK;
+    } else if (rc == SQLITE_DONE) {
+        rc = SQLITE_OK;
+    }
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* ---------------------------------------------------------- cache_prepare */
+
+typedef enum {
+    CHECK_OK,    /* our schema, intact */
+    CHECK_EMPTY, /* a database without any table (e.g. a 0-byte file) */
+    CHECK_BAD,   /* not a database, corrupt or foreign: move aside */
+    CHECK_FAILED /* could not tell (busy, I/O, ...): leave it alone */
+} check_result;
+
+/* Classifies a failed SQLite call: corruption -> CHECK_BAD, else CHECK_FAILED. */
+static check_result check_failure(sqlite3 *db, int rc, const char *what, char *why, size_t len)
+{
+    char msg[256];
+    sqlite_reason(db, msg, sizeof msg);
+    snprintf(why, len, "%s: %s", what, msg);
+    return is_corrupt_code(rc) ? CHECK_BAD : CHECK_FAILED;
+}
+
+/* The stored CREATE text of table name, or "" when there is none. */
+static int table_sql(sqlite3 *db, const char *name, char *out, size_t outlen)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = sqlite3_prepare_v2(
+        db, "SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = ?1", -1, &st, NULL);
+    if (rc != SQLITE_OK)
+        return rc;
+    sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
+    out[0] = '\0';
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) {
+        const unsigned char *t = sqlite3_column_text(st, 0);
+        snprintf(out, outlen, "%s", t ? (const char *)t : "");
+        rc = SQLITE_OK;
+    } else if (rc == SQLITE_DONE) {
+        rc = SQLITE_OK;
+    }
+    sqlite3_finalize(st);
+    return rc;
+}
+
+/* Schema, meta version and integrity of an open database. */
+static check_result check_db(sqlite3 *db, char *why, size_t len)
+{
+    char buf[512];
+    int rc;
+
+    /* The first read of the file: garbage fails here with SQLITE_NOTADB. */
+    rc = query_text(
+        db, "SELECT count(*) FROM sqlite_schema WHERE name NOT LIKE 'sqlite\\_%' ESCAPE '\\'", buf,
+        sizeof buf);
+    if (rc != SQLITE_OK)
+        return check_failure(db, rc, "reading the schema", why, len);
+    long objects = strtol(buf, NULL, 10);
+
+    if (objects > 0) {
+        rc = query_text(db,
+                        "SELECT type || ' ' || name FROM sqlite_schema "
+                        "WHERE name NOT LIKE 'sqlite\\_%' ESCAPE '\\' "
+                        "AND name NOT IN ('results', 'meta') LIMIT 1",
+                        buf, sizeof buf);
+        if (rc != SQLITE_OK)
+            return check_failure(db, rc, "reading the schema", why, len);
+        if (buf[0] != '\0') {
+            snprintf(why, len, "foreign schema (unexpected %.200s)", buf);
+            return CHECK_BAD;
+        }
+        static const char *const names[2] = {"results", "meta"};
+        static const char *const defs[2] = {"CREATE TABLE " RESULTS_DEF, "CREATE TABLE " META_DEF};
+        for (int i = 0; i < 2; i++) {
+            rc = table_sql(db, names[i], buf, sizeof buf);
+            if (rc != SQLITE_OK)
+                return check_failure(db, rc, "reading the schema", why, len);
+            if (strcmp(buf, defs[i]) != 0) {
+                snprintf(why, len, "foreign schema (table %s %s)", names[i],
+                         buf[0] ? "differs" : "missing");
+                return CHECK_BAD;
+            }
+        }
+        rc =
+            query_text(db, "SELECT value FROM meta WHERE name = 'schema_version'", buf, sizeof buf);
+        if (rc != SQLITE_OK)
+            return check_failure(db, rc, "reading meta", why, len);
+        if (strcmp(buf, CACHE_SCHEMA_VERSION) != 0) {
+            snprintf(why, len, "foreign schema (version '%.100s', expected %s)", buf,
+                     CACHE_SCHEMA_VERSION);
+            return CHECK_BAD;
+        }
+    }
+
+    rc = query_text(db, "PRAGMA integrity_check(1)", buf, sizeof buf);
+    if (rc != SQLITE_OK)
+        return check_failure(db, rc, "integrity check", why, len);
+    if (strcmp(buf, "ok") != 0) {
+        snprintf(why, len, "integrity check failed: %.300s", buf);
+        return CHECK_BAD;
+    }
+    return objects > 0 ? CHECK_OK : CHECK_EMPTY;
+}
+
+/* WAL mode (persistent in the file); 0 or -1 with why. */
+static int set_wal(sqlite3 *db, char *why, size_t len)
+{
+    char mode[64];
+    int rc = query_text(db, "PRAGMA journal_mode=WAL", mode, sizeof mode);
+    if (rc != SQLITE_OK) {
+        char msg[256];
+        sqlite_reason(db, msg, sizeof msg);
+        snprintf(why, len, "cannot set WAL mode: %s", msg);
+        return -1;
+    }
+    if (strcmp(mode, "wal") != 0) {
+        snprintf(why, len, "cannot set WAL mode (journal mode is '%s')", mode);
+        return -1;
+    }
+    return 0;
+}
+
+static int create_schema(sqlite3 *db, char *why, size_t len)
+{
+    if (set_wal(db, why, len) != 0)
+        return -1;
+    char *errmsg = NULL;
+    int rc = sqlite3_exec(db,
+                          "PRAGMA synchronous=NORMAL;"
+                          "BEGIN IMMEDIATE;"
+                          "CREATE TABLE IF NOT EXISTS " RESULTS_DEF ";"
+                          "CREATE TABLE IF NOT EXISTS " META_DEF ";"
+                          "INSERT OR IGNORE INTO meta(name, value) "
+                          "VALUES ('schema_version', '" CACHE_SCHEMA_VERSION "');"
+                          "COMMIT;",
+                          NULL, NULL, &errmsg);
+    if (rc != SQLITE_OK) {
+        char msg[256];
+        sqlite_reason(db, msg, sizeof msg);
+        snprintf(why, len, "cannot create the schema: %s", errmsg ? errmsg : msg);
+        sqlite3_free(errmsg);
+        if (!sqlite3_get_autocommit(db))
+            sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
+        return -1;
+    }
+    return 0;
+}
+
+/* Opens path (creating it when create) with the busy timeout; NULL with why. */
+static sqlite3 *open_db(const char *path, int create, char *why, size_t len)
+{
+    sqlite3 *db = NULL;
+    int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+    int rc = sqlite3_open_v2(path, &db, flags, NULL);
+    if (rc != SQLITE_OK) {
+        char msg[256];
+        sqlite_reason(db, msg, sizeof msg);
+        snprintf(why, len, "cannot open: %s", msg);
+        sqlite3_close(db);
+        return NULL;
+    }
+    sqlite3_busy_timeout(db, CACHE_BUSY_MS);
+    /* Checking an existing file must not change it: no checkpoint on close,
+       so a bad file keeps its -wal as found (and a good one loses nothing). */
+    if (!create)
+        sqlite3_db_config(db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
+    if (sqlite3_db_readonly(db, "main") == 1) {
+        snprintf(why, len, "the file is read-only");
+        sqlite3_close(db);
+        return NULL;
+    }
+    return db;
+}
+
+/* A fresh database at path (which does not exist any more). */
+static int create_fresh(const char *path, char *why, size_t len)
+{
+    sqlite3 *db = open_db(path, 1, why, len);
+    if (!db) {
+        /* SQLite's errno is that of its read-only retry (ENOENT): name the
+           directory's problem instead when there is one. */
+        char *dir = path_with(path, "");
+        if (dir) {
+            char *slash = strrchr(dir, '/');
+            const char *d = ".";
+            if (slash == dir) {
+                d = "/";
+            } else if (slash) {
+                *slash = '\0';
+                d = dir;
+            }
+            if (access(d, W_OK | X_OK) != 0)
+                snprintf(why, len, "cannot create the database: directory %s: %s", d,
+                         strerror(errno));
+            free(dir);
+        }
+        return -1;
+    }
+    int rc = create_schema(db, why, len);
+    sqlite3_close(db);
+    return rc;
+}
+
+static int unlink_if_present(const char *path)
+{
+    return unlink(path) == 0 || errno == ENOENT ? 0 : -1;
+}
+
+/* path -> path.corrupt, path-wal -> path.corrupt-wal, path-shm -> ...-shm.
+   0, or -1 with why. */
+static int move_aside(const char *path, char *why, size_t len)
+{
+    static const char *const from_sfx[3] = {"", "-wal", "-shm"};
+    static const char *const to_sfx[3] = {".corrupt", ".corrupt-wal", ".corrupt-shm"};
+    int ret = 0;
+    char *from[3], *to[3];
+    for (int i = 0; i < 3; i++) {
+        from[i] = path_with(path, from_sfx[i]);
+        to[i] = path_with(path, to_sfx[i]);
+        if (!from[i] || !to[i])
+            ret = -1;
+    }
+    if (ret != 0) {
+        snprintf(why, len, "out of memory");
+        goto done;
+    }
+    /* An older .corrupt's -wal must not pair with the new .corrupt. */
+    for (int i = 1; i < 3 && ret == 0; i++)
+        if (unlink_if_present(to[i]) != 0) {
+            snprintf(why, len, "cannot remove %s: %s", to[i], strerror(errno));
+            ret = -1;
+        }
+    for (int i = 0; i < 3 && ret == 0; i++) {
+        if (rename(from[i], to[i]) == 0 || (i > 0 && errno == ENOENT))
+            continue;
+        snprintf(why, len, "cannot move %s aside: %s", from[i], strerror(errno));
+        ret = -1;
+    }
+done:
+    for (int i = 0; i < 3; i++) {
+        free(from[i]);
+        free(to[i]);
+    }
+    return ret;
+}
+
+/* The stale -wal/-shm of a database file that is gone. */
+static void remove_orphans(const char *path)
+{
+    char *wal = path_with(path, "-wal"), *shm = path_with(path, "-shm");
+    if (wal)
+        unlink_if_present(wal);
+    if (shm)
+        unlink_if_present(shm);
+    free(wal);
+    free(shm);
+}
+
+int cache_prepare(const char *path, int *rebuilt, char *warn, size_t warnlen)
+{
+    char why[768];
+    int dummy;
+    if (!rebuilt)
+        rebuilt = &dummy;
+    *rebuilt = 0;
+    put_str(warn, warnlen, "");
+    if (!path || !*path) {
+        put_str(warn, warnlen, "cache: no database path");
+        return -1;
+    }
+
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        if (errno != ENOENT) {
+            warnf(warn, warnlen, "cache: %s: %s", path, strerror(errno));
+            return -1;
+        }
+        remove_orphans(path);
+        if (create_fresh(path, why, sizeof why) != 0) {
+            warnf(warn, warnlen, "cache: %s: %s", path, why);
+            return -1;
+        }
+        return 0;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        warnf(warn, warnlen, "cache: %s: not a regular file", path);
+        return -1;
+    }
+
+    check_result cr;
+    if (st.st_size > 0 && st.st_size < 512) {
+        /* A database is 0 bytes (empty, or all in its -wal) or whole pages of
+           512 bytes or more; SQLite itself reads a 1-byte file as empty. */
+        snprintf(why, sizeof why, "not a database (%lld bytes)", (long long)st.st_size);
+        cr = CHECK_BAD;
+    } else {
+        sqlite3 *db = open_db(path, 0, why, sizeof why);
+        if (!db) {
+            warnf(warn, warnlen, "cache: %s: %s", path, why);
+            return -1;
+        }
+        cr = check_db(db, why, sizeof why);
+        if (cr == CHECK_OK || cr == CHECK_EMPTY) {
+            int rc = cr == CHECK_EMPTY ? create_schema(db, why, sizeof why)
+                                       : set_wal(db, why, sizeof why);
+            sqlite3_close(db);
+            if (rc == 0)
+                return 0;
+            warnf(warn, warnlen, "cache: %s: %s", path, why);
+            return -1;
+        }
+        sqlite3_close(db);
+    }
+    if (cr == CHECK_FAILED) {
+        warnf(warn, warnlen, "cache: %s: %s (file left in place)", path, why);
+        return -1;
+    }
+
+    char reason[768];
+    snprintf(reason, sizeof reason, "%s", why);
+    if (move_aside(path, why, sizeof why) != 0) {
+        warnf(warn, warnlen, "cache: %s is unusable (%s) and %s", path, reason, why);
+        return -1;
+    }
+    if (create_fresh(path, why, sizeof why) != 0) {
+        warnf(warn, warnlen, "cache: %s was unusable (%s), moved to %s.corrupt; new database: %s",
+              path, reason, path, why);
+        return -1;
+    }
+    *rebuilt = 1;
+    warnf(warn, warnlen, "cache: %s was unusable (%s); moved to %s.corrupt, new cache created",
+          path, reason, path);
+    return 0;
+}
+
+/* -------------------------------------------------------------- connection */
+
+static void set_err(cache_db *c, const char *what)
+{
+    char msg[256];
+    sqlite_reason(c->db, msg, sizeof msg);
+    snprintf(c->err, sizeof c->err, "%s: %s (code %d)", what, msg, sqlite3_extended_errcode(c->db));
+}
+
+static int prepare_stmt(cache_db *c, const char *sql, sqlite3_stmt **st)
+{
+    if (sqlite3_prepare_v3(c->db, sql, -1, SQLITE_PREPARE_PERSISTENT, st, NULL) == SQLITE_OK)
+        return 0;
+    set_err(c, "prepare");
+    return -1;
+}
+
+void cache_close(cache_db *c)
+{
+    if (!c)
+        return;
+    sqlite3_stmt *all[] = {c->get,   c->put,   c->oldest, c->count,
+                           c->evict, c->begin, c->commit, c->rollback};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
+        sqlite3_finalize(all[i]);
+    sqlite3_close(c->db);
+    free(c);
+}
+
+cache_db *cache_open(const char *path, long max_rows)
+{
+    if (!path || max_rows <= 0)
+        return NULL;
+    cache_db *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->max_rows = max_rows;
+    c->keep = max_rows - max_rows / 10;
+    snprintf(c->err, sizeof c->err, "no error");
+    /* No SQLITE_OPEN_CREATE: a missing file means cache_prepare was not run. */
+    if (sqlite3_open_v2(path, &c->db, SQLITE_OPEN_READWRITE, NULL) != SQLITE_OK) {
+        cache_close(c);
+        return NULL;
+    }
+    sqlite3_busy_timeout(c->db, CACHE_BUSY_MS);
+    char why[256];
+    if (sqlite3_db_readonly(c->db, "main") == 1 || set_wal(c->db, why, sizeof why) != 0 ||
+        sqlite3_exec(c->db, "PRAGMA synchronous=NORMAL", NULL, NULL, NULL) != SQLITE_OK ||
+        prepare_stmt(c, "SELECT body FROM results WHERE key = ?1", &c->get) != 0 ||
+        prepare_stmt(c, "INSERT OR REPLACE INTO results(key, body, created) VALUES (?1, ?2, ?3)",
+                     &c->put) != 0 ||
+        prepare_stmt(c, "SELECT min(id) FROM results", &c->oldest) != 0 ||
+        prepare_stmt(c, "SELECT count(*) FROM results", &c->count) != 0 ||
+        prepare_stmt(c, "DELETE FROM results WHERE id <= ?1", &c->evict) != 0 ||
+        prepare_stmt(c, "BEGIN IMMEDIATE", &c->begin) != 0 ||
+        prepare_stmt(c, "COMMIT", &c->commit) != 0 ||
+        prepare_stmt(c, "ROLLBACK", &c->rollback) != 0) {
+        cache_close(c);
+        return NULL;
+    }
+    return c;
+}
+
+const char *cache_last_error(const cache_db *c)
+{
+    return c ? c->err : "no cache connection";
+}
+
+cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
+{
+    if (body)
+        *body = NULL;
+    if (len)
+        *len = 0;
+    if (!c)
+        return CACHE_ERR;
+    if (!key || !body || !len) {
+        snprintf(c->err, sizeof c->err, "get: NULL argument");
+        return CACHE_ERR;
+    }
+    cache_rc ret = CACHE_ERR;
+    double deadline = now_ms() + CACHE_BUSY_MS;
+    int rc;
+    for (;;) {
+        if (sqlite3_bind_text(c->get, 1, key, -1, SQLITE_STATIC) != SQLITE_OK) {
+            set_err(c, "get");
+            goto out;
+        }
+        rc = sqlite3_step(c->get);
+        if ((rc & 0xff) != SQLITE_BUSY || now_ms() >= deadline)
+            break;
+        sqlite3_reset(c->get);
+        sqlite3_sleep(1);
+    }
+    if (rc == SQLITE_DONE) {
+        ret = CACHE_MISS;
+    } else if (rc == SQLITE_ROW) {
+        const void *b = sqlite3_column_blob(c->get, 0);
+        int n = sqlite3_column_bytes(c->get, 0);
+        if (n > 0 && !b) {
+            set_err(c, "get");
+            goto out;
+        }
+        char *copy = malloc((size_t)n + 1);
+        if (!copy) {
+            snprintf(c->err, sizeof c->err, "get: out of memory (%d bytes)", n);
+            goto out;
+        }
+        if (n > 0)
+            memcpy(copy, b, (size_t)n);
+        copy[n] = '\0';
+        *body = copy;
+        *len = (size_t)n;
+        ret = CACHE_OK;
+    } else {
+        set_err(c, "get");
+    }
+out:
+    sqlite3_reset(c->get);
+    sqlite3_clear_bindings(c->get);
+    return ret;
+}
+
+/* Steps a statement that returns no row, retrying on SQLITE_BUSY until the
+   deadline (the busy handler covers most waits; this covers the BUSY that
+   SQLite returns without calling it).  Returns the final result code. */
+static int step_retry(cache_db *c, sqlite3_stmt *st, double deadline, const char *what)
+{
+    for (;;) {
+        int rc = sqlite3_step(st);
+        if (rc != SQLITE_DONE && rc != SQLITE_ROW)
+            set_err(c, what);
+        sqlite3_reset(st);
+        if ((rc & 0xff) != SQLITE_BUSY || now_ms() >= deadline)
+            return rc;
+        sqlite3_sleep(1);
+    }
+}
+
+/* The eviction check inside the put transaction: 0 or -1 (error set). */
+static int evict(cache_db *c)
+{
+    sqlite3_int64 newest = sqlite3_last_insert_rowid(c->db);
+    int rc = sqlite3_step(c->oldest);
+    if (rc != SQLITE_ROW) {
+        set_err(c, "put: oldest row");
+        sqlite3_reset(c->oldest);
+        return -1;
+    }
+    sqlite3_int64 oldest = sqlite3_column_int64(c->oldest, 0);
+    sqlite3_reset(c->oldest);
+    if (newest - oldest + 1 <= (sqlite3_int64)c->max_rows)
+        return 0;
+    sqlite3_bind_int64(c->evict, 1, newest - (sqlite3_int64)c->keep);
+    rc = sqlite3_step(c->evict);
+    if (rc != SQLITE_DONE)
+        set_err(c, "put: eviction");
+    sqlite3_reset(c->evict);
+    return rc == SQLITE_DONE ? 0 : -1;
+}
+
+cache_rc cache_put(cache_db *c, const char *key, const char *body, size_t len)
+{
+    if (!c)
+        return CACHE_ERR;
+    if (!key || (!body && len > 0)) {
+        snprintf(c->err, sizeof c->err, "put: NULL argument");
+        return CACHE_ERR;
+    }
+    double deadline = now_ms() + CACHE_BUSY_MS;
+    if (step_retry(c, c->begin, deadline, "put: begin") != SQLITE_DONE)
+        return CACHE_ERR;
+
+    int rc = sqlite3_bind_text(c->put, 1, key, -1, SQLITE_STATIC);
+    if (rc == SQLITE_OK)
+        rc = len > 0 ? sqlite3_bind_blob64(c->put, 2, body, (sqlite3_uint64)len, SQLITE_STATIC)
+                     : sqlite3_bind_zeroblob(c->put, 2, 0);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_bind_int64(c->put, 3, (sqlite3_int64)time(NULL));
+    if (rc == SQLITE_OK)
+        rc = sqlite3_step(c->put);
+    if (rc != SQLITE_DONE)
+        set_err(c, "put: insert");
+    sqlite3_reset(c->put);
+    sqlite3_clear_bindings(c->put);
+    if (rc != SQLITE_DONE || evict(c) != 0)
+        goto fail;
+
+    if (step_retry(c, c->commit, deadline, "put: commit") != SQLITE_DONE)
+        goto fail;
+    return CACHE_OK;
+
+fail:
+    if (!sqlite3_get_autocommit(c->db)) {
+        sqlite3_step(c->rollback);
+        sqlite3_reset(c->rollback);
+    }
+    return CACHE_ERR;
+}
+
+long cache_count(cache_db *c)
+{
+    if (!c)
+        return -1;
+    long n = -1;
+    int rc = sqlite3_step(c->count);
+    if (rc == SQLITE_ROW)
+        n = (long)sqlite3_column_int64(c->count, 0);
+    else
+        set_err(c, "count");
+    sqlite3_reset(c->count);
+    return n;
+}

@@ -1,0 +1,380 @@
+/*
+ * http.c - libmicrohttpd transport only: routing, body limits, the cap on
+ * concurrent solves, one cache connection per worker thread, one log line
+ * per request, clean shutdown.  Every answer is the handler's JSON.
+ */
+#include "http.h"
+
+#include "cache.h"
+#include "handler.h"
+
+#include <arpa/inet.h>
+#include <errno.h>
+#include <microhttpd.h>
+#include <netinet/in.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
+
+enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_LATER };
+
+/* Per-server state shared by the worker threads (owned by http_serve). */
+typedef struct {
+    const http_config *cfg;
+    pthread_key_t db_key; /* this thread's cache connection */
+    atomic_int inflight;  /* solves computing now (the 503 cap) */
+    atomic_int active;    /* requests from first callback to completion */
+} server;
+
+/* Per-request state, from the first callback to the completion notice. */
+typedef struct {
+    enum route route;
+    int method_ok;
+    int too_large;
+    int answered; /* a response is queued (413 on the headers) */
+    char *body;
+    size_t len, cap;
+    double t0;
+} request;
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+void http_config_default(http_config *cfg)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    cfg->bind = "127.0.0.1";
+    cfg->port = 8080;
+    cfg->db = "colimpact.db";
+    cfg->threads = n > 0 && n < 256 ? (int)n : 2;
+    cfg->max_inflight = 0; /* = threads */
+    cfg->cache_rows = 100000;
+    cfg->conn_timeout_s = 30;
+    cfg->max_connections = 1024;
+}
+
+static enum route route_of(const char *url, const char **allow)
+{
+    static const struct {
+        const char *path, *allow;
+        enum route r;
+    } table[] = {
+        {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
+        {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_LATER},
+        {"/v1/sweep", "POST", R_LATER}, {"/v1/classify", "GET", R_LATER},
+    };
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (strcmp(url, table[i].path) == 0) {
+            *allow = table[i].allow;
+            return table[i].r;
+        }
+    *allow = NULL;
+    return R_NONE;
+}
+
+static void log_line(const char *method, const char *url, int status, double ms, hd_cache_state cs)
+{
+    char when[32];
+    time_t t = time(NULL);
+    struct tm tm;
+    gmtime_r(&t, &tm);
+    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    const char *c = cs == HD_CACHE_HIT            ? "hit"
+                    : cs == HD_CACHE_MISS         ? "miss"
+                    : cs == HD_CACHE_WRITE_FAILED ? "miss(write-failed)"
+                                                  : "-";
+    fprintf(stderr, "%s %s %s %d %.3fms %s\n", when, method, url, status, ms, c);
+}
+
+/* Queue body (malloc'd, taken over) as a JSON answer. */
+static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body, const char *hdr,
+                              const char *val, const char *hdr2, const char *val2)
+{
+    if (!body)
+        return MHD_NO;
+    struct MHD_Response *r =
+        MHD_create_response_from_buffer_with_free_callback(strlen(body), body, free);
+    if (!r) {
+        free(body);
+        return MHD_NO;
+    }
+    MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, "application/json");
+    if (hdr)
+        MHD_add_response_header(r, hdr, val);
+    if (hdr2)
+        MHD_add_response_header(r, hdr2, val2);
+    enum MHD_Result ret = MHD_queue_response(conn, (unsigned)status, r);
+    MHD_destroy_response(r);
+    return ret;
+}
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *d = malloc(n);
+    if (d)
+        memcpy(d, s, n);
+    return d;
+}
+
+static cache_db *thread_cache(server *sv)
+{
+    cache_db *db = pthread_getspecific(sv->db_key);
+    if (!db) {
+        db = cache_open(sv->cfg->db, sv->cfg->cache_rows);
+        if (!db)
+            fprintf(stderr,
+                    "warning: cache %s cannot be opened in this thread; answering "
+                    "without it\n",
+                    sv->cfg->db);
+        else
+            pthread_setspecific(sv->db_key, db);
+    }
+    return db;
+}
+
+static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
+                                const char *method, request *rq)
+{
+    const char *allow = NULL;
+    enum route r = route_of(url, &allow);
+    hd_cache_state cs = HD_CACHE_NONE;
+    int status;
+    char *body;
+    const char *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
+    char retry[16];
+
+    if (r == R_NONE) {
+        status = 404;
+        body = hd_error_body("not_found", "no such endpoint", "path");
+    } else if (!rq->method_ok) {
+        status = 405;
+        body = hd_error_body("method_not_allowed", "method not allowed here (see Allow)", "method");
+        h1 = MHD_HTTP_HEADER_ALLOW;
+        v1 = allow;
+    } else if (rq->too_large) {
+        status = 413;
+        body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");
+    } else if (r == R_HEALTH) {
+        status = 200;
+        body = dup_str("{\"status\":\"ok\"}");
+    } else if (r == R_VERSION) {
+        status = 200;
+        body = dup_str("{\"service\":\"" CI_VERSION
+                       "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
+                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO "\"}}");
+    } else if (r == R_LATER) {
+        status = 404;
+        body = hd_error_body("not_implemented", "this endpoint is not available yet", "path");
+    } else {
+        int n = atomic_fetch_add(&sv->inflight, 1);
+        if (n >= sv->cfg->max_inflight) {
+            atomic_fetch_sub(&sv->inflight, 1);
+            status = 503;
+            body = hd_error_body("overloaded", "too many solves in progress; retry shortly", NULL);
+            snprintf(retry, sizeof retry, "%d", 1);
+            h1 = MHD_HTTP_HEADER_RETRY_AFTER;
+            v1 = retry;
+        } else {
+            hd_reply rep;
+            hd_solve_cached(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, &cs);
+            atomic_fetch_sub(&sv->inflight, 1);
+            status = rep.http_status;
+            body = rep.body;
+            if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED) {
+                h2 = "X-Cache";
+                v2 = cs == HD_CACHE_HIT ? "hit" : "miss";
+            }
+        }
+    }
+    if (!body) { /* out of memory even for the error text */
+        status = 500;
+        body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
+                       "\"field\":null}}");
+    }
+    log_line(method, url, status, now_ms() - rq->t0, cs);
+    return answer(conn, status, body, h1, v1, h2, v2);
+}
+
+static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
+                                  const char *method, const char *version, const char *upload,
+                                  size_t *upload_size, void **con_cls)
+{
+    server *sv = cls;
+    request *rq = *con_cls;
+    (void)version;
+    if (!rq) {
+        /* First call: headers only.  Answering now would force
+           Connection: close, so only an oversized body is refused here. */
+        rq = calloc(1, sizeof *rq);
+        if (!rq)
+            return MHD_NO;
+        atomic_fetch_add(&sv->active, 1);
+        rq->t0 = now_ms();
+        const char *allow = NULL;
+        rq->route = route_of(url, &allow);
+        rq->method_ok = allow && strcmp(method, allow) == 0;
+        *con_cls = rq;
+        const char *cl =
+            MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
+        if (cl && strtoull(cl, NULL, 10) > HD_MAX_BODY) {
+            rq->too_large = 1;
+            rq->answered = 1;
+            return dispatch(sv, conn, url, method, rq);
+        }
+        return MHD_YES;
+    }
+    if (rq->answered) { /* discard what still arrives */
+        *upload_size = 0;
+        return MHD_YES;
+    }
+    if (*upload_size > 0) {
+        if (!rq->too_large && rq->route == R_SOLVE && rq->method_ok) {
+            if (rq->len + *upload_size > HD_MAX_BODY) {
+                rq->too_large = 1;
+                free(rq->body);
+                rq->body = NULL;
+                rq->len = 0;
+            } else {
+                if (rq->len + *upload_size + 1 > rq->cap) {
+                    size_t cap = rq->cap ? rq->cap : 4096;
+                    while (cap < rq->len + *upload_size + 1)
+                        cap *= 2;
+                    char *nb = realloc(rq->body, cap);
+                    if (!nb)
+                        return MHD_NO;
+                    rq->body = nb;
+                    rq->cap = cap;
+                }
+                memcpy(rq->body + rq->len, upload, *upload_size);
+                rq->len += *upload_size;
+                rq->body[rq->len] = '\0';
+            }
+        }
+        *upload_size = 0;
+        return MHD_YES;
+    }
+    rq->answered = 1;
+    return dispatch(sv, conn, url, method, rq);
+}
+
+static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
+                         enum MHD_RequestTerminationCode toe)
+{
+    server *sv = cls;
+    (void)conn;
+    (void)toe;
+    request *rq = *con_cls;
+    if (rq) {
+        free(rq->body);
+        free(rq);
+        *con_cls = NULL;
+        atomic_fetch_sub(&sv->active, 1);
+    }
+}
+
+static void close_thread_cache(void *p)
+{
+    cache_close(p);
+}
+
+int http_serve(const http_config *cfg_in)
+{
+    http_config cfg = *cfg_in;
+    if (cfg.max_inflight <= 0)
+        cfg.max_inflight = cfg.threads;
+    union {
+        struct sockaddr sa;
+        struct sockaddr_in in4;
+        struct sockaddr_in6 in6;
+    } addr;
+    memset(&addr, 0, sizeof addr);
+    /* ITC: MHD_quiesce_daemon needs it with a thread pool. */
+    unsigned flags = MHD_USE_AUTO_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC;
+    if (inet_pton(AF_INET, cfg.bind, &addr.in4.sin_addr) == 1) {
+        addr.in4.sin_family = AF_INET;
+        addr.in4.sin_port = htons((uint16_t)cfg.port);
+    } else if (inet_pton(AF_INET6, cfg.bind, &addr.in6.sin6_addr) == 1) {
+        addr.in6.sin6_family = AF_INET6;
+        addr.in6.sin6_port = htons((uint16_t)cfg.port);
+        flags |= MHD_USE_IPv6;
+    } else {
+        fprintf(stderr, "colimpact: --bind %s is not an IPv4 or IPv6 address\n", cfg.bind);
+        return 1;
+    }
+
+    char warn[512] = "";
+    int rebuilt = 0;
+    if (cache_prepare(cfg.db, &rebuilt, warn, sizeof warn) != 0) {
+        fprintf(stderr, "colimpact: cannot use the cache %s: %s\n", cfg.db, warn);
+        return 1;
+    }
+    if (rebuilt)
+        fprintf(stderr, "warning: %s\n", warn);
+
+    server sv;
+    sv.cfg = &cfg;
+    atomic_init(&sv.inflight, 0);
+    atomic_init(&sv.active, 0);
+    if (pthread_key_create(&sv.db_key, close_thread_cache) != 0) {
+        fprintf(stderr, "colimpact: pthread_key_create failed\n");
+        return 1;
+    }
+    /* Block the shutdown signals in every thread; the main thread waits. */
+    sigset_t sigs;
+    sigemptyset(&sigs);
+    sigaddset(&sigs, SIGINT);
+    sigaddset(&sigs, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &sigs, NULL);
+    signal(SIGPIPE, SIG_IGN);
+
+    struct MHD_Daemon *d = MHD_start_daemon(
+        flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
+        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg.threads, MHD_OPTION_CONNECTION_TIMEOUT,
+        (unsigned)cfg.conn_timeout_s, MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg.max_connections,
+        MHD_OPTION_NOTIFY_COMPLETED, on_completed, &sv, MHD_OPTION_END);
+    if (!d) {
+        fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
+                strerror(errno));
+        pthread_key_delete(sv.db_key);
+        return 1;
+    }
+    const union MHD_DaemonInfo *info = MHD_get_daemon_info(d, MHD_DAEMON_INFO_BIND_PORT);
+    int port = info ? info->port : cfg.port;
+    fprintf(stderr, "listening on http://%s%s%s:%d (threads %d, max in flight %d, db %s)\n",
+            strchr(cfg.bind, ':') ? "[" : "", cfg.bind, strchr(cfg.bind, ':') ? "]" : "", port,
+            cfg.threads, cfg.max_inflight, cfg.db);
+    fflush(stderr);
+
+    int sig = 0;
+    sigwait(&sigs, &sig);
+    fprintf(stderr, "colimpact: %s: finishing in-flight requests\n",
+            sig == SIGINT ? "SIGINT" : "SIGTERM");
+    /* Stop accepting, let every request in progress be answered and sent
+       (MHD_stop_daemon alone would drop queued answers), then stop. */
+    MHD_socket lsock = MHD_quiesce_daemon(d);
+    struct timespec tick = {0, 10 * 1000 * 1000};
+    for (int i = 0; i < 100 * SHUTDOWN_WAIT_S && atomic_load(&sv.active) > 0; i++)
+        nanosleep(&tick, NULL);
+    if (atomic_load(&sv.active) > 0)
+        fprintf(stderr, "colimpact: %d requests still open after %d s; closing them\n",
+                atomic_load(&sv.active), SHUTDOWN_WAIT_S);
+    MHD_stop_daemon(d); /* joins the workers: their cache connections close */
+    if (lsock != MHD_INVALID_SOCKET)
+        close(lsock);
+    pthread_key_delete(sv.db_key);
+    fprintf(stderr, "colimpact: stopped\n");
+    return 0;
+}

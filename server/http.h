@@ -1,0 +1,29 @@
+/*
+ * http.h - the HTTP transport (libmicrohttpd): routes, limits, the result
+ * cache per worker thread, the request log.  The answers come from the same
+ * request handler as the command line (handler.h).
+ */
+#ifndef COLIMPACT_HTTP_H
+#define COLIMPACT_HTTP_H
+
+typedef struct {
+    const char *bind;    /* listen address, IPv4 or IPv6 literal; default 127.0.0.1 */
+    int port;            /* 0: any free port (the "listening on" line says which) */
+    const char *db;      /* SQLite cache file; default colimpact.db */
+    int threads;         /* worker threads; default the number of cores */
+    int max_inflight;    /* concurrent solves before 503; default = threads */
+    long cache_rows;     /* rows kept in the cache before eviction */
+    int conn_timeout_s;  /* idle connection timeout, seconds */
+    int max_connections; /* open connections at once */
+} http_config;
+
+/* Defaults as documented (threads from the machine). */
+void http_config_default(http_config *cfg);
+
+/* Serve until SIGINT or SIGTERM; then finish in-flight requests, close the
+ * cache and return 0.  Returns 1 (with a message on stderr) when the server
+ * cannot start.  Call from the main thread before any other thread exists:
+ * it blocks the two signals for every thread it starts. */
+int http_serve(const http_config *cfg);
+
+#endif

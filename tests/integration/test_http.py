@@ -1,0 +1,824 @@
+"""Integration tests of `colimpact serve` over real HTTP (see conftest.py).
+
+What is checked, against api/openapi.yaml and shared/spec/interface.md:
+examples and the bad-request catalogue, 404/405/413/422/503 for real, the
+SQLite cache (hits byte for byte, canonical keys, model-version change,
+kill -9, corrupt file), parallel keep-alive clients against the command
+line's answers, the request log, and a graceful SIGTERM / SIGINT.
+"""
+
+import collections
+import concurrent.futures
+import datetime
+import glob
+import itertools
+import json
+import os
+import re
+import signal
+import socket
+import sqlite3
+import subprocess
+import threading
+import time
+
+import pytest
+
+from conftest import BIN, check_json, cli_solve, send, top_path
+
+SOLVE = "/v1/solve"
+JSON_HEADERS = {"Content-Type": "application/json"}
+MIB = 1024 * 1024
+
+# Distinct parameters for every solve that must miss the cache.
+_unique = itertools.count(1)
+
+
+def uniq():
+    return next(_unique)
+
+
+# A solve that takes about 0.7 s alone on this VM (1.7 million adaptive steps
+# to tau = 1e6); k makes it distinct (and so uncached).
+def slow_body(k):
+    return json.dumps(
+        {
+            "params": {"m": 30 + k * 1e-6, "v": 3, "e": 0.01},
+            "options": {
+                "integrator": "adaptive",
+                "tolerance": 1e-12,
+                "tau_end": 1000000,
+                "max_steps": 20000000,
+                "history": 0,
+            },
+        }
+    )
+
+
+def strip_volatile(doc):
+    """A solve response without what may differ between two computations of
+    the same request: cost.compute_ms and cached."""
+    doc = json.loads(json.dumps(doc))
+    doc.pop("cached", None)
+    if isinstance(doc.get("cost"), dict):
+        doc["cost"].pop("compute_ms", None)
+    return doc
+
+
+def expect_error(contract, reply, status, code=None, field=None, path=SOLVE, method="post"):
+    """reply is a JSON error object with that status (and code, field),
+    valid against the contract's schema for it (or, when the contract does
+    not document that status for that path, e.g. an unknown path, against
+    its Error schema)."""
+    assert reply.status == status, "expected %d, got %r" % (status, reply)
+    doc = check_json(reply)
+    schema = contract.response_schema(path, method, status) or contract.schema_of("Error")
+    errs = contract.errors(schema, doc)
+    assert not errs, "%d answer does not match the contract: %s\n%s" % (status, errs, doc)
+    err = doc["error"]
+    if code is not None:
+        assert err["code"] == code, "code %r, expected %r (%s)" % (err["code"], code, err["message"])
+    if field is not None:
+        assert err["field"] == field, "field %r, expected %r (%s)" % (
+            err["field"],
+            field,
+            err["message"],
+        )
+    return err
+
+
+def documented(contract, path, method, status):
+    schema = contract.response_schema(path, method, status)
+    assert schema, "api/openapi.yaml documents no JSON answer for %s %s %d" % (method, path, status)
+    return schema
+
+
+def expect_solved(contract, reply):
+    assert reply.status == 200, reply
+    doc = check_json(reply)
+    errs = contract.errors(documented(contract, SOLVE, "post", 200), doc)
+    assert not errs, "solve response does not match the contract: %s" % errs[:10]
+    return doc
+
+
+def assert_hit_of(miss, hit):
+    """hit is the cache's answer to the request that miss computed: X-Cache
+    headers, and the bodies identical byte for byte but for "cached"."""
+    assert miss.status == 200 and hit.status == 200, (miss, hit)
+    assert miss.header("X-Cache") == "miss", "first answer X-Cache %r" % miss.header("X-Cache")
+    assert hit.header("X-Cache") == "hit", "repeated answer X-Cache %r" % hit.header("X-Cache")
+    assert miss.body.count(b'"cached":false') == 1, miss.body[-200:]
+    assert b'"cached":true' not in miss.body
+    expected = miss.body.replace(b'"cached":false', b'"cached":true')
+    assert hit.body == expected, "hit body differs from the miss body:\n%s\n%s" % (
+        miss.body[:400],
+        hit.body[:400],
+    )
+
+
+# ---------------------------------------------------------------------------
+# Plain endpoints
+
+
+def test_healthz(server, contract):
+    r = server.request("GET", "/healthz")
+    assert r.status == 200
+    assert check_json(r) == {"status": "ok"}
+    assert contract.errors(documented(contract, "/healthz", "get", 200), r.json()) == []
+    assert r.version == 11
+
+
+def test_version(server, contract):
+    r = server.request("GET", "/v1/version")
+    assert r.status == 200
+    doc = check_json(r)
+    assert contract.errors(documented(contract, "/v1/version", "get", 200), doc) == []
+    out = subprocess.run([BIN, "--version"], capture_output=True, check=True, text=True).stdout
+    m = re.fullmatch(r"colimpact (\S+) \(models (.*)\)\n", out)
+    assert m, out
+    assert doc["service"] == m.group(1)
+    assert isinstance(doc["models"], dict)
+    assert set(m.group(2).split(", ")) <= set(doc["models"].values()), doc
+
+
+# ---------------------------------------------------------------------------
+# The contract: examples and the bad-request catalogue
+
+EXAMPLES = sorted(glob.glob(top_path("api", "examples", "solve_*.json")))
+
+
+def test_examples_exist():
+    assert len(EXAMPLES) >= 5, EXAMPLES
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[os.path.basename(p) for p in EXAMPLES])
+def test_example_solves(server, contract, path):
+    with open(path, "rb") as f:
+        body = f.read()
+    r = server.request("POST", SOLVE, body, JSON_HEADERS)
+    doc = expect_solved(contract, r)
+    assert r.header("X-Cache") in ("hit", "miss")
+    assert doc["cached"] is (r.header("X-Cache") == "hit")
+    status, ref = cli_solve(body.decode("utf-8"))
+    assert status == 0
+    assert strip_volatile(doc) == strip_volatile(ref), "HTTP and command line differ for %s" % path
+
+
+with open(top_path("tests", "data", "bad_requests.json"), encoding="utf-8") as _f:
+    CATALOGUE = json.load(_f)
+
+
+def test_catalogue_loaded():
+    assert len(CATALOGUE) >= 35
+
+
+@pytest.mark.parametrize("entry", CATALOGUE, ids=[e["name"] for e in CATALOGUE])
+def test_bad_request(server, contract, entry):
+    status = 413 if entry.get("code") == "too_large" else 400
+    body = entry["request"].encode("utf-8")
+    r = server.request("POST", SOLVE, body, JSON_HEADERS)
+    expect_error(contract, r, status, entry.get("code"), entry["field"])
+
+
+def test_unanswerable_is_422(server, contract):
+    r = server.solve({"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01}})
+    expect_error(contract, r, 422, "not_implemented", "model")
+    r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1.25, "e": 0.01}, "options": {"step": 5}})
+    expect_error(contract, r, 422, "unstable_step", "options.step")
+    r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1.5, "e": 0.01}, "options": {"max_steps": 10}})
+    expect_error(contract, r, 422, "limit_exceeded", "options.max_steps")
+
+
+def test_schema_translation_can_fail(server, contract):
+    """The validator really checks: a mutilated answer is refused, and a
+    null tau_deformation (nullable: true) is accepted."""
+    r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.02}, "options": {"history": 0}})
+    doc = expect_solved(contract, r)
+    schema = documented(contract, SOLVE, "post", 200)
+    ok = dict(doc, tau_deformation=None)
+    assert contract.errors(schema, ok) == []
+    for bad in (
+        {k: v for k, v in doc.items() if k != "cr"},
+        dict(doc, region="elastic"),
+        dict(doc, cached="no"),
+        dict(doc, contacts=[{"start": 0}]),
+    ):
+        assert contract.errors(schema, bad), "the schema accepted a broken answer"
+    assert contract.errors(contract.schema_of("Error"), {"error": {"code": "bad_json"}})
+
+
+# ---------------------------------------------------------------------------
+# 404, 405, 413
+
+
+@pytest.mark.parametrize(
+    "method,path",
+    [("GET", "/"), ("GET", "/nope"), ("POST", "/v1/nope"), ("GET", "/v1/solve/extra"), ("GET", "/healthz/x")],
+)
+def test_unknown_path_404(server, contract, method, path):
+    body = b"{}" if method == "POST" else None
+    r = server.request(method, path, body, JSON_HEADERS if body else None)
+    expect_error(contract, r, 404, "not_found", path=path, method=method)
+
+
+@pytest.mark.parametrize(
+    "method,path",
+    [("POST", "/v1/regions"), ("POST", "/v1/sweep"), ("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
+)
+def test_later_endpoints_not_implemented(server, contract, method, path):
+    """Until regions, sweep and classify land: 404 not_implemented."""
+    body = b'{"e":0.01}' if method == "POST" else None
+    r = server.request(method, path, body, JSON_HEADERS if body else None)
+    expect_error(contract, r, 404, "not_implemented", path=path.split("?")[0], method=method)
+
+
+@pytest.mark.parametrize(
+    "method,path,allowed",
+    [
+        ("GET", "/v1/solve", "POST"),
+        ("PUT", "/v1/solve", "POST"),
+        ("DELETE", "/v1/solve", "POST"),
+        ("POST", "/healthz", "GET"),
+        ("POST", "/v1/version", "GET"),
+    ],
+)
+def test_wrong_method_405(server, contract, method, path, allowed):
+    body = b"{}" if method in ("POST", "PUT") else None
+    r = server.request(method, path, body, JSON_HEADERS if body else None)
+    expect_error(contract, r, 405, "method_not_allowed", path=path, method=method)
+    allow = r.header("Allow")
+    assert allow, "405 without an Allow header"
+    assert allowed in [a.strip() for a in allow.split(",")], "Allow: %s" % allow
+
+
+def raw_exchange(server, head, body=b"", timeout=20):
+    """Send head (+ body) on a raw socket and read the answer up to the end
+    of its body (Content-Length) or the close.  Returns (status, headers
+    dict with lower-case names, body bytes, seconds)."""
+    t0 = time.monotonic()
+    s = socket.create_connection((server.host, server.port), timeout=timeout)
+    try:
+        s.sendall(head)
+        if body:
+            try:
+                s.sendall(body)
+            except (BrokenPipeError, ConnectionResetError):
+                pass  # the server answered early and closed: read what it said
+        data = b""
+        while b"\r\n\r\n" not in data:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            data += chunk
+        head_end = data.find(b"\r\n\r\n")
+        assert head_end >= 0, "no complete answer: %r" % data[:300]
+        lines = data[:head_end].decode("latin-1").split("\r\n")
+        status = int(lines[0].split()[1])
+        headers = {}
+        for l in lines[1:]:
+            k, _, v = l.partition(":")
+            headers[k.strip().lower()] = v.strip()
+        rest = data[head_end + 4 :]
+        n = int(headers.get("content-length", "-1"))
+        while n < 0 or len(rest) < n:
+            chunk = s.recv(65536)
+            if not chunk:
+                break
+            rest += chunk
+        return status, headers, rest if n < 0 else rest[:n], time.monotonic() - t0
+    finally:
+        s.close()
+
+
+class _Raw:
+    """A raw answer dressed as a Reply for check_json / expect_error."""
+
+    def __init__(self, status, headers, body):
+        self.status, self.body = status, body
+        self._h = headers
+
+    def header(self, name):
+        return self._h.get(name.lower())
+
+    def json(self):
+        return json.loads(self.body.decode("utf-8"))
+
+    def __repr__(self):
+        return "<Raw %s %r>" % (self.status, self.body[:300])
+
+
+def test_too_large_refused_on_arrival(server, contract):
+    """Content-Length above 1 MiB is refused without waiting for the body:
+    the body is never sent, and the 413 must come anyway."""
+    head = (
+        "POST /v1/solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        "Content-Length: %d\r\n\r\n" % (MIB + 1)
+    ).encode()
+    status, headers, body, secs = raw_exchange(server, head, timeout=20)
+    expect_error(contract, _Raw(status, headers, body), 413, "too_large", "body")
+
+
+def test_too_large_body_sent(server, contract):
+    """1 MiB + 1 bytes actually sent: 413 (the connection may close)."""
+    body = padded(MIB + 1)
+    head = (
+        "POST /v1/solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        "Content-Length: %d\r\n\r\n" % len(body)
+    ).encode()
+    status, headers, rbody, _ = raw_exchange(server, head, body)
+    expect_error(contract, _Raw(status, headers, rbody), 413, "too_large", "body")
+
+
+def test_too_large_chunked(server, contract):
+    """No Content-Length (chunked): the body counted as it arrives is
+    refused past 1 MiB, in one chunk or in many; exactly 1 MiB passes."""
+    head = (
+        b"POST /v1/solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        b"Transfer-Encoding: chunked\r\n\r\n"
+    )
+
+    def chunked(body, piece):
+        out = [b"%x\r\n%s\r\n" % (len(body[i : i + piece]), body[i : i + piece]) for i in range(0, len(body), piece)]
+        return b"".join(out) + b"0\r\n\r\n"
+
+    for body, piece in ((padded(MIB + 1), MIB + 1), (padded(MIB + 1000), 4096)):
+        status, headers, rbody, _ = raw_exchange(server, head, chunked(body, piece))
+        expect_error(contract, _Raw(status, headers, rbody), 413, "too_large", "body")
+    status, headers, rbody, _ = raw_exchange(server, head, chunked(padded(MIB, 6.0 + uniq() * 1e-9), 65536))
+    assert status == 200, rbody[:300]
+
+
+def padded(n, m=6.0625):
+    req = b'{"model":"linear","params":{"m":%r,"v":1}}' % m
+    return req + b" " * (n - len(req))
+
+
+def test_exactly_one_mib_accepted(server, contract):
+    r = server.request("POST", SOLVE, padded(MIB, 6.0 + uniq() * 1e-9), JSON_HEADERS)
+    expect_solved(contract, r)
+
+
+# ---------------------------------------------------------------------------
+# 503
+
+
+def start_request(s, body):
+    """Send a solve on a new connection from a thread; returns (thread,
+    result dict with 'reply' or 'error')."""
+    out = {}
+
+    def run():
+        try:
+            out["reply"] = s.request("POST", SOLVE, body, JSON_HEADERS)
+        except Exception as e:  # reported by the caller
+            out["error"] = e
+
+    t = threading.Thread(target=run)
+    t.start()
+    return t, out
+
+
+def test_overload_503(make_server, contract):
+    """Two slow solves at once with --threads 2 --max-inflight 1: the second
+    is refused with 503 and Retry-After.  The second connection is opened
+    0.15 s after the first solve started: libmicrohttpd's pool hands each
+    connection to one worker thread, and the thread busy with the first
+    solve cannot accept it, so it reaches the other (idle) thread, which
+    must refuse.  (Opened at the same instant, both connections can land on
+    one thread, and the second then just waits.)"""
+    s = make_server(["--threads", "2", "--max-inflight", "1"])
+    # The slow solve must really be slow, else the test proves nothing.
+    t0 = time.monotonic()
+    r = s.request("POST", SOLVE, slow_body(uniq()).encode(), JSON_HEADERS)
+    alone = time.monotonic() - t0
+    assert r.status == 200, r
+    assert alone >= 0.3, "the slow solve took only %.3f s: make it slower" % alone
+
+    t1, first = start_request(s, slow_body(uniq()).encode())
+    time.sleep(0.15)
+    assert t1.is_alive(), "the first slow solve is already done"
+    t2, second = start_request(s, slow_body(uniq()).encode())
+    t2.join(60)
+    t1.join(60)
+    assert "error" not in first and "error" not in second, (first, second)
+    a, b = first["reply"], second["reply"]
+    assert (a.status, b.status) == (200, 503), "two slow solves at once with --max-inflight 1 gave %d, %d" % (
+        a.status,
+        b.status,
+    )
+    expect_solved(contract, a)
+    expect_error(contract, b, 503, "overloaded")
+    ra = b.header("Retry-After")
+    assert ra, "503 without Retry-After"
+    # The contract: Retry-After is an integer (seconds).
+    assert re.fullmatch(r"[0-9]+", ra.strip()), "Retry-After: %r" % ra
+    # Overload passes: the server answers again, and solves.
+    assert s.request("GET", "/healthz").status == 200
+    assert s.solve({"params": {"m": 6.75, "v": 1}, "options": {"history": 0}}).status == 200
+
+
+# ---------------------------------------------------------------------------
+# The cache
+
+
+def test_repeat_is_hit(server, contract):
+    body = {"model": "first_order", "params": {"m": 5 + uniq() * 1e-3, "v": 1.1, "e": 0.01}}
+    miss = server.solve(body)
+    doc = expect_solved(contract, miss)
+    assert doc["cached"] is False
+    hit = server.solve(body)
+    assert_hit_of(miss, hit)
+    assert check_json(hit)["cached"] is True
+    again = server.solve(body)
+    assert again.body == hit.body and again.header("X-Cache") == "hit"
+
+
+def test_canonical_variants_hit(make_server):
+    s = make_server()
+    # The brief's pair.
+    a = s.solve('{"params":{"v":1,"m":6}}')
+    b = s.solve('{"params":{"m":6.0,"v":1e0}}')
+    assert_hit_of(a, b)
+    # Key order, spacing, number spelling, defaults written out.
+    base = s.solve('{"params":{"m":7.125,"v":1.5,"e":0.01}}')
+    variants = [
+        '{"params":{"v":1.5e0,"e":1e-2,"m":7.1250}}',
+        ' {\n  "params" : { "e" : 0.010 , "m" : 712.5e-2 , "v" : 15E-1 }\n}\n',
+        '{"options":{"history":400},"model":"auto",'
+        '"params":{"e":0.01,"alpha":0,"N":1e0,"m":7.125,"v":1.5}}',
+        '{"params":{"m":7.125,"v":1.5,"e":0.01,"alpha":0.0,"N":1.0,"eps_E":0}}',
+    ]
+    for v in variants:
+        assert_hit_of(base, s.solve(v))
+    # A different double (one ulp away) is a different question.
+    other = s.solve('{"params":{"m":7.125000000000001,"v":1.5,"e":0.01}}')
+    assert other.status == 200 and other.header("X-Cache") == "miss", other.header("X-Cache")
+    # And so is a different option.
+    other = s.solve('{"params":{"m":7.125,"v":1.5,"e":0.01},"options":{"history":399}}')
+    assert other.status == 200 and other.header("X-Cache") == "miss"
+
+
+def db_rows(path):
+    con = sqlite3.connect(path)
+    try:
+        return con.execute("SELECT key, body FROM results ORDER BY id").fetchall()
+    finally:
+        con.close()
+
+
+def test_model_version_change_misses(make_server, tmp_path):
+    db = str(tmp_path / "versions.db")
+    body = {"model": "first_order", "params": {"m": 6.5, "v": 0.9, "e": 0.01}, "options": {"history": 10}}
+
+    s = make_server(db=db)
+    miss = s.solve(body)
+    assert_hit_of(miss, s.solve(body))
+    s.stop_and_check()
+
+    con = sqlite3.connect(db)
+    cols = [(r[1], r[2].upper(), r[3], r[5]) for r in con.execute("PRAGMA table_info(results)")]
+    con.close()
+    assert cols == [
+        ("id", "INTEGER", 0, 1),
+        ("key", "TEXT", 1, 0),
+        ("body", "BLOB", 1, 0),
+        ("created", "INTEGER", 1, 0),
+    ], cols
+    rows = db_rows(db)
+    assert len(rows) == 1, rows
+    key = rows[0][0]
+    assert "fo-1" in key, "the key does not carry the model version: %s" % key
+
+    # Without a version change the restarted server hits.
+    s = make_server(db=db)
+    assert_hit_of(miss, s.solve(body))
+    s.stop_and_check()
+
+    # "New model version": the stored keys name fo-0; the request misses.
+    con = sqlite3.connect(db)
+    with con:
+        n = con.execute("UPDATE results SET key = replace(key, 'fo-1', 'fo-0')").rowcount
+    con.close()
+    assert n == 1
+    s = make_server(db=db)
+    r = s.solve(body)
+    assert r.status == 200 and r.header("X-Cache") == "miss", r.header("X-Cache")
+    assert strip_volatile(r.json()) == strip_volatile(miss.json())
+    assert s.solve(body).header("X-Cache") == "hit"
+    s.stop_and_check()
+    assert len(db_rows(db)) == 2
+
+
+def test_kill9_keeps_cache(make_server, tmp_path):
+    db = str(tmp_path / "crash.db")
+    bodies = [
+        {"model": "first_order", "params": {"m": 3 + i * 0.25, "v": 1.2, "e": 0.01}, "options": {"history": 20}}
+        for i in range(8)
+    ]
+    s = make_server(db=db)
+    misses = []
+    for b in bodies:
+        m = s.solve(b)
+        assert m.status == 200 and m.header("X-Cache") == "miss"
+        misses.append(m)
+    for m, b in zip(misses, bodies):  # stored: answered from the cache
+        assert_hit_of(m, s.solve(b))
+
+    # Crash in the middle of a stream of writes.
+    stop = threading.Event()
+
+    def writer():
+        k = 0
+        while not stop.is_set():
+            k += 1
+            try:
+                s.solve({"params": {"m": 40 + k * 1e-3, "v": 0.7, "e": 0.02}, "options": {"history": 0}}, timeout=5)
+            except Exception:
+                return
+
+    t = threading.Thread(target=writer)
+    t.start()
+    time.sleep(0.4)
+    s.kill9()
+    stop.set()
+    t.join(10)
+
+    s2 = make_server(db=db)
+    for m, b in zip(misses, bodies):
+        assert_hit_of(m, s2.solve(b))
+    s2.stop_and_check()
+    con = sqlite3.connect(db)
+    try:
+        assert con.execute("PRAGMA integrity_check").fetchall() == [("ok",)]
+        assert con.execute("SELECT count(*) FROM results").fetchone()[0] >= len(bodies)
+    finally:
+        con.close()
+
+
+def test_cache_rows_bound(make_server, tmp_path):
+    """--cache-rows 3: at most 3 rows, the oldest evicted."""
+    db = str(tmp_path / "bounded.db")
+    s = make_server(["--cache-rows", "3"], db=db)
+    bodies = [{"params": {"m": 11 + i, "v": 1, "e": 0.01}, "options": {"history": 0}} for i in range(5)]
+    for b in bodies:
+        assert s.solve(b).header("X-Cache") == "miss"
+    assert s.solve(bodies[-1]).header("X-Cache") == "hit"
+    assert s.solve(bodies[0]).header("X-Cache") == "miss", "the oldest row was not evicted"
+    s.stop_and_check()
+    assert len(db_rows(db)) <= 3
+
+
+def make_corrupt_sqlite(path):
+    """A real SQLite file with the results table, several pages overwritten."""
+    con = sqlite3.connect(path)
+    with con:
+        con.execute(
+            "CREATE TABLE results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE,"
+            " body BLOB NOT NULL, created INTEGER NOT NULL)"
+        )
+        con.executemany(
+            "INSERT INTO results(key, body, created) VALUES (?, ?, 0)",
+            [("key%d" % i, b"x" * 1500) for i in range(300)],
+        )
+    con.close()
+    page = 4096
+    with open(path, "r+b") as f:
+        f.seek(2 * page)
+        f.write(b"\xa5" * (6 * page))
+    con = sqlite3.connect(path)
+    try:
+        bad = con.execute("PRAGMA integrity_check").fetchall() != [("ok",)]
+    except sqlite3.DatabaseError:
+        bad = True
+    finally:
+        con.close()
+    assert bad, "the test failed to corrupt its database"
+
+
+@pytest.mark.parametrize("kind", ["garbage", "corrupt_sqlite", "empty_file"])
+def test_bad_db_file_replaced(make_server, tmp_path, contract, kind):
+    db = str(tmp_path / "bad.db")
+    if kind == "garbage":
+        with open(db, "wb") as f:
+            f.write(b"this is not an SQLite database\n" * 500)
+    elif kind == "corrupt_sqlite":
+        make_corrupt_sqlite(db)
+    else:
+        open(db, "wb").close()
+    with open(db, "rb") as f:
+        original = f.read()
+
+    s = make_server(db=db)
+    if kind != "empty_file":  # an empty file is a valid empty database
+        head = s.stderr_text().split("listening on")[0]
+        assert re.search(r"corrupt|warn|not a database|malformed", head, re.I), (
+            "no warning on stderr about the bad database: %r" % head
+        )
+        assert os.path.exists(db + ".corrupt"), "the bad file was not moved to <db>.corrupt"
+        with open(db + ".corrupt", "rb") as f:
+            assert f.read() == original, "<db>.corrupt is not the original file"
+    body = {"params": {"m": 9.5, "v": 0.8, "e": 0.01}, "options": {"history": 0}}
+    miss = s.solve(body)
+    expect_solved(contract, miss)
+    assert_hit_of(miss, s.solve(body))
+    s.stop_and_check()
+    con = sqlite3.connect(db)
+    try:
+        assert con.execute("PRAGMA integrity_check").fetchall() == [("ok",)]
+        assert con.execute("SELECT count(*) FROM results").fetchone()[0] == 1
+    finally:
+        con.close()
+
+
+# ---------------------------------------------------------------------------
+# Parallel keep-alive clients
+
+
+def parallel_body(c, j):
+    i = c * 25 + j
+    m = 2 + i * 0.05
+    v = 0.5 + (j % 7) * 0.3
+    kind = j % 5
+    if kind == 0:
+        return {"model": "linear", "params": {"m": m, "v": v}}
+    if kind == 1:
+        return {"model": "first_order", "params": {"m": m, "v": v, "e": 0.01}, "options": {"history": 0}}
+    if kind == 2:  # default history: 400 samples, a larger body
+        return {"params": {"m": m, "v": v, "e": -0.02}}
+    if kind == 3:
+        return {"model": "first_order", "params": {"m": m, "v": v, "e": 0.01, "alpha": 0.02}, "options": {"history": 50}}
+    return {
+        "physical": {"E": 7e10, "rho": 2700, "A": 1e-4, "r": 0.01, "L": 1, "mass": 2 + i * 0.1, "v0": 5, "imperfection": 1e-4},
+        "options": {"history": 30},
+    }
+
+
+def test_parallel_keepalive_clients(make_server, contract):
+    clients, per_client = 8, 25
+    s = make_server(["--threads", "2"])
+    results = {}
+    failures = []
+
+    def client(c):
+        conn = s.connection(timeout=120)
+        ports = set()
+        try:
+            for j in range(per_client):
+                body = json.dumps(parallel_body(c, j)).encode()
+                r = send(conn, "POST", SOLVE, body, JSON_HEADERS)
+                ports.add(conn.sock.getsockname()[1] if conn.sock else None)
+                results[(c, j)] = r
+        except Exception as e:
+            failures.append("client %d: %r" % (c, e))
+        finally:
+            conn.close()
+        if len(ports) != 1 or None in ports:
+            failures.append("client %d: keep-alive broken, local ports %s" % (c, sorted(map(str, ports))))
+
+    threads = [threading.Thread(target=client, args=(c,)) for c in range(clients)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(120)
+    assert not failures, failures
+    assert len(results) == clients * per_client
+
+    code_of = {0: 200, 2: 400, 1: 422}
+    keys = sorted(results)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        refs = dict(zip(keys, pool.map(lambda k: cli_solve(parallel_body(*k)), keys)))
+    for (c, j), r in sorted(results.items()):
+        status, ref = refs[(c, j)]
+        assert r.version == 11
+        assert (r.header("Connection") or "").lower() != "close"
+        doc = check_json(r)
+        assert r.status == code_of[status], "client %d request %d: HTTP %d, command line exit %d: %s" % (
+            c, j, r.status, status, r.body[:300])
+        if r.status == 200:
+            assert r.header("X-Cache") == "miss"
+            assert doc["cached"] is False
+            assert strip_volatile(doc) == strip_volatile(ref), "client %d request %d differs from the command line" % (c, j)
+        else:
+            assert doc == ref
+    solved = sum(1 for r in results.values() if r.status == 200)
+    assert solved >= clients * per_client * 0.9, "only %d of the parallel requests solved" % solved
+
+
+def test_keepalive_sequence(server):
+    """One connection, several answers, one socket."""
+    conn = server.connection()
+    try:
+        ports = set()
+        for method, path, body in [
+            ("GET", "/healthz", None),
+            ("POST", SOLVE, json.dumps({"params": {"m": 4 + uniq() * 1e-3, "v": 1}}).encode()),
+            ("GET", "/v1/version", None),
+            ("POST", SOLVE, b'{"params":{"m":6,"v":1,"e":0.01},"options":{"history":0}}'),
+            ("GET", "/healthz", None),
+        ]:
+            r = send(conn, method, path, body, JSON_HEADERS if body else None)
+            assert r.status == 200 and r.version == 11, r
+            ports.add(conn.sock.getsockname()[1] if conn.sock else None)
+        assert len(ports) == 1 and None not in ports, "the connection was not kept alive"
+    finally:
+        conn.close()
+
+
+def test_keepalive_after_errors(server):
+    """Error answers do not close the connection either (413 may)."""
+    conn = server.connection()
+    try:
+        ports = set()
+        for method, path, body, status in [
+            ("POST", SOLVE, b'{"params":{"m":0,"v":1}}', 400),
+            ("GET", "/nope", None, 404),
+            ("GET", SOLVE, None, 405),
+            ("POST", "/v1/regions", b"{}", 404),
+            ("POST", SOLVE, b'{"model":"fe","params":{"m":6,"v":1}}', 422),
+            ("GET", "/healthz", None, 200),
+        ]:
+            r = send(conn, method, path, body, JSON_HEADERS if body else None)
+            assert r.status == status, (method, path, r)
+            check_json(r)
+            ports.add(conn.sock.getsockname()[1] if conn.sock else None)
+        assert len(ports) == 1 and None not in ports, "the connection was not kept alive"
+    finally:
+        conn.close()
+
+
+# ---------------------------------------------------------------------------
+# The request log
+
+LOG_RE = re.compile(
+    r"(?P<time>\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(?:[.,]\d+)?(?:Z|[+-]\d\d:?\d\d)?) "
+    r"(?P<method>[A-Z]+) (?P<path>/\S*) (?P<status>\d{3}) (?P<ms>\d+(?:\.\d+)?)ms (?P<cache>hit|miss|-)"
+)
+
+
+def test_log_lines(make_server):
+    s = make_server()
+    since = s.mark()
+    body = b'{"params":{"m":8.25,"v":1,"e":0.01},"options":{"history":0}}'
+    s.request("GET", "/healthz")
+    s.request("POST", SOLVE, body, JSON_HEADERS)
+    s.request("POST", SOLVE, body, JSON_HEADERS)
+    s.request("POST", SOLVE, b'{"params":{"m":0,"v":1}}', JSON_HEADERS)
+    s.request("GET", "/nope")
+    s.request("GET", SOLVE)
+    expected = collections.Counter(
+        [
+            ("GET", "/healthz", "200", "-"),
+            ("POST", SOLVE, "200", "miss"),
+            ("POST", SOLVE, "200", "hit"),
+            ("POST", SOLVE, "400", "-"),
+            ("GET", "/nope", "404", "-"),
+            ("GET", SOLVE, "405", "-"),
+        ]
+    )
+    s.wait_lines(lambda l: True, len(expected), since)
+    time.sleep(0.2)  # a stray extra line would show up now
+    lines = s.log_lines(since)
+    got = collections.Counter()
+    before = datetime.datetime.now(datetime.timezone.utc) - datetime.timedelta(minutes=10)
+    for line in lines:
+        m = LOG_RE.fullmatch(line)
+        assert m, "log line not in the format '<ISO time> <METHOD> <path> <status> <ms>ms <hit|miss|->': %r" % line
+        t = datetime.datetime.fromisoformat(m.group("time").replace(",", ".").replace("Z", "+00:00"))
+        if t.tzinfo is None:
+            t = t.astimezone()  # local time
+        assert before < t < datetime.datetime.now(datetime.timezone.utc) + datetime.timedelta(minutes=10), line
+        assert float(m.group("ms")) >= 0
+        got[(m.group("method"), m.group("path"), m.group("status"), m.group("cache"))] += 1
+    assert got == expected, "log lines:\n%s" % "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------
+# Graceful stop
+
+
+def test_stop_closes_database(make_server, tmp_path):
+    """SIGTERM on an idle server: exit 0 and the database closed (the last
+    connection's close checkpoints the WAL and removes it)."""
+    db = str(tmp_path / "close.db")
+    s = make_server(db=db)
+    assert s.solve({"params": {"m": 2.5, "v": 1}, "options": {"history": 0}}).status == 200
+    idle = s.connection()  # an idle keep-alive connection must not hold the stop
+    assert send(idle, "GET", "/healthz").status == 200
+    s.stop_and_check()
+    idle.close()
+    assert not os.path.exists(db + "-wal") or os.path.getsize(db + "-wal") == 0, "WAL left behind"
+    assert len(db_rows(db)) == 1
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_signal_lets_inflight_finish(make_server, contract, sig):
+    s = make_server()
+    t, out = start_request(s, slow_body(uniq()).encode())
+    time.sleep(0.2)
+    assert t.is_alive(), "the slow solve finished before the signal: make it slower"
+    s.send_signal(sig)
+    t.join(60)
+    assert "error" not in out, "the in-flight request failed: %r" % out.get("error")
+    expect_solved(contract, out["reply"])
+    rc = s.stop(sig)
+    assert rc == 0, "exit %r after the signal" % rc
