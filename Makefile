@@ -79,7 +79,8 @@ bench:
 	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
 	$(MAKE) all
 	$(BUILD)/bench_solve
-	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact bash bench/bench_http.sh
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 
 # Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps

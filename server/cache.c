@@ -295,6 +295,22 @@ static int create_schema(sqlite3 *db, char *why, size_t len)
     return 0;
 }
 
+/* Busy handler: sleeps of 20 us doubling to 1 ms, up to about CACHE_BUSY_MS
+   in all.  SQLite's own (sqlite3_busy_timeout) steps through 1..100 ms,
+   which puts tens of milliseconds into the tail whenever two workers
+   commit at once; a commit here holds the lock for microseconds. */
+static int busy_wait(void *arg, int count)
+{
+    (void)arg;
+    long us = count < 6 ? 20L << count : 1000L;
+    long spent = count < 6 ? 20L * ((1L << count) - 1) : 1260L + 1000L * (count - 6);
+    if (spent >= 1000L * CACHE_BUSY_MS)
+        return 0;
+    struct timespec ts = {0, us * 1000L};
+    nanosleep(&ts, NULL);
+    return 1;
+}
+
 /* Opens path (creating it when create) with the busy timeout; NULL with why. */
 static sqlite3 *open_db(const char *path, int create, char *why, size_t len)
 {
@@ -308,7 +324,7 @@ static sqlite3 *open_db(const char *path, int create, char *why, size_t len)
         sqlite3_close(db);
         return NULL;
     }
-    sqlite3_busy_timeout(db, CACHE_BUSY_MS);
+    sqlite3_busy_handler(db, busy_wait, NULL);
     /* Checking an existing file must not change it: no checkpoint on close,
        so a bad file keeps its -wal as found (and a good one loses nothing). */
     if (!create)
@@ -526,7 +542,7 @@ cache_db *cache_open(const char *path, long max_rows)
         cache_close(c);
         return NULL;
     }
-    sqlite3_busy_timeout(c->db, CACHE_BUSY_MS);
+    sqlite3_busy_handler(c->db, busy_wait, NULL);
     char why[256];
     if (sqlite3_db_readonly(c->db, "main") == 1 || set_wal(c->db, why, sizeof why) != 0 ||
         sqlite3_exec(c->db, "PRAGMA synchronous=NORMAL", NULL, NULL, NULL) != SQLITE_OK ||
