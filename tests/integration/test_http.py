@@ -822,3 +822,26 @@ def test_signal_lets_inflight_finish(make_server, contract, sig):
     expect_solved(contract, out["reply"])
     rc = s.stop(sig)
     assert rc == 0, "exit %r after the signal" % rc
+
+
+def test_failed_cache_write_still_answers(make_server, tmp_path):
+    """A cache that fails under the server (its table dropped by another
+    process) costs the caching, never the answer."""
+    db = str(tmp_path / "dropped.db")
+    s = make_server(db=db)
+    first = s.solve({"params": {"m": 6.5, "v": 1, "e": 0.01}, "options": {"history": 0}})
+    assert first.status == 200 and first.header("X-Cache") == "miss"
+    con = sqlite3.connect(db)
+    con.execute("DROP TABLE results")
+    con.commit()
+    con.close()
+    mark = s.mark()
+    body = {"params": {"m": 6.75, "v": 1, "e": 0.01}, "options": {"history": 0}}
+    for _ in range(2):  # each worker thread may hold its own connection
+        r = s.solve(body)
+        assert r.status == 200, r.body[:300]
+        doc = json.loads(r.body)
+        assert doc["cached"] is False and 0 < doc["cr"] < 1
+    lines = s.wait_lines(lambda l: "/v1/solve 200" in l, 2, since=mark)
+    assert len(lines) == 2
+    assert any("write-failed" in l for l in lines), lines
