@@ -133,14 +133,12 @@ static double now_ms(void)
 /* Runs a statement that returns at most one text value (a PRAGMA that
    answers, or a SELECT); copies the first column of the first row into out
    ("" when no row).  Returns the SQLite result code (SQLITE_OK on success). */
-static int query_text(sqlite3 *db, const char *sql, char *out, size_t outlen)
+/* The first column of the statement's first row as text ("" when there is
+   no row) into out; finalizes st.  Returns an SQLite code. */
+static int first_text(sqlite3_stmt *st, char *out, size_t outlen)
 {
-    sqlite3_stmt *st = NULL;
-    int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
-    if (rc != SQLITE_OK)
-        return rc;
     out[0] = '\0';
-    rc = sqlite3_step(st);
+    int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) {
         const unsigned char *t = sqlite3_column_text(st, 0);
         snprintf(out, outlen, "%s", t ? (const char *)t : "");
@@ -150,6 +148,13 @@ static int query_text(sqlite3 *db, const char *sql, char *out, size_t outlen)
     }
     sqlite3_finalize(st);
     return rc;
+}
+
+static int query_text(sqlite3 *db, const char *sql, char *out, size_t outlen)
+{
+    sqlite3_stmt *st = NULL;
+    int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
+    return rc != SQLITE_OK ? rc : first_text(st, out, outlen);
 }
 
 /* ---------------------------------------------------------- cache_prepare */
@@ -179,17 +184,7 @@ static int table_sql(sqlite3 *db, const char *name, char *out, size_t outlen)
     if (rc != SQLITE_OK)
         return rc;
     sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
-    out[0] = '\0';
-    rc = sqlite3_step(st);
-    if (rc == SQLITE_ROW) {
-        const unsigned char *t = sqlite3_column_text(st, 0);
-        snprintf(out, outlen, "%s", t ? (const char *)t : "");
-        rc = SQLITE_OK;
-    } else if (rc == SQLITE_DONE) {
-        rc = SQLITE_OK;
-    }
-    sqlite3_finalize(st);
-    return rc;
+    return first_text(st, out, outlen);
 }
 
 /* Schema, meta version and integrity of an open database. */
