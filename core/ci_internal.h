@@ -40,11 +40,12 @@ typedef struct {
     int in_contact;
     int cr_done, liftoff_done;
     int drift_reset_on_contact; /* 1 when H is conserved only in contact */
+    int cr_only;                /* the run ends at the C_R moment */
 } ci_rec;
 
-/* Allocates the history for n_hist samples over [0, tau_hist_end]. */
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist, double tau_hist_end,
-                   ci_error *err);
+/* Allocates the history for o->history samples over [0, tau_hist_end]. */
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_options *o,
+                   double tau_hist_end, ci_error *err);
 void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *out);
 void rec_contact_start(ci_rec *r, const ci_point *pt);
 void rec_contact_end(ci_rec *r, const ci_point *pt);   /* lift-off: P reaches 0 */

@@ -115,6 +115,9 @@ typedef struct {
     double c_u, c_f;          /* viscous damping coefficients (model spec Section 3), >= 0 */
     long max_steps;           /* refuse (CI_ELIMIT) a solve needing more steps */
     int allow_unstable;       /* 1: run an unstable step anyway and report divergence */
+    int cr_only;              /* 1: stop at the C_R moment (sweeps, region boundaries): C_R,
+                                 region and primary peak are final; the rest (deformation
+                                 phase in collapse, contacts, separation) is not */
 } ci_options;
 
 typedef struct {

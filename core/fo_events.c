@@ -120,6 +120,8 @@ int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_en
 {
     if (tau < tau_min_end)
         return 0;
+    if (rec->cr_only && rec->cr_done)
+        return 1;
     if (!ph->contact && ph->have_proof && tau >= ph->tau_proof)
         return 1;
     if (tau >= cap) {
@@ -147,7 +149,7 @@ ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_e
                        ci_rec *rec, ci_result *res, fo_state *x0, ci_point *pt0, ci_error *err)
 {
     fo_sys_init(sy, p, o);
-    ci_status st = rec_init(rec, res, p, o->history, tau_min_end, err);
+    ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
     if (st != CI_OK)
         return st;
     /* Impact (model spec Section 3): u0 = 0, u0' = -1, f = e, f' = 2 alpha. */

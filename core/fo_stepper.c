@@ -323,7 +323,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
                               : ci_fail(err, CI_EMODEL, "params",
                                         "the solution diverged at tau = %.6g", tau);
         }
-        if ((ph.have_proof || tau >= cap) && fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
+        if ((ph.have_proof || tau >= cap || (rec.cr_only && rec.cr_done)) &&
+            fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
     }
     if (over_limit) {

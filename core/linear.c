@@ -135,7 +135,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
                          int first_only, ci_result *res, ci_error *err)
 {
     ci_rec rec;
-    ci_status st = rec_init(&rec, res, p, o->history, tau_min_end, err);
+    ci_status st = rec_init(&rec, res, p, o, tau_min_end, err);
     if (st != CI_OK)
         return st;
     const double m = p->m, v2 = p->v * p->v, a = p->alpha;
@@ -207,7 +207,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
             if (contact) {
                 rec_p1_zero(&rec, &pb); /* P1 = P in the linear model */
                 rec_contact_end(&rec, &pb);
-                if (first_only)
+                if (first_only || o->cr_only)
                     break;
                 lin_phase_init(&ph, Mf, Kf, qs, t, q0, dq0);
                 /* Bound: u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R. */

@@ -20,9 +20,10 @@ void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
     en->H = en->T_m + en->T_f + en->T_c + en->U_f + en->U_a;
 }
 
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist, double tau_hist_end,
-                   ci_error *err)
+ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_options *o,
+                   double tau_hist_end, ci_error *err)
 {
+    const int n_hist = o->history;
     memset(r, 0, sizeof *r);
     memset(res, 0, sizeof *res);
     r->res = res;
@@ -32,6 +33,7 @@ ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, int n_hist, do
     r->a = p->alpha;
     r->s = (p->N % 2 == 0) ? 1.0 : -1.0;
     r->drift_reset_on_contact = p->alpha != 0.0;
+    r->cr_only = o->cr_only;
     ci_point p0 = {0.0, 0.0, -1.0, p->e, 2.0 * p->alpha, 0.0, 0.0, 1};
     rec_energy_at(r, &p0, &res->energy_initial);
     r->H0 = res->energy_initial.H;
