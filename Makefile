@@ -14,7 +14,7 @@ CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g -fno-math-errno
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
-LDLIBS   = -lgsl -lgslcblas -lm
+LDLIBS   = -lgsl -lgslcblas -lm -lpthread
 APP_LIBS = -lmicrohttpd -lsqlite3 -lcjson -lpthread $(LDLIBS)
 
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libmicrohttpd-dev \

@@ -1,0 +1,107 @@
+/* sweep.c - a sweep's points solved by a small pool of threads: each worker
+ * takes the next index from a shared atomic counter (points differ a lot in
+ * cost, so static blocks would leave a core idle). */
+#include "sweep.h"
+
+#include "ci_internal.h"
+
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <string.h>
+
+typedef struct {
+    ci_model model;
+    const ci_params *base;
+    ci_options opt;
+    ci_vary vary;
+    const double *values;
+    int n;
+    ci_sweep_point *out;
+    atomic_int next;
+} sweep_job;
+
+static void sweep_one(sweep_job *job, int i)
+{
+    ci_params p = *job->base;
+    if (job->vary == CI_VARY_M)
+        p.m = job->values[i];
+    else
+        p.v = job->values[i];
+    ci_sweep_point *pt = &job->out[i];
+    memset(pt, 0, sizeof *pt);
+    pt->m = p.m;
+    pt->v = p.v;
+    ci_result r;
+    ci_error e;
+    pt->status = ci_solve(job->model, &p, &job->opt, &r, &e);
+    if (pt->status != CI_OK)
+        return;
+    pt->cr = r.cr;
+    pt->cr_raw = r.cr_raw;
+    pt->region = r.region;
+    pt->peak_load_primary = r.peak_load_primary;
+    pt->linear_peak_load = r.model == CI_MODEL_LINEAR ? r.peak_load_primary : r.linear_peak_load;
+    pt->steps = r.steps;
+    ci_result_free(&r);
+}
+
+static void *sweep_worker(void *arg)
+{
+    sweep_job *job = arg;
+    for (;;) {
+        int i = atomic_fetch_add(&job->next, 1);
+        if (i >= job->n)
+            return NULL;
+        sweep_one(job, i);
+    }
+}
+
+ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
+                   const double *values, int n, int threads, ci_sweep_point *out, ci_error *err)
+{
+    ci_status st;
+    if (n < 1 || n > CI_SWEEP_MAX)
+        return ci_fail(err, CI_EINVAL, "values", "a sweep takes 1 to %d points, not %d",
+                       CI_SWEEP_MAX, n);
+    if (vary != CI_VARY_M && vary != CI_VARY_V)
+        return ci_fail(err, CI_EINVAL, "vary", "vary must be m or v");
+    if ((st = ci_options_check(opt, err)))
+        return st;
+    for (int i = 0; i < n; i++) {
+        ci_params p = *base;
+        if (vary == CI_VARY_M)
+            p.m = values[i];
+        else
+            p.v = values[i];
+        if ((st = ci_params_check(&p, err)) != CI_OK) {
+            char f[sizeof err->field];
+            if (err) {
+                snprintf(f, sizeof f, "values[%d]", i);
+                snprintf(err->field, sizeof err->field, "%s", f);
+            }
+            return st;
+        }
+    }
+    sweep_job job = {model, base, *opt, vary, values, n, out, 0};
+    job.opt.history = 0;
+    job.opt.cr_only = 1;
+    atomic_init(&job.next, 0);
+    if (threads < 1)
+        threads = 1;
+    if (threads > CI_THREADS_MAX)
+        threads = CI_THREADS_MAX;
+    if (threads > n)
+        threads = n;
+    pthread_t tid[CI_THREADS_MAX];
+    int started = 0;
+    for (int t = 1; t < threads; t++) {
+        if (pthread_create(&tid[started], NULL, sweep_worker, &job) != 0)
+            break; /* fewer threads: the caller's still finishes the job */
+        started++;
+    }
+    sweep_worker(&job);
+    for (int t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+    return CI_OK;
+}
