@@ -7,6 +7,7 @@
  * stay here because the core cannot see them: damping ratios (the core gets
  * only the coefficients) and an explicit step of 0 (the core's "automatic").
  */
+#include "fields.h"
 #include "handler.h"
 #include "jsonutil.h"
 
@@ -18,8 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define FIELD_LEN 160 /* a dotted field path */
-#define KEY_SHOWN 64  /* bytes of an unknown key echoed back */
 
 static const char *const top_keys[] = {"model", "params", "physical", "options", NULL};
 static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", NULL};
@@ -29,175 +28,6 @@ static const char *const options_keys[] = {"history",        "integrator", "step
                                            "tolerance",      "tau_end",    "max_steps",
                                            "allow_unstable", "damping",    NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 4, 5)))
-#endif
-static int
-bad(hd_reply *err, const char *code, const char *field, const char *fmt, ...)
-{
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    hd_reply_error(err, 400, code, field, "%s", msg);
-    return -1;
-}
-
-/* out = path.key ("key" at the top level); a long key is cut at a UTF-8
-   character boundary and marked with "...". */
-static void join(char *out, const char *path, const char *key)
-{
-    size_t n = strlen(key);
-    const char *more = "";
-    if (n > KEY_SHOWN) {
-        n = KEY_SHOWN;
-        while (n > 0 && ((unsigned char)key[n] & 0xC0) == 0x80)
-            n--;
-        more = "...";
-    }
-    snprintf(out, FIELD_LEN, "%s%s%.*s%s", path, *path ? "." : "", (int)n, key, more);
-}
-
-static const char *type_name(const cJSON *v)
-{
-    if (cJSON_IsString(v))
-        return "a string";
-    if (cJSON_IsBool(v))
-        return "a boolean";
-    if (cJSON_IsNull(v))
-        return "null";
-    if (cJSON_IsArray(v))
-        return "an array";
-    if (cJSON_IsObject(v))
-        return "an object";
-    if (cJSON_IsNumber(v))
-        return "a number";
-    return "an invalid value";
-}
-
-/* Refuse keys of obj not in known, and repeated keys (cJSON keeps both). */
-static int check_keys(const cJSON *obj, const char *path, const char *const known[], hd_reply *err)
-{
-    for (const cJSON *c = obj->child; c; c = c->next) {
-        const char *key = c->string ? c->string : "";
-        char field[FIELD_LEN];
-        size_t k;
-
-        join(field, path, key);
-        for (k = 0; known[k] && strcmp(known[k], key) != 0; k++)
-            ;
-        if (!known[k]) {
-            char list[160] = "";
-            for (k = 0; known[k]; k++) {
-                strcat(list, k ? ", " : "");
-                strcat(list, known[k]);
-            }
-            return bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s", field,
-                       *path ? path : "the request", list);
-        }
-        for (const cJSON *d = obj->child; d != c; d = d->next)
-            if (d->string && strcmp(d->string, key) == 0)
-                return bad(err, "duplicate_field", field, "field \"%s\" is given twice", field);
-    }
-    return 0;
-}
-
-/* Member key of obj, checked to be an object when present.
-   Returns 1 present, 0 absent, -1 error. */
-static int get_object(const cJSON *obj, const char *path, const char *key, const cJSON **out,
-                      hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    char field[FIELD_LEN];
-    if (!v)
-        return 0;
-    join(field, path, key);
-    if (!cJSON_IsObject(v))
-        return bad(err, "invalid_type", field, "%s must be an object, not %s", field, type_name(v));
-    *out = v;
-    return 1;
-}
-
-/* Member key of obj as a finite number (-0 read as 0).  required: absent is
-   an error.  Returns 1 present, 0 absent, -1 error. */
-static int get_number(const cJSON *obj, const char *path, const char *key, int required,
-                      double *out, hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    char field[FIELD_LEN];
-    join(field, path, key);
-    if (!v) {
-        if (required)
-            return bad(err, "missing_field", field, "%s is required", field);
-        return 0;
-    }
-    if (!cJSON_IsNumber(v))
-        return bad(err, "invalid_type", field, "%s must be a number, not %s", field, type_name(v));
-    if (!isfinite(v->valuedouble))
-        return bad(err, "invalid_value", field,
-                   "%s must be a finite number (this one overflows a double)", field);
-    *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
-    return 1;
-}
-
-/* Member key as an integer that fits an int (6, 6.0 and 6e0 are all 6). */
-static int get_int(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
-{
-    double x = 0;
-    char field[FIELD_LEN];
-    int rc = get_number(obj, path, key, 0, &x, err);
-    if (rc <= 0)
-        return rc;
-    join(field, path, key);
-    if (x != floor(x))
-        return bad(err, "invalid_value", field, "%s must be an integer", field);
-    if (x < INT_MIN || x > INT_MAX)
-        return bad(err, "invalid_value", field, "%s is out of range for an integer", field);
-    *out = (int)x;
-    return 1;
-}
-
-static int get_bool(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    char field[FIELD_LEN];
-    if (!v)
-        return 0;
-    join(field, path, key);
-    if (!cJSON_IsBool(v))
-        return bad(err, "invalid_type", field, "%s must be true or false, not %s", field,
-                   type_name(v));
-    *out = cJSON_IsTrue(v);
-    return 1;
-}
-
-/* Member key as one of the names name(0..count-1) (the core's wire names). */
-static int get_choice(const cJSON *obj, const char *path, const char *key, int count,
-                      const char *(*name)(int), int *out, hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    char field[FIELD_LEN], list[128] = "";
-    if (!v)
-        return 0;
-    join(field, path, key);
-    for (int i = 0; i < count; i++) {
-        strcat(list, i ? "\", \"" : "\"");
-        strcat(list, name(i));
-    }
-    strcat(list, "\"");
-    if (!cJSON_IsString(v))
-        return bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
-                   list, type_name(v));
-    for (int i = 0; i < count; i++) {
-        if (strcmp(v->valuestring, name(i)) == 0) {
-            *out = i;
-            return 1;
-        }
-    }
-    return bad(err, "invalid_value", field, "%s must be one of %s", field, list);
-}
 
 static const char *model_name(int i)
 {
@@ -215,12 +45,12 @@ static int parse_params(const cJSON *o, ci_params *p, hd_reply *err)
     p->alpha = 0;
     p->N = 1;
     p->eps_E = 0;
-    if (check_keys(o, path, params_keys, err) < 0 || get_number(o, path, "m", 1, &p->m, err) < 0 ||
-        get_number(o, path, "v", 1, &p->v, err) < 0 ||
-        get_number(o, path, "e", 0, &p->e, err) < 0 ||
-        get_number(o, path, "alpha", 0, &p->alpha, err) < 0 ||
-        get_int(o, path, "N", &p->N, err) < 0 ||
-        get_number(o, path, "eps_E", 0, &p->eps_E, err) < 0)
+    if (fd_check_keys(o, path, params_keys, err) < 0 || fd_get_number(o, path, "m", 1, &p->m, err) < 0 ||
+        fd_get_number(o, path, "v", 1, &p->v, err) < 0 ||
+        fd_get_number(o, path, "e", 0, &p->e, err) < 0 ||
+        fd_get_number(o, path, "alpha", 0, &p->alpha, err) < 0 ||
+        fd_get_int(o, path, "N", &p->N, err) < 0 ||
+        fd_get_number(o, path, "eps_E", 0, &p->eps_E, err) < 0)
         return -1;
     return 0;
 }
@@ -231,23 +61,23 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
     int has_I = 0, has_r = 0;
     memset(ph, 0, sizeof *ph);
     ph->N = 1;
-    if (check_keys(o, path, physical_keys, err) < 0 ||
-        get_number(o, path, "E", 1, &ph->E, err) < 0 ||
-        get_number(o, path, "rho", 1, &ph->rho, err) < 0 ||
-        get_number(o, path, "A", 1, &ph->A, err) < 0 ||
-        (has_I = get_number(o, path, "I", 0, &ph->I, err)) < 0 ||
-        (has_r = get_number(o, path, "r", 0, &ph->r, err)) < 0 ||
-        get_number(o, path, "L", 1, &ph->L, err) < 0 || get_int(o, path, "N", &ph->N, err) < 0 ||
-        get_number(o, path, "mass", 1, &ph->mass, err) < 0 ||
-        get_number(o, path, "v0", 1, &ph->v0, err) < 0 ||
-        get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
-        get_number(o, path, "imperfection", 0, &ph->imperfection, err) < 0)
+    if (fd_check_keys(o, path, physical_keys, err) < 0 ||
+        fd_get_number(o, path, "E", 1, &ph->E, err) < 0 ||
+        fd_get_number(o, path, "rho", 1, &ph->rho, err) < 0 ||
+        fd_get_number(o, path, "A", 1, &ph->A, err) < 0 ||
+        (has_I = fd_get_number(o, path, "I", 0, &ph->I, err)) < 0 ||
+        (has_r = fd_get_number(o, path, "r", 0, &ph->r, err)) < 0 ||
+        fd_get_number(o, path, "L", 1, &ph->L, err) < 0 || fd_get_int(o, path, "N", &ph->N, err) < 0 ||
+        fd_get_number(o, path, "mass", 1, &ph->mass, err) < 0 ||
+        fd_get_number(o, path, "v0", 1, &ph->v0, err) < 0 ||
+        fd_get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
+        fd_get_number(o, path, "imperfection", 0, &ph->imperfection, err) < 0)
         return -1;
     if (has_I && has_r)
-        return bad(err, "invalid_value", "physical.I",
+        return fd_bad(err, "invalid_value", "physical.I",
                    "give exactly one of physical.I (m^4) and physical.r (m), not both");
     if (!has_I && !has_r)
-        return bad(err, "missing_field", "physical.I",
+        return fd_bad(err, "missing_field", "physical.I",
                    "one of physical.I (second moment of area, m^4) and physical.r "
                    "(radius of gyration, m) is required");
     return 0;
@@ -262,28 +92,28 @@ static int parse_damping(const cJSON *o, const ci_params *p, ci_options *opt, in
     static const char *const path = "options.damping";
     double zu = 0, zf = 0;
     int cu = 0, cf = 0, hu = 0, hf = 0;
-    if (check_keys(o, path, damping_keys, err) < 0 ||
-        (cu = get_number(o, path, "c_u", 0, &opt->c_u, err)) < 0 ||
-        (cf = get_number(o, path, "c_f", 0, &opt->c_f, err)) < 0 ||
-        (hu = get_number(o, path, "zeta_u", 0, &zu, err)) < 0 ||
-        (hf = get_number(o, path, "zeta_f", 0, &zf, err)) < 0)
+    if (fd_check_keys(o, path, damping_keys, err) < 0 ||
+        (cu = fd_get_number(o, path, "c_u", 0, &opt->c_u, err)) < 0 ||
+        (cf = fd_get_number(o, path, "c_f", 0, &opt->c_f, err)) < 0 ||
+        (hu = fd_get_number(o, path, "zeta_u", 0, &zu, err)) < 0 ||
+        (hf = fd_get_number(o, path, "zeta_f", 0, &zf, err)) < 0)
         return -1;
     if ((cu || cf) && (hu || hf))
-        return bad(err, "invalid_value", path,
+        return fd_bad(err, "invalid_value", path,
                    "give either coefficients (c_u, c_f) or ratios (zeta_u, zeta_f), not both");
     *ratios = hu || hf;
     if (!*ratios)
         return 0;
     if (!(zu >= 0))
-        return bad(err, "invalid_value", "options.damping.zeta_u", "zeta_u must be >= 0");
+        return fd_bad(err, "invalid_value", "options.damping.zeta_u", "zeta_u must be >= 0");
     if (!(zf >= 0))
-        return bad(err, "invalid_value", "options.damping.zeta_f", "zeta_f must be >= 0");
+        return fd_bad(err, "invalid_value", "options.damping.zeta_f", "zeta_f must be >= 0");
     opt->c_u = 2 * zu * p->v * sqrt(p->m);
     opt->c_f = zf * p->v;
     if (!isfinite(opt->c_u))
-        return bad(err, "invalid_value", "options.damping.zeta_u", "zeta_u is too large");
+        return fd_bad(err, "invalid_value", "options.damping.zeta_u", "zeta_u is too large");
     if (!isfinite(opt->c_f))
-        return bad(err, "invalid_value", "options.damping.zeta_f", "zeta_f is too large");
+        return fd_bad(err, "invalid_value", "options.damping.zeta_f", "zeta_f is too large");
     return 0;
 }
 
@@ -294,22 +124,22 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
     const cJSON *damping = NULL;
     int integrator = (int)opt->integrator, max_steps = 0;
     int has_max = 0, has_step = 0, has_damping = 0;
-    if (check_keys(o, path, options_keys, err) < 0 ||
-        get_int(o, path, "history", &opt->history, err) < 0 ||
-        get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator, err) <
+    if (fd_check_keys(o, path, options_keys, err) < 0 ||
+        fd_get_int(o, path, "history", &opt->history, err) < 0 ||
+        fd_get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator, err) <
             0 ||
-        (has_step = get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
-        get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
-        get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||
-        (has_max = get_int(o, path, "max_steps", &max_steps, err)) < 0 ||
-        get_bool(o, path, "allow_unstable", &opt->allow_unstable, err) < 0 ||
-        (has_damping = get_object(o, path, "damping", &damping, err)) < 0)
+        (has_step = fd_get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
+        fd_get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
+        fd_get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||
+        (has_max = fd_get_int(o, path, "max_steps", &max_steps, err)) < 0 ||
+        fd_get_bool(o, path, "allow_unstable", &opt->allow_unstable, err) < 0 ||
+        (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
     if (has_max)
         opt->max_steps = max_steps;
     if (has_step && !(opt->step > 0))
-        return bad(err, "invalid_value", "options.step",
+        return fd_bad(err, "invalid_value", "options.step",
                    "options.step must be > 0 (omit it for the automatic step)");
     if (has_damping && parse_damping(damping, p, opt, ratios, err) < 0)
         return -1;
@@ -337,20 +167,20 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
     ci_status st;
 
     if (!cJSON_IsObject(root))
-        return bad(err, "invalid_type", "body", "the request must be a JSON object, not %s",
-                   type_name(root));
-    if (check_keys(root, "", top_keys, err) < 0 ||
-        get_choice(root, "", "model", CI_MODEL_FE + 1, model_name, &model, err) < 0 ||
-        (has_params = get_object(root, "", "params", &params, err)) < 0 ||
-        (has_physical = get_object(root, "", "physical", &physical, err)) < 0 ||
-        get_object(root, "", "options", &options, err) < 0)
+        return fd_bad(err, "invalid_type", "body", "the request must be a JSON object, not %s",
+                   fd_type_name(root));
+    if (fd_check_keys(root, "", top_keys, err) < 0 ||
+        fd_get_choice(root, "", "model", CI_MODEL_FE + 1, model_name, &model, err) < 0 ||
+        (has_params = fd_get_object(root, "", "params", &params, err)) < 0 ||
+        (has_physical = fd_get_object(root, "", "physical", &physical, err)) < 0 ||
+        fd_get_object(root, "", "options", &options, err) < 0)
         return -1;
     req->model = (ci_model)model;
     if (has_params && has_physical)
-        return bad(err, "invalid_value", "params",
+        return fd_bad(err, "invalid_value", "params",
                    "give exactly one of params (nondimensional) and physical (SI), not both");
     if (!has_params && !has_physical)
-        return bad(err, "missing_field", "params",
+        return fd_bad(err, "missing_field", "params",
                    "one of params (nondimensional) and physical (SI) is required");
 
     memset(&cerr, 0, sizeof cerr);
@@ -397,11 +227,11 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
         return -1;
     }
     if (ju_check_syntax(json, len, &off, &why) != 0)
-        return bad(err, "bad_json", "body", "invalid JSON at byte %zu: %s", off, why);
+        return fd_bad(err, "bad_json", "body", "invalid JSON at byte %zu: %s", off, why);
     /* The text is known to be one value and whitespace: no NUL needed. */
     root = cJSON_ParseWithLengthOpts(json, len, &end, 0);
     if (!root)
-        return bad(err, "bad_json", "body", "invalid JSON at byte %zu",
+        return fd_bad(err, "bad_json", "body", "invalid JSON at byte %zu",
                    end ? (size_t)(end - json) : (size_t)0);
     memset(req, 0, sizeof *req);
     rc = parse_root(root, req, err);

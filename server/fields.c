@@ -1,0 +1,181 @@
+/*
+ * fields.c - reading the members of a request object strictly: known keys
+ * only, no repeats, the right JSON type, finite numbers, whole integers; each
+ * failure a 400 naming the field.  Shared by every request parser.
+ */
+#include "fields.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 4, 5)))
+#endif
+int fd_bad(hd_reply *err, const char *code, const char *field, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    hd_reply_error(err, 400, code, field, "%s", msg);
+    return -1;
+}
+
+/* out = path.key ("key" at the top level); a long key is cut at a UTF-8
+   character boundary and marked with "...". */
+void fd_join(char *out, const char *path, const char *key)
+{
+    size_t n = strlen(key);
+    const char *more = "";
+    if (n > KEY_SHOWN) {
+        n = KEY_SHOWN;
+        while (n > 0 && ((unsigned char)key[n] & 0xC0) == 0x80)
+            n--;
+        more = "...";
+    }
+    snprintf(out, FIELD_LEN, "%s%s%.*s%s", path, *path ? "." : "", (int)n, key, more);
+}
+
+const char *fd_type_name(const cJSON *v)
+{
+    if (cJSON_IsString(v))
+        return "a string";
+    if (cJSON_IsBool(v))
+        return "a boolean";
+    if (cJSON_IsNull(v))
+        return "null";
+    if (cJSON_IsArray(v))
+        return "an array";
+    if (cJSON_IsObject(v))
+        return "an object";
+    if (cJSON_IsNumber(v))
+        return "a number";
+    return "an invalid value";
+}
+
+/* Refuse keys of obj not in known, and repeated keys (cJSON keeps both). */
+int fd_check_keys(const cJSON *obj, const char *path, const char *const known[], hd_reply *err)
+{
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        const char *key = c->string ? c->string : "";
+        char field[FIELD_LEN];
+        size_t k;
+
+        fd_join(field, path, key);
+        for (k = 0; known[k] && strcmp(known[k], key) != 0; k++)
+            ;
+        if (!known[k]) {
+            char list[160] = "";
+            for (k = 0; known[k]; k++) {
+                strcat(list, k ? ", " : "");
+                strcat(list, known[k]);
+            }
+            return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s", field,
+                       *path ? path : "the request", list);
+        }
+        for (const cJSON *d = obj->child; d != c; d = d->next)
+            if (d->string && strcmp(d->string, key) == 0)
+                return fd_bad(err, "duplicate_field", field, "field \"%s\" is given twice", field);
+    }
+    return 0;
+}
+
+/* Member key of obj, checked to be an object when present.
+   Returns 1 present, 0 absent, -1 error. */
+int fd_get_object(const cJSON *obj, const char *path, const char *key, const cJSON **out,
+                      hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    char field[FIELD_LEN];
+    if (!v)
+        return 0;
+    fd_join(field, path, key);
+    if (!cJSON_IsObject(v))
+        return fd_bad(err, "invalid_type", field, "%s must be an object, not %s", field, fd_type_name(v));
+    *out = v;
+    return 1;
+}
+
+/* Member key of obj as a finite number (-0 read as 0).  required: absent is
+   an error.  Returns 1 present, 0 absent, -1 error. */
+int fd_get_number(const cJSON *obj, const char *path, const char *key, int required,
+                      double *out, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    char field[FIELD_LEN];
+    fd_join(field, path, key);
+    if (!v) {
+        if (required)
+            return fd_bad(err, "missing_field", field, "%s is required", field);
+        return 0;
+    }
+    if (!cJSON_IsNumber(v))
+        return fd_bad(err, "invalid_type", field, "%s must be a number, not %s", field, fd_type_name(v));
+    if (!isfinite(v->valuedouble))
+        return fd_bad(err, "invalid_value", field,
+                   "%s must be a finite number (this one overflows a double)", field);
+    *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
+    return 1;
+}
+
+/* Member key as an integer that fits an int (6, 6.0 and 6e0 are all 6). */
+int fd_get_int(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
+{
+    double x = 0;
+    char field[FIELD_LEN];
+    int rc = fd_get_number(obj, path, key, 0, &x, err);
+    if (rc <= 0)
+        return rc;
+    fd_join(field, path, key);
+    if (x != floor(x))
+        return fd_bad(err, "invalid_value", field, "%s must be an integer", field);
+    if (x < INT_MIN || x > INT_MAX)
+        return fd_bad(err, "invalid_value", field, "%s is out of range for an integer", field);
+    *out = (int)x;
+    return 1;
+}
+
+int fd_get_bool(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    char field[FIELD_LEN];
+    if (!v)
+        return 0;
+    fd_join(field, path, key);
+    if (!cJSON_IsBool(v))
+        return fd_bad(err, "invalid_type", field, "%s must be true or false, not %s", field,
+                   fd_type_name(v));
+    *out = cJSON_IsTrue(v);
+    return 1;
+}
+
+/* Member key as one of the names name(0..count-1) (the core's wire names). */
+int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count,
+                      const char *(*name)(int), int *out, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    char field[FIELD_LEN], list[128] = "";
+    if (!v)
+        return 0;
+    fd_join(field, path, key);
+    for (int i = 0; i < count; i++) {
+        strcat(list, i ? "\", \"" : "\"");
+        strcat(list, name(i));
+    }
+    strcat(list, "\"");
+    if (!cJSON_IsString(v))
+        return fd_bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
+                   list, fd_type_name(v));
+    for (int i = 0; i < count; i++) {
+        if (strcmp(v->valuestring, name(i)) == 0) {
+            *out = i;
+            return 1;
+        }
+    }
+    return fd_bad(err, "invalid_value", field, "%s must be one of %s", field, list);
+}
+
