@@ -211,11 +211,53 @@ paths:
           $ref: '#/components/responses/NotYet'
   /v1/sweep:
     post:
-      summary: C_R and peak-load sweeps -- not available yet
+      summary: C_R and primary peak load along m or v (the paper's Figs. 8, 9, 12, 14)
       operationId: sweep
+      description: |
+        Every point is a first-order (or linear, or auto) solve stopped at the
+        C_R moment (options.cr_only): C_R, region and the primary peak load
+        (largest compression before the C_R moment, what the paper's Fig. 14
+        plots) are those of the full solve; the linear prediction beside it.
+        A point the model cannot answer carries an `error` and the sweep goes
+        on.  The command line: `colimpact sweep [FILE|-]`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/SweepRequest'
+            examples:
+              fig8:
+                summary: C_R against m at v = 1 (api/examples/sweep_m.json)
+                value: {"vary": "m", "values": {"from": 1, "to": 30, "points": 12, "log": true},
+                        "fixed": {"v": 1, "e": 0.01, "alpha": 0}, "model": "first_order"}
       responses:
-        '404':
-          $ref: '#/components/responses/NotYet'
+        '200':
+          description: One point per value, in order.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SweepResponse'
+        '400':
+          description: Malformed or invalid request (field named; `values[i]` for a bad value).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          description: Body larger than 1 MiB.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          description: Too many computations in flight (`Retry-After`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
   /v1/classify:
     get:
       summary: Region of a point from the cached boundaries -- not available yet
@@ -241,6 +283,77 @@ components:
           schema:
             $ref: '#/components/schemas/Error'
   schemas:
+    SweepRequest:
+      type: object
+      required: [vary, values, fixed]
+      additionalProperties: false
+      properties:
+        vary: {type: string, enum: [m, v]}
+        values:
+          description: The values of the varied parameter (1 to 10000), or a range.
+          oneOf:
+            - type: array
+              minItems: 1
+              maxItems: 10000
+              items: {type: number}
+            - type: object
+              required: [from, to, points]
+              additionalProperties: false
+              properties:
+                from: {type: number}
+                to: {type: number}
+                points: {type: integer, minimum: 2, maximum: 10000}
+                log: {type: boolean, default: true, description: "log spacing (from, to > 0)"}
+        fixed:
+          description: The other parameters (as `params` of a solve; the varied one may be omitted).
+          type: object
+          additionalProperties: false
+          properties:
+            m: {type: number}
+            v: {type: number}
+            e: {type: number}
+            alpha: {type: number}
+            N: {type: integer}
+            eps_E: {type: number}
+        model: {type: string, enum: [auto, linear, first_order], default: auto}
+        options:
+          $ref: '#/components/schemas/Options'
+    SweepResponse:
+      type: object
+      required: [vary, model, fixed, points, cost, cached, versions]
+      additionalProperties: false
+      properties:
+        vary: {type: string, enum: [m, v]}
+        model: {type: string}
+        fixed: {type: object}
+        points:
+          type: array
+          items:
+            type: object
+            required: [m, v]
+            additionalProperties: false
+            properties:
+              m: {type: number}
+              v: {type: number}
+              cr: {type: number}
+              cr_raw: {type: number}
+              region: {type: string, enum: [linear, transition, collapse]}
+              peak_load: {type: number, description: "primary peak compression, units of P_E"}
+              linear_peak_load: {type: number}
+              error:
+                type: object
+                properties:
+                  code: {type: string}
+                  message: {type: string}
+        cost:
+          type: object
+          properties:
+            solves: {type: integer}
+            steps: {type: integer}
+            threads: {type: integer}
+            compute_ms: {type: number}
+        cached: {type: boolean}
+        versions: {type: object}
     SolveRequest:
       type: object
       additionalProperties: false

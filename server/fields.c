@@ -74,8 +74,8 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
                 strcat(list, k ? ", " : "");
                 strcat(list, known[k]);
             }
-            return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s", field,
-                       *path ? path : "the request", list);
+            return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s",
+                          field, *path ? path : "the request", list);
         }
         for (const cJSON *d = obj->child; d != c; d = d->next)
             if (d->string && strcmp(d->string, key) == 0)
@@ -87,7 +87,7 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
 /* Member key of obj, checked to be an object when present.
    Returns 1 present, 0 absent, -1 error. */
 int fd_get_object(const cJSON *obj, const char *path, const char *key, const cJSON **out,
-                      hd_reply *err)
+                  hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN];
@@ -95,15 +95,16 @@ int fd_get_object(const cJSON *obj, const char *path, const char *key, const cJS
         return 0;
     fd_join(field, path, key);
     if (!cJSON_IsObject(v))
-        return fd_bad(err, "invalid_type", field, "%s must be an object, not %s", field, fd_type_name(v));
+        return fd_bad(err, "invalid_type", field, "%s must be an object, not %s", field,
+                      fd_type_name(v));
     *out = v;
     return 1;
 }
 
 /* Member key of obj as a finite number (-0 read as 0).  required: absent is
    an error.  Returns 1 present, 0 absent, -1 error. */
-int fd_get_number(const cJSON *obj, const char *path, const char *key, int required,
-                      double *out, hd_reply *err)
+int fd_get_number(const cJSON *obj, const char *path, const char *key, int required, double *out,
+                  hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN];
@@ -114,10 +115,11 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
         return 0;
     }
     if (!cJSON_IsNumber(v))
-        return fd_bad(err, "invalid_type", field, "%s must be a number, not %s", field, fd_type_name(v));
+        return fd_bad(err, "invalid_type", field, "%s must be a number, not %s", field,
+                      fd_type_name(v));
     if (!isfinite(v->valuedouble))
         return fd_bad(err, "invalid_value", field,
-                   "%s must be a finite number (this one overflows a double)", field);
+                      "%s must be a finite number (this one overflows a double)", field);
     *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
     return 1;
 }
@@ -148,14 +150,14 @@ int fd_get_bool(const cJSON *obj, const char *path, const char *key, int *out, h
     fd_join(field, path, key);
     if (!cJSON_IsBool(v))
         return fd_bad(err, "invalid_type", field, "%s must be true or false, not %s", field,
-                   fd_type_name(v));
+                      fd_type_name(v));
     *out = cJSON_IsTrue(v);
     return 1;
 }
 
 /* Member key as one of the names name(0..count-1) (the core's wire names). */
 int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count,
-                      const char *(*name)(int), int *out, hd_reply *err)
+                  const char *(*name)(int), int *out, hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN], list[128] = "";
@@ -169,7 +171,7 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
     strcat(list, "\"");
     if (!cJSON_IsString(v))
         return fd_bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
-                   list, fd_type_name(v));
+                      list, fd_type_name(v));
     for (int i = 0; i < count; i++) {
         if (strcmp(v->valuestring, name(i)) == 0) {
             *out = i;
@@ -178,4 +180,3 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
     }
     return fd_bad(err, "invalid_value", field, "%s must be one of %s", field, list);
 }
-

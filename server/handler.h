@@ -110,4 +110,16 @@ void hd_reply_error(hd_reply *out, int http_status, const char *code,
    are the core's. */
 void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err);
 
+/* The pieces of request parsing that the sweep and regions parsers share. */
+struct cJSON;
+/* Strict syntax (413 above HD_MAX_BODY, 400 bad_json) then cJSON; *root
+   to be freed with cJSON_Delete.  0 or -1 with err set. */
+int hd_parse_json(const char *json, size_t len, struct cJSON **root, hd_reply *err);
+/* A params object at path (keys m, v, e, alpha, N, eps_E; m and v required
+   except the one named optional, may be NULL).  No range checks. */
+int hd_parse_params(const struct cJSON *o, const char *path, const char *optional, ci_params *p,
+                    hd_reply *err);
+/* The solve options object (o may be NULL: defaults), checked by the core. */
+int hd_parse_options(const struct cJSON *o, const ci_params *p, ci_options *opt, hd_reply *err);
+
 #endif

@@ -5,6 +5,7 @@
  */
 #include "http.h"
 
+#include "analysis.h"
 #include "cache.h"
 #include "handler.h"
 
@@ -24,7 +25,7 @@
 
 #define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
 
-enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_LATER };
+enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_LATER };
 
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
@@ -73,7 +74,7 @@ static enum route route_of(const char *url, const char **allow)
     } table[] = {
         {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
         {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_LATER},
-        {"/v1/sweep", "POST", R_LATER}, {"/v1/classify", "GET", R_LATER},
+        {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_LATER},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (strcmp(url, table[i].path) == 0) {
@@ -189,7 +190,10 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             v1 = retry;
         } else {
             hd_reply rep;
-            hd_solve_cached(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, &cs);
+            if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
+                hd_sweep(rq->body ? rq->body : "", rq->len, 1, &rep);
+            else
+                hd_solve_cached(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, &cs);
             atomic_fetch_sub(&sv->inflight, 1);
             status = rep.http_status;
             body = rep.body;
@@ -241,7 +245,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         return MHD_YES;
     }
     if (*upload_size > 0) {
-        if (!rq->too_large && rq->route == R_SOLVE && rq->method_ok) {
+        if (!rq->too_large && (rq->route == R_SOLVE || rq->route == R_SWEEP) && rq->method_ok) {
             if (rq->len + *upload_size > HD_MAX_BODY) {
                 rq->too_large = 1;
                 free(rq->body);

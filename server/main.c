@@ -9,6 +9,7 @@
  * computation failed.  serve runs the HTTP server (http.h); regions and sweep
  * come in a later issue.
  */
+#include "analysis.h"
 #include "handler.h"
 #include "http.h"
 
@@ -22,7 +23,7 @@
 static const char usage_text[] =
     "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
     "       colimpact regions [FILE|-]   (not implemented yet)\n"
-    "       colimpact sweep   [FILE|-]   (not implemented yet)\n"
+    "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
     "       colimpact --version\n"
@@ -84,7 +85,8 @@ static int read_request(const char *path, char **buf, size_t *len, hd_reply *err
     return 0;
 }
 
-static int cmd_solve(int argc, char **argv)
+/* solve or sweep: read the request (file or stdin), run the handler, print. */
+static int cmd_request(int argc, char **argv, int sweep)
 {
     hd_reply reply = {0, NULL};
     char *buf = NULL;
@@ -96,7 +98,10 @@ static int cmd_solve(int argc, char **argv)
         return 2;
     }
     if (read_request(argc == 3 ? argv[2] : "-", &buf, &len, &reply) == 0) {
-        hd_solve(buf, len, &reply);
+        if (sweep)
+            hd_sweep(buf, len, hd_threads(), &reply);
+        else
+            hd_solve(buf, len, &reply);
         free(buf);
     }
     rc = emit(&reply);
@@ -180,10 +185,12 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "solve") == 0)
-        return cmd_solve(argc, argv);
+        return cmd_request(argc, argv, 0);
+    if (strcmp(argv[1], "sweep") == 0)
+        return cmd_request(argc, argv, 1);
     if (strcmp(argv[1], "serve") == 0)
         return cmd_serve(argc, argv);
-    if (strcmp(argv[1], "regions") == 0 || strcmp(argv[1], "sweep") == 0)
+    if (strcmp(argv[1], "regions") == 0)
         return cmd_later(argv[1]);
     fprintf(stderr, "colimpact: unknown command '%s'\n", argv[1]);
     fputs(usage_text, stderr);

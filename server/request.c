@@ -19,7 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 static const char *const top_keys[] = {"model", "params", "physical", "options", NULL};
 static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", NULL};
 static const char *const physical_keys[] = {
@@ -38,15 +37,18 @@ static const char *integrator_name(int i)
     return ci_integrator_name((ci_integrator)i);
 }
 
-static int parse_params(const cJSON *o, ci_params *p, hd_reply *err)
+int hd_parse_params(const cJSON *o, const char *path, const char *optional, ci_params *p,
+                    hd_reply *err)
 {
-    static const char *const path = "params";
+    int need_m = !optional || strcmp(optional, "m") != 0;
+    int need_v = !optional || strcmp(optional, "v") != 0;
     p->e = 0;
     p->alpha = 0;
     p->N = 1;
     p->eps_E = 0;
-    if (fd_check_keys(o, path, params_keys, err) < 0 || fd_get_number(o, path, "m", 1, &p->m, err) < 0 ||
-        fd_get_number(o, path, "v", 1, &p->v, err) < 0 ||
+    if (fd_check_keys(o, path, params_keys, err) < 0 ||
+        fd_get_number(o, path, "m", need_m, &p->m, err) < 0 ||
+        fd_get_number(o, path, "v", need_v, &p->v, err) < 0 ||
         fd_get_number(o, path, "e", 0, &p->e, err) < 0 ||
         fd_get_number(o, path, "alpha", 0, &p->alpha, err) < 0 ||
         fd_get_int(o, path, "N", &p->N, err) < 0 ||
@@ -67,7 +69,8 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
         fd_get_number(o, path, "A", 1, &ph->A, err) < 0 ||
         (has_I = fd_get_number(o, path, "I", 0, &ph->I, err)) < 0 ||
         (has_r = fd_get_number(o, path, "r", 0, &ph->r, err)) < 0 ||
-        fd_get_number(o, path, "L", 1, &ph->L, err) < 0 || fd_get_int(o, path, "N", &ph->N, err) < 0 ||
+        fd_get_number(o, path, "L", 1, &ph->L, err) < 0 ||
+        fd_get_int(o, path, "N", &ph->N, err) < 0 ||
         fd_get_number(o, path, "mass", 1, &ph->mass, err) < 0 ||
         fd_get_number(o, path, "v0", 1, &ph->v0, err) < 0 ||
         fd_get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
@@ -75,11 +78,11 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
         return -1;
     if (has_I && has_r)
         return fd_bad(err, "invalid_value", "physical.I",
-                   "give exactly one of physical.I (m^4) and physical.r (m), not both");
+                      "give exactly one of physical.I (m^4) and physical.r (m), not both");
     if (!has_I && !has_r)
         return fd_bad(err, "missing_field", "physical.I",
-                   "one of physical.I (second moment of area, m^4) and physical.r "
-                   "(radius of gyration, m) is required");
+                      "one of physical.I (second moment of area, m^4) and physical.r "
+                      "(radius of gyration, m) is required");
     return 0;
 }
 
@@ -100,7 +103,7 @@ static int parse_damping(const cJSON *o, const ci_params *p, ci_options *opt, in
         return -1;
     if ((cu || cf) && (hu || hf))
         return fd_bad(err, "invalid_value", path,
-                   "give either coefficients (c_u, c_f) or ratios (zeta_u, zeta_f), not both");
+                      "give either coefficients (c_u, c_f) or ratios (zeta_u, zeta_f), not both");
     *ratios = hu || hf;
     if (!*ratios)
         return 0;
@@ -126,8 +129,8 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
     int has_max = 0, has_step = 0, has_damping = 0;
     if (fd_check_keys(o, path, options_keys, err) < 0 ||
         fd_get_int(o, path, "history", &opt->history, err) < 0 ||
-        fd_get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator, err) <
-            0 ||
+        fd_get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator,
+                      err) < 0 ||
         (has_step = fd_get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
         fd_get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
         fd_get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||
@@ -140,7 +143,7 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
         opt->max_steps = max_steps;
     if (has_step && !(opt->step > 0))
         return fd_bad(err, "invalid_value", "options.step",
-                   "options.step must be > 0 (omit it for the automatic step)");
+                      "options.step must be > 0 (omit it for the automatic step)");
     if (has_damping && parse_damping(damping, p, opt, ratios, err) < 0)
         return -1;
     return 0;
@@ -159,16 +162,32 @@ static void options_error(hd_reply *err, ci_status st, const ci_error *cerr, int
     hd_reply_core_error(err, st, &e);
 }
 
+int hd_parse_options(const cJSON *o, const ci_params *p, ci_options *opt, hd_reply *err)
+{
+    int ratios = 0;
+    ci_error cerr;
+    ci_status st;
+    memset(&cerr, 0, sizeof cerr);
+    ci_options_default(opt);
+    if (o && parse_options(o, p, opt, &ratios, err) < 0)
+        return -1;
+    if ((st = ci_options_check(opt, &cerr)) != CI_OK) {
+        options_error(err, st, &cerr, ratios);
+        return -1;
+    }
+    return 0;
+}
+
 static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
 {
     const cJSON *params = NULL, *physical = NULL, *options = NULL;
-    int model = CI_MODEL_AUTO, has_params = 0, has_physical = 0, ratios = 0;
+    int model = CI_MODEL_AUTO, has_params = 0, has_physical = 0;
     ci_error cerr;
     ci_status st;
 
     if (!cJSON_IsObject(root))
         return fd_bad(err, "invalid_type", "body", "the request must be a JSON object, not %s",
-                   fd_type_name(root));
+                      fd_type_name(root));
     if (fd_check_keys(root, "", top_keys, err) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FE + 1, model_name, &model, err) < 0 ||
         (has_params = fd_get_object(root, "", "params", &params, err)) < 0 ||
@@ -178,14 +197,14 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
     req->model = (ci_model)model;
     if (has_params && has_physical)
         return fd_bad(err, "invalid_value", "params",
-                   "give exactly one of params (nondimensional) and physical (SI), not both");
+                      "give exactly one of params (nondimensional) and physical (SI), not both");
     if (!has_params && !has_physical)
         return fd_bad(err, "missing_field", "params",
-                   "one of params (nondimensional) and physical (SI) is required");
+                      "one of params (nondimensional) and physical (SI) is required");
 
     memset(&cerr, 0, sizeof cerr);
     if (has_params) {
-        if (parse_params(params, &req->params, err) < 0)
+        if (hd_parse_params(params, "params", NULL, &req->params, err) < 0)
             return -1;
         if ((st = ci_params_check(&req->params, &cerr)) != CI_OK) {
             hd_reply_core_error(err, st, &cerr);
@@ -203,23 +222,15 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
         }
     }
 
-    ci_options_default(&req->options);
-    if (options && parse_options(options, &req->params, &req->options, &ratios, err) < 0)
-        return -1;
-    if ((st = ci_options_check(&req->options, &cerr)) != CI_OK) {
-        options_error(err, st, &cerr, ratios);
-        return -1;
-    }
-    return 0;
+    return hd_parse_options(options, &req->params, &req->options, err);
 }
 
-int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *err)
+int hd_parse_json(const char *json, size_t len, cJSON **root, hd_reply *err)
 {
     const char *why = NULL, *end = NULL;
     size_t off = 0;
-    cJSON *root;
-    int rc;
 
+    *root = NULL;
     if (len > HD_MAX_BODY) {
         hd_reply_error(err, 413, "too_large", "body",
                        "the request body is larger than the limit of %u bytes (1 MiB)",
@@ -229,12 +240,20 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
     if (ju_check_syntax(json, len, &off, &why) != 0)
         return fd_bad(err, "bad_json", "body", "invalid JSON at byte %zu: %s", off, why);
     /* The text is known to be one value and whitespace: no NUL needed. */
-    root = cJSON_ParseWithLengthOpts(json, len, &end, 0);
-    if (!root)
+    *root = cJSON_ParseWithLengthOpts(json, len, &end, 0);
+    if (!*root)
         return fd_bad(err, "bad_json", "body", "invalid JSON at byte %zu",
-                   end ? (size_t)(end - json) : (size_t)0);
+                      end ? (size_t)(end - json) : (size_t)0);
+    return 0;
+}
+
+int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *err)
+{
+    cJSON *root;
+    if (hd_parse_json(json, len, &root, err) < 0)
+        return -1;
     memset(req, 0, sizeof *req);
-    rc = parse_root(root, req, err);
+    int rc = parse_root(root, req, err);
     cJSON_Delete(root);
     return rc;
 }

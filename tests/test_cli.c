@@ -170,7 +170,7 @@ Test(cli, examples_solve)
     cr_assert_not_null(d, "cannot open %s", dir);
     while ((de = readdir(d)) != NULL) {
         size_t n = strlen(de->d_name);
-        /* Solve requests are solve_*.json (regions_, sweep_ come later). */
+        /* Solve requests are solve_*.json (sweep_*.json: test_sweep_cli). */
         if (strncmp(de->d_name, "solve_", 6) != 0 || n < 11 ||
             strcmp(de->d_name + n - 5, ".json") != 0)
             continue;
@@ -274,7 +274,8 @@ static void expect_error(const char *what, const tp_run_result *r, int status, c
     cJSON *o = parse_output(what, r);
     const cJSON *err = tp_get(o, "error");
     cr_expect(cJSON_IsObject(err), "%s: no error object", what);
-    cr_expect_str_eq(str(err, "code"), code, "%s: code %s", what, str(err, "code"));
+    if (code)
+        cr_expect_str_eq(str(err, "code"), code, "%s: code %s", what, str(err, "code"));
     if (field)
         cr_expect_str_eq(str(err, "field"), field, "%s: field %s", what, str(err, "field"));
     cJSON_Delete(o);
@@ -338,8 +339,8 @@ Test(cli, serve_bad_options)
 
 Test(cli, later_subcommands)
 {
-    const char *names[] = {"regions", "sweep"};
-    for (int i = 0; i < 2; i++) {
+    const char *names[] = {"regions"};
+    for (int i = 0; i < 1; i++) {
         const char *args[] = {names[i], NULL};
         tp_run_result r;
         tp_run(args, "{}", 2, &r);
@@ -431,4 +432,81 @@ Test(cli, worked_example_matches_reference)
         tp_run_free(&r);
     }
     cr_assert(fabs(cr[0] - cr[1]) < 1e-4, "default %.8f vs adaptive %.8f", cr[0], cr[1]);
+}
+
+/* Sweep examples: exit 0, one point per value, in order, each with C_R and
+ * its region or an error; a sweep equals the single solves of its points. */
+Test(cli, sweep_examples_and_equivalence)
+{
+    char path[2 * PATH_LEN];
+    tp_path(path, sizeof path, "api/examples/sweep_m.json");
+    const char *args[] = {"sweep", path, NULL};
+    tp_run_result r;
+    tp_run(args, NULL, 0, &r);
+    cr_assert_eq(r.status, 0, "exit %d: %.300s", r.status, r.out);
+    cJSON *o = cJSON_Parse(r.out);
+    cr_assert_not_null(o);
+    const cJSON *pts = tp_get(o, "points");
+    cr_assert(cJSON_IsArray(pts) && cJSON_GetArraySize(pts) >= 10);
+    double prev_m = 0;
+    int regions_seen[3] = {0, 0, 0};
+    for (const cJSON *p = pts->child; p; p = p->next) {
+        double m = tp_get(p, "m")->valuedouble;
+        cr_assert(m > prev_m, "points out of order");
+        prev_m = m;
+        const cJSON *reg = tp_get(p, "region");
+        cr_assert(cJSON_IsString(reg), "point m=%g has no region", m);
+        for (int k = 0; k < 3; k++)
+            regions_seen[k] += strcmp(reg->valuestring, ci_region_name((ci_region)k)) == 0;
+    }
+    cr_assert(regions_seen[0] && regions_seen[1] && regions_seen[2],
+              "the example should cross all three regions");
+    /* the 5th point solved alone (cr_only does not change C_R) */
+    const cJSON *p5 = cJSON_GetArrayItem(pts, 4);
+    char req[256];
+    snprintf(req, sizeof req,
+             "{\"params\":{\"m\":%.17g,\"v\":1,\"e\":0.01},\"options\":{\"history\":0}}",
+             tp_get(p5, "m")->valuedouble);
+    const char *sargs[] = {"solve", NULL};
+    tp_run_result s1;
+    tp_run(sargs, req, strlen(req), &s1);
+    cr_assert_eq(s1.status, 0);
+    cJSON *so = cJSON_Parse(s1.out);
+    cr_assert_eq(tp_get(so, "cr_raw")->valuedouble, tp_get(p5, "cr_raw")->valuedouble);
+    cr_assert_eq(tp_get(so, "peak_load_primary")->valuedouble,
+                 tp_get(p5, "peak_load")->valuedouble);
+    cJSON_Delete(so);
+    tp_run_free(&s1);
+    cJSON_Delete(o);
+    tp_run_free(&r);
+}
+
+Test(cli, sweep_bad_requests)
+{
+    static const struct {
+        const char *req, *field;
+    } bad[] = {
+        {"{\"values\":[1,2],\"fixed\":{\"v\":1}}", "vary"},
+        {"{\"vary\":\"x\",\"values\":[1,2],\"fixed\":{\"v\":1}}", "vary"},
+        {"{\"vary\":\"m\",\"fixed\":{\"v\":1}}", "values"},
+        {"{\"vary\":\"m\",\"values\":[],\"fixed\":{\"v\":1}}", "values"},
+        {"{\"vary\":\"m\",\"values\":[1,\"a\"],\"fixed\":{\"v\":1}}", "values[1]"},
+        {"{\"vary\":\"m\",\"values\":[1,-2],\"fixed\":{\"v\":1}}", "values[1]"},
+        {"{\"vary\":\"m\",\"values\":[1,2]}", "fixed"},
+        {"{\"vary\":\"m\",\"values\":[1,2],\"fixed\":{}}", "fixed.v"},
+        {"{\"vary\":\"m\",\"values\":[1,2],\"fixed\":{\"v\":-1}}", "fixed.v"},
+        {"{\"vary\":\"m\",\"values\":{\"from\":0,\"to\":1,\"points\":5},\"fixed\":{\"v\":1}}",
+         "values.from"},
+        {"{\"vary\":\"m\",\"values\":{\"from\":1,\"to\":9,\"points\":1},\"fixed\":{\"v\":1}}",
+         "values.points"},
+        {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"extra\":1}", "extra"},
+        {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"model\":\"fe\"}", "model"},
+    };
+    const char *args[] = {"sweep", NULL};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        tp_run_result r;
+        tp_run(args, bad[i].req, strlen(bad[i].req), &r);
+        expect_error(bad[i].req, &r, 2, NULL, bad[i].field);
+        tp_run_free(&r);
+    }
 }

@@ -24,7 +24,7 @@ import time
 
 import pytest
 
-from conftest import BIN, check_json, cli_solve, send, top_path
+from conftest import BIN, TOP, check_json, cli_solve, send, top_path
 
 SOLVE = "/v1/solve"
 JSON_HEADERS = {"Content-Type": "application/json"}
@@ -223,10 +223,10 @@ def test_unknown_path_404(server, contract, method, path):
 
 @pytest.mark.parametrize(
     "method,path",
-    [("POST", "/v1/regions"), ("POST", "/v1/sweep"), ("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
+    [("POST", "/v1/regions"), ("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
 )
 def test_later_endpoints_not_implemented(server, contract, method, path):
-    """Until regions, sweep and classify land: 404 not_implemented."""
+    """Until regions and classify land: 404 not_implemented."""
     body = b'{"e":0.01}' if method == "POST" else None
     r = server.request(method, path, body, JSON_HEADERS if body else None)
     expect_error(contract, r, 404, "not_implemented", path=path.split("?")[0], method=method)
@@ -845,3 +845,33 @@ def test_failed_cache_write_still_answers(make_server, tmp_path):
     lines = s.wait_lines(lambda l: "/v1/solve 200" in l, 2, since=mark)
     assert len(lines) == 2
     assert any("write-failed" in l for l in lines), lines
+
+
+SWEEP = "/v1/sweep"
+SWEEP_EXAMPLES = sorted(glob.glob(top_path("api", "examples", "sweep_*.json")))
+
+
+@pytest.mark.parametrize("path", SWEEP_EXAMPLES, ids=[os.path.basename(p) for p in SWEEP_EXAMPLES])
+def test_sweep_examples(server, contract, path):
+    """Sweep examples answer 200 with the contract's shape and the command
+    line's numbers."""
+    with open(path, "rb") as f:
+        body = f.read()
+    r = server.request("POST", SWEEP, body, JSON_HEADERS)
+    assert r.status == 200, r.body[:300]
+    doc = check_json(r)
+    errs = contract.errors(documented(contract, SWEEP, "post", 200), doc)
+    assert not errs, errs[:10]
+    ref = subprocess.run([BIN, "sweep"], input=body, capture_output=True, cwd=TOP, timeout=120)
+    assert ref.returncode == 0
+    a, b = strip_volatile(doc), strip_volatile(json.loads(ref.stdout))
+    a["cost"].pop("threads"), b["cost"].pop("threads")  # the CLI uses every core
+    assert a == b
+    assert len(doc["points"]) == json.loads(body)["values"]["points"]
+
+
+def test_sweep_bad_request(server, contract):
+    r = server.request("POST", SWEEP, b'{"vary":"m","values":[1,-1],"fixed":{"v":1}}', JSON_HEADERS)
+    expect_error(contract, r, 400, field="values[1]", path=SWEEP)
+    r = server.request("GET", SWEEP)
+    expect_error(contract, r, 405, code="method_not_allowed", path=SWEEP, method="get")

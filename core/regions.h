@@ -1,0 +1,134 @@
+/*
+ * regions.h - the region boundaries (the paper's interaction curves, its
+ * Figs. 10-11) in the (m, v) plane, for given e, alpha, N, over a box
+ * [m_lo, m_hi] x [v_lo, v_hi] in log-log coordinates.  Units as in
+ * colimpact.h: everything nondimensional (model spec Section 2).
+ *
+ * Curves:
+ *   lt     C_R = CI_CR_LINEAR (0.98): linear / transition
+ *   tc     C_R = 0: transition / collapse
+ *   euler  linear peak load = P_E (v sqrt(m) = 1 for alpha = 0)
+ * C_R is the raw primary C_R of the first-order model.  It is not assumed
+ * monotonic in m or v: a curve may have several branches, closed loops,
+ * and where C_R jumps across a level (the end just grazing the wall) the
+ * jump is reported as a ci_jump, not as a boundary point.
+ *
+ * Method.  Raw C_R on a log-spaced grid of nodes (ci_sweep, cr_only solves),
+ * marching squares on the cells (saddle cells resolved by the mean of the
+ * four corners), every crossing refined on its cell edge by bracketed root
+ * finding (Illinois, bisection-guarded) of C_R - level: in ln m on edges at
+ * fixed v, to a bracket of tol_m (relative m); in ln v on edges at fixed m,
+ * to 1e-4 tol_m (relative v), so that the m error stays far below tol_m
+ * wherever the curve is not flatter than 1e-4 in log-log.  A bracket that
+ * has shrunk to tol_m (relative) while C_R on its two sides still differs
+ * by more than CI_REGIONS_JUMP, and still does after six more bisections,
+ * is a jump.  Segments are chained into polylines through shared edges.
+ *
+ * Ownership.  The caller owns the request.  ci_regions_compute() allocates
+ * every array in the result (all bounded by the grid, at most
+ * CI_REGIONS_GRID_MAX^2 nodes); release them with ci_regions_free().  No
+ * global state, no I/O; thread-safe (it starts and joins its own threads).
+ */
+#ifndef CI_REGIONS_H
+#define CI_REGIONS_H
+
+#include "colimpact.h"
+
+#define CI_REGIONS_GRID_MIN          4    /* nodes per axis, at least */
+#define CI_REGIONS_GRID_MAX          400  /* nodes per axis, at most */
+#define CI_REGIONS_TOL_M_DEFAULT     1e-3 /* relative accuracy in m of a boundary point */
+#define CI_REGIONS_TOL_M_MIN         1e-6
+#define CI_REGIONS_TOL_M_MAX         0.05
+#define CI_REGIONS_TOLERANCE_DEFAULT 1e-6 /* solve tolerance (explicit: C_R error ~1e-6) */
+#define CI_REGIONS_JUMP              0.02 /* C_R step across a tiny bracket that is a jump */
+/* Default grid: nodes per decade of m and of v (then clamped to
+   [CI_REGIONS_GRID_DEFAULT_MIN, CI_REGIONS_GRID_MAX]): 41 x 19 nodes for
+   m in [0.01, 1000], v in [0.03, 30]. */
+#define CI_REGIONS_NODES_PER_DECADE_M 8.0
+#define CI_REGIONS_NODES_PER_DECADE_V 6.0
+#define CI_REGIONS_GRID_DEFAULT_MIN   9
+
+/* A point of the (m, v) plane. */
+typedef struct {
+    double m, v;
+} ci_mv;
+
+/* One branch of a curve: n points ordered along it.  For lt and tc,
+   walking along the branch in log m (right), log v (up) coordinates, the
+   side where C_R is above the level lies to the left.  A closed loop
+   repeats its first point at the end.  pts owned by the ci_regions. */
+typedef struct {
+    int n;
+    ci_mv *pts;
+} ci_curve;
+
+/* C_R jumps across level between two points closer than the tolerance
+   (on a grid edge at fixed v, or at fixed m).  (m, v) is the middle of the
+   final bracket; cr_a is the raw C_R at its lower end (smaller m, or
+   smaller v), cr_b at its upper end. */
+typedef struct {
+    double m, v, level, cr_a, cr_b;
+} ci_jump;
+
+/* The request.  Zero means "default" for grid_m, grid_v, tol_m, threads,
+   solve.tolerance (then CI_REGIONS_TOLERANCE_DEFAULT) and solve.max_steps
+   (then CI_STEPS_DEFAULT_MAX), so a zeroed struct plus e, alpha, N and the
+   box is a complete request; ci_regions_req_default() fills the same. */
+typedef struct {
+    double e;               /* imperfection e_bar, |e| <= CI_E_MAX */
+    double alpha;           /* impact-angle parameter alpha_bar, [0, CI_ALPHA_MAX], 2 alpha^2 < m_lo */
+    int N;                  /* bays, [1, CI_N_MAX] */
+    double m_lo, m_hi;      /* mass parameter range, CI_M_MIN <= m_lo < m_hi <= CI_M_MAX */
+    double v_lo, v_hi;      /* velocity parameter range, CI_V_MIN <= v_lo < v_hi <= CI_V_MAX */
+    int grid_m, grid_v;     /* nodes per axis, log-spaced, 0 = default, else in [4, 400] */
+    double tol_m;           /* relative accuracy in m, 0 = 1e-3, else in [1e-6, 0.05] */
+    int threads;            /* worker threads, 0 = 1, at most CI_THREADS_MAX (sweep.h) */
+    ci_options solve;       /* options of every solve (history and cr_only are overridden) */
+} ci_regions_req;
+
+/* The answer.  Every pointer is owned by the struct (NULL when its count
+   is 0); free with ci_regions_free(). */
+typedef struct {
+    ci_curve *lt;    /* C_R = 0.98 branches */
+    int n_lt;
+    ci_curve *tc;    /* C_R = 0 branches */
+    int n_tc;
+    ci_curve *euler; /* linear peak load = P_E, clipped to the box */
+    int n_euler;
+    ci_jump *jumps;  /* jumps across either level */
+    int n_jumps;
+
+    long solves;       /* first-order solves: grid + refinements */
+    int failed_nodes;  /* grid solves that failed (cr_grid NaN there) */
+    int skipped_cells; /* cells with a failed corner: not contoured */
+    int failed_edges;  /* crossings whose refinement hit a failed solve: dropped */
+    int euler_skipped; /* grid m where the Euler bracket failed or was not monotonic */
+
+    double tol_m;     /* the tolerances used */
+    double tolerance; /* solve tolerance used */
+    int grid_m, grid_v;
+    double *m_nodes;  /* grid_m node values of m, increasing */
+    double *v_nodes;  /* grid_v node values of v, increasing */
+    double *cr_grid;  /* grid_v rows of grid_m raw C_R (row j at v_nodes[j]), NaN where a
+                         solve failed: for pictures */
+} ci_regions;
+
+/* Defaults: e = alpha = 0, N = 1, the box m [0.01, 1000] x v [0.03, 30],
+   default grid and tol_m, 1 thread, ci_options_default() with tolerance
+   CI_REGIONS_TOLERANCE_DEFAULT. */
+void ci_regions_req_default(ci_regions_req *rq);
+
+/* Compute the curves of rq.  Validates the request: CI_EINVAL with
+   err->field "e", "alpha" (also when 2 alpha^2 >= m_lo), "N", "m_range",
+   "v_range", "grid", "tol_m", "threads" or "options.<name>" for rq->solve.
+   On CI_OK out is filled and owns its arrays; on failure out owns nothing
+   (CI_ENOMEM if an allocation failed).  The cost is about grid_m * grid_v
+   solves plus ~5-10 per crossing edge (each solve a few microseconds to a
+   millisecond, growing with sqrt(m)); at most grid_m * grid_v +
+   100 * (number of crossing edges) solves.  err may be NULL. */
+ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err);
+
+/* Release every array of r and zero it (safe on a zeroed struct, and twice). */
+void ci_regions_free(ci_regions *r);
+
+#endif
