@@ -828,7 +828,9 @@ def test_failed_cache_write_still_answers(make_server, tmp_path):
     """A cache that fails under the server (its table dropped by another
     process) costs the caching, never the answer."""
     db = str(tmp_path / "dropped.db")
-    s = make_server(db=db)
+    # One worker thread: its cache connection exists before the drop (a
+    # thread opening one after it runs without a cache, logged "-").
+    s = make_server(args=("--threads", "1"), db=db)
     first = s.solve({"params": {"m": 6.5, "v": 1, "e": 0.01}, "options": {"history": 0}})
     assert first.status == 200 and first.header("X-Cache") == "miss"
     con = sqlite3.connect(db)
@@ -837,14 +839,14 @@ def test_failed_cache_write_still_answers(make_server, tmp_path):
     con.close()
     mark = s.mark()
     body = {"params": {"m": 6.75, "v": 1, "e": 0.01}, "options": {"history": 0}}
-    for _ in range(2):  # each worker thread may hold its own connection
+    for _ in range(2):
         r = s.solve(body)
         assert r.status == 200, r.body[:300]
         doc = json.loads(r.body)
         assert doc["cached"] is False and 0 < doc["cr"] < 1
     lines = s.wait_lines(lambda l: "/v1/solve 200" in l, 2, since=mark)
     assert len(lines) == 2
-    assert any("write-failed" in l for l in lines), lines
+    assert all("write-failed" in l for l in lines), lines
 
 
 SWEEP = "/v1/sweep"
