@@ -204,11 +204,66 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
   /v1/regions:
     post:
-      summary: Region boundaries (interaction curves) -- not available yet
+      summary: Region boundaries (the paper's interaction curves, Figs. 10-11)
       operationId: regions
+      description: |
+        The curves C_R = 0.98 (linear / transition) and C_R = 0 (transition /
+        collapse) of the first-order model in the (m, v) plane, and the Euler
+        line (linear peak load = P_E), over the box, in log-log coordinates.
+        Found by contouring raw C_R on a log grid and refining every crossing
+        on its cell edge by root finding to `tol_m` (relative, in m); every
+        branch is followed; a jump of C_R across a level is reported under
+        `jumps`, not as a boundary point.  Cached like solves (`X-Cache`).
+        With `"format": "svg"` the answer is the map as an SVG picture
+        (Content-Type image/svg+xml).  Command line: `colimpact regions`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RegionsRequest'
+            examples:
+              fig10:
+                summary: Normal impact (api/examples/regions_fig10.json)
+                value: {"e": 0.01, "alpha": 0, "N": 1, "m_range": [0.01, 1000], "v_range": [0.03, 30]}
       responses:
-        '404':
-          $ref: '#/components/responses/NotYet'
+        '200':
+          description: The curves (JSON), or the map (SVG) when format is svg.
+          headers:
+            X-Cache:
+              schema: {type: string, enum: [hit, miss]}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/RegionsResponse'
+            image/svg+xml:
+              schema: {type: string}
+        '400':
+          description: Invalid request (field named).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          description: Body larger than 1 MiB.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '422':
+          description: A valid request the model cannot answer.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          description: Too many computations in flight (`Retry-After`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
   /v1/sweep:
     post:
       summary: C_R and primary peak load along m or v (the paper's Figs. 8, 9, 12, 14)
@@ -283,6 +338,85 @@ components:
           schema:
             $ref: '#/components/schemas/Error'
   schemas:
+    MV:
+      type: object
+      required: [m, v]
+      additionalProperties: false
+      properties:
+        m: {type: number}
+        v: {type: number}
+    Branches:
+      type: array
+      description: Branches of a curve; each an ordered list of points (a closed loop repeats its first point).
+      items:
+        type: array
+        items:
+          $ref: '#/components/schemas/MV'
+    RegionsRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        e: {type: number, default: 0}
+        alpha: {type: number, default: 0, description: "alpha_bar; 2 alpha^2 < m_range[0]"}
+        N: {type: integer, default: 1}
+        m_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1000]}
+        v_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.03, 30]}
+        grid:
+          type: array
+          description: Grid nodes in m and in v (log-spaced), each in [4, 400]; default 8 per decade of m, 6 per decade of v (at least 9).
+          items: {type: integer}
+          minItems: 2
+          maxItems: 2
+        tol_m: {type: number, default: 0.001, description: "relative accuracy in m of a boundary point, [1e-6, 0.05]"}
+        format: {type: string, enum: [json, svg], default: json}
+        options:
+          $ref: '#/components/schemas/Options'
+    RegionsResponse:
+      type: object
+      required: [linear_transition, transition_collapse, euler, jumps, tol_m, grid, cost, cached]
+      additionalProperties: false
+      properties:
+        e: {type: number}
+        alpha: {type: number}
+        N: {type: integer}
+        m_range: {type: array, items: {type: number}}
+        v_range: {type: array, items: {type: number}}
+        linear_transition:
+          $ref: '#/components/schemas/Branches'
+        transition_collapse:
+          $ref: '#/components/schemas/Branches'
+        euler:
+          $ref: '#/components/schemas/Branches'
+        jumps:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              m: {type: number}
+              v: {type: number}
+              level: {type: number}
+              cr_a: {type: number, description: "raw C_R at the lower end of the final bracket"}
+              cr_b: {type: number, description: "raw C_R at the upper end"}
+        tol_m: {type: number}
+        tolerance: {type: number, description: "solve tolerance used"}
+        grid:
+          type: object
+          properties:
+            m: {type: integer}
+            v: {type: integer}
+        diagnostics:
+          type: object
+          description: Grid solves that failed, cells skipped, crossings dropped, Euler points skipped.
+          additionalProperties: {type: integer}
+        cost:
+          type: object
+          properties:
+            solves: {type: integer}
+            threads: {type: integer}
+            compute_ms: {type: number}
+        cached: {type: boolean}
+        versions: {type: object}
     SweepRequest:
       type: object
       required: [vary, values, fixed]

@@ -4,8 +4,11 @@
  */
 #include "analysis.h"
 
+#include "cache.h"
 #include "fields.h"
 #include "jsonutil.h"
+#include "regions.h"
+#include "svg.h"
 #include "sweep.h"
 
 #include <cjson/cJSON.h>
@@ -246,4 +249,262 @@ done:
     free(pts);
     free(vals);
     cJSON_Delete(root);
+}
+
+/* ---- regions ------------------------------------------------------------- */
+
+static const char *const regions_keys[] = {"e",    "alpha", "N",      "m_range", "v_range",
+                                           "grid", "tol_m", "format", "options", NULL};
+
+static const char *format_name(int i)
+{
+    return i == 0 ? "json" : "svg";
+}
+
+/* key: [lo, hi] with lo < hi, both finite and > 0. */
+static int get_range(const cJSON *root, const char *key, double *lo, double *hi, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, key);
+    if (!v)
+        return 0;
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", key, "%s must be an array of two numbers [lo, hi]", key);
+    *lo = v->child->valuedouble;
+    *hi = v->child->next->valuedouble;
+    if (!(*lo > 0 && *hi > *lo && isfinite(*hi)))
+        return fd_bad(err, "invalid_value", key, "%s must be [lo, hi] with 0 < lo < hi", key);
+    return 1;
+}
+
+static int get_grid(const cJSON *root, int *gm, int *gv, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "grid");
+    if (!v)
+        return 0;
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", "grid", "grid must be [nodes in m, nodes in v]");
+    double a = v->child->valuedouble, b = v->child->next->valuedouble;
+    if (a != floor(a) || b != floor(b) || a < CI_REGIONS_GRID_MIN || b < CI_REGIONS_GRID_MIN ||
+        a > CI_REGIONS_GRID_MAX || b > CI_REGIONS_GRID_MAX)
+        return fd_bad(err, "invalid_value", "grid", "grid nodes must be integers in [%d, %d]",
+                      CI_REGIONS_GRID_MIN, CI_REGIONS_GRID_MAX);
+    *gm = (int)a;
+    *gv = (int)b;
+    return 1;
+}
+
+/* The canonical text of a validated regions request (the cache key). */
+static char *regions_key(const ci_regions_req *rq, int svg)
+{
+    cJSON *o = cJSON_CreateObject(), *v, *op;
+    int fail = !o;
+    if (!o)
+        return NULL;
+    fail |= ju_add_string(o, "request", "regions", 16);
+    fail |= !(v = ju_add_object(o, "versions"));
+    if (v) {
+        fail |= ju_add_string(v, "service", CI_VERSION, 64);
+        fail |= ju_add_string(v, "first_order", CI_MODEL_VERSION_FO, 64);
+        fail |= ju_add_string(v, "linear", CI_MODEL_VERSION_LINEAR, 64);
+    }
+    fail |= ju_add_number(o, "e", rq->e);
+    fail |= ju_add_number(o, "alpha", rq->alpha);
+    fail |= ju_add_long(o, "N", rq->N);
+    fail |= ju_add_number(o, "m_lo", rq->m_lo);
+    fail |= ju_add_number(o, "m_hi", rq->m_hi);
+    fail |= ju_add_number(o, "v_lo", rq->v_lo);
+    fail |= ju_add_number(o, "v_hi", rq->v_hi);
+    fail |= ju_add_long(o, "grid_m", rq->grid_m);
+    fail |= ju_add_long(o, "grid_v", rq->grid_v);
+    fail |= ju_add_number(o, "tol_m", rq->tol_m);
+    fail |= ju_add_string(o, "format", svg ? "svg" : "json", 8);
+    fail |= !(op = ju_add_object(o, "options"));
+    if (op) {
+        const ci_options *s = &rq->solve;
+        fail |= ju_add_string(op, "integrator", ci_integrator_name(s->integrator), 32);
+        fail |= ju_add_number(op, "step", s->step);
+        fail |= ju_add_number(op, "tolerance", s->tolerance);
+        fail |= ju_add_number(op, "c_u", s->c_u);
+        fail |= ju_add_number(op, "c_f", s->c_f);
+        fail |= ju_add_long(op, "max_steps", s->max_steps);
+    }
+    char *text = fail ? NULL : cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    return text;
+}
+
+static int add_curves(cJSON *o, const char *name, const ci_curve *c, int n)
+{
+    cJSON *arr = ju_add_array(o, name);
+    if (!arr)
+        return -1;
+    for (int k = 0; k < n; k++) {
+        cJSON *br = cJSON_CreateArray();
+        if (!br || !cJSON_AddItemToArray(arr, br)) {
+            cJSON_Delete(br);
+            return -1;
+        }
+        for (int i = 0; i < c[k].n; i++) {
+            cJSON *p = cJSON_CreateObject();
+            if (!p || !cJSON_AddItemToArray(br, p)) {
+                cJSON_Delete(p);
+                return -1;
+            }
+            if (ju_add_number(p, "m", c[k].pts[i].m) || ju_add_number(p, "v", c[k].pts[i].v))
+                return -1;
+        }
+    }
+    return 0;
+}
+
+static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int threads, double ms)
+{
+    cJSON *o = cJSON_CreateObject(), *g, *d, *c, *ver, *jumps;
+    int fail = !o;
+    if (!o)
+        return NULL;
+    fail |= ju_add_number(o, "e", rq->e);
+    fail |= ju_add_number(o, "alpha", rq->alpha);
+    fail |= ju_add_long(o, "N", rq->N);
+    double mr[2] = {rq->m_lo, rq->m_hi}, vr[2] = {rq->v_lo, rq->v_hi};
+    fail |= ju_add_number_array(o, "m_range", mr, 2, 1.0);
+    fail |= ju_add_number_array(o, "v_range", vr, 2, 1.0);
+    fail |= add_curves(o, "linear_transition", r->lt, r->n_lt);
+    fail |= add_curves(o, "transition_collapse", r->tc, r->n_tc);
+    fail |= add_curves(o, "euler", r->euler, r->n_euler);
+    fail |= !(jumps = ju_add_array(o, "jumps"));
+    for (int k = 0; jumps && k < r->n_jumps; k++) {
+        cJSON *j = cJSON_CreateObject();
+        if (!j || !cJSON_AddItemToArray(jumps, j)) {
+            cJSON_Delete(j);
+            fail = 1;
+            break;
+        }
+        fail |= ju_add_number(j, "m", r->jumps[k].m);
+        fail |= ju_add_number(j, "v", r->jumps[k].v);
+        fail |= ju_add_number(j, "level", r->jumps[k].level);
+        fail |= ju_add_number(j, "cr_a", r->jumps[k].cr_a);
+        fail |= ju_add_number(j, "cr_b", r->jumps[k].cr_b);
+    }
+    fail |= ju_add_number(o, "tol_m", r->tol_m);
+    fail |= ju_add_number(o, "tolerance", r->tolerance);
+    fail |= !(g = ju_add_object(o, "grid"));
+    if (g) {
+        fail |= ju_add_long(g, "m", r->grid_m);
+        fail |= ju_add_long(g, "v", r->grid_v);
+    }
+    fail |= !(d = ju_add_object(o, "diagnostics"));
+    if (d) {
+        fail |= ju_add_long(d, "failed_nodes", r->failed_nodes);
+        fail |= ju_add_long(d, "skipped_cells", r->skipped_cells);
+        fail |= ju_add_long(d, "failed_edges", r->failed_edges);
+        fail |= ju_add_long(d, "euler_skipped", r->euler_skipped);
+    }
+    fail |= !(c = ju_add_object(o, "cost"));
+    if (c) {
+        fail |= ju_add_long(c, "solves", r->solves);
+        fail |= ju_add_long(c, "threads", threads);
+        fail |= ju_add_number(c, "compute_ms", ms);
+    }
+    fail |= ju_add_bool(o, "cached", 0);
+    fail |= !(ver = ju_add_object(o, "versions"));
+    if (ver) {
+        fail |= ju_add_string(ver, "service", CI_VERSION, 32);
+        fail |= ju_add_string(ver, "first_order", CI_MODEL_VERSION_FO, 32);
+    }
+    char *text = fail ? NULL : cJSON_PrintUnformatted(o);
+    cJSON_Delete(o);
+    return text;
+}
+
+/* Parse and validate a regions request into rq (and *svg). */
+static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *svg, hd_reply *out)
+{
+    cJSON *root = NULL;
+    const cJSON *options = NULL;
+    int fmt = 0, rc = -1;
+    ci_regions_req_default(rq);
+    if (hd_parse_json(json, len, &root, out) < 0)
+        return -1;
+    if (!cJSON_IsObject(root)) {
+        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
+               fd_type_name(root));
+        goto done;
+    }
+    if (fd_check_keys(root, "", regions_keys, out) < 0 ||
+        fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
+        fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
+        fd_get_int(root, "", "N", &rq->N, out) < 0 ||
+        get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
+        get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0 ||
+        get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
+        fd_get_number(root, "", "tol_m", 0, &rq->tol_m, out) < 0 ||
+        fd_get_choice(root, "", "format", 2, format_name, &fmt, out) < 0 ||
+        fd_get_object(root, "", "options", &options, out) < 0)
+        goto done;
+    ci_params p0 = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
+    double tol = rq->solve.tolerance;
+    if (hd_parse_options(options, &p0, &rq->solve, out) < 0)
+        goto done;
+    if (!options || !cJSON_GetObjectItemCaseSensitive(options, "tolerance"))
+        rq->solve.tolerance = tol; /* the regions' own default */
+    *svg = fmt == 1;
+    rc = 0;
+done:
+    cJSON_Delete(root);
+    return rc;
+}
+
+void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, hd_reply *out,
+                hd_cache_state *state, int *svg)
+{
+    ci_regions_req rq;
+    ci_regions r;
+    ci_error cerr;
+    char *key = NULL;
+
+    out->http_status = 500;
+    out->body = NULL;
+    *svg = 0;
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (parse_regions(json, len, &rq, svg, out) < 0)
+        return;
+    rq.threads = threads;
+    if (db && (key = regions_key(&rq, *svg)) != NULL) {
+        char *hit = NULL;
+        size_t hit_len = 0;
+        if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
+            free(key);
+            out->body = *svg ? hit : hd_mark_cached(hit);
+            out->http_status = 200;
+            if (state)
+                *state = HD_CACHE_HIT;
+            return;
+        }
+        if (state)
+            *state = HD_CACHE_MISS;
+    }
+    memset(&cerr, 0, sizeof cerr);
+    double t0 = now_ms();
+    ci_status st = ci_regions_compute(&rq, &r, &cerr);
+    double ms = now_ms() - t0;
+    if (st != CI_OK) {
+        free(key);
+        hd_reply_core_error(out, st, &cerr);
+        return;
+    }
+    out->body = *svg ? svg_regions(&r, &rq) : regions_json(&rq, &r, threads, ms);
+    ci_regions_free(&r);
+    if (!out->body) {
+        free(key);
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+        return;
+    }
+    out->http_status = 200;
+    if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
+        *state = HD_CACHE_WRITE_FAILED;
+    free(key);
 }

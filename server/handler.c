@@ -73,7 +73,7 @@ static double now_ms(void)
 /* The stored body says "cached":false; a hit answers it with true.  The
  * flag is a top-level field written after every history, so its last
  * occurrence is the one. */
-static char *mark_cached(char *body)
+char *hd_mark_cached(char *body)
 {
     static const char from[] = "\"cached\":false", to[] = "\"cached\":true";
     char *at = NULL, *p = body;
@@ -107,7 +107,7 @@ void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
         size_t hit_len = 0;
         if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
             free(key);
-            out->body = mark_cached(hit);
+            out->body = hd_mark_cached(hit);
             out->http_status = 200;
             if (state)
                 *state = HD_CACHE_HIT;

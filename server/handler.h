@@ -110,6 +110,10 @@ void hd_reply_error(hd_reply *out, int http_status, const char *code,
    are the core's. */
 void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err);
 
+/* A stored answer's "cached":false (its last occurrence) made true, in
+   place; returns body. */
+char *hd_mark_cached(char *body);
+
 /* The pieces of request parsing that the sweep and regions parsers share. */
 struct cJSON;
 /* Strict syntax (413 above HD_MAX_BODY, 400 bad_json) then cJSON; *root

@@ -25,7 +25,7 @@
 
 #define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
 
-enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_LATER };
+enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_LATER };
 
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
@@ -73,7 +73,7 @@ static enum route route_of(const char *url, const char **allow)
         enum route r;
     } table[] = {
         {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
-        {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_LATER},
+        {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_REGIONS},
         {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_LATER},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
@@ -100,8 +100,9 @@ static void log_line(const char *method, const char *url, int status, double ms,
 }
 
 /* Queue body (malloc'd, taken over) as a JSON answer. */
-static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body, const char *hdr,
-                              const char *val, const char *hdr2, const char *val2)
+static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body,
+                              const char *ctype, const char *hdr, const char *val, const char *hdr2,
+                              const char *val2)
 {
     if (!body)
         return MHD_NO;
@@ -111,7 +112,7 @@ static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *bod
         free(body);
         return MHD_NO;
     }
-    MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, "application/json");
+    MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, ctype);
     if (hdr)
         MHD_add_response_header(r, hdr, val);
     if (hdr2)
@@ -156,6 +157,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     char *body;
     const char *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
     char retry[16];
+    int svg = 0;
 
     if (r == R_NONE) {
         status = 404;
@@ -192,6 +194,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             hd_reply rep;
             if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
                 hd_sweep(rq->body ? rq->body : "", rq->len, 1, &rep);
+            else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
+                hd_regions(rq->body ? rq->body : "", rq->len, hd_threads(), thread_cache(sv), &rep,
+                           &cs, &svg);
             else
                 hd_solve_cached(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, &cs);
             atomic_fetch_sub(&sv->inflight, 1);
@@ -209,7 +214,8 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
                        "\"field\":null}}");
     }
     log_line(method, url, status, now_ms() - rq->t0, cs);
-    return answer(conn, status, body, h1, v1, h2, v2);
+    return answer(conn, status, body, svg && status == 200 ? "image/svg+xml" : "application/json",
+                  h1, v1, h2, v2);
 }
 
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
@@ -245,7 +251,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         return MHD_YES;
     }
     if (*upload_size > 0) {
-        if (!rq->too_large && (rq->route == R_SOLVE || rq->route == R_SWEEP) && rq->method_ok) {
+        if (!rq->too_large && rq->method_ok &&
+            (rq->route == R_SOLVE || rq->route == R_SWEEP || rq->route == R_REGIONS)) {
             if (rq->len + *upload_size > HD_MAX_BODY) {
                 rq->too_large = 1;
                 free(rq->body);

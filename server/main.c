@@ -22,7 +22,7 @@
 
 static const char usage_text[] =
     "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
-    "       colimpact regions [FILE|-]   (not implemented yet)\n"
+    "       colimpact regions [FILE|-]   regions request -> interaction curves (JSON or SVG)\n"
     "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
@@ -85,8 +85,10 @@ static int read_request(const char *path, char **buf, size_t *len, hd_reply *err
     return 0;
 }
 
-/* solve or sweep: read the request (file or stdin), run the handler, print. */
-static int cmd_request(int argc, char **argv, int sweep)
+enum { CMD_SOLVE, CMD_SWEEP, CMD_REGIONS };
+
+/* Read the request (file or stdin), run its handler, print the answer. */
+static int cmd_request(int argc, char **argv, int which)
 {
     hd_reply reply = {0, NULL};
     char *buf = NULL;
@@ -98,23 +100,15 @@ static int cmd_request(int argc, char **argv, int sweep)
         return 2;
     }
     if (read_request(argc == 3 ? argv[2] : "-", &buf, &len, &reply) == 0) {
-        if (sweep)
+        int svg = 0;
+        if (which == CMD_SWEEP)
             hd_sweep(buf, len, hd_threads(), &reply);
+        else if (which == CMD_REGIONS)
+            hd_regions(buf, len, hd_threads(), NULL, &reply, NULL, &svg);
         else
             hd_solve(buf, len, &reply);
         free(buf);
     }
-    rc = emit(&reply);
-    free(reply.body);
-    return rc;
-}
-
-static int cmd_later(const char *name)
-{
-    hd_reply reply = {0, NULL};
-    int rc;
-    hd_reply_error(&reply, 501, "not_implemented", NULL,
-                   "colimpact %s is not implemented in this version", name);
     rc = emit(&reply);
     free(reply.body);
     return rc;
@@ -185,13 +179,13 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(argv[1], "solve") == 0)
-        return cmd_request(argc, argv, 0);
+        return cmd_request(argc, argv, CMD_SOLVE);
     if (strcmp(argv[1], "sweep") == 0)
-        return cmd_request(argc, argv, 1);
+        return cmd_request(argc, argv, CMD_SWEEP);
+    if (strcmp(argv[1], "regions") == 0)
+        return cmd_request(argc, argv, CMD_REGIONS);
     if (strcmp(argv[1], "serve") == 0)
         return cmd_serve(argc, argv);
-    if (strcmp(argv[1], "regions") == 0)
-        return cmd_later(argv[1]);
     fprintf(stderr, "colimpact: unknown command '%s'\n", argv[1]);
     fputs(usage_text, stderr);
     return 2;

@@ -337,18 +337,6 @@ Test(cli, serve_bad_options)
     }
 }
 
-Test(cli, later_subcommands)
-{
-    const char *names[] = {"regions"};
-    for (int i = 0; i < 1; i++) {
-        const char *args[] = {names[i], NULL};
-        tp_run_result r;
-        tp_run(args, "{}", 2, &r);
-        expect_error(names[i], &r, 1, "not_implemented", NULL);
-        tp_run_free(&r);
-    }
-}
-
 Test(cli, missing_file)
 {
     const char *args[] = {"solve", "/nonexistent/colimpact/request.json", NULL};
@@ -509,4 +497,36 @@ Test(cli, sweep_bad_requests)
         expect_error(bad[i].req, &r, 2, NULL, bad[i].field);
         tp_run_free(&r);
     }
+}
+
+/* Regions examples through the command line: the curves as JSON, or the
+ * map as SVG with its regions named and the Euler line dashed. */
+Test(cli, regions_examples)
+{
+    char path[2 * PATH_LEN];
+    tp_path(path, sizeof path, "api/examples/regions_fig10.json");
+    const char *args[] = {"regions", path, NULL};
+    tp_run_result r;
+    tp_run(args, NULL, 0, &r);
+    cr_assert_eq(r.status, 0, "exit %d: %.300s", r.status, r.out);
+    cJSON *o = cJSON_Parse(r.out);
+    cr_assert_not_null(o);
+    const char *keys[] = {"linear_transition", "transition_collapse", "euler"};
+    for (int k = 0; k < 3; k++) {
+        const cJSON *c = tp_get(o, keys[k]);
+        cr_assert(cJSON_IsArray(c) && cJSON_GetArraySize(c) >= 1, "%s empty", keys[k]);
+        cr_assert(cJSON_GetArraySize(cJSON_GetArrayItem(c, 0)) >= 5, "%s too short", keys[k]);
+    }
+    cJSON_Delete(o);
+    tp_run_free(&r);
+
+    tp_path(path, sizeof path, "api/examples/regions_fig11_svg.json");
+    tp_run(args, NULL, 0, &r);
+    cr_assert_eq(r.status, 0, "exit %d", r.status);
+    cr_assert(strncmp(r.out, "<svg", 4) == 0);
+    const char *words[] = {"linear", "transition", "collapse", "stroke-dasharray", "alpha = 0.05",
+                           "</svg>"};
+    for (int k = 0; k < 6; k++)
+        cr_assert(strstr(r.out, words[k]) != NULL, "svg lacks %s", words[k]);
+    tp_run_free(&r);
 }

@@ -223,10 +223,10 @@ def test_unknown_path_404(server, contract, method, path):
 
 @pytest.mark.parametrize(
     "method,path",
-    [("POST", "/v1/regions"), ("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
+    [("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
 )
 def test_later_endpoints_not_implemented(server, contract, method, path):
-    """Until regions and classify land: 404 not_implemented."""
+    """Until classify lands: 404 not_implemented."""
     body = b'{"e":0.01}' if method == "POST" else None
     r = server.request(method, path, body, JSON_HEADERS if body else None)
     expect_error(contract, r, 404, "not_implemented", path=path.split("?")[0], method=method)
@@ -877,3 +877,55 @@ def test_sweep_bad_request(server, contract):
     expect_error(contract, r, 400, field="values[1]", path=SWEEP)
     r = server.request("GET", SWEEP)
     expect_error(contract, r, 405, code="method_not_allowed", path=SWEEP, method="get")
+
+
+REGIONS = "/v1/regions"
+
+
+def test_regions_json_svg_and_cache(make_server, contract):
+    """The Fig. 10 box: both curves and the Euler line, valid against the
+    contract; the same request again is a cache hit; svg gives a picture."""
+    s = make_server()
+    with open(top_path("api", "examples", "regions_fig10.json"), "rb") as f:
+        body = f.read()
+    r = s.request("POST", REGIONS, body, JSON_HEADERS)
+    assert r.status == 200, r.body[:300]
+    assert r.header("X-Cache") == "miss"
+    doc = check_json(r)
+    errs = contract.errors(documented(contract, REGIONS, "post", 200), doc)
+    assert not errs, errs[:10]
+    assert doc["linear_transition"] and doc["transition_collapse"] and doc["euler"]
+    assert doc["cached"] is False
+    hit = s.request("POST", REGIONS, body, JSON_HEADERS)
+    assert hit.header("X-Cache") == "hit"
+    assert check_json(hit)["cached"] is True
+    assert hit.body.replace(b'"cached":true', b'"cached":false') == r.body
+    ref = subprocess.run([BIN, "regions"], input=body, capture_output=True, cwd=TOP, timeout=120)
+    assert ref.returncode == 0
+    a, b = strip_volatile(doc), strip_volatile(json.loads(ref.stdout))
+    assert a == b
+    svg = json.loads(body)
+    svg["format"] = "svg"
+    p = s.request("POST", REGIONS, json.dumps(svg).encode(), JSON_HEADERS)
+    assert p.status == 200
+    assert p.header("Content-Type").startswith("image/svg+xml")
+    text = p.body.decode()
+    assert text.startswith("<svg") and text.rstrip().endswith("</svg>")
+    for word in ("linear", "transition", "collapse", "stroke-dasharray", "e = 0.01"):
+        assert word in text, word
+
+
+@pytest.mark.parametrize(
+    "body,field",
+    [
+        ('{"m_range":[10,1]}', "m_range"),
+        ('{"v_range":[0,1]}', "v_range"),
+        ('{"grid":[3,20]}', "grid"),
+        ('{"format":"png"}', "format"),
+        ('{"N":0}', "N"),
+        ('{"bogus":1}', "bogus"),
+    ],
+)
+def test_regions_bad_request(server, contract, body, field):
+    r = server.request("POST", REGIONS, body.encode(), JSON_HEADERS)
+    expect_error(contract, r, 400, field=field, path=REGIONS)
