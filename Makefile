@@ -5,6 +5,7 @@
 #   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
 #   make bench     benchmarks: solve speed and accuracy, HTTP throughput (wrk)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
+#   make docs      regenerate docs/ (the README's region map)
 #   make format    clang-format every C file (.clang-format)
 #   make clean
 
@@ -30,9 +31,10 @@ SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 HEADERS    = $(wildcard core/*.h server/*.h tests/*.h)
 
-.PHONY: all deps test check sanitize bench run clean format
+.PHONY: all deps test check sanitize bench run clean format docs
 
-all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve
+all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
+     $(BUILD)/bench_regions
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -57,7 +59,7 @@ $(BUILD)/colimpact: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ -lcriterion $(APP_LIBS) $(LDFLAGS) -o $@
 
-$(BUILD)/bench_solve: $(BUILD)/bench/bench_solve.o $(BUILD)/libcolimpact.a
+$(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
 # Tests find the binary and the examples through these variables.  The
@@ -79,6 +81,8 @@ bench:
 	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
 	$(MAKE) all
 	$(BUILD)/bench_solve
+	$(BUILD)/bench_sweep
+	$(BUILD)/bench_regions
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 
@@ -86,6 +90,12 @@ bench:
 run: deps
 	$(MAKE) $(BUILD)/colimpact
 	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
+
+# The README's region map.
+docs: $(BUILD)/colimpact
+	mkdir -p docs
+	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
+	  $(BUILD)/colimpact regions > docs/regions_fig10.svg
 
 format:
 	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c

@@ -315,19 +315,52 @@ paths:
                 $ref: '#/components/schemas/Error'
   /v1/classify:
     get:
-      summary: Region of a point from the cached boundaries -- not available yet
+      summary: Region of a point from the cached boundaries
       operationId: classify
+      description: |
+        The region of (m, v) read off the cached region map of the box
+        m [0.01, 1000] x v [0.03, 30] for (e, alpha, N) (computed and cached on
+        a miss, `X-Cache`).  A point within the refinement tolerance of a
+        boundary, outside the box, or on a line of constant v that one of the
+        curves does not cross is solved directly (`method: solved`, with its
+        `cr_raw`).
+      parameters:
+        - {name: m, in: query, required: true, schema: {type: number}}
+        - {name: v, in: query, required: true, schema: {type: number}}
+        - {name: e, in: query, schema: {type: number, default: 0}}
+        - {name: alpha, in: query, schema: {type: number, default: 0}}
+        - {name: N, in: query, schema: {type: integer, default: 1}}
       responses:
-        '404':
-          $ref: '#/components/responses/NotYet'
+        '200':
+          description: The region.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [m, v, e, alpha, N, region, method, reason, tol_m]
+                additionalProperties: false
+                properties:
+                  m: {type: number}
+                  v: {type: number}
+                  e: {type: number}
+                  alpha: {type: number}
+                  N: {type: integer}
+                  region: {type: string, enum: [linear, transition, collapse]}
+                  method: {type: string, enum: [boundaries, solved]}
+                  reason: {type: string}
+                  cr_raw: {type: number, description: "when solved directly"}
+                  boundary_distance_m: {type: number, description: "relative distance in m to the nearest boundary crossing at this v"}
+                  tol_m: {type: number}
+        '400':
+          description: A missing or invalid query parameter (named in `field`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
 components:
   responses:
-    NotYet:
-      description: The endpoint is reserved and answers code `not_implemented` until it lands.
-      content:
-        application/json:
-          schema:
-            $ref: '#/components/schemas/Error'
     MethodNotAllowed:
       description: The path exists with another method (code `method_not_allowed`; see `Allow`).
       headers:

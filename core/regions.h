@@ -16,13 +16,32 @@
  * Method.  Raw C_R on a log-spaced grid of nodes (ci_sweep, cr_only solves),
  * marching squares on the cells (saddle cells resolved by the mean of the
  * four corners), every crossing refined on its cell edge by bracketed root
- * finding (Illinois, bisection-guarded) of C_R - level: in ln m on edges at
- * fixed v, to a bracket of tol_m (relative m); in ln v on edges at fixed m,
- * to 1e-4 tol_m (relative v), so that the m error stays far below tol_m
- * wherever the curve is not flatter than 1e-4 in log-log.  A bracket that
- * has shrunk to tol_m (relative) while C_R on its two sides still differs
- * by more than CI_REGIONS_JUMP, and still does after six more bisections,
- * is a jump.  Segments are chained into polylines through shared edges.
+ * finding (Brent: inverse quadratic and secant steps, bisection when they
+ * stall) of C_R - level: in ln m on edges at fixed v, to a bracket of tol_m
+ * (relative m); in ln v on edges at fixed m, to 1e-4 tol_m (relative v), so
+ * that the m error stays far below tol_m wherever the curve is not flatter
+ * than 1e-4 in log-log.  The point is the secant of the final bracket.  A
+ * bracket that has shrunk to tol_m (relative) while C_R on its two sides
+ * still differs by more than CI_REGIONS_JUMP, and still does after four
+ * more bisections, is a jump; a jump or a failed solve ends a branch.
+ * Segments are chained into polylines through shared edges.  Then each
+ * segment whose chord may miss the curve by more than tol_m / 2 in m
+ * (kappa len^2 / 8, kappa from the circles through it and a neighbour)
+ * gets a point of its own: the crossing on the line through the middle of
+ * a Catmull-Rom spline, along m at fixed v (along v where the chord is
+ * flat), refined like an edge; where that point lay more than 2 tol_m off
+ * the chord, its halves get one too (three levels at most; not where the
+ * point lay off by more than a tenth of the segment: the grid does not
+ * resolve the curve there).  So the polylines, not only their vertices,
+ * are within about tol_m in m of the curves where the grid resolves them.
+ *
+ * Solves.  First-order model, rq->solve with history 0 and cr_only; by
+ * default the adaptive integrator (GSL rk8pd) at tolerance 1e-10: with
+ * cr_only it is four to five times cheaper here than the explicit one at
+ * 1e-6 (it takes ~100 steps where the explicit one takes thousands at
+ * large m) and its C_R error is ~1e-10.  That matters at the jumps, whose
+ * position moves as the square root of the solve error (the end grazing
+ * the wall): about 0.2% in m with the explicit integrator at 1e-6.
  *
  * Ownership.  The caller owns the request.  ci_regions_compute() allocates
  * every array in the result (all bounded by the grid, at most
@@ -39,13 +58,14 @@
 #define CI_REGIONS_TOL_M_DEFAULT     1e-3 /* relative accuracy in m of a boundary point */
 #define CI_REGIONS_TOL_M_MIN         1e-6
 #define CI_REGIONS_TOL_M_MAX         0.05
-#define CI_REGIONS_TOLERANCE_DEFAULT 1e-6 /* solve tolerance (explicit: C_R error ~1e-6) */
-#define CI_REGIONS_JUMP              0.02 /* C_R step across a tiny bracket that is a jump */
+#define CI_REGIONS_TOLERANCE_DEFAULT 1e-10 /* adaptive solves' tolerance (C_R error ~1e-10) */
+#define CI_REGIONS_TOLERANCE_STEPPER 1e-6  /* explicit / paper (C_R error ~1e-6) */
+#define CI_REGIONS_JUMP              0.02  /* C_R step across a tiny bracket that is a jump */
 /* Default grid: nodes per decade of m and of v (then clamped to
-   [CI_REGIONS_GRID_DEFAULT_MIN, CI_REGIONS_GRID_MAX]): 41 x 19 nodes for
+   [CI_REGIONS_GRID_DEFAULT_MIN, CI_REGIONS_GRID_MAX]): 61 x 25 nodes for
    m in [0.01, 1000], v in [0.03, 30]. */
-#define CI_REGIONS_NODES_PER_DECADE_M 8.0
-#define CI_REGIONS_NODES_PER_DECADE_V 6.0
+#define CI_REGIONS_NODES_PER_DECADE_M 12.0
+#define CI_REGIONS_NODES_PER_DECADE_V 8.0
 #define CI_REGIONS_GRID_DEFAULT_MIN   9
 
 /* A point of the (m, v) plane. */
@@ -71,61 +91,68 @@ typedef struct {
 } ci_jump;
 
 /* The request.  Zero means "default" for grid_m, grid_v, tol_m, threads,
-   solve.tolerance (then CI_REGIONS_TOLERANCE_DEFAULT) and solve.max_steps
-   (then CI_STEPS_DEFAULT_MAX), so a zeroed struct plus e, alpha, N and the
-   box is a complete request; ci_regions_req_default() fills the same. */
+   solve.tolerance (then CI_REGIONS_TOLERANCE_DEFAULT for the adaptive
+   integrator, CI_REGIONS_TOLERANCE_STEPPER for the others) and
+   solve.max_steps (then CI_STEPS_DEFAULT_MAX), so a zeroed struct plus e,
+   alpha, N and the box is a complete request (with the explicit
+   integrator, solve.integrator = 0); ci_regions_req_default() gives the
+   recommended one (adaptive). */
 typedef struct {
-    double e;               /* imperfection e_bar, |e| <= CI_E_MAX */
-    double alpha;           /* impact-angle parameter alpha_bar, [0, CI_ALPHA_MAX], 2 alpha^2 < m_lo */
-    int N;                  /* bays, [1, CI_N_MAX] */
-    double m_lo, m_hi;      /* mass parameter range, CI_M_MIN <= m_lo < m_hi <= CI_M_MAX */
-    double v_lo, v_hi;      /* velocity parameter range, CI_V_MIN <= v_lo < v_hi <= CI_V_MAX */
-    int grid_m, grid_v;     /* nodes per axis, log-spaced, 0 = default, else in [4, 400] */
-    double tol_m;           /* relative accuracy in m, 0 = 1e-3, else in [1e-6, 0.05] */
-    int threads;            /* worker threads, 0 = 1, at most CI_THREADS_MAX (sweep.h) */
-    ci_options solve;       /* options of every solve (history and cr_only are overridden) */
+    double e;           /* imperfection e_bar, |e| <= CI_E_MAX */
+    double alpha;       /* impact-angle parameter alpha_bar, [0, CI_ALPHA_MAX], 2 alpha^2 < m_lo */
+    int N;              /* bays, [1, CI_N_MAX] */
+    double m_lo, m_hi;  /* mass parameter range, CI_M_MIN <= m_lo < m_hi <= CI_M_MAX */
+    double v_lo, v_hi;  /* velocity parameter range, CI_V_MIN <= v_lo < v_hi <= CI_V_MAX */
+    int grid_m, grid_v; /* nodes per axis, log-spaced, 0 = default, else in [4, 400] */
+    double tol_m;       /* relative accuracy in m, 0 = 1e-3, else in [1e-6, 0.05] */
+    int threads;        /* worker threads, 0 = 1, at most CI_THREADS_MAX (sweep.h) */
+    ci_options solve;   /* options of every solve (history 0 and cr_only 1 are forced) */
 } ci_regions_req;
 
 /* The answer.  Every pointer is owned by the struct (NULL when its count
    is 0); free with ci_regions_free(). */
 typedef struct {
-    ci_curve *lt;    /* C_R = 0.98 branches */
+    ci_curve *lt; /* C_R = 0.98 branches, longest first */
     int n_lt;
-    ci_curve *tc;    /* C_R = 0 branches */
+    ci_curve *tc; /* C_R = 0 branches, longest first */
     int n_tc;
     ci_curve *euler; /* linear peak load = P_E, clipped to the box */
     int n_euler;
-    ci_jump *jumps;  /* jumps across either level */
+    ci_jump *jumps; /* jumps across either level */
     int n_jumps;
 
-    long solves;       /* first-order solves: grid + refinements */
+    long solves;       /* first-order solves: grid, edge refinements, added points */
     int failed_nodes;  /* grid solves that failed (cr_grid NaN there) */
     int skipped_cells; /* cells with a failed corner: not contoured */
-    int failed_edges;  /* crossings whose refinement hit a failed solve: dropped */
+    int failed_edges;  /* crossings (edges, added points) whose refinement hit a failed
+                          solve: dropped */
     int euler_skipped; /* grid m where the Euler bracket failed or was not monotonic */
 
-    double tol_m;     /* the tolerances used */
-    double tolerance; /* solve tolerance used */
+    double tol_m;             /* the tolerances used */
+    double tolerance;         /* solve tolerance used */
+    ci_integrator integrator; /* the integrator used */
     int grid_m, grid_v;
-    double *m_nodes;  /* grid_m node values of m, increasing */
-    double *v_nodes;  /* grid_v node values of v, increasing */
-    double *cr_grid;  /* grid_v rows of grid_m raw C_R (row j at v_nodes[j]), NaN where a
-                         solve failed: for pictures */
+    double *m_nodes; /* grid_m node values of m, increasing */
+    double *v_nodes; /* grid_v node values of v, increasing */
+    double *cr_grid; /* grid_v rows of grid_m raw C_R (row j at v_nodes[j]), NaN where a
+                        solve failed: for pictures */
 } ci_regions;
 
 /* Defaults: e = alpha = 0, N = 1, the box m [0.01, 1000] x v [0.03, 30],
-   default grid and tol_m, 1 thread, ci_options_default() with tolerance
-   CI_REGIONS_TOLERANCE_DEFAULT. */
+   default grid and tol_m, 1 thread, ci_options_default() with the adaptive
+   integrator and tolerance 0 (= CI_REGIONS_TOLERANCE_DEFAULT; a caller
+   that switches to the explicit integrator and keeps tolerance 0 gets
+   CI_REGIONS_TOLERANCE_STEPPER). */
 void ci_regions_req_default(ci_regions_req *rq);
 
 /* Compute the curves of rq.  Validates the request: CI_EINVAL with
    err->field "e", "alpha" (also when 2 alpha^2 >= m_lo), "N", "m_range",
    "v_range", "grid", "tol_m", "threads" or "options.<name>" for rq->solve.
    On CI_OK out is filled and owns its arrays; on failure out owns nothing
-   (CI_ENOMEM if an allocation failed).  The cost is about grid_m * grid_v
-   solves plus ~5-10 per crossing edge (each solve a few microseconds to a
-   millisecond, growing with sqrt(m)); at most grid_m * grid_v +
-   100 * (number of crossing edges) solves.  err may be NULL. */
+   (CI_ENOMEM if an allocation failed).  The cost is grid_m * grid_v solves
+   plus ~4-8 per crossing edge and per added point (adaptive: 10-100 us a
+   solve; explicit: a few us to a millisecond, growing with sqrt(m)); every
+   root find is capped at 100 iterations.  err may be NULL. */
 ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err);
 
 /* Release every array of r and zero it (safe on a zeroed struct, and twice). */

@@ -8,16 +8,16 @@
 
 #include "colimpact.h"
 
-#define CI_SWEEP_MAX 10000 /* points of one sweep */
+#define CI_SWEEP_MAX   10000 /* points of one sweep */
 #define CI_THREADS_MAX 64
 
 typedef enum { CI_VARY_M = 0, CI_VARY_V } ci_vary;
 
 /* One point of a sweep. */
 typedef struct {
-    double m, v;              /* the point's parameters */
-    ci_status status;         /* CI_OK, or why this point has no answer */
-    double cr, cr_raw;        /* primary C_R, clipped and raw */
+    double m, v;       /* the point's parameters */
+    ci_status status;  /* CI_OK, or why this point has no answer */
+    double cr, cr_raw; /* primary C_R, clipped and raw */
     ci_region region;
     double peak_load_primary; /* largest compression before the C_R moment, units of P_E */
     double linear_peak_load;  /* the linear solution's peak, same parameters */

@@ -29,4 +29,13 @@ struct cache_db;
 void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, hd_reply *out,
                 hd_cache_state *state, int *svg);
 
+/* GET /v1/classify?m=&v=&e=&alpha=&N=: the region of (m, v) from the
+   cached boundaries of the default box for (e, alpha, N) (computed and
+   cached on a miss); a point within the refinement tolerance of a
+   boundary, outside the box or on a line that a curve does not cross is
+   solved directly.  query: the five values as text (NULL: absent; e, alpha,
+   N default 0, 0, 1). */
+void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
+                 hd_cache_state *state);
+
 #endif

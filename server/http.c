@@ -25,7 +25,7 @@
 
 #define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
 
-enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_LATER };
+enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY };
 
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
@@ -74,7 +74,7 @@ static enum route route_of(const char *url, const char **allow)
     } table[] = {
         {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
         {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_REGIONS},
-        {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_LATER},
+        {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_CLASSIFY},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (strcmp(url, table[i].path) == 0) {
@@ -178,9 +178,6 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = dup_str("{\"service\":\"" CI_VERSION
                        "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
                        "\",\"first_order\":\"" CI_MODEL_VERSION_FO "\"}}");
-    } else if (r == R_LATER) {
-        status = 404;
-        body = hd_error_body("not_implemented", "this endpoint is not available yet", "path");
     } else {
         int n = atomic_fetch_add(&sv->inflight, 1);
         if (n >= sv->cfg->max_inflight) {
@@ -194,7 +191,13 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             hd_reply rep;
             if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
                 hd_sweep(rq->body ? rq->body : "", rq->len, 1, &rep);
-            else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
+            else if (r == R_CLASSIFY) {
+                static const char *const keys[5] = {"m", "v", "e", "alpha", "N"};
+                const char *q[5];
+                for (int k = 0; k < 5; k++)
+                    q[k] = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, keys[k]);
+                hd_classify(q, hd_threads(), thread_cache(sv), &rep, &cs);
+            } else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
                 hd_regions(rq->body ? rq->body : "", rq->len, hd_threads(), thread_cache(sv), &rep,
                            &cs, &svg);
             else

@@ -524,8 +524,8 @@ Test(cli, regions_examples)
     tp_run(args, NULL, 0, &r);
     cr_assert_eq(r.status, 0, "exit %d", r.status);
     cr_assert(strncmp(r.out, "<svg", 4) == 0);
-    const char *words[] = {"linear", "transition", "collapse", "stroke-dasharray", "alpha = 0.05",
-                           "</svg>"};
+    const char *words[] = {"linear",           "transition",   "collapse",
+                           "stroke-dasharray", "alpha = 0.05", "</svg>"};
     for (int k = 0; k < 6; k++)
         cr_assert(strstr(r.out, words[k]) != NULL, "svg lacks %s", words[k]);
     tp_run_free(&r);

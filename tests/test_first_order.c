@@ -235,8 +235,8 @@ Test(first_order, histories_are_consistent)
  * model, in fewer steps. */
 Test(first_order, cr_only_matches_full_solve)
 {
-    const ci_params ps[] = {{6, 1, 0.01, 0, 1, 0}, {15, 1, 0.01, 0, 1, 0},
-                            {6, 1, 0.01, 0.05, 2, 0}};
+    const ci_params ps[] = {
+        {6, 1, 0.01, 0, 1, 0}, {15, 1, 0.01, 0, 1, 0}, {6, 1, 0.01, 0.05, 2, 0}};
     for (int i = 0; i < 3; i++)
         for (int k = 0; k < 4; k++) {
             ci_options o;
@@ -250,8 +250,8 @@ Test(first_order, cr_only_matches_full_solve)
             cr_assert_eq(ci_solve(model, &ps[i], &o, &full, &e), CI_OK, "%s", e.message);
             o.cr_only = 1;
             cr_assert_eq(ci_solve(model, &ps[i], &o, &part, &e), CI_OK, "%s", e.message);
-            cr_assert_eq(part.cr_raw, full.cr_raw, "case %d/%d: %.15g vs %.15g", i, k,
-                         part.cr_raw, full.cr_raw);
+            cr_assert_eq(part.cr_raw, full.cr_raw, "case %d/%d: %.15g vs %.15g", i, k, part.cr_raw,
+                         full.cr_raw);
             cr_assert_eq(part.peak_load_primary, full.peak_load_primary);
             cr_assert_eq(part.region, full.region);
             cr_assert(part.steps < full.steps || full.n_contacts == 1, "case %d/%d", i, k);

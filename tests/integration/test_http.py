@@ -13,6 +13,7 @@ import datetime
 import glob
 import itertools
 import json
+import math
 import os
 import re
 import signal
@@ -219,17 +220,6 @@ def test_unknown_path_404(server, contract, method, path):
     body = b"{}" if method == "POST" else None
     r = server.request(method, path, body, JSON_HEADERS if body else None)
     expect_error(contract, r, 404, "not_found", path=path, method=method)
-
-
-@pytest.mark.parametrize(
-    "method,path",
-    [("GET", "/v1/classify?m=6&v=1&e=0.01&alpha=0&N=1")],
-)
-def test_later_endpoints_not_implemented(server, contract, method, path):
-    """Until classify lands: 404 not_implemented."""
-    body = b'{"e":0.01}' if method == "POST" else None
-    r = server.request(method, path, body, JSON_HEADERS if body else None)
-    expect_error(contract, r, 404, "not_implemented", path=path.split("?")[0], method=method)
 
 
 @pytest.mark.parametrize(
@@ -733,7 +723,7 @@ def test_keepalive_after_errors(server):
             ("POST", SOLVE, b'{"params":{"m":0,"v":1}}', 400),
             ("GET", "/nope", None, 404),
             ("GET", SOLVE, None, 405),
-            ("POST", "/v1/regions", b"{}", 404),
+            ("POST", "/v1/regions", b'{"grid":[1,1]}', 400),
             ("POST", SOLVE, b'{"model":"fe","params":{"m":6,"v":1}}', 422),
             ("GET", "/healthz", None, 200),
         ]:
@@ -929,3 +919,40 @@ def test_regions_json_svg_and_cache(make_server, contract):
 def test_regions_bad_request(server, contract, body, field):
     r = server.request("POST", REGIONS, body.encode(), JSON_HEADERS)
     expect_error(contract, r, 400, field=field, path=REGIONS)
+
+
+def test_classify_agrees_with_direct_solves(make_server, contract):
+    """GET /v1/classify answers from the cached boundaries (computing them
+    on the first call) and agrees with direct solves on a random sample."""
+    import random
+
+    s = make_server()
+    rnd = random.Random(20261213)
+    first = None
+    for alpha in (0.0, 0.05):
+        for i in range(30):
+            m = 10 ** rnd.uniform(-2, 3)
+            v = 10 ** rnd.uniform(math.log10(0.03), math.log10(30))
+            q = "/v1/classify?m=%.17g&v=%.17g&e=0.01&alpha=%g&N=1" % (m, v, alpha)
+            r = s.request("GET", q)
+            assert r.status == 200, r.body[:300]
+            doc = check_json(r)
+            if first is None:
+                first = r.header("X-Cache")
+            solve = s.solve({"model": "first_order", "params": {"m": m, "v": v, "e": 0.01,
+                             "alpha": alpha}, "options": {"history": 0, "tolerance": 1e-6}})
+            if solve.status != 200:  # the model's own limit (alpha f reaches 1)
+                continue
+            ref = json.loads(solve.body)["region"]
+            assert doc["region"] == ref, (m, v, alpha, doc, ref)
+            assert doc["method"] in ("boundaries", "solved")
+    assert first == "miss"
+    # the map is cached now: a later classify is a hit
+    r = s.request("GET", "/v1/classify?m=6&v=1&e=0.01")
+    assert r.header("X-Cache") == "hit" and check_json(r)["region"] == "transition"
+
+
+def test_classify_bad_query(server, contract):
+    for q, field in (("?v=1", "m"), ("?m=abc&v=1", "m"), ("?m=6&v=-1", "v"), ("?m=6&v=1&N=1.5", "N")):
+        r = server.request("GET", "/v1/classify" + q)
+        expect_error(contract, r, 400, field=field, path="/v1/classify", method="get")
