@@ -29,7 +29,7 @@ TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
-HEADERS    = $(wildcard core/*.h server/*.h tests/*.h)
+HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 .PHONY: all deps test check sanitize bench run clean format docs
 

@@ -4,23 +4,12 @@
  * the same for alpha = 0.05.  `make bench`. */
 #include "regions.h"
 
+#include "bench_util.h"
+
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
-
-static double now_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static double median_ms(double alpha, int threads, long *solves)
 {
@@ -33,12 +22,12 @@ static double median_ms(double alpha, int threads, long *solves)
         rq.threads = threads;
         ci_regions r;
         ci_error e;
-        double t0 = now_ms();
+        double t0 = (1e3 * now_s());
         if (ci_regions_compute(&rq, &r, &e) != CI_OK) {
             printf("failed: %s (%s)\n", e.message, e.field);
             exit(1);
         }
-        t[k] = now_ms() - t0;
+        t[k] = (1e3 * now_s()) - t0;
         *solves = r.solves;
         ci_regions_free(&r);
     }

@@ -8,6 +8,8 @@
 #include "colimpact.h"
 #include "sweep.h"
 
+#include "bench_util.h"
+
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -17,19 +19,6 @@
 
 #define NPTS 100
 #define RUNS 7
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static ci_sweep_point out[2][NPTS];
 

@@ -1,10 +1,10 @@
 /* fo_adaptive.c - the first-order model's converged reference: GSL's
  * embedded Runge-Kutta-Prince-Dormand 8(9) with step control, every event
  * located by re-stepping from the start of the accepted step (a one-step
- * method needs no history, so a single step of any length inside the
- * accepted one is as accurate as the step itself). */
+ * method needs no history: ode.h). */
 #include "ci_internal.h"
 #include "fo_events.h"
+#include "ode.h"
 #include "roots.h"
 
 #include <gsl/gsl_errno.h>
@@ -32,30 +32,18 @@ static int ad_rhs(double t, const double y[], double dy[], void *params)
     return GSL_SUCCESS;
 }
 
+/* The last accepted step, for the event evaluators. */
 typedef struct {
-    gsl_odeiv2_step *st;
-    gsl_odeiv2_system *sys;
-    double t0;
-    double y0[5];
+    ci_ode *ode;
     const fo_sys *sy;
     double sign; /* for the switch function */
 } ad_seg;
 
-static void ad_state(ad_seg *sg, double tau, double y[5])
-{
-    double yerr[5];
-    for (int i = 0; i < 5; i++)
-        y[i] = sg->y0[i];
-    if (tau == sg->t0)
-        return;
-    gsl_odeiv2_step_reset(sg->st);
-    gsl_odeiv2_step_apply(sg->st, sg->t0, tau - sg->t0, y, yerr, NULL, NULL, sg->sys);
-}
-
 static void ad_eval(void *ctx, double tau, fo_state *x)
 {
+    const ad_seg *sg = ctx;
     double y[5];
-    ad_state(ctx, tau, y);
+    ci_ode_at(sg->ode, tau, y);
     x->u0 = y[0];
     x->f = y[1];
     x->du0 = y[2];
@@ -64,9 +52,9 @@ static void ad_eval(void *ctx, double tau, fo_state *x)
 
 static double ad_switch_g(double tau, void *ctx)
 {
-    ad_seg *sg = ctx;
+    const ad_seg *sg = ctx;
     double y[5];
-    ad_state(sg, tau, y);
+    ci_ode_at(sg->ode, tau, y);
     return sg->sign * fo_uR(sg->sy, y[0], y[1]);
 }
 
@@ -82,13 +70,12 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         return st;
     ad_sys as = {&sy, 1};
     gsl_odeiv2_system sys = {ad_rhs, NULL, 5, &as};
-    gsl_odeiv2_step *step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 5);
-    gsl_odeiv2_step *step2 = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 5);
-    gsl_odeiv2_control *ctl = gsl_odeiv2_control_y_new(o->tolerance, o->tolerance);
-    gsl_odeiv2_evolve *ev = gsl_odeiv2_evolve_alloc(5);
-    if (!step || !step2 || !ctl || !ev) {
-        st = ci_fail(err, CI_ENOMEM, "options.integrator", "cannot allocate the ODE solver");
-        goto out;
+    ci_ode ode;
+    st = ci_ode_open(&ode, sys, gsl_odeiv2_control_y_new(o->tolerance, o->tolerance),
+                     "options.integrator", err);
+    if (st != CI_OK) {
+        ci_result_free(res);
+        return st;
     }
     double y[5] = {x.u0, x.f, x.du0, x.df, 0.0};
     double t = 0.0;
@@ -106,23 +93,14 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
                          o->max_steps, t);
             goto out;
         }
-        ad_seg sg = {step2, &sys, t, {0}, &sy, ph.contact ? 1.0 : -1.0};
-        for (int i = 0; i < 5; i++)
-            sg.y0[i] = y[i];
+        ad_seg sg = {&ode, &sy, ph.contact ? 1.0 : -1.0};
         /* A step spans at most half a radian of the fastest mode, so no
            event function changes sign twice inside it. */
         w2 = fo_omega2_max(&sy, ph.contact, y[0], y[1]);
-        double hlim = 0.5 / sqrt(w2);
-        if (h > hlim)
-            h = hlim;
         double t1 = t;
-        int gs = gsl_odeiv2_evolve_apply(ev, ctl, step, &sys, &t1, t + hlim, &h, y);
-        steps++;
-        if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
-            st = ci_fail(err, CI_EMODEL, "params", "the ODE solver failed at tau = %.6g (%s)", t,
-                         gsl_strerror(gs));
+        if ((st = ci_ode_advance(&ode, &t1, 0.5 / sqrt(w2), &h, y, err)))
             goto out;
-        }
+        steps++;
         if (t1 - t > hmax)
             hmax = t1 - t;
         double uR = fo_uR(&sy, y[0], y[1]);
@@ -131,9 +109,9 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         if (crossing) {
             double g0 = fmin(ad_switch_g(t, &sg), -1e-300);
             tb = ci_root(ad_switch_g, &sg, t, t1, g0, sg.sign * uR, 1e-14 * (1.0 + t1));
-            ad_state(&sg, tb, y);
+            ci_ode_at(&ode, tb, y);
         }
-        fo_state xa = {sg.y0[0], sg.y0[1], sg.y0[2], sg.y0[3]};
+        fo_state xa = {ode.y0[0], ode.y0[1], ode.y0[2], ode.y0[3]};
         fo_state xb = {y[0], y[1], y[2], y[3]};
         fo_segment seg = {&sy, &rec, ad_eval, &sg, ph.contact, t, tb, xa, xb};
         fo_segment_events(&seg);
@@ -142,8 +120,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
             if ((st = fo_phase_switch(&sy, &rec, &ph, t, &xb, err)))
                 goto out;
             as.contact = ph.contact;
-            gsl_odeiv2_evolve_reset(ev);
-            gsl_odeiv2_step_reset(step);
+            ci_ode_reset(&ode);
         }
         x = xb;
         fo_point(&sy, ph.contact, t, &x, &pt);
@@ -156,13 +133,6 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
 out:
     if (st != CI_OK)
         ci_result_free(res);
-    if (ev)
-        gsl_odeiv2_evolve_free(ev);
-    if (ctl)
-        gsl_odeiv2_control_free(ctl);
-    if (step)
-        gsl_odeiv2_step_free(step);
-    if (step2)
-        gsl_odeiv2_step_free(step2);
+    ci_ode_close(&ode);
     return st;
 }

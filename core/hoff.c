@@ -8,6 +8,7 @@
 #include "hoff.h"
 
 #include "ci_internal.h"
+#include "ode.h"
 #include "roots.h"
 
 #include <gsl/gsl_errno.h>
@@ -48,28 +49,10 @@ static double hoff_omega(const hoff_sys *hs, double tau, const double y[2])
     return sqrt(fabs(k) / hs->v2);
 }
 
-/* One accepted step seen from its start, re-stepped to any tau inside it. */
-typedef struct {
-    gsl_odeiv2_step *st;
-    gsl_odeiv2_system *sys;
-    double t0, y0[2];
-} hoff_seg;
-
-static void hoff_state(hoff_seg *sg, double tau, double y[2])
-{
-    double yerr[2];
-    y[0] = sg->y0[0];
-    y[1] = sg->y0[1];
-    if (tau == sg->t0)
-        return;
-    gsl_odeiv2_step_reset(sg->st);
-    gsl_odeiv2_step_apply(sg->st, sg->t0, tau - sg->t0, y, yerr, NULL, NULL, sg->sys);
-}
-
 static double hoff_event_at(double tau, void *ctx)
 {
     double y[2];
-    hoff_state(ctx, tau, y);
+    ci_ode_at(ctx, tau, y);
     return hoff_dP(y);
 }
 
@@ -104,14 +87,11 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
     /* Absolute error scaled by the size of f (and of f', about f/v). */
     double fs = fabs(p->e) + 2.0 * p->alpha * p->v;
     const double scale[2] = {fs, fs / p->v};
-    gsl_odeiv2_step *step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 2);
-    gsl_odeiv2_step *step2 = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, 2);
-    gsl_odeiv2_control *ctl = gsl_odeiv2_control_scaled_new(tol, tol, 1.0, 0.0, scale, 2);
-    gsl_odeiv2_evolve *ev = gsl_odeiv2_evolve_alloc(2);
-    if (!step || !step2 || !ctl || !ev) {
-        st = ci_fail(err, CI_ENOMEM, "tol", "cannot allocate the ODE solver");
-        goto out;
-    }
+    ci_ode ode;
+    st = ci_ode_open(&ode, sys, gsl_odeiv2_control_scaled_new(tol, tol, 1.0, 0.0, scale, 2), "tol",
+                     err);
+    if (st != CI_OK)
+        return st;
     /* Impact: f = e, f' = 2 alpha; the time scale of the passage through
        the Euler load is v^(2/3) (the Airy equation f'' = (tau - 1) f / v^2). */
     double y[2] = {p->e, 2.0 * p->alpha}, t = 0.0;
@@ -133,27 +113,20 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
                          CI_HOFF_TAU_MAX, -hoff_P(&hs, t, y[0]), p->e, p->alpha);
             goto out;
         }
-        hoff_seg sg = {step2, &sys, t, {y[0], y[1]}};
         /* A step spans at most half a radian of the flexural mode, so dP/dtau
            cannot cross zero twice inside it. */
         double hlim = fmin(h_airy, 0.5 / fmax(hoff_omega(&hs, t, y), 1e-300));
         hlim = fmin(hlim, CI_HOFF_TAU_MAX - t);
-        if (h > hlim)
-            h = hlim;
         double t1 = t;
-        int gs = gsl_odeiv2_evolve_apply(ev, ctl, step, &sys, &t1, t + hlim, &h, y);
-        steps++;
-        if (gs != GSL_SUCCESS || !isfinite(y[0]) || !isfinite(y[1])) {
-            st = ci_fail(err, CI_EMODEL, "params", "the ODE solver failed at tau = %.6g (%s)", t,
-                         gsl_strerror(gs));
+        if ((st = ci_ode_advance(&ode, &t1, hlim, &h, y, err)))
             goto out;
-        }
+        steps++;
         double g1 = hoff_dP(y);
         if (g1 >= 0.0) {
-            double g0 = fmin(hoff_dP(sg.y0), -1e-300);
-            double tp = ci_root(hoff_event_at, &sg, t, t1, g0, g1, 1e-14 * (1.0 + t1));
+            double g0 = fmin(hoff_dP(ode.y0), -1e-300);
+            double tp = ci_root(hoff_event_at, &ode, t, t1, g0, g1, 1e-14 * (1.0 + t1));
             double yp[2];
-            hoff_state(&sg, tp, yp);
+            ci_ode_at(&ode, tp, yp);
             out->peak_load = -hoff_P(&hs, tp, yp[0]);
             out->tau_peak = tp;
             out->f_peak = yp[0];
@@ -164,13 +137,6 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
         t = t1;
     }
 out:
-    if (ev)
-        gsl_odeiv2_evolve_free(ev);
-    if (ctl)
-        gsl_odeiv2_control_free(ctl);
-    if (step)
-        gsl_odeiv2_step_free(step);
-    if (step2)
-        gsl_odeiv2_step_free(step2);
+    ci_ode_close(&ode);
     return st;
 }
