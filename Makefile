@@ -25,7 +25,7 @@ PYTHON   = /usr/bin/python3
 
 CORE_SRC   = $(wildcard core/*.c)
 SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
-TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c
+TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
