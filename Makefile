@@ -34,7 +34,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 .PHONY: all deps test check sanitize bench run clean format docs
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
-     $(BUILD)/bench_regions
+     $(BUILD)/bench_regions $(BUILD)/bench_fe
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -83,6 +83,7 @@ bench:
 	$(BUILD)/bench_solve
 	$(BUILD)/bench_sweep
 	$(BUILD)/bench_regions
+	$(BUILD)/bench_fe
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 

@@ -533,8 +533,10 @@ components:
           description: |
             `auto` takes the linear solution when e = alpha = 0 (exact there
             for the first-order model) and the first-order model otherwise,
-            and says why in `reason`. `fe` (finite elements) is not
-            available in this version (422 `not_implemented`).
+            and says why in `reason`. `fe`: the corotational beam finite
+            element model (axial inertia, exact unilateral wall); it needs
+            `params.eps_E` (400 without it) and, for alpha != 0, N = 1 in
+            this version (422 `not_implemented` naming params.alpha).
         params:
           $ref: '#/components/schemas/Params'
         physical:
@@ -664,6 +666,14 @@ components:
           type: boolean
           default: false
           description: Run a step above the stability limit anyway (for stability studies).
+        fe_elements:
+          type: integer
+          default: 8
+          description: "Finite elements per bay (model fe), [2, 256]; 8 gives C_R within 0.4% of the converged value at m = 6, v = 1, e = 0.01, eps_E = 1e-3."
+        fe_geometric:
+          type: boolean
+          default: true
+          description: "Model fe: the local geometric term N L/30 [[4,-1],[-1,4]] on the element end moments (Euler load +0.05% at 4 elements instead of +5%)."
         damping:
           $ref: '#/components/schemas/Damping'
     Damping:

@@ -27,6 +27,7 @@
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
 #define CI_MODEL_VERSION_FO     "fo-1"
+#define CI_MODEL_VERSION_FE     "fe-1"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */
 #define CI_HISTORY_MAX       100000 /* samples in a returned history */
@@ -118,6 +119,8 @@ typedef struct {
     int cr_only;              /* 1: stop at the C_R moment (sweeps, region boundaries): C_R,
                                  region and primary peak are final; the rest (deformation
                                  phase in collapse, contacts, separation) is not */
+    int fe_elements;          /* finite elements per bay, [2, 256]; default 8 (0 = default) */
+    int fe_geometric;         /* 1: local geometric term in the beam elements (default), 0: off */
 } ci_options;
 
 typedef struct {

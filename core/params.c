@@ -15,6 +15,8 @@ void ci_options_default(ci_options *opt)
     opt->tau_end = 0.0;
     opt->history = CI_HISTORY_DEFAULT;
     opt->max_steps = CI_STEPS_DEFAULT_MAX;
+    opt->fe_elements = 8;
+    opt->fe_geometric = 1;
 }
 
 ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
@@ -102,6 +104,13 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
         return ci_fail(err, CI_EINVAL, "options.max_steps",
                        "options.max_steps = %ld must be in [1, %ld]", o->max_steps,
                        CI_STEPS_HARD_MAX);
+    if (o->fe_elements != 0 && (o->fe_elements < 2 || o->fe_elements > 256))
+        return ci_fail(err, CI_EINVAL, "options.fe_elements",
+                       "options.fe_elements = %d must be in [2, 256] (0 = default 8)",
+                       o->fe_elements);
+    if (o->fe_geometric != 0 && o->fe_geometric != 1)
+        return ci_fail(err, CI_EINVAL, "options.fe_geometric",
+                       "options.fe_geometric = %d must be 0 or 1", o->fe_geometric);
     return CI_OK;
 }
 

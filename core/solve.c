@@ -2,6 +2,7 @@
  * where the response ends, the second samples the history over it), the
  * linear prediction beside every answer, validity warnings (spec Section 6). */
 #include "ci_internal.h"
+#include "fe_solve.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +13,8 @@ static ci_status run_model(ci_model model, const ci_params *p, const ci_options 
 {
     if (model == CI_MODEL_LINEAR)
         return lin_solve(p, o, tau_min_end, res, err);
+    if (model == CI_MODEL_FE)
+        return fe_solve(p, o, tau_min_end, res, err);
     if (o->integrator == CI_INT_ADAPTIVE)
         return fo_solve_adaptive(p, o, tau_min_end, res, err);
     return fo_solve_stepper(p, o, tau_min_end, res, err);
@@ -53,9 +56,6 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
         return st;
     char reason[sizeof res->reason] = "";
-    if (model == CI_MODEL_FE)
-        return ci_fail(err, CI_ENOTIMPL, "model",
-                       "the finite element model is not available in this version");
     if (model == CI_MODEL_AUTO) {
         if (p->e == 0.0 && p->alpha == 0.0) {
             model = CI_MODEL_LINEAR;
@@ -70,6 +70,11 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
                      "negligible%s)",
                      p->e, p->alpha, p->eps_E > 0.0 ? "" : "; give eps_E to check that");
         }
+    } else if (model == CI_MODEL_FE) {
+        snprintf(reason, sizeof reason,
+                 "requested: fe, %d corotational beam elements per bay, geometric term %s",
+                 opt->fe_elements ? opt->fe_elements : FE_ELEMENTS_DEFAULT,
+                 opt->fe_geometric ? "on" : "off");
     } else if (model == CI_MODEL_LINEAR) {
         snprintf(reason, sizeof reason, "requested: linear");
     } else {
@@ -89,7 +94,7 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     }
     res->model = model;
     snprintf(res->reason, sizeof res->reason, "%s", reason);
-    if (model == CI_MODEL_FIRST_ORDER) {
+    if (model == CI_MODEL_FIRST_ORDER || model == CI_MODEL_FE) {
         double lp = ci_linear_peak_load(p);
         res->linear_peak_load = lp > 0.0 ? lp : 0.0;
     }

@@ -170,8 +170,8 @@ int main(int argc, char **argv)
         return 2;
     }
     if (strcmp(argv[1], "--version") == 0) {
-        printf("colimpact %s (models %s, %s)\n", CI_VERSION, CI_MODEL_VERSION_LINEAR,
-               CI_MODEL_VERSION_FO);
+        printf("colimpact %s (models %s, %s, %s)\n", CI_VERSION, CI_MODEL_VERSION_LINEAR,
+               CI_MODEL_VERSION_FO, CI_MODEL_VERSION_FE);
         return fflush(stdout) == 0 ? 0 : 1;
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {

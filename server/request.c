@@ -23,9 +23,9 @@ static const char *const top_keys[] = {"model", "params", "physical", "options",
 static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", NULL};
 static const char *const physical_keys[] = {
     "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
-static const char *const options_keys[] = {"history",        "integrator", "step",
-                                           "tolerance",      "tau_end",    "max_steps",
-                                           "allow_unstable", "damping",    NULL};
+static const char *const options_keys[] = {
+    "history", "integrator",     "step",    "tolerance",   "tau_end",      "max_steps",
+    "allow_unstable", "damping", "fe_elements", "fe_geometric", NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)
@@ -136,6 +136,8 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
         fd_get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||
         (has_max = fd_get_int(o, path, "max_steps", &max_steps, err)) < 0 ||
         fd_get_bool(o, path, "allow_unstable", &opt->allow_unstable, err) < 0 ||
+        fd_get_int(o, path, "fe_elements", &opt->fe_elements, err) < 0 ||
+        fd_get_bool(o, path, "fe_geometric", &opt->fe_geometric, err) < 0 ||
         (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
@@ -274,6 +276,7 @@ char *hd_canonical_request(const hd_solve_req *req)
     if (v) {
         fail |= ju_add_string(v, "service", CI_VERSION, 64);
         fail |= ju_add_string(v, "linear", CI_MODEL_VERSION_LINEAR, 64);
+        fail |= ju_add_string(v, "fe", CI_MODEL_VERSION_FE, 64);
         fail |= ju_add_string(v, "first_order", CI_MODEL_VERSION_FO, 64);
     }
     fail |= ju_add_string(root, "model", ci_model_name(req->model), 64);
@@ -297,6 +300,8 @@ char *hd_canonical_request(const hd_solve_req *req)
         fail |= ju_add_number(op, "c_f", o->c_f);
         fail |= ju_add_long(op, "max_steps", o->max_steps);
         fail |= ju_add_bool(op, "allow_unstable", o->allow_unstable);
+        fail |= ju_add_long(op, "fe_elements", o->fe_elements);
+        fail |= ju_add_bool(op, "fe_geometric", o->fe_geometric);
     }
     if (req->physical) {
         const ci_physical *x = &req->phys;

@@ -224,7 +224,10 @@ char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double comp
         fail |= ju_add_string(ver, "service", CI_VERSION, 64);
         fail |= ju_add_string(
             ver, "model",
-            r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR : CI_MODEL_VERSION_FO, 64);
+            r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
+            : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
+                                        : CI_MODEL_VERSION_FO,
+            64);
     }
 
     if (!fail)

@@ -292,8 +292,8 @@ Test(cli, version)
     char expected[128];
     const char *args[] = {"--version", NULL};
     tp_run_result r;
-    snprintf(expected, sizeof expected, "colimpact %s (models %s, %s)\n", CI_VERSION,
-             CI_MODEL_VERSION_LINEAR, CI_MODEL_VERSION_FO);
+    snprintf(expected, sizeof expected, "colimpact %s (models %s, %s, %s)\n", CI_VERSION,
+             CI_MODEL_VERSION_LINEAR, CI_MODEL_VERSION_FO, CI_MODEL_VERSION_FE);
     cr_expect_eq(tp_run(args, NULL, 0, &r), 0);
     cr_expect_str_eq(r.out, expected);
     tp_run_free(&r);
@@ -388,8 +388,9 @@ Test(cli, computation_failures_exit_1)
               &r);
     expect_error("max_steps", &r, 1, "limit_exceeded", "options.max_steps");
     tp_run_free(&r);
+    /* fe needs eps_E (the axial waves' scale): a bad request naming it */
     run_stdin("{\"model\":\"fe\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01}}", &r);
-    expect_error("fe", &r, 1, "not_implemented", "model");
+    expect_error("fe", &r, 2, "invalid_request", "params.eps_E");
     tp_run_free(&r);
 }
 

@@ -182,8 +182,9 @@ def test_bad_request(server, contract, entry):
 
 
 def test_unanswerable_is_422(server, contract):
-    r = server.solve({"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01}})
-    expect_error(contract, r, 422, "not_implemented", "model")
+    r = server.solve({"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01, "alpha": 0.05, "N": 2,
+                                                 "eps_E": 1e-3}})
+    expect_error(contract, r, 422, "not_implemented", "params.alpha")
     r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1.25, "e": 0.01}, "options": {"step": 5}})
     expect_error(contract, r, 422, "unstable_step", "options.step")
     r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1.5, "e": 0.01}, "options": {"max_steps": 10}})
@@ -724,7 +725,7 @@ def test_keepalive_after_errors(server):
             ("GET", "/nope", None, 404),
             ("GET", SOLVE, None, 405),
             ("POST", "/v1/regions", b'{"grid":[1,1]}', 400),
-            ("POST", SOLVE, b'{"model":"fe","params":{"m":6,"v":1}}', 422),
+            ("POST", SOLVE, b'{"model":"first_order","params":{"m":6,"v":1},"options":{"max_steps":5}}', 422),
             ("GET", "/healthz", None, 200),
         ]:
             r = send(conn, method, path, body, JSON_HEADERS if body else None)

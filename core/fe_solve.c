@@ -1,0 +1,431 @@
+/* fe_solve.c - the nonlinear finite element model (model spec Section 7).
+ *
+ * Mesh: N bays of n corotational Euler-Bernoulli elements (fe_beam.h) along
+ * the stress-free imperfect shape y = e sin(N pi s / l), x = s.  Node 0 is the
+ * wall end, node N n the mass end.  Units inside: l = E = rho = A = 1.
+ *
+ * Supports: the mass node carries m_a in x and has y fixed; every bay joint
+ * (interior and ends) has y fixed, i.e. it stays on the end-to-end chord,
+ * which for alpha = 0 is the x axis at all times (both ends move along x only,
+ * spec Section 1).  The wall node therefore sticks in y on the wall and also
+ * keeps y = 0 off it; it lifts off freely in x.  Rotations are free (pinned).
+ * Oblique impact (alpha != 0): the column is tilted by alpha (reference
+ * x = s cos a - w sin a, y = s sin a + w cos a, w the imperfection); only
+ * N = 1 is supported, where no interior joint needs the (then moving) chord
+ * constraint; both ends still move along x only.  The imperfection points
+ * along (-sin a, cos a): that orientation matches the first-order model's
+ * sign convention (the opposite one gives C_R 0.17 against 0.10 at m = 6,
+ * v = 1, e = 0.01, alpha_bar = 0.05).
+ *
+ * Wall: kinematic unilateral constraint x >= 0 on the wall node.  A node that
+ * would penetrate is put on the wall with its x velocity removed (the kinetic
+ * energy lost is booked as wall dissipation, the impulse as wall force
+ * m (v_pred + x/dt)/dt); a node resting on the wall has its x acceleration
+ * removed while the internal force pushes it into the wall, and the wall force
+ * is that internal force; it leaves as soon as the internal force pulls.
+ *
+ * Time: kick-drift-kick central differences, dt = FE_SAFETY times the smallest
+ * element critical step at the current lengths, re-evaluated every step.
+ *
+ * C_R: the mass velocity u0' at the first sustained lift-off of the wall node
+ * (off the wall for longer than the axial round trip 2 l/c).  Shorter
+ * separations (passing waves) are merged into the surrounding contact. */
+#include "fe_solve.h"
+#include "fe_beam.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include <string.h>
+
+typedef struct {
+    int nn, ne, n;
+    double *x, *y, *ph, *vx, *vy, *vph, *fx, *fy, *fm, *mx, *J;
+    unsigned char *fixy;
+    fe_beam *el;
+    double sumN, Ua, Ub, dtc; /* from the last force evaluation */
+} fe_mesh;
+
+static void fe_forces(fe_mesh *me)
+{
+    const int nn = me->nn;
+    memset(me->fx, 0, (size_t)nn * sizeof(double));
+    memset(me->fy, 0, (size_t)nn * sizeof(double));
+    memset(me->fm, 0, (size_t)nn * sizeof(double));
+    double sumN = 0.0, Ua = 0.0, Ub = 0.0, dtc = HUGE_VAL;
+    for (int k = 0; k < me->ne; k++) {
+        double q1[3] = {me->x[k], me->y[k], me->ph[k]};
+        double q2[3] = {me->x[k + 1], me->y[k + 1], me->ph[k + 1]};
+        double f[6];
+        fe_beam_out out;
+        fe_beam_force(&me->el[k], q1, q2, f, &out);
+        me->fx[k] += f[0];
+        me->fy[k] += f[1];
+        me->fm[k] += f[2];
+        me->fx[k + 1] += f[3];
+        me->fy[k + 1] += f[4];
+        me->fm[k + 1] += f[5];
+        sumN += out.N;
+        Ua += out.U_axial;
+        Ub += out.U_bend;
+        if (out.dt_crit < dtc)
+            dtc = out.dt_crit;
+    }
+    me->sumN = sumN;
+    me->Ua = Ua;
+    me->Ub = Ub;
+    me->dtc = dtc;
+}
+
+/* v += a h; the wall node's x acceleration is awx (wall reaction included). */
+static void fe_kick(fe_mesh *me, double h, double awx)
+{
+    for (int i = 0; i < me->nn; i++) {
+        me->vx[i] += (i == 0 ? awx : -me->fx[i] / me->mx[i]) * h;
+        if (!me->fixy[i])
+            me->vy[i] -= me->fy[i] / me->mx[i] * h;
+        me->vph[i] -= me->fm[i] / me->J[i] * h;
+    }
+}
+
+static double fe_kinetic(const fe_mesh *me)
+{
+    double K = 0.0;
+    for (int i = 0; i < me->nn; i++)
+        K += me->mx[i] * (me->vx[i] * me->vx[i] + me->vy[i] * me->vy[i]) +
+             me->J[i] * me->vph[i] * me->vph[i];
+    return 0.5 * K;
+}
+
+typedef struct {
+    double eps, v0, r, ma, tscale; /* tau = tscale t */
+    double ca, sa;                 /* cos and sin of the impact angle alpha */
+    double xL0;                    /* reference x of the mass node, l cos alpha */
+} fe_units;
+
+static void fe_point(const fe_mesh *me, const fe_units *un, double t, double R, int contact,
+                     ci_point *pt)
+{
+    const int n = me->n, L = me->nn - 1;
+    double xm, ym, vxm, vym;
+    if (n % 2 == 0) {
+        xm = me->x[n / 2];
+        ym = me->y[n / 2];
+        vxm = me->vx[n / 2];
+        vym = me->vy[n / 2];
+    } else {
+        xm = 0.5 * (me->x[n / 2] + me->x[n / 2 + 1]);
+        ym = 0.5 * (me->y[n / 2] + me->y[n / 2 + 1]);
+        vxm = 0.5 * (me->vx[n / 2] + me->vx[n / 2 + 1]);
+        vym = 0.5 * (me->vy[n / 2] + me->vy[n / 2 + 1]);
+    }
+    /* deflection of the first bay's middle from its chord (joints 0 and n) */
+    double cx = me->x[n] - me->x[0], cy = me->y[n] - me->y[0], cl = hypot(cx, cy);
+    cx /= cl;
+    cy /= cl;
+    double fy = cx * (ym - me->y[0]) - cy * (xm - me->x[0]);
+    double dfy = cx * (vym - me->vy[0]) - cy * (vxm - me->vx[0]); /* chord spin neglected */
+    pt->tau = t * un->tscale;
+    pt->u0 = (me->x[L] - un->xL0) * un->ca / un->eps;
+    pt->du0 = me->vx[L] / un->v0;
+    pt->f = fy / un->r;
+    pt->df = dfy / un->r / un->tscale;
+    pt->P = me->sumN / me->ne / un->eps;
+    pt->P1 = -R / un->eps;
+    pt->contact = contact;
+}
+
+static void fe_energy(const fe_mesh *me, const fe_units *un, double tau, ci_energy *en)
+{
+    const int L = me->nn - 1;
+    double s = 1.0 / (un->eps * un->eps); /* units of E A l eps_E^2 */
+    double Tm = 0.5 * un->ma * me->vx[L] * me->vx[L];
+    en->tau = tau;
+    en->T_m = Tm * s;
+    en->T_f = (fe_kinetic(me) - Tm) * s; /* whole column: axial and flexural */
+    en->T_c = 0.0;
+    en->U_f = me->Ub * s;
+    en->U_a = me->Ua * s;
+    en->H = en->T_m + en->T_f + en->U_f + en->U_a;
+}
+
+static ci_point fe_lerp(const ci_point *a, const ci_point *b, double ts)
+{
+    ci_point q = *b;
+    double w = b->tau > a->tau ? (ts - a->tau) / (b->tau - a->tau) : 1.0;
+    q.tau = ts;
+    q.u0 = a->u0 + w * (b->u0 - a->u0);
+    q.du0 = a->du0 + w * (b->du0 - a->du0);
+    q.f = a->f + w * (b->f - a->f);
+    q.df = a->df + w * (b->df - a->df);
+    q.P = a->P + w * (b->P - a->P);
+    q.P1 = a->P1 + w * (b->P1 - a->P1);
+    q.contact = w < 0.5 ? a->contact : b->contact;
+    return q;
+}
+
+ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
+                   ci_error *err)
+{
+    res->h_tau = NULL;
+    res->n_hist = 0;
+    if (!(p->eps_E > 0.0) || !(p->eps_E < 1.0))
+        return ci_fail(err, CI_EINVAL, "params.eps_E",
+                       "the finite element model needs params.eps_E in (0, 1) (it sets the "
+                       "slenderness and the axial wave speed), got %g",
+                       p->eps_E);
+    if (p->alpha != 0.0 && p->N != 1)
+        return ci_fail(err, CI_ENOTIMPL, "params.alpha",
+                       "the finite element model supports an oblique impact (params.alpha != "
+                       "0) only for N = 1 in this version (the joints' chord constraint is "
+                       "then absent)");
+    const int n = o->fe_elements ? o->fe_elements : FE_ELEMENTS_DEFAULT;
+    if (n < FE_ELEMENTS_MIN || n > FE_ELEMENTS_MAX)
+        return ci_fail(err, CI_EINVAL, "options.fe_elements",
+                       "options.fe_elements = %d must be in [%d, %d]", n, FE_ELEMENTS_MIN,
+                       FE_ELEMENTS_MAX);
+    const int ne = p->N * n, nn = ne + 1;
+    const double eps = p->eps_E, Npi = p->N * CI_PI;
+    fe_units un;
+    un.eps = eps;
+    un.r = sqrt(eps) / Npi;
+    const double alpha = atan(p->alpha / sqrt(eps)); /* alpha_bar = sqrt(eps_E) tan(alpha) */
+    un.ca = cos(alpha);
+    un.sa = sin(alpha);
+    un.xL0 = un.ca;
+    un.ma = p->m * un.ca * un.ca / (Npi * Npi * eps);
+    un.v0 = p->v * Npi * eps * sqrt(eps) / un.ca;
+    un.tscale = un.v0 * un.ca / eps;
+    const double I = un.r * un.r, ey = p->e * un.r;
+
+    /* one block: 11 node arrays, the elements, the y-fixity flags */
+    size_t nd = (size_t)nn;
+    char *blk = malloc(11 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    if (!blk)
+        return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
+    fe_mesh me;
+    double *d = (double *)(void *)blk;
+    me.nn = nn;
+    me.ne = ne;
+    me.n = n;
+    me.x = d;
+    me.y = d + nd;
+    me.ph = d + 2 * nd;
+    me.vx = d + 3 * nd;
+    me.vy = d + 4 * nd;
+    me.vph = d + 5 * nd;
+    me.fx = d + 6 * nd;
+    me.fy = d + 7 * nd;
+    me.fm = d + 8 * nd;
+    me.mx = d + 9 * nd;
+    me.J = d + 10 * nd;
+    me.el = (fe_beam *)(void *)(d + 11 * nd);
+    me.fixy = (unsigned char *)(me.el + ne);
+    for (int i = 0; i < nn; i++) {
+        double s = (double)i / ne, w = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
+        me.x[i] = s * un.ca - w * un.sa;
+        me.y[i] = s * un.sa + w * un.ca;
+        me.ph[i] = me.vy[i] = me.vph[i] = 0.0;
+        me.vx[i] = -un.v0;
+        me.mx[i] = me.J[i] = 0.0;
+        me.fixy[i] = (unsigned char)(i % n == 0);
+    }
+    for (int k = 0; k < ne; k++) {
+        fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
+                     o->fe_geometric);
+        double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
+        me.mx[k] += mk;
+        me.mx[k + 1] += mk;
+        me.J[k] += jk;
+        me.J[k + 1] += jk;
+    }
+    me.mx[nn - 1] += un.ma;
+    fe_forces(&me);
+    const double E0 = fe_kinetic(&me); /* impact energy */
+    const double dtc0 = me.dtc;
+    double dt_fixed = 0.0;
+    ci_status st = CI_OK;
+    if (o->step > 0.0) {
+        dt_fixed = o->step / un.tscale;
+        if (dt_fixed > dtc0 && !o->allow_unstable) {
+            free(blk);
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "options.step = %g exceeds the critical step %.6g (tau units) of "
+                           "this mesh at impact",
+                           o->step, dtc0 * un.tscale);
+        }
+    }
+    ci_rec rec;
+    if ((st = rec_init(&rec, res, p, o, tau_min_end, err))) {
+        free(blk);
+        return st;
+    }
+    res->step_limit = dtc0 * un.tscale;
+    const double cap = ci_tau_cap(p, tau_min_end);
+    const double t_round = 2.0; /* 2 l / c */
+
+    /* impact: the wall node is stopped on the wall */
+    double D = 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
+    me.vx[0] = 0.0;
+    double awx = 0.0, R = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
+    int contact = 1, pending = 0, divergent = 0;
+    ci_point pt, prev, lift = {0};
+    ci_energy lift_en = {0};
+    double t_lift = 0.0;
+    long steps = 0, micro = 0;
+    fe_point(&me, &un, 0.0, 0.0, 1, &pt);
+    double ts;
+    if (rec_want_sample(&rec, &ts))
+        rec_sample(&rec, &pt);
+    for (;;) {
+        if (steps >= o->max_steps) {
+            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
+                         "the finite element solve needs more than max_steps = %ld steps "
+                         "(stopped at tau = %.6g)",
+                         o->max_steps, pt.tau);
+            goto fail;
+        }
+        double dt = FE_SAFETY * me.dtc;
+        if (dt_fixed > 0.0) {
+            if (dt_fixed > me.dtc && !o->allow_unstable) {
+                st = ci_fail(err, CI_EUNSTABLE, "options.step",
+                             "options.step = %g exceeds the critical step %.6g (tau units) "
+                             "reached at tau = %.6g as the elements shortened",
+                             o->step, me.dtc * un.tscale, pt.tau);
+                goto fail;
+            }
+            dt = dt_fixed;
+        }
+        if (dt > hmax)
+            hmax = dt;
+        fe_kick(&me, 0.5 * dt, awx);
+        double Rimp = 0.0;
+        for (int i = 0; i < nn; i++) {
+            me.x[i] += me.vx[i] * dt;
+            me.y[i] += me.vy[i] * dt;
+            me.ph[i] += me.vph[i] * dt;
+        }
+        if (me.x[0] < 0.0) { /* arrival on the wall */
+            double xo = me.x[0] - me.vx[0] * dt, vpred = me.vx[0];
+            double vn = xo > 0.0 ? -xo / dt : 0.0;
+            Rimp = me.mx[0] * (vn - vpred) / dt;
+            D += 0.5 * me.mx[0] * (vpred * vpred - vn * vn);
+            me.vx[0] = vn;
+            me.x[0] = 0.0;
+        }
+        t += dt;
+        steps++;
+        fe_forces(&me);
+        double net = -me.fx[0];
+        R = 0.0;
+        if (me.x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
+            R = -net;
+            awx = 0.0;
+            if (me.vx[0] != 0.0) {
+                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
+                me.vx[0] = 0.0;
+            }
+        } else {
+            awx = net / me.mx[0];
+        }
+        fe_kick(&me, 0.5 * dt, awx);
+        int now = me.x[0] <= 0.0 && awx == 0.0;
+        double Rw = R + Rimp;
+        double E = fe_kinetic(&me) + me.Ua + me.Ub + D;
+        if (!isfinite(E) || E > 4.0 * E0) {
+            divergent = 1;
+            break;
+        }
+        double dr = fabs(E - E0) / E0;
+        if (dr > drift)
+            drift = dr;
+        prev = pt;
+        fe_point(&me, &un, t, Rw, now, &pt);
+        if (prev.du0 < 0.0 && pt.du0 >= 0.0)
+            rec_velocity_zero(&rec, &pt);
+        if (contact && !now) { /* the wall node leaves */
+            if (rec.in_contact && !pending) {
+                pending = 1;
+                lift = prev;
+                t_lift = t - dt;
+                fe_energy(&me, &un, prev.tau, &lift_en);
+            }
+        } else if (!contact && now) { /* it comes back */
+            if (pending) {
+                pending = 0;
+                micro++;
+            } else {
+                rec_contact_start(&rec, &pt);
+            }
+        }
+        contact = now;
+        if (contact)
+            rec_load(&rec, &pt);
+        int confirmed = 0;
+        if (pending && t - t_lift > t_round) {
+            pending = 0;
+            confirmed = 1;
+            int first = !rec.cr_done;
+            rec_p1_zero(&rec, &lift);
+            rec_contact_end(&rec, &lift);
+            if (first)
+                res->energy_rebound = lift_en;
+        }
+        while (rec_want_sample(&rec, &ts) && ts <= pt.tau) {
+            ci_point q = fe_lerp(&prev, &pt, ts);
+            rec_sample(&rec, &q);
+        }
+        if (confirmed && o->cr_only && pt.tau >= tau_min_end)
+            break;
+        if (!rec.in_contact && !pending && !contact && pt.tau >= tau_min_end &&
+            t - t_lift > t_round && pt.u0 - lift.u0 > 1.0 && pt.du0 > 0.0 && me.vx[0] > 0.0) {
+            res->tau_separation = lift.tau;
+            break;
+        }
+        if (pt.tau >= cap && pt.tau >= tau_min_end) {
+            rec_warn(res,
+                     "separation not reached by tau = %.6g (the finite element model stops "
+                     "at this cap)",
+                     pt.tau);
+            break;
+        }
+    }
+    if (divergent) {
+        st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
+                     "the finite element solution diverged at tau = %.6g (step %.6g against the "
+                     "critical step %.6g, tau units)",
+                     pt.tau, hmax * un.tscale, me.dtc * un.tscale);
+        goto fail;
+    }
+    res->steps = steps;
+    res->step_used = hmax * un.tscale;
+    res->model = CI_MODEL_FE;
+    res->separated = 0; /* no bound proves it for the finite element model */
+    rec_finish(&rec, &pt);
+    res->energy_drift = drift;
+    res->damping_work = D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
+    {
+        ci_energy e0 = {0};
+        e0.T_m = 0.5 * un.ma * un.v0 * un.v0 / (eps * eps);
+        e0.T_f = E0 / (eps * eps) - e0.T_m;
+        e0.H = e0.T_m + e0.T_f;
+        res->energy_initial = e0;
+        fe_energy(&me, &un, pt.tau, &res->energy_final);
+        if (!res->cr_found)
+            res->energy_rebound = res->energy_final;
+    }
+    if (micro > 0)
+        rec_warn(res,
+                 "%ld short separations of the wall node (under the axial round trip 2l/c) "
+                 "were counted as part of the contact",
+                 micro);
+    if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
+        rec_warn(res, "finite elements: separation judged from the motion (mass and wall node "
+                      "moving away, off the wall longer than 2l/c), not proven by a bound");
+    free(blk);
+    return CI_OK;
+fail:
+    ci_result_free(res);
+    free(blk);
+    return st;
+}
