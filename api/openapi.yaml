@@ -674,6 +674,11 @@ components:
           type: boolean
           default: true
           description: "Model fe: the local geometric term N L/30 [[4,-1],[-1,4]] on the element end moments (Euler load +0.05% at 4 elements instead of +5%)."
+        fe_scene:
+          type: integer
+          enum: [0, 1, 2]
+          default: 0
+          description: "Model fe: 0 the paper's scene (the column with the mass strikes the wall); 1 a drop test (a free mass strikes the top of a column whose base is fixed, pinned); 2 the same with the base clamped. In the drop test u0 and du0 are the mass's, C_R its velocity at the first separation lasting 2l/c, P1 the contact force at the top."
         damping:
           $ref: '#/components/schemas/Damping'
     Damping:

@@ -121,6 +121,8 @@ typedef struct {
                                  phase in collapse, contacts, separation) is not */
     int fe_elements;          /* finite elements per bay, [2, 256]; default 8 (0 = default) */
     int fe_geometric;         /* 1: local geometric term in the beam elements (default), 0: off */
+    int fe_scene;             /* finite elements: 0 the paper's scene (default), 1 drop test on a
+                                 pinned base, 2 drop test on a clamped base (core/fe_solve.h) */
 } ci_options;
 
 typedef struct {

@@ -164,6 +164,300 @@ static ci_point fe_lerp(const ci_point *a, const ci_point *b, double ts)
     return q;
 }
 
+/* The drop-test scene (o->fe_scene 1 or 2, see fe_solve.h): node 0 is the
+ * fixed base (x and y held; rotation held too if clamped), node L the column
+ * top (guided: y held, x and rotation free), the mass a separate rigid body
+ * (position xm of its contact face, velocity vm) with a kinematic unilateral
+ * contact xm >= x_L.  A drift that would make the mass penetrate is resolved
+ * as a perfectly inelastic collision of the mass with the top node
+ * (momentum kept, the kinetic energy lost booked as contact dissipation);
+ * while they touch they move as one body, with the contact force
+ * F = m_a a >= 0 (a the common acceleration); they part as soon as F < 0. */
+static void fe_kick_drop(fe_mesh *me, double h, double atx, int clamped)
+{
+    const int L = me->nn - 1;
+    for (int i = 1; i < me->nn; i++) {
+        me->vx[i] += (i == L ? atx : -me->fx[i] / me->mx[i]) * h;
+        if (!me->fixy[i])
+            me->vy[i] -= me->fy[i] / me->mx[i] * h;
+        me->vph[i] -= me->fm[i] / me->J[i] * h;
+    }
+    if (!clamped)
+        me->vph[0] -= me->fm[0] / me->J[0] * h;
+}
+
+static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double tau_min_end,
+                               ci_result *res, ci_error *err, int n)
+{
+    const int clamped = o->fe_scene == 2;
+    const int ne = p->N * n, nn = ne + 1, L = nn - 1;
+    const double eps = p->eps_E, Npi = p->N * CI_PI;
+    fe_units un;
+    un.eps = eps;
+    un.r = sqrt(eps) / Npi;
+    un.ca = 1.0;
+    un.sa = 0.0;
+    un.xL0 = 1.0;
+    un.ma = p->m / (Npi * Npi * eps);
+    un.v0 = p->v * Npi * eps * sqrt(eps);
+    un.tscale = un.v0 / eps;
+    const double I = un.r * un.r, ey = p->e * un.r, ma = un.ma, v0 = un.v0;
+
+    size_t nd = (size_t)nn;
+    char *blk = malloc(11 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    if (!blk)
+        return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
+    fe_mesh me;
+    double *d = (double *)(void *)blk;
+    me.nn = nn;
+    me.ne = ne;
+    me.n = n;
+    me.x = d;
+    me.y = d + nd;
+    me.ph = d + 2 * nd;
+    me.vx = d + 3 * nd;
+    me.vy = d + 4 * nd;
+    me.vph = d + 5 * nd;
+    me.fx = d + 6 * nd;
+    me.fy = d + 7 * nd;
+    me.fm = d + 8 * nd;
+    me.mx = d + 9 * nd;
+    me.J = d + 10 * nd;
+    me.el = (fe_beam *)(void *)(d + 11 * nd);
+    me.fixy = (unsigned char *)(me.el + ne);
+    for (int i = 0; i < nn; i++) {
+        double s = (double)i / ne;
+        me.x[i] = s;
+        me.y[i] = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
+        me.ph[i] = me.vx[i] = me.vy[i] = me.vph[i] = 0.0;
+        me.mx[i] = me.J[i] = 0.0;
+        me.fixy[i] = (unsigned char)(i % n == 0);
+    }
+    for (int k = 0; k < ne; k++) {
+        fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
+                     o->fe_geometric);
+        double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
+        me.mx[k] += mk;
+        me.mx[k + 1] += mk;
+        me.J[k] += jk;
+        me.J[k + 1] += jk;
+    }
+    const double mt = me.mx[L];
+    double xm = me.x[L], vm = -v0;
+    fe_forces(&me);
+    const double E0 = 0.5 * ma * v0 * v0; /* impact energy */
+    const double dtc0 = me.dtc;
+    double dt_fixed = 0.0;
+    ci_status st = CI_OK;
+    if (o->step > 0.0) {
+        dt_fixed = o->step / un.tscale;
+        if (dt_fixed > dtc0 && !o->allow_unstable) {
+            free(blk);
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "options.step = %g exceeds the critical step %.6g (tau units) of "
+                           "this mesh at impact",
+                           o->step, dtc0 * un.tscale);
+        }
+    }
+    ci_rec rec;
+    if ((st = rec_init(&rec, res, p, o, tau_min_end, err))) {
+        free(blk);
+        return st;
+    }
+    res->step_limit = dtc0 * un.tscale;
+    const double cap = ci_tau_cap(p, tau_min_end);
+    const double t_round = 2.0; /* 2 l / c */
+
+    /* impact: the mass and the resting top node collide (perfectly inelastic) */
+    double vc = ma * vm / (ma + mt);
+    double D = E0 - 0.5 * (ma + mt) * vc * vc;
+    vm = vc;
+    me.vx[L] = vc;
+    double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
+    int contact = 1, pending = 0, divergent = 0;
+    ci_point pt, prev, lift = {0};
+    ci_energy lift_en = {0};
+    double t_lift = 0.0;
+    long steps = 0, micro = 0;
+    fe_point(&me, &un, 0.0, 0.0, 1, &pt);
+    pt.u0 = 0.0;
+    pt.du0 = -1.0;
+    double ts;
+    if (rec_want_sample(&rec, &ts))
+        rec_sample(&rec, &pt);
+    for (;;) {
+        if (steps >= o->max_steps) {
+            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
+                         "the finite element solve needs more than max_steps = %ld steps "
+                         "(stopped at tau = %.6g)",
+                         o->max_steps, pt.tau);
+            goto fail;
+        }
+        double dt = FE_SAFETY * me.dtc;
+        if (dt_fixed > 0.0) {
+            if (dt_fixed > me.dtc && !o->allow_unstable) {
+                st = ci_fail(err, CI_EUNSTABLE, "options.step",
+                             "options.step = %g exceeds the critical step %.6g (tau units) "
+                             "reached at tau = %.6g as the elements shortened",
+                             o->step, me.dtc * un.tscale, pt.tau);
+                goto fail;
+            }
+            dt = dt_fixed;
+        }
+        if (dt > hmax)
+            hmax = dt;
+        fe_kick_drop(&me, 0.5 * dt, atx, clamped);
+        vm += am * 0.5 * dt;
+        for (int i = 1; i < nn; i++) {
+            me.x[i] += me.vx[i] * dt;
+            me.y[i] += me.vy[i] * dt;
+            me.ph[i] += me.vph[i] * dt;
+        }
+        if (!clamped)
+            me.ph[0] += me.vph[0] * dt;
+        xm += vm * dt;
+        double Rimp = 0.0;
+        if (xm < me.x[L]) { /* the mass arrives on (or stays pressed into) the top */
+            double vpred = vm;
+            double p_tot = ma * vm + mt * me.vx[L];
+            double v1 = p_tot / (ma + mt), xc = (ma * xm + mt * me.x[L]) / (ma + mt);
+            D += 0.5 * (ma * vm * vm + mt * me.vx[L] * me.vx[L]) - 0.5 * (ma + mt) * v1 * v1;
+            vm = me.vx[L] = v1;
+            xm = me.x[L] = xc;
+            Rimp = ma * (v1 - vpred) / dt;
+        }
+        t += dt;
+        steps++;
+        fe_forces(&me);
+        double net = -me.fx[L]; /* internal force on the top node, + = pushes up */
+        F = 0.0;
+        if (xm <= me.x[L] && net >= 0.0) { /* touching and pressed together */
+            double a = net / (ma + mt);
+            F = ma * a;
+            atx = am = a;
+            if (vm != me.vx[L]) { /* align (kept equal by construction) */
+                double v1 = (ma * vm + mt * me.vx[L]) / (ma + mt);
+                D += 0.5 * (ma * vm * vm + mt * me.vx[L] * me.vx[L]) - 0.5 * (ma + mt) * v1 * v1;
+                vm = me.vx[L] = v1;
+            }
+        } else {
+            atx = net / mt;
+            am = 0.0;
+        }
+        fe_kick_drop(&me, 0.5 * dt, atx, clamped);
+        vm += am * 0.5 * dt;
+        int now = xm <= me.x[L] && net >= 0.0;
+        double Fw = F + Rimp; /* compressive contact force on the top */
+        double Tm = 0.5 * ma * vm * vm;
+        double E = Tm + fe_kinetic(&me) + me.Ua + me.Ub + D;
+        if (!isfinite(E) || E > 4.0 * E0) {
+            divergent = 1;
+            break;
+        }
+        double dr = fabs(E - E0) / E0;
+        if (dr > drift)
+            drift = dr;
+        prev = pt;
+        fe_point(&me, &un, t, Fw, now, &pt);
+        pt.u0 = (xm - 1.0) / eps;
+        pt.du0 = vm / v0;
+        if (prev.du0 < 0.0 && pt.du0 >= 0.0)
+            rec_velocity_zero(&rec, &pt);
+        if (contact && !now) { /* the mass leaves the top */
+            if (rec.in_contact && !pending) {
+                pending = 1;
+                lift = prev;
+                t_lift = t - dt;
+                fe_energy(&me, &un, prev.tau, &lift_en);
+                lift_en.T_m = Tm / (eps * eps);
+                lift_en.T_f = fe_kinetic(&me) / (eps * eps);
+                lift_en.H = lift_en.T_m + lift_en.T_f + lift_en.U_f + lift_en.U_a;
+            }
+        } else if (!contact && now) { /* it comes back */
+            if (pending) {
+                pending = 0;
+                micro++;
+            } else {
+                rec_contact_start(&rec, &pt);
+            }
+        }
+        contact = now;
+        if (contact)
+            rec_load(&rec, &pt);
+        int confirmed = 0;
+        if (pending && t - t_lift > t_round) {
+            pending = 0;
+            confirmed = 1;
+            int first = !rec.cr_done;
+            rec_p1_zero(&rec, &lift);
+            rec_contact_end(&rec, &lift);
+            if (first)
+                res->energy_rebound = lift_en;
+        }
+        while (rec_want_sample(&rec, &ts) && ts <= pt.tau) {
+            ci_point q = fe_lerp(&prev, &pt, ts);
+            rec_sample(&rec, &q);
+        }
+        if (confirmed && o->cr_only && pt.tau >= tau_min_end)
+            break;
+        if (!rec.in_contact && !pending && !contact && pt.tau >= tau_min_end &&
+            t - t_lift > t_round && vm > 0.0 && vm > me.vx[L] && xm - me.x[L] > eps) {
+            res->tau_separation = lift.tau;
+            break;
+        }
+        if (pt.tau >= cap && pt.tau >= tau_min_end) {
+            rec_warn(res,
+                     "separation not reached by tau = %.6g (the finite element model stops "
+                     "at this cap)",
+                     pt.tau);
+            break;
+        }
+    }
+    if (divergent) {
+        st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
+                     "the finite element solution diverged at tau = %.6g (step %.6g against the "
+                     "critical step %.6g, tau units)",
+                     pt.tau, hmax * un.tscale, me.dtc * un.tscale);
+        goto fail;
+    }
+    res->steps = steps;
+    res->step_used = hmax * un.tscale;
+    res->model = CI_MODEL_FE;
+    res->separated = 0;
+    rec_finish(&rec, &pt);
+    res->energy_drift = drift;
+    res->damping_work = D / (eps * eps); /* contact dissipation, units of E A l eps_E^2 */
+    {
+        ci_energy e0 = {0};
+        e0.T_m = E0 / (eps * eps);
+        e0.H = e0.T_m;
+        res->energy_initial = e0;
+        ci_energy ef;
+        fe_energy(&me, &un, pt.tau, &ef);
+        ef.T_m = 0.5 * ma * vm * vm / (eps * eps);
+        ef.T_f = fe_kinetic(&me) / (eps * eps);
+        ef.H = ef.T_m + ef.T_f + ef.U_f + ef.U_a;
+        res->energy_final = ef;
+        if (!res->cr_found)
+            res->energy_rebound = res->energy_final;
+    }
+    if (micro > 0)
+        rec_warn(res,
+                 "%ld short separations of the mass from the column top (under the axial "
+                 "round trip 2l/c) were counted as part of the contact",
+                 micro);
+    if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
+        rec_warn(res, "finite elements (drop test): separation judged from the motion (mass "
+                      "moving away from the column top, apart longer than 2l/c), not proven "
+                      "by a bound");
+    free(blk);
+    return CI_OK;
+fail:
+    ci_result_free(res);
+    free(blk);
+    return st;
+}
+
 ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
                    ci_error *err)
 {
@@ -184,6 +478,14 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         return ci_fail(err, CI_EINVAL, "options.fe_elements",
                        "options.fe_elements = %d must be in [%d, %d]", n, FE_ELEMENTS_MIN,
                        FE_ELEMENTS_MAX);
+    if (o->fe_scene == 1 || o->fe_scene == 2) {
+        if (p->alpha != 0.0)
+            return ci_fail(err, CI_ENOTIMPL, "params.alpha",
+                           "the finite element drop test (options.fe_scene %d) has an axial "
+                           "impact only (params.alpha = 0)",
+                           o->fe_scene);
+        return fe_solve_drop(p, o, tau_min_end, res, err, n);
+    }
     const int ne = p->N * n, nn = ne + 1;
     const double eps = p->eps_E, Npi = p->N * CI_PI;
     fe_units un;

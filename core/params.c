@@ -111,6 +111,11 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     if (o->fe_geometric != 0 && o->fe_geometric != 1)
         return ci_fail(err, CI_EINVAL, "options.fe_geometric",
                        "options.fe_geometric = %d must be 0 or 1", o->fe_geometric);
+    if (o->fe_scene < 0 || o->fe_scene > 2)
+        return ci_fail(err, CI_EINVAL, "options.fe_scene",
+                       "options.fe_scene = %d must be 0 (the paper's scene), 1 (drop test, "
+                       "pinned base) or 2 (drop test, clamped base)",
+                       o->fe_scene);
     return CI_OK;
 }
 

@@ -24,8 +24,8 @@ static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", 
 static const char *const physical_keys[] = {
     "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
 static const char *const options_keys[] = {
-    "history", "integrator",     "step",    "tolerance",   "tau_end",      "max_steps",
-    "allow_unstable", "damping", "fe_elements", "fe_geometric", NULL};
+    "history",        "integrator", "step",        "tolerance",    "tau_end",  "max_steps",
+    "allow_unstable", "damping",    "fe_elements", "fe_geometric", "fe_scene", NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)
@@ -138,6 +138,7 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
         fd_get_bool(o, path, "allow_unstable", &opt->allow_unstable, err) < 0 ||
         fd_get_int(o, path, "fe_elements", &opt->fe_elements, err) < 0 ||
         fd_get_bool(o, path, "fe_geometric", &opt->fe_geometric, err) < 0 ||
+        fd_get_int(o, path, "fe_scene", &opt->fe_scene, err) < 0 ||
         (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
@@ -302,6 +303,7 @@ char *hd_canonical_request(const hd_solve_req *req)
         fail |= ju_add_bool(op, "allow_unstable", o->allow_unstable);
         fail |= ju_add_long(op, "fe_elements", o->fe_elements);
         fail |= ju_add_bool(op, "fe_geometric", o->fe_geometric);
+        fail |= ju_add_long(op, "fe_scene", o->fe_scene);
     }
     if (req->physical) {
         const ci_physical *x = &req->phys;
