@@ -164,6 +164,63 @@ static ci_point fe_lerp(const ci_point *a, const ci_point *b, double ts)
     return q;
 }
 
+/* The contact bookkeeping both scenes share: a separation counts (C_R,
+ * contact end) only once it has lasted an axial round trip t_round = 2l/c;
+ * a shorter one is merged into the contact and counted in micro. */
+typedef struct {
+    int contact, pending;
+    long micro;
+    ci_point lift; /* state at the pending (or last confirmed) lift-off */
+    double t_lift;
+    ci_energy lift_en; /* energies there: the caller fills them when a lift-off starts */
+} fe_watch;
+
+/* Report the step prev -> pt ending at time t (step dt) with the end in
+ * contact (now) or not.  Returns 1 when a lift-off starts at this step (the
+ * caller then fills w->lift_en); *confirmed = 1 when one is confirmed. */
+static int fe_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *prev,
+                         const ci_point *pt, double t, double dt, double t_round, int now,
+                         int *confirmed)
+{
+    int started = 0;
+    double ts;
+    if (prev->du0 < 0.0 && pt->du0 >= 0.0)
+        rec_velocity_zero(rec, pt);
+    if (w->contact && !now) { /* the end leaves */
+        if (rec->in_contact && !w->pending) {
+            w->pending = 1;
+            w->lift = *prev;
+            w->t_lift = t - dt;
+            started = 1;
+        }
+    } else if (!w->contact && now) { /* it comes back */
+        if (w->pending) {
+            w->pending = 0;
+            w->micro++;
+        } else {
+            rec_contact_start(rec, pt);
+        }
+    }
+    w->contact = now;
+    if (now)
+        rec_load(rec, pt);
+    *confirmed = 0;
+    if (w->pending && t - w->t_lift > t_round) {
+        w->pending = 0;
+        *confirmed = 1;
+        int first = !rec->cr_done;
+        rec_p1_zero(rec, &w->lift);
+        rec_contact_end(rec, &w->lift);
+        if (first)
+            res->energy_rebound = w->lift_en;
+    }
+    while (rec_want_sample(rec, &ts) && ts <= pt->tau) {
+        ci_point q = fe_lerp(prev, pt, ts);
+        rec_sample(rec, &q);
+    }
+    return started;
+}
+
 /* The drop-test scene (o->fe_scene 1 or 2, see fe_solve.h): node 0 is the
  * fixed base (x and y held; rotation held too if clamped), node L the column
  * top (guided: y held, x and rotation free), the mass a separate rigid body
@@ -274,11 +331,12 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     vm = vc;
     me.vx[L] = vc;
     double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
-    int contact = 1, pending = 0, divergent = 0;
-    ci_point pt, prev, lift = {0};
-    ci_energy lift_en = {0};
-    double t_lift = 0.0;
-    long steps = 0, micro = 0;
+    int divergent = 0;
+    fe_watch w;
+    memset(&w, 0, sizeof w);
+    w.contact = 1;
+    ci_point pt, prev;
+    long steps = 0;
     fe_point(&me, &un, 0.0, 0.0, 1, &pt);
     pt.u0 = 0.0;
     pt.du0 = -1.0;
@@ -361,48 +419,19 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         fe_point(&me, &un, t, Fw, now, &pt);
         pt.u0 = (xm - 1.0) / eps;
         pt.du0 = vm / v0;
-        if (prev.du0 < 0.0 && pt.du0 >= 0.0)
-            rec_velocity_zero(&rec, &pt);
-        if (contact && !now) { /* the mass leaves the top */
-            if (rec.in_contact && !pending) {
-                pending = 1;
-                lift = prev;
-                t_lift = t - dt;
-                fe_energy(&me, &un, prev.tau, &lift_en);
-                lift_en.T_m = Tm / (eps * eps);
-                lift_en.T_f = fe_kinetic(&me) / (eps * eps);
-                lift_en.H = lift_en.T_m + lift_en.T_f + lift_en.U_f + lift_en.U_a;
-            }
-        } else if (!contact && now) { /* it comes back */
-            if (pending) {
-                pending = 0;
-                micro++;
-            } else {
-                rec_contact_start(&rec, &pt);
-            }
-        }
-        contact = now;
-        if (contact)
-            rec_load(&rec, &pt);
-        int confirmed = 0;
-        if (pending && t - t_lift > t_round) {
-            pending = 0;
-            confirmed = 1;
-            int first = !rec.cr_done;
-            rec_p1_zero(&rec, &lift);
-            rec_contact_end(&rec, &lift);
-            if (first)
-                res->energy_rebound = lift_en;
-        }
-        while (rec_want_sample(&rec, &ts) && ts <= pt.tau) {
-            ci_point q = fe_lerp(&prev, &pt, ts);
-            rec_sample(&rec, &q);
+        int confirmed;
+        if (fe_watch_step(&w, &rec, res, &prev, &pt, t, dt, t_round, now, &confirmed)) {
+            /* the mass leaves the top */
+            fe_energy(&me, &un, prev.tau, &w.lift_en);
+            w.lift_en.T_m = Tm / (eps * eps);
+            w.lift_en.T_f = fe_kinetic(&me) / (eps * eps);
+            w.lift_en.H = w.lift_en.T_m + w.lift_en.T_f + w.lift_en.U_f + w.lift_en.U_a;
         }
         if (confirmed && o->cr_only && pt.tau >= tau_min_end)
             break;
-        if (!rec.in_contact && !pending && !contact && pt.tau >= tau_min_end &&
-            t - t_lift > t_round && vm > 0.0 && vm > me.vx[L] && xm - me.x[L] > eps) {
-            res->tau_separation = lift.tau;
+        if (!rec.in_contact && !w.pending && !w.contact && pt.tau >= tau_min_end &&
+            t - w.t_lift > t_round && vm > 0.0 && vm > me.vx[L] && xm - me.x[L] > eps) {
+            res->tau_separation = w.lift.tau;
             break;
         }
         if (pt.tau >= cap && pt.tau >= tau_min_end) {
@@ -441,11 +470,11 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         if (!res->cr_found)
             res->energy_rebound = res->energy_final;
     }
-    if (micro > 0)
+    if (w.micro > 0)
         rec_warn(res,
                  "%ld short separations of the mass from the column top (under the axial "
                  "round trip 2l/c) were counted as part of the contact",
-                 micro);
+                 w.micro);
     if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
         rec_warn(res, "finite elements (drop test): separation judged from the motion (mass "
                       "moving away from the column top, apart longer than 2l/c), not proven "
@@ -570,11 +599,12 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     double D = 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
     me.vx[0] = 0.0;
     double awx = 0.0, R = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
-    int contact = 1, pending = 0, divergent = 0;
-    ci_point pt, prev, lift = {0};
-    ci_energy lift_en = {0};
-    double t_lift = 0.0;
-    long steps = 0, micro = 0;
+    int divergent = 0;
+    fe_watch w;
+    memset(&w, 0, sizeof w);
+    w.contact = 1;
+    ci_point pt, prev;
+    long steps = 0;
     fe_point(&me, &un, 0.0, 0.0, 1, &pt);
     double ts;
     if (rec_want_sample(&rec, &ts))
@@ -643,45 +673,14 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             drift = dr;
         prev = pt;
         fe_point(&me, &un, t, Rw, now, &pt);
-        if (prev.du0 < 0.0 && pt.du0 >= 0.0)
-            rec_velocity_zero(&rec, &pt);
-        if (contact && !now) { /* the wall node leaves */
-            if (rec.in_contact && !pending) {
-                pending = 1;
-                lift = prev;
-                t_lift = t - dt;
-                fe_energy(&me, &un, prev.tau, &lift_en);
-            }
-        } else if (!contact && now) { /* it comes back */
-            if (pending) {
-                pending = 0;
-                micro++;
-            } else {
-                rec_contact_start(&rec, &pt);
-            }
-        }
-        contact = now;
-        if (contact)
-            rec_load(&rec, &pt);
-        int confirmed = 0;
-        if (pending && t - t_lift > t_round) {
-            pending = 0;
-            confirmed = 1;
-            int first = !rec.cr_done;
-            rec_p1_zero(&rec, &lift);
-            rec_contact_end(&rec, &lift);
-            if (first)
-                res->energy_rebound = lift_en;
-        }
-        while (rec_want_sample(&rec, &ts) && ts <= pt.tau) {
-            ci_point q = fe_lerp(&prev, &pt, ts);
-            rec_sample(&rec, &q);
-        }
+        int confirmed;
+        if (fe_watch_step(&w, &rec, res, &prev, &pt, t, dt, t_round, now, &confirmed))
+            fe_energy(&me, &un, prev.tau, &w.lift_en); /* the wall node leaves */
         if (confirmed && o->cr_only && pt.tau >= tau_min_end)
             break;
-        if (!rec.in_contact && !pending && !contact && pt.tau >= tau_min_end &&
-            t - t_lift > t_round && pt.u0 - lift.u0 > 1.0 && pt.du0 > 0.0 && me.vx[0] > 0.0) {
-            res->tau_separation = lift.tau;
+        if (!rec.in_contact && !w.pending && !w.contact && pt.tau >= tau_min_end &&
+            t - w.t_lift > t_round && pt.u0 - w.lift.u0 > 1.0 && pt.du0 > 0.0 && me.vx[0] > 0.0) {
+            res->tau_separation = w.lift.tau;
             break;
         }
         if (pt.tau >= cap && pt.tau >= tau_min_end) {
@@ -716,11 +715,11 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         if (!res->cr_found)
             res->energy_rebound = res->energy_final;
     }
-    if (micro > 0)
+    if (w.micro > 0)
         rec_warn(res,
                  "%ld short separations of the wall node (under the axial round trip 2l/c) "
                  "were counted as part of the contact",
-                 micro);
+                 w.micro);
     if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
         rec_warn(res, "finite elements: separation judged from the motion (mass and wall node "
                       "moving away, off the wall longer than 2l/c), not proven by a bound");

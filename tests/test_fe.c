@@ -89,30 +89,7 @@ static int column_stable(int n, int geo, double r, double eps)
     /* dofs: y_1..y_{n-1}, phi_0..phi_n */
     int nd = 2 * n;
     double K[2 * NMAX][2 * NMAX];
-    const double h = 1e-7;
-    for (int j = 0; j < nd; j++) {
-        double *q = j < n - 1 ? &y[j + 1] : &ph[j - (n - 1)];
-        double fp[2 * NMAX], fmn[2 * NMAX];
-        for (int side = 0; side < 2; side++) {
-            double save = *q;
-            *q = save + (side ? -h : h);
-            double fy[NMAX + 1] = {0}, fm[NMAX + 1] = {0};
-            for (int k = 0; k < n; k++) {
-                double q1[3] = {x[k], y[k], ph[k]}, q2[3] = {x[k + 1], y[k + 1], ph[k + 1]}, f[6];
-                fe_beam_force(&el[k], q1, q2, f, NULL);
-                fy[k] += f[1];
-                fm[k] += f[2];
-                fy[k + 1] += f[4];
-                fm[k + 1] += f[5];
-            }
-            double *dst = side ? fmn : fp;
-            for (int i = 0; i < nd; i++)
-                dst[i] = i < n - 1 ? fy[i + 1] : fm[i - (n - 1)];
-            *q = save;
-        }
-        for (int i = 0; i < nd; i++)
-            K[i][j] = (fp[i] - fmn[i]) / (2.0 * h);
-    }
+    tu_fe_tangent(el, n, x, y, ph, 1e-7, &K[0][0]);
     /* Cholesky of the symmetric part */
     for (int i = 0; i < nd; i++)
         for (int j = 0; j < i; j++)

@@ -40,30 +40,11 @@ static void ss_frequencies(int n, double rI, double w[2])
     const int nd = 2 * n;
     gsl_matrix *K = gsl_matrix_calloc((size_t)nd, (size_t)nd);
     gsl_matrix *M = gsl_matrix_calloc((size_t)nd, (size_t)nd);
-    const double h = 1e-6;
-    for (int j = 0; j < nd; j++) {
-        double *q = j < n - 1 ? &y[j + 1] : &ph[j - (n - 1)];
-        double fp[2 * NEL_MAX], fmn[2 * NEL_MAX];
-        for (int side = 0; side < 2; side++) {
-            double save = *q;
-            *q = save + (side ? -h : h);
-            double fy[NEL_MAX + 1] = {0}, fm[NEL_MAX + 1] = {0};
-            for (int k = 0; k < n; k++) {
-                double q1[3] = {x[k], y[k], ph[k]}, q2[3] = {x[k + 1], y[k + 1], ph[k + 1]}, f[6];
-                fe_beam_force(&el[k], q1, q2, f, NULL);
-                fy[k] += f[1];
-                fm[k] += f[2];
-                fy[k + 1] += f[4];
-                fm[k + 1] += f[5];
-            }
-            double *dst = side ? fmn : fp;
-            for (int i = 0; i < nd; i++)
-                dst[i] = i < n - 1 ? fy[i + 1] : fm[i - (n - 1)];
-            *q = save;
-        }
-        for (int i = 0; i < nd; i++)
-            gsl_matrix_set(K, (size_t)i, (size_t)j, (fp[i] - fmn[i]) / (2.0 * h));
-    }
+    double Kd[2 * NEL_MAX * 2 * NEL_MAX];
+    tu_fe_tangent(el, n, x, y, ph, 1e-6, Kd);
+    for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++)
+            gsl_matrix_set(K, (size_t)i, (size_t)j, Kd[i * nd + j]);
     for (int i = 0; i < nd; i++)
         for (int j = 0; j < i; j++) {
             double s = 0.5 * (gsl_matrix_get(K, (size_t)i, (size_t)j) +

@@ -42,3 +42,31 @@ double tu_order(double err_h, double err_h2)
 {
     return log2(err_h / err_h2);
 }
+
+void tu_fe_tangent(const fe_beam *el, int n, const double *x, double *y, double *ph, double h,
+                   double *K)
+{
+    const int nd = 2 * n;
+    for (int j = 0; j < nd; j++) {
+        double *q = j < n - 1 ? &y[j + 1] : &ph[j - (n - 1)];
+        double fpm[2][2 * TU_FE_NMAX];
+        for (int side = 0; side < 2; side++) {
+            double save = *q;
+            *q = save + (side ? -h : h);
+            double fy[TU_FE_NMAX + 1] = {0}, fm[TU_FE_NMAX + 1] = {0};
+            for (int k = 0; k < n; k++) {
+                double q1[3] = {x[k], y[k], ph[k]}, q2[3] = {x[k + 1], y[k + 1], ph[k + 1]}, f[6];
+                fe_beam_force(&el[k], q1, q2, f, NULL);
+                fy[k] += f[1];
+                fm[k] += f[2];
+                fy[k + 1] += f[4];
+                fm[k + 1] += f[5];
+            }
+            for (int i = 0; i < nd; i++)
+                fpm[side][i] = i < n - 1 ? fy[i + 1] : fm[i - (n - 1)];
+            *q = save;
+        }
+        for (int i = 0; i < nd; i++)
+            K[i * nd + j] = (fpm[0][i] - fpm[1][i]) / (2.0 * h);
+    }
+}

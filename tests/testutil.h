@@ -3,6 +3,7 @@
 #define TESTUTIL_H
 
 #include "colimpact.h"
+#include "fe_beam.h"
 
 #include <gsl/gsl_errno.h>
 
@@ -17,5 +18,13 @@ ci_result tu_reference(ci_params p);
 double tu_order(double err_h, double err_h2);
 /* Criterion suite init: GSL must report errors, not abort. */
 void tu_setup(void);
+
+#define TU_FE_NMAX 32 /* elements tu_fe_tangent handles */
+/* Tangent stiffness of the transverse dofs (y_1..y_{n-1}, phi_0..phi_n:
+ * nd = 2n) of a chain of n elements pinned at both ends, by central
+ * differences of step h of fe_beam_force at the nodal state (x, y, ph; y
+ * and ph are perturbed and restored).  K is nd x nd, row-major, caller's. */
+void tu_fe_tangent(const fe_beam *el, int n, const double *x, double *y, double *ph, double h,
+                   double *K);
 
 #endif
