@@ -88,8 +88,11 @@ static int column_stable(int n, int geo, double r, double eps)
                      geo);
     /* dofs: y_1..y_{n-1}, phi_0..phi_n */
     int nd = 2 * n;
-    double K[2 * NMAX][2 * NMAX];
-    tu_fe_tangent(el, n, x, y, ph, 1e-7, &K[0][0]);
+    double K[2 * NMAX][2 * NMAX], Kd[2 * NMAX * 2 * NMAX];
+    tu_fe_tangent(el, n, x, y, ph, 1e-7, Kd); /* row-major with stride nd */
+    for (int i = 0; i < nd; i++)
+        for (int j = 0; j < nd; j++)
+            K[i][j] = Kd[i * nd + j];
     /* Cholesky of the symmetric part */
     for (int i = 0; i < nd; i++)
         for (int j = 0; j < i; j++)
