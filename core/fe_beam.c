@@ -39,11 +39,18 @@ double fe_beam_node_inertia(const fe_beam *el)
     return 0.5 * el->rhoI * el->L0;
 }
 
-double fe_beam_dt_crit(const fe_beam *el, double L)
+double fe_beam_dt_crit(const fe_beam *el, double L, double N)
 {
     double m = 0.5 * el->rhoA * L, J = 0.5 * el->rhoI * L;
     double w2a = 4.0 * el->EA / (el->rhoA * L * L);
     double w2b = 24.0 * el->EI / (m * L * L * L) + (J > 0.0 ? 6.0 * el->EI / (L * J) : 0.0);
+    /* Tension stiffens the bending modes (string term N/L on the lateral
+       motion, geometric term up to N L/6 on the rotations); compression
+       softens them, which the bound may ignore. */
+    if (N > 0.0 && el->geometric)
+        w2b += 2.0 * N / (m * L) + (J > 0.0 ? N * L / (6.0 * J) : 0.0);
+    else if (N > 0.0)
+        w2b += 2.0 * N / (m * L);
     return 2.0 / sqrt(w2a > w2b ? w2a : w2b);
 }
 
@@ -83,6 +90,6 @@ void fe_beam_force(const fe_beam *el, const double q1[3], const double q2[3], do
         out->t2 = t2;
         out->U_axial = 0.5 * el->EA / L0 * de * de;
         out->U_bend = 2.0 * k * (t1 * t1 + t1 * t2 + t2 * t2);
-        out->dt_crit = fe_beam_dt_crit(el, Ln);
+        out->dt_crit = fe_beam_dt_crit(el, Ln, N);
     }
 }

@@ -43,10 +43,13 @@ void fe_beam_init(fe_beam *el, double x1, double y1, double x2, double y2, doubl
 double fe_beam_node_mass(const fe_beam *el);
 double fe_beam_node_inertia(const fe_beam *el);
 
-/* Critical step of the lumped element at chord length L:
-   2/omega_max with omega_max^2 = max(4 c^2/L^2, 24 EI/(m L^3) + 6 EI/(L J)),
-   m = rho A L/2, J = rho I L/2 (c^2 = EA/rhoA).  L > 0. */
-double fe_beam_dt_crit(const fe_beam *el, double L);
+/* Critical step of the lumped element at chord length L and axial force N
+   (tension positive): 2/omega_max with omega_max^2 = max(4 c^2/L^2,
+   24 EI/(m L^3) + 6 EI/(L J) + N+ (2/(m L) + L/(6 J))), m = rho A L/2,
+   J = rho I L/2 (c^2 = EA/rhoA), N+ = max(N, 0) (the L/(6 J) term only with
+   the geometric term: the stiffening of the bending modes in tension).
+   L > 0. */
+double fe_beam_dt_crit(const fe_beam *el, double L, double N);
 
 /* Internal (resisting) nodal force f = (fx1, fy1, m1, fx2, fy2, m2) for the
    nodal states q1 = (x1, y1, phi1), q2 = (x2, y2, phi2).  The equations of

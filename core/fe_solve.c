@@ -44,6 +44,7 @@ typedef struct {
     unsigned char *fixy;
     fe_beam *el;
     double sumN, Ua, Ub, dtc; /* from the last force evaluation */
+    double tmax;              /* largest |end rotation against the chord| there, rad */
 } fe_mesh;
 
 static void fe_forces(fe_mesh *me)
@@ -52,7 +53,7 @@ static void fe_forces(fe_mesh *me)
     memset(me->fx, 0, (size_t)nn * sizeof(double));
     memset(me->fy, 0, (size_t)nn * sizeof(double));
     memset(me->fm, 0, (size_t)nn * sizeof(double));
-    double sumN = 0.0, Ua = 0.0, Ub = 0.0, dtc = HUGE_VAL;
+    double sumN = 0.0, Ua = 0.0, Ub = 0.0, dtc = HUGE_VAL, tmax = 0.0;
     for (int k = 0; k < me->ne; k++) {
         double q1[3] = {me->x[k], me->y[k], me->ph[k]};
         double q2[3] = {me->x[k + 1], me->y[k + 1], me->ph[k + 1]};
@@ -66,6 +67,7 @@ static void fe_forces(fe_mesh *me)
         me->fy[k + 1] += f[4];
         me->fm[k + 1] += f[5];
         sumN += out.N;
+        tmax = fmax(tmax, fmax(fabs(out.t1), fabs(out.t2)));
         Ua += out.U_axial;
         Ub += out.U_bend;
         if (out.dt_crit < dtc)
@@ -75,6 +77,91 @@ static void fe_forces(fe_mesh *me)
     me->Ua = Ua;
     me->Ub = Ub;
     me->dtc = dtc;
+    me->tmax = tmax;
+}
+
+/* Where the mesh stops describing the column.  An element whose ends turn
+ * more than FE_ROT_LIMIT against its chord is outside the small-strain
+ * element's range (the mesh is too coarse for the deformation: results from
+ * then on are not mesh-converged).  A column whose ends have come within
+ * FE_FOLD_LIMIT of its length has folded: the model has no self-contact, and
+ * with a heavy mass it would let the mass pass through the column and the
+ * wall, so the run stops there. */
+#define FE_ROT_LIMIT  0.5
+#define FE_ROT_STOP   1.0 /* the run stops here: the element is far outside its range */
+#define FE_FOLD_LIMIT 0.5
+/* Energy balance (kinetic + strain + dissipated against the impact energy)
+   beyond which the run counts as diverged. */
+#define FE_DIVERGED 1.25
+
+typedef struct {
+    double tau_rot, tmax; /* first tau over FE_ROT_LIMIT (0 = never), largest seen */
+    double tau_fold;      /* tau where the run stopped folded (0 = did not) */
+    double tau_stop;      /* tau where it stopped for rotations over FE_ROT_STOP */
+    double tau_div;       /* tau where the late response diverged (after C_R) */
+} fe_guard;
+
+/* After a force evaluation at tau with end-to-end extent `span` (reference
+   span0): returns 1 when the run must stop (folded, or rotations far out of
+   range). */
+static int fe_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, double span0)
+{
+    if (me->tmax > g->tmax)
+        g->tmax = me->tmax;
+    if (g->tau_rot == 0.0 && me->tmax > FE_ROT_LIMIT)
+        g->tau_rot = tau;
+    if (me->tmax > FE_ROT_STOP) {
+        g->tau_stop = tau;
+        return 1;
+    }
+    if (span < FE_FOLD_LIMIT * span0) {
+        g->tau_fold = tau;
+        return 1;
+    }
+    return 0;
+}
+
+/* Energy E against the impact energy E0 at tau: 0 fine; 1 diverged after
+   the C_R moment (stop, keep what came before, warn); 2 diverged before it
+   (an error: nothing of the answer is known). */
+static int fe_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
+{
+    if (isfinite(E) && E <= FE_DIVERGED * E0)
+        return 0;
+    if (rec->cr_done) {
+        g->tau_div = tau;
+        return 1;
+    }
+    return 2;
+}
+
+static void fe_guard_warn(const fe_guard *g, ci_result *res)
+{
+    if (g->tau_rot > 0.0)
+        rec_warn(res,
+                 "from tau = %.6g elements turn up to %.3g rad against their chords (limit "
+                 "%.2g): options.fe_elements is too coarse for this deformation, so the "
+                 "response from there on is not mesh-converged%s",
+                 g->tau_rot, g->tmax, FE_ROT_LIMIT,
+                 res->cr_found && res->tau_cr < g->tau_rot
+                     ? " (C_R and the primary peak come before it)"
+                     : "");
+    if (g->tau_stop > 0.0)
+        rec_warn(res,
+                 "the run stopped at tau = %.6g where elements turned more than %.2g rad "
+                 "against their chords (refine options.fe_elements to follow it further)",
+                 g->tau_stop, FE_ROT_STOP);
+    if (g->tau_div > 0.0)
+        rec_warn(res,
+                 "the late response diverged at tau = %.6g (energy balance off by more than "
+                 "%.0f%%), after the C_R moment: the run stops there, what came before stands",
+                 g->tau_div, 100.0 * (FE_DIVERGED - 1.0));
+    if (g->tau_fold > 0.0)
+        rec_warn(res,
+                 "the column folded to %.2g of its length by tau = %.6g: the model has no "
+                 "self-contact, so the response is followed no further (what came before "
+                 "stands)",
+                 FE_FOLD_LIMIT, g->tau_fold);
 }
 
 /* v += a h; the wall node's x acceleration is awx (wall reaction included). */
@@ -333,6 +420,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
     int divergent = 0;
     fe_watch w;
+    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
     w.contact = 1;
     ci_point pt, prev;
@@ -387,6 +475,8 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         t += dt;
         steps++;
         fe_forces(&me);
+        if (fe_guard_step(&guard, &me, t * un.tscale, me.x[L] - me.x[0], 1.0))
+            break;
         double net = -me.fx[L]; /* internal force on the top node, + = pushes up */
         F = 0.0;
         if (xm <= me.x[L] && net >= 0.0) { /* touching and pressed together */
@@ -408,10 +498,8 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         double Fw = F + Rimp; /* compressive contact force on the top */
         double Tm = 0.5 * ma * vm * vm;
         double E = Tm + fe_kinetic(&me) + me.Ua + me.Ub + D;
-        if (!isfinite(E) || E > 4.0 * E0) {
-            divergent = 1;
+        if ((divergent = fe_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
             break;
-        }
         double dr = fabs(E - E0) / E0;
         if (dr > drift)
             drift = dr;
@@ -442,7 +530,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
             break;
         }
     }
-    if (divergent) {
+    if (divergent == 2) {
         st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
                      "the finite element solution diverged at tau = %.6g (step %.6g against the "
                      "critical step %.6g, tau units)",
@@ -454,6 +542,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     res->model = CI_MODEL_FE;
     res->separated = 0;
     rec_finish(&rec, &pt);
+    fe_guard_warn(&guard, res);
     res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* contact dissipation, units of E A l eps_E^2 */
     {
@@ -601,6 +690,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     double awx = 0.0, R = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
     int divergent = 0;
     fe_watch w;
+    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
     w.contact = 1;
     ci_point pt, prev;
@@ -648,6 +738,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         t += dt;
         steps++;
         fe_forces(&me);
+        if (fe_guard_step(&guard, &me, t * un.tscale, me.x[nn - 1] - me.x[0], un.xL0))
+            break;
         double net = -me.fx[0];
         R = 0.0;
         if (me.x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
@@ -664,10 +756,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         int now = me.x[0] <= 0.0 && awx == 0.0;
         double Rw = R + Rimp;
         double E = fe_kinetic(&me) + me.Ua + me.Ub + D;
-        if (!isfinite(E) || E > 4.0 * E0) {
-            divergent = 1;
+        if ((divergent = fe_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
             break;
-        }
         double dr = fabs(E - E0) / E0;
         if (dr > drift)
             drift = dr;
@@ -691,7 +781,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             break;
         }
     }
-    if (divergent) {
+    if (divergent == 2) {
         st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
                      "the finite element solution diverged at tau = %.6g (step %.6g against the "
                      "critical step %.6g, tau units)",
@@ -703,6 +793,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     res->model = CI_MODEL_FE;
     res->separated = 0; /* no bound proves it for the finite element model */
     rec_finish(&rec, &pt);
+    fe_guard_warn(&guard, res);
     res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
     {

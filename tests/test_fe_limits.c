@@ -1,0 +1,161 @@
+/* test_fe_limits.c - where the finite element model stops being right and
+ * what it says then: a column folded under a heavy fast mass, a late
+ * response that diverges after the C_R moment, elements turning far against
+ * their chords (mesh too coarse), and the critical step in tension.  Each
+ * case answers with the converged primary results and a warning naming the
+ * limit, never an error that loses them and never silent numbers. */
+#include "fe_beam.h"
+#include "testutil.h"
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <string.h>
+
+TestSuite(fe_limits, .init = tu_setup);
+
+static ci_status fe_full(ci_params p, int n, int cr_only, ci_result *r, ci_error *e)
+{
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.fe_elements = n;
+    o.cr_only = cr_only;
+    memset(e, 0, sizeof *e);
+    return ci_solve(CI_MODEL_FE, &p, &o, r, e);
+}
+
+static int has_warning(const ci_result *r, const char *needle)
+{
+    for (int k = 0; k < r->n_warnings; k++)
+        if (strstr(r->warnings[k], needle))
+            return 1;
+    return 0;
+}
+
+/* m = 100, v = 10, eps_E = 5e-3: deep collapse, the mass drives on at 97%
+   of its speed and folds the column; without a stop it would pass through
+   the wall (before the guard this full solve diverged with an error). */
+Test(fe_limits, folded_column_stops_with_warning)
+{
+    ci_params p = {100.0, 10.0, 0.01, 0.0, 1, 5e-3};
+    ci_result full, cr;
+    ci_error e;
+    cr_assert_eq(fe_full(p, 8, 0, &full, &e), CI_OK, "%s", e.message);
+    cr_assert_eq(fe_full(p, 8, 1, &cr, &e), CI_OK, "%s", e.message);
+    cr_log_info("folded: C_R %.5f, stopped at tau %.4g, %d warnings", full.cr_raw, full.tau_end,
+                full.n_warnings);
+    cr_assert(has_warning(&full, "folded"), "no fold warning");
+    cr_assert(full.cr_found && full.cr_raw < 0.0, "collapse C_R %g", full.cr_raw);
+    cr_assert_eq(full.cr_raw, cr.cr_raw, "full %.17g vs cr_only %.17g", full.cr_raw, cr.cr_raw);
+    cr_assert_eq(full.peak_load_primary, cr.peak_load_primary);
+    /* the mass has come within half a column length of the wall: u_bar is in
+       units of l eps_E, so its travel is -u0 eps_E l */
+    cr_assert(-full.final_velocity > 0.9, "mass velocity at the stop %g", full.final_velocity);
+    ci_result_free(&full);
+    ci_result_free(&cr);
+}
+
+/* m = 100, v = 3, eps_E = 1e-4, 8 el/bay: after some 160 re-contacts of the
+   wall node the late response loses its energy balance; the run stops there
+   with a warning and keeps the primary answer. */
+Test(fe_limits, late_divergence_keeps_primary_answer)
+{
+    ci_params p = {100.0, 3.0, 0.01, 0.0, 1, 1e-4};
+    ci_result full, cr;
+    ci_error e;
+    cr_assert_eq(fe_full(p, 8, 0, &full, &e), CI_OK, "%s", e.message);
+    cr_assert_eq(fe_full(p, 8, 1, &cr, &e), CI_OK, "%s", e.message);
+    cr_log_info("late divergence: C_R %.5f, energy balance %.3g, tau_end %.4g", full.cr_raw,
+                full.energy_drift, full.tau_end);
+    if (full.energy_drift > 0.25)
+        cr_assert(has_warning(&full, "diverged"), "energy balance %g without a warning",
+                  full.energy_drift);
+    cr_assert(full.tau_end > full.tau_cr, "stopped before the C_R moment");
+    cr_assert_eq(full.cr_raw, cr.cr_raw);
+}
+
+/* A run whose energy balance is lost before the C_R moment has no answer:
+   a fixed step 1.5 times the critical one (allow_unstable) is an error
+   naming options.step, never numbers. */
+Test(fe_limits, early_divergence_is_an_error)
+{
+    ci_params p = {6.0, 1.0, 0.01, 0.0, 1, 1e-3};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    ci_result r;
+    ci_error e;
+    cr_assert_eq(ci_solve(CI_MODEL_FE, &p, &o, &r, &e), CI_OK);
+    o.step = 1.5 * r.step_limit;
+    o.allow_unstable = 1;
+    ci_result_free(&r);
+    cr_assert_eq(ci_solve(CI_MODEL_FE, &p, &o, &r, &e), CI_EUNSTABLE);
+    cr_assert_str_eq(e.field, "options.step");
+    cr_assert(strstr(e.message, "diverged"), "%s", e.message);
+}
+
+/* Too coarse a mesh for the deformation: 4 el/bay in a fast collapse turns
+   elements beyond 0.5 rad against their chords; the answer says from when. */
+Test(fe_limits, coarse_mesh_rotation_warning)
+{
+    ci_params p = {6.0, 10.0, 0.01, 0.0, 1, 5e-3};
+    ci_result r;
+    ci_error e;
+    cr_assert_eq(fe_full(p, 4, 0, &r, &e), CI_OK, "%s", e.message);
+    cr_assert(has_warning(&r, "against their chords"), "no rotation warning");
+    ci_result_free(&r);
+    /* a gentle linear-region impact never comes near the limit */
+    ci_params q = {1.0, 0.3, 0.01, 0.0, 1, 1e-3};
+    cr_assert_eq(fe_full(q, 4, 0, &r, &e), CI_OK, "%s", e.message);
+    cr_assert(!has_warning(&r, "against their chords"));
+    ci_result_free(&r);
+}
+
+/* Tension stiffens the bending modes: the critical step shrinks with it and
+   stays the chord-only value in compression and at rest. */
+Test(fe_limits, critical_step_follows_tension)
+{
+    fe_beam el;
+    const double r = 0.01, L = 0.125;
+    fe_beam_init(&el, 0.0, 0.0, L, 0.0, 1.0, r * r, 1.0, r * r, 1);
+    double d0 = fe_beam_dt_crit(&el, L, 0.0);
+    cr_assert_float_eq(fe_beam_dt_crit(&el, L, -0.05), d0, 1e-15);
+    double d1 = fe_beam_dt_crit(&el, L, 0.05);
+    cr_assert(d1 < d0, "tension %g vs rest %g", d1, d0);
+    /* the bound is the largest eigenvalue of the element's lumped system with
+       the geometric stiffness: check it by power iteration on the 6x6
+       tangent of fe_beam_force (finite differences), at N = 0.05 */
+    double q[6] = {0.0, 0.0, 0.0, L * (1.0 + 0.05), 0.0, 0.0}, K[6][6];
+    for (int j = 0; j < 6; j++) { /* central differences of the internal force */
+        double fp[6], fm[6], h = 1e-7 * (j % 3 == 2 ? 1.0 : L), save = q[j];
+        q[j] = save + h;
+        fe_beam_force(&el, q, q + 3, fp, NULL);
+        q[j] = save - h;
+        fe_beam_force(&el, q, q + 3, fm, NULL);
+        q[j] = save;
+        for (int i = 0; i < 6; i++)
+            K[i][j] = (fp[i] - fm[i]) / (2.0 * h);
+    }
+    double mass[6] = {0.5 * L, 0.5 * L, 0.5 * r * r * L, 0.5 * L, 0.5 * L, 0.5 * r * r * L};
+    double x[6] = {0.3, 1.0, -0.7, 0.2, -1.0, 0.9}, lam = 0.0;
+    for (int it = 0; it < 2000; it++) {
+        double y[6], nrm = 0.0;
+        for (int i = 0; i < 6; i++) {
+            y[i] = 0.0;
+            for (int j = 0; j < 6; j++)
+                y[i] += K[i][j] * x[j] / sqrt(mass[i] * mass[j]);
+            nrm += y[i] * y[i];
+        }
+        nrm = sqrt(nrm);
+        lam = nrm;
+        for (int i = 0; i < 6; i++)
+            x[i] = y[i] / nrm;
+    }
+    double dt_exact = 2.0 / sqrt(lam);
+    double Lt = L * 1.05;
+    cr_log_info("dt_crit at N = 0.05: bound %.6g, exact %.6g", fe_beam_dt_crit(&el, Lt, 0.05),
+                dt_exact);
+    cr_assert(fe_beam_dt_crit(&el, Lt, 0.05) <= dt_exact * (1.0 + 1e-9),
+              "bound %g above the exact critical step %g", fe_beam_dt_crit(&el, Lt, 0.05),
+              dt_exact);
+}
