@@ -98,6 +98,8 @@ static inline void rec_load(ci_rec *r, const ci_point *pt)
         res->peak_load_primary = c;
         res->tau_peak_primary = pt->tau;
     }
+    if (!r->cr_done && fabs(pt->f) > res->f_max_primary)
+        res->f_max_primary = fabs(pt->f);
 }
 
 /* Energy drift with H of the point already computed. */

@@ -47,6 +47,8 @@
 #define CI_ALPHA_MAX         10.0
 #define CI_TOLERANCE_DEFAULT 3e-5 /* explicit: target C_R error; adaptive: rtol */
 #define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
+#define CI_ACCURACY_DEFAULT  0.01 /* auto: target |C_R error| when none is given */
+#define CI_FE_AUTO_MAX       64   /* auto and fe-to-accuracy: most elements per bay tried */
 
 /* Status codes of every core call. */
 typedef enum {
@@ -123,6 +125,11 @@ typedef struct {
     int fe_geometric;         /* 1: local geometric term in the beam elements (default), 0: off */
     int fe_scene;             /* finite elements: 0 the paper's scene (default), 1 drop test on a
                                  pinned base, 2 drop test on a clamped base (core/fe_solve.h) */
+    double accuracy;          /* target |C_R error| (absolute), 0 = not given.  auto: the model
+                                 choice (default CI_ACCURACY_DEFAULT); fe with fe_elements = 0:
+                                 the mesh (elements per bay refined until met, at most
+                                 CI_FE_AUTO_MAX; without it the default 8).  On the wire it is
+                                 options.tolerance of an auto or fe request. */
 } ci_options;
 
 typedef struct {
@@ -177,6 +184,11 @@ typedef struct {
 
     char warnings[CI_MAX_WARNINGS][CI_WARNING_LEN];
     int n_warnings;
+
+    double error_estimate; /* estimated bound on |C_R error| against the converged finite element
+                              answer (model spec Section 6, core/auto.h); -1 = unknown */
+    double f_max_primary;  /* largest |f| before the C_R moment (first-order, linear) */
+    int fe_elements;       /* finite elements per bay used (fe), 0 otherwise */
 
     long steps;        /* time steps (or ODE steps) taken */
     double step_used;  /* the largest dtau used */

@@ -538,6 +538,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         goto fail;
     }
     res->steps = steps;
+    res->fe_elements = n;
     res->step_used = hmax * un.tscale;
     res->model = CI_MODEL_FE;
     res->separated = 0;
@@ -789,6 +790,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         goto fail;
     }
     res->steps = steps;
+    res->fe_elements = n;
     res->step_used = hmax * un.tscale;
     res->model = CI_MODEL_FE;
     res->separated = 0; /* no bound proves it for the finite element model */

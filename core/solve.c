@@ -2,6 +2,7 @@
  * where the response ends, the second samples the history over it), the
  * linear prediction beside every answer, validity warnings (spec Section 6). */
 #include "ci_internal.h"
+#include "auto.h"
 #include "fe_solve.h"
 
 #include <math.h>
@@ -47,6 +48,23 @@ static void validity_warnings(const ci_params *p, ci_result *res)
                       "e = alpha = 0, within about 2%% on C_R in the linear region");
 }
 
+/* The measured bound (auto.h) of a result that auto did not choose:
+   -1 where none is known (finite elements at a given mesh). */
+static double error_estimate(ci_model model, const ci_params *p, const ci_options *o,
+                             const ci_result *res)
+{
+    double ax = auto_axial_bound(p), b;
+    if (model == CI_MODEL_LINEAR)
+        b = auto_linear_bound(p);
+    else if (model == CI_MODEL_FIRST_ORDER && o->step == 0.0)
+        b = auto_fo_bound(p, o->integrator, o->tolerance, res->f_max_primary);
+    else
+        return -1.0;
+    if (!(b < HUGE_VAL))
+        return -1.0;
+    return b + (ax > 0.0 ? ax : 0.0);
+}
+
 ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci_result *res,
                    ci_error *err)
 {
@@ -55,21 +73,27 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     res->n_hist = 0;
     if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
         return st;
-    char reason[sizeof res->reason] = "";
+    char reason[sizeof res->reason] = "", warn[CI_WARNING_LEN] = "";
+    double est = -1.0;
+    ci_options o = *opt;
     if (model == CI_MODEL_AUTO) {
-        if (p->e == 0.0 && p->alpha == 0.0) {
-            model = CI_MODEL_LINEAR;
-            snprintf(reason, sizeof reason,
-                     "auto: e = alpha = 0, so the linear solution is exact for the "
-                     "first-order model (C_R = 1)");
-        } else {
-            model = CI_MODEL_FIRST_ORDER;
-            snprintf(reason, sizeof reason,
-                     "auto: e = %g, alpha = %g make flexure couple with the axial motion, "
-                     "so the first-order nonlinear model is needed (axial inertia assumed "
-                     "negligible%s)",
-                     p->e, p->alpha, p->eps_E > 0.0 ? "" : "; give eps_E to check that");
-        }
+        if ((st = auto_choose(p, opt, &model, &o, reason, sizeof reason, &est, warn, sizeof warn,
+                              err)))
+            return st;
+    } else if (model == CI_MODEL_FE && opt->fe_elements == 0 && opt->accuracy > 0.0) {
+        int n;
+        if ((st = auto_fe_refine(p, opt, opt->accuracy, CI_FE_AUTO_MAX, &n, &est, err)))
+            return st;
+        o.fe_elements = n;
+        snprintf(reason, sizeof reason,
+                 "requested: fe, %d corotational beam elements per bay from the tolerance %.2g "
+                 "(C_R moved %.2g from %d el/bay), geometric term %s",
+                 n, opt->accuracy, est, n / 2, opt->fe_geometric ? "on" : "off");
+        if (est > opt->accuracy)
+            snprintf(warn, sizeof warn,
+                     "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most "
+                     "tried)",
+                     opt->accuracy, est, n);
     } else if (model == CI_MODEL_FE) {
         snprintf(reason, sizeof reason,
                  "requested: fe, %d corotational beam elements per bay, geometric term %s",
@@ -82,14 +106,14 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
                  ci_integrator_name(opt->integrator));
     }
     /* Pass 1 without history finds the end; pass 2 samples [0, end]. */
-    ci_options o = *opt;
     o.history = 0;
     if ((st = run_model(model, p, &o, opt->tau_end, res, err)))
         return st;
     if (opt->history > 0) {
         double end = res->tau_end;
         ci_result_free(res);
-        if ((st = run_model(model, p, opt, end, res, err)))
+        o.history = opt->history;
+        if ((st = run_model(model, p, &o, end, res, err)))
             return st;
     }
     res->model = model;
@@ -98,6 +122,11 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
         double lp = ci_linear_peak_load(p);
         res->linear_peak_load = lp > 0.0 ? lp : 0.0;
     }
+    if (est < 0.0) /* not chosen by a bound: the bound of the model run, where one is known */
+        est = error_estimate(model, p, &o, res);
+    res->error_estimate = est;
+    if (warn[0])
+        rec_warn(res, "%s", warn);
     validity_warnings(p, res);
     return CI_OK;
 }

@@ -233,7 +233,7 @@ void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    if (hd_parse_options(options, &base, &opt, out) < 0)
+    if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0)
         goto done;
     pts = malloc((size_t)n * sizeof *pts);
     if (!pts) {
@@ -453,7 +453,7 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         goto done;
     ci_params p0 = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
     ci_options own = rq->solve; /* the regions' defaults (adaptive, its tolerance) */
-    if (hd_parse_options(options, &p0, &rq->solve, out) < 0)
+    if (hd_parse_options(options, &p0, CI_MODEL_FIRST_ORDER, &rq->solve, out) < 0)
         goto done;
     if (!options || !cJSON_GetObjectItemCaseSensitive(options, "integrator"))
         rq->solve.integrator = own.integrator;

@@ -123,7 +123,10 @@ int hd_parse_json(const char *json, size_t len, struct cJSON **root, hd_reply *e
    except the one named optional, may be NULL).  No range checks. */
 int hd_parse_params(const struct cJSON *o, const char *path, const char *optional, ci_params *p,
                     hd_reply *err);
-/* The solve options object (o may be NULL: defaults), checked by the core. */
-int hd_parse_options(const struct cJSON *o, const ci_params *p, ci_options *opt, hd_reply *err);
+/* The solve options object (o may be NULL: defaults), checked by the core.
+   model: for auto and fe, options.tolerance is the target on C_R
+   (ci_options.accuracy); otherwise the integrator's tolerance. */
+int hd_parse_options(const struct cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
+                     hd_reply *err);
 
 #endif

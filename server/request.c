@@ -120,28 +120,42 @@ static int parse_damping(const cJSON *o, const ci_params *p, ci_options *opt, in
     return 0;
 }
 
-static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, int *ratios,
-                         hd_reply *err)
+static int parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
+                         int *ratios, hd_reply *err)
 {
     static const char *const path = "options";
     const cJSON *damping = NULL;
     int integrator = (int)opt->integrator, max_steps = 0;
-    int has_max = 0, has_step = 0, has_damping = 0;
+    int has_max = 0, has_step = 0, has_damping = 0, has_tol = 0, has_fe = 0;
     if (fd_check_keys(o, path, options_keys, err) < 0 ||
         fd_get_int(o, path, "history", &opt->history, err) < 0 ||
         fd_get_choice(o, path, "integrator", CI_INT_ADAPTIVE + 1, integrator_name, &integrator,
                       err) < 0 ||
         (has_step = fd_get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
-        fd_get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
+        (has_tol = fd_get_number(o, path, "tolerance", 0, &opt->tolerance, err)) < 0 ||
         fd_get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||
         (has_max = fd_get_int(o, path, "max_steps", &max_steps, err)) < 0 ||
         fd_get_bool(o, path, "allow_unstable", &opt->allow_unstable, err) < 0 ||
-        fd_get_int(o, path, "fe_elements", &opt->fe_elements, err) < 0 ||
+        (has_fe = fd_get_int(o, path, "fe_elements", &opt->fe_elements, err)) < 0 ||
         fd_get_bool(o, path, "fe_geometric", &opt->fe_geometric, err) < 0 ||
         fd_get_int(o, path, "fe_scene", &opt->fe_scene, err) < 0 ||
         (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
+    /* For auto and fe the tolerance is the target on C_R (the model choice,
+       the mesh); for first_order it steers the integrator. */
+    if (has_tol && (model == CI_MODEL_AUTO || model == CI_MODEL_FE)) {
+        opt->accuracy = opt->tolerance;
+        opt->tolerance = CI_TOLERANCE_DEFAULT;
+        if (!(opt->accuracy > 0)) { /* 0 would read as "not given": a range error */
+            ci_error ce = {CI_EINVAL, "options.tolerance",
+                           "options.tolerance (the target error on C_R) must be in [1e-08, 0.5]"};
+            hd_reply_core_error(err, CI_EINVAL, &ce);
+            return -1;
+        }
+        if (model == CI_MODEL_FE && !has_fe)
+            opt->fe_elements = 0;
+    }
     if (has_max)
         opt->max_steps = max_steps;
     if (has_step && !(opt->step > 0))
@@ -165,14 +179,15 @@ static void options_error(hd_reply *err, ci_status st, const ci_error *cerr, int
     hd_reply_core_error(err, st, &e);
 }
 
-int hd_parse_options(const cJSON *o, const ci_params *p, ci_options *opt, hd_reply *err)
+int hd_parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
+                     hd_reply *err)
 {
     int ratios = 0;
     ci_error cerr;
     ci_status st;
     memset(&cerr, 0, sizeof cerr);
     ci_options_default(opt);
-    if (o && parse_options(o, p, opt, &ratios, err) < 0)
+    if (o && parse_options(o, p, model, opt, &ratios, err) < 0)
         return -1;
     if ((st = ci_options_check(opt, &cerr)) != CI_OK) {
         options_error(err, st, &cerr, ratios);
@@ -225,7 +240,7 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
         }
     }
 
-    return hd_parse_options(options, &req->params, &req->options, err);
+    return hd_parse_options(options, &req->params, req->model, &req->options, err);
 }
 
 int hd_parse_json(const char *json, size_t len, cJSON **root, hd_reply *err)
@@ -304,6 +319,7 @@ char *hd_canonical_request(const hd_solve_req *req)
         fail |= ju_add_long(op, "fe_elements", o->fe_elements);
         fail |= ju_add_bool(op, "fe_geometric", o->fe_geometric);
         fail |= ju_add_long(op, "fe_scene", o->fe_scene);
+        fail |= ju_add_number(op, "accuracy", o->accuracy);
     }
     if (req->physical) {
         const ci_physical *x = &req->phys;

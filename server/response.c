@@ -163,6 +163,12 @@ char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double comp
     if (r->model == CI_MODEL_FIRST_ORDER)
         fail |= ju_add_string(o, "integrator", ci_integrator_name(r->integrator), 64);
     fail |= ju_add_string(o, "reason", r->reason, sizeof r->reason);
+    if (r->error_estimate >= 0.0)
+        fail |= ju_add_number(o, "error_estimate", r->error_estimate);
+    else
+        fail |= !cJSON_AddNullToObject(o, "error_estimate");
+    if (r->model == CI_MODEL_FE)
+        fail |= ju_add_long(o, "fe_elements", r->fe_elements);
     fail |= add_params(o, &req->params);
     if (sc)
         fail |= add_derived(o, sc);
@@ -222,12 +228,11 @@ char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double comp
     fail |= !(ver = ju_add_object(o, "versions"));
     if (ver) {
         fail |= ju_add_string(ver, "service", CI_VERSION, 64);
-        fail |= ju_add_string(
-            ver, "model",
-            r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
-            : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
-                                        : CI_MODEL_VERSION_FO,
-            64);
+        fail |= ju_add_string(ver, "model",
+                              r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
+                              : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
+                                                          : CI_MODEL_VERSION_FO,
+                              64);
     }
 
     if (!fail)

@@ -44,6 +44,7 @@ def uniq():
 def slow_body(k):
     return json.dumps(
         {
+            "model": "first_order",
             "params": {"m": 30 + k * 1e-6, "v": 3, "e": 0.01},
             "options": {
                 "integrator": "adaptive",

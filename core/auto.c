@@ -1,0 +1,245 @@
+/* auto.c - measured error bounds and the `auto` model choice (auto.h).
+ *
+ * Where the constants come from (e = 0.01 unless said; C_R_FE at 16 el/bay,
+ * first-order by the adaptive integrator at 1e-10; the tables are in the
+ * issue notes and docs/failure_map.md):
+ *  - axial inertia: over m in {1, 6, 15, 100}, v in {0.3, 1, 3, 10}, eps_E in
+ *    {1e-4, 1e-3, 5e-3}, |cr_liftoff - C_R_FE| <= 0.04 w^2 + 1.0/transits^2
+ *    at every point (tightest: 0.0146 at w = 0.67, m = 6; 0.0042 at m = 1,
+ *    14 transits);
+ *  - linear against first-order, alpha = 0: |dC_R| <= 0.76 e^2/(1 - P)^2
+ *    over e in [0.001, 0.5], m in [0.01, 1000], v in [0.03, 30] below the
+ *    Euler line (K = 1 here);
+ *  - first-order at alpha != 0 (eps_E = 1e-4, alpha in {0.01 .. 0.1}): the
+ *    difference follows alpha f_max (f_max the largest |f| before the C_R
+ *    moment) up to alpha f_max = 0.1 (0.0116 at 0.09, m = 3) and 2 alpha^2/m
+ *    for light masses (0.0037 at m = 1, alpha = 0.05); beyond alpha f_max =
+ *    0.15 it can be off by 0.14 to 1.2 (m = 100, v = 0.3, alpha = 0.05;
+ *    m = 6, v = 1, alpha = 0.1), so no bound is claimed there;
+ *  - finite element mesh: |C_R(n) - C_R(inf)| n^2 <= 0.25 for m >= 6 or
+ *    eps_E <= 1e-3 at n = 4..16 (up to 2.4 for m = 1 at eps_E = 5e-3, whose
+ *    C_R at the sustained lift-off jumps with the mesh: the refinement below
+ *    measures rather than trusts it). */
+#include "auto.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define AX_W2     0.04
+#define AX_TRANS  1.0
+#define LIN_K     1.0
+#define FO_NUM    2.0 /* explicit/paper: measured worst 1.75 x tolerance (23 scenes) */
+#define FO_ALPHA2 2.0
+#define FO_AF     0.15
+#define FO_AF_MAX 0.1
+#define FE_MESH_K 0.25
+
+double auto_axial_bound(const ci_params *p)
+{
+    if (!(p->eps_E > 0.0))
+        return -1.0;
+    double se = sqrt(p->eps_E);
+    double w = p->N * CI_PI * p->v * se, tr = sqrt(p->m) / (p->N * se);
+    return AX_W2 * w * w + AX_TRANS / (tr * tr);
+}
+
+double auto_linear_bound(const ci_params *p)
+{
+    if (p->e == 0.0 && p->alpha == 0.0)
+        return 0.0;
+    double P = p->v * sqrt(p->m);
+    if (p->alpha != 0.0 || P >= 1.0)
+        return HUGE_VAL;
+    return LIN_K * p->e * p->e / ((1.0 - P) * (1.0 - P));
+}
+
+double auto_fo_bound(const ci_params *p, ci_integrator integ, double tol, double f_max)
+{
+    double b = integ == CI_INT_ADAPTIVE ? (tol <= 1e-8 ? 0.0 : tol) : FO_NUM * tol;
+    if (p->alpha == 0.0)
+        return b;
+    double af = p->alpha * f_max;
+    if (af > FO_AF_MAX)
+        return HUGE_VAL;
+    return b + FO_ALPHA2 * p->alpha * p->alpha / p->m + FO_AF * af;
+}
+
+int auto_fe_elements(double target)
+{
+    int n = (int)ceil(sqrt(FE_MESH_K / target));
+    n += n % 2;
+    if (n < 4)
+        n = 4;
+    return n > CI_FE_AUTO_MAX ? CI_FE_AUTO_MAX : n;
+}
+
+static ci_status fe_cr(const ci_params *p, const ci_options *o, int n, double *cr, ci_error *err)
+{
+    ci_options q = *o;
+    q.history = 0;
+    q.cr_only = 1;
+    q.accuracy = 0.0;
+    q.fe_elements = n;
+    ci_result r;
+    ci_status st = ci_solve(CI_MODEL_FE, p, &q, &r, err);
+    if (st == CI_OK)
+        *cr = r.cr_raw;
+    ci_result_free(&r);
+    return st;
+}
+
+ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
+                         int *n_out, double *est_out, ci_error *err)
+{
+    int n = auto_fe_elements(target);
+    if (n > nmax)
+        n = nmax;
+    double c_half, c;
+    ci_status st;
+    if ((st = fe_cr(p, o, n / 2 >= 2 ? n / 2 : 2, &c_half, err)) || (st = fe_cr(p, o, n, &c, err)))
+        return st;
+    double est = fabs(c - c_half);
+    while (est > target && 2 * n <= nmax) {
+        n *= 2;
+        c_half = c;
+        if ((st = fe_cr(p, o, n, &c, err)))
+            return st;
+        est = fabs(c - c_half);
+    }
+    *n_out = n;
+    *est_out = est;
+    return CI_OK;
+}
+
+ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
+                      char *reason, size_t reason_len, double *estimate, char *warn,
+                      size_t warn_len, ci_error *err)
+{
+    const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
+    const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
+    char axs[96];
+    if (ax < 0.0)
+        snprintf(axs, sizeof axs, "axial inertia assumed negligible: no eps_E given");
+    else
+        snprintf(axs, sizeof axs, "axial inertia %.2g (w = %.3g)", ax,
+                 p->N * CI_PI * p->v * sqrt(p->eps_E));
+    *run = *o;
+    warn[0] = '\0';
+
+    if (o->fe_scene != 0) { /* the drop tests exist only as finite elements */
+        int n;
+        double est;
+        ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, &est, err);
+        if (st)
+            return st;
+        *model = CI_MODEL_FE;
+        run->fe_elements = n;
+        *estimate = est;
+        snprintf(reason, reason_len,
+                 "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
+                 "moved %.2g from %d el/bay (tolerance %.2g)",
+                 n, est, n / 2, target);
+        if (est > target)
+            snprintf(warn, warn_len,
+                     "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most auto "
+                     "tries)",
+                     target, est, n);
+        return CI_OK;
+    }
+
+    double lb = auto_linear_bound(p);
+    if (lb + axk <= target) {
+        *model = CI_MODEL_LINEAR;
+        *estimate = lb + axk;
+        snprintf(reason, reason_len,
+                 "auto: linear: error bound %.2g <= tolerance %.2g (flexure %.2g at linear peak "
+                 "%.3g P_E; %s)",
+                 lb + axk, target, lb, p->v * sqrt(p->m), axs);
+        return CI_OK;
+    }
+
+    /* first-order: its bound needs its own f_max (a cheap cr_only solve) */
+    ci_options q = *o;
+    if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
+        q.tolerance = 0.1 * target;
+    run->tolerance = q.tolerance;
+    q.history = 0;
+    q.cr_only = 1;
+    ci_result r;
+    ci_error fe_err;
+    double fob = HUGE_VAL;
+    char fos[128] = "";
+    ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, p, &q, &r, &fe_err);
+    if (st == CI_OK) {
+        fob = auto_fo_bound(p, q.integrator, q.tolerance, r.f_max_primary);
+        snprintf(fos, sizeof fos, "alpha f_max %.2g", p->alpha * r.f_max_primary);
+        ci_result_free(&r);
+    } else if (st == CI_EMODEL) {
+        snprintf(fos, sizeof fos, "first-order cannot answer: %.80s", fe_err.message);
+    } else {
+        if (err)
+            *err = fe_err;
+        return st;
+    }
+    if (fob + axk <= target) {
+        *model = CI_MODEL_FIRST_ORDER;
+        *estimate = fob + axk;
+        char lbs[32] = "none";
+        if (lb < HUGE_VAL)
+            snprintf(lbs, sizeof lbs, "%.2g", lb + axk);
+        snprintf(reason, reason_len,
+                 "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
+                 "%s)",
+                 fob + axk, target, fos, axs, lbs);
+        return CI_OK;
+    }
+
+    if (ax >= 0.0) {
+        int n;
+        double est;
+        if ((st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, &est, err)))
+            return st;
+        if (est <= target || est < fob + axk) {
+            *model = CI_MODEL_FE;
+            run->fe_elements = n;
+            *estimate = est;
+            char fbs[32] = "none";
+            if (fob < HUGE_VAL)
+                snprintf(fbs, sizeof fbs, "%.2g", fob + axk);
+            snprintf(reason, reason_len,
+                     "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
+                     "%s > tolerance %.2g (%s; %s)",
+                     n, est, n / 2, fbs, target, fos, axs);
+            if (est > target)
+                snprintf(warn, warn_len,
+                         "tolerance %.2g not met by any model here: best is fe at %d el/bay "
+                         "(C_R still moves %.2g)",
+                         target, n, est);
+            return CI_OK;
+        }
+    }
+    /* no model meets the target: the best one, with a warning */
+    if (fob < HUGE_VAL && fob + axk <= lb + axk) {
+        *model = CI_MODEL_FIRST_ORDER;
+        *estimate = fob + axk;
+    } else if (lb < HUGE_VAL) {
+        *model = CI_MODEL_LINEAR;
+        *estimate = lb + axk;
+    } else {
+        *model = CI_MODEL_FIRST_ORDER;
+        *estimate = -1.0;
+    }
+    snprintf(reason, reason_len, "auto: %s, the best available: %s; %s%s", ci_model_name(*model),
+             fos, axs, ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
+    if (*estimate >= 0.0)
+        snprintf(warn, warn_len,
+                 "tolerance %.2g not met by any model here: best estimate %.2g (%s)", target,
+                 *estimate, ci_model_name(*model));
+    else
+        snprintf(warn, warn_len,
+                 "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
+                 "first-order model's, unverified",
+                 target, fos);
+    return CI_OK;
+}

@@ -1,0 +1,52 @@
+/* auto.h - measured error bounds of the cheap models and the `auto` model
+ * choice (model spec Section 6; issue 6).  Internal to core/.
+ *
+ * Every bound is on |C_R - C_R_FE|, C_R_FE the converged finite element
+ * answer (for the first-order model its cr_liftoff, spec Section 5), in the
+ * C_R's own units (absolute).  The constants come from measurements listed
+ * in auto.c; tests/test_auto.c checks the bounds against finite elements on
+ * a sample of scenes.  Pure functions, no state. */
+#ifndef AUTO_H
+#define AUTO_H
+
+#include "ci_internal.h"
+
+/* Axial inertia (which both cheap models neglect): a w^2 + b / transits^2,
+   w = N pi v sqrt(eps_E), transits = sqrt(m) / (N sqrt(eps_E)).  Returns -1
+   when eps_E is unknown (0). */
+double auto_axial_bound(const ci_params *p);
+
+/* The linear solution against the first-order model: 0 for e = alpha = 0
+   (exact), K e^2 / (1 - P)^2 for alpha = 0 below the Euler line (P = v
+   sqrt(m) < 1), else HUGE_VAL (no measured bound).  Axial part excluded. */
+double auto_linear_bound(const ci_params *p);
+
+/* The first-order model from its own solve: the integrator's error (2 tol
+   for the explicit and paper steppers at tolerance tol, 0 for adaptive
+   below 1e-8), the O(alpha^2) terms (2 alpha^2/m), the alpha f coupling
+   (0.15 alpha f_max, trusted up to alpha f_max = 0.1, HUGE_VAL beyond).
+   Axial part excluded. */
+double auto_fo_bound(const ci_params *p, ci_integrator integ, double tol, double f_max);
+
+/* Elements per bay a target C_R error suggests (measured mesh error about
+   K / n^2), even, in [4, CI_FE_AUTO_MAX]. */
+int auto_fe_elements(double target);
+
+/* Finite elements refined to a target: solves (cr_only) at n/2 and n from
+   auto_fe_elements(target) and doubles n until |C_R(n) - C_R(n/2)| (a bound
+   on the error of C_R(n) for any convergence order >= 1) <= target or n
+   would exceed nmax.  *n_out, *est_out: the mesh and its estimate.  o is
+   the caller's options (history and cr_only ignored). */
+ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
+                         int *n_out, double *est_out, ci_error *err);
+
+/* The auto choice: the cheapest model whose bound meets target (linear,
+   then first-order, then finite elements when eps_E is known).  Fills
+   *model, the options to run it with (*run: tolerance, fe_elements),
+   reason (one sentence with the deciding numbers), *estimate, and warn
+   (empty, or why the target could not be met).  May run cr_only solves. */
+ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
+                      char *reason, size_t reason_len, double *estimate, char *warn,
+                      size_t warn_len, ci_error *err);
+
+#endif
