@@ -531,9 +531,17 @@ components:
           enum: [auto, linear, first_order, fe]
           default: auto
           description: |
-            `auto` takes the linear solution when e = alpha = 0 (exact there
-            for the first-order model) and the first-order model otherwise,
-            and says why in `reason`. `fe`: the corotational beam finite
+            `auto` takes the cheapest model whose measured error bound on C_R
+            (against the converged finite element answer) meets
+            `options.tolerance` (default 0.01): linear (exact for e = alpha =
+            0; bound e^2/(1 - v sqrt(m))^2 below the Euler line at alpha = 0),
+            first-order (bound from its own solve: integrator error, 2
+            alpha^2/m, 0.15 alpha f_max up to alpha f_max = 0.1, and the axial
+            inertia bound 0.04 w^2 + 1/transits^2 when eps_E is known), else
+            finite elements refined until C_R moves less than the tolerance
+            (needs eps_E). `reason` names the deciding numbers,
+            `error_estimate` the bound; a tolerance no model meets gives the
+            best one with a warning. `fe`: the corotational beam finite
             element model (axial inertia, exact unilateral wall); it needs
             `params.eps_E` (400 without it) and, for alpha != 0, N = 1 in
             this version (422 `not_implemented` naming params.alpha).
@@ -646,10 +654,16 @@ components:
             is refused with 422 `unstable_step` unless allow_unstable.
         tolerance:
           type: number
-          default: 1.0e-6
           minimum: 1.0e-13
-          maximum: 0.1
-          description: Accuracy target (explicit step control; adaptive relative tolerance).
+          maximum: 0.5
+          description: |
+            For model `auto` and `fe`: the target |C_R error| (absolute, in
+            [1e-8, 0.5]; auto's default 0.01); for `fe` without
+            `fe_elements` it sets the mesh (elements per bay doubled until
+            C_R moves less than it, at most 64). For `first_order` and
+            `linear`: the integrator's accuracy target (explicit step
+            control, adaptive relative tolerance), in [1e-13, 0.1], default
+            3e-5.
         tau_end:
           type: number
           default: 0
@@ -715,6 +729,18 @@ components:
           enum: [explicit, paper, adaptive]
           description: Present only when model is first_order.
         reason: {type: string, description: "Why this model (for auto: why it suffices)."}
+        error_estimate:
+          type: number
+          nullable: true
+          description: |
+            Estimated bound on |C_R error| against the converged finite
+            element answer (for the first-order model on its cr_liftoff, the
+            like-for-like value); null where no measured bound holds (finite
+            elements at a given mesh, a first-order run with alpha f_max > 0.1
+            or a fixed step).
+        fe_elements:
+          type: integer
+          description: Finite elements per bay used (model fe only).
         params:
           allOf: [{$ref: '#/components/schemas/Params'}]
           description: The nondimensional parameters used (derived ones for physical input); eps_E only when > 0.
