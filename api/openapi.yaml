@@ -688,6 +688,10 @@ components:
           type: boolean
           default: true
           description: "Model fe: the local geometric term N L/30 [[4,-1],[-1,4]] on the element end moments (Euler load +0.05% at 4 elements instead of +5%)."
+        fe_scaled_inertia:
+          type: boolean
+          default: false
+          description: "Model fe: raise the rotary inertia so that the axial limit governs the step (3/(1 - 12 r^2/l0^2) times the physical rho I l0/2 at least). Fewer steps, but C_R shifts and the mass matrix changes with the mesh (measured in tests/test_fe_limits.c); the default keeps the physical inertia."
         fe_scene:
           type: integer
           enum: [0, 1, 2]

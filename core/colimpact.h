@@ -125,6 +125,9 @@ typedef struct {
     int fe_geometric;         /* 1: local geometric term in the beam elements (default), 0: off */
     int fe_scene;             /* finite elements: 0 the paper's scene (default), 1 drop test on a
                                  pinned base, 2 drop test on a clamped base (core/fe_solve.h) */
+    int fe_scaled_inertia;    /* finite elements: 1 raises the rotary inertia so that the axial
+                                 limit governs the step (core/fe_beam.h); 0 the physical
+                                 rho I l0/2 per element end (default) */
     double accuracy;          /* target |C_R error| (absolute), 0 = not given.  auto: the model
                                  choice (default CI_ACCURACY_DEFAULT); fe with fe_elements = 0:
                                  the mesh (elements per bay refined until met, at most

@@ -39,6 +39,16 @@ double fe_beam_node_inertia(const fe_beam *el)
     return 0.5 * el->rhoI * el->L0;
 }
 
+void fe_beam_scale_inertia(fe_beam *el)
+{
+    double r2 = el->EI / el->EA, q = 1.0 - 12.0 * r2 / (el->L0 * el->L0);
+    if (q <= 0.0)
+        return;
+    double need = 3.0 * el->rhoA * r2 / q;
+    if (need > el->rhoI)
+        el->rhoI = need;
+}
+
 double fe_beam_dt_crit(const fe_beam *el, double L, double N)
 {
     double m = 0.5 * el->rhoA * L, J = 0.5 * el->rhoI * L;

@@ -43,6 +43,14 @@ void fe_beam_init(fe_beam *el, double x1, double y1, double x2, double y2, doubl
 double fe_beam_node_mass(const fe_beam *el);
 double fe_beam_node_inertia(const fe_beam *el);
 
+/* Raise the element's rotary inertia (rhoI) so that its rotational modes
+   no longer limit the step below the axial one: rhoI = 3 rhoA r^2 / (1 - 12
+   r^2/L0^2), r^2 = EI/EA, at least 3 times the physical value.  Elements
+   shorter than sqrt(12) r keep theirs (their lateral mode exceeds the axial
+   limit anyway).  The mass matrix then depends on the mesh, which is why it
+   is an option, not the default (model spec Section 7). */
+void fe_beam_scale_inertia(fe_beam *el);
+
 /* Critical step of the lumped element at chord length L and axial force N
    (tension positive): 2/omega_max with omega_max^2 = max(4 c^2/L^2,
    24 EI/(m L^3) + 6 EI/(L J) + N+ (2/(m L) + L/(6 J))), m = rho A L/2,

@@ -380,6 +380,8 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     for (int k = 0; k < ne; k++) {
         fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
                      o->fe_geometric);
+        if (o->fe_scaled_inertia)
+            fe_beam_scale_inertia(&me.el[k]);
         double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
         me.mx[k] += mk;
         me.mx[k + 1] += mk;
@@ -654,6 +656,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     for (int k = 0; k < ne; k++) {
         fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
                      o->fe_geometric);
+        if (o->fe_scaled_inertia)
+            fe_beam_scale_inertia(&me.el[k]);
         double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
         me.mx[k] += mk;
         me.mx[k + 1] += mk;

@@ -111,6 +111,9 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     if (o->fe_geometric != 0 && o->fe_geometric != 1)
         return ci_fail(err, CI_EINVAL, "options.fe_geometric",
                        "options.fe_geometric = %d must be 0 or 1", o->fe_geometric);
+    if (o->fe_scaled_inertia != 0 && o->fe_scaled_inertia != 1)
+        return ci_fail(err, CI_EINVAL, "options.fe_scaled_inertia",
+                       "options.fe_scaled_inertia = %d must be 0 or 1", o->fe_scaled_inertia);
     if (o->accuracy != 0.0 &&
         (st = check_range(err, "options.tolerance", o->accuracy, 1e-8, 0.5, 0)))
         return st;

@@ -25,7 +25,8 @@ static const char *const physical_keys[] = {
     "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
 static const char *const options_keys[] = {
     "history",        "integrator", "step",        "tolerance",    "tau_end",  "max_steps",
-    "allow_unstable", "damping",    "fe_elements", "fe_geometric", "fe_scene", NULL};
+    "allow_unstable", "damping",    "fe_elements", "fe_geometric", "fe_scene",
+    "fe_scaled_inertia", NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)
@@ -139,6 +140,7 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_
         (has_fe = fd_get_int(o, path, "fe_elements", &opt->fe_elements, err)) < 0 ||
         fd_get_bool(o, path, "fe_geometric", &opt->fe_geometric, err) < 0 ||
         fd_get_int(o, path, "fe_scene", &opt->fe_scene, err) < 0 ||
+        fd_get_bool(o, path, "fe_scaled_inertia", &opt->fe_scaled_inertia, err) < 0 ||
         (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
@@ -320,6 +322,7 @@ char *hd_canonical_request(const hd_solve_req *req)
         fail |= ju_add_bool(op, "fe_geometric", o->fe_geometric);
         fail |= ju_add_long(op, "fe_scene", o->fe_scene);
         fail |= ju_add_number(op, "accuracy", o->accuracy);
+        fail |= ju_add_bool(op, "fe_scaled_inertia", o->fe_scaled_inertia);
     }
     if (req->physical) {
         const ci_physical *x = &req->phys;

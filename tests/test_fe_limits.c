@@ -159,3 +159,52 @@ Test(fe_limits, critical_step_follows_tension)
               "bound %g above the exact critical step %g", fe_beam_dt_crit(&el, Lt, 0.05),
               dt_exact);
 }
+
+/* The rotary inertia study (model spec Section 7).  The physical rho I l0/2
+   converges with the mesh; raising it so that the axial limit governs the
+   step (options.fe_scaled_inertia) takes fewer steps but moves C_R by an
+   amount that changes with the mesh (measured, m = 6, v = 1: +0.0014 at
+   8 el/bay and +0.002 at 16 for eps_E = 1e-3; +0.012 at 8 for 5e-3, four
+   times the mesh error there; none once elements are shorter than
+   sqrt(12) r, where the option cannot act). */
+Test(fe_limits, rotary_inertia_study)
+{
+    const double eps[] = {1e-3, 5e-3};
+    for (int k = 0; k < 2; k++) {
+        ci_params p = {6.0, 1.0, 0.01, 0.0, 1, eps[k]};
+        double cr[2][3];
+        long steps[2][3];
+        const int ns[3] = {8, 16, 32};
+        for (int sc = 0; sc < 2; sc++)
+            for (int j = 0; j < 3; j++) {
+                ci_options o;
+                ci_options_default(&o);
+                o.history = 0;
+                o.cr_only = 1;
+                o.fe_elements = ns[j];
+                o.fe_scaled_inertia = sc;
+                ci_result r;
+                ci_error e;
+                cr_assert_eq(ci_solve(CI_MODEL_FE, &p, &o, &r, &e), CI_OK, "%s", e.message);
+                cr[sc][j] = r.cr_raw;
+                steps[sc][j] = r.steps;
+            }
+        cr_log_info("eps_E %g: physical C_R %.5f %.5f %.5f (steps %ld %ld %ld); scaled %.5f %.5f "
+                    "%.5f (steps %ld %ld %ld)",
+                    eps[k], cr[0][0], cr[0][1], cr[0][2], steps[0][0], steps[0][1], steps[0][2],
+                    cr[1][0], cr[1][1], cr[1][2], steps[1][0], steps[1][1], steps[1][2]);
+        /* physical: the mesh differences shrink */
+        cr_assert(fabs(cr[0][2] - cr[0][1]) < fabs(cr[0][1] - cr[0][0]));
+        /* scaled: fewer steps at every mesh where it applies (8 el/bay) */
+        cr_assert(steps[1][0] < 0.8 * steps[0][0], "steps %ld vs %ld", steps[1][0], steps[0][0]);
+        /* its C_R shift at 8 el/bay, against the physical mesh's own error
+           there (against 32 el/bay) */
+        double shift = fabs(cr[1][0] - cr[0][0]), mesh = fabs(cr[0][0] - cr[0][2]);
+        cr_log_info("eps_E %g, 8 el/bay: scaled-inertia shift %.2e, mesh error %.2e", eps[k], shift,
+                    mesh);
+        cr_assert(shift > 1e-4, "the scaled inertia changes nothing (%g)", shift);
+        if (eps[k] > 2e-3)
+            cr_assert(shift > mesh, "at eps_E %g the shift %g is below the mesh error %g",
+                      eps[k], shift, mesh);
+    }
+}
