@@ -135,6 +135,26 @@ static int fe_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, 
     return 2;
 }
 
+/* Too few elements per bay to buckle right (measured at m = 6, v = 1,
+ * e = 0.01, eps_E = 1e-3 against 32 el/bay: chord only, C_R off by 0.19 at
+ * 2 el/bay, 0.054 at 4, 0.014 at 8; with the geometric term 0.054 at 2,
+ * 0.012 at 4, 0.003 at 8).  The chord-only Euler load is about 0.84/n^2
+ * high (1.3% at 8, 0.32% at 16, tests/test_fe.c). */
+static void fe_mesh_warn(ci_result *res, int n, int geometric)
+{
+    if (geometric && n < 4)
+        rec_warn(res,
+                 "%d elements per bay are too few to follow the buckled shape: C_R came out "
+                 "0.05 off at m = 6, v = 1 (measured); use at least 8",
+                 n);
+    else if (!geometric && n < 8)
+        rec_warn(res,
+                 "%d elements per bay without the geometric term buckle too late: the discrete "
+                 "Euler load is about %.2g%% high and C_R came out %s off at m = 6, v = 1 "
+                 "(measured); use the geometric term or at least 16",
+                 n, 84.0 / (n * n), n < 4 ? "0.19" : "0.05");
+}
+
 static void fe_guard_warn(const fe_guard *g, ci_result *res)
 {
     if (g->tau_rot > 0.0)
@@ -546,6 +566,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     res->separated = 0;
     rec_finish(&rec, &pt);
     fe_guard_warn(&guard, res);
+    fe_mesh_warn(res, n, o->fe_geometric);
     res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* contact dissipation, units of E A l eps_E^2 */
     {
@@ -800,6 +821,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     res->separated = 0; /* no bound proves it for the finite element model */
     rec_finish(&rec, &pt);
     fe_guard_warn(&guard, res);
+    fe_mesh_warn(res, n, o->fe_geometric);
     res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
     {

@@ -28,6 +28,13 @@ static void validity_warnings(const ci_params *p, ci_result *res)
     double a2m = p->alpha * p->alpha / p->m;
     if (a2m > 0.01)
         rec_warn(res, "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
+    double af = p->alpha * res->f_max_primary;
+    if (res->model == CI_MODEL_FIRST_ORDER && af > 0.1)
+        rec_warn(res,
+                 "alpha f reaches %.3g before the C_R moment: beyond 0.1 the first-order C_R "
+                 "was measured off by 0.1 to 1.2 against finite elements (m = 100, v = 0.3, "
+                 "alpha = 0.05; m = 6, v = 1, alpha = 0.1); no error bound holds",
+                 af);
     if (p->eps_E > 0.0) {
         double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
         double transits = sqrt(p->m) / (p->N * sqrt(p->eps_E));
