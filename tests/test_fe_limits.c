@@ -204,7 +204,7 @@ Test(fe_limits, rotary_inertia_study)
                     mesh);
         cr_assert(shift > 1e-4, "the scaled inertia changes nothing (%g)", shift);
         if (eps[k] > 2e-3)
-            cr_assert(shift > mesh, "at eps_E %g the shift %g is below the mesh error %g",
-                      eps[k], shift, mesh);
+            cr_assert(shift > mesh, "at eps_E %g the shift %g is below the mesh error %g", eps[k],
+                      shift, mesh);
     }
 }
