@@ -133,8 +133,8 @@ paths:
             `options.step`), `limit_exceeded` (the solve needs more than
             options.max_steps steps, field `options.max_steps`),
             `model_error` (for instance a singular mass matrix in free
-            flight), `not_implemented` (model `fe` in this version, field
-            `model`).
+            flight), `not_implemented` (the finite element drop test with
+            alpha != 0, field `params.alpha`).
           content:
             application/json:
               schema:
@@ -543,8 +543,8 @@ components:
             `error_estimate` the bound; a tolerance no model meets gives the
             best one with a warning. `fe`: the corotational beam finite
             element model (axial inertia, exact unilateral wall); it needs
-            `params.eps_E` (400 without it) and, for alpha != 0, N = 1 in
-            this version (422 `not_implemented` naming params.alpha).
+            `params.eps_E` (400 without it); for alpha != 0 and N > 1 the
+            joints are held on the turning chord.
         params:
           $ref: '#/components/schemas/Params'
         physical:

@@ -10,9 +10,9 @@
  * spec Section 1).  The wall node therefore sticks in y on the wall and also
  * keeps y = 0 off it; it lifts off freely in x.  Rotations are free (pinned).
  * Oblique impact (alpha != 0): the column is tilted by alpha (reference
- * x = s cos a - w sin a, y = s sin a + w cos a, w the imperfection); only
- * N = 1 is supported, where no interior joint needs the (then moving) chord
- * constraint; both ends still move along x only.  The imperfection points
+ * x = s cos a - w sin a, y = s sin a + w cos a, w the imperfection); both
+ * ends still move along x only, so the chord turns as they move, and for
+ * N > 1 the joints are held on it by an ideal constraint (fe_chord_*).  The imperfection points
  * along (-sin a, cos a): that orientation matches the first-order model's
  * sign convention (the opposite one gives C_R 0.17 against 0.10 at m = 6,
  * v = 1, e = 0.01, alpha_bar = 0.05).
@@ -45,6 +45,9 @@ typedef struct {
     fe_beam *el;
     double sumN, Ua, Ub, dtc; /* from the last force evaluation */
     double tmax;              /* largest |end rotation against the chord| there, rad */
+    int nc;                   /* joints held on the moving chord (oblique impact, N > 1) */
+    double *svx, *svy;        /* scratch (nc > 0), contiguous: the gradients at the step's start,
+                                 then the velocities while the wall contact is decided */
 } fe_mesh;
 
 static void fe_forces(fe_mesh *me)
@@ -193,6 +196,114 @@ static void fe_kick(fe_mesh *me, double h, double awx)
             me->vy[i] -= me->fy[i] / me->mx[i] * h;
         me->vph[i] -= me->fm[i] / me->J[i] * h;
     }
+}
+
+/* Oblique impact with N > 1 bays: the joints J_k (nodes k n, k = 1..N-1)
+ * stay on the chord from the wall node W (node 0) to the mass node M (node
+ * L), which turns as the ends move along x (both have y fixed).  The
+ * constraint g_k = (x_J - x_W) D_y - (y_J - y_W) D_x = 0, D = M - W, is
+ * ideal (workless: its forces act along grad g_k, on the joint and on both
+ * ends), and held by RATTLE: positions projected after the drift (the
+ * correction over dt also corrects the half-step velocity), velocities
+ * projected onto grad g . v = 0 after the second kick.  Gauss-Seidel sweeps
+ * over the constraints, which couple only through the two ends. */
+#define FE_CHORD_TOL 1e-14 /* on g_k (length^2, l = 1) */
+#define FE_CHORD_IT  100
+
+/* grad g_k over (x_J, y_J, x_W, x_M) and g_k itself. */
+static double fe_chord_grad(const fe_mesh *me, int k, double gr[4])
+{
+    const int J = (k + 1) * me->n, L = me->nn - 1;
+    double Dx = me->x[L] - me->x[0], Dy = me->y[L] - me->y[0];
+    double rx = me->x[J] - me->x[0], ry = me->y[J] - me->y[0];
+    gr[0] = Dy;
+    gr[1] = -Dx;
+    gr[2] = -Dy + ry;
+    gr[3] = -ry;
+    return rx * Dy - ry * Dx;
+}
+
+/* Inverse masses of (x_J, y_J, x_W, x_M); the wall node's x is held when fix_w. */
+static void fe_chord_w(const fe_mesh *me, int k, int fix_w, double w[4])
+{
+    const int J = (k + 1) * me->n, L = me->nn - 1;
+    w[0] = w[1] = 1.0 / me->mx[J];
+    w[2] = fix_w ? 0.0 : 1.0 / me->mx[0];
+    w[3] = 1.0 / me->mx[L];
+}
+
+static void fe_chord_apply(fe_mesh *me, int k, const double d[4], double *px, double *py)
+{
+    const int J = (k + 1) * me->n, L = me->nn - 1;
+    px[J] += d[0];
+    py[J] += d[1];
+    px[0] += d[2];
+    px[L] += d[3];
+}
+
+/* Before the drift: the constraint gradients at the start of the step
+   (SHAKE corrects along them), kept in the scratch arrays svx..svy. */
+static void fe_chord_save(fe_mesh *me)
+{
+    for (int k = 0; k < me->nc; k++)
+        fe_chord_grad(me, k, me->svx + 4 * k);
+}
+
+/* Position projection after the drift of step dt (velocities corrected by
+   the displacement over dt), along the gradients fe_chord_save kept. */
+static void fe_chord_positions(fe_mesh *me, double dt, int fix_w)
+{
+    for (int it = 0; it < FE_CHORD_IT; it++) {
+        double worst = 0.0;
+        for (int k = 0; k < me->nc; k++) {
+            double gr[4], w[4], d[4], den = 0.0;
+            const double *g0 = me->svx + 4 * k;
+            double g = fe_chord_grad(me, k, gr);
+            fe_chord_w(me, k, fix_w, w);
+            for (int i = 0; i < 4; i++)
+                den += w[i] * g0[i] * gr[i];
+            double lam = -g / den;
+            for (int i = 0; i < 4; i++)
+                d[i] = w[i] * g0[i] * lam;
+            fe_chord_apply(me, k, d, me->x, me->y);
+            for (int i = 0; i < 4; i++)
+                d[i] /= dt;
+            fe_chord_apply(me, k, d, me->vx, me->vy);
+            worst = fmax(worst, fabs(g));
+        }
+        if (worst < FE_CHORD_TOL)
+            break;
+    }
+}
+
+/* Velocity projection; returns the constraint impulse on the wall node in
+   x (what the wall takes when fix_w). */
+static double fe_chord_velocities(fe_mesh *me, int fix_w, double tol)
+{
+    const int L = me->nn - 1;
+    double imp = 0.0;
+    for (int it = 0; it < FE_CHORD_IT; it++) {
+        double worst = 0.0;
+        for (int k = 0; k < me->nc; k++) {
+            const int J = (k + 1) * me->n;
+            double gr[4], w[4], d[4], den = 0.0;
+            fe_chord_grad(me, k, gr);
+            fe_chord_w(me, k, fix_w, w);
+            double gd =
+                gr[0] * me->vx[J] + gr[1] * me->vy[J] + gr[2] * me->vx[0] + gr[3] * me->vx[L];
+            for (int i = 0; i < 4; i++)
+                den += w[i] * gr[i] * gr[i];
+            double mu = -gd / den;
+            for (int i = 0; i < 4; i++)
+                d[i] = w[i] * gr[i] * mu;
+            fe_chord_apply(me, k, d, me->vx, me->vy);
+            imp += gr[2] * mu;
+            worst = fmax(worst, fabs(gd));
+        }
+        if (worst < tol)
+            break;
+    }
+    return imp;
 }
 
 static double fe_kinetic(const fe_mesh *me)
@@ -376,6 +487,8 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     me.nn = nn;
     me.ne = ne;
     me.n = n;
+    me.nc = 0;
+    me.svx = me.svy = NULL;
     me.x = d;
     me.y = d + nd;
     me.ph = d + 2 * nd;
@@ -610,11 +723,6 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
                        "the finite element model needs params.eps_E in (0, 1) (it sets the "
                        "slenderness and the axial wave speed), got %g",
                        p->eps_E);
-    if (p->alpha != 0.0 && p->N != 1)
-        return ci_fail(err, CI_ENOTIMPL, "params.alpha",
-                       "the finite element model supports an oblique impact (params.alpha != "
-                       "0) only for N = 1 in this version (the joints' chord constraint is "
-                       "then absent)");
     const int n = o->fe_elements ? o->fe_elements : FE_ELEMENTS_DEFAULT;
     if (n < FE_ELEMENTS_MIN || n > FE_ELEMENTS_MAX)
         return ci_fail(err, CI_EINVAL, "options.fe_elements",
@@ -644,7 +752,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
 
     /* one block: 11 node arrays, the elements, the y-fixity flags */
     size_t nd = (size_t)nn;
-    char *blk = malloc(11 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    char *blk = malloc(13 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
     if (!blk)
         return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
     fe_mesh me;
@@ -652,6 +760,9 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     me.nn = nn;
     me.ne = ne;
     me.n = n;
+    me.nc = p->alpha != 0.0 ? p->N - 1 : 0;
+    me.svx = d + 11 * nd;
+    me.svy = d + 12 * nd;
     me.x = d;
     me.y = d + nd;
     me.ph = d + 2 * nd;
@@ -663,7 +774,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     me.fm = d + 8 * nd;
     me.mx = d + 9 * nd;
     me.J = d + 10 * nd;
-    me.el = (fe_beam *)(void *)(d + 11 * nd);
+    me.el = (fe_beam *)(void *)(d + 13 * nd);
     me.fixy = (unsigned char *)(me.el + ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne, w = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
@@ -672,7 +783,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         me.ph[i] = me.vy[i] = me.vph[i] = 0.0;
         me.vx[i] = -un.v0;
         me.mx[i] = me.J[i] = 0.0;
-        me.fixy[i] = (unsigned char)(i % n == 0);
+        /* the ends always, the joints too when the chord is the x axis */
+        me.fixy[i] = (unsigned char)(i % n == 0 && (me.nc == 0 || i == 0 || i == nn - 1));
     }
     for (int k = 0; k < ne; k++) {
         fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
@@ -747,6 +859,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         if (dt > hmax)
             hmax = dt;
         fe_kick(&me, 0.5 * dt, awx);
+        if (me.nc > 0)
+            fe_chord_save(&me);
         double Rimp = 0.0;
         for (int i = 0; i < nn; i++) {
             me.x[i] += me.vx[i] * dt;
@@ -761,6 +875,15 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             me.vx[0] = vn;
             me.x[0] = 0.0;
         }
+        if (me.nc > 0) {
+            fe_chord_positions(&me, dt, me.x[0] <= 0.0);
+            if (me.x[0] < 0.0) { /* the projection pushed the free end into the wall */
+                me.x[0] = 0.0;
+                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
+                me.vx[0] = 0.0;
+                fe_chord_positions(&me, dt, 1);
+            }
+        }
         t += dt;
         steps++;
         fe_forces(&me);
@@ -768,17 +891,46 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             break;
         double net = -me.fx[0];
         R = 0.0;
-        if (me.x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
-            R = -net;
-            awx = 0.0;
-            if (me.vx[0] != 0.0) {
-                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
+        if (me.nc > 0) {
+            /* The wall takes the joints' chord reactions on the wall node
+               too: try it held, keep that if the wall pushes, else let go. */
+            int held = 0;
+            if (me.x[0] <= 0.0) {
+                memcpy(me.svx, me.vx, (size_t)nn * sizeof(double));
+                memcpy(me.svy, me.vy, (size_t)nn * sizeof(double));
+                double v0w = me.vx[0];
                 me.vx[0] = 0.0;
+                fe_kick(&me, 0.5 * dt, 0.0);
+                double imp = fe_chord_velocities(&me, 1, 1e-12 * un.v0);
+                double push = -net - imp / (0.5 * dt); /* wall force, + = pushes */
+                if (push >= 0.0) {
+                    held = 1;
+                    R = push;
+                    awx = 0.0;
+                    D += 0.5 * me.mx[0] * v0w * v0w;
+                } else {
+                    memcpy(me.vx, me.svx, (size_t)nn * sizeof(double));
+                    memcpy(me.vy, me.svy, (size_t)nn * sizeof(double));
+                }
+            }
+            if (!held) {
+                awx = net / me.mx[0];
+                fe_kick(&me, 0.5 * dt, awx);
+                fe_chord_velocities(&me, 0, 1e-12 * un.v0);
             }
         } else {
-            awx = net / me.mx[0];
+            if (me.x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
+                R = -net;
+                awx = 0.0;
+                if (me.vx[0] != 0.0) {
+                    D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
+                    me.vx[0] = 0.0;
+                }
+            } else {
+                awx = net / me.mx[0];
+            }
+            fe_kick(&me, 0.5 * dt, awx);
         }
-        fe_kick(&me, 0.5 * dt, awx);
         int now = me.x[0] <= 0.0 && awx == 0.0;
         double Rw = R + Rimp;
         double E = fe_kinetic(&me) + me.Ua + me.Ub + D;

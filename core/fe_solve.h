@@ -14,13 +14,14 @@
 /* Solve the scene with N bays of o->fe_elements elements each.
  *
  * Inputs are nondimensional (p: m, v, e_bar, alpha_bar, N and the required
- * eps_E > 0, else CI_EINVAL naming params.eps_E; alpha_bar != 0 needs N = 1,
- * else CI_ENOTIMPL naming params.alpha).  Internally the model is
+ * eps_E > 0, else CI_EINVAL naming params.eps_E).  Internally the model is
  * dimensional with l = E = rho = A = 1 (so c = 1, m_c = 1), r =
  * sqrt(eps_E)/(N pi), I = r^2, tan(alpha) = alpha_bar/sqrt(eps_E),
  * m_a = m cos^2(alpha)/((N pi)^2 eps_E), v0 = v N pi eps_E^1.5/cos(alpha),
  * imperfection e_bar r; the column is tilted by alpha in the xy plane, the
- * wall normal is x, both ends move along x only; every result is reported through the
+ * wall normal is x, both ends move along x only (for alpha != 0 and N > 1
+ * the joints are held on the turning end-to-end chord by an ideal
+ * constraint, RATTLE); every result is reported through the
  * recorder in the spec's nondimensional units (tau, u_bar of the mass node,
  * f = mid-bay deflection of the first bay (at the wall) from its chord over
  * r, P = mean element axial force / P_E, P1 = -(wall normal force) / P_E).

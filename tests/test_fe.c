@@ -263,6 +263,37 @@ Test(fe, mesh_convergence_of_cr)
               cr[1], cr[2]);
 }
 
+/* Oblique impact on N > 1 bays: the joints held on the turning chord.  The
+   first-order model depends on N only through s = (-1)^N; the finite
+   elements must show the same parity (measured at 16 el/bay: N = 2 C_R
+   0.432 against the first-order 0.437, N = 3 0.328 against N = 1's 0.332),
+   with the energy balanced. */
+Test(fe, oblique_multi_bay_parity)
+{
+    ci_params p = {6.0, 1.0, 0.01, 0.02, 1, 1e-4};
+    ci_result r[4], f[3];
+    ci_error e;
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.integrator = CI_INT_ADAPTIVE;
+    o.tolerance = 1e-10;
+    for (int N = 1; N <= 3; N++) {
+        p.N = N;
+        cr_assert_eq(fe_run(p, 16, 1, 0, &r[N], &e), CI_OK, "N %d: %s", N, e.message);
+        cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &f[N - 1], &e), CI_OK, "%s", e.message);
+        cr_log_info("alpha 0.02, N %d: FE C_R %.5f, first-order lift-off %.5f, energy balance "
+                    "%.2e",
+                    N, r[N].cr_raw, f[N - 1].cr_liftoff, r[N].energy_drift);
+        cr_assert(fabs(r[N].cr_raw - f[N - 1].cr_liftoff) < 0.01, "N %d: %g vs %g", N, r[N].cr_raw,
+                  f[N - 1].cr_liftoff);
+        cr_assert(r[N].energy_drift < 0.005, "N %d energy balance %g", N, r[N].energy_drift);
+    }
+    /* the parity: N = 2 far from N = 1, N = 3 close to it */
+    cr_assert(r[2].cr_raw - r[1].cr_raw > 0.05, "N 2 %g vs N 1 %g", r[2].cr_raw, r[1].cr_raw);
+    cr_assert(fabs(r[3].cr_raw - r[1].cr_raw) < 0.01, "N 3 %g vs N 1 %g", r[3].cr_raw, r[1].cr_raw);
+}
+
 Test(fe, refusals)
 {
     ci_result r;
@@ -271,12 +302,6 @@ Test(fe, refusals)
     cr_assert_eq(fe_run(p, 8, 1, 0, &r, &e), CI_EINVAL);
     cr_assert_str_eq(e.field, "params.eps_E");
     p.eps_E = 1e-3;
-    p.alpha = 0.05;
-    p.N = 2; /* oblique impact: only N = 1 in this version */
-    cr_assert_eq(fe_run(p, 8, 1, 0, &r, &e), CI_ENOTIMPL);
-    cr_assert_str_eq(e.field, "params.alpha");
-    p.alpha = 0.0;
-    p.N = 1;
     cr_assert_eq(fe_run(p, 1, 1, 0, &r, &e), CI_EINVAL);
     cr_assert_str_eq(e.field, "options.fe_elements");
     cr_assert_eq(fe_run(p, 300, 1, 0, &r, &e), CI_EINVAL);
