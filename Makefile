@@ -34,7 +34,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 .PHONY: all deps test check sanitize bench run clean format docs
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
-     $(BUILD)/bench_regions $(BUILD)/bench_fe
+     $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -58,6 +58,10 @@ $(BUILD)/colimpact: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 
 $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ -lcriterion $(APP_LIBS) $(LDFLAGS) -o $@
+
+# The batch bench runs the server's batch code in-process: it needs its objects.
+$(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ $(APP_LIBS) $(LDFLAGS) -o $@
 
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
@@ -84,6 +88,7 @@ bench:
 	$(BUILD)/bench_sweep
 	$(BUILD)/bench_regions
 	$(BUILD)/bench_fe
+	$(BUILD)/bench_batch
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 

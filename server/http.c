@@ -6,6 +6,7 @@
 #include "http.h"
 
 #include "analysis.h"
+#include "batch.h"
 #include "cache.h"
 #include "handler.h"
 
@@ -25,7 +26,7 @@
 
 #define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
 
-enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY };
+enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY, R_BATCH };
 
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
@@ -75,6 +76,7 @@ static enum route route_of(const char *url, const char **allow)
         {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
         {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_REGIONS},
         {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_CLASSIFY},
+        {"/v1/batch", "POST", R_BATCH},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
         if (strcmp(url, table[i].path) == 0) {
@@ -189,7 +191,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             v1 = retry;
         } else {
             hd_reply rep;
-            if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
+            if (r == R_BATCH) /* one worker, items in order, each through the cache */
+                hd_batch(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, NULL, NULL);
+            else if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
                 hd_sweep(rq->body ? rq->body : "", rq->len, 1, &rep);
             else if (r == R_CLASSIFY) {
                 static const char *const keys[5] = {"m", "v", "e", "alpha", "N"};
@@ -255,7 +259,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     }
     if (*upload_size > 0) {
         if (!rq->too_large && rq->method_ok &&
-            (rq->route == R_SOLVE || rq->route == R_SWEEP || rq->route == R_REGIONS)) {
+            (rq->route == R_SOLVE || rq->route == R_SWEEP || rq->route == R_REGIONS ||
+             rq->route == R_BATCH)) {
             if (rq->len + *upload_size > HD_MAX_BODY) {
                 rq->too_large = 1;
                 free(rq->body);

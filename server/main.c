@@ -2,6 +2,7 @@
  * main.c - the colimpact command line.
  *
  *   colimpact solve [FILE|-]     solve request (stdin without FILE or with -)
+ *   colimpact batch [FILE|-]     JSON lines of solve requests (batch.h)
  *   colimpact --version
  *
  * The response goes to stdout with a trailing newline; exit 0 on success,
@@ -10,6 +11,7 @@
  * come in a later issue.
  */
 #include "analysis.h"
+#include "batch.h"
 #include "handler.h"
 #include "http.h"
 
@@ -22,6 +24,8 @@
 
 static const char usage_text[] =
     "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
+    "       colimpact batch   [FILE|-]   JSON lines of solve requests -> one answer line each\n"
+    "                                    (at most 100000 request lines)\n"
     "       colimpact regions [FILE|-]   regions request -> interaction curves (JSON or SVG)\n"
     "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
@@ -114,6 +118,31 @@ static int cmd_request(int argc, char **argv, int which)
     return rc;
 }
 
+/* JSON lines from the file (or stdin), answered line by line. */
+static int cmd_batch(int argc, char **argv)
+{
+    const char *path = argc == 3 ? argv[2] : "-";
+    int is_stdin = strcmp(path, "-") == 0, rc;
+    FILE *f;
+
+    if (argc > 3) {
+        fputs(usage_text, stderr);
+        return 2;
+    }
+    f = is_stdin ? stdin : fopen(path, "rb");
+    if (!f) {
+        hd_reply err;
+        hd_reply_error(&err, 400, "io_error", "file", "cannot open %s: %s", path, strerror(errno));
+        rc = emit(&err);
+        free(err.body);
+        return rc;
+    }
+    rc = hd_batch_stream(f, stdout, HD_BATCH_MAX_LINES);
+    if (!is_stdin)
+        fclose(f);
+    return rc;
+}
+
 /* A whole decimal number in [lo, hi], or -1. */
 static long parse_count(const char *s, long lo, long hi)
 {
@@ -180,6 +209,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "solve") == 0)
         return cmd_request(argc, argv, CMD_SOLVE);
+    if (strcmp(argv[1], "batch") == 0)
+        return cmd_batch(argc, argv);
     if (strcmp(argv[1], "sweep") == 0)
         return cmd_request(argc, argv, CMD_SWEEP);
     if (strcmp(argv[1], "regions") == 0)
