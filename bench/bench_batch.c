@@ -190,7 +190,8 @@ int main(void)
                r->core_max, r->line_med, r->line_max, r->stream_per_line, r->worst);
     }
     printf("\ncore = cost.compute_ms (ci_solve alone); line = parse + solve + print of one "
-           "request (median, max over the scenes);\nstream_mean = hd_batch_stream time / 24 lines (mean over the scenes); CRerr = |cr_raw - cr_raw(adaptive, tolerance 1e-12)|\n");
+           "request (median, max over the scenes);\nstream_mean = hd_batch_stream time / 24 lines "
+           "(mean over the scenes); CRerr = |cr_raw - cr_raw(adaptive, tolerance 1e-12)|\n");
     int met = rows[0].core_med < 10.0 && rows[0].worst < 1e-4;
     printf("\ntarget (issue 6): median under 10 us at C_R error under 1e-4: %s (history 0: "
            "median %.2f us, worst C_R error %.2e)\n",

@@ -20,9 +20,9 @@
 
 #include <stdio.h>
 
-#define HD_BATCH_MAX_LINES 100000L        /* request lines of one `colimpact batch` */
-#define HD_BATCH_MAX_ITEMS 1000           /* items of one POST /v1/batch */
-#define HD_BATCH_MAX_REPLY (128u << 20)   /* bytes of one /v1/batch answer */
+#define HD_BATCH_MAX_LINES 100000L      /* request lines of one `colimpact batch` */
+#define HD_BATCH_MAX_ITEMS 1000         /* items of one POST /v1/batch */
+#define HD_BATCH_MAX_REPLY (128u << 20) /* bytes of one /v1/batch answer */
 
 struct cache_db;
 

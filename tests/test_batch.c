@@ -79,8 +79,7 @@ static char *cli_solve(const char *text, size_t len, int *status)
     static const char *const args[] = {"solve", NULL};
     tp_run_result r;
     *status = tp_run(args, text, len, &r);
-    cr_assert(r.out_len > 0 && r.out[r.out_len - 1] == '\n', "solve printed no line: %s",
-              r.err);
+    cr_assert(r.out_len > 0 && r.out[r.out_len - 1] == '\n', "solve printed no line: %s", r.err);
     r.out[r.out_len - 1] = '\0';
     char *out = r.out;
     r.out = NULL;
@@ -96,8 +95,7 @@ static char *expected_error(const char *text, size_t len, int status, long line)
     char *e = cli_solve(text, len, &rc), tail[64];
     size_t n = strlen(e);
     cr_assert_eq(rc, hd_exit_code(status), "solve exit %d for status %d: %s", rc, status, e);
-    cr_assert(n > 0 && e[n - 1] == '}' && strncmp(e, "{\"error\":", 9) == 0, "not an error: %s",
-              e);
+    cr_assert(n > 0 && e[n - 1] == '}' && strncmp(e, "{\"error\":", 9) == 0, "not an error: %s", e);
     if (line > 0)
         snprintf(tail, sizeof tail, ",\"status\":%d,\"line\":%ld}", status, line);
     else
@@ -162,8 +160,8 @@ static int example_requests(char **req, int max)
     return n;
 }
 
-static const char good_a[] =
-    "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01},\"options\":{\"history\":0}}";
+static const char good_a[] = "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01},"
+                             "\"options\":{\"history\":0}}";
 static const char good_b[] = "{\"model\":\"linear\",\"params\":{\"m\":3,\"v\":1},\"options\":"
                              "{\"history\":10}}";
 /* The flexural orbit reaches alpha f = 1 after lift-off: 422 model_error. */
@@ -234,9 +232,9 @@ Test(batch, cli_bad_lines_answered_and_batch_continues, .timeout = 120)
         size_t len;
         int status; /* 200: answered */
     } item[] = {
-        {good_a, strlen(good_a), 200},      {bad_json, strlen(bad_json), 400},
+        {good_a, strlen(good_a), 200},       {bad_json, strlen(bad_json), 400},
         {bad_field, strlen(bad_field), 400}, {refused, strlen(refused), 422},
-        {longline, long_len, 413},          {bad_value, strlen(bad_value), 400},
+        {longline, long_len, 413},           {bad_value, strlen(bad_value), 400},
         {good_b, strlen(good_b), 200},
     };
     const int n = (int)(sizeof item / sizeof item[0]);
@@ -293,8 +291,8 @@ Test(batch, cli_exit_code_is_the_worst_lines, .timeout = 60)
             sb_str(&in, "\n");
         }
         tp_run_result r;
-        cr_expect_eq(run_batch(in.p, in.n, &r), cases[c].rc, "case %zu: exit %d, expected %d",
-                     c, r.status, cases[c].rc);
+        cr_expect_eq(run_batch(in.p, in.n, &r), cases[c].rc, "case %zu: exit %d, expected %d", c,
+                     r.status, cases[c].rc);
         char *lines[8];
         cr_expect_eq(split_lines(r.out, r.out_len, lines, 8), n, "case %zu: line count", c);
         tp_run_free(&r);
@@ -307,12 +305,12 @@ Test(batch, cli_exit_code_is_the_worst_lines, .timeout = 60)
 Test(batch, cli_blank_lines, .timeout = 60)
 {
     sbuf in = {NULL, 0, 0};
-    sb_str(&in, "\n  \t\n");            /* lines 1, 2: blank */
-    sb_str(&in, good_a);                /* line 3 */
-    sb_str(&in, "\r\n\r\n\n");          /* line 4, 5: blank */
-    sb_str(&in, bad_value);             /* line 6 */
+    sb_str(&in, "\n  \t\n");   /* lines 1, 2: blank */
+    sb_str(&in, good_a);       /* line 3 */
+    sb_str(&in, "\r\n\r\n\n"); /* line 4, 5: blank */
+    sb_str(&in, bad_value);    /* line 6 */
     sb_str(&in, "\n");
-    sb_str(&in, good_b);                /* line 7, no newline */
+    sb_str(&in, good_b); /* line 7, no newline */
     tp_run_result r;
     cr_expect_eq(run_batch(in.p, in.n, &r), 2, "exit %d", r.status);
     char *lines[8];
@@ -454,14 +452,10 @@ static char *expected_results(const char *const *items, int n)
 Test(batch, http_items_equal_single_solves, .timeout = 60)
 {
     const char *const items[] = {
-        good_a,
-        "{ \"params\" : { \"m\" : 6e0 , \"v\" : 1.0 } , \"model\" : \"linear\" }",
-        refused,
-        bad_field,
-        bad_value,
-        "{\"params\":{\"m\":6,\"v\":1},\"x]}\\\"[{\":[1,{\"a\":\"]\"}]}",
-        "[1, 2]",
-        "\"a string\"",
+        good_a,    "{ \"params\" : { \"m\" : 6e0 , \"v\" : 1.0 } , \"model\" : \"linear\" }",
+        refused,   bad_field,
+        bad_value, "{\"params\":{\"m\":6,\"v\":1},\"x]}\\\"[{\":[1,{\"a\":\"]\"}]}",
+        "[1, 2]",  "\"a string\"",
         good_b,
     };
     const int n = (int)(sizeof items / sizeof items[0]);
@@ -506,8 +500,7 @@ static void expect_refused(const char *body, size_t len, int status, const char 
     cr_expect_eq(r.http_status, status, "%.80s: status %d", body, r.http_status);
     cJSON *o = cJSON_Parse(r.body);
     const cJSON *e = tp_get(o, "error"), *f = tp_get(e, "field");
-    cr_expect(cJSON_IsString(f) && strcmp(f->valuestring, field) == 0, "%.80s: %s", body,
-              r.body);
+    cr_expect(cJSON_IsString(f) && strcmp(f->valuestring, field) == 0, "%.80s: %s", body, r.body);
     cJSON_Delete(o);
     free(r.body);
 }
