@@ -179,8 +179,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         status = 200;
         body = dup_str("{\"service\":\"" CI_VERSION
                        "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
-                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO
-                       "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
+                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
     } else {
         int n = atomic_fetch_add(&sv->inflight, 1);
         if (n >= sv->cfg->max_inflight) {
