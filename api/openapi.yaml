@@ -13,6 +13,11 @@ info:
     `colimpact solve [FILE|-]` prints the response (or the error object) on
     stdout and exits 0 on success (200), 2 for a bad request (400, 413) and
     1 when the computation failed (422, 500).
+    `colimpact batch [FILE|-]` reads JSON lines (one solve request per line,
+    at most 100000 request lines, blank lines skipped) and prints one line
+    per request line, in order: the solve response, or the
+    `BatchItemError` with the line number; it exits with the code of the
+    worst line (2 over 1 over 0) after every line.
 
     Units. Times are in tau and loads in units of the Euler load P_E
     whatever the input (model spec Section 2); for physical input the SI
@@ -313,6 +318,66 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+  /v1/batch:
+    post:
+      summary: Many solves in one request (design tools, benchmarks)
+      operationId: batch
+      description: |
+        The body is an object `{"requests": [...]}` of at most 1000 solve
+        requests (a bare array is refused with a 400 naming `requests`).
+        Each item is answered exactly as `POST /v1/solve` would answer it,
+        through the same result cache (a hit carries `"cached": true`), in
+        order; an item that fails is `{"error": {...}, "status": S}` with the
+        status the single solve would have had, and the other items are
+        answered all the same.  The answer is 200 even when every item
+        failed; only a malformed body (not JSON, not that object, more than
+        1000 items) is a 400.  The answer is bounded to 128 MiB: the item
+        that would pass the bound and every item after it are not computed
+        and get a 413 `too_large` item.  Items are solved one after the
+        other on one worker thread.  The command line's counterpart is
+        `colimpact batch` (JSON lines).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BatchRequest'
+            examples:
+              scenes:
+                summary: Six scenes (api/examples/batch.json)
+                value: {"requests": [{"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01}, "options": {"history": 0}},
+                                     {"model": "linear", "params": {"m": 6, "v": 1}, "options": {"history": 0}}]}
+      responses:
+        '200':
+          description: One result per request, in order (each a solve response or an item error).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BatchResponse'
+        '400':
+          description: |
+            Malformed body: not JSON (field `body`), not an object (a bare
+            array: field `requests`), an unknown or repeated key, `requests`
+            missing, not an array or longer than 1000 items (field
+            `requests`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          description: Body larger than 1 MiB.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          description: Too many computations in flight (`Retry-After`); a batch counts as one.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
   /v1/classify:
     get:
       summary: Region of a point from the cached boundaries
@@ -521,6 +586,40 @@ components:
             compute_ms: {type: number}
         cached: {type: boolean}
         versions: {type: object}
+    BatchRequest:
+      type: object
+      required: [requests]
+      additionalProperties: false
+      properties:
+        requests:
+          type: array
+          maxItems: 1000
+          description: Solve requests; an invalid one gets its own error item, not a 400 for the batch.
+          items: {$ref: '#/components/schemas/SolveRequest'}
+    BatchResponse:
+      type: object
+      required: [results]
+      additionalProperties: false
+      properties:
+        results:
+          type: array
+          maxItems: 1000
+          items:
+            oneOf:
+              - $ref: '#/components/schemas/SolveResponse'
+              - $ref: '#/components/schemas/BatchItemError'
+    BatchItemError:
+      type: object
+      description: |
+        A failed batch item: the single solve's error object and the HTTP
+        status it would have had (command line: also the line number).
+      required: [error, status]
+      additionalProperties: false
+      properties:
+        error:
+          $ref: '#/components/schemas/Error/properties/error'
+        status: {type: integer, enum: [400, 413, 422, 500]}
+        line: {type: integer, minimum: 1, description: "`colimpact batch` only: the input line (blank lines counted)."}
     SolveRequest:
       type: object
       additionalProperties: false
