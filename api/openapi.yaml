@@ -901,7 +901,7 @@ components:
             steps: {type: integer, description: "Time steps (or ODE steps) taken."}
             step: {type: number, description: "The largest dtau used."}
             step_limit: {type: number, description: "Stability limit 2/omega_max at impact."}
-            compute_ms: {type: number, description: "Wall time of the core solve, ms."}
+            compute_ms: {type: number, description: "Wall time of the core solve (ci_solve alone, CLOCK_MONOTONIC, written exactly: sub-microsecond resolution), ms. A cached answer keeps the time of its computation."}
         cached: {type: boolean, description: "true when the answer came from the cache (HTTP header X-Cache: hit)."}
         versions:
           type: object
