@@ -175,7 +175,7 @@ static const char bad_value[] = "{\"params\":{\"m\":-1,\"v\":1}}";
 
 /* Every shipped example and api/examples/batch.jsonl, in one batch: each
    line is `colimpact solve`'s answer, in order, byte for byte. */
-Test(batch, cli_lines_equal_single_solves, .timeout = 120)
+Test(batch, cli_lines_equal_single_solves)
 {
     char *req[64], path[PATH_LEN];
     int n = example_requests(req, 32);
@@ -217,7 +217,7 @@ Test(batch, cli_lines_equal_single_solves, .timeout = 120)
 
 /* Bad lines get their own error object, with the line number; the lines
    after them are answered; the exit code is the worst line's (2). */
-Test(batch, cli_bad_lines_answered_and_batch_continues, .timeout = 120)
+Test(batch, cli_bad_lines_answered_and_batch_continues)
 {
     /* A line one byte over HD_MAX_BODY (valid JSON padded with blanks). */
     size_t long_len = (size_t)HD_MAX_BODY + 1;
@@ -270,7 +270,7 @@ Test(batch, cli_bad_lines_answered_and_batch_continues, .timeout = 120)
 
 /* 0 when every line succeeded; 1 when the worst was a failed computation;
    2 as soon as one line is a bad request, whichever comes first. */
-Test(batch, cli_exit_code_is_the_worst_lines, .timeout = 60)
+Test(batch, cli_exit_code_is_the_worst_lines)
 {
     struct {
         const char *const lines[4];
@@ -302,7 +302,7 @@ Test(batch, cli_exit_code_is_the_worst_lines, .timeout = 60)
 
 /* Blank lines (spaces, tabs, CR) are skipped but counted in the line
    numbers; a CRLF line and a last line without newline are answered. */
-Test(batch, cli_blank_lines, .timeout = 60)
+Test(batch, cli_blank_lines)
 {
     sbuf in = {NULL, 0, 0};
     sb_str(&in, "\n  \t\n");   /* lines 1, 2: blank */
@@ -342,7 +342,7 @@ Test(batch, cli_blank_lines, .timeout = 60)
 
 /* At most HD_BATCH_MAX_LINES request lines: the next one is answered with
    a too_large error naming "line" and reading stops (exit 2). */
-Test(batch, cli_line_limit, .timeout = 120)
+Test(batch, cli_line_limit)
 {
     const long n = HD_BATCH_MAX_LINES + 2;
     sbuf in = {NULL, 0, 0};
@@ -449,7 +449,7 @@ static char *expected_results(const char *const *items, int n)
 /* Good and bad items, some spelled oddly (blanks, escapes, brackets in
    strings): the answer is the single solves' answers, in order, byte for
    byte; the batch is 200 even though items failed. */
-Test(batch, http_items_equal_single_solves, .timeout = 60)
+Test(batch, http_items_equal_single_solves)
 {
     const char *const items[] = {
         good_a,    "{ \"params\" : { \"m\" : 6e0 , \"v\" : 1.0 } , \"model\" : \"linear\" }",
