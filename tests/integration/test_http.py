@@ -183,8 +183,8 @@ def test_bad_request(server, contract, entry):
 
 
 def test_unanswerable_is_422(server, contract):
-    r = server.solve({"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01, "alpha": 0.05, "N": 2,
-                                                 "eps_E": 1e-3}})
+    r = server.solve({"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01, "alpha": 0.05,
+                                                 "eps_E": 1e-3}, "options": {"fe_scene": 1}})
     expect_error(contract, r, 422, "not_implemented", "params.alpha")
     r = server.solve({"model": "first_order", "params": {"m": 6, "v": 1.25, "e": 0.01}, "options": {"step": 5}})
     expect_error(contract, r, 422, "unstable_step", "options.step")
