@@ -112,6 +112,21 @@ ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target,
     return CI_OK;
 }
 
+ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
+                       double *estimate, char *warn, size_t warn_len, ci_error *err)
+{
+    int n;
+    ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, estimate, err);
+    if (st)
+        return st;
+    run->fe_elements = n;
+    if (*estimate > target)
+        snprintf(warn, warn_len,
+                 "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
+                 target, *estimate, n);
+    return CI_OK;
+}
+
 ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
                       char *reason, size_t reason_len, double *estimate, char *warn,
                       size_t warn_len, ci_error *err)
@@ -128,23 +143,14 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
     warn[0] = '\0';
 
     if (o->fe_scene != 0) { /* the drop tests exist only as finite elements */
-        int n;
-        double est;
-        ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, &est, err);
+        ci_status st = auto_fe_mesh(p, o, target, run, estimate, warn, warn_len, err);
         if (st)
             return st;
         *model = CI_MODEL_FE;
-        run->fe_elements = n;
-        *estimate = est;
         snprintf(reason, reason_len,
                  "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
                  "moved %.2g from %d el/bay (tolerance %.2g)",
-                 n, est, n / 2, target);
-        if (est > target)
-            snprintf(warn, warn_len,
-                     "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most auto "
-                     "tries)",
-                     target, est, n);
+                 run->fe_elements, *estimate, run->fe_elements / 2, target);
         return CI_OK;
     }
 
@@ -196,14 +202,17 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
     }
 
     if (ax >= 0.0) {
-        int n;
+        ci_options fe_run = *run;
         double est;
-        if ((st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, &est, err)))
+        char fe_warn[CI_WARNING_LEN] = "";
+        if ((st = auto_fe_mesh(p, o, target, &fe_run, &est, fe_warn, sizeof fe_warn, err)))
             return st;
         if (est <= target || est < fob + axk) {
+            int n = fe_run.fe_elements;
             *model = CI_MODEL_FE;
-            run->fe_elements = n;
+            *run = fe_run;
             *estimate = est;
+            snprintf(warn, warn_len, "%s", fe_warn);
             char fbs[32] = "none";
             if (fob < HUGE_VAL)
                 snprintf(fbs, sizeof fbs, "%.2g", fob + axk);
@@ -211,11 +220,6 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
                      "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
                      "%s > tolerance %.2g (%s; %s)",
                      n, est, n / 2, fbs, target, fos, axs);
-            if (est > target)
-                snprintf(warn, warn_len,
-                         "tolerance %.2g not met by any model here: best is fe at %d el/bay "
-                         "(C_R still moves %.2g)",
-                         target, n, est);
             return CI_OK;
         }
     }

@@ -40,6 +40,11 @@ int auto_fe_elements(double target);
 ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
                          int *n_out, double *est_out, ci_error *err);
 
+/* auto_fe_refine to target, the mesh put in run->fe_elements; warn
+   (CI_WARNING_LEN) says so when the estimate stays above target. */
+ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
+                       double *estimate, char *warn, size_t warn_len, ci_error *err);
+
 /* The auto choice: the cheapest model whose bound meets target (linear,
    then first-order, then finite elements when eps_E is known).  Fills
    *model, the options to run it with (*run: tolerance, fe_elements),

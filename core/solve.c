@@ -88,19 +88,13 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
                               err)))
             return st;
     } else if (model == CI_MODEL_FE && opt->fe_elements == 0 && opt->accuracy > 0.0) {
-        int n;
-        if ((st = auto_fe_refine(p, opt, opt->accuracy, CI_FE_AUTO_MAX, &n, &est, err)))
+        if ((st = auto_fe_mesh(p, opt, opt->accuracy, &o, &est, warn, sizeof warn, err)))
             return st;
-        o.fe_elements = n;
         snprintf(reason, sizeof reason,
                  "requested: fe, %d corotational beam elements per bay from the tolerance %.2g "
                  "(C_R moved %.2g from %d el/bay), geometric term %s",
-                 n, opt->accuracy, est, n / 2, opt->fe_geometric ? "on" : "off");
-        if (est > opt->accuracy)
-            snprintf(warn, sizeof warn,
-                     "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most "
-                     "tried)",
-                     opt->accuracy, est, n);
+                 o.fe_elements, opt->accuracy, est, o.fe_elements / 2,
+                 opt->fe_geometric ? "on" : "off");
     } else if (model == CI_MODEL_FE) {
         snprintf(reason, sizeof reason,
                  "requested: fe, %d corotational beam elements per bay, geometric term %s",
