@@ -104,7 +104,7 @@ typedef struct {
 } ci_scales;
 
 typedef enum { CI_MODEL_AUTO = 0, CI_MODEL_LINEAR, CI_MODEL_FIRST_ORDER, CI_MODEL_FE } ci_model;
-typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE } ci_integrator;
+typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE, CI_INT_RK4 } ci_integrator;
 
 /* Solve options; ci_options_default() gives the documented defaults. */
 typedef struct {

@@ -256,10 +256,92 @@ ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
     return lin_run(p, o, tau_min_end, 0, res, err);
 }
 
+/* u0, u0', u0'' of the contact phase at s = t - t0 (phase with lam > 0). */
+static void lin_u0(const lin_phase *ph, const double w[2], double s, double *u, double *du,
+                   double *ddu)
+{
+    *u = ph->qs[0];
+    *du = *ddu = 0.0;
+    for (int k = 0; k < 2; k++) {
+        double c = cos(w[k] * s), sn = sin(w[k] * s);
+        double eta = ph->eta0[k] * c + ph->deta0[k] / w[k] * sn;
+        *u += ph->phi[0][k] * eta;
+        *du += ph->phi[0][k] * (-ph->eta0[k] * w[k] * sn + ph->deta0[k] * c);
+        *ddu -= ph->phi[0][k] * ph->lam[k] * eta;
+    }
+}
+
+/* The primary peak -min u0 over the first contact, as lin_run finds it (the
+ * same scan of the exact solution, the minima at the zeros of u0'), without
+ * the rest of a solve: the scan rotates each mode by a fixed angle instead
+ * of calling cos and sin, and the zeros are refined by Newton in their
+ * bracket.  Returns -1 when the phase is not oscillatory (never for
+ * ci_params_check'd input). */
+static double lin_peak_fast(const ci_params *p)
+{
+    const double m = p->m, v2 = p->v * p->v, a = p->alpha;
+    const double s = (p->N % 2 == 0) ? 1.0 : -1.0;
+    const double Mc[2][2] = {{m * v2, s * a * v2}, {s * a * v2, 0.5 * v2}};
+    const double Kc[2][2] = {{1.0, 0.0}, {0.0, 0.5}};
+    const double qs[2] = {0.0, p->e}, q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * a};
+    lin_phase ph;
+    lin_phase_init(&ph, Mc, Kc, qs, 0.0, q0, dq0);
+    if (!(ph.lam[0] > 1e-300 && ph.lam[1] > 1e-300))
+        return -1.0;
+    double w[2] = {sqrt(ph.lam[0]), sqrt(ph.lam[1])};
+    double dt = 0.05 * 2.0 * CI_PI / fmax(w[0], w[1]);
+    double A[2], B[2], cd[2], sd[2], c[2] = {1.0, 1.0}, sn[2] = {0.0, 0.0};
+    for (int k = 0; k < 2; k++) {
+        A[k] = ph.phi[0][k] * ph.eta0[k];
+        B[k] = ph.phi[0][k] * ph.deta0[k];
+        cd[k] = cos(w[k] * dt);
+        sd[k] = sin(w[k] * dt);
+    }
+    double peak = 0.0, ta = 0.0, dua = -1.0;
+    for (int n = 1; n < 100000; n++) {
+        double u = qs[0], du = 0.0;
+        for (int k = 0; k < 2; k++) {
+            double cn = c[k] * cd[k] - sn[k] * sd[k];
+            sn[k] = sn[k] * cd[k] + c[k] * sd[k];
+            c[k] = cn;
+            u += A[k] * c[k] + B[k] / w[k] * sn[k];
+            du += -A[k] * w[k] * sn[k] + B[k] * c[k];
+        }
+        double tb = n * dt;
+        if (-u > peak)
+            peak = -u;
+        if (dua < 0.0 && du >= 0.0) { /* a minimum of u0 in [ta, tb] */
+            double lo = ta, hi = tb, t = ta - dua * (tb - ta) / (du - dua);
+            for (int it = 0; it < 60; it++) {
+                double ut, dut, ddut;
+                lin_u0(&ph, w, t, &ut, &dut, &ddut);
+                if (-ut > peak)
+                    peak = -ut;
+                if (dut >= 0.0)
+                    hi = t;
+                else
+                    lo = t;
+                double tn = t - dut / ddut;
+                if (hi - lo <= 1e-14 * (1.0 + tb) || fabs(tn - t) <= 1e-15 * (1.0 + tb))
+                    break;
+                t = (tn > lo && tn < hi) ? tn : 0.5 * (lo + hi);
+            }
+        }
+        if (u >= 0.0)
+            break; /* lift-off: the contact is over */
+        ta = tb;
+        dua = du;
+    }
+    return peak;
+}
+
 double ci_linear_peak_load(const ci_params *p)
 {
     if (p->alpha == 0.0)
         return p->v * sqrt(p->m);
+    double pk = lin_peak_fast(p);
+    if (pk > 0.0)
+        return pk;
     ci_options o;
     ci_options_default(&o);
     o.history = 0;

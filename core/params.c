@@ -82,7 +82,7 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
 {
     ci_status st;
     if (o->integrator != CI_INT_EXPLICIT && o->integrator != CI_INT_PAPER &&
-        o->integrator != CI_INT_ADAPTIVE)
+        o->integrator != CI_INT_ADAPTIVE && o->integrator != CI_INT_RK4)
         return ci_fail(err, CI_EINVAL, "options.integrator", "unknown integrator");
     if (o->step != 0.0 && (st = check_range(err, "options.step", o->step, 0.0, 1e3, 1)))
         return st;
@@ -232,6 +232,8 @@ const char *ci_integrator_name(ci_integrator i)
         return "paper";
     case CI_INT_ADAPTIVE:
         return "adaptive";
+    case CI_INT_RK4:
+        return "rk4";
     }
     return "unknown";
 }

@@ -17,6 +17,8 @@ static ci_status run_model(ci_model model, const ci_params *p, const ci_options 
         return fe_solve(p, o, tau_min_end, res, err);
     if (o->integrator == CI_INT_ADAPTIVE)
         return fo_solve_adaptive(p, o, tau_min_end, res, err);
+    if (o->integrator == CI_INT_RK4)
+        return fo_solve_rk4(p, o, tau_min_end, res, err);
     return fo_solve_stepper(p, o, tau_min_end, res, err);
 }
 
