@@ -26,7 +26,7 @@
 #define CI_VERSION "0.1.0"
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
-#define CI_MODEL_VERSION_FO     "fo-1"
+#define CI_MODEL_VERSION_FO     "fo-2"
 #define CI_MODEL_VERSION_FE     "fe-1"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */

@@ -95,7 +95,8 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     int over_limit = 0;
     double h_auto = 0.0;
     double gprev[FO_EV_COUNT];
-    int refresh_g = 1;
+    fo_event_values(&sy, 1, &x, gprev); /* the first step's quiet test reads them */
+    int refresh_g = 0;
     double limit_seen = 0.0;
     double u1dd = 0.0; /* paper: lagged wall-end acceleration */
     long steps = 0;

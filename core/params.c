@@ -9,7 +9,7 @@
 void ci_options_default(ci_options *opt)
 {
     memset(opt, 0, sizeof *opt);
-    opt->integrator = CI_INT_EXPLICIT;
+    opt->integrator = CI_INT_RK4;
     opt->step = 0.0;
     opt->tolerance = CI_TOLERANCE_DEFAULT;
     opt->tau_end = 0.0;

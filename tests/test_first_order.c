@@ -9,12 +9,13 @@
 
 TestSuite(first_order, .init = tu_setup);
 
-static const ci_integrator ALL[] = {CI_INT_PAPER, CI_INT_EXPLICIT, CI_INT_ADAPTIVE};
+static const ci_integrator ALL[] = {CI_INT_PAPER, CI_INT_EXPLICIT, CI_INT_ADAPTIVE, CI_INT_RK4};
+#define N_ALL 4
 
 Test(first_order, reduces_to_linear_without_imperfection)
 {
     const double ms[] = {1.0, 6.0, 50.0}, vs[] = {0.3, 1.0, 3.0};
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < N_ALL; k++)
         for (int i = 0; i < 3; i++) {
             ci_params p = {ms[i], vs[i], 0.0, 0.0, 1, 0.0};
             ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, ALL[k], 0, 1e-8, 0);
@@ -200,7 +201,7 @@ Test(first_order, default_explicit_accuracy)
 Test(first_order, singular_free_flight_is_an_error)
 {
     ci_params p = {30, 3, 0.01, 0.05, 1, 0};
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < N_ALL; k++) {
         ci_options o;
         ci_options_default(&o);
         o.history = 0;
@@ -238,12 +239,12 @@ Test(first_order, cr_only_matches_full_solve)
     const ci_params ps[] = {
         {6, 1, 0.01, 0, 1, 0}, {15, 1, 0.01, 0, 1, 0}, {6, 1, 0.01, 0.05, 2, 0}};
     for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k <= N_ALL; k++) {
             ci_options o;
             ci_options_default(&o);
             o.history = 0;
-            ci_model model = k == 3 ? CI_MODEL_LINEAR : CI_MODEL_FIRST_ORDER;
-            if (k < 3)
+            ci_model model = k == N_ALL ? CI_MODEL_LINEAR : CI_MODEL_FIRST_ORDER;
+            if (k < N_ALL)
                 o.integrator = ALL[k];
             ci_result full, part;
             ci_error e;

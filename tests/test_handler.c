@@ -200,7 +200,7 @@ static const char *const same_question[] = {
     "{\"options\":{\"history\":2e1},\"params\":{\"alpha\":0.0,\"e\":1e-2,\"v\":1.0,"
     "\"m\":6e0},\"model\":\"first_order\"}",
     " {\n \"params\" : { \"N\" : 1, \"m\" : 60e-1 , \"v\" : 0.1E1 , \"e\" : 0.010 } ,"
-    " \"model\" : \"first_order\" , \"options\" : { \"integrator\" : \"explicit\","
+    " \"model\" : \"first_order\" , \"options\" : { \"integrator\" : \"rk4\","
     " \"history\" : 20.0 } }\n",
 };
 

@@ -155,7 +155,8 @@ Test(sweep, failed_point_keeps_its_status)
     double ms[24];
     log_space(0.5, 30.0, 24, ms);
     ci_options o = sweep_options();
-    o.max_steps = 200; /* enough for small m, not for large */
+    o.integrator = CI_INT_EXPLICIT; /* its step counts grow with m from ~150 */
+    o.max_steps = 200;              /* enough for small m, not for large */
     check_matches_single(CI_MODEL_FIRST_ORDER, (ci_params){1, 1, 0.01, 0.0, 1, 0}, CI_VARY_M, ms,
                          24, o);
     static ci_sweep_point out[24];

@@ -1,0 +1,203 @@
+/* test_rk4.c - the fourth-order Runge-Kutta first-order integrator (the
+ * default): exact for e = alpha = 0 to its accuracy, observed order 4
+ * against the adaptive reference, event times, damping, the stability limit
+ * 2 sqrt 2 / omega_max, and the default's accuracy over the bench's scenes. */
+#include "testutil.h"
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <string.h>
+
+TestSuite(rk4, .init = tu_setup);
+
+Test(rk4, is_the_default)
+{
+    ci_options o;
+    ci_options_default(&o);
+    cr_assert_eq(o.integrator, CI_INT_RK4);
+    cr_assert_str_eq(ci_integrator_name(CI_INT_RK4), "rk4");
+}
+
+/* e = alpha = 0: the linear solution, C_R = 1, contact pi v sqrt(m), at the
+ * default accuracy target (the contact time carries the phase error
+ * (h omega)^4/120 per radian, 6e-6 at the default step; to 1e-5 at tolerance
+ * 1e-8 in first_order::reduces_to_linear_without_imperfection). */
+Test(rk4, reduces_to_linear_at_default_tolerance)
+{
+    const double ms[] = {1.0, 6.0, 50.0}, vs[] = {0.3, 1.0, 3.0};
+    for (int i = 0; i < 3; i++) {
+        ci_params p = {ms[i], vs[i], 0.0, 0.0, 1, 0.0};
+        ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_RK4, 0, 0, 0);
+        double T = p.v * sqrt(p.m);
+        cr_assert(fabs(r.cr_raw - 1.0) < 1e-5, "m=%g: C_R %.10f", p.m, r.cr_raw);
+        cr_assert(fabs(r.contacts[0].end - CI_PI_T * T) < 3e-5 * T, "contact %.10f vs %.10f",
+                  r.contacts[0].end, CI_PI_T * T);
+        cr_assert(fabs(r.peak_load - T) < 1e-5 * T, "peak %.10f vs %.10f", r.peak_load, T);
+        cr_assert_eq(r.n_contacts, 1);
+        cr_assert(r.separated);
+        cr_assert_eq(r.integrator, CI_INT_RK4);
+    }
+}
+
+/* Least-squares slope of log2 err against the halving index. */
+static double ls_order(const double *err, int n)
+{
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+    for (int i = 0; i < n; i++) {
+        double y = -log2(err[i]);
+        sx += i;
+        sy += y;
+        sxx += (double)i * i;
+        sxy += i * y;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+/* C_R and primary peak against the adaptive reference at halving fixed
+ * steps 0.16 .. 0.02: fourth order.  The order is the least-squares slope
+ * over the four steps: the step cut short at each contact switch makes the
+ * error of one step size against the next irregular (its sign can change). */
+static void check_order(ci_params p)
+{
+    ci_result ref = tu_reference(p);
+    double ec[4], ep[4], h = 0.16;
+    for (int i = 0; i < 4; i++, h /= 2) {
+        ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_RK4, h, 0, 0);
+        ec[i] = fabs(r.cr_raw - ref.cr_raw);
+        ep[i] = fabs(r.peak_load_primary - ref.peak_load_primary);
+    }
+    double oc = ls_order(ec, 4), op = ls_order(ep, 4);
+    cr_assert(oc > 3.5 && oc < 4.5, "m=%g alpha=%g: C_R order %.3f (errors %g .. %g)", p.m,
+              p.alpha, oc, ec[0], ec[3]);
+    cr_assert(op > 3.5 && op < 4.5, "m=%g alpha=%g: peak order %.3f (errors %g .. %g)", p.m,
+              p.alpha, op, ep[0], ep[3]);
+    cr_assert(ec[3] < 1e-8, "C_R error %g at h = 0.02", ec[3]);
+}
+
+Test(rk4, fourth_order_normal)
+{
+    check_order((ci_params){6, 1, 0.01, 0.0, 1, 0});
+}
+Test(rk4, fourth_order_oblique)
+{
+    check_order((ci_params){6, 1, 0.01, 0.05, 1, 0});
+}
+Test(rk4, fourth_order_collapse)
+{
+    check_order((ci_params){15, 1, 0.01, 0.0, 1, 0});
+}
+
+/* Event times (C_R moment, velocity zero, lift-off, primary peak) agree with
+ * the reference's, and converge with the step at fourth order. */
+Test(rk4, event_location)
+{
+    const ci_params ps[] = {{6, 1, 0.01, 0.0, 1, 0}, {6, 1, 0.01, 0.05, 1, 0}};
+    for (int i = 0; i < 2; i++) {
+        ci_result ref = tu_reference(ps[i]);
+        double prev = 0.0;
+        for (double h = 0.08; h > 0.015; h /= 2) {
+            ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, ps[i], CI_INT_RK4, h, 0, 0);
+            double d = fmax(fmax(fabs(r.tau_cr - ref.tau_cr), fabs(r.tau_liftoff - ref.tau_liftoff)),
+                            fabs(r.tau_deformation - ref.tau_deformation));
+            cr_assert(d < 1e-5, "case %d h=%g: event time error %g", i, h, d);
+            /* the load peak is flat: its time is known to sqrt(load error) */
+            cr_assert(fabs(r.tau_peak_primary - ref.tau_peak_primary) < 1e-3, "case %d: %g vs %g",
+                      i, r.tau_peak_primary, ref.tau_peak_primary);
+            cr_assert_eq(r.cr_by_p1, ref.cr_by_p1);
+            cr_assert_eq(r.n_contacts, ref.n_contacts);
+            if (prev > 0.0)
+                cr_assert(prev / d > 8.0, "case %d h=%g: event error %g -> %g", i, h, prev, d);
+            prev = d;
+        }
+    }
+}
+
+/* Damping is integrated with the motion: C_R and the damping work agree with
+ * the reference.  (Not the drift: for damped oblique impact the reference's
+ * own drift is 6e-4.) */
+Test(rk4, damping_matches_reference)
+{
+    ci_params p = {6, 1, 0.01, 0.05, 1, 0};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.c_u = 0.05;
+    o.c_f = 0.02;
+    ci_result a, b;
+    ci_error e;
+    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &a, &e), CI_OK, "%s", e.message);
+    o.integrator = CI_INT_ADAPTIVE;
+    o.tolerance = 1e-12;
+    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &b, &e), CI_OK, "%s", e.message);
+    cr_assert(fabs(a.cr_raw - b.cr_raw) < 1e-4, "%.8f vs %.8f", a.cr_raw, b.cr_raw);
+    cr_assert(fabs(a.damping_work - b.damping_work) < 1e-5 * b.damping_work, "%g vs %g",
+              a.damping_work, b.damping_work);
+}
+
+/* The stability limit 2 sqrt 2 / omega_max: named when a step above it is
+ * refused; forced, the step diverges and is reported as divergence. */
+Test(rk4, unstable_step_is_an_error)
+{
+    ci_params p = {6, 1, 0.01, 0.0, 1, 0};
+    ci_result re = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0.01, 0, 0);
+    ci_result r0 = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_RK4, 0.01, 0, 0);
+    double lim = r0.step_limit;
+    cr_assert(fabs(lim - sqrt(2.0) * re.step_limit) < 1e-12 * lim, "limit %g vs %g", lim,
+              re.step_limit);
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.step = 1.1 * lim;
+    ci_result r;
+    ci_error e;
+    ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e);
+    cr_assert_eq(st, CI_EUNSTABLE);
+    cr_assert_str_eq(e.field, "options.step");
+    cr_assert(strstr(e.message, "stability limit") != NULL, "%s", e.message);
+    char lims[32];
+    snprintf(lims, sizeof lims, "%.6g", lim);
+    cr_assert(strstr(e.message, lims) != NULL, "limit %s not named in: %s", lims, e.message);
+    /* below the limit it runs */
+    o.step = 0.3 * lim;
+    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e), CI_OK, "%s", e.message);
+    /* forced above it, oblique (free flight stepped too): divergence */
+    ci_params po = p;
+    po.alpha = 0.05;
+    o.allow_unstable = 1;
+    o.step = 2.0 * lim;
+    o.tau_end = 100.0;
+    st = ci_solve(CI_MODEL_FIRST_ORDER, &po, &o, &r, &e);
+    cr_assert_eq(st, CI_EUNSTABLE, "forced unstable step gave %d", st);
+    cr_assert(strstr(e.message, "diverged") != NULL, "%s", e.message);
+}
+
+/* The default (rk4, default options) agrees with the reference to 1e-4 in
+ * C_R and primary peak over the bench's scenes (issue 6). */
+Test(rk4, default_accuracy)
+{
+    const double ms[] = {1, 4.5, 6, 10, 30}, vs[] = {0.3, 1, 3}, as[] = {0, 0.05};
+    for (int ia = 0; ia < 2; ia++)
+        for (int iv = 0; iv < 3; iv++)
+            for (int im = 0; im < 5; im++) {
+                ci_params p = {ms[im], vs[iv], 0.01, as[ia], 1, 0};
+                if (ms[im] == 30 && vs[iv] == 3 && as[ia] > 0)
+                    continue; /* reaches alpha f ~ 1: the model's own limit */
+                ci_result ref = tu_reference(p);
+                ci_options o;
+                ci_options_default(&o);
+                o.history = 0;
+                ci_result r;
+                ci_error e;
+                cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e), CI_OK, "%s",
+                             e.message);
+                cr_assert_eq(r.integrator, CI_INT_RK4);
+                cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g v=%g a=%g: %.8f vs %.8f", p.m,
+                          p.v, p.alpha, r.cr_raw, ref.cr_raw);
+                cr_assert_eq(r.region, ref.region);
+                cr_assert_eq(r.separated, ref.separated);
+                cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
+                              1e-4 * ref.peak_load_primary,
+                          "m=%g v=%g a=%g: primary peak %.8f vs %.8f", p.m, p.v, p.alpha,
+                          r.peak_load_primary, ref.peak_load_primary);
+            }
+}
