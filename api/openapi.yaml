@@ -129,7 +129,8 @@ paths:
           description: |
             A valid request the model cannot answer (command line: exit 1).
             Codes: `unstable_step` (options.step above the stability limit
-            2/omega_max of the explicit or paper integrator, field
+            2/omega_max of the explicit or paper integrator, 2 sqrt(2)/omega_max
+            of rk4, field
             `options.step`), `limit_exceeded` (the solve needs more than
             options.max_steps steps, field `options.max_steps`),
             `model_error` (for instance a singular mass matrix in free
@@ -142,7 +143,7 @@ paths:
               examples:
                 unstable:
                   value: {"error": {"code": "unstable_step", "field": "options.step",
-                                    "message": "step 5 exceeds the stability limit 2/omega_max = 1.99994 at impact"}}
+                                    "message": "step 5 exceeds the stability limit 2.83/omega_max = 2.82834 at impact"}}
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
@@ -627,10 +628,13 @@ components:
             [0, tau_end]; 0 = no history. 1 is refused (0 or at least 2).
         integrator:
           type: string
-          enum: [explicit, paper, adaptive]
-          default: explicit
+          enum: [rk4, explicit, paper, adaptive]
+          default: rk4
           description: |
-            First-order model only. `explicit`: second-order explicit scheme
+            First-order model only. `rk4` (default): classical fourth-order
+            Runge-Kutta with automatic step control, the contact switch hit
+            exactly, events on the step's Hermite interpolant.
+            `explicit`: second-order explicit scheme
             with exact 2x2 accelerations and automatic step control.
             `paper`: the paper's recursive scheme (Eqs. 29-30) with the
             lagged u1'' predictor. `adaptive`: high-accuracy adaptive path
@@ -641,15 +645,15 @@ components:
           minimum: 0
           maximum: 1000
           description: |
-            Fixed step dtau (explicit, paper), 0 < step <= 1000; omit it for
+            Fixed step dtau (rk4, explicit, paper), 0 < step <= 1000; omit it for
             the automatic step. A step above the stability limit 2/omega_max
-            is refused with 422 `unstable_step` unless allow_unstable.
+            (rk4: 2 sqrt(2)/omega_max) is refused with 422 `unstable_step` unless allow_unstable.
         tolerance:
           type: number
           default: 1.0e-6
           minimum: 1.0e-13
           maximum: 0.1
-          description: Accuracy target (explicit step control; adaptive relative tolerance).
+          description: Accuracy target (rk4 and explicit step control; adaptive relative tolerance).
         tau_end:
           type: number
           default: 0
@@ -712,7 +716,7 @@ components:
           enum: [auto, linear, first_order, fe]
         integrator:
           type: string
-          enum: [explicit, paper, adaptive]
+          enum: [rk4, explicit, paper, adaptive]
           description: Present only when model is first_order.
         reason: {type: string, description: "Why this model (for auto: why it suffices)."}
         params:
@@ -801,7 +805,7 @@ components:
           properties:
             steps: {type: integer, description: "Time steps (or ODE steps) taken."}
             step: {type: number, description: "The largest dtau used."}
-            step_limit: {type: number, description: "Stability limit 2/omega_max at impact."}
+            step_limit: {type: number, description: "Stability limit at impact: 2/omega_max (rk4: 2 sqrt(2)/omega_max)."}
             compute_ms: {type: number, description: "Wall time of the core solve, ms."}
         cached: {type: boolean, description: "true when the answer came from the cache (HTTP header X-Cache: hit)."}
         versions:

@@ -153,8 +153,8 @@ ci_status lin_solve(const ci_params *p, const ci_options *o, double tau_min_end,
                     ci_error *err);
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
                            ci_result *res, ci_error *err);
-ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end,
-                       ci_result *res, ci_error *err);
+ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
+                       ci_error *err);
 ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_min_end,
                             ci_result *res, ci_error *err);
 

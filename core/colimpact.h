@@ -45,7 +45,7 @@
 #define CI_E_MAX             100.0
 #define CI_TAU_END_MAX       1e6
 #define CI_ALPHA_MAX         10.0
-#define CI_TOLERANCE_DEFAULT 3e-5 /* explicit: target C_R error; adaptive: rtol */
+#define CI_TOLERANCE_DEFAULT 3e-5 /* rk4, explicit: target C_R error; adaptive: rtol */
 #define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
 
 /* Status codes of every core call. */
@@ -108,9 +108,9 @@ typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE, CI_INT_RK4 } 
 
 /* Solve options; ci_options_default() gives the documented defaults. */
 typedef struct {
-    ci_integrator integrator; /* first-order integrator, default explicit */
-    double step;              /* fixed step dtau; 0 = automatic (explicit, paper) */
-    double tolerance;         /* accuracy target: explicit step control / adaptive rtol */
+    ci_integrator integrator; /* first-order integrator, default rk4 */
+    double step;              /* fixed step dtau; 0 = automatic (rk4, explicit, paper) */
+    double tolerance;         /* accuracy target: rk4/explicit step control, adaptive rtol */
     double tau_end;           /* integrate at least to here; 0 = stop once separation is proven */
     int history;              /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
     double c_u, c_f;          /* viscous damping coefficients (model spec Section 3), >= 0 */
@@ -189,7 +189,7 @@ typedef struct {
     unsigned char *h_contact;
 } ci_result;
 
-/* Defaults: explicit integrator, automatic step, tolerance CI_TOLERANCE_DEFAULT,
+/* Defaults: rk4 integrator, automatic step, tolerance CI_TOLERANCE_DEFAULT,
    history CI_HISTORY_DEFAULT, no damping, max_steps CI_STEPS_DEFAULT_MAX. */
 void ci_options_default(ci_options *opt);
 

@@ -22,8 +22,7 @@ static double rk4_kappa(double tol)
     return fmin(0.5, fmax(1e-3, k));
 }
 
-static inline int rk4_acc(const fo_sys *sy, int contact, const fo_state *x, double *au,
-                          double *af)
+static inline int rk4_acc(const fo_sys *sy, int contact, const fo_state *x, double *au, double *af)
 {
     if (contact && sy->c_u == 0.0 && sy->c_f == 0.0) {
         /* The common case, inline: fo_accel's undamped contact branch. */
@@ -126,8 +125,8 @@ static ci_status rk4_singular(ci_error *err, int over_limit, double tau, double 
                                 tau);
 }
 
-ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end,
-                       ci_result *res, ci_error *err)
+ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
+                       ci_error *err)
 {
     fo_sys sy;
     ci_rec rec;
@@ -149,8 +148,8 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
     if (fixed > res->step_limit && !o->allow_unstable) {
         ci_result_free(res);
         return ci_fail(err, CI_EUNSTABLE, "options.step",
-                       "step %g exceeds the stability limit 2.83/omega_max = %.6g at impact",
-                       fixed, res->step_limit);
+                       "step %g exceeds the stability limit 2.83/omega_max = %.6g at impact", fixed,
+                       res->step_limit);
     }
     const double kappa = rk4_kappa(o->tolerance);
     const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;

@@ -248,7 +248,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         af = afn;
         if (!paper && crossing && !contact && exact_free &&
             fo_free_fly(&sy, &rec, &tau, &x, ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap,
-                   &steps)) {
+                        &steps)) {
             fo_phase_switch(&sy, &rec, &ph, tau, &x, err); /* re-contact: cannot fail */
             contact = ph.contact;
             fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af);

@@ -129,8 +129,8 @@ static int parse_options(const cJSON *o, const ci_params *p, ci_options *opt, in
     int has_max = 0, has_step = 0, has_damping = 0;
     if (fd_check_keys(o, path, options_keys, err) < 0 ||
         fd_get_int(o, path, "history", &opt->history, err) < 0 ||
-        fd_get_choice(o, path, "integrator", CI_INT_RK4 + 1, integrator_name, &integrator,
-                      err) < 0 ||
+        fd_get_choice(o, path, "integrator", CI_INT_RK4 + 1, integrator_name, &integrator, err) <
+            0 ||
         (has_step = fd_get_number(o, path, "step", 0, &opt->step, err)) < 0 ||
         fd_get_number(o, path, "tolerance", 0, &opt->tolerance, err) < 0 ||
         fd_get_number(o, path, "tau_end", 0, &opt->tau_end, err) < 0 ||

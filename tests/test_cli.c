@@ -376,8 +376,8 @@ Test(cli, body_size_limit)
 Test(cli, computation_failures_exit_1)
 {
     tp_run_result r;
-    /* The explicit scheme is conditionally stable (dtau < 2/omega_max, about
-       2 here): a step of 5 must be refused, never answered with numbers. */
+    /* The default scheme (rk4) is conditionally stable (dtau < 2 sqrt(2)/omega_max,
+       about 2.8 here): a step of 5 must be refused, never answered with numbers. */
     run_stdin("{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01},"
               "\"options\":{\"step\":5}}",
               &r);

@@ -67,8 +67,8 @@ static void check_order(ci_params p)
         ep[i] = fabs(r.peak_load_primary - ref.peak_load_primary);
     }
     double oc = ls_order(ec, 4), op = ls_order(ep, 4);
-    cr_assert(oc > 3.5 && oc < 4.5, "m=%g alpha=%g: C_R order %.3f (errors %g .. %g)", p.m,
-              p.alpha, oc, ec[0], ec[3]);
+    cr_assert(oc > 3.5 && oc < 4.5, "m=%g alpha=%g: C_R order %.3f (errors %g .. %g)", p.m, p.alpha,
+              oc, ec[0], ec[3]);
     cr_assert(op > 3.5 && op < 4.5, "m=%g alpha=%g: peak order %.3f (errors %g .. %g)", p.m,
               p.alpha, op, ep[0], ep[3]);
     cr_assert(ec[3] < 1e-8, "C_R error %g at h = 0.02", ec[3]);
@@ -97,8 +97,9 @@ Test(rk4, event_location)
         double prev = 0.0;
         for (double h = 0.08; h > 0.015; h /= 2) {
             ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, ps[i], CI_INT_RK4, h, 0, 0);
-            double d = fmax(fmax(fabs(r.tau_cr - ref.tau_cr), fabs(r.tau_liftoff - ref.tau_liftoff)),
-                            fabs(r.tau_deformation - ref.tau_deformation));
+            double d =
+                fmax(fmax(fabs(r.tau_cr - ref.tau_cr), fabs(r.tau_liftoff - ref.tau_liftoff)),
+                     fabs(r.tau_deformation - ref.tau_deformation));
             cr_assert(d < 1e-5, "case %d h=%g: event time error %g", i, h, d);
             /* the load peak is flat: its time is known to sqrt(load error) */
             cr_assert(fabs(r.tau_peak_primary - ref.tau_peak_primary) < 1e-3, "case %d: %g vs %g",
