@@ -2,6 +2,7 @@
  * accelerations in contact and in free flight, tangent frequencies for the
  * stability limit, loads, and the bound that proves permanent separation. */
 #include "ci_internal.h"
+#include "roots.h"
 
 #include <math.h>
 
@@ -124,21 +125,25 @@ static double fo_V(double A0, double A1, double e, double f)
     return 0.5 * (A0 + e * A1) * f * f - e * A0 * f - A1 * f * f * f / 3.0;
 }
 
-/* Root of V(f) = Phi in [lo, hi] with V(lo) - Phi and V(hi) - Phi of opposite
- * sign (bisection: it runs only at lift-offs). */
-static double fo_V_root(double A0, double A1, double e, double Phi, double lo, double hi)
+typedef struct {
+    double A0, A1, e, Phi;
+} fo_V_ctx;
+
+static double fo_V_g(double f, void *ctx)
 {
-    double glo = fo_V(A0, A1, e, lo) - Phi;
-    for (int i = 0; i < 200 && hi - lo > 1e-15 * (fabs(lo) + fabs(hi)); i++) {
-        double mid = 0.5 * (lo + hi), g = fo_V(A0, A1, e, mid) - Phi;
-        if ((g > 0) == (glo > 0)) {
-            lo = mid;
-            glo = g;
-        } else {
-            hi = mid;
-        }
-    }
-    return 0.5 * (lo + hi);
+    const fo_V_ctx *c = ctx;
+    return fo_V(c->A0, c->A1, c->e, f) - c->Phi;
+}
+
+/* Root of V(f) = Phi between inside (V <= Phi: on the orbit) and outside
+ * (V > Phi).  Returns the end of the final bracket outside, so the orbit's
+ * bound is never too narrow (Illinois: it runs at every lift-off). */
+static double fo_V_root(double A0, double A1, double e, double Phi, double inside, double outside)
+{
+    fo_V_ctx c = {A0, A1, e, Phi};
+    double tol = 1e-15 * (1.0 + fabs(inside) + fabs(outside));
+    return ci_root(fo_V_g, &c, inside, outside, fmin(fo_V_g(inside, &c), -1e-300),
+                   fo_V_g(outside, &c), tol);
 }
 
 int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double *tau_proof)
@@ -188,7 +193,7 @@ int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double 
     double d = 1.0 + fabs(lo);
     while (fo_V(A0, A1, e, lo - d) <= Phi)
         d *= 2.0;
-    fmin_ = fo_V_root(A0, A1, e, Phi, lo - d, lo);
+    fmin_ = fo_V_root(A0, A1, e, Phi, lo, lo - d);
     /* u0 = u0s + (p/m)(tau - taus) - (s a/m)(f - fs) with p = m u0' + s a f'. */
     double p = m * x->du0 + s * a * x->df;
     if (!(p > 0.0))

@@ -14,8 +14,10 @@
 #define RK4_LIMIT 2.8284271247461903
 
 /* Accuracy target -> step as a fraction of 1/omega_max: the phase error per
- * radian of the fastest mode is (h omega)^4/120, so kappa ~ tol^(1/4).
- * At most half a radian, so no event function changes sign twice in a step. */
+ * radian of the fastest mode is (h omega)^4/120, so kappa ~ tol^(1/4); the
+ * factor 2.2 keeps the worst C_R error of bench_solve's scenes at about tol
+ * (1.6e-4, 2.5e-5, 1.1e-6, 2.7e-8 at tol 1e-4, 3e-5, 1e-6, 1e-8).  At most
+ * half a radian, so no event function changes sign twice in a step. */
 static double rk4_kappa(double tol)
 {
     double k = 2.2 * sqrt(sqrt(tol));
@@ -69,8 +71,9 @@ static int rk4_step(const fo_sys *sy, int contact, const fo_state *x, double au,
 /* The step length hh in (0, h] that lands on uR = 0 (re-stepping: the switch
  * is exact for the scheme), to tol, on the far side (sign * uR >= 0) like
  * ci_root; *h gets it, *xn the state there (on entry: the full step's).
- * Returns -1 when a mass matrix is singular.  Newton on hh with the end state's uR'
- * (the scheme's derivative in hh to O(h^4)), kept inside the bracket. */
+ * Newton on hh with the end state's uR' (the scheme's derivative in hh to
+ * O(h^4)), kept inside the bracket: 3-4 re-steps where Illinois takes ~12.
+ * Returns -1 when a mass matrix is singular. */
 static int rk4_switch(const fo_sys *sy, int contact, const fo_state *x, double au, double af,
                       double *h, double tol, fo_state *xn, double *dW)
 {

@@ -202,3 +202,35 @@ Test(rk4, default_accuracy)
                           r.peak_load_primary, ref.peak_load_primary);
             }
 }
+
+/* Histories: the samples sit on the solution (P = min(0, uR) in contact, the
+ * end off the wall in free flight), with exact free flight (alpha = 0) and
+ * stepped free flight (alpha != 0), and the history run answers as the
+ * history-free one. */
+Test(rk4, histories_are_consistent)
+{
+    const ci_params ps[] = {{8, 1, 0.01, 0.0, 1, 0}, {8, 1, 0.01, 0.05, 1, 0}};
+    for (int i = 0; i < 2; i++) {
+        ci_params p = ps[i];
+        ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_RK4, 0, 0, 400);
+        ci_result r0 = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_RK4, 0, 0, 0);
+        cr_assert_eq(r.cr_raw, r0.cr_raw);
+        cr_assert_eq(r.n_hist, 400);
+        cr_assert(fabs(r.h_tau[399] - r.tau_end) < 1e-9 * r.tau_end);
+        int n_free = 0;
+        for (int k = 0; k < r.n_hist; k++) {
+            double uR = r.h_u0[k] + 0.25 * (r.h_f[k] * r.h_f[k] - p.e * p.e);
+            if (r.h_contact[k]) {
+                cr_assert(fabs(r.h_P[k] - fmin(0.0, uR)) < 1e-12);
+            } else {
+                cr_assert(r.h_P[k] == 0.0 && uR > -1e-9, "free at tau %g with uR %g", r.h_tau[k],
+                          uR);
+                n_free++;
+            }
+            if (k > 0)
+                cr_assert(r.h_tau[k] > r.h_tau[k - 1]);
+        }
+        cr_assert(n_free > 0 && n_free < r.n_hist, "case %d: %d free samples", i, n_free);
+        ci_result_free(&r);
+    }
+}
