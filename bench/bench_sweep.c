@@ -1,10 +1,11 @@
 /* bench_sweep.c - speed of ci_sweep: 100 points of m, log-spaced over
  * [0.01, 1000], at v = 1, e = 0.01, alpha = 0 (all three regions), first-order
- * model with the default (explicit) integrator, cr_only as every sweep.
+ * model with the default (rk4) integrator, cr_only as every sweep.
  * Median wall time of 7 runs with 1 and with 2 threads, and the speed-up;
- * the two answers must be identical.  The same sweep at tolerance 1e-8
- * (points 50x dearer) shows the speed-up once thread start-up (50-180 us on
- * this VM) no longer matters.  `make bench`. */
+ * the two answers must be identical.  The same sweep at tolerance 1e-8, and
+ * with the explicit integrator at 1e-8 (points 150x dearer), which shows the
+ * speed-up once thread start-up (50-180 us on this VM) no longer matters.
+ * `make bench`. */
 #include "colimpact.h"
 #include "sweep.h"
 
@@ -44,11 +45,13 @@ static double median_ms(const ci_params *base, const ci_options *o, const double
 }
 
 /* One configuration: both thread counts, the check, the report lines. */
-static int run_case(const char *label, double tolerance, const double *ms)
+static int run_case(const char *label, int explicit_int, double tolerance, const double *ms)
 {
     ci_params base = {1.0, 1.0, 0.01, 0.0, 1, 0.0};
     ci_options o;
     ci_options_default(&o);
+    if (explicit_int)
+        o.integrator = CI_INT_EXPLICIT;
     o.tolerance = tolerance;
     double t1 = median_ms(&base, &o, ms, 1, out[0]);
     double t2 = median_ms(&base, &o, ms, 2, out[1]);
@@ -85,11 +88,12 @@ int main(void)
     for (int i = 0; i < NPTS; i++)
         ms[i] = 0.01 * pow(1e5, (double)i / (NPTS - 1));
     printf("sweep: %d points of m in [0.01, 1000] (log), v = 1, e = 0.01, alpha = 0, first-order "
-           "explicit integrator, cr_only; median of %d runs\n",
+           "default (rk4) integrator, cr_only; median of %d runs\n",
            NPTS, RUNS);
     printf("%-28s %7s %7s %7s %9s %10s %10s %9s\n", "tolerance", "linear", "trans", "collapse",
            "steps", "1thr_ms", "2thr_ms", "speed-up");
-    int bad = run_case("3e-5 (default)", CI_TOLERANCE_DEFAULT, ms);
-    bad |= run_case("1e-8 (heavier points)", 1e-8, ms);
+    int bad = run_case("3e-5 (default)", 0, CI_TOLERANCE_DEFAULT, ms);
+    bad |= run_case("1e-8", 0, 1e-8, ms);
+    bad |= run_case("explicit 1e-8 (heavy points)", 1, 1e-8, ms);
     return bad;
 }
