@@ -15,8 +15,8 @@
 
 /* Accuracy target -> step as a fraction of 1/omega_max: the phase error per
  * radian of the fastest mode is (h omega)^4/120, so kappa ~ tol^(1/4); the
- * factor 2.2 keeps the worst C_R error of bench_solve's scenes at about tol
- * (1.6e-4, 2.5e-5, 1.1e-6, 2.7e-8 at tol 1e-4, 3e-5, 1e-6, 1e-8).  At most
+ * factor 2.2 keeps the worst C_R error of bench_solve's scenes below tol
+ * (4.9e-5, 1.9e-5, 5.2e-7, 5.8e-9 at tol 1e-4, 3e-5, 1e-6, 1e-8).  At most
  * half a radian, so no event function changes sign twice in a step. */
 static double rk4_kappa(double tol)
 {
@@ -158,6 +158,12 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
     const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
     const double cap = ci_tau_cap(p, tau_min_end);
     const double lim2 = RK4_LIMIT * RK4_LIMIT;
+    /* Near buckling (P -> -1) the flexural tangent frequency passes through
+       zero while the motion still changes on the unloaded time scale: the
+       automatic step never exceeds kappa over half the impact omega_max
+       (without it, kappa/omega_max reached 10 at m = 95, v = 6, and C_R was
+       3e-3 off). */
+    const double w2_floor = 0.25 * w2;
     int over_limit = 0, refresh_g = 0;
     double limit_seen = 0.0, gprev[FO_EV_COUNT], hmax = 0.0;
     fo_event_values(&sy, 1, &x, gprev);
@@ -171,7 +177,7 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
                            o->max_steps, tau, ph.have_proof ? ph.tau_proof : cap);
         }
         w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
-        double h = fixed > 0.0 ? fixed : kappa / sqrt(w2);
+        double h = fixed > 0.0 ? fixed : kappa / sqrt(fmax(w2, w2_floor));
         if (h * h * w2 > lim2) {
             if (!o->allow_unstable) {
                 ci_result_free(res);

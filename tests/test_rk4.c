@@ -234,3 +234,24 @@ Test(rk4, histories_are_consistent)
         ci_result_free(&r);
     }
 }
+
+/* Large v and m: in compression the flexural tangent frequency passes
+ * through zero near buckling and kappa/omega_max alone grew to 10 (C_R
+ * 4.5e-4 and 3.2e-3 off here); the step is held to kappa over half the
+ * impact omega_max. */
+Test(rk4, near_buckling_the_step_stays_bounded)
+{
+    const ci_params ps[] = {{25.6573, 6.15334, 0.01, 0.0, 1, 0},
+                            {94.9319, 6.15334, 0.01, 0.0, 1, 0}};
+    for (int i = 0; i < 2; i++) {
+        ci_result ref = tu_reference(ps[i]);
+        ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, ps[i], CI_INT_RK4, 0, 0, 0);
+        cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g: C_R %.8f vs %.8f", ps[i].m, r.cr_raw,
+                  ref.cr_raw);
+        cr_assert_eq(r.region, ref.region);
+        /* kappa / (omega_0 / 2) = 0.115 step_limit (step_limit = 2 sqrt 2 / omega_0);
+           without the bound the largest step was 0.56 step_limit */
+        cr_assert(r.step_used < 0.2 * r.step_limit, "m=%g: step %g, limit at impact %g", ps[i].m,
+                  r.step_used, r.step_limit);
+    }
+}
