@@ -180,7 +180,7 @@ typedef struct {
 
     long steps;        /* time steps (or ODE steps) taken */
     double step_used;  /* the largest dtau used */
-    double step_limit; /* stability limit 2/omega_max at impact */
+    double step_limit; /* stability limit at impact: 2/omega_max (rk4: 2 sqrt 2/omega_max) */
 
     /* History: n_hist samples uniformly spaced in tau over [0, tau_end].
        Arrays owned by the result; NULL when n_hist == 0. */
