@@ -134,7 +134,8 @@ paths:
           description: |
             A valid request the model cannot answer (command line: exit 1).
             Codes: `unstable_step` (options.step above the stability limit
-            2/omega_max of the explicit or paper integrator, field
+            2/omega_max of the explicit or paper integrator, 2 sqrt(2)/omega_max
+            of rk4, field
             `options.step`), `limit_exceeded` (the solve needs more than
             options.max_steps steps, field `options.max_steps`),
             `model_error` (for instance a singular mass matrix in free
@@ -147,7 +148,7 @@ paths:
               examples:
                 unstable:
                   value: {"error": {"code": "unstable_step", "field": "options.step",
-                                    "message": "step 5 exceeds the stability limit 2/omega_max = 1.99994 at impact"}}
+                                    "message": "step 5 exceeds the stability limit 2.83/omega_max = 2.82834 at impact"}}
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
@@ -734,10 +735,13 @@ components:
             [0, tau_end]; 0 = no history. 1 is refused (0 or at least 2).
         integrator:
           type: string
-          enum: [explicit, paper, adaptive]
-          default: explicit
+          enum: [rk4, explicit, paper, adaptive]
+          default: rk4
           description: |
-            First-order model only. `explicit`: second-order explicit scheme
+            First-order model only. `rk4` (default): classical fourth-order
+            Runge-Kutta with automatic step control, the contact switch hit
+            exactly, events on the step's Hermite interpolant.
+            `explicit`: second-order explicit scheme
             with exact 2x2 accelerations and automatic step control.
             `paper`: the paper's recursive scheme (Eqs. 29-30) with the
             lagged u1'' predictor. `adaptive`: high-accuracy adaptive path
@@ -748,9 +752,9 @@ components:
           minimum: 0
           maximum: 1000
           description: |
-            Fixed step dtau (explicit, paper), 0 < step <= 1000; omit it for
+            Fixed step dtau (rk4, explicit, paper), 0 < step <= 1000; omit it for
             the automatic step. A step above the stability limit 2/omega_max
-            is refused with 422 `unstable_step` unless allow_unstable.
+            (rk4: 2 sqrt(2)/omega_max) is refused with 422 `unstable_step` unless allow_unstable.
         tolerance:
           type: number
           minimum: 1.0e-13
@@ -760,9 +764,9 @@ components:
             [1e-8, 0.5]; auto's default 0.01); for `fe` without
             `fe_elements` it sets the mesh (elements per bay doubled until
             C_R moves less than it, at most 64). For `first_order` and
-            `linear`: the integrator's accuracy target (explicit step
-            control, adaptive relative tolerance), in [1e-13, 0.1], default
-            3e-5.
+            `linear`: the integrator's accuracy target (rk4 and explicit
+            step control, adaptive relative tolerance), in [1e-13, 0.1],
+            default 3e-5.
         tau_end:
           type: number
           default: 0
@@ -829,7 +833,7 @@ components:
           enum: [auto, linear, first_order, fe]
         integrator:
           type: string
-          enum: [explicit, paper, adaptive]
+          enum: [rk4, explicit, paper, adaptive]
           description: Present only when model is first_order.
         reason: {type: string, description: "Why this model (for auto: why it suffices)."}
         error_estimate:
@@ -930,7 +934,7 @@ components:
           properties:
             steps: {type: integer, description: "Time steps (or ODE steps) taken."}
             step: {type: number, description: "The largest dtau used."}
-            step_limit: {type: number, description: "Stability limit 2/omega_max at impact."}
+            step_limit: {type: number, description: "Stability limit at impact: 2/omega_max (rk4: 2 sqrt(2)/omega_max)."}
             compute_ms: {type: number, description: "Wall time of the core solve (ci_solve alone, CLOCK_MONOTONIC, written exactly: sub-microsecond resolution), ms. A cached answer keeps the time of its computation."}
         cached: {type: boolean, description: "true when the answer came from the cache (HTTP header X-Cache: hit)."}
         versions:

@@ -26,7 +26,7 @@
 #define CI_VERSION "0.1.0"
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
-#define CI_MODEL_VERSION_FO     "fo-1"
+#define CI_MODEL_VERSION_FO     "fo-2"
 #define CI_MODEL_VERSION_FE     "fe-2"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */
@@ -45,7 +45,7 @@
 #define CI_E_MAX             100.0
 #define CI_TAU_END_MAX       1e6
 #define CI_ALPHA_MAX         10.0
-#define CI_TOLERANCE_DEFAULT 3e-5 /* explicit: target C_R error; adaptive: rtol */
+#define CI_TOLERANCE_DEFAULT 3e-5 /* rk4, explicit: target C_R error; adaptive: rtol */
 #define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
 #define CI_ACCURACY_DEFAULT  0.01 /* auto: target |C_R error| when none is given */
 #define CI_FE_AUTO_MAX       64   /* auto and fe-to-accuracy: most elements per bay tried */
@@ -106,13 +106,13 @@ typedef struct {
 } ci_scales;
 
 typedef enum { CI_MODEL_AUTO = 0, CI_MODEL_LINEAR, CI_MODEL_FIRST_ORDER, CI_MODEL_FE } ci_model;
-typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE } ci_integrator;
+typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE, CI_INT_RK4 } ci_integrator;
 
 /* Solve options; ci_options_default() gives the documented defaults. */
 typedef struct {
-    ci_integrator integrator; /* first-order integrator, default explicit */
-    double step;              /* fixed step dtau; 0 = automatic (explicit, paper) */
-    double tolerance;         /* accuracy target: explicit step control / adaptive rtol */
+    ci_integrator integrator; /* first-order integrator, default rk4 */
+    double step;              /* fixed step dtau; 0 = automatic (rk4, explicit, paper) */
+    double tolerance;         /* accuracy target: rk4/explicit step control, adaptive rtol */
     double tau_end;           /* integrate at least to here; 0 = stop once separation is proven */
     int history;              /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
     double c_u, c_f;          /* viscous damping coefficients (model spec Section 3), >= 0 */
@@ -195,7 +195,7 @@ typedef struct {
 
     long steps;        /* time steps (or ODE steps) taken */
     double step_used;  /* the largest dtau used */
-    double step_limit; /* stability limit 2/omega_max at impact */
+    double step_limit; /* stability limit at impact: 2/omega_max (rk4: 2 sqrt 2/omega_max) */
 
     /* History: n_hist samples uniformly spaced in tau over [0, tau_end].
        Arrays owned by the result; NULL when n_hist == 0. */
@@ -204,7 +204,7 @@ typedef struct {
     unsigned char *h_contact;
 } ci_result;
 
-/* Defaults: explicit integrator, automatic step, tolerance CI_TOLERANCE_DEFAULT,
+/* Defaults: rk4 integrator, automatic step, tolerance CI_TOLERANCE_DEFAULT,
    history CI_HISTORY_DEFAULT, no damping, max_steps CI_STEPS_DEFAULT_MAX. */
 void ci_options_default(ci_options *opt);
 
