@@ -12,29 +12,6 @@
 
 TestSuite(auto_model, .init = tu_setup);
 
-static ci_result run(ci_model model, ci_params p, double accuracy, int fe_elements)
-{
-    ci_options o;
-    ci_options_default(&o);
-    o.history = 0;
-    o.accuracy = accuracy;
-    o.fe_elements = fe_elements;
-    ci_result r;
-    ci_error e;
-    memset(&e, 0, sizeof e);
-    ci_status st = ci_solve(model, &p, &o, &r, &e);
-    cr_assert_eq(st, CI_OK, "m %g v %g: %s", p.m, p.v, e.message);
-    return r;
-}
-
-static int has_warning(const ci_result *r, const char *needle)
-{
-    for (int k = 0; k < r->n_warnings; k++)
-        if (strstr(r->warnings[k], needle))
-            return 1;
-    return 0;
-}
-
 /* The like-for-like C_R against finite elements (spec Section 5). */
 static double cr_vs_fe(const ci_result *r)
 {
@@ -44,20 +21,20 @@ static double cr_vs_fe(const ci_result *r)
 Test(auto_model, picks_each_model_where_it_is_right)
 {
     /* deep in the linear region, far below the Euler line */
-    ci_result r = run(CI_MODEL_AUTO, (ci_params){0.5, 0.3, 0.01, 0.0, 1, 1e-3}, 0.0, 8);
+    ci_result r = tu_run(CI_MODEL_AUTO, (ci_params){0.5, 0.3, 0.01, 0.0, 1, 1e-3}, 8, 1, 0.0);
     cr_assert_eq(r.model, CI_MODEL_LINEAR, "%s", r.reason);
     cr_assert(r.error_estimate >= 0.0 && r.error_estimate <= CI_ACCURACY_DEFAULT);
     /* transition, small axial wave: first-order */
-    r = run(CI_MODEL_AUTO, (ci_params){6.0, 1.0, 0.01, 0.0, 1, 1e-3}, 0.0, 8);
+    r = tu_run(CI_MODEL_AUTO, (ci_params){6.0, 1.0, 0.01, 0.0, 1, 1e-3}, 8, 1, 0.0);
     cr_assert_eq(r.model, CI_MODEL_FIRST_ORDER, "%s", r.reason);
     cr_assert(strstr(r.reason, "w = 0.0993"), "%s", r.reason);
     /* a strong stress wave (w = 0.99): finite elements */
-    r = run(CI_MODEL_AUTO, (ci_params){6.0, 10.0, 0.01, 0.0, 1, 1e-3}, 0.0, 8);
+    r = tu_run(CI_MODEL_AUTO, (ci_params){6.0, 10.0, 0.01, 0.0, 1, 1e-3}, 8, 1, 0.0);
     cr_assert_eq(r.model, CI_MODEL_FE, "%s", r.reason);
     cr_assert(r.fe_elements >= 4);
     ci_result_free(&r);
     /* without eps_E the axial check is impossible and the reason says so */
-    r = run(CI_MODEL_AUTO, (ci_params){6.0, 10.0, 0.01, 0.0, 1, 0.0}, 0.0, 8);
+    r = tu_run(CI_MODEL_AUTO, (ci_params){6.0, 10.0, 0.01, 0.0, 1, 0.0}, 8, 1, 0.0);
     cr_assert_eq(r.model, CI_MODEL_FIRST_ORDER, "%s", r.reason);
     cr_assert(strstr(r.reason, "no eps_E"), "%s", r.reason);
 }
@@ -81,9 +58,9 @@ Test(auto_model, within_tolerance_of_converged_fe)
     for (int t = 0; t < 2; t++) {
         double worst = 0.0;
         for (int i = 0; i < n; i++) {
-            ci_result a = run(CI_MODEL_AUTO, sample[i], tols[t], 8);
-            ci_result f32 = run(CI_MODEL_FE, sample[i], 0.0, 32);
-            ci_result f16 = run(CI_MODEL_FE, sample[i], 0.0, 16);
+            ci_result a = tu_run(CI_MODEL_AUTO, sample[i], 8, 1, tols[t]);
+            ci_result f32 = tu_run(CI_MODEL_FE, sample[i], 32, 1, 0.0);
+            ci_result f16 = tu_run(CI_MODEL_FE, sample[i], 16, 1, 0.0);
             double ref_err = fabs(f32.cr_raw - f16.cr_raw);
             double d = fabs(cr_vs_fe(&a) - f32.cr_raw);
             used[a.model]++;
@@ -116,9 +93,9 @@ Test(auto_model, within_tolerance_of_converged_fe)
 Test(auto_model, refuses_first_order_at_large_alpha_f)
 {
     ci_params p = {6.0, 1.0, 0.01, 0.1, 1, 1e-4};
-    ci_result a = run(CI_MODEL_AUTO, p, 0.0, 8);
+    ci_result a = tu_run(CI_MODEL_AUTO, p, 8, 1, 0.0);
     cr_assert_eq(a.model, CI_MODEL_FE, "%s", a.reason);
-    ci_result f = run(CI_MODEL_FIRST_ORDER, p, 0.0, 8);
+    ci_result f = tu_run(CI_MODEL_FIRST_ORDER, p, 8, 1, 0.0);
     cr_assert(p.alpha * f.f_max_primary > 0.1, "alpha f_max %g", p.alpha * f.f_max_primary);
     cr_assert_eq(f.error_estimate, -1.0, "first-order claims %g here", f.error_estimate);
     cr_log_info("alpha 0.1: FE C_R %.4f, first-order lift-off %.4f", a.cr_raw, f.cr_liftoff);
@@ -126,14 +103,14 @@ Test(auto_model, refuses_first_order_at_large_alpha_f)
     ci_result_free(&a);
     /* without eps_E nothing can answer within a bound: a warning says so */
     p.eps_E = 0.0;
-    a = run(CI_MODEL_AUTO, p, 0.0, 8);
-    cr_assert(has_warning(&a, "no measured error bound"), "no warning");
+    a = tu_run(CI_MODEL_AUTO, p, 8, 1, 0.0);
+    cr_assert(tu_has_warning(&a, "no measured error bound"), "no warning");
 }
 
 Test(auto_model, unreachable_tolerance_gives_best_model_and_warning)
 {
-    ci_result a = run(CI_MODEL_AUTO, (ci_params){6.0, 1.0, 0.01, 0.0, 1, 5e-3}, 1e-6, 8);
-    cr_assert(has_warning(&a, "not met"), "no warning; %s", a.reason);
+    ci_result a = tu_run(CI_MODEL_AUTO, (ci_params){6.0, 1.0, 0.01, 0.0, 1, 5e-3}, 8, 1, 1e-6);
+    cr_assert(tu_has_warning(&a, "not met"), "no warning; %s", a.reason);
     cr_assert(a.error_estimate > 1e-6);
     ci_result_free(&a);
 }
@@ -144,9 +121,9 @@ Test(auto_model, unreachable_tolerance_gives_best_model_and_warning)
 Test(auto_model, fe_mesh_from_tolerance)
 {
     ci_params p = {6.0, 1.0, 0.01, 0.0, 1, 1e-3};
-    ci_result r = run(CI_MODEL_FE, p, 2e-3, 0);
+    ci_result r = tu_run(CI_MODEL_FE, p, 0, 1, 2e-3);
     cr_assert(r.error_estimate <= 2e-3, "estimate %g", r.error_estimate);
-    ci_result fine = run(CI_MODEL_FE, p, 0.0, 64);
+    ci_result fine = tu_run(CI_MODEL_FE, p, 64, 1, 0.0);
     cr_log_info("fe to 2e-3: %d el/bay, C_R %.5f, estimate %.2e, against 64 el/bay %.5f",
                 r.fe_elements, r.cr_raw, r.error_estimate, fine.cr_raw);
     cr_assert(fabs(r.cr_raw - fine.cr_raw) <= 2e-3);

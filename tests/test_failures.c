@@ -15,45 +15,23 @@
 
 TestSuite(failures, .init = tu_setup);
 
-static ci_result solve(ci_model model, ci_params p, int fe_elements, int geometric)
-{
-    ci_options o;
-    ci_options_default(&o);
-    o.history = 0;
-    o.fe_elements = fe_elements;
-    o.fe_geometric = geometric;
-    ci_result r;
-    ci_error e;
-    memset(&e, 0, sizeof e);
-    cr_assert_eq(ci_solve(model, &p, &o, &r, &e), CI_OK, "%s", e.message);
-    return r;
-}
-
-static int has_warning(const ci_result *r, const char *needle)
-{
-    for (int k = 0; k < r->n_warnings; k++)
-        if (strstr(r->warnings[k], needle))
-            return 1;
-    return 0;
-}
-
 /* First-order against finite elements where axial inertia matters: m = 6,
    v = 10, eps_E = 1e-3 (w = 0.99): the first-order lift-off velocity is off
    by 0.03; the answer warns with w and its error estimate exceeds 0.01. */
 Test(failures, first_order_without_axial_inertia)
 {
     ci_params p = {6.0, 10.0, 0.01, 0.0, 1, 1e-3};
-    ci_result fo = solve(CI_MODEL_FIRST_ORDER, p, 8, 1);
-    ci_result fe = solve(CI_MODEL_FE, p, 16, 1);
+    ci_result fo = tu_run(CI_MODEL_FIRST_ORDER, p, 8, 1, 0.0);
+    ci_result fe = tu_run(CI_MODEL_FE, p, 16, 1, 0.0);
     double d = fabs(fo.cr_liftoff - fe.cr_raw);
     cr_log_info("w = 0.99: first-order %.4f, FE %.4f, estimate %.3g", fo.cr_liftoff, fe.cr_raw,
                 fo.error_estimate);
     cr_assert(d > 0.01, "the failure no longer shows (%g)", d);
-    cr_assert(has_warning(&fo, "axial wave parameter"));
+    cr_assert(tu_has_warning(&fo, "axial wave parameter"));
     cr_assert(fo.error_estimate >= d, "estimate %g below the measured %g", fo.error_estimate, d);
     /* the same first-order solve at eps_E = 1e-4 (w = 0.31) holds */
     p.eps_E = 1e-4;
-    ci_result ok = solve(CI_MODEL_FIRST_ORDER, p, 8, 1);
+    ci_result ok = tu_run(CI_MODEL_FIRST_ORDER, p, 8, 1, 0.0);
     cr_assert(ok.error_estimate < fo.error_estimate);
     ci_result_free(&fe);
 }
@@ -63,14 +41,14 @@ Test(failures, first_order_without_axial_inertia)
 Test(failures, linear_above_euler_line)
 {
     ci_params p = {6.0, 1.0, 0.01, 0.0, 1, 0.0};
-    ci_result lin = solve(CI_MODEL_LINEAR, p, 8, 1);
+    ci_result lin = tu_run(CI_MODEL_LINEAR, p, 8, 1, 0.0);
     ci_result fo = tu_reference(p);
     cr_assert(fabs(lin.cr_raw - fo.cr_liftoff) > 0.2, "%g vs %g", lin.cr_raw, fo.cr_liftoff);
-    cr_assert(has_warning(&lin, "ignores the flexural nonlinearity"));
+    cr_assert(tu_has_warning(&lin, "ignores the flexural nonlinearity"));
     cr_assert_eq(lin.error_estimate, -1.0, "claims %g", lin.error_estimate);
     /* deep below the Euler line the bound is small and holds */
     ci_params q = {0.5, 0.3, 0.01, 0.0, 1, 0.0};
-    lin = solve(CI_MODEL_LINEAR, q, 8, 1);
+    lin = tu_run(CI_MODEL_LINEAR, q, 8, 1, 0.0);
     fo = tu_reference(q);
     cr_assert(fabs(lin.cr_raw - fo.cr_liftoff) <= lin.error_estimate && lin.error_estimate < 1e-3);
 }
@@ -81,11 +59,11 @@ Test(failures, linear_above_euler_line)
 Test(failures, first_order_alpha_f_not_small)
 {
     ci_params p = {6.0, 1.0, 0.01, 0.1, 1, 1e-4};
-    ci_result fo = solve(CI_MODEL_FIRST_ORDER, p, 8, 1);
-    ci_result fe = solve(CI_MODEL_FE, p, 16, 1);
+    ci_result fo = tu_run(CI_MODEL_FIRST_ORDER, p, 8, 1, 0.0);
+    ci_result fe = tu_run(CI_MODEL_FE, p, 16, 1, 0.0);
     cr_log_info("alpha 0.1: first-order %.4f, FE %.4f", fo.cr_liftoff, fe.cr_raw);
     cr_assert(fabs(fo.cr_liftoff - fe.cr_raw) > 0.1);
-    cr_assert(has_warning(&fo, "alpha f reaches"));
+    cr_assert(tu_has_warning(&fo, "alpha f reaches"));
     cr_assert_eq(fo.error_estimate, -1.0);
     ci_result_free(&fe);
 }
@@ -96,13 +74,13 @@ Test(failures, first_order_alpha_f_not_small)
 Test(failures, first_order_alpha2_over_m)
 {
     ci_params p = {0.1, 0.3, 0.01, 0.05, 1, 1e-4};
-    ci_result fo = solve(CI_MODEL_FIRST_ORDER, p, 8, 1);
-    ci_result fe = solve(CI_MODEL_FE, p, 16, 1);
+    ci_result fo = tu_run(CI_MODEL_FIRST_ORDER, p, 8, 1, 0.0);
+    ci_result fe = tu_run(CI_MODEL_FE, p, 16, 1, 0.0);
     double d = fabs(fo.cr_liftoff - fe.cr_raw);
     cr_log_info("alpha^2/m = 0.025: first-order %.4f, FE %.4f, estimate %.3g", fo.cr_liftoff,
                 fe.cr_raw, fo.error_estimate);
     cr_assert(d > 0.01, "the failure no longer shows (%g)", d);
-    cr_assert(has_warning(&fo, "alpha^2/m = 0.025"));
+    cr_assert(tu_has_warning(&fo, "alpha^2/m = 0.025"));
     cr_assert(fo.error_estimate >= d, "estimate %g below the measured %g", fo.error_estimate, d);
     ci_result_free(&fe);
 }
@@ -113,16 +91,16 @@ Test(failures, first_order_alpha2_over_m)
 Test(failures, fe_too_few_elements_to_buckle)
 {
     ci_params p = {15.0, 1.0, 0.01, 0.0, 1, 1e-3};
-    ci_result coarse = solve(CI_MODEL_FE, p, 2, 0);
-    ci_result fine = solve(CI_MODEL_FE, p, 32, 1);
+    ci_result coarse = tu_run(CI_MODEL_FE, p, 2, 0, 0.0);
+    ci_result fine = tu_run(CI_MODEL_FE, p, 32, 1, 0.0);
     cr_log_info("2 el/bay chord only: C_R %.4f, 32 el/bay %.4f", coarse.cr_raw, fine.cr_raw);
     cr_assert(fabs(coarse.cr_raw - fine.cr_raw) > 0.1);
-    cr_assert(has_warning(&coarse, "buckle too late"));
-    ci_result r = solve(CI_MODEL_FE, p, 2, 1);
-    cr_assert(has_warning(&r, "too few to follow the buckled shape"));
+    cr_assert(tu_has_warning(&coarse, "buckle too late"));
+    ci_result r = tu_run(CI_MODEL_FE, p, 2, 1, 0.0);
+    cr_assert(tu_has_warning(&r, "too few to follow the buckled shape"));
     ci_result_free(&r);
-    r = solve(CI_MODEL_FE, p, 8, 1);
-    cr_assert(!has_warning(&r, "elements per bay"), "8 el/bay with the geometric term warns");
+    r = tu_run(CI_MODEL_FE, p, 8, 1, 0.0);
+    cr_assert(!tu_has_warning(&r, "elements per bay"), "8 el/bay with the geometric term warns");
     ci_result_free(&r);
     ci_result_free(&coarse);
     ci_result_free(&fine);

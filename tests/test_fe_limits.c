@@ -24,14 +24,6 @@ static ci_status fe_full(ci_params p, int n, int cr_only, ci_result *r, ci_error
     return ci_solve(CI_MODEL_FE, &p, &o, r, e);
 }
 
-static int has_warning(const ci_result *r, const char *needle)
-{
-    for (int k = 0; k < r->n_warnings; k++)
-        if (strstr(r->warnings[k], needle))
-            return 1;
-    return 0;
-}
-
 /* m = 100, v = 10, eps_E = 5e-3: deep collapse, the mass drives on at 97%
    of its speed and folds the column; without a stop it would pass through
    the wall (before the guard this full solve diverged with an error). */
@@ -44,7 +36,7 @@ Test(fe_limits, folded_column_stops_with_warning)
     cr_assert_eq(fe_full(p, 8, 1, &cr, &e), CI_OK, "%s", e.message);
     cr_log_info("folded: C_R %.5f, stopped at tau %.4g, %d warnings", full.cr_raw, full.tau_end,
                 full.n_warnings);
-    cr_assert(has_warning(&full, "folded"), "no fold warning");
+    cr_assert(tu_has_warning(&full, "folded"), "no fold warning");
     cr_assert(full.cr_found && full.cr_raw < 0.0, "collapse C_R %g", full.cr_raw);
     cr_assert_eq(full.cr_raw, cr.cr_raw, "full %.17g vs cr_only %.17g", full.cr_raw, cr.cr_raw);
     cr_assert_eq(full.peak_load_primary, cr.peak_load_primary);
@@ -68,7 +60,7 @@ Test(fe_limits, late_divergence_keeps_primary_answer)
     cr_log_info("late divergence: C_R %.5f, energy balance %.3g, tau_end %.4g", full.cr_raw,
                 full.energy_drift, full.tau_end);
     if (full.energy_drift > 0.25)
-        cr_assert(has_warning(&full, "diverged"), "energy balance %g without a warning",
+        cr_assert(tu_has_warning(&full, "diverged"), "energy balance %g without a warning",
                   full.energy_drift);
     cr_assert(full.tau_end > full.tau_cr, "stopped before the C_R moment");
     cr_assert_eq(full.cr_raw, cr.cr_raw);
@@ -102,12 +94,12 @@ Test(fe_limits, coarse_mesh_rotation_warning)
     ci_result r;
     ci_error e;
     cr_assert_eq(fe_full(p, 4, 0, &r, &e), CI_OK, "%s", e.message);
-    cr_assert(has_warning(&r, "against their chords"), "no rotation warning");
+    cr_assert(tu_has_warning(&r, "against their chords"), "no rotation warning");
     ci_result_free(&r);
     /* a gentle linear-region impact never comes near the limit */
     ci_params q = {1.0, 0.3, 0.01, 0.0, 1, 1e-3};
     cr_assert_eq(fe_full(q, 4, 0, &r, &e), CI_OK, "%s", e.message);
-    cr_assert(!has_warning(&r, "against their chords"));
+    cr_assert(!tu_has_warning(&r, "against their chords"));
     ci_result_free(&r);
 }
 

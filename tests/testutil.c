@@ -70,3 +70,28 @@ void tu_fe_tangent(const fe_beam *el, int n, const double *x, double *y, double 
             K[i * nd + j] = (fpm[0][i] - fpm[1][i]) / (2.0 * h);
     }
 }
+
+ci_result tu_run(ci_model model, ci_params p, int fe_elements, int geometric, double accuracy)
+{
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.fe_elements = fe_elements;
+    o.fe_geometric = geometric;
+    o.accuracy = accuracy;
+    ci_result r;
+    ci_error e;
+    memset(&e, 0, sizeof e);
+    ci_status st = ci_solve(model, &p, &o, &r, &e);
+    cr_assert_eq(st, CI_OK, "%s m %g v %g alpha %g: %s", ci_model_name(model), p.m, p.v, p.alpha,
+                 e.message);
+    return r;
+}
+
+int tu_has_warning(const ci_result *r, const char *needle)
+{
+    for (int k = 0; k < r->n_warnings; k++)
+        if (strstr(r->warnings[k], needle))
+            return 1;
+    return 0;
+}

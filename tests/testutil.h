@@ -16,6 +16,11 @@ ci_result tu_solve(ci_model model, ci_params p, ci_integrator integ, double step
 ci_result tu_reference(ci_params p);
 /* Observed order from errors at steps h and h/2. */
 double tu_order(double err_h, double err_h2);
+/* A full solve without history (fe_elements, fe_geometric and accuracy set
+   as given, the rest default); Criterion-asserts success. */
+ci_result tu_run(ci_model model, ci_params p, int fe_elements, int geometric, double accuracy);
+/* 1 when some warning of r contains needle. */
+int tu_has_warning(const ci_result *r, const char *needle);
 /* Criterion suite init: GSL must report errors, not abort. */
 void tu_setup(void);
 
