@@ -6,6 +6,7 @@
 #   make bench     benchmarks: solve speed and accuracy, HTTP throughput (wrk)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
+#   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
 #   make format    clang-format every C file (.clang-format)
 #   make clean
 
@@ -25,16 +26,16 @@ PYTHON   = /usr/bin/python3
 
 CORE_SRC   = $(wildcard core/*.c)
 SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
-TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c
+TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c bench/pareto.c
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
-.PHONY: all deps test check sanitize bench run clean format docs
+.PHONY: all deps test check sanitize bench run clean format docs chart
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
-     $(BUILD)/bench_regions $(BUILD)/bench_fe
+     $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/chart $(BUILD)/failure_map
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -62,6 +63,13 @@ $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
+$(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_svg.o $(BUILD)/bench/pareto.o \
+                $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
+
+$(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
+
 # Tests find the binary and the examples through these variables.  The
 # Criterion suite, then the HTTP integration tests against the real server.
 check: $(BUILD)/colimpact $(BUILD)/test_all
@@ -86,6 +94,7 @@ bench:
 	$(BUILD)/bench_fe
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
+	$(MAKE) chart
 
 # Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps
@@ -97,6 +106,12 @@ docs: $(BUILD)/colimpact
 	mkdir -p docs
 	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
 	  $(BUILD)/colimpact regions > docs/regions_fig10.svg
+
+# The speed-accuracy chart and the failure map (a few minutes on 2 cores).
+chart: $(BUILD)/chart $(BUILD)/failure_map
+	mkdir -p docs
+	$(BUILD)/chart docs
+	$(BUILD)/failure_map docs
 
 format:
 	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c
