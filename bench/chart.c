@@ -24,7 +24,7 @@
  * |FE cr_raw - FO cr_liftoff| for finite elements.  Peak errors are
  * relative: |peak_load_primary / reference - 1|.
  *
- * Cost: median over the scenes of the best of a few timed batches per
+ * Cost: median over the scenes of the best of 5 (FO) or 2 (FE) timed batches per
  * scene (as bench_solve does), microseconds per solve without history;
  * finite elements with cr_only = 1 (the same C_R and primary peak, it stops
  * at the C_R moment), the first-order methods with cr_only = 0, because
@@ -167,7 +167,7 @@ static stats run_setting(const setting *s, scene *sc, int n)
         ci_result r;
         ci_error e;
         double t;
-        ci_status st = timed(model, &sc[i].p, &o, s->k == K_FE ? 3 : 5, &r, &e, &t);
+        ci_status st = timed(model, &sc[i].p, &o, s->k == K_FE ? 2 : 5, &r, &e, &t);
         if (st != CI_OK) {
             printf("  %s %s: m=%g v=%g alpha=%g eps_E=%g: %s: %s\n", s->method, s->label, sc[i].p.m,
                    sc[i].p.v, sc[i].p.alpha, sc[i].p.eps_E, ci_status_name(st), e.message);
@@ -226,12 +226,12 @@ static int expand(const family *fam, int nf, setting *set)
         for (int j = 0; j < LIST_MAX && F->el[j] > 0; j++) {
             set[n] = base;
             set[n].el = F->el[j];
-            snprintf(set[n++].label, sizeof base.label, "%d el/bay, auto step", F->el[j]);
+            snprintf(set[n++].label, sizeof base.label, "%d el/bay auto step", F->el[j]);
             for (int i = 0; i < LIST_MAX && F->frac[i] > 0 && !F->fe_auto_only[j]; i++) {
                 set[n] = base;
                 set[n].el = F->el[j];
                 set[n].frac = F->frac[i];
-                snprintf(set[n++].label, sizeof base.label, "%d el/bay, step %g x crit", F->el[j],
+                snprintf(set[n++].label, sizeof base.label, "%d el/bay step %g x crit", F->el[j],
                          F->frac[i]);
             }
         }
@@ -407,7 +407,7 @@ int main(int argc, char **argv)
             "# C_R errors are absolute: vs FE |cr_liftoff - FE cr_raw| (first-order, linear) or "
             "|cr_raw - FE cr_raw| (FE); vs FO |cr_raw - FO cr_raw| (first-order, linear) or "
             "|FE cr_raw - FO cr_liftoff| (FE). Peak errors: |peak_load_primary / reference - 1|.\n"
-            "# median_us: median over the scenes of the best of 5 (FO) or 3 (FE) batches of >= 1 "
+            "# median_us: median over the scenes of the best of 5 (FO) or 2 (FE) batches of >= 1 "
             "ms, no history; FE with cr_only = 1, FO and linear full solves. Fixed steps: "
             "fraction of the scene's step_limit (FO: 2/omega_max at impact; FE: the mesh's "
             "critical step at impact). n_ok < n_scenes: refused or failed on some scenes (stats "
@@ -426,7 +426,7 @@ int main(int argc, char **argv)
                  "cr_err_fe_worst,cr_err_fo_median,cr_err_fo_worst,peak_err_fe_median,"
                  "peak_err_fe_worst,peak_err_fo_median,peak_err_fo_worst,front_fe,front_fo\n");
     for (int k = 0; k < ns; k++)
-        fprintf(csv, "%s,%s,%d,%d,%.2f,%.0f,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%d,%d\n",
+        fprintf(csv, "%s,\"%s\",%d,%d,%.2f,%.0f,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%.3e,%d,%d\n",
                 set[k].method, set[k].label, st[k].n_ok, n, st[k].us, st[k].steps, st[k].cr_fe_med,
                 st[k].cr_fe_max, st[k].cr_fo_med, st[k].cr_fo_max, st[k].pk_fe_med, st[k].pk_fe_max,
                 st[k].pk_fo_med, st[k].pk_fo_max, on_fe[k], on_fo[k]);
