@@ -637,7 +637,8 @@ components:
             0; bound e^2/(1 - v sqrt(m))^2 below the Euler line at alpha = 0),
             first-order (bound from its own solve: integrator error, 2
             alpha^2/m, 0.15 alpha f_max up to alpha f_max = 0.1, and the axial
-            inertia bound 0.04 w^2 + 1/transits^2 when eps_E is known), else
+            inertia bound 0.04 w^2 + 1/transits^2 + 0.7 eps_E when eps_E is
+            known), else
             finite elements refined until C_R moves less than the tolerance
             (needs eps_E). `reason` names the deciding numbers,
             `error_estimate` the bound; a tolerance no model meets gives the

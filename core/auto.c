@@ -3,10 +3,14 @@
  * Where the constants come from (e = 0.01 unless said; C_R_FE at 16 el/bay,
  * first-order by the adaptive integrator at 1e-10; the tables are in the
  * issue notes and docs/failure_map.md):
- *  - axial inertia: over m in {1, 6, 15, 100}, v in {0.3, 1, 3, 10}, eps_E in
- *    {1e-4, 1e-3, 5e-3}, |cr_liftoff - C_R_FE| <= 0.04 w^2 + 1.0/transits^2
- *    at every point (tightest: 0.0146 at w = 0.67, m = 6; 0.0042 at m = 1,
- *    14 transits);
+ *  - axial inertia and the O(eps_E) terms the first-order model drops: over
+ *    m in {1, 6, 15, 100}, v in {0.3, 1, 3, 10}, eps_E in {1e-4, 1e-3, 5e-3}
+ *    (docs/failure_map.md part a, finite elements at 64 el/bay, less their
+ *    own 32-vs-64 uncertainty), |cr_liftoff - C_R_FE| <= 0.04 w^2 +
+ *    1.0/transits^2 + 0.7 eps_E at all 60 points where a bound is claimed
+ *    (alpha 0 and 0.05), worst 0.76 of it (m = 6, v = 10, eps_E = 1e-3); the
+ *    eps_E term carries heavy masses at small w (m = 100, v = 0.3, eps_E =
+ *    5e-3: 0.0012);
  *  - linear against first-order, alpha = 0: |dC_R| <= 0.76 e^2/(1 - P)^2
  *    over e in [0.001, 0.5], m in [0.01, 1000], v in [0.03, 30] below the
  *    Euler line (K = 1 here);
@@ -28,6 +32,7 @@
 
 #define AX_W2     0.04
 #define AX_TRANS  1.0
+#define AX_EPS    0.7
 #define LIN_K     1.0
 #define FO_NUM    2.0 /* explicit/paper: measured worst 1.75 x tolerance (23 scenes) */
 #define FO_ALPHA2 2.0
@@ -41,7 +46,7 @@ double auto_axial_bound(const ci_params *p)
         return -1.0;
     double se = sqrt(p->eps_E);
     double w = p->N * CI_PI * p->v * se, tr = sqrt(p->m) / (p->N * se);
-    return AX_W2 * w * w + AX_TRANS / (tr * tr);
+    return AX_W2 * w * w + AX_TRANS / (tr * tr) + AX_EPS * p->eps_E;
 }
 
 double auto_linear_bound(const ci_params *p)

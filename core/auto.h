@@ -11,9 +11,9 @@
 
 #include "ci_internal.h"
 
-/* Axial inertia (which both cheap models neglect): a w^2 + b / transits^2,
-   w = N pi v sqrt(eps_E), transits = sqrt(m) / (N sqrt(eps_E)).  Returns -1
-   when eps_E is unknown (0). */
+/* Axial inertia (which both cheap models neglect) and the O(eps_E) terms:
+   a w^2 + b / transits^2 + c eps_E, w = N pi v sqrt(eps_E), transits =
+   sqrt(m) / (N sqrt(eps_E)).  Returns -1 when eps_E is unknown (0). */
 double auto_axial_bound(const ci_params *p);
 
 /* The linear solution against the first-order model: 0 for e = alpha = 0

@@ -8,6 +8,8 @@
 
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 TestSuite(auto_model, .init = tu_setup);
@@ -155,4 +157,61 @@ Test(auto_model, bounds)
                 worst = d / b;
         }
     cr_log_info("linear bound, e = 0.1: worst measured/bound %.3f", worst);
+}
+
+/* The first-order bound against every measured point of the committed
+   failure map (docs/failure_map.csv part a: first-order against finite
+   elements at 64 el/bay over m, v, eps_E, alpha_bar), less the finite
+   elements' own uncertainty.  Regenerating the map (make chart) with
+   numbers the bound does not cover fails this test. */
+static int csv_fields(char *line, char *f[], int nmax)
+{
+    int n = 0, q = 0;
+    f[n++] = line;
+    for (char *c = line; *c && n < nmax; c++) {
+        if (*c == '"')
+            q = !q;
+        else if (*c == ',' && !q) {
+            *c = '\0';
+            f[n++] = c + 1;
+        }
+    }
+    return n;
+}
+
+Test(auto_model, bound_covers_the_failure_map)
+{
+    const char *top = getenv("COLIMPACT_TOP");
+    char path[4096], line[2048];
+    snprintf(path, sizeof path, "%s/docs/failure_map.csv", top ? top : ".");
+    FILE *fp = fopen(path, "r");
+    cr_assert(fp, "cannot open %s", path);
+    int checked = 0;
+    double worst = 0.0;
+    while (fgets(line, sizeof line, fp)) {
+        char *f[32];
+        if (line[0] != 'a' || line[1] != ',')
+            continue;
+        int n = csv_fields(line, f, 32);
+        cr_assert(n >= 18, "short row");
+        if (strcmp(f[10], "\"ok\"") != 0 && strcmp(f[10], "ok") != 0)
+            continue;
+        ci_params p = {atof(f[1]), atof(f[2]), atof(f[3]), atof(f[4]), 1, atof(f[5])};
+        const char *af = strstr(f[17], "max alpha f "), *fe = strstr(f[17], "fe err ");
+        cr_assert(af && fe, "note %s", f[17]);
+        double f_max = p.alpha > 0.0 ? atof(af + 12) / p.alpha : 0.0;
+        double b = auto_fo_bound(&p, CI_INT_ADAPTIVE, 1e-10, f_max);
+        if (!(b < HUGE_VAL))
+            continue;
+        b += auto_axial_bound(&p);
+        double d = fabs(atof(f[13])) - atof(fe + 7);
+        cr_assert(d <= b, "m %g v %g alpha %g eps %g: measured %g, bound %g", p.m, p.v, p.alpha,
+                  p.eps_E, d, b);
+        worst = fmax(worst, d / b);
+        checked++;
+    }
+    fclose(fp);
+    cr_log_info("failure map: %d points under the bound, worst measured/bound %.2f", checked,
+                worst);
+    cr_assert(checked >= 40, "only %d points checked", checked);
 }
