@@ -320,6 +320,13 @@ int main(int argc, char **argv)
     const family fam[] = {
         {"linear", K_LINEAR, CI_INT_EXPLICIT, {0}, {0}, {0}, {0}},
         {"paper", K_FO, CI_INT_PAPER, {0}, {0.1, 0.03, 0.01, 0.003, 0.001, 3e-4}, {0}, {0}},
+        {"rk4",
+         K_FO,
+         CI_INT_RK4,
+         {1e-2, 1e-3, 1e-4, 3e-5, 1e-6, 1e-8, 1e-10},
+         {0.1, 0.01},
+         {0},
+         {0}},
         {"explicit",
          K_FO,
          CI_INT_EXPLICIT,
