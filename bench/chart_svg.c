@@ -42,9 +42,22 @@ static void text_escaped(FILE *out, const char *s)
     }
 }
 
-/* Marker k of a series: circle, square, triangle, diamond, in turn. */
+/* Marker k of a series: circle, square, triangle, diamond, cross, filled
+   square, in turn (six series, six shapes: no two alike). */
 static void marker(FILE *out, int k, double x, double y, const char *c)
 {
+    switch (k % 6) {
+    case 4:
+        fprintf(out, "<path d=\"M%.1f %.1fl7 7m0 -7l-7 7\" fill=\"none\" stroke=\"%s\"/>\n",
+                x - 3.5, y - 3.5, c);
+        return;
+    case 5:
+        fprintf(out, "<rect x=\"%.1f\" y=\"%.1f\" width=\"6\" height=\"6\" fill=\"%s\"/>\n",
+                x - 3.0, y - 3.0, c);
+        return;
+    default:
+        break;
+    }
     switch (k % 4) {
     case 0:
         fprintf(out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3.5\" fill=\"none\" stroke=\"%s\"/>\n", x,
