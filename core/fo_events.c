@@ -162,3 +162,19 @@ ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_e
         rec_sample(rec, pt0);
     return CI_OK;
 }
+
+ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double limit_seen,
+                            const char *limit)
+{
+    if (res->energy_drift > 0.01) {
+        double drift = res->energy_drift;
+        ci_result_free(res);
+        return ci_fail(err, CI_EUNSTABLE, "options.step",
+                       "the solution diverged (energy grew by %.3g of the impact energy): "
+                       "step %g exceeds the stability limit %s = %.6g",
+                       drift, step, limit, limit_seen);
+    }
+    rec_warn(res, "step %g exceeded the stability limit %s = %.6g: results are not reliable", step,
+             limit, limit_seen);
+    return CI_OK;
+}

@@ -21,6 +21,14 @@ typedef struct {
  * history samples inside it, then the end point's load. */
 void fo_segment_events(const fo_segment *sg);
 
+/* The verdict on a run forced past its stability limit (allow_unstable):
+ * energy growth over 1% of the impact energy is divergence (res freed,
+ * CI_EUNSTABLE naming options.step, the step and the limit, `limit` its
+ * formula, e.g. "2/omega_max"); otherwise the numbers stand with a
+ * warning (CI_OK). */
+ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double limit_seen,
+                            const char *limit);
+
 enum { FO_EV_P1, FO_EV_DU0, FO_EV_PEAK, FO_EV_COUNT };
 
 /* The event functions; each fires where it crosses from < 0 to >= 0. */
@@ -65,6 +73,25 @@ static inline int fo_segment_quiet(const fo_segment *sg, const double ga[FO_EV_C
     }
     double ts;
     return quiet && !(rec_want_sample(sg->rec, &ts) && ts <= sg->tb);
+}
+
+/* A step with no event and no sample due (fo_segment_quiet): g (the event
+ * values at its start) becomes those at its end and the end point's load is
+ * tracked; returns 1.  Otherwise returns 0 and changes nothing: the caller
+ * runs fo_segment_events. */
+static inline int fo_step_quiet(const fo_segment *sg, double g[FO_EV_COUNT])
+{
+    double gb[FO_EV_COUNT];
+    if (!fo_segment_quiet(sg, g, gb))
+        return 0;
+    for (int k = 0; k < FO_EV_COUNT; k++)
+        g[k] = gb[k];
+    if (sg->contact) {
+        ci_point pq = {sg->tb, sg->xb.u0, sg->xb.du0, sg->xb.f, sg->xb.df, 0.0, 0.0, 1};
+        pq.P = ci_min0(fo_uR(sg->sy, sg->xb.u0, sg->xb.f));
+        rec_load(sg->rec, &pq);
+    }
+    return 1;
 }
 
 /* The event values of a state (to seed fo_segment_quiet). */

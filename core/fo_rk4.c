@@ -216,17 +216,7 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
             hmax = h;
         steps++;
         fo_segment sg = {&sy, &rec, fo_hermite_eval, NULL, contact, tau, tau + h, x, xn};
-        double gnext[FO_EV_COUNT];
-        if (!crossing && fo_segment_quiet(&sg, gprev, gnext)) {
-            /* Most steps hold no event: track the load and go on. */
-            for (int k = 0; k < FO_EV_COUNT; k++)
-                gprev[k] = gnext[k];
-            if (contact) {
-                ci_point pq = {tau + h, xn.u0, xn.du0, xn.f, xn.df, 0.0, 0.0, 1};
-                pq.P = ci_min0(fo_uR(&sy, xn.u0, xn.f));
-                rec_load(&rec, &pq);
-            }
-        } else {
+        if (crossing || !fo_step_quiet(&sg, gprev)) { /* an event (most steps hold none) */
             fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
             sg.ctx = &hm;
             fo_segment_events(&sg);
@@ -274,21 +264,9 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
             fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
     }
-    if (over_limit) {
-        /* Forced past the limit: energy growth is divergence; otherwise the
-           numbers stand with a warning. */
-        if (res->energy_drift > 0.01) {
-            ci_result_free(res);
-            return ci_fail(err, CI_EUNSTABLE, "options.step",
-                           "the solution diverged (energy grew by %.3g of the impact energy): "
-                           "step %g exceeds the stability limit 2.83/omega_max = %.6g",
-                           res->energy_drift, fixed, limit_seen);
-        }
-        rec_warn(res,
-                 "step %g exceeded the stability limit 2.83/omega_max = %.6g: results are "
-                 "not reliable",
-                 fixed, limit_seen);
-    }
+    /* Forced past the limit: energy growth is divergence. */
+    if (over_limit && (st = fo_forced_verdict(res, err, fixed, limit_seen, "2.83/omega_max")))
+        return st;
     fo_phase_finish(&rec, &ph, tau, &pt, steps, hmax, CI_INT_RK4);
     return CI_OK;
 }
