@@ -2,6 +2,7 @@
 #ifndef BENCH_UTIL_H
 #define BENCH_UTIL_H
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -24,6 +25,19 @@ static inline double median_of(double *x, int n)
 {
     qsort(x, (size_t)n, sizeof x[0], cmp_d);
     return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+/* dir/name opened for writing; exits with the reason if it cannot be. */
+static inline FILE *bench_open_out(const char *dir, const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        perror(path);
+        exit(1);
+    }
+    return f;
 }
 
 #endif

@@ -297,18 +297,6 @@ static int make_scenes(scene *sc)
     return n;
 }
 
-static FILE *open_out(const char *dir, const char *name)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        perror(path);
-        exit(1);
-    }
-    return f;
-}
-
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
@@ -401,7 +389,7 @@ int main(int argc, char **argv)
     machine_info(machine, sizeof machine);
     snprintf(cmd, sizeof cmd, "make chart (build/chart %s)", dir);
 
-    FILE *csv = open_out(dir, "chart.csv");
+    FILE *csv = bench_open_out(dir, "chart.csv");
     fprintf(csv,
             "# colimpact speed-accuracy chart. Regenerate: %s. Machine: %s.\n"
             "# %d scenes, e = 0.01, N = 1: (m, v) in linear {(1,1) (4.5,0.3) (10,0.3)}, "
@@ -486,7 +474,7 @@ int main(int argc, char **argv)
     snprintf(cap[3], sizeof cap[3], "Regenerate: %s.", cmd);
     snprintf(cap[4], sizeof cap[4], "Machine: %s.", machine);
     const char *caps[5] = {cap[0], cap[1], cap[2], cap[3], cap[4]};
-    FILE *svg = open_out(dir, "chart.svg");
+    FILE *svg = bench_open_out(dir, "chart.svg");
     int rc = chart_svg_write(svg, "colimpact: speed against accuracy", pan, 2, caps, 5);
     fclose(svg);
     for (int i = 0; i < n; i++)

@@ -171,18 +171,6 @@ static void lsq(const double *x, const double *y, const double *d, int n, double
     }
 }
 
-static FILE *open_out(const char *dir, const char *name)
-{
-    char path[512];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (!f) {
-        perror(path);
-        exit(1);
-    }
-    return f;
-}
-
 static const double M4[4] = {1, 6, 15, 100}, V4[4] = {0.3, 1, 3, 10};
 static const double EPS3[3] = {1e-4, 1e-3, 5e-3}, AL2[2] = {0, 0.05};
 
@@ -598,7 +586,7 @@ int main(int argc, char **argv)
     const double t0 = now_s();
     char machine[256];
     machine_info(machine, sizeof machine);
-    FILE *csv = open_out(dir, "failure_map.csv"), *md = open_out(dir, "failure_map.md");
+    FILE *csv = bench_open_out(dir, "failure_map.csv"), *md = bench_open_out(dir, "failure_map.md");
     fprintf(csv,
             "# colimpact failure map. Regenerate: make chart (build/failure_map %s). Machine: "
             "%s.\n# part: a FO vs FE, b linear vs FO, c fixed-step stability, d alpha f near 1 "
