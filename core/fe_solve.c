@@ -46,8 +46,7 @@ typedef struct {
     double sumN, Ua, Ub, dtc; /* from the last force evaluation */
     double tmax;              /* largest |end rotation against the chord| there, rad */
     int nc;                   /* joints held on the moving chord (oblique impact, N > 1) */
-    double *svx, *svy;        /* scratch (nc > 0), contiguous: the gradients at the step's start,
-                                 then the velocities while the wall contact is decided */
+    double *grad0;            /* nc > 0: 4 per constraint, its gradient at the step's start */
 } fe_mesh;
 
 static void fe_forces(fe_mesh *me)
@@ -242,11 +241,11 @@ static void fe_chord_apply(fe_mesh *me, int k, const double d[4], double *px, do
 }
 
 /* Before the drift: the constraint gradients at the start of the step
-   (SHAKE corrects along them), kept in the scratch arrays svx..svy. */
+   (SHAKE corrects along them). */
 static void fe_chord_save(fe_mesh *me)
 {
     for (int k = 0; k < me->nc; k++)
-        fe_chord_grad(me, k, me->svx + 4 * k);
+        fe_chord_grad(me, k, me->grad0 + 4 * k);
 }
 
 /* Position projection after the drift of step dt (velocities corrected by
@@ -257,7 +256,7 @@ static void fe_chord_positions(fe_mesh *me, double dt, int fix_w)
         double worst = 0.0;
         for (int k = 0; k < me->nc; k++) {
             double gr[4], w[4], d[4], den = 0.0;
-            const double *g0 = me->svx + 4 * k;
+            const double *g0 = me->grad0 + 4 * k;
             double g = fe_chord_grad(me, k, gr);
             fe_chord_w(me, k, fix_w, w);
             for (int i = 0; i < 4; i++)
@@ -488,7 +487,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     me.ne = ne;
     me.n = n;
     me.nc = 0;
-    me.svx = me.svy = NULL;
+    me.grad0 = NULL;
     me.x = d;
     me.y = d + nd;
     me.ph = d + 2 * nd;
@@ -761,8 +760,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     me.ne = ne;
     me.n = n;
     me.nc = p->alpha != 0.0 ? p->N - 1 : 0;
-    me.svx = d + 11 * nd;
-    me.svy = d + 12 * nd;
+    me.grad0 = d + 11 * nd; /* 2 nn >= 4 (N - 1) doubles */
     me.x = d;
     me.y = d + nd;
     me.ph = d + 2 * nd;
@@ -826,6 +824,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     double D = 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
     me.vx[0] = 0.0;
     double awx = 0.0, R = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
+    int wall_held = 1; /* chord constraints: the wall node held through the step */
     int divergent = 0;
     fe_watch w;
     fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0};
@@ -876,7 +875,9 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             me.x[0] = 0.0;
         }
         if (me.nc > 0) {
-            fe_chord_positions(&me, dt, me.x[0] <= 0.0);
+            /* held over the whole step if it was at its start or arrives now */
+            int fix_w = wall_held || me.x[0] <= 0.0;
+            fe_chord_positions(&me, dt, fix_w);
             if (me.x[0] < 0.0) { /* the projection pushed the free end into the wall */
                 me.x[0] = 0.0;
                 D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
@@ -892,28 +893,21 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         double net = -me.fx[0];
         R = 0.0;
         if (me.nc > 0) {
-            /* The wall takes the joints' chord reactions on the wall node
-               too: try it held, keep that if the wall pushes, else let go. */
-            int held = 0;
+            /* The wall takes the joints' chord reactions on the wall node too.
+               A node on the wall is held to the end of the step (the wall
+               does no work on it); if the wall would have to pull, it is
+               released from the next step on. */
             if (me.x[0] <= 0.0) {
-                memcpy(me.svx, me.vx, (size_t)nn * sizeof(double));
-                memcpy(me.svy, me.vy, (size_t)nn * sizeof(double));
-                double v0w = me.vx[0];
+                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
                 me.vx[0] = 0.0;
                 fe_kick(&me, 0.5 * dt, 0.0);
                 double imp = fe_chord_velocities(&me, 1, 1e-12 * un.v0);
                 double push = -net - imp / (0.5 * dt); /* wall force, + = pushes */
-                if (push >= 0.0) {
-                    held = 1;
-                    R = push;
-                    awx = 0.0;
-                    D += 0.5 * me.mx[0] * v0w * v0w;
-                } else {
-                    memcpy(me.vx, me.svx, (size_t)nn * sizeof(double));
-                    memcpy(me.vy, me.svy, (size_t)nn * sizeof(double));
-                }
-            }
-            if (!held) {
+                wall_held = push >= 0.0;
+                R = wall_held ? push : 0.0;
+                awx = wall_held ? 0.0 : net / me.mx[0];
+            } else {
+                wall_held = 0;
                 awx = net / me.mx[0];
                 fe_kick(&me, 0.5 * dt, awx);
                 fe_chord_velocities(&me, 0, 1e-12 * un.v0);
@@ -931,7 +925,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             }
             fe_kick(&me, 0.5 * dt, awx);
         }
-        int now = me.x[0] <= 0.0 && awx == 0.0;
+        int now = me.x[0] <= 0.0 && (me.nc > 0 ? wall_held : awx == 0.0);
         double Rw = R + Rimp;
         double E = fe_kinetic(&me) + me.Ua + me.Ub + D;
         if ((divergent = fe_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
