@@ -160,6 +160,13 @@ static int run_row(const scene *sc, int history, row *out)
     return 0;
 }
 
+static const char *default_integrator(void)
+{
+    ci_options o;
+    ci_options_default(&o);
+    return ci_integrator_name(o.integrator);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
@@ -172,10 +179,10 @@ int main(void)
                 sc[n++] = (scene){ms[im], vs[iv], as[ia]};
 
     printf("%d scenes (e = 0.01, N = 1; m in {1, 4.5, 10, 30}, v in {0.3, 1, 3}, alpha in "
-           "{0, 0.05}),\nfirst_order, default integrator (explicit), in-process through "
+           "{0, 0.05}),\nfirst_order, default integrator (%s), in-process through "
            "hd_batch_item / hd_batch_stream\n(the code of `colimpact batch`), minimum of %d "
            "repetitions per scene (stream: of %d)\n\n",
-           NSC, REPS, REPS / 10);
+           NSC, default_integrator(), REPS, REPS / 10);
     row rows[2];
     const int hist[2] = {0, -1};
     for (int k = 0; k < 2; k++)
