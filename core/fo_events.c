@@ -178,3 +178,22 @@ ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double l
              limit, limit_seen);
     return CI_OK;
 }
+
+ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const char *name)
+{
+    return ci_fail(err, CI_EUNSTABLE, "options.step",
+                   "the solution diverged at tau = %.6g: step %g exceeds the stability "
+                   "limit %s = %.6g",
+                   tau, h, name, limit);
+}
+
+ci_status fo_blowup(ci_result *res, ci_error *err, double tau, double fixed, double limit_now,
+                    int over_limit, double h, double limit_seen, const char *name)
+{
+    ci_result_free(res);
+    if (fixed > 0.0 && fixed > limit_now)
+        return fo_diverged(err, tau, fixed, limit_now, name);
+    return over_limit
+               ? fo_diverged(err, tau, h, limit_seen, name)
+               : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g", tau);
+}

@@ -21,6 +21,22 @@ typedef struct {
  * history samples inside it, then the end point's load. */
 void fo_segment_events(const fo_segment *sg);
 
+/* A step ending here blew up (non-finite, or H a million times the impact's). */
+static inline int fo_blown(const ci_rec *r, double H, const fo_state *x)
+{
+    return !isfinite(H) || !isfinite(x->u0) || H > 1e6 * (r->H0 + 1.0);
+}
+
+/* CI_EUNSTABLE naming options.step: diverged at tau, step h against the
+   stability limit `name` (its formula, e.g. "2/omega_max") = limit. */
+ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const char *name);
+
+/* A blown-up step (res freed): a fixed step over the limit there
+   (limit_now), or any step once forced past it (over_limit, limit_seen), is
+   divergence; otherwise a model error. */
+ci_status fo_blowup(ci_result *res, ci_error *err, double tau, double fixed, double limit_now,
+                    int over_limit, double h, double limit_seen, const char *name);
+
 /* The verdict on a run forced past its stability limit (allow_unstable):
  * energy growth over 1% of the impact energy is divergence (res freed,
  * CI_EUNSTABLE naming options.step, the step and the limit, `limit` its

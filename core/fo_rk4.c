@@ -111,17 +111,9 @@ static int rk4_switch(const fo_sys *sy, int contact, const fo_state *x, double a
     return 0;
 }
 
-static ci_status rk4_diverged(ci_error *err, double tau, double h, double limit)
-{
-    return ci_fail(err, CI_EUNSTABLE, "options.step",
-                   "the solution diverged at tau = %.6g: step %g exceeds the stability "
-                   "limit 2.83/omega_max = %.6g",
-                   tau, h, limit);
-}
-
 static ci_status rk4_singular(ci_error *err, int over_limit, double tau, double h, double limit)
 {
-    return over_limit ? rk4_diverged(err, tau, h, limit)
+    return over_limit ? fo_diverged(err, tau, h, limit, "2.83/omega_max")
                       : ci_fail(err, CI_EMODEL, "params.alpha",
                                 "the free-flight mass matrix became singular at tau = %.6g "
                                 "(alpha f reaches 1: the first-order model needs |alpha f| small)",
@@ -229,7 +221,7 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
         if (crossing) {
             if ((st = fo_phase_switch(&sy, &rec, &ph, tau, &x, err))) {
                 ci_result_free(res);
-                return over_limit ? rk4_diverged(err, tau, h, limit_seen) : st;
+                return over_limit ? fo_diverged(err, tau, h, limit_seen, "2.83/omega_max") : st;
             }
             contact = ph.contact;
             /* New phase: accelerations of its equations at the switch state. */
@@ -252,14 +244,9 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
         }
         double H = rec_H(&rec, &pt);
         rec_step_h(&rec, contact, H, W);
-        if (!isfinite(H) || !isfinite(x.u0) || H > 1e6 * (rec.H0 + 1.0)) {
-            ci_result_free(res);
-            if (fixed > 0.0 && fixed * fixed * w2 > lim2)
-                return rk4_diverged(err, tau, fixed, RK4_LIMIT / sqrt(w2));
-            return over_limit ? rk4_diverged(err, tau, h, limit_seen)
-                              : ci_fail(err, CI_EMODEL, "params",
-                                        "the solution diverged at tau = %.6g", tau);
-        }
+        if (fo_blown(&rec, H, &x))
+            return fo_blowup(res, err, tau, fixed, RK4_LIMIT / sqrt(w2), over_limit, h, limit_seen,
+                             "2.83/omega_max");
         if ((ph.have_proof || tau >= cap || (rec.cr_only && rec.cr_done)) &&
             fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;

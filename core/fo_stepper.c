@@ -50,14 +50,6 @@ static double herm_switch_g(double tau, void *vctx)
     return c->sign * fo_uR(c->sy, x.u0, x.f);
 }
 
-static ci_status diverged(ci_error *err, double tau, double h, double limit)
-{
-    return ci_fail(err, CI_EUNSTABLE, "options.step",
-                   "the solution diverged at tau = %.6g: step %g exceeds the stability "
-                   "limit 2/omega_max = %.6g",
-                   tau, h, limit);
-}
-
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
                            ci_result *res, ci_error *err)
 {
@@ -166,7 +158,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         if (rc) {
             ci_result_free(res);
             return over_limit
-                       ? diverged(err, tau, h, limit_seen)
+                       ? fo_diverged(err, tau, h, limit_seen, "2/omega_max")
                        : ci_fail(err, CI_EMODEL, "params.alpha",
                                  "the free-flight mass matrix became singular at tau = %.6g "
                                  "(alpha f = %.3g reaches 1: the first-order model needs |alpha f| "
@@ -211,7 +203,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         if (new_contact != contact) {
             if ((st = fo_phase_switch(&sy, &rec, &ph, tau_switch, &xs, err))) {
                 ci_result_free(res);
-                return over_limit ? diverged(err, tau, h, limit_seen) : st;
+                return over_limit ? fo_diverged(err, tau, h, limit_seen, "2/omega_max") : st;
             }
             contact = ph.contact;
             if (tau_switch < tau + h) {
@@ -227,7 +219,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
             /* New phase: accelerations of the new equations at the switch state. */
             if (fo_accel(&sy, contact, xn.u0, xn.f, xn.du0, xn.df, 0.0, xn.df, 0.0, &aun, &afn)) {
                 ci_result_free(res);
-                return over_limit ? diverged(err, tau, h, limit_seen)
+                return over_limit ? fo_diverged(err, tau, h, limit_seen, "2/omega_max")
                                   : ci_fail(err, CI_EMODEL, "params.alpha",
                                             "singular mass matrix at tau = %.6g", tau);
             }
@@ -251,14 +243,9 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         }
         double H = rec_H(&rec, &pt);
         rec_step_h(&rec, contact, H, W);
-        if (!isfinite(H) || !isfinite(x.u0) || H > 1e6 * (rec.H0 + 1.0)) {
-            ci_result_free(res);
-            if (fixed > 0.0 && fixed > 2.0 / sqrt(w2))
-                return diverged(err, tau, fixed, 2.0 / sqrt(w2));
-            return over_limit ? diverged(err, tau, h, limit_seen)
-                              : ci_fail(err, CI_EMODEL, "params",
-                                        "the solution diverged at tau = %.6g", tau);
-        }
+        if (fo_blown(&rec, H, &x))
+            return fo_blowup(res, err, tau, fixed, 2.0 / sqrt(w2), over_limit, h, limit_seen,
+                             "2/omega_max");
         if ((ph.have_proof || tau >= cap || (rec.cr_only && rec.cr_done)) &&
             fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
             break;
