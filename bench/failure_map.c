@@ -12,7 +12,7 @@
  *      |dC_R| <= a w^2 + b / transits^2 that bounds every measured point;
  *  (b) linear against first-order (cr_raw both; primary peaks) over the same
  *      m, v and e in {0.01, 0.1}, alpha_bar in {0, 0.05};
- *  (c) explicit and paper at fixed steps of 0.25 .. 1.5 x res.step_limit
+ *  (c) rk4, explicit and paper at fixed steps of 0.25 .. 1.5 x res.step_limit
  *      (allow_unstable = 1 above 1): the C_R error against adaptive 1e-12, or
  *      what the service answers;
  *  (d) the first-order model near alpha_bar f = 1 (refusals and their
@@ -393,25 +393,33 @@ static void part_b(FILE *csv, FILE *md)
     printf("(b) linear region: %d scenes, worst |dC_R| %.4f\n", n_lin, worst_lin_region);
 }
 
-/* (c) fixed-step stability of explicit and paper. */
+/* (c) fixed-step stability of rk4, explicit and paper. */
 static void part_c(FILE *csv, FILE *md)
 {
-    fprintf(md, "## (c) Fixed-step stability of `explicit` and `paper`\n\n"
-                "options.step = ratio x res.step_limit (2/omega_max at impact, from the reference "
-                "solve), allow_unstable = 1 above ratio 1; e = 0.01, N = 1. C_R error: |cr_raw - "
+    fprintf(md, "## (c) Fixed-step stability of `rk4`, `explicit` and `paper`\n\n"
+                "options.step = ratio x res.step_limit (the integrator's own limit at impact: "
+                "2 sqrt(2)/omega_max for rk4, 2/omega_max for the others, from a default solve), "
+                "allow_unstable = 1 above ratio 1; e = 0.01, N = 1. C_R error: |cr_raw - "
                 "adaptive 1e-12 cr_raw|, or what the service answered.\n\n"
                 "| integrator | m | v | alpha_bar | step_limit | ratio | answer | C_R error |\n"
                 "|---|---|---|---|---|---|---|---|\n");
     const double pairs[3][2] = {{4.5, 0.3}, {10, 1}, {30, 1}};
     const double ratios[8] = {0.25, 0.5, 0.75, 0.9, 1.0, 1.1, 1.25, 1.5};
-    const ci_integrator ig[2] = {CI_INT_EXPLICIT, CI_INT_PAPER};
-    char summary[12][160];
+    const ci_integrator ig[3] = {CI_INT_RK4, CI_INT_EXPLICIT, CI_INT_PAPER};
+    char summary[18][160];
     int ns = 0;
-    for (int g = 0; g < 2; g++)
+    for (int g = 0; g < 3; g++)
         for (int ia = 0; ia < 2; ia++)
             for (int k = 0; k < 3; k++) {
                 ci_params p = {pairs[k][0], pairs[k][1], 0.01, AL2[ia], 1, 0.0};
                 answer ref = fo(&p, 1e-12, 0);
+                {
+                    ci_options d;
+                    ci_options_default(&d);
+                    d.history = 0;
+                    d.integrator = ig[g];
+                    ref.step_limit = solve(CI_MODEL_FIRST_ORDER, &p, &d).step_limit;
+                }
                 double largest_ok = 0;
                 int over_ok = 0;
                 for (int r = 0; r < 8; r++) {
