@@ -94,13 +94,15 @@ static void fe_forces(fe_mesh *me)
 #define FE_FOLD_LIMIT 0.5
 /* Energy balance (kinetic + strain + dissipated against the impact energy)
    beyond which the run counts as diverged. */
-#define FE_DIVERGED 1.25
+#define FE_DIVERGED   1.25
+#define FE_DRIFT_WARN 0.01 /* a balance error worth a warning */
 
 typedef struct {
-    double tau_rot, tmax; /* first tau over FE_ROT_LIMIT (0 = never), largest seen */
-    double tau_fold;      /* tau where the run stopped folded (0 = did not) */
-    double tau_stop;      /* tau where it stopped for rotations over FE_ROT_STOP */
-    double tau_div;       /* tau where the late response diverged (after C_R) */
+    double tau_rot, tmax;   /* first tau over FE_ROT_LIMIT (0 = never), largest seen */
+    double tau_fold;        /* tau where the run stopped folded (0 = did not) */
+    double tau_stop;        /* tau where it stopped for rotations over FE_ROT_STOP */
+    double tau_div;         /* tau where the late response diverged (after C_R) */
+    double drift, drift_cr; /* energy balance error over the run, and up to the C_R moment */
 } fe_guard;
 
 /* After a force evaluation at tau with end-to-end extent `span` (reference
@@ -178,6 +180,12 @@ static void fe_guard_warn(const fe_guard *g, ci_result *res)
                  "the late response diverged at tau = %.6g (energy balance off by more than "
                  "%.0f%%), after the C_R moment: the run stops there, what came before stands",
                  g->tau_div, 100.0 * (FE_DIVERGED - 1.0));
+    if (g->drift > FE_DRIFT_WARN && g->tau_div == 0.0)
+        rec_warn(res,
+                 "energy balance off by %.2g%% of the impact energy over the run (%.2g%% up to "
+                 "the C_R moment): the response after the primary rebound (later contacts, "
+                 "final velocity) is not converged",
+                 100.0 * g->drift, 100.0 * g->drift_cr);
     if (g->tau_fold > 0.0)
         rec_warn(res,
                  "the column folded to %.2g of its length by tau = %.6g: the model has no "
@@ -554,7 +562,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
     int divergent = 0;
     fe_watch w;
-    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0};
+    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
     w.contact = 1;
     ci_point pt, prev;
@@ -637,6 +645,9 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         double dr = fabs(E - E0) / E0;
         if (dr > drift)
             drift = dr;
+        guard.drift = drift;
+        if (!rec.cr_done)
+            guard.drift_cr = drift;
         prev = pt;
         fe_point(&me, &un, t, Fw, now, &pt);
         pt.u0 = (xm - 1.0) / eps;
@@ -827,7 +838,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     int wall_held = 1; /* chord constraints: the wall node held through the step */
     int divergent = 0;
     fe_watch w;
-    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0};
+    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
     w.contact = 1;
     ci_point pt, prev;
@@ -933,6 +944,9 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         double dr = fabs(E - E0) / E0;
         if (dr > drift)
             drift = dr;
+        guard.drift = drift;
+        if (!rec.cr_done)
+            guard.drift_cr = drift;
         prev = pt;
         fe_point(&me, &un, t, Rw, now, &pt);
         int confirmed;

@@ -200,3 +200,23 @@ Test(fe_limits, rotary_inertia_study)
                       shift, mesh);
     }
 }
+
+/* A late response whose energy balance is off by more than 1% (but not
+   diverged) says so, with the balance up to the C_R moment beside it
+   (m = 6, v = 3, eps_E = 5e-3, 8 el/bay: 4.5% over the run, 0.03% before
+   the primary rebound); a clean run does not warn. */
+Test(fe_limits, late_energy_balance_warning)
+{
+    ci_result r;
+    ci_error e;
+    cr_assert_eq(fe_full((ci_params){6.0, 3.0, 0.01, 0.0, 1, 5e-3}, 8, 0, &r, &e), CI_OK, "%s",
+                 e.message);
+    cr_log_info("energy balance %.3g over the run", r.energy_drift);
+    if (r.energy_drift > 0.01)
+        cr_assert(tu_has_warning(&r, "energy balance off by"), "%g without a warning",
+                  r.energy_drift);
+    ci_result_free(&r);
+    cr_assert_eq(fe_full((ci_params){6.0, 1.0, 0.01, 0.0, 1, 1e-3}, 8, 0, &r, &e), CI_OK);
+    cr_assert(r.energy_drift < 0.01 && !tu_has_warning(&r, "energy balance off by"));
+    ci_result_free(&r);
+}
