@@ -27,7 +27,7 @@
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
 #define CI_MODEL_VERSION_FO     "fo-2"
-#define CI_MODEL_VERSION_FE     "fe-2"
+#define CI_MODEL_VERSION_FE     "fe-3"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */
 #define CI_HISTORY_MAX       100000 /* samples in a returned history */

@@ -881,7 +881,14 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             double xo = me.x[0] - me.vx[0] * dt, vpred = me.vx[0];
             double vn = xo > 0.0 ? -xo / dt : 0.0;
             Rimp = me.mx[0] * (vn - vpred) / dt;
-            D += 0.5 * me.mx[0] * (vpred * vpred - vn * vn);
+            /* What the node brings to the wall: its kinetic energy at the
+               start of the step plus the work of the internal force over the
+               path it actually travelled (to x = 0), not the half-kicked
+               velocity's energy, which counts work over a path it never
+               took (4.5% balance error at m = 6, v = 3, eps_E = 5e-3 with
+               that, 1.4% with this). */
+            double vs = vpred - 0.5 * dt * awx;
+            D += 0.5 * me.mx[0] * (vs * vs - vn * vn) + me.fx[0] * xo;
             me.vx[0] = vn;
             me.x[0] = 0.0;
         }
