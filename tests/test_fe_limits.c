@@ -203,7 +203,7 @@ Test(fe_limits, rotary_inertia_study)
 
 /* A late response whose energy balance is off by more than 1% (but not
    diverged) says so, with the balance up to the C_R moment beside it
-   (m = 6, v = 3, eps_E = 5e-3, 8 el/bay: 4.5% over the run, 0.03% before
+   (m = 6, v = 3, eps_E = 5e-3, 8 el/bay: 1.4% over the run, 0.03% before
    the primary rebound); a clean run does not warn. */
 Test(fe_limits, late_energy_balance_warning)
 {
