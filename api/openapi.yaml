@@ -573,6 +573,10 @@ components:
               region: {type: string, enum: [linear, transition, collapse]}
               peak_load: {type: number, description: "primary peak compression, units of P_E"}
               linear_peak_load: {type: number}
+              model:
+                type: string
+                enum: [linear, first_order, fe]
+                description: The model that answered this point (with model auto, chosen point by point).
               error:
                 type: object
                 properties:

@@ -39,6 +39,7 @@ static void sweep_one(sweep_job *job, int i)
         return;
     pt->cr = r.cr;
     pt->cr_raw = r.cr_raw;
+    pt->model = r.model;
     pt->region = r.region;
     pt->peak_load_primary = r.peak_load_primary;
     pt->linear_peak_load = r.model == CI_MODEL_LINEAR ? r.peak_load_primary : r.linear_peak_load;

@@ -22,6 +22,7 @@ typedef struct {
     double peak_load_primary; /* largest compression before the C_R moment, units of P_E */
     double linear_peak_load;  /* the linear solution's peak, same parameters */
     long steps;
+    ci_model model; /* the model that answered (auto chooses point by point) */
 } ci_sweep_point;
 
 /* Solve base with m (vary = CI_VARY_M) or v replaced by values[i], i < n,

@@ -158,6 +158,7 @@ static char *sweep_response(ci_model model, ci_vary vary, const ci_params *base,
         fail |= ju_add_string(p, "region", ci_region_name(pts[i].region), 16);
         fail |= ju_add_number(p, "peak_load", pts[i].peak_load_primary);
         fail |= ju_add_number(p, "linear_peak_load", pts[i].linear_peak_load);
+        fail |= ju_add_string(p, "model", ci_model_name(pts[i].model), 16);
     }
     fail |= !(cost = ju_add_object(o, "cost"));
     if (cost) {

@@ -119,6 +119,8 @@ static void check_matches_single(ci_model model, ci_params base, ci_vary vary, c
                       threads[k], i);
             if (s1 != CI_OK)
                 continue;
+            cr_assert_eq(out[i].model, r.model, "%d threads, m=%g v=%g: model %s vs %s", threads[k],
+                         p.m, p.v, ci_model_name(out[i].model), ci_model_name(r.model));
             cr_assert(memcmp(&out[i].cr_raw, &r.cr_raw, sizeof(double)) == 0,
                       "%d threads, m=%g v=%g: C_R %.17g vs %.17g", threads[k], p.m, p.v,
                       out[i].cr_raw, r.cr_raw);
@@ -147,6 +149,33 @@ Test(sweep, equals_single_solves_in_order)
                          5, o);
     check_matches_single(CI_MODEL_AUTO, (ci_params){10, 1, 0.0, 0.0, 1, 0}, CI_VARY_V, vs, 5,
                          sweep_options());
+}
+
+/* With model auto each point says which model answered it: along m at
+   v = 0.3, e = 0.01 the linear solution below the Euler line (its bound
+   e^2/(1 - v sqrt(m))^2 meets 0.01 there), the first-order model above. */
+Test(sweep, auto_names_the_model_of_each_point)
+{
+    double ms[12];
+    log_space(0.01, 30.0, 12, ms);
+    static ci_sweep_point out[12];
+    ci_error e;
+    ci_options o = sweep_options();
+    cr_assert_eq(ci_sweep(CI_MODEL_AUTO, &(ci_params){1, 0.3, 0.01, 0.0, 1, 0}, &o, CI_VARY_M, ms,
+                          12, 2, out, &e),
+                 CI_OK);
+    int lin = 0, fo = 0;
+    for (int i = 0; i < 12; i++) {
+        double P = 0.3 * sqrt(ms[i]);
+        if (out[i].model == CI_MODEL_LINEAR) {
+            lin++;
+            cr_assert(0.01 * 0.01 / ((1 - P) * (1 - P)) <= CI_ACCURACY_DEFAULT, "m %g", ms[i]);
+        } else {
+            fo++;
+            cr_assert_eq(out[i].model, CI_MODEL_FIRST_ORDER);
+        }
+    }
+    cr_assert(lin > 0 && fo > 0, "linear %d, first-order %d", lin, fo);
 }
 
 /* A point the model cannot answer keeps its status; the sweep goes on. */
