@@ -395,7 +395,10 @@ static ci_point fe_lerp(const ci_point *a, const ci_point *b, double ts)
 typedef struct {
     int contact, pending;
     long micro;
-    ci_point lift; /* state at the pending (or last confirmed) lift-off */
+    double micro_max; /* longest merged separation before the C_R moment, in 2l/c */
+    double t_cr_lift; /* start of the separation that gave C_R (-1 before it) */
+    double cr_sep;    /* how long that one lasted before the end came back, in 2l/c (0: never) */
+    ci_point lift;    /* state at the pending (or last confirmed) lift-off */
     double t_lift;
     ci_energy lift_en; /* energies there: the caller fills them when a lift-off starts */
 } fe_watch;
@@ -422,7 +425,11 @@ static int fe_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_poin
         if (w->pending) {
             w->pending = 0;
             w->micro++;
+            if (!rec->cr_done && (t - w->t_lift) / t_round > w->micro_max)
+                w->micro_max = (t - w->t_lift) / t_round;
         } else {
+            if (w->t_cr_lift >= 0.0 && w->cr_sep == 0.0)
+                w->cr_sep = (t - w->t_cr_lift) / t_round;
             rec_contact_start(rec, pt);
         }
     }
@@ -436,14 +443,43 @@ static int fe_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_poin
         int first = !rec->cr_done;
         rec_p1_zero(rec, &w->lift);
         rec_contact_end(rec, &w->lift);
-        if (first)
+        if (first) {
             res->energy_rebound = w->lift_en;
+            w->t_cr_lift = w->t_lift;
+        }
     }
     while (rec_want_sample(rec, &ts) && ts <= pt->tau) {
         ci_point q = fe_lerp(prev, pt, ts);
         rec_sample(rec, &q);
     }
     return started;
+}
+
+/* The merged separations, and whether C_R hangs on the threshold: one that
+ * came within 25% of 2l/c before the C_R moment means a small change of mesh
+ * or step can move C_R to the next lift-off. */
+static void fe_watch_warn(const fe_watch *w, ci_result *res, const char *what)
+{
+    if (w->cr_sep > 0.0 && w->cr_sep < 1.25)
+        rec_warn(res,
+                 "the separation that gave C_R lasted only %.2f of the axial round trip 2l/c "
+                 "before the end came back: so near the threshold that a small change of mesh "
+                 "or step can merge it into the contact and take C_R at a later lift-off",
+                 w->cr_sep);
+    if (w->micro == 0)
+        return;
+    if (w->micro_max > 0.75)
+        rec_warn(res,
+                 "%ld short separations %s (under the axial round trip 2l/c) were counted as "
+                 "part of the contact; one before the C_R moment lasted %.2f of 2l/c, so near "
+                 "the threshold that a small change of mesh or step can move C_R to the next "
+                 "lift-off",
+                 w->micro, what, w->micro_max);
+    else
+        rec_warn(res,
+                 "%ld short separations %s (under the axial round trip 2l/c) were counted as "
+                 "part of the contact",
+                 w->micro, what);
 }
 
 /* The drop-test scene (o->fe_scene 1 or 2, see fe_solve.h): node 0 is the
@@ -564,6 +600,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     fe_watch w;
     fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
+    w.t_cr_lift = -1.0;
     w.contact = 1;
     ci_point pt, prev;
     long steps = 0;
@@ -706,11 +743,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         if (!res->cr_found)
             res->energy_rebound = res->energy_final;
     }
-    if (w.micro > 0)
-        rec_warn(res,
-                 "%ld short separations of the mass from the column top (under the axial "
-                 "round trip 2l/c) were counted as part of the contact",
-                 w.micro);
+    fe_watch_warn(&w, res, "of the mass from the column top");
     if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
         rec_warn(res, "finite elements (drop test): separation judged from the motion (mass "
                       "moving away from the column top, apart longer than 2l/c), not proven "
@@ -840,6 +873,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     fe_watch w;
     fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     memset(&w, 0, sizeof w);
+    w.t_cr_lift = -1.0;
     w.contact = 1;
     ci_point pt, prev;
     long steps = 0;
@@ -1001,11 +1035,7 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         if (!res->cr_found)
             res->energy_rebound = res->energy_final;
     }
-    if (w.micro > 0)
-        rec_warn(res,
-                 "%ld short separations of the wall node (under the axial round trip 2l/c) "
-                 "were counted as part of the contact",
-                 w.micro);
+    fe_watch_warn(&w, res, "of the wall node");
     if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
         rec_warn(res, "finite elements: separation judged from the motion (mass and wall node "
                       "moving away, off the wall longer than 2l/c), not proven by a bound");

@@ -220,3 +220,29 @@ Test(fe_limits, late_energy_balance_warning)
     cr_assert(r.energy_drift < 0.01 && !tu_has_warning(&r, "energy balance off by"));
     ci_result_free(&r);
 }
+
+/* C_R hanging on the sustained-lift-off threshold (m = 4.5, v = 1,
+   alpha_bar = 0.05, eps_E = 5e-3, 8 el/bay): at the automatic step the
+   separation that gives C_R (0.33) lasts 1.07 of 2l/c; at a quarter of the
+   critical step it falls short and is merged, and C_R (0.64) comes from the
+   next lift-off.  Both answers say so. */
+Test(fe_limits, cr_near_the_lift_off_threshold)
+{
+    ci_params p = {4.5, 1.0, 0.01, 0.05, 1, 5e-3};
+    ci_result a, b;
+    ci_error e;
+    cr_assert_eq(fe_full(p, 8, 0, &a, &e), CI_OK, "%s", e.message);
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.fe_elements = 8;
+    o.step = 0.25 * a.step_limit;
+    cr_assert_eq(ci_solve(CI_MODEL_FE, &p, &o, &b, &e), CI_OK, "%s", e.message);
+    cr_log_info("automatic step C_R %.4f, quarter step C_R %.4f", a.cr_raw, b.cr_raw);
+    cr_assert(fabs(a.cr_raw - b.cr_raw) > 0.1, "the case no longer flips (%g, %g)", a.cr_raw,
+              b.cr_raw);
+    cr_assert(tu_has_warning(&a, "the separation that gave C_R lasted only"));
+    cr_assert(tu_has_warning(&b, "so near the threshold"));
+    ci_result_free(&a);
+    ci_result_free(&b);
+}
