@@ -125,13 +125,20 @@ static int fe_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span
     return 0;
 }
 
-/* Energy E against the impact energy E0 at tau: 0 fine; 1 diverged after
+/* Energy E against the impact energy E0 at tau: 0 fine (the balance error
+   g->drift, and g->drift_cr before the C_R moment, kept); 1 diverged after
    the C_R moment (stop, keep what came before, warn); 2 diverged before it
    (an error: nothing of the answer is known). */
 static int fe_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
 {
-    if (isfinite(E) && E <= FE_DIVERGED * E0)
+    if (isfinite(E) && E <= FE_DIVERGED * E0) {
+        double dr = fabs(E - E0) / E0;
+        if (dr > g->drift)
+            g->drift = dr;
+        if (!rec->cr_done)
+            g->drift_cr = g->drift;
         return 0;
+    }
     if (rec->cr_done) {
         g->tau_div = tau;
         return 1;
@@ -455,6 +462,139 @@ static int fe_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_poin
     return started;
 }
 
+/* One block for a mesh of N bays of n elements: 11 node arrays, the
+ * constraint gradients of nc chord constraints (4 each), the elements, the
+ * y-fixity flags.  Returns the block (the caller frees it) or NULL. */
+static char *fe_mesh_alloc(fe_mesh *me, int N, int n, int nc)
+{
+    const int ne = N * n, nn = ne + 1;
+    const size_t nd = (size_t)nn, ng = 4 * (size_t)nc;
+    char *blk = malloc((11 * nd + ng) * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    if (!blk)
+        return NULL;
+    double *d = (double *)(void *)blk;
+    me->nn = nn;
+    me->ne = ne;
+    me->n = n;
+    me->nc = nc;
+    me->x = d;
+    me->y = d + nd;
+    me->ph = d + 2 * nd;
+    me->vx = d + 3 * nd;
+    me->vy = d + 4 * nd;
+    me->vph = d + 5 * nd;
+    me->fx = d + 6 * nd;
+    me->fy = d + 7 * nd;
+    me->fm = d + 8 * nd;
+    me->mx = d + 9 * nd;
+    me->J = d + 10 * nd;
+    me->grad0 = nc > 0 ? d + 11 * nd : NULL;
+    me->el = (fe_beam *)(void *)(d + 11 * nd + ng);
+    me->fixy = (unsigned char *)(me->el + ne);
+    return blk;
+}
+
+/* The elements on the reference nodes (x, y set), second moment I, and the
+ * lumped masses and rotary inertias they give the nodes. */
+static void fe_mesh_elements(fe_mesh *me, double I, const ci_options *o)
+{
+    for (int i = 0; i < me->nn; i++)
+        me->mx[i] = me->J[i] = 0.0;
+    for (int k = 0; k < me->ne; k++) {
+        fe_beam *el = &me->el[k];
+        fe_beam_init(el, me->x[k], me->y[k], me->x[k + 1], me->y[k + 1], 1.0, I, 1.0, I,
+                     o->fe_geometric);
+        if (o->fe_scaled_inertia)
+            fe_beam_scale_inertia(el);
+        double mk = fe_beam_node_mass(el), jk = fe_beam_node_inertia(el);
+        me->mx[k] += mk;
+        me->mx[k + 1] += mk;
+        me->J[k] += jk;
+        me->J[k + 1] += jk;
+    }
+}
+
+/* The start of a run: a fixed step (o->step in tau, *dt_fixed in time, 0
+ * for the automatic one) above the critical step at impact is refused
+ * unless allow_unstable; the recorder; res->step_limit. */
+static ci_status fe_run_begin(const fe_mesh *me, const fe_units *un, const ci_params *p,
+                              const ci_options *o, double tau_min_end, ci_rec *rec, ci_result *res,
+                              double *dt_fixed, ci_error *err)
+{
+    *dt_fixed = o->step > 0.0 ? o->step / un->tscale : 0.0;
+    if (*dt_fixed > me->dtc && !o->allow_unstable)
+        return ci_fail(err, CI_EUNSTABLE, "options.step",
+                       "options.step = %g exceeds the critical step %.6g (tau units) of this "
+                       "mesh at impact",
+                       o->step, me->dtc * un->tscale);
+    ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
+    if (st == CI_OK)
+        res->step_limit = me->dtc * un->tscale;
+    return st;
+}
+
+/* The next step: FE_SAFETY times the critical step now, or the fixed one
+ * (refused once the shortening elements bring the critical step below it,
+ * unless allow_unstable); max_steps.  *hmax follows the largest. */
+static ci_status fe_step_size(const fe_mesh *me, const fe_units *un, const ci_options *o,
+                              double dt_fixed, long steps, double tau, double *dt, double *hmax,
+                              ci_error *err)
+{
+    if (steps >= o->max_steps)
+        return ci_fail(err, CI_ELIMIT, "options.max_steps",
+                       "the finite element solve needs more than max_steps = %ld steps "
+                       "(stopped at tau = %.6g)",
+                       o->max_steps, tau);
+    *dt = FE_SAFETY * me->dtc;
+    if (dt_fixed > 0.0) {
+        if (dt_fixed > me->dtc && !o->allow_unstable)
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "options.step = %g exceeds the critical step %.6g (tau units) "
+                           "reached at tau = %.6g as the elements shortened",
+                           o->step, me->dtc * un->tscale, tau);
+        *dt = dt_fixed;
+    }
+    if (*dt > *hmax)
+        *hmax = *dt;
+    return CI_OK;
+}
+
+/* The end of a run (stopped after the point pt): a divergence before the
+ * C_R moment (divergent == 2) is the error; otherwise the result's
+ * bookkeeping and the warnings of the guard and the mesh. */
+static ci_status fe_run_end(const fe_mesh *me, const fe_units *un, const ci_options *o,
+                            const fe_guard *g, int divergent, double dt_fixed, double hmax,
+                            long steps, ci_rec *rec, const ci_point *pt, ci_result *res,
+                            ci_error *err)
+{
+    if (divergent == 2)
+        return ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
+                       "the finite element solution diverged at tau = %.6g (step %.6g against "
+                       "the critical step %.6g, tau units)",
+                       pt->tau, hmax * un->tscale, me->dtc * un->tscale);
+    res->steps = steps;
+    res->fe_elements = me->n;
+    res->step_used = hmax * un->tscale;
+    res->model = CI_MODEL_FE;
+    res->separated = 0; /* no bound proves it for the finite element model */
+    rec_finish(rec, pt);
+    fe_guard_warn(g, res);
+    fe_mesh_warn(res, me->n, o->fe_geometric);
+    res->energy_drift = g->drift;
+    return CI_OK;
+}
+
+/* A run past the cap stops with a warning (returns 1). */
+static int fe_past_cap(ci_result *res, double tau, double cap, double tau_min_end)
+{
+    if (tau < cap || tau < tau_min_end)
+        return 0;
+    rec_warn(res,
+             "separation not reached by tau = %.6g (the finite element model stops at this cap)",
+             tau);
+    return 1;
+}
+
 /* The merged separations, and whether C_R hangs on the threshold: one that
  * came within 25% of 2l/c before the C_R moment means a small change of mesh
  * or step can move C_R to the next lift-off. */
@@ -521,72 +661,29 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     un.tscale = un.v0 / eps;
     const double I = un.r * un.r, ey = p->e * un.r, ma = un.ma, v0 = un.v0;
 
-    size_t nd = (size_t)nn;
-    char *blk = malloc(11 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    fe_mesh me;
+    char *blk = fe_mesh_alloc(&me, p->N, n, 0);
     if (!blk)
         return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
-    fe_mesh me;
-    double *d = (double *)(void *)blk;
-    me.nn = nn;
-    me.ne = ne;
-    me.n = n;
-    me.nc = 0;
-    me.grad0 = NULL;
-    me.x = d;
-    me.y = d + nd;
-    me.ph = d + 2 * nd;
-    me.vx = d + 3 * nd;
-    me.vy = d + 4 * nd;
-    me.vph = d + 5 * nd;
-    me.fx = d + 6 * nd;
-    me.fy = d + 7 * nd;
-    me.fm = d + 8 * nd;
-    me.mx = d + 9 * nd;
-    me.J = d + 10 * nd;
-    me.el = (fe_beam *)(void *)(d + 11 * nd);
-    me.fixy = (unsigned char *)(me.el + ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne;
         me.x[i] = s;
         me.y[i] = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
         me.ph[i] = me.vx[i] = me.vy[i] = me.vph[i] = 0.0;
-        me.mx[i] = me.J[i] = 0.0;
         me.fixy[i] = (unsigned char)(i % n == 0);
     }
-    for (int k = 0; k < ne; k++) {
-        fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
-                     o->fe_geometric);
-        if (o->fe_scaled_inertia)
-            fe_beam_scale_inertia(&me.el[k]);
-        double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
-        me.mx[k] += mk;
-        me.mx[k + 1] += mk;
-        me.J[k] += jk;
-        me.J[k + 1] += jk;
-    }
+    fe_mesh_elements(&me, I, o);
     const double mt = me.mx[L];
     double xm = me.x[L], vm = -v0;
     fe_forces(&me);
     const double E0 = 0.5 * ma * v0 * v0; /* impact energy */
-    const double dtc0 = me.dtc;
-    double dt_fixed = 0.0;
-    ci_status st = CI_OK;
-    if (o->step > 0.0) {
-        dt_fixed = o->step / un.tscale;
-        if (dt_fixed > dtc0 && !o->allow_unstable) {
-            free(blk);
-            return ci_fail(err, CI_EUNSTABLE, "options.step",
-                           "options.step = %g exceeds the critical step %.6g (tau units) of "
-                           "this mesh at impact",
-                           o->step, dtc0 * un.tscale);
-        }
-    }
+    double dt_fixed;
     ci_rec rec;
-    if ((st = rec_init(&rec, res, p, o, tau_min_end, err))) {
+    ci_status st = fe_run_begin(&me, &un, p, o, tau_min_end, &rec, res, &dt_fixed, err);
+    if (st) {
         free(blk);
         return st;
     }
-    res->step_limit = dtc0 * un.tscale;
     const double cap = ci_tau_cap(p, tau_min_end);
     const double t_round = 2.0; /* 2 l / c */
 
@@ -595,7 +692,7 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     double D = E0 - 0.5 * (ma + mt) * vc * vc;
     vm = vc;
     me.vx[L] = vc;
-    double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
+    double atx = 0.0, am = 0.0, F = 0.0, t = 0.0, hmax = 0.0;
     int divergent = 0;
     fe_watch w;
     fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
@@ -611,26 +708,9 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     if (rec_want_sample(&rec, &ts))
         rec_sample(&rec, &pt);
     for (;;) {
-        if (steps >= o->max_steps) {
-            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
-                         "the finite element solve needs more than max_steps = %ld steps "
-                         "(stopped at tau = %.6g)",
-                         o->max_steps, pt.tau);
+        double dt;
+        if ((st = fe_step_size(&me, &un, o, dt_fixed, steps, pt.tau, &dt, &hmax, err)))
             goto fail;
-        }
-        double dt = FE_SAFETY * me.dtc;
-        if (dt_fixed > 0.0) {
-            if (dt_fixed > me.dtc && !o->allow_unstable) {
-                st = ci_fail(err, CI_EUNSTABLE, "options.step",
-                             "options.step = %g exceeds the critical step %.6g (tau units) "
-                             "reached at tau = %.6g as the elements shortened",
-                             o->step, me.dtc * un.tscale, pt.tau);
-                goto fail;
-            }
-            dt = dt_fixed;
-        }
-        if (dt > hmax)
-            hmax = dt;
         fe_kick_drop(&me, 0.5 * dt, atx, clamped);
         vm += am * 0.5 * dt;
         for (int i = 1; i < nn; i++) {
@@ -679,12 +759,6 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
         double E = Tm + fe_kinetic(&me) + me.Ua + me.Ub + D;
         if ((divergent = fe_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
             break;
-        double dr = fabs(E - E0) / E0;
-        if (dr > drift)
-            drift = dr;
-        guard.drift = drift;
-        if (!rec.cr_done)
-            guard.drift_cr = drift;
         prev = pt;
         fe_point(&me, &un, t, Fw, now, &pt);
         pt.u0 = (xm - 1.0) / eps;
@@ -704,30 +778,12 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
             res->tau_separation = w.lift.tau;
             break;
         }
-        if (pt.tau >= cap && pt.tau >= tau_min_end) {
-            rec_warn(res,
-                     "separation not reached by tau = %.6g (the finite element model stops "
-                     "at this cap)",
-                     pt.tau);
+        if (fe_past_cap(res, pt.tau, cap, tau_min_end))
             break;
-        }
     }
-    if (divergent == 2) {
-        st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
-                     "the finite element solution diverged at tau = %.6g (step %.6g against the "
-                     "critical step %.6g, tau units)",
-                     pt.tau, hmax * un.tscale, me.dtc * un.tscale);
+    if ((st = fe_run_end(&me, &un, o, &guard, divergent, dt_fixed, hmax, steps, &rec, &pt, res,
+                         err)))
         goto fail;
-    }
-    res->steps = steps;
-    res->fe_elements = n;
-    res->step_used = hmax * un.tscale;
-    res->model = CI_MODEL_FE;
-    res->separated = 0;
-    rec_finish(&rec, &pt);
-    fe_guard_warn(&guard, res);
-    fe_mesh_warn(res, n, o->fe_geometric);
-    res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* contact dissipation, units of E A l eps_E^2 */
     {
         ci_energy e0 = {0};
@@ -793,81 +849,38 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     un.tscale = un.v0 * un.ca / eps;
     const double I = un.r * un.r, ey = p->e * un.r;
 
-    /* one block: 11 node arrays, the elements, the y-fixity flags */
-    size_t nd = (size_t)nn;
-    char *blk = malloc(13 * nd * sizeof(double) + (size_t)ne * sizeof(fe_beam) + nd);
+    fe_mesh me;
+    const int nc = p->alpha != 0.0 ? p->N - 1 : 0;
+    char *blk = fe_mesh_alloc(&me, p->N, n, nc);
     if (!blk)
         return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
-    fe_mesh me;
-    double *d = (double *)(void *)blk;
-    me.nn = nn;
-    me.ne = ne;
-    me.n = n;
-    me.nc = p->alpha != 0.0 ? p->N - 1 : 0;
-    me.grad0 = d + 11 * nd; /* 2 nn >= 4 (N - 1) doubles */
-    me.x = d;
-    me.y = d + nd;
-    me.ph = d + 2 * nd;
-    me.vx = d + 3 * nd;
-    me.vy = d + 4 * nd;
-    me.vph = d + 5 * nd;
-    me.fx = d + 6 * nd;
-    me.fy = d + 7 * nd;
-    me.fm = d + 8 * nd;
-    me.mx = d + 9 * nd;
-    me.J = d + 10 * nd;
-    me.el = (fe_beam *)(void *)(d + 13 * nd);
-    me.fixy = (unsigned char *)(me.el + ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne, w = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
         me.x[i] = s * un.ca - w * un.sa;
         me.y[i] = s * un.sa + w * un.ca;
         me.ph[i] = me.vy[i] = me.vph[i] = 0.0;
         me.vx[i] = -un.v0;
-        me.mx[i] = me.J[i] = 0.0;
         /* the ends always, the joints too when the chord is the x axis */
         me.fixy[i] = (unsigned char)(i % n == 0 && (me.nc == 0 || i == 0 || i == nn - 1));
     }
-    for (int k = 0; k < ne; k++) {
-        fe_beam_init(&me.el[k], me.x[k], me.y[k], me.x[k + 1], me.y[k + 1], 1.0, I, 1.0, I,
-                     o->fe_geometric);
-        if (o->fe_scaled_inertia)
-            fe_beam_scale_inertia(&me.el[k]);
-        double mk = fe_beam_node_mass(&me.el[k]), jk = fe_beam_node_inertia(&me.el[k]);
-        me.mx[k] += mk;
-        me.mx[k + 1] += mk;
-        me.J[k] += jk;
-        me.J[k + 1] += jk;
-    }
+    fe_mesh_elements(&me, I, o);
     me.mx[nn - 1] += un.ma;
     fe_forces(&me);
     const double E0 = fe_kinetic(&me); /* impact energy */
-    const double dtc0 = me.dtc;
-    double dt_fixed = 0.0;
-    ci_status st = CI_OK;
-    if (o->step > 0.0) {
-        dt_fixed = o->step / un.tscale;
-        if (dt_fixed > dtc0 && !o->allow_unstable) {
-            free(blk);
-            return ci_fail(err, CI_EUNSTABLE, "options.step",
-                           "options.step = %g exceeds the critical step %.6g (tau units) of "
-                           "this mesh at impact",
-                           o->step, dtc0 * un.tscale);
-        }
-    }
+    double dt_fixed;
     ci_rec rec;
-    if ((st = rec_init(&rec, res, p, o, tau_min_end, err))) {
+    ci_status st = fe_run_begin(&me, &un, p, o, tau_min_end, &rec, res, &dt_fixed, err);
+    if (st) {
         free(blk);
         return st;
     }
-    res->step_limit = dtc0 * un.tscale;
     const double cap = ci_tau_cap(p, tau_min_end);
     const double t_round = 2.0; /* 2 l / c */
 
     /* impact: the wall node is stopped on the wall */
     double D = 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
     me.vx[0] = 0.0;
-    double awx = 0.0, R = 0.0, t = 0.0, drift = 0.0, hmax = 0.0;
+    double awx = 0.0, R = 0.0, t = 0.0, hmax = 0.0;
     int wall_held = 1; /* chord constraints: the wall node held through the step */
     int divergent = 0;
     fe_watch w;
@@ -882,26 +895,9 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     if (rec_want_sample(&rec, &ts))
         rec_sample(&rec, &pt);
     for (;;) {
-        if (steps >= o->max_steps) {
-            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
-                         "the finite element solve needs more than max_steps = %ld steps "
-                         "(stopped at tau = %.6g)",
-                         o->max_steps, pt.tau);
+        double dt;
+        if ((st = fe_step_size(&me, &un, o, dt_fixed, steps, pt.tau, &dt, &hmax, err)))
             goto fail;
-        }
-        double dt = FE_SAFETY * me.dtc;
-        if (dt_fixed > 0.0) {
-            if (dt_fixed > me.dtc && !o->allow_unstable) {
-                st = ci_fail(err, CI_EUNSTABLE, "options.step",
-                             "options.step = %g exceeds the critical step %.6g (tau units) "
-                             "reached at tau = %.6g as the elements shortened",
-                             o->step, me.dtc * un.tscale, pt.tau);
-                goto fail;
-            }
-            dt = dt_fixed;
-        }
-        if (dt > hmax)
-            hmax = dt;
         fe_kick(&me, 0.5 * dt, awx);
         if (me.nc > 0)
             fe_chord_save(&me);
@@ -982,12 +978,6 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         double E = fe_kinetic(&me) + me.Ua + me.Ub + D;
         if ((divergent = fe_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
             break;
-        double dr = fabs(E - E0) / E0;
-        if (dr > drift)
-            drift = dr;
-        guard.drift = drift;
-        if (!rec.cr_done)
-            guard.drift_cr = drift;
         prev = pt;
         fe_point(&me, &un, t, Rw, now, &pt);
         int confirmed;
@@ -1000,30 +990,12 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
             res->tau_separation = w.lift.tau;
             break;
         }
-        if (pt.tau >= cap && pt.tau >= tau_min_end) {
-            rec_warn(res,
-                     "separation not reached by tau = %.6g (the finite element model stops "
-                     "at this cap)",
-                     pt.tau);
+        if (fe_past_cap(res, pt.tau, cap, tau_min_end))
             break;
-        }
     }
-    if (divergent == 2) {
-        st = ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
-                     "the finite element solution diverged at tau = %.6g (step %.6g against the "
-                     "critical step %.6g, tau units)",
-                     pt.tau, hmax * un.tscale, me.dtc * un.tscale);
+    if ((st = fe_run_end(&me, &un, o, &guard, divergent, dt_fixed, hmax, steps, &rec, &pt, res,
+                         err)))
         goto fail;
-    }
-    res->steps = steps;
-    res->fe_elements = n;
-    res->step_used = hmax * un.tscale;
-    res->model = CI_MODEL_FE;
-    res->separated = 0; /* no bound proves it for the finite element model */
-    rec_finish(&rec, &pt);
-    fe_guard_warn(&guard, res);
-    fe_mesh_warn(res, n, o->fe_geometric);
-    res->energy_drift = drift;
     res->damping_work = D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
     {
         ci_energy e0 = {0};
