@@ -87,7 +87,7 @@ static ci_status fe_cr(const ci_params *p, const ci_options *o, int n, double *c
     q.accuracy = 0.0;
     q.fe_elements = n;
     ci_result r;
-    ci_status st = ci_solve(CI_MODEL_FE, p, &q, &r, err);
+    ci_status st = ci_run_model(CI_MODEL_FE, p, &q, q.tau_end, &r, err);
     if (st == CI_OK)
         *cr = r.cr_raw;
     ci_result_free(&r);
@@ -134,7 +134,7 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, c
 
 ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
                       char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_error *err)
+                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err)
 {
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
     const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
@@ -170,22 +170,23 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
         return CI_OK;
     }
 
-    /* first-order: its bound needs its own f_max (a cheap cr_only solve) */
-    ci_options q = *o;
-    if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
-        q.tolerance = 0.1 * target;
-    run->tolerance = q.tolerance;
+    /* first-order: its bound needs its own f_max, from the run that is also
+       the answer's first pass if it is chosen */
+    if (run->integrator != CI_INT_ADAPTIVE && run->tolerance > 0.1 * target)
+        run->tolerance = 0.1 * target;
+    ci_options q = *run;
     q.history = 0;
-    q.cr_only = 1;
-    ci_result r;
     ci_error fe_err;
     double fob = HUGE_VAL;
     char fos[128] = "";
-    ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, p, &q, &r, &fe_err);
+    *have_pass1 = 0;
+    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, o->tau_end, pass1, &fe_err);
     if (st == CI_OK) {
-        fob = auto_fo_bound(p, q.integrator, q.tolerance, r.f_max_primary);
-        snprintf(fos, sizeof fos, "alpha f_max %.2g", p->alpha * r.f_max_primary);
-        ci_result_free(&r);
+        fob = auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
+        snprintf(fos, sizeof fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);
+        *have_pass1 = fob + axk <= target;
+        if (!*have_pass1)
+            ci_result_free(pass1);
     } else if (st == CI_EMODEL) {
         snprintf(fos, sizeof fos, "first-order cannot answer: %.80s", fe_err.message);
     } else {

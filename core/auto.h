@@ -49,9 +49,13 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, c
    then first-order, then finite elements when eps_E is known).  Fills
    *model, the options to run it with (*run: tolerance, fe_elements),
    reason (one sentence with the deciding numbers), *estimate, and warn
-   (empty, or why the target could not be met).  May run cr_only solves. */
+   (empty, or why the target could not be met).  The first-order bound
+   needs that model's own run: when first_order is chosen, pass1 holds its
+   first pass (*run with history 0, to o->tau_end) and *have_pass1 = 1, so
+   that the caller does not repeat it; otherwise pass1 owns nothing.  May
+   run cr_only finite element solves. */
 ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
                       char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_error *err);
+                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err);
 
 #endif

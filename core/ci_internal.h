@@ -160,6 +160,11 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
 ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_min_end,
                             ci_result *res, ci_error *err);
 
+/* One run of one model (the first-order one by o->integrator) to at least
+   tau_min_end, parameters and options already checked (solve.c). */
+ci_status ci_run_model(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
+                       ci_result *res, ci_error *err);
+
 /* Upper end of integration when separation cannot be proven. */
 double ci_tau_cap(const ci_params *p, double tau_min_end);
 

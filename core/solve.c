@@ -9,8 +9,8 @@
 #include <stdio.h>
 #include <string.h>
 
-static ci_status run_model(ci_model model, const ci_params *p, const ci_options *o,
-                           double tau_min_end, ci_result *res, ci_error *err)
+ci_status ci_run_model(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
+                       ci_result *res, ci_error *err)
 {
     if (model == CI_MODEL_LINEAR)
         return lin_solve(p, o, tau_min_end, res, err);
@@ -84,10 +84,11 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
         return st;
     char reason[sizeof res->reason] = "", warn[CI_WARNING_LEN] = "";
     double est = -1.0;
+    int have_pass1 = 0;
     ci_options o = *opt;
     if (model == CI_MODEL_AUTO) {
         if ((st = auto_choose(p, opt, &model, &o, reason, sizeof reason, &est, warn, sizeof warn,
-                              err)))
+                              res, &have_pass1, err)))
             return st;
     } else if (model == CI_MODEL_FE && opt->fe_elements == 0 && opt->accuracy > 0.0) {
         if ((st = auto_fe_mesh(p, opt, opt->accuracy, &o, &est, warn, sizeof warn, err)))
@@ -108,15 +109,16 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
         snprintf(reason, sizeof reason, "requested: first_order, %s integrator",
                  ci_integrator_name(opt->integrator));
     }
-    /* Pass 1 without history finds the end; pass 2 samples [0, end]. */
+    /* Pass 1 without history finds the end (auto may have run it already);
+       pass 2 samples [0, end]. */
     o.history = 0;
-    if ((st = run_model(model, p, &o, opt->tau_end, res, err)))
+    if (!have_pass1 && (st = ci_run_model(model, p, &o, opt->tau_end, res, err)))
         return st;
     if (opt->history > 0) {
         double end = res->tau_end;
         ci_result_free(res);
         o.history = opt->history;
-        if ((st = run_model(model, p, &o, end, res, err)))
+        if ((st = ci_run_model(model, p, &o, end, res, err)))
             return st;
     }
     res->model = model;
