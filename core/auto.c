@@ -18,12 +18,13 @@
  *    difference follows alpha f_max (f_max the largest |f| before the C_R
  *    moment) up to alpha f_max = 0.1 (0.0116 at 0.09, m = 3) and 2 alpha^2/m
  *    for light masses (0.0037 at m = 1, alpha = 0.05); beyond alpha f_max =
- *    0.15 it can be off by 0.14 to 1.2 (m = 100, v = 0.3, alpha = 0.05;
- *    m = 6, v = 1, alpha = 0.1), so no bound is claimed there;
- *  - finite element mesh: |C_R(n) - C_R(inf)| n^2 <= 0.25 for m >= 6 or
- *    eps_E <= 1e-3 at n = 4..16 (up to 2.4 for m = 1 at eps_E = 5e-3, whose
- *    C_R at the sustained lift-off jumps with the mesh: the refinement below
- *    measures rather than trusts it). */
+ *    0.15 it can be off by 0.14 to 1.5 (m = 100, v = 0.3, alpha = 0.05;
+ *    m = 6 and 15, v = 1, alpha = 0.1), so no bound is claimed there;
+ *  - finite element mesh: |C_R(n) - C_R(inf)| n^2 <= 0.2 for m >= 6 at
+ *    eps_E <= 1e-3, n = 4..16, but up to 0.48 for m = 1 (eps_E = 1e-3), 0.39
+ *    at eps_E = 5e-3 (m = 6) and 2.4 for m = 1 at 5e-3, whose C_R at the
+ *    sustained lift-off jumps with the mesh: K = 0.25 only sets the first
+ *    mesh, the refinement below measures rather than trusts it. */
 #include "auto.h"
 
 #include <math.h>
@@ -117,6 +118,15 @@ ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target,
     return CI_OK;
 }
 
+/* A bound for a reason text: its value, or "none" where no bound holds. */
+static const char *bound_text(double b, char buf[32])
+{
+    if (!(b < HUGE_VAL))
+        return "none";
+    snprintf(buf, 32, "%.2g", b);
+    return buf;
+}
+
 ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
                        double *estimate, char *warn, size_t warn_len, ci_error *err)
 {
@@ -176,34 +186,33 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
         run->tolerance = 0.1 * target;
     ci_options q = *run;
     q.history = 0;
-    ci_error fe_err;
+    ci_error fo_err;
     double fob = HUGE_VAL;
     char fos[128] = "";
     *have_pass1 = 0;
-    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, o->tau_end, pass1, &fe_err);
+    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, o->tau_end, pass1, &fo_err);
     if (st == CI_OK) {
         fob = auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
         snprintf(fos, sizeof fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);
-        *have_pass1 = fob + axk <= target;
+        *have_pass1 = fob + axk <= target; /* chosen below */
         if (!*have_pass1)
             ci_result_free(pass1);
     } else if (st == CI_EMODEL) {
-        snprintf(fos, sizeof fos, "first-order cannot answer: %.80s", fe_err.message);
+        snprintf(fos, sizeof fos, "first-order cannot answer: %.80s", fo_err.message);
     } else {
         if (err)
-            *err = fe_err;
+            *err = fo_err;
         return st;
     }
-    if (fob + axk <= target) {
+    const double fo_total = fob + axk, lin_total = lb + axk; /* HUGE_VAL: no bound */
+    char buf[32];
+    if (fo_total <= target) {
         *model = CI_MODEL_FIRST_ORDER;
-        *estimate = fob + axk;
-        char lbs[32] = "none";
-        if (lb < HUGE_VAL)
-            snprintf(lbs, sizeof lbs, "%.2g", lb + axk);
+        *estimate = fo_total;
         snprintf(reason, reason_len,
                  "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
                  "%s)",
-                 fob + axk, target, fos, axs, lbs);
+                 fo_total, target, fos, axs, bound_text(lin_total, buf));
         return CI_OK;
     }
 
@@ -213,29 +222,26 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
         char fe_warn[CI_WARNING_LEN] = "";
         if ((st = auto_fe_mesh(p, o, target, &fe_run, &est, fe_warn, sizeof fe_warn, err)))
             return st;
-        if (est <= target || est < fob + axk) {
+        if (est <= target || est < fo_total) {
             int n = fe_run.fe_elements;
             *model = CI_MODEL_FE;
             *run = fe_run;
             *estimate = est;
             snprintf(warn, warn_len, "%s", fe_warn);
-            char fbs[32] = "none";
-            if (fob < HUGE_VAL)
-                snprintf(fbs, sizeof fbs, "%.2g", fob + axk);
             snprintf(reason, reason_len,
                      "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
                      "%s > tolerance %.2g (%s; %s)",
-                     n, est, n / 2, fbs, target, fos, axs);
+                     n, est, n / 2, bound_text(fo_total, buf), target, fos, axs);
             return CI_OK;
         }
     }
     /* no model meets the target: the best one, with a warning */
-    if (fob < HUGE_VAL && fob + axk <= lb + axk) {
+    if (fo_total < HUGE_VAL && fo_total <= lin_total) {
         *model = CI_MODEL_FIRST_ORDER;
-        *estimate = fob + axk;
-    } else if (lb < HUGE_VAL) {
+        *estimate = fo_total;
+    } else if (lin_total < HUGE_VAL) {
         *model = CI_MODEL_LINEAR;
-        *estimate = lb + axk;
+        *estimate = lin_total;
     } else {
         *model = CI_MODEL_FIRST_ORDER;
         *estimate = -1.0;

@@ -59,9 +59,11 @@ Test(fe_limits, late_divergence_keeps_primary_answer)
     cr_assert_eq(fe_full(p, 8, 1, &cr, &e), CI_OK, "%s", e.message);
     cr_log_info("late divergence: C_R %.5f, energy balance %.3g, tau_end %.4g", full.cr_raw,
                 full.energy_drift, full.tau_end);
-    if (full.energy_drift > 0.25)
-        cr_assert(tu_has_warning(&full, "diverged"), "energy balance %g without a warning",
-                  full.energy_drift);
+    /* the balance never exceeds the 25% the run stops at, so the warning is
+       what says the run diverged */
+    cr_assert(tu_has_warning(&full, "the late response diverged"), "no divergence warning");
+    cr_assert(full.energy_drift > 0.1 && full.energy_drift <= 0.25, "energy balance %g",
+              full.energy_drift);
     cr_assert(full.tau_end > full.tau_cr, "stopped before the C_R moment");
     cr_assert_eq(full.cr_raw, cr.cr_raw);
 }
@@ -212,9 +214,8 @@ Test(fe_limits, late_energy_balance_warning)
     cr_assert_eq(fe_full((ci_params){6.0, 3.0, 0.01, 0.0, 1, 5e-3}, 8, 0, &r, &e), CI_OK, "%s",
                  e.message);
     cr_log_info("energy balance %.3g over the run", r.energy_drift);
-    if (r.energy_drift > 0.01)
-        cr_assert(tu_has_warning(&r, "energy balance off by"), "%g without a warning",
-                  r.energy_drift);
+    cr_assert(r.energy_drift > 0.01, "the case no longer shows the failure (%g)", r.energy_drift);
+    cr_assert(tu_has_warning(&r, "energy balance off by"), "%g without a warning", r.energy_drift);
     ci_result_free(&r);
     cr_assert_eq(fe_full((ci_params){6.0, 1.0, 0.01, 0.0, 1, 1e-3}, 8, 0, &r, &e), CI_OK);
     cr_assert(r.energy_drift < 0.01 && !tu_has_warning(&r, "energy balance off by"));
