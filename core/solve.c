@@ -34,8 +34,8 @@ static void validity_warnings(const ci_params *p, ci_result *res)
     if (res->model == CI_MODEL_FIRST_ORDER && af > 0.1)
         rec_warn(res,
                  "alpha f reaches %.3g before the C_R moment: beyond 0.1 the first-order C_R "
-                 "was measured off by 0.1 to 1.2 against finite elements (m = 100, v = 0.3, "
-                 "alpha = 0.05; m = 6, v = 1, alpha = 0.1); no error bound holds",
+                 "was measured up to 1.5 off finite elements (m = 100, v = 0.3, alpha = "
+                 "0.05; 0.8 at m = 6, v = 1, alpha = 0.1); no error bound holds",
                  af);
     if (p->eps_E > 0.0) {
         double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
