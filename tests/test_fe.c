@@ -205,12 +205,7 @@ Test(fe, agrees_with_first_order)
     ci_result r, f;
     ci_error e;
     cr_assert_eq(fe_run(p, 16, 1, 0, &r, &e), CI_OK, "%s", e.message);
-    ci_options o;
-    ci_options_default(&o);
-    o.history = 0;
-    o.integrator = CI_INT_ADAPTIVE;
-    o.tolerance = 1e-10;
-    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &f, &e), CI_OK, "%s", e.message);
+    f = tu_reference(p);
     cr_assert(fabs(r.cr_raw - f.cr_liftoff) < 0.01, "C_R fe %.5f fo %.5f", r.cr_raw, f.cr_liftoff);
     cr_assert(fabs(r.peak_load_primary - f.peak_load_primary) < 0.005 * f.peak_load_primary,
               "peak fe %.5f fo %.5f", r.peak_load_primary, f.peak_load_primary);
@@ -232,12 +227,7 @@ Test(fe, oblique_against_first_order)
     ci_result r, f;
     ci_error e;
     cr_assert_eq(fe_run(p, 16, 1, 0, &r, &e), CI_OK, "%s", e.message);
-    ci_options o;
-    ci_options_default(&o);
-    o.history = 0;
-    o.integrator = CI_INT_ADAPTIVE;
-    o.tolerance = 1e-10;
-    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &f, &e), CI_OK, "%s", e.message);
+    f = tu_reference(p);
     cr_assert(fabs(r.cr_raw - f.cr_liftoff) < 0.015, "C_R fe %.5f fo %.5f", r.cr_raw, f.cr_liftoff);
     cr_assert(fabs(r.peak_load_primary - f.peak_load_primary) < 0.005 * f.peak_load_primary,
               "peak fe %.5f fo %.5f", r.peak_load_primary, f.peak_load_primary);
@@ -273,15 +263,10 @@ Test(fe, oblique_multi_bay_parity)
     ci_params p = {6.0, 1.0, 0.01, 0.02, 1, 1e-4};
     ci_result r[4], f[3];
     ci_error e;
-    ci_options o;
-    ci_options_default(&o);
-    o.history = 0;
-    o.integrator = CI_INT_ADAPTIVE;
-    o.tolerance = 1e-10;
     for (int N = 1; N <= 3; N++) {
         p.N = N;
         cr_assert_eq(fe_run(p, 16, 1, 0, &r[N], &e), CI_OK, "N %d: %s", N, e.message);
-        cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &f[N - 1], &e), CI_OK, "%s", e.message);
+        f[N - 1] = tu_reference(p);
         cr_log_info("alpha 0.02, N %d: FE C_R %.5f, first-order lift-off %.5f, energy balance "
                     "%.2e",
                     N, r[N].cr_raw, f[N - 1].cr_liftoff, r[N].energy_drift);
