@@ -174,10 +174,13 @@ Test(first_order, separation_proof_holds)
     }
 }
 
-/* The default integrator agrees with the reference to 1e-4 in C_R. */
-Test(first_order, default_explicit_accuracy)
+/* rk4 (the default) and explicit at their default tolerance agree with the
+   reference to 1e-4 in C_R and primary peak, with its region and its
+   separation verdict, on 29 scenes. */
+Test(first_order, default_tolerance_accuracy)
 {
     const double ms[] = {1, 4.5, 6, 10, 30}, vs[] = {0.3, 1, 3}, as[] = {0, 0.05};
+    const ci_integrator ig[] = {CI_INT_RK4, CI_INT_EXPLICIT};
     for (int ia = 0; ia < 2; ia++)
         for (int iv = 0; iv < 3; iv++)
             for (int im = 0; im < 5; im++) {
@@ -185,14 +188,18 @@ Test(first_order, default_explicit_accuracy)
                 if (ms[im] == 30 && vs[iv] == 3 && as[ia] > 0)
                     continue; /* reaches alpha f ~ 1: the model's own limit (see below) */
                 ci_result ref = tu_reference(p);
-                ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, CI_INT_EXPLICIT, 0, 0, 0);
-                cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g v=%g a=%g: %.8f vs %.8f", p.m,
-                          p.v, p.alpha, r.cr_raw, ref.cr_raw);
-                cr_assert_eq(r.region, ref.region);
-                cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
-                              1e-4 * ref.peak_load_primary,
-                          "m=%g v=%g a=%g: primary peak %.8f vs %.8f", p.m, p.v, p.alpha,
-                          r.peak_load_primary, ref.peak_load_primary);
+                for (int g = 0; g < 2; g++) {
+                    ci_result r = tu_solve(CI_MODEL_FIRST_ORDER, p, ig[g], 0, 0, 0);
+                    const char *name = ci_integrator_name(ig[g]);
+                    cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "%s m=%g v=%g a=%g: %.8f vs %.8f",
+                              name, p.m, p.v, p.alpha, r.cr_raw, ref.cr_raw);
+                    cr_assert_eq(r.region, ref.region, "%s", name);
+                    cr_assert_eq(r.separated, ref.separated, "%s", name);
+                    cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
+                                  1e-4 * ref.peak_load_primary,
+                              "%s m=%g v=%g a=%g: primary peak %.8f vs %.8f", name, p.m, p.v,
+                              p.alpha, r.peak_load_primary, ref.peak_load_primary);
+                }
             }
 }
 

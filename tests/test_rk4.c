@@ -172,37 +172,6 @@ Test(rk4, unstable_step_is_an_error)
     cr_assert(strstr(e.message, "diverged") != NULL, "%s", e.message);
 }
 
-/* The default (rk4, default options) agrees with the reference to 1e-4 in
- * C_R and primary peak over the bench's scenes (issue 6). */
-Test(rk4, default_accuracy)
-{
-    const double ms[] = {1, 4.5, 6, 10, 30}, vs[] = {0.3, 1, 3}, as[] = {0, 0.05};
-    for (int ia = 0; ia < 2; ia++)
-        for (int iv = 0; iv < 3; iv++)
-            for (int im = 0; im < 5; im++) {
-                ci_params p = {ms[im], vs[iv], 0.01, as[ia], 1, 0};
-                if (ms[im] == 30 && vs[iv] == 3 && as[ia] > 0)
-                    continue; /* reaches alpha f ~ 1: the model's own limit */
-                ci_result ref = tu_reference(p);
-                ci_options o;
-                ci_options_default(&o);
-                o.history = 0;
-                ci_result r;
-                ci_error e;
-                cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e), CI_OK, "%s",
-                             e.message);
-                cr_assert_eq(r.integrator, CI_INT_RK4);
-                cr_assert(fabs(r.cr_raw - ref.cr_raw) < 1e-4, "m=%g v=%g a=%g: %.8f vs %.8f", p.m,
-                          p.v, p.alpha, r.cr_raw, ref.cr_raw);
-                cr_assert_eq(r.region, ref.region);
-                cr_assert_eq(r.separated, ref.separated);
-                cr_assert(fabs(r.peak_load_primary - ref.peak_load_primary) <
-                              1e-4 * ref.peak_load_primary,
-                          "m=%g v=%g a=%g: primary peak %.8f vs %.8f", p.m, p.v, p.alpha,
-                          r.peak_load_primary, ref.peak_load_primary);
-            }
-}
-
 /* Histories: the samples sit on the solution (P = min(0, uR) in contact, the
  * end off the wall in free flight), with exact free flight (alpha = 0) and
  * stepped free flight (alpha != 0), and the history run answers as the
