@@ -197,3 +197,13 @@ ci_status fo_blowup(ci_result *res, ci_error *err, double tau, double fixed, dou
                ? fo_diverged(err, tau, h, limit_seen, name)
                : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g", tau);
 }
+
+ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow, const char *name)
+{
+    double limit = res->step_limit;
+    if (!(fixed > limit) || allow)
+        return CI_OK;
+    ci_result_free(res);
+    return ci_fail(err, CI_EUNSTABLE, "options.step",
+                   "step %g exceeds the stability limit %s = %.6g at impact", fixed, name, limit);
+}

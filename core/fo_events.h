@@ -31,6 +31,11 @@ static inline int fo_blown(const ci_rec *r, double H, const fo_state *x)
    stability limit `name` (its formula, e.g. "2/omega_max") = limit. */
 ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const char *name);
 
+/* A fixed step above the stability limit at impact (res->step_limit, its
+   formula `name`) is refused unless allow (res freed, CI_EUNSTABLE naming
+   options.step); otherwise CI_OK. */
+ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow, const char *name);
+
 /* A blown-up step (res freed): a fixed step over the limit there
    (limit_now), or any step once forced past it (over_limit, limit_seen), is
    divergence; otherwise a model error. */

@@ -140,12 +140,8 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
     double w2 = fo_omega2_max(&sy, 1, x.u0, x.f);
     res->step_limit = RK4_LIMIT / sqrt(w2);
     const double fixed = o->step;
-    if (fixed > res->step_limit && !o->allow_unstable) {
-        ci_result_free(res);
-        return ci_fail(err, CI_EUNSTABLE, "options.step",
-                       "step %g exceeds the stability limit 2.83/omega_max = %.6g at impact", fixed,
-                       res->step_limit);
-    }
+    if ((st = fo_refuse_step(res, err, fixed, o->allow_unstable, "2.83/omega_max")))
+        return st;
     const double kappa = rk4_kappa(o->tolerance);
     const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
     const double cap = ci_tau_cap(p, tau_min_end);
