@@ -315,7 +315,24 @@ def send(conn, method, path, body=None, headers=None):
     conn.request(method, path, body=body, headers=headers or {})
     r = conn.getresponse()
     data = r.read()
+    record(method, path, body, r.status, data)
     return Reply(r.status, r.headers, data, r.version)
+
+
+def record(method, path, body, status, answer):
+    """With COLIMPACT_RECORD=FILE, every exchange is appended to FILE as a JSON
+    line, so that two builds' answers over the whole suite can be compared
+    (tests/golden/compare.py)."""
+    out = os.environ.get("COLIMPACT_RECORD")
+    if not out:
+        return
+    if isinstance(body, str):
+        body = body.encode("utf-8")
+    line = {"method": method, "path": path, "status": status,
+            "body": (body or b"").decode("utf-8", "replace"),
+            "answer": answer.decode("utf-8", "replace")}
+    with open(out, "a") as f:
+        f.write(json.dumps(line) + "\n")
 
 
 @pytest.fixture(scope="session")
@@ -361,6 +378,7 @@ def cli_solve(body):
     r = subprocess.run(
         [BIN, "solve"], input=body.encode("utf-8"), capture_output=True, cwd=TOP, timeout=120
     )
+    record("CLI", "solve", body, r.returncode, r.stdout)
     return r.returncode, json.loads(r.stdout.decode("utf-8"))
 
 
