@@ -51,7 +51,7 @@ static void add_status(hd_reply *out, long line)
 void hd_batch_item(const char *json, size_t len, struct cache_db *db, long line, hd_reply *out,
                    hd_cache_state *state)
 {
-    hd_solve_cached(json, len, db, out, state);
+    hd_solve_as(json, len, db, HD_ACCEPT_JSON_ONLY, out, state);
     if (out->http_status != 200 || !out->body)
         add_status(out, line);
 }
@@ -315,7 +315,7 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
     fail |= tb_add(&b, head, sizeof head - 1);
     for (int k = 0; k < count && !fail; k++) {
         size_t start = skip_ws(json, len, i), end = skip_value(json, len, start);
-        hd_reply r = {500, NULL};
+        hd_reply r = {500, NULL, NULL};
         hd_cache_state cs = HD_CACHE_NONE;
         i = skip_ws(json, len, end) + 1; /* ',' or ']' */
         if (!full) {

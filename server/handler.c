@@ -32,6 +32,7 @@ void hd_reply_error(hd_reply *out, int http_status, const char *code, const char
     va_end(ap);
     out->body = hd_error_body(code, msg, field);
     out->http_status = out->body ? http_status : 500;
+    out->content_type = NULL;
 }
 
 void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
@@ -86,8 +87,32 @@ char *hd_mark_cached(char *body)
     return body;
 }
 
-void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
-                     hd_cache_state *state)
+#define CSV_TYPE "text/csv; charset=utf-8; header=present"
+
+/* The format of the answer: the request's, else the transport's. */
+static int choose_format(hd_solve_req *req, hd_accept accept, hd_reply *out)
+{
+    hd_output *o = &req->output;
+    if (!o->format_given)
+        o->format = accept == HD_ACCEPT_CSV ? HD_FORMAT_CSV : HD_FORMAT_JSON;
+    if (o->format != HD_FORMAT_CSV)
+        return 0;
+    if (accept == HD_ACCEPT_JSON_ONLY) {
+        hd_reply_error(out, 400, "invalid_value", "format",
+                       "format \"csv\" is not available here: every answer is a JSON line");
+        return -1;
+    }
+    if (req->options.history == 0) {
+        hd_reply_error(out, 400, "invalid_value", "options.history",
+                       "a csv answer is the history table: options.history must be at least 2 "
+                       "samples (0 asks for none)");
+        return -1;
+    }
+    return 0;
+}
+
+void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, hd_reply *out,
+                 hd_cache_state *state)
 {
     hd_solve_req req;
     ci_result res;
@@ -100,15 +125,18 @@ void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
         *state = HD_CACHE_NONE;
     out->http_status = 500;
     out->body = NULL;
-    if (hd_parse_solve(json, len, &req, out) != 0)
+    out->content_type = NULL;
+    if (hd_parse_solve(json, len, &req, out) != 0 || choose_format(&req, accept, out) != 0)
         return;
+    int csv = req.output.format == HD_FORMAT_CSV;
     if (db && (key = hd_canonical_request(&req)) != NULL) {
         char *hit = NULL;
         size_t hit_len = 0;
         if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
             free(key);
-            out->body = hd_mark_cached(hit);
+            out->body = csv ? hit : hd_mark_cached(hit);
             out->http_status = 200;
+            out->content_type = csv ? CSV_TYPE : NULL;
             if (state)
                 *state = HD_CACHE_HIT;
             return;
@@ -127,10 +155,11 @@ void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
         hd_reply_core_error(out, st, &err);
         return;
     }
-    out->body = hd_solve_response(&req, &res, ms);
+    out->body = csv ? hd_solve_csv(&req, &res) : hd_solve_response(&req, &res, ms);
     ci_result_free(&res);
     if (out->body) {
         out->http_status = 200;
+        out->content_type = csv ? CSV_TYPE : NULL;
         /* A failed cache write still answers the request. */
         if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
             *state = HD_CACHE_WRITE_FAILED;
@@ -138,6 +167,12 @@ void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
         hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
     }
     free(key);
+}
+
+void hd_solve_cached(const char *json, size_t len, cache_db *db, hd_reply *out,
+                     hd_cache_state *state)
+{
+    hd_solve_as(json, len, db, HD_ACCEPT_JSON, out, state);
 }
 
 void hd_solve(const char *json, size_t len, hd_reply *out)

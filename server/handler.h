@@ -26,15 +26,19 @@
 
 #include <stddef.h>
 #include "colimpact.h"
+#include "output.h"
 
 #define HD_MAX_BODY (1024u * 1024u) /* bytes of a request body (413 above) */
 
 /* A reply: HTTP status and a malloc'd JSON text (no trailing newline) that
    the caller releases with free().  body is NULL only when even the error
    text could not be allocated (then http_status is 500). */
-typedef struct {
+typedef struct hd_reply_s {
     int http_status;
     char *body;
+    /* A media type other than application/json (a static string), or NULL
+       for JSON.  Set only by hd_solve_as on a CSV answer. */
+    const char *content_type;
 } hd_reply;
 
 /* A validated solve request: everything ci_solve() needs, defaults filled. */
@@ -45,6 +49,7 @@ typedef struct {
     int physical;       /* 1: the request gave "physical" (SI) input */
     ci_physical phys;   /* the SI input (when physical) */
     ci_scales scales;   /* nondimensional -> SI factors (when physical) */
+    hd_output output;   /* what of the answer is written, and how */
 } hd_solve_req;
 
 /* The whole solve: parse and validate json[0..len) (not necessarily
@@ -67,6 +72,19 @@ typedef enum {
    "cached":true, byte for byte otherwise. */
 void hd_solve_cached(const char *json, size_t len, struct cache_db *db, hd_reply *out,
                      hd_cache_state *state);
+
+/* Which answer formats a transport takes. */
+typedef enum {
+    HD_ACCEPT_JSON = 0, /* JSON unless the request says "format": "csv" */
+    HD_ACCEPT_CSV,      /* CSV unless the request says "format": "json" (Accept: text/csv) */
+    HD_ACCEPT_JSON_ONLY /* JSON lines only (batch): "format": "csv" is a 400 */
+} hd_accept;
+
+/* hd_solve_cached for a transport that takes the formats accept says.  A
+   CSV answer has out->content_type "text/csv; charset=utf-8; header=present";
+   errors are JSON whatever was asked. */
+void hd_solve_as(const char *json, size_t len, struct cache_db *db, hd_accept accept, hd_reply *out,
+                 hd_cache_state *state);
 
 /* Exit code of the command line for an HTTP status: 2xx -> 0; 400, 413 and
    other 4xx -> 2 (bad request); 422, 5xx and anything else -> 1 (the
@@ -91,6 +109,18 @@ char *hd_canonical_request(const hd_solve_req *req);
    measured compute time.  malloc'd; NULL if out of memory.  Does not free
    res. */
 char *hd_solve_response(const hd_solve_req *req, const ci_result *res, double compute_ms);
+
+/* The history of a solve answer as CSV (csv.c): a header line, one row per
+   sample of the chosen series (req->output.series), SI columns after the
+   others for a physical request.  malloc'd; NULL if out of memory. */
+char *hd_solve_csv(const hd_solve_req *req, const ci_result *res);
+
+/* 1 when res carries every history series (n_hist > 0). */
+int hd_has_history(const ci_result *res);
+/* The samples of series s (NULL for contact, which is flags). */
+const double *hd_series_data(const ci_result *res, hd_series s);
+/* The nondimensional -> SI factor of series s. */
+double hd_series_scale(const ci_scales *sc, hd_series s);
 
 /* Error JSON text {"error":{"code":code,"message":message,"field":field}};
    field NULL or "" gives null.  malloc'd; NULL if out of memory. */

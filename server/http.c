@@ -160,6 +160,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     const char *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
     char retry[16];
     int svg = 0;
+    const char *ctype = NULL;
 
     if (r == R_NONE) {
         status = 404;
@@ -179,7 +180,8 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         status = 200;
         body = dup_str("{\"service\":\"" CI_VERSION
                        "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
-                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
+                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO
+                       "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
     } else {
         int n = atomic_fetch_add(&sv->inflight, 1);
         if (n >= sv->cfg->max_inflight) {
@@ -190,7 +192,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             h1 = MHD_HTTP_HEADER_RETRY_AFTER;
             v1 = retry;
         } else {
-            hd_reply rep;
+            hd_reply rep = {500, NULL, NULL};
             if (r == R_BATCH) /* one worker, items in order, each through the cache */
                 hd_batch(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, NULL, NULL);
             else if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
@@ -204,11 +206,18 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             } else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
                 hd_regions(rq->body ? rq->body : "", rq->len, hd_threads(), thread_cache(sv), &rep,
                            &cs, &svg);
-            else
-                hd_solve_cached(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, &cs);
+            else {
+                const char *acc =
+                    MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_ACCEPT);
+                hd_solve_as(rq->body ? rq->body : "", rq->len, thread_cache(sv),
+                            hd_format_from_accept(acc) == HD_FORMAT_CSV ? HD_ACCEPT_CSV
+                                                                        : HD_ACCEPT_JSON,
+                            &rep, &cs);
+            }
             atomic_fetch_sub(&sv->inflight, 1);
             status = rep.http_status;
             body = rep.body;
+            ctype = rep.content_type;
             if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED) {
                 h2 = "X-Cache";
                 v2 = cs == HD_CACHE_HIT ? "hit" : "miss";
@@ -221,8 +230,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
                        "\"field\":null}}");
     }
     log_line(method, url, status, now_ms() - rq->t0, cs);
-    return answer(conn, status, body, svg && status == 200 ? "image/svg+xml" : "application/json",
-                  h1, v1, h2, v2);
+    if (svg && status == 200)
+        ctype = "image/svg+xml";
+    return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
 }
 
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,

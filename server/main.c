@@ -94,7 +94,7 @@ enum { CMD_SOLVE, CMD_SWEEP, CMD_REGIONS };
 /* Read the request (file or stdin), run its handler, print the answer. */
 static int cmd_request(int argc, char **argv, int which)
 {
-    hd_reply reply = {0, NULL};
+    hd_reply reply = {0, NULL, NULL};
     char *buf = NULL;
     size_t len = 0;
     int rc;

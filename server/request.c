@@ -10,6 +10,7 @@
 #include "fields.h"
 #include "handler.h"
 #include "jsonutil.h"
+#include "jsonw.h"
 
 #include <cjson/cJSON.h>
 #include <limits.h>
@@ -19,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const top_keys[] = {"model", "params", "physical", "options", NULL};
+static const char *const top_keys[] = {"model", "params", "physical", "options", "format", NULL};
 static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", NULL};
 static const char *const physical_keys[] = {
     "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
@@ -27,6 +28,11 @@ static const char *const options_keys[] = {
     "history",   "integrator",        "step",    "tolerance",   "tau_end",
     "max_steps", "allow_unstable",    "damping", "fe_elements", "fe_geometric",
     "fe_scene",  "fe_scaled_inertia", NULL};
+/* A solve's options: the core's, and what of the answer is written. */
+static const char *const solve_options_keys[] = {
+    "history",   "integrator",        "step",    "tolerance",      "tau_end",
+    "max_steps", "allow_unstable",    "damping", "fe_elements",    "fe_geometric",
+    "fe_scene",  "fe_scaled_inertia", "fields",  "history_series", NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)
@@ -121,14 +127,14 @@ static int parse_damping(const cJSON *o, const ci_params *p, ci_options *opt, in
     return 0;
 }
 
-static int parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
-                         int *ratios, hd_reply *err)
+static int parse_options(const cJSON *o, const char *const keys[], const ci_params *p,
+                         ci_model model, ci_options *opt, int *ratios, hd_reply *err)
 {
     static const char *const path = "options";
     const cJSON *damping = NULL;
     int integrator = (int)opt->integrator, max_steps = 0;
     int has_max = 0, has_step = 0, has_damping = 0, has_tol = 0, has_fe = 0;
-    if (fd_check_keys(o, path, options_keys, err) < 0 ||
+    if (fd_check_keys(o, path, keys, err) < 0 ||
         fd_get_int(o, path, "history", &opt->history, err) < 0 ||
         fd_get_choice(o, path, "integrator", CI_INT_RK4 + 1, integrator_name, &integrator, err) <
             0 ||
@@ -181,20 +187,101 @@ static void options_error(hd_reply *err, ci_status st, const ci_error *cerr, int
     hd_reply_core_error(err, st, &e);
 }
 
-int hd_parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
-                     hd_reply *err)
+static int parse_options_with(const cJSON *o, const char *const keys[], const ci_params *p,
+                              ci_model model, ci_options *opt, hd_reply *err)
 {
     int ratios = 0;
     ci_error cerr;
     ci_status st;
     memset(&cerr, 0, sizeof cerr);
     ci_options_default(opt);
-    if (o && parse_options(o, p, model, opt, &ratios, err) < 0)
+    if (o && parse_options(o, keys, p, model, opt, &ratios, err) < 0)
         return -1;
     if ((st = ci_options_check(opt, &cerr)) != CI_OK) {
         options_error(err, st, &cerr, ratios);
         return -1;
     }
+    return 0;
+}
+
+int hd_parse_options(const cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
+                     hd_reply *err)
+{
+    return parse_options_with(o, options_keys, p, model, opt, err);
+}
+
+/* options.fields or options.history_series: a non-empty array of distinct
+   names among count, as a bit set. */
+static int parse_name_list(const cJSON *o, const char *key, int count, const char *(*name)(int),
+                           uint64_t *bits, hd_reply *err)
+{
+    const cJSON *a = o ? cJSON_GetObjectItemCaseSensitive(o, key) : NULL;
+    char field[FIELD_LEN];
+    int i = 0;
+    if (!a)
+        return 0;
+    fd_join(field, "options", key);
+    if (!cJSON_IsArray(a))
+        return fd_bad(err, "invalid_type", field, "%s must be an array of names, not %s", field,
+                      fd_type_name(a));
+    if (!a->child)
+        return fd_bad(err, "invalid_value", field, "%s must name at least one member", field);
+    *bits = 0;
+    for (const cJSON *x = a->child; x; x = x->next, i++) {
+        int k = 0;
+        if (!cJSON_IsString(x))
+            return fd_bad(err, "invalid_type", field, "%s[%d] must be a string, not %s", field, i,
+                          fd_type_name(x));
+        while (k < count && strcmp(x->valuestring, name(k)) != 0)
+            k++;
+        if (k == count)
+            return fd_bad(err, "invalid_value", field, "%s[%d] = \"%.*s\" is not a member%s", field,
+                          i, KEY_SHOWN, x->valuestring,
+                          count == HD_S_COUNT ? " (tau, u0, du0, f, P, P1, contact)"
+                                              : " of the solve answer (see the API's fields)");
+        if ((*bits >> k) & 1u)
+            return fd_bad(err, "invalid_value", field, "%s[%d] = \"%s\" is named twice", field, i,
+                          name(k));
+        *bits |= UINT64_C(1) << k;
+    }
+    return 1;
+}
+
+static const char *field_name(int i)
+{
+    return hd_field_name((hd_field)i);
+}
+static const char *series_name(int i)
+{
+    return hd_series_name((hd_series)i);
+}
+static const char *format_name(int i)
+{
+    return i == HD_FORMAT_CSV ? "csv" : "json";
+}
+
+/* The output part of a solve request (output.h). */
+static int parse_output(const cJSON *root, const cJSON *options, hd_output *out, hd_reply *err)
+{
+    int format = HD_FORMAT_JSON, rc;
+    uint64_t bits = 0;
+    hd_output_default(out);
+    if ((rc = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, format_name, &format, err)) < 0)
+        return -1;
+    out->format_given = rc;
+    out->format = (hd_format)format;
+    if ((rc = parse_name_list(options, "fields", HD_F_COUNT, field_name, &bits, err)) < 0)
+        return -1;
+    if ((out->fields_given = rc) != 0)
+        out->fields = bits | HD_FIELDS_ALWAYS;
+    if ((rc = parse_name_list(options, "history_series", HD_S_COUNT, series_name, &bits, err)) < 0)
+        return -1;
+    if ((out->series_given = rc) != 0)
+        out->series = (unsigned)bits;
+    if (out->format == HD_FORMAT_CSV && out->fields_given)
+        return fd_bad(err, "invalid_value", "options.fields",
+                      "options.fields chooses the members of a JSON answer; a csv answer is the "
+                      "history table (choose its columns with options.history_series)");
     return 0;
 }
 
@@ -242,7 +329,11 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
         }
     }
 
-    return hd_parse_options(options, &req->params, req->model, &req->options, err);
+    if (parse_output(root, options, &req->output, err) < 0 ||
+        parse_options_with(options, solve_options_keys, &req->params, req->model, &req->options,
+                           err) < 0)
+        return -1;
+    return 0;
 }
 
 int hd_parse_json(const char *json, size_t len, cJSON **root, hd_reply *err)
@@ -280,71 +371,86 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
 
 /* ---- canonical form --------------------------------------------------------- */
 
+/* The output choices, only when they differ from the default answer: the
+   key of a request that gives none is what it was before they existed. */
+static void put_output(jwriter *w, const hd_output *o)
+{
+    if (o->format == HD_FORMAT_JSON && !o->fields_given && !o->series_given)
+        return;
+    jw_obj(w, "output");
+    jw_str(w, "format", format_name(o->format), 8);
+    jw_arr(w, "fields");
+    for (int f = 0; f < HD_F_COUNT; f++)
+        if (o->fields_given && hd_want(o, (hd_field)f))
+            jw_str(w, NULL, hd_field_name((hd_field)f), 64);
+    jw_end_arr(w);
+    jw_arr(w, "history_series");
+    for (int k = 0; k < HD_S_COUNT; k++)
+        if (o->series_given && hd_want_series(o, (hd_series)k))
+            jw_str(w, NULL, hd_series_name((hd_series)k), 64);
+    jw_end_arr(w);
+    jw_end_obj(w);
+}
+
 char *hd_canonical_request(const hd_solve_req *req)
 {
     const ci_params *p = &req->params;
     const ci_options *o = &req->options;
-    cJSON *root = cJSON_CreateObject(), *v, *pp, *op, *ph;
-    char *text = NULL;
-    int fail = 0;
+    strbuf b = STRBUF_INIT;
+    jwriter w;
 
-    if (!root)
-        return NULL;
-    fail |= !(v = ju_add_object(root, "versions"));
-    if (v) {
-        fail |= ju_add_string(v, "service", CI_VERSION, 64);
-        fail |= ju_add_string(v, "linear", CI_MODEL_VERSION_LINEAR, 64);
-        fail |= ju_add_string(v, "fe", CI_MODEL_VERSION_FE, 64);
-        fail |= ju_add_string(v, "first_order", CI_MODEL_VERSION_FO, 64);
-    }
-    fail |= ju_add_string(root, "model", ci_model_name(req->model), 64);
-    fail |= !(pp = ju_add_object(root, "params"));
-    if (pp) {
-        fail |= ju_add_number(pp, "m", p->m);
-        fail |= ju_add_number(pp, "v", p->v);
-        fail |= ju_add_number(pp, "e", p->e);
-        fail |= ju_add_number(pp, "alpha", p->alpha);
-        fail |= ju_add_long(pp, "N", p->N);
-        fail |= ju_add_number(pp, "eps_E", p->eps_E);
-    }
-    fail |= !(op = ju_add_object(root, "options"));
-    if (op) {
-        fail |= ju_add_string(op, "integrator", ci_integrator_name(o->integrator), 64);
-        fail |= ju_add_number(op, "step", o->step);
-        fail |= ju_add_number(op, "tolerance", o->tolerance);
-        fail |= ju_add_number(op, "tau_end", o->tau_end);
-        fail |= ju_add_long(op, "history", o->history);
-        fail |= ju_add_number(op, "c_u", o->c_u);
-        fail |= ju_add_number(op, "c_f", o->c_f);
-        fail |= ju_add_long(op, "max_steps", o->max_steps);
-        fail |= ju_add_bool(op, "allow_unstable", o->allow_unstable);
-        fail |= ju_add_long(op, "fe_elements", o->fe_elements);
-        fail |= ju_add_bool(op, "fe_geometric", o->fe_geometric);
-        fail |= ju_add_long(op, "fe_scene", o->fe_scene);
-        fail |= ju_add_number(op, "accuracy", o->accuracy);
-        fail |= ju_add_bool(op, "fe_scaled_inertia", o->fe_scaled_inertia);
-    }
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 64);
+    jw_str(&w, "linear", CI_MODEL_VERSION_LINEAR, 64);
+    jw_str(&w, "fe", CI_MODEL_VERSION_FE, 64);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 64);
+    jw_end_obj(&w);
+    jw_str(&w, "model", ci_model_name(req->model), 64);
+    jw_obj(&w, "params");
+    jw_num(&w, "m", p->m);
+    jw_num(&w, "v", p->v);
+    jw_num(&w, "e", p->e);
+    jw_num(&w, "alpha", p->alpha);
+    jw_long(&w, "N", p->N);
+    jw_num(&w, "eps_E", p->eps_E);
+    jw_end_obj(&w);
+    jw_obj(&w, "options");
+    jw_str(&w, "integrator", ci_integrator_name(o->integrator), 64);
+    jw_num(&w, "step", o->step);
+    jw_num(&w, "tolerance", o->tolerance);
+    jw_num(&w, "tau_end", o->tau_end);
+    jw_long(&w, "history", o->history);
+    jw_num(&w, "c_u", o->c_u);
+    jw_num(&w, "c_f", o->c_f);
+    jw_long(&w, "max_steps", o->max_steps);
+    jw_bool(&w, "allow_unstable", o->allow_unstable);
+    jw_long(&w, "fe_elements", o->fe_elements);
+    jw_bool(&w, "fe_geometric", o->fe_geometric);
+    jw_long(&w, "fe_scene", o->fe_scene);
+    jw_num(&w, "accuracy", o->accuracy);
+    jw_bool(&w, "fe_scaled_inertia", o->fe_scaled_inertia);
+    jw_end_obj(&w);
     if (req->physical) {
         const ci_physical *x = &req->phys;
-        fail |= !(ph = ju_add_object(root, "physical"));
-        if (ph) {
-            fail |= ju_add_number(ph, "E", x->E);
-            fail |= ju_add_number(ph, "rho", x->rho);
-            fail |= ju_add_number(ph, "A", x->A);
-            fail |= ju_add_number(ph, "I", x->I);
-            fail |= ju_add_number(ph, "r", x->r);
-            fail |= ju_add_number(ph, "L", x->L);
-            fail |= ju_add_long(ph, "N", x->N);
-            fail |= ju_add_number(ph, "mass", x->mass);
-            fail |= ju_add_number(ph, "v0", x->v0);
-            fail |= ju_add_number(ph, "angle_deg", x->angle_deg);
-            fail |= ju_add_number(ph, "imperfection", x->imperfection);
-        }
+        jw_obj(&w, "physical");
+        jw_num(&w, "E", x->E);
+        jw_num(&w, "rho", x->rho);
+        jw_num(&w, "A", x->A);
+        jw_num(&w, "I", x->I);
+        jw_num(&w, "r", x->r);
+        jw_num(&w, "L", x->L);
+        jw_long(&w, "N", x->N);
+        jw_num(&w, "mass", x->mass);
+        jw_num(&w, "v0", x->v0);
+        jw_num(&w, "angle_deg", x->angle_deg);
+        jw_num(&w, "imperfection", x->imperfection);
+        jw_end_obj(&w);
     } else {
-        fail |= !cJSON_AddNullToObject(root, "physical");
+        jw_null(&w, "physical");
     }
-    if (!fail)
-        text = cJSON_PrintUnformatted(root);
-    cJSON_Delete(root);
-    return text;
+    put_output(&w, &req->output);
+    jw_end_obj(&w);
+    return sb_finish(&b);
 }

@@ -1,145 +1,147 @@
 /*
- * response.c - solve response and error objects as JSON text.
+ * response.c - solve response and error objects as JSON text, written
+ * straight into one buffer (jsonw.h).
  *
  * Times are in tau and loads in units of P_E whatever the input; for a
  * physical request the SI values are added under names that say so
  * ("derived", "history_si", "..._s", "..._N", "..._ms").  Numbers are
  * written exactly (jsonutil.h); a non-finite value is written as null.
+ * options.fields and options.history_series choose what is written
+ * (output.h); by default everything is.
  */
 #include "handler.h"
-#include "jsonutil.h"
+#include "jsonw.h"
 
-#include <cjson/cJSON.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-static int add_params(cJSON *o, const ci_params *p)
+static void put_params(jwriter *w, const ci_params *p)
 {
-    cJSON *pp = ju_add_object(o, "params");
-    int fail = !pp;
-    if (pp) {
-        fail |= ju_add_number(pp, "m", p->m);
-        fail |= ju_add_number(pp, "v", p->v);
-        fail |= ju_add_number(pp, "e", p->e);
-        fail |= ju_add_number(pp, "alpha", p->alpha);
-        fail |= ju_add_long(pp, "N", p->N);
-        if (p->eps_E > 0)
-            fail |= ju_add_number(pp, "eps_E", p->eps_E);
-    }
-    return fail;
+    jw_obj(w, "params");
+    jw_num(w, "m", p->m);
+    jw_num(w, "v", p->v);
+    jw_num(w, "e", p->e);
+    jw_num(w, "alpha", p->alpha);
+    jw_long(w, "N", p->N);
+    if (p->eps_E > 0)
+        jw_num(w, "eps_E", p->eps_E);
+    jw_end_obj(w);
 }
 
-static int add_derived(cJSON *o, const ci_scales *sc)
+static void put_derived(jwriter *w, const ci_scales *sc)
 {
-    cJSON *d = ju_add_object(o, "derived");
-    int fail = !d;
-    if (d) {
-        fail |= ju_add_number(d, "r_m", sc->r);
-        fail |= ju_add_number(d, "c_ms", sc->c);
-        fail |= ju_add_number(d, "m_c_kg", sc->m_c);
-        fail |= ju_add_number(d, "eps_E", sc->eps_E);
-        fail |= ju_add_number(d, "P_E_N", sc->P_E);
-        fail |= ju_add_number(d, "w", sc->w);
-        fail |= ju_add_number(d, "time_s", sc->time_s);
-        fail |= ju_add_number(d, "disp_m", sc->disp_m);
-        fail |= ju_add_number(d, "flex_m", sc->flex_m);
-        fail |= ju_add_number(d, "vel_ms", sc->vel_ms);
-        fail |= ju_add_number(d, "load_N", sc->load_N);
-    }
-    return fail;
+    jw_obj(w, "derived");
+    jw_num(w, "r_m", sc->r);
+    jw_num(w, "c_ms", sc->c);
+    jw_num(w, "m_c_kg", sc->m_c);
+    jw_num(w, "eps_E", sc->eps_E);
+    jw_num(w, "P_E_N", sc->P_E);
+    jw_num(w, "w", sc->w);
+    jw_num(w, "time_s", sc->time_s);
+    jw_num(w, "disp_m", sc->disp_m);
+    jw_num(w, "flex_m", sc->flex_m);
+    jw_num(w, "vel_ms", sc->vel_ms);
+    jw_num(w, "load_N", sc->load_N);
+    jw_end_obj(w);
 }
 
-static int add_energy(cJSON *o, const char *name, const ci_energy *e)
+static void put_energy(jwriter *w, const char *name, const ci_energy *e)
 {
-    cJSON *x = ju_add_object(o, name);
-    int fail = !x;
-    if (x) {
-        fail |= ju_add_number(x, "tau", e->tau);
-        fail |= ju_add_number(x, "T_m", e->T_m);
-        fail |= ju_add_number(x, "T_f", e->T_f);
-        fail |= ju_add_number(x, "T_c", e->T_c);
-        fail |= ju_add_number(x, "U_f", e->U_f);
-        fail |= ju_add_number(x, "U_a", e->U_a);
-        fail |= ju_add_number(x, "H", e->H);
-    }
-    return fail;
+    jw_obj(w, name);
+    jw_num(w, "tau", e->tau);
+    jw_num(w, "T_m", e->T_m);
+    jw_num(w, "T_f", e->T_f);
+    jw_num(w, "T_c", e->T_c);
+    jw_num(w, "U_f", e->U_f);
+    jw_num(w, "U_a", e->U_a);
+    jw_num(w, "H", e->H);
+    jw_end_obj(w);
 }
 
-static int add_contacts(cJSON *o, const ci_result *res)
+static void put_contacts(jwriter *w, const ci_result *res)
 {
     int n = res->n_contacts < CI_MAX_CONTACTS ? res->n_contacts : CI_MAX_CONTACTS;
-    cJSON *a = ju_add_array(o, "contacts");
-    int fail = !a;
-    for (int i = 0; a && i < n; i++) {
-        cJSON *c = cJSON_CreateObject();
-        if (!c || !cJSON_AddItemToArray(a, c)) {
-            cJSON_Delete(c);
-            return -1;
-        }
-        fail |= ju_add_number(c, "start", res->contacts[i].start);
-        fail |= ju_add_number(c, "end", res->contacts[i].end);
-        fail |= ju_add_number(c, "peak_load", res->contacts[i].peak_load);
-        fail |= ju_add_number(c, "tau_peak", res->contacts[i].tau_peak);
+    jw_arr(w, "contacts");
+    for (int i = 0; i < n; i++) {
+        jw_obj(w, NULL);
+        jw_num(w, "start", res->contacts[i].start);
+        jw_num(w, "end", res->contacts[i].end);
+        jw_num(w, "peak_load", res->contacts[i].peak_load);
+        jw_num(w, "tau_peak", res->contacts[i].tau_peak);
+        jw_end_obj(w);
     }
-    fail |= ju_add_long(o, "n_contacts", res->n_contacts);
-    fail |= ju_add_bool(o, "contacts_truncated", res->n_contacts > CI_MAX_CONTACTS);
-    return fail;
+    jw_end_arr(w);
 }
 
-static int add_warnings(cJSON *o, const ci_result *res)
+static void put_warnings(jwriter *w, const ci_result *res)
 {
     int n = res->n_warnings < CI_MAX_WARNINGS ? res->n_warnings : CI_MAX_WARNINGS;
-    cJSON *a = ju_add_array(o, "warnings");
-    int fail = !a;
-    for (int i = 0; a && i < n; i++) {
-        size_t len = strnlen(res->warnings[i], CI_WARNING_LEN);
-        char text[CI_WARNING_LEN + 1];
-        memcpy(text, res->warnings[i], len);
-        text[len] = '\0';
-        cJSON *s = cJSON_CreateString(text);
-        if (!s || !cJSON_AddItemToArray(a, s)) {
-            cJSON_Delete(s);
-            return -1;
-        }
-    }
-    return fail;
+    jw_arr(w, "warnings");
+    for (int i = 0; i < n; i++)
+        jw_str(w, NULL, res->warnings[i], CI_WARNING_LEN);
+    jw_end_arr(w);
 }
 
-static int has_history(const ci_result *r)
+int hd_has_history(const ci_result *r)
 {
     return r->n_hist > 0 && r->h_tau && r->h_u0 && r->h_du0 && r->h_f && r->h_P && r->h_P1 &&
            r->h_contact;
 }
 
-/* history (nondimensional) and, with sc, history_si. */
-static int add_history(cJSON *o, const ci_result *r, const ci_scales *sc)
+const double *hd_series_data(const ci_result *r, hd_series s)
 {
-    int n = r->n_hist, fail;
-    cJSON *h = ju_add_object(o, sc ? "history_si" : "history");
-    if (!h)
-        return -1;
-    fail = ju_add_number_array(h, sc ? "t_s" : "tau", r->h_tau, n, sc ? sc->time_s : 1);
-    fail |= ju_add_number_array(h, sc ? "u0_m" : "u0", r->h_u0, n, sc ? sc->disp_m : 1);
-    fail |= ju_add_number_array(h, sc ? "du0_ms" : "du0", r->h_du0, n, sc ? sc->vel_ms : 1);
-    fail |= ju_add_number_array(h, sc ? "f_m" : "f", r->h_f, n, sc ? sc->flex_m : 1);
-    fail |= ju_add_number_array(h, sc ? "P_N" : "P", r->h_P, n, sc ? sc->load_N : 1);
-    fail |= ju_add_number_array(h, sc ? "P1_N" : "P1", r->h_P1, n, sc ? sc->load_N : 1);
-    fail |= ju_add_flag_array(h, "contact", r->h_contact, n);
-    return fail;
+    switch (s) {
+    case HD_S_tau:
+        return r->h_tau;
+    case HD_S_u0:
+        return r->h_u0;
+    case HD_S_du0:
+        return r->h_du0;
+    case HD_S_f:
+        return r->h_f;
+    case HD_S_P:
+        return r->h_P;
+    case HD_S_P1:
+        return r->h_P1;
+    default:
+        return NULL; /* contact is flags */
+    }
 }
 
-static int add_si_scalars(cJSON *o, const ci_result *r, const ci_scales *sc)
+double hd_series_scale(const ci_scales *sc, hd_series s)
 {
-    int fail = ju_add_number(o, "peak_load_N", r->peak_load * sc->load_N);
-    fail |= ju_add_number(o, "peak_load_primary_N", r->peak_load_primary * sc->load_N);
-    if (r->deformation_found)
-        fail |= ju_add_number(o, "t_deformation_s", r->tau_deformation * sc->time_s);
-    else
-        fail |= !cJSON_AddNullToObject(o, "t_deformation_s");
-    fail |= ju_add_number(o, "t_separation_s", r->tau_separation * sc->time_s);
-    fail |= ju_add_number(o, "rebound_velocity_ms", r->cr_raw * sc->vel_ms);
-    return fail;
+    switch (s) {
+    case HD_S_tau:
+        return sc->time_s;
+    case HD_S_u0:
+        return sc->disp_m;
+    case HD_S_du0:
+        return sc->vel_ms;
+    case HD_S_f:
+        return sc->flex_m;
+    case HD_S_P:
+    case HD_S_P1:
+        return sc->load_N;
+    default:
+        return 1;
+    }
+}
+
+/* history (nondimensional) or, with sc, history_si. */
+static void put_history(jwriter *w, const ci_result *r, const ci_scales *sc, unsigned series)
+{
+    jw_obj(w, sc ? "history_si" : "history");
+    for (int s = 0; s < HD_S_COUNT; s++) {
+        if (!((series >> s) & 1u))
+            continue;
+        const char *name = sc ? hd_series_si_name((hd_series)s) : hd_series_name((hd_series)s);
+        if (s == HD_S_contact)
+            jw_flag_array(w, name, r->h_contact, r->n_hist);
+        else
+            jw_num_array(w, name, hd_series_data(r, (hd_series)s), r->n_hist,
+                         sc ? hd_series_scale(sc, (hd_series)s) : 1);
+    }
+    jw_end_obj(w);
 }
 
 static const char *cr_by(const ci_result *r)
@@ -149,113 +151,165 @@ static const char *cr_by(const ci_result *r)
     return r->cr_by_p1 ? "P1" : "P";
 }
 
-char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double compute_ms)
+/* A number that is null when flag is 0. */
+static void num_or_null(jwriter *w, const char *key, int flag, double x)
+{
+    if (flag)
+        jw_num(w, key, x);
+    else
+        jw_null(w, key);
+}
+
+static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, double compute_ms)
 {
     const ci_scales *sc = req->physical ? &req->scales : NULL;
-    cJSON *o = cJSON_CreateObject(), *en, *cost, *ver;
-    char *text = NULL;
-    int fail = 0;
+    const hd_output *o = &req->output;
+#define WANT(f) hd_want(o, HD_F_##f)
 
-    if (!o)
-        return NULL;
-    fail |= ju_add_string(o, "model", ci_model_name(r->model), 64);
-    fail |= ju_add_string(o, "model_requested", ci_model_name(req->model), 64);
-    if (r->model == CI_MODEL_FIRST_ORDER)
-        fail |= ju_add_string(o, "integrator", ci_integrator_name(r->integrator), 64);
-    fail |= ju_add_string(o, "reason", r->reason, sizeof r->reason);
-    if (r->error_estimate >= 0.0)
-        fail |= ju_add_number(o, "error_estimate", r->error_estimate);
-    else
-        fail |= !cJSON_AddNullToObject(o, "error_estimate");
-    if (r->model == CI_MODEL_FE)
-        fail |= ju_add_long(o, "fe_elements", r->fe_elements);
-    fail |= add_params(o, &req->params);
-    if (sc)
-        fail |= add_derived(o, sc);
+    jw_obj(w, NULL);
+    jw_str(w, "model", ci_model_name(r->model), 64);
+    if (WANT(model_requested))
+        jw_str(w, "model_requested", ci_model_name(req->model), 64);
+    if (WANT(integrator) && r->model == CI_MODEL_FIRST_ORDER)
+        jw_str(w, "integrator", ci_integrator_name(r->integrator), 64);
+    if (WANT(reason))
+        jw_str(w, "reason", r->reason, sizeof r->reason);
+    if (WANT(error_estimate))
+        num_or_null(w, "error_estimate", r->error_estimate >= 0.0, r->error_estimate);
+    if (WANT(fe_elements) && r->model == CI_MODEL_FE)
+        jw_long(w, "fe_elements", r->fe_elements);
+    if (WANT(params))
+        put_params(w, &req->params);
+    if (WANT(derived) && sc)
+        put_derived(w, sc);
 
-    fail |= ju_add_number(o, "cr", r->cr);
-    fail |= ju_add_number(o, "cr_raw", r->cr_raw);
-    fail |= ju_add_string(o, "cr_by", cr_by(r), 8);
-    fail |= ju_add_number(o, "tau_cr", r->tau_cr);
-    fail |= ju_add_string(o, "region", ci_region_name(r->region), 64);
-    fail |= ju_add_number(o, "cr_liftoff", r->cr_liftoff);
-    fail |= ju_add_number(o, "tau_liftoff", r->tau_liftoff);
+    if (WANT(cr))
+        jw_num(w, "cr", r->cr);
+    if (WANT(cr_raw))
+        jw_num(w, "cr_raw", r->cr_raw);
+    if (WANT(cr_by))
+        jw_str(w, "cr_by", cr_by(r), 8);
+    if (WANT(tau_cr))
+        jw_num(w, "tau_cr", r->tau_cr);
+    if (WANT(region))
+        jw_str(w, "region", ci_region_name(r->region), 64);
+    if (WANT(cr_liftoff))
+        jw_num(w, "cr_liftoff", r->cr_liftoff);
+    if (WANT(tau_liftoff))
+        jw_num(w, "tau_liftoff", r->tau_liftoff);
 
-    fail |= ju_add_number(o, "peak_load", r->peak_load);
-    fail |= ju_add_number(o, "tau_peak", r->tau_peak);
-    fail |= ju_add_number(o, "peak_load_primary", r->peak_load_primary);
-    fail |= ju_add_number(o, "tau_peak_primary", r->tau_peak_primary);
-    fail |= ju_add_number(o, "linear_peak_load", r->linear_peak_load);
+    if (WANT(peak_load))
+        jw_num(w, "peak_load", r->peak_load);
+    if (WANT(tau_peak))
+        jw_num(w, "tau_peak", r->tau_peak);
+    if (WANT(peak_load_primary))
+        jw_num(w, "peak_load_primary", r->peak_load_primary);
+    if (WANT(tau_peak_primary))
+        jw_num(w, "tau_peak_primary", r->tau_peak_primary);
+    if (WANT(linear_peak_load))
+        jw_num(w, "linear_peak_load", r->linear_peak_load);
 
-    if (r->deformation_found)
-        fail |= ju_add_number(o, "tau_deformation", r->tau_deformation);
-    else
-        fail |= !cJSON_AddNullToObject(o, "tau_deformation");
-    fail |= add_contacts(o, r);
-    fail |= ju_add_long(o, "rebounds", r->rebounds);
-    fail |= ju_add_number(o, "tau_separation", r->tau_separation);
-    fail |= ju_add_bool(o, "separated", r->separated);
-    fail |= ju_add_number(o, "tau_proof", r->tau_proof);
-    fail |= ju_add_number(o, "final_velocity", r->final_velocity);
-    fail |= ju_add_number(o, "tau_end", r->tau_end);
+    if (WANT(tau_deformation))
+        num_or_null(w, "tau_deformation", r->deformation_found, r->tau_deformation);
+    if (WANT(contacts))
+        put_contacts(w, r);
+    if (WANT(n_contacts))
+        jw_long(w, "n_contacts", r->n_contacts);
+    if (WANT(contacts_truncated))
+        jw_bool(w, "contacts_truncated", r->n_contacts > CI_MAX_CONTACTS);
+    if (WANT(rebounds))
+        jw_long(w, "rebounds", r->rebounds);
+    if (WANT(tau_separation))
+        jw_num(w, "tau_separation", r->tau_separation);
+    if (WANT(separated))
+        jw_bool(w, "separated", r->separated);
+    if (WANT(tau_proof))
+        jw_num(w, "tau_proof", r->tau_proof);
+    if (WANT(final_velocity))
+        jw_num(w, "final_velocity", r->final_velocity);
+    if (WANT(tau_end))
+        jw_num(w, "tau_end", r->tau_end);
 
-    fail |= !(en = ju_add_object(o, "energy"));
-    if (en) {
-        fail |= add_energy(en, "initial", &r->energy_initial);
-        fail |= add_energy(en, "rebound", &r->energy_rebound);
-        fail |= add_energy(en, "final", &r->energy_final);
-        fail |= ju_add_number(en, "drift", r->energy_drift);
-        fail |= ju_add_number(en, "damping_work", r->damping_work);
+    if (WANT(energy)) {
+        jw_obj(w, "energy");
+        put_energy(w, "initial", &r->energy_initial);
+        put_energy(w, "rebound", &r->energy_rebound);
+        put_energy(w, "final", &r->energy_final);
+        jw_num(w, "drift", r->energy_drift);
+        jw_num(w, "damping_work", r->damping_work);
+        jw_end_obj(w);
     }
-    fail |= add_warnings(o, r);
+    put_warnings(w, r);
 
-    if (has_history(r)) {
-        fail |= add_history(o, r, NULL);
-        if (sc)
-            fail |= add_history(o, r, sc);
+    if (hd_has_history(r) && o->series) {
+        if (WANT(history))
+            put_history(w, r, NULL, o->series);
+        if (WANT(history_si) && sc)
+            put_history(w, r, sc, o->series);
     }
-    if (sc)
-        fail |= add_si_scalars(o, r, sc);
-
-    fail |= !(cost = ju_add_object(o, "cost"));
-    if (cost) {
-        fail |= ju_add_long(cost, "steps", r->steps);
-        fail |= ju_add_number(cost, "step", r->step_used);
-        fail |= ju_add_number(cost, "step_limit", r->step_limit);
-        fail |= ju_add_number(cost, "compute_ms", compute_ms);
-    }
-    fail |= ju_add_bool(o, "cached", 0);
-    fail |= !(ver = ju_add_object(o, "versions"));
-    if (ver) {
-        fail |= ju_add_string(ver, "service", CI_VERSION, 64);
-        fail |= ju_add_string(ver, "model",
-                              r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
-                              : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
-                                                          : CI_MODEL_VERSION_FO,
-                              64);
+    if (sc) {
+        if (WANT(peak_load_N))
+            jw_num(w, "peak_load_N", r->peak_load * sc->load_N);
+        if (WANT(peak_load_primary_N))
+            jw_num(w, "peak_load_primary_N", r->peak_load_primary * sc->load_N);
+        if (WANT(t_deformation_s))
+            num_or_null(w, "t_deformation_s", r->deformation_found,
+                        r->tau_deformation * sc->time_s);
+        if (WANT(t_separation_s))
+            jw_num(w, "t_separation_s", r->tau_separation * sc->time_s);
+        if (WANT(rebound_velocity_ms))
+            jw_num(w, "rebound_velocity_ms", r->cr_raw * sc->vel_ms);
     }
 
-    if (!fail)
-        text = cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    return text;
+    if (WANT(cost)) {
+        jw_obj(w, "cost");
+        jw_long(w, "steps", r->steps);
+        jw_num(w, "step", r->step_used);
+        jw_num(w, "step_limit", r->step_limit);
+        jw_num(w, "compute_ms", compute_ms);
+        jw_end_obj(w);
+    }
+    jw_bool(w, "cached", 0);
+    if (WANT(versions)) {
+        jw_obj(w, "versions");
+        jw_str(w, "service", CI_VERSION, 64);
+        jw_str(w, "model",
+               r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
+               : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
+                                           : CI_MODEL_VERSION_FO,
+               64);
+        jw_end_obj(w);
+    }
+    jw_end_obj(w);
+#undef WANT
+}
+
+char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double compute_ms)
+{
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    /* About 20 bytes per history number: one allocation for most answers. */
+    size_t guess = 2048 + (hd_has_history(r) ? (size_t)r->n_hist * 7 * 20 : 0) +
+                   (size_t)(r->n_contacts < CI_MAX_CONTACTS ? r->n_contacts : CI_MAX_CONTACTS) * 96;
+    if (req->physical && hd_has_history(r))
+        guess += (size_t)r->n_hist * 7 * 20;
+    sb_reserve(&b, guess);
+    jw_init(&w, &b);
+    put_answer(&w, req, r, compute_ms);
+    return sb_finish(&b);
 }
 
 char *hd_error_body(const char *code, const char *message, const char *field)
 {
-    cJSON *o = cJSON_CreateObject(), *e;
-    char *text = NULL;
-    int fail;
-    if (!o)
-        return NULL;
-    fail = !(e = ju_add_object(o, "error"));
-    if (e) {
-        fail |= ju_add_string(e, "code", code, 64);
-        fail |= ju_add_string(e, "message", message ? message : "", 1024);
-        fail |= ju_add_string_or_null(e, "field", field, 160);
-    }
-    if (!fail)
-        text = cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    return text;
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_obj(&w, "error");
+    jw_str(&w, "code", code, 64);
+    jw_str(&w, "message", message ? message : "", 1024);
+    jw_str_or_null(&w, "field", field, 160);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
 }

@@ -221,7 +221,7 @@ Test(handler, spelling_and_order_do_not_matter)
 static char *canonical(const char *json)
 {
     hd_solve_req req;
-    hd_reply err = {0, NULL};
+    hd_reply err = {0, NULL, NULL};
     int rc = hd_parse_solve(json, strlen(json), &req, &err);
     cr_assert_eq(rc, 0, "%s -> %s", json, err.body ? err.body : "");
     char *c = hd_canonical_request(&req);
@@ -372,7 +372,7 @@ Test(handler, core_status_mapping)
 Test(handler, non_finite_results_are_null)
 {
     hd_solve_req req;
-    hd_reply err = {0, NULL};
+    hd_reply err = {0, NULL, NULL};
     static const char json[] = "{\"params\":{\"m\":6,\"v\":1}}";
     cr_assert_eq(hd_parse_solve(json, sizeof json - 1, &req, &err), 0);
     ci_result res;
