@@ -94,6 +94,25 @@ paths:
             model versions: a repeated question is answered from the cache
             with `X-Cache: hit` and `"cached": true`, byte for byte the
             first answer otherwise (its `cost` included).
+
+            Shape: `options.fields` keeps only the named top-level members
+            (`model`, `warnings` and `cached` are always written; a member
+            that does not apply, such as `derived` for nondimensional input,
+            stays out), so such an answer holds a subset of SolveResponse's
+            required members; `options.history_series` likewise keeps only
+            the named series of `history` and `history_si`.  A request that
+            gives neither is answered in full.
+
+            `"format": "csv"` (or `Accept: text/csv` with the request not
+            saying `"format": "json"`) answers the history as a table
+            (`text/csv; charset=utf-8; header=present`): a header line, one
+            row per sample, the chosen series in the order tau, u0, du0, f,
+            P, P1, contact, then for physical input the SI columns t_s, u0_m,
+            du0_ms, f_m, P_N, P1_N; LF line ends; numbers exact as in JSON.
+            It needs a history (`options.history` >= 2; 0 is a 400 naming
+            `options.history`) and takes no `options.fields`; errors stay
+            JSON.  `/v1/batch` and `colimpact batch` answer JSON only
+            (`"format": "csv"` there is an item error naming `format`).
           headers:
             X-Cache:
               description: "`hit` (from the cache) or `miss` (computed now and stored)."
@@ -102,6 +121,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/SolveResponse'
+            text/csv:
+              schema:
+                type: string
+                description: "The history table (\"format\": \"csv\" or Accept: text/csv)."
         '400':
           description: |
             Malformed or invalid request (command line: exit 2). Codes:
@@ -294,11 +317,20 @@ paths:
                         "fixed": {"v": 1, "e": 0.01, "alpha": 0}, "model": "first_order"}
       responses:
         '200':
-          description: One point per value, in order.
+          description: |
+            One point per value, in order.  `"format": "csv"` (or `Accept:
+            text/csv` with the request not saying `"format": "json"`) gives
+            the points as a table (`text/csv; charset=utf-8; header=present`):
+            the header `m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error`,
+            one row per point, empty cells where a point has no value (a
+            point the model cannot answer has m, v and its error code).
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/SweepResponse'
+            text/csv:
+              schema:
+                type: string
         '400':
           description: Malformed or invalid request (field named; `values[i]` for a bad value).
           content:
@@ -522,6 +554,7 @@ components:
       additionalProperties: false
       properties:
         vary: {type: string, enum: [m, v]}
+        format: {type: string, enum: [json, csv], default: json, description: "csv: the points as a table."}
         values:
           description: The values of the varied parameter (1 to 10000), or a range.
           oneOf:
@@ -630,6 +663,13 @@ components:
       additionalProperties: false
       description: Exactly one of `params` and `physical` (both or neither is a 400 with field `params`).
       properties:
+        format:
+          type: string
+          enum: [json, csv]
+          default: json
+          description: |
+            `csv`: the history as a table (see the 200 answer); without
+            `format`, `Accept: text/csv` asks for the same.
         model:
           type: string
           enum: [auto, linear, first_order, fe]
@@ -807,6 +847,36 @@ components:
           description: "Model fe: 0 the paper's scene (the column with the mass strikes the wall); 1 a drop test (a free mass strikes the top of a column whose base is fixed, pinned); 2 the same with the base clamped. In the drop test u0 and du0 are the mass's, C_R its velocity at the first separation lasting 2l/c, P1 the contact force at the top."
         damping:
           $ref: '#/components/schemas/Damping'
+        fields:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          description: |
+            The top-level members of the answer to write (JSON answers
+            only); `model`, `warnings` and `cached` are always written. The
+            computation is the same: to skip the history's cost, ask for
+            `history: 0` (which stops the run at the proven separation).
+            Output only, but part of the cache key.
+          items:
+            type: string
+            enum: [model, model_requested, integrator, reason, error_estimate, fe_elements,
+                   params, derived, cr, cr_raw, cr_by, tau_cr, region, cr_liftoff, tau_liftoff,
+                   peak_load, tau_peak, peak_load_primary, tau_peak_primary, linear_peak_load,
+                   tau_deformation, contacts, n_contacts, contacts_truncated, rebounds,
+                   tau_separation, separated, tau_proof, final_velocity, tau_end, energy,
+                   warnings, history, history_si, peak_load_N, peak_load_primary_N,
+                   t_deformation_s, t_separation_s, rebound_velocity_ms, cost, cached, versions]
+        history_series:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          description: |
+            The series of `history`, `history_si` and the csv columns to
+            write (default all, in the order listed here). Output only, but
+            part of the cache key.
+          items:
+            type: string
+            enum: [tau, u0, du0, f, P, P1, contact]
     Damping:
       type: object
       additionalProperties: false

@@ -7,6 +7,7 @@
 #include "cache.h"
 #include "fields.h"
 #include "jsonutil.h"
+#include "jsonw.h"
 #include "regions.h"
 #include "svg.h"
 #include "sweep.h"
@@ -26,7 +27,8 @@ static double tp_num(const cJSON *o, const char *key)
     return cJSON_IsNumber(x) ? x->valuedouble : NAN;
 }
 
-static const char *const sweep_keys[] = {"vary", "values", "fixed", "model", "options", NULL};
+static const char *const sweep_keys[] = {"vary",    "values", "fixed", "model",
+                                         "options", "format", NULL};
 static const char *const range_keys[] = {"from", "to", "points", "log", NULL};
 
 static const char *vary_name(int i)
@@ -112,79 +114,120 @@ static int parse_values(const cJSON *root, double **vals, int *n, hd_reply *err)
     return 0;
 }
 
-static char *sweep_response(ci_model model, ci_vary vary, const ci_params *base,
-                            const ci_sweep_point *pts, int n, int threads, double ms)
+static void sweep_json(jwriter *w, ci_model model, ci_vary vary, const ci_params *base,
+                       const ci_sweep_point *pts, int n, int threads, double ms)
 {
-    cJSON *o = cJSON_CreateObject(), *arr, *fx, *cost, *ver;
-    int fail = !o;
     long solves = 0, steps = 0;
-    if (!o)
-        return NULL;
-    fail |= ju_add_string(o, "vary", vary == CI_VARY_M ? "m" : "v", 8);
-    fail |= ju_add_string(o, "model", ci_model_name(model), 32);
-    fail |= !(fx = ju_add_object(o, "fixed"));
-    if (fx) {
-        if (vary != CI_VARY_M)
-            fail |= ju_add_number(fx, "m", base->m);
-        if (vary != CI_VARY_V)
-            fail |= ju_add_number(fx, "v", base->v);
-        fail |= ju_add_number(fx, "e", base->e);
-        fail |= ju_add_number(fx, "alpha", base->alpha);
-        fail |= ju_add_long(fx, "N", base->N);
-    }
-    fail |= !(arr = ju_add_array(o, "points"));
-    for (int i = 0; arr && i < n && !fail; i++) {
-        cJSON *p = cJSON_CreateObject();
-        if (!p || !cJSON_AddItemToArray(arr, p)) {
-            cJSON_Delete(p);
-            fail = 1;
-            break;
-        }
-        fail |= ju_add_number(p, "m", pts[i].m);
-        fail |= ju_add_number(p, "v", pts[i].v);
+    jw_obj(w, NULL);
+    jw_str(w, "vary", vary == CI_VARY_M ? "m" : "v", 8);
+    jw_str(w, "model", ci_model_name(model), 32);
+    jw_obj(w, "fixed");
+    if (vary != CI_VARY_M)
+        jw_num(w, "m", base->m);
+    if (vary != CI_VARY_V)
+        jw_num(w, "v", base->v);
+    jw_num(w, "e", base->e);
+    jw_num(w, "alpha", base->alpha);
+    jw_long(w, "N", base->N);
+    jw_end_obj(w);
+    jw_arr(w, "points");
+    for (int i = 0; i < n; i++) {
+        jw_obj(w, NULL);
+        jw_num(w, "m", pts[i].m);
+        jw_num(w, "v", pts[i].v);
         solves++;
         if (pts[i].status != CI_OK) {
-            cJSON *e = ju_add_object(p, "error");
-            fail |= !e;
-            if (e) {
-                fail |= ju_add_string(e, "code", ci_status_name(pts[i].status), 32);
-                fail |= ju_add_string(e, "message", "the model cannot answer this point", 64);
-            }
+            jw_obj(w, "error");
+            jw_str(w, "code", ci_status_name(pts[i].status), 32);
+            jw_str(w, "message", "the model cannot answer this point", 64);
+            jw_end_obj(w);
+            jw_end_obj(w);
             continue;
         }
         steps += pts[i].steps;
-        fail |= ju_add_number(p, "cr", pts[i].cr);
-        fail |= ju_add_number(p, "cr_raw", pts[i].cr_raw);
-        fail |= ju_add_string(p, "region", ci_region_name(pts[i].region), 16);
-        fail |= ju_add_number(p, "peak_load", pts[i].peak_load_primary);
-        fail |= ju_add_number(p, "linear_peak_load", pts[i].linear_peak_load);
-        fail |= ju_add_string(p, "model", ci_model_name(pts[i].model), 16);
+        jw_num(w, "cr", pts[i].cr);
+        jw_num(w, "cr_raw", pts[i].cr_raw);
+        jw_str(w, "region", ci_region_name(pts[i].region), 16);
+        jw_num(w, "peak_load", pts[i].peak_load_primary);
+        jw_num(w, "linear_peak_load", pts[i].linear_peak_load);
+        jw_str(w, "model", ci_model_name(pts[i].model), 16);
+        jw_end_obj(w);
     }
-    fail |= !(cost = ju_add_object(o, "cost"));
-    if (cost) {
-        fail |= ju_add_long(cost, "solves", solves);
-        fail |= ju_add_long(cost, "steps", steps);
-        fail |= ju_add_long(cost, "threads", threads);
-        fail |= ju_add_number(cost, "compute_ms", ms);
-    }
-    fail |= ju_add_bool(o, "cached", 0);
-    fail |= !(ver = ju_add_object(o, "versions"));
-    if (ver) {
-        fail |= ju_add_string(ver, "service", CI_VERSION, 32);
-        fail |= ju_add_string(ver, "linear", CI_MODEL_VERSION_LINEAR, 32);
-        fail |= ju_add_string(ver, "first_order", CI_MODEL_VERSION_FO, 32);
-    }
-    char *text = fail ? NULL : cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    return text;
+    jw_end_arr(w);
+    jw_obj(w, "cost");
+    jw_long(w, "solves", solves);
+    jw_long(w, "steps", steps);
+    jw_long(w, "threads", threads);
+    jw_num(w, "compute_ms", ms);
+    jw_end_obj(w);
+    jw_bool(w, "cached", 0);
+    jw_obj(w, "versions");
+    jw_str(w, "service", CI_VERSION, 32);
+    jw_str(w, "linear", CI_MODEL_VERSION_LINEAR, 32);
+    jw_str(w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(w);
+    jw_end_obj(w);
 }
 
-void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
+/* The points as a CSV table: the JSON point members as columns, empty
+   cells where a point has none (a point the model cannot answer has only
+   m, v and the error code). */
+static void sweep_csv(strbuf *b, const ci_sweep_point *pts, int n)
+{
+    sb_puts(b, "m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error\n");
+    for (int i = 0; i < n; i++) {
+        const ci_sweep_point *p = &pts[i];
+        sb_number(b, p->m);
+        sb_putc(b, ',');
+        sb_number(b, p->v);
+        if (p->status != CI_OK) {
+            sb_puts(b, ",,,,,,,");
+            sb_puts(b, ci_status_name(p->status));
+            sb_putc(b, '\n');
+            continue;
+        }
+        sb_putc(b, ',');
+        sb_number(b, p->cr);
+        sb_putc(b, ',');
+        sb_number(b, p->cr_raw);
+        sb_putc(b, ',');
+        sb_puts(b, ci_region_name(p->region));
+        sb_putc(b, ',');
+        sb_number(b, p->peak_load_primary);
+        sb_putc(b, ',');
+        sb_number(b, p->linear_peak_load);
+        sb_putc(b, ',');
+        sb_puts(b, ci_model_name(p->model));
+        sb_puts(b, ",\n");
+    }
+}
+
+static char *sweep_response(ci_model model, ci_vary vary, const ci_params *base,
+                            const ci_sweep_point *pts, int n, int threads, double ms, int csv)
+{
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    sb_reserve(&b, 512 + (size_t)n * 200);
+    if (csv) {
+        sweep_csv(&b, pts, n);
+    } else {
+        jw_init(&w, &b);
+        sweep_json(&w, model, vary, base, pts, n, threads, ms);
+    }
+    return sb_finish(&b);
+}
+
+static const char *table_format_name(int i)
+{
+    return i == HD_FORMAT_CSV ? "csv" : "json";
+}
+
+void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd_reply *out)
 {
     cJSON *root = NULL;
     const cJSON *fixed = NULL, *options = NULL;
     double *vals = NULL;
-    int n = 0, vary = 0, model = CI_MODEL_AUTO;
+    int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
     ci_params base;
     ci_options opt;
     ci_sweep_point *pts = NULL;
@@ -192,6 +235,7 @@ void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
 
     out->http_status = 500;
     out->body = NULL;
+    out->content_type = NULL;
     memset(&cerr, 0, sizeof cerr);
     if (hd_parse_json(json, len, &root, out) < 0)
         return;
@@ -203,8 +247,12 @@ void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
     if (fd_check_keys(root, "", sweep_keys, out) < 0 ||
         fd_get_choice(root, "", "vary", 2, vary_name, &vary, out) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
-        fd_get_object(root, "", "options", &options, out) < 0)
+        fd_get_object(root, "", "options", &options, out) < 0 ||
+        (has_format = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, table_format_name,
+                                    &format, out)) < 0)
         goto done;
+    if (!has_format && accept == HD_ACCEPT_CSV)
+        format = HD_FORMAT_CSV;
     if (!cJSON_GetObjectItemCaseSensitive(root, "vary")) {
         fd_bad(out, "missing_field", "vary", "vary (\"m\" or \"v\") is required");
         goto done;
@@ -248,15 +296,22 @@ void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    out->body = sweep_response((ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms);
-    if (out->body)
+    out->body = sweep_response((ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms,
+                               format == HD_FORMAT_CSV);
+    if (out->body) {
         out->http_status = 200;
-    else
+        out->content_type = format == HD_FORMAT_CSV ? HD_CSV_TYPE : NULL;
+    } else
         hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
 done:
     free(pts);
     free(vals);
     cJSON_Delete(root);
+}
+
+void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
+{
+    hd_sweep_as(json, len, threads, HD_ACCEPT_JSON, out);
 }
 
 /* ---- regions ------------------------------------------------------------- */

@@ -18,6 +18,11 @@ int hd_threads(void);
    peak_load (primary), linear_peak_load} or {m, v, error}], ...}.  Always
    fills *out; the caller frees out->body. */
 void hd_sweep(const char *json, size_t len, int threads, hd_reply *out);
+/* hd_sweep with "format": "csv" or, when the request does not say, accept
+   HD_ACCEPT_CSV: the points as a table (header m, v, cr, cr_raw, region,
+   peak_load, linear_peak_load, model, error; one row per point), with
+   out->content_type HD_CSV_TYPE.  Errors stay JSON. */
+void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd_reply *out);
 
 struct cache_db;
 

@@ -87,8 +87,6 @@ char *hd_mark_cached(char *body)
     return body;
 }
 
-#define CSV_TYPE "text/csv; charset=utf-8; header=present"
-
 /* The format of the answer: the request's, else the transport's. */
 static int choose_format(hd_solve_req *req, hd_accept accept, hd_reply *out)
 {
@@ -136,7 +134,7 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
             free(key);
             out->body = csv ? hit : hd_mark_cached(hit);
             out->http_status = 200;
-            out->content_type = csv ? CSV_TYPE : NULL;
+            out->content_type = csv ? HD_CSV_TYPE : NULL;
             if (state)
                 *state = HD_CACHE_HIT;
             return;
@@ -159,7 +157,7 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     ci_result_free(&res);
     if (out->body) {
         out->http_status = 200;
-        out->content_type = csv ? CSV_TYPE : NULL;
+        out->content_type = csv ? HD_CSV_TYPE : NULL;
         /* A failed cache write still answers the request. */
         if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
             *state = HD_CACHE_WRITE_FAILED;

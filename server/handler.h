@@ -73,6 +73,9 @@ typedef enum {
 void hd_solve_cached(const char *json, size_t len, struct cache_db *db, hd_reply *out,
                      hd_cache_state *state);
 
+/* The media type of the CSV answers. */
+#define HD_CSV_TYPE "text/csv; charset=utf-8; header=present"
+
 /* Which answer formats a transport takes. */
 typedef enum {
     HD_ACCEPT_JSON = 0, /* JSON unless the request says "format": "csv" */

@@ -149,6 +149,13 @@ static cache_db *thread_cache(server *sv)
     return db;
 }
 
+/* What the client's Accept header lets the answer be. */
+static hd_accept accept_of(struct MHD_Connection *conn)
+{
+    const char *a = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_ACCEPT);
+    return hd_format_from_accept(a) == HD_FORMAT_CSV ? HD_ACCEPT_CSV : HD_ACCEPT_JSON;
+}
+
 static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
                                 const char *method, request *rq)
 {
@@ -196,7 +203,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             if (r == R_BATCH) /* one worker, items in order, each through the cache */
                 hd_batch(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, NULL, NULL);
             else if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
-                hd_sweep(rq->body ? rq->body : "", rq->len, 1, &rep);
+                hd_sweep_as(rq->body ? rq->body : "", rq->len, 1, accept_of(conn), &rep);
             else if (r == R_CLASSIFY) {
                 static const char *const keys[5] = {"m", "v", "e", "alpha", "N"};
                 const char *q[5];
@@ -206,14 +213,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             } else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
                 hd_regions(rq->body ? rq->body : "", rq->len, hd_threads(), thread_cache(sv), &rep,
                            &cs, &svg);
-            else {
-                const char *acc =
-                    MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_ACCEPT);
-                hd_solve_as(rq->body ? rq->body : "", rq->len, thread_cache(sv),
-                            hd_format_from_accept(acc) == HD_FORMAT_CSV ? HD_ACCEPT_CSV
-                                                                        : HD_ACCEPT_JSON,
+            else
+                hd_solve_as(rq->body ? rq->body : "", rq->len, thread_cache(sv), accept_of(conn),
                             &rep, &cs);
-            }
             atomic_fetch_sub(&sv->inflight, 1);
             status = rep.http_status;
             body = rep.body;
