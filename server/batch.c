@@ -5,6 +5,8 @@
  */
 #include "batch.h"
 
+#include "strbuf.h"
+
 #include "fields.h"
 
 #include <cjson/cJSON.h>
@@ -224,29 +226,6 @@ static size_t member_value(const char *s, size_t n, int k)
     return n;
 }
 
-typedef struct {
-    char *p;
-    size_t n, cap;
-} textbuf;
-
-static int tb_add(textbuf *b, const char *s, size_t len)
-{
-    if (b->n + len + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 4096;
-        while (cap < b->n + len + 1)
-            cap *= 2;
-        char *np = realloc(b->p, cap);
-        if (!np)
-            return -1;
-        b->p = np;
-        b->cap = cap;
-    }
-    memcpy(b->p + b->n, s, len);
-    b->n += len;
-    b->p[b->n] = '\0';
-    return 0;
-}
-
 static const char *const batch_keys[] = {"requests", NULL};
 
 /* Validate the body; 0 with the number of items and the index of the
@@ -299,7 +278,7 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
                       hd_reply *out, int *hits, int *misses)
 {
     static const char head[] = "{\"results\":[", tail[] = "]}";
-    textbuf b = {NULL, 0, 0};
+    strbuf b = STRBUF_INIT;
     int count = 0, member = 0, full = 0, fail = 0;
     size_t i;
 
@@ -312,7 +291,7 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
     if (parse_batch(json, len, &count, &member, out) < 0)
         return;
     i = skip_ws(json, len, member_value(json, len, member)) + 1; /* '[' */
-    fail |= tb_add(&b, head, sizeof head - 1);
+    sb_put(&b, head, sizeof head - 1);
     for (int k = 0; k < count && !fail; k++) {
         size_t start = skip_ws(json, len, i), end = skip_value(json, len, start);
         hd_reply r = {500, NULL, NULL};
@@ -321,7 +300,7 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
         if (!full) {
             hd_batch_item(json + start, end - start, db, 0, &r, &cs);
             /* +2: the comma and the closing bracket still to come */
-            if (r.body && b.n + strlen(r.body) + 2 > max_reply) {
+            if (r.body && b.len + strlen(r.body) + 2 > max_reply) {
                 free(r.body);
                 full = 1;
             }
@@ -340,17 +319,20 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
         if (misses && r.http_status == 200 && (cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED))
             (*misses)++;
         const char *body = r.body ? r.body : oom_item;
-        fail |= (k > 0 && tb_add(&b, ",", 1) < 0) || tb_add(&b, body, strlen(body)) < 0;
+        if (k > 0)
+            sb_putc(&b, ',');
+        sb_puts(&b, body);
+        fail = b.fail;
         free(r.body);
     }
-    fail |= tb_add(&b, tail, sizeof tail - 1);
-    if (fail) {
-        free(b.p);
+    sb_put(&b, tail, sizeof tail - 1);
+    char *text = sb_finish(&b);
+    if (!text) {
         hd_reply_error(out, 500, "out_of_memory", NULL, "the batch answer could not be allocated");
         return;
     }
     out->http_status = 200;
-    out->body = b.p;
+    out->body = text;
 }
 
 void hd_batch(const char *json, size_t len, struct cache_db *db, hd_reply *out, int *hits,

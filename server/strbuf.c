@@ -59,18 +59,24 @@ void sb_putc(strbuf *b, char c)
 void sb_printf(strbuf *b, const char *fmt, ...)
 {
     va_list ap;
+    if (sb_reserve(b, 64) != 0)
+        return;
+    /* Into the room there is; only a longer text needs a second pass. */
     va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
+    int n = vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
     va_end(ap);
     if (n < 0) {
+        b->s[b->len] = '\0';
         b->fail = 1;
         return;
     }
-    if (sb_reserve(b, (size_t)n) != 0)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
-    va_end(ap);
+    if ((size_t)n >= b->cap - b->len) {
+        if (sb_reserve(b, (size_t)n) != 0)
+            return;
+        va_start(ap, fmt);
+        vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
+        va_end(ap);
+    }
     b->len += (size_t)n;
 }
 

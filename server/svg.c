@@ -6,49 +6,13 @@
  */
 #include "svg.h"
 
+#include "strbuf.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-typedef struct {
-    char *s;
-    size_t len, cap;
-    int fail;
-} sbuf;
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
-#endif
-static void
-put(sbuf *b, const char *fmt, ...)
-{
-    if (b->fail)
-        return;
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int n = vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->fail = 1;
-            return;
-        }
-        if ((size_t)n < b->cap - b->len) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t cap = b->cap * 2 + (size_t)n + 1;
-        char *s = realloc(b->s, cap);
-        if (!s) {
-            b->fail = 1;
-            return;
-        }
-        b->s = s;
-        b->cap = cap;
-    }
-}
 
 /* Plot geometry: the box in log10 coordinates mapped to pixels. */
 typedef struct {
@@ -100,45 +64,46 @@ static const char *fill_of(double cr)
     return "#f4c7c3";     /* collapse: red */
 }
 
-static void polyline(sbuf *b, const frame *f, const ci_curve *c, const char *style)
+static void polyline(strbuf *b, const frame *f, const ci_curve *c, const char *style)
 {
     if (c->n < 2)
         return;
-    put(b, "<polyline fill=\"none\" %s points=\"", style);
+    sb_printf(b, "<polyline fill=\"none\" %s points=\"", style);
     for (int k = 0; k < c->n; k++)
-        put(b, "%.2f,%.2f ", px(f, c->pts[k].m), py(f, c->pts[k].v));
-    put(b, "\"/>\n");
+        sb_printf(b, "%.2f,%.2f ", px(f, c->pts[k].m), py(f, c->pts[k].v));
+    sb_printf(b, "\"/>\n");
 }
 
-static void decade_label(sbuf *b, double x, double y, int e, const char *anchor)
+static void decade_label(strbuf *b, double x, double y, int e, const char *anchor)
 {
-    put(b,
-        "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\">10<tspan dy=\"-6\" "
-        "font-size=\"10\">%d</tspan></text>\n",
-        x, y, anchor, e);
+    sb_printf(b,
+              "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\">10<tspan dy=\"-6\" "
+              "font-size=\"10\">%d</tspan></text>\n",
+              x, y, anchor, e);
 }
 
 char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
 {
-    sbuf b = {malloc(1 << 16), 0, 1 << 16, 0};
-    if (!b.s)
+    strbuf b = STRBUF_INIT;
+    if (sb_reserve(&b, 1 << 16) != 0)
         return NULL;
     const double W = 760, H = 560;
     frame f = {
         90, 40, 620, 420, log10(rq->m_lo), log10(rq->m_hi), log10(rq->v_lo), log10(rq->v_hi)};
-    put(&b,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-        "viewBox=\"0 0 %.0f %.0f\" font-family=\"Helvetica, Arial, sans-serif\" "
-        "font-size=\"13\">\n",
-        W, H, W, H);
-    put(&b, "<title>colimpact response regions</title>\n<rect width=\"100%%\" height=\"100%%\" "
-            "fill=\"white\"/>\n");
+    sb_printf(&b,
+              "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
+              "viewBox=\"0 0 %.0f %.0f\" font-family=\"Helvetica, Arial, sans-serif\" "
+              "font-size=\"13\">\n",
+              W, H, W, H);
+    sb_printf(&b,
+              "<title>colimpact response regions</title>\n<rect width=\"100%%\" height=\"100%%\" "
+              "fill=\"white\"/>\n");
 
     /* Shading: 4 sub-cells per grid cell, C_R interpolated in log-log. */
     int nx = 4 * (r->grid_m - 1), ny = 4 * (r->grid_v - 1);
     double sum_x[3] = {0, 0, 0}, sum_y[3] = {0, 0, 0};
     long cnt[3] = {0, 0, 0};
-    put(&b, "<g shape-rendering=\"crispEdges\">\n");
+    sb_printf(&b, "<g shape-rendering=\"crispEdges\">\n");
     for (int j = 0; j < ny; j++) {
         double y = f.y0 + f.h - (double)(j + 1) / ny * f.h;
         const char *run = NULL;
@@ -158,11 +123,11 @@ char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
                 }
             }
             if (run && fill != run) { /* one rect per run of equal colour */
-                put(&b,
-                    "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
-                    "fill=\"%s\"/>\n",
-                    f.x0 + (double)run_start / nx * f.w, y,
-                    (double)(i - run_start) / nx * f.w + 0.3, f.h / ny + 0.3, run);
+                sb_printf(&b,
+                          "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
+                          "fill=\"%s\"/>\n",
+                          f.x0 + (double)run_start / nx * f.w, y,
+                          (double)(i - run_start) / nx * f.w + 0.3, f.h / ny + 0.3, run);
                 run = NULL;
             }
             if (!run && fill) {
@@ -171,7 +136,7 @@ char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
             }
         }
     }
-    put(&b, "</g>\n");
+    sb_printf(&b, "</g>\n");
 
     /* Curves over the shading. */
     for (int k = 0; k < r->n_lt; k++)
@@ -182,72 +147,70 @@ char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
         polyline(&b, &f, &r->euler[k],
                  "stroke=\"#222222\" stroke-width=\"1.5\" stroke-dasharray=\"7 5\"");
     for (int k = 0; k < r->n_jumps; k++)
-        put(&b, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"none\" stroke=\"black\"/>\n",
-            px(&f, r->jumps[k].m), py(&f, r->jumps[k].v));
+        sb_printf(&b, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"none\" stroke=\"black\"/>\n",
+                  px(&f, r->jumps[k].m), py(&f, r->jumps[k].v));
 
     /* Region names at the centre of each region's shaded area. */
     static const char *const names[3] = {"linear", "transition", "collapse"};
     for (int k = 0; k < 3; k++)
         if (cnt[k] > 0)
-            put(&b,
-                "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"16\" "
-                "font-weight=\"bold\" fill=\"#333333\">%s</text>\n",
-                sum_x[k] / cnt[k], sum_y[k] / cnt[k], names[k]);
+            sb_printf(&b,
+                      "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"16\" "
+                      "font-weight=\"bold\" fill=\"#333333\">%s</text>\n",
+                      sum_x[k] / cnt[k], sum_y[k] / cnt[k], names[k]);
 
     /* Frame, decade ticks and labels. */
-    put(&b,
-        "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-        "stroke=\"black\"/>\n",
-        f.x0, f.y0, f.w, f.h);
+    sb_printf(&b,
+              "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+              "stroke=\"black\"/>\n",
+              f.x0, f.y0, f.w, f.h);
     for (int e = (int)ceil(f.lm0 - 1e-9); e <= (int)floor(f.lm1 + 1e-9); e++) {
         double x = px(&f, pow(10.0, e));
-        put(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n", x,
-            f.y0 + f.h, x, f.y0 + f.h + 6);
+        sb_printf(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
+                  x, f.y0 + f.h, x, f.y0 + f.h + 6);
         decade_label(&b, x, f.y0 + f.h + 22, e, "middle");
         for (int s = 2; s < 10; s++) { /* minor ticks */
             double lm = e + log10((double)s);
             if (lm < f.lm1)
-                put(&b,
+                sb_printf(
+                    &b,
                     "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
                     px(&f, pow(10.0, lm)), f.y0 + f.h, px(&f, pow(10.0, lm)), f.y0 + f.h + 3);
         }
     }
     for (int e = (int)ceil(f.lv0 - 1e-9); e <= (int)floor(f.lv1 + 1e-9); e++) {
         double y = py(&f, pow(10.0, e));
-        put(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
-            f.x0 - 6, y, f.x0, y);
+        sb_printf(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
+                  f.x0 - 6, y, f.x0, y);
         decade_label(&b, f.x0 - 10, y + 5, e, "end");
         for (int s = 2; s < 10; s++) {
             double lv = e + log10((double)s);
             if (lv < f.lv1)
-                put(&b,
+                sb_printf(
+                    &b,
                     "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
                     f.x0 - 3, py(&f, pow(10.0, lv)), f.x0, py(&f, pow(10.0, lv)));
         }
     }
-    put(&b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">mass parameter m</text>\n",
-        f.x0 + f.w / 2, f.y0 + f.h + 44);
-    put(&b,
-        "<text transform=\"translate(28 %.1f) rotate(-90)\" text-anchor=\"middle\">velocity "
-        "parameter v</text>\n",
-        f.y0 + f.h / 2);
+    sb_printf(&b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">mass parameter m</text>\n",
+              f.x0 + f.w / 2, f.y0 + f.h + 44);
+    sb_printf(&b,
+              "<text transform=\"translate(28 %.1f) rotate(-90)\" text-anchor=\"middle\">velocity "
+              "parameter v</text>\n",
+              f.y0 + f.h / 2);
 
     /* Caption and legend. */
-    put(&b,
-        "<text x=\"%.1f\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">Response regions: "
-        "e = %g, alpha = %g, N = %d (first-order model)</text>\n",
-        W / 2, rq->e, rq->alpha, rq->N);
-    put(&b,
-        "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">"
-        "<tspan fill=\"#1b6e1b\">&#8212; C_R = 0.98</tspan>   "
-        "<tspan fill=\"#a3231a\">&#8212; C_R = 0</tspan>   "
-        "- - Euler line (linear peak load = P_E)   grid %d x %d, boundary points to %.2g "
-        "in m, %ld solves</text>\n",
-        f.x0, H - 14, r->grid_m, r->grid_v, r->tol_m, r->solves);
-    put(&b, "</svg>\n");
-    if (b.fail) {
-        free(b.s);
-        return NULL;
-    }
-    return b.s;
+    sb_printf(&b,
+              "<text x=\"%.1f\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">Response regions: "
+              "e = %g, alpha = %g, N = %d (first-order model)</text>\n",
+              W / 2, rq->e, rq->alpha, rq->N);
+    sb_printf(&b,
+              "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">"
+              "<tspan fill=\"#1b6e1b\">&#8212; C_R = 0.98</tspan>   "
+              "<tspan fill=\"#a3231a\">&#8212; C_R = 0</tspan>   "
+              "- - Euler line (linear peak load = P_E)   grid %d x %d, boundary points to %.2g "
+              "in m, %ld solves</text>\n",
+              f.x0, H - 14, r->grid_m, r->grid_v, r->tol_m, r->solves);
+    sb_printf(&b, "</svg>\n");
+    return sb_finish(&b);
 }
