@@ -6,7 +6,6 @@
 
 #include "cache.h"
 #include "fields.h"
-#include "jsonutil.h"
 #include "jsonw.h"
 #include "regions.h"
 #include "svg.h"
@@ -361,125 +360,106 @@ static int get_grid(const cJSON *root, int *gm, int *gv, hd_reply *err)
 /* The canonical text of a validated regions request (the cache key). */
 static char *regions_key(const ci_regions_req *rq, int svg)
 {
-    cJSON *o = cJSON_CreateObject(), *v, *op;
-    int fail = !o;
-    if (!o)
-        return NULL;
-    fail |= ju_add_string(o, "request", "regions", 16);
-    fail |= !(v = ju_add_object(o, "versions"));
-    if (v) {
-        fail |= ju_add_string(v, "service", CI_VERSION, 64);
-        fail |= ju_add_string(v, "first_order", CI_MODEL_VERSION_FO, 64);
-        fail |= ju_add_string(v, "linear", CI_MODEL_VERSION_LINEAR, 64);
-    }
-    fail |= ju_add_number(o, "e", rq->e);
-    fail |= ju_add_number(o, "alpha", rq->alpha);
-    fail |= ju_add_long(o, "N", rq->N);
-    fail |= ju_add_number(o, "m_lo", rq->m_lo);
-    fail |= ju_add_number(o, "m_hi", rq->m_hi);
-    fail |= ju_add_number(o, "v_lo", rq->v_lo);
-    fail |= ju_add_number(o, "v_hi", rq->v_hi);
-    fail |= ju_add_long(o, "grid_m", rq->grid_m);
-    fail |= ju_add_long(o, "grid_v", rq->grid_v);
-    fail |= ju_add_number(o, "tol_m", rq->tol_m);
-    fail |= ju_add_string(o, "format", svg ? "svg" : "json", 8);
-    fail |= !(op = ju_add_object(o, "options"));
-    if (op) {
-        const ci_options *s = &rq->solve;
-        fail |= ju_add_string(op, "integrator", ci_integrator_name(s->integrator), 32);
-        fail |= ju_add_number(op, "step", s->step);
-        fail |= ju_add_number(op, "tolerance", s->tolerance);
-        fail |= ju_add_number(op, "c_u", s->c_u);
-        fail |= ju_add_number(op, "c_f", s->c_f);
-        fail |= ju_add_long(op, "max_steps", s->max_steps);
-    }
-    char *text = fail ? NULL : cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    return text;
+    const ci_options *s = &rq->solve;
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_str(&w, "request", "regions", 16);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 64);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 64);
+    jw_str(&w, "linear", CI_MODEL_VERSION_LINEAR, 64);
+    jw_end_obj(&w);
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num(&w, "m_lo", rq->m_lo);
+    jw_num(&w, "m_hi", rq->m_hi);
+    jw_num(&w, "v_lo", rq->v_lo);
+    jw_num(&w, "v_hi", rq->v_hi);
+    jw_long(&w, "grid_m", rq->grid_m);
+    jw_long(&w, "grid_v", rq->grid_v);
+    jw_num(&w, "tol_m", rq->tol_m);
+    jw_str(&w, "format", svg ? "svg" : "json", 8);
+    jw_obj(&w, "options");
+    jw_str(&w, "integrator", ci_integrator_name(s->integrator), 32);
+    jw_num(&w, "step", s->step);
+    jw_num(&w, "tolerance", s->tolerance);
+    jw_num(&w, "c_u", s->c_u);
+    jw_num(&w, "c_f", s->c_f);
+    jw_long(&w, "max_steps", s->max_steps);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
 }
 
-static int add_curves(cJSON *o, const char *name, const ci_curve *c, int n)
+static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n)
 {
-    cJSON *arr = ju_add_array(o, name);
-    if (!arr)
-        return -1;
+    jw_arr(w, name);
     for (int k = 0; k < n; k++) {
-        cJSON *br = cJSON_CreateArray();
-        if (!br || !cJSON_AddItemToArray(arr, br)) {
-            cJSON_Delete(br);
-            return -1;
-        }
+        jw_arr(w, NULL);
         for (int i = 0; i < c[k].n; i++) {
-            cJSON *p = cJSON_CreateObject();
-            if (!p || !cJSON_AddItemToArray(br, p)) {
-                cJSON_Delete(p);
-                return -1;
-            }
-            if (ju_add_number(p, "m", c[k].pts[i].m) || ju_add_number(p, "v", c[k].pts[i].v))
-                return -1;
+            jw_obj(w, NULL);
+            jw_num(w, "m", c[k].pts[i].m);
+            jw_num(w, "v", c[k].pts[i].v);
+            jw_end_obj(w);
         }
+        jw_end_arr(w);
     }
-    return 0;
+    jw_end_arr(w);
 }
 
 static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int threads, double ms)
 {
-    cJSON *o = cJSON_CreateObject(), *g, *d, *c, *ver, *jumps;
-    int fail = !o;
-    if (!o)
-        return NULL;
-    fail |= ju_add_number(o, "e", rq->e);
-    fail |= ju_add_number(o, "alpha", rq->alpha);
-    fail |= ju_add_long(o, "N", rq->N);
+    strbuf b = STRBUF_INIT;
+    jwriter w;
     double mr[2] = {rq->m_lo, rq->m_hi}, vr[2] = {rq->v_lo, rq->v_hi};
-    fail |= ju_add_number_array(o, "m_range", mr, 2, 1.0);
-    fail |= ju_add_number_array(o, "v_range", vr, 2, 1.0);
-    fail |= add_curves(o, "linear_transition", r->lt, r->n_lt);
-    fail |= add_curves(o, "transition_collapse", r->tc, r->n_tc);
-    fail |= add_curves(o, "euler", r->euler, r->n_euler);
-    fail |= !(jumps = ju_add_array(o, "jumps"));
-    for (int k = 0; jumps && k < r->n_jumps; k++) {
-        cJSON *j = cJSON_CreateObject();
-        if (!j || !cJSON_AddItemToArray(jumps, j)) {
-            cJSON_Delete(j);
-            fail = 1;
-            break;
-        }
-        fail |= ju_add_number(j, "m", r->jumps[k].m);
-        fail |= ju_add_number(j, "v", r->jumps[k].v);
-        fail |= ju_add_number(j, "level", r->jumps[k].level);
-        fail |= ju_add_number(j, "cr_a", r->jumps[k].cr_a);
-        fail |= ju_add_number(j, "cr_b", r->jumps[k].cr_b);
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num_array(&w, "m_range", mr, 2, 1.0);
+    jw_num_array(&w, "v_range", vr, 2, 1.0);
+    put_curves(&w, "linear_transition", r->lt, r->n_lt);
+    put_curves(&w, "transition_collapse", r->tc, r->n_tc);
+    put_curves(&w, "euler", r->euler, r->n_euler);
+    jw_arr(&w, "jumps");
+    for (int k = 0; k < r->n_jumps; k++) {
+        jw_obj(&w, NULL);
+        jw_num(&w, "m", r->jumps[k].m);
+        jw_num(&w, "v", r->jumps[k].v);
+        jw_num(&w, "level", r->jumps[k].level);
+        jw_num(&w, "cr_a", r->jumps[k].cr_a);
+        jw_num(&w, "cr_b", r->jumps[k].cr_b);
+        jw_end_obj(&w);
     }
-    fail |= ju_add_number(o, "tol_m", r->tol_m);
-    fail |= ju_add_number(o, "tolerance", r->tolerance);
-    fail |= !(g = ju_add_object(o, "grid"));
-    if (g) {
-        fail |= ju_add_long(g, "m", r->grid_m);
-        fail |= ju_add_long(g, "v", r->grid_v);
-    }
-    fail |= !(d = ju_add_object(o, "diagnostics"));
-    if (d) {
-        fail |= ju_add_long(d, "failed_nodes", r->failed_nodes);
-        fail |= ju_add_long(d, "skipped_cells", r->skipped_cells);
-        fail |= ju_add_long(d, "failed_edges", r->failed_edges);
-        fail |= ju_add_long(d, "euler_skipped", r->euler_skipped);
-    }
-    fail |= !(c = ju_add_object(o, "cost"));
-    if (c) {
-        fail |= ju_add_long(c, "solves", r->solves);
-        fail |= ju_add_long(c, "threads", threads);
-        fail |= ju_add_number(c, "compute_ms", ms);
-    }
-    fail |= ju_add_bool(o, "cached", 0);
-    fail |= !(ver = ju_add_object(o, "versions"));
-    if (ver) {
-        fail |= ju_add_string(ver, "service", CI_VERSION, 32);
-        fail |= ju_add_string(ver, "first_order", CI_MODEL_VERSION_FO, 32);
-    }
-    char *text = fail ? NULL : cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
-    return text;
+    jw_end_arr(&w);
+    jw_num(&w, "tol_m", r->tol_m);
+    jw_num(&w, "tolerance", r->tolerance);
+    jw_obj(&w, "grid");
+    jw_long(&w, "m", r->grid_m);
+    jw_long(&w, "v", r->grid_v);
+    jw_end_obj(&w);
+    jw_obj(&w, "diagnostics");
+    jw_long(&w, "failed_nodes", r->failed_nodes);
+    jw_long(&w, "skipped_cells", r->skipped_cells);
+    jw_long(&w, "failed_edges", r->failed_edges);
+    jw_long(&w, "euler_skipped", r->euler_skipped);
+    jw_end_obj(&w);
+    jw_obj(&w, "cost");
+    jw_long(&w, "solves", r->solves);
+    jw_long(&w, "threads", threads);
+    jw_num(&w, "compute_ms", ms);
+    jw_end_obj(&w);
+    jw_bool(&w, "cached", 0);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 32);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
 }
 
 /* Parse and validate a regions request into rq (and *svg). */
@@ -731,25 +711,25 @@ void hd_classify(const char *const query[5], int threads, struct cache_db *db, h
         region = r.region;
         ci_result_free(&r);
     }
-    cJSON *o = cJSON_CreateObject();
-    int fail = !o;
-    if (o) {
-        fail |= ju_add_number(o, "m", m);
-        fail |= ju_add_number(o, "v", v);
-        fail |= ju_add_number(o, "e", e);
-        fail |= ju_add_number(o, "alpha", alpha);
-        fail |= ju_add_long(o, "N", p.N);
-        fail |= ju_add_string(o, "region", ci_region_name(region), 16);
-        fail |= ju_add_string(o, "method", method, 16);
-        fail |= ju_add_string(o, "reason", *why ? why : "from the cached boundaries", 256);
-        if (solved)
-            fail |= ju_add_number(o, "cr_raw", cr);
-        if (isfinite(nearest))
-            fail |= ju_add_number(o, "boundary_distance_m", expm1(nearest));
-        fail |= ju_add_number(o, "tol_m", tol_m);
-    }
-    out->body = fail ? NULL : cJSON_PrintUnformatted(o);
-    cJSON_Delete(o);
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_num(&w, "m", m);
+    jw_num(&w, "v", v);
+    jw_num(&w, "e", e);
+    jw_num(&w, "alpha", alpha);
+    jw_long(&w, "N", p.N);
+    jw_str(&w, "region", ci_region_name(region), 16);
+    jw_str(&w, "method", method, 16);
+    jw_str(&w, "reason", *why ? why : "from the cached boundaries", 256);
+    if (solved)
+        jw_num(&w, "cr_raw", cr);
+    if (isfinite(nearest))
+        jw_num(&w, "boundary_distance_m", expm1(nearest));
+    jw_num(&w, "tol_m", tol_m);
+    jw_end_obj(&w);
+    out->body = sb_finish(&b);
     out->http_status = out->body ? 200 : 500;
     if (!out->body)
         hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");

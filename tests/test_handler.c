@@ -74,8 +74,11 @@ Test(handler, physical_matches_nondimensional)
     if (cJSON_IsString(model))
         cJSON_AddStringToObject(nd, "model", model->valuestring);
     const char *keys[] = {"m", "v", "e", "alpha", "N", "eps_E"};
-    for (int i = 0; i < 6; i++)
-        cr_assert_eq(ju_add_number(np, keys[i], num(p, keys[i])), 0);
+    for (int i = 0; i < 6; i++) {
+        char digits[JU_NUMBER_BUF];
+        ju_format_number(num(p, keys[i]), digits);
+        cr_assert_not_null(cJSON_AddRawToObject(np, keys[i], digits));
+    }
     char *nd_text = cJSON_PrintUnformatted(nd);
     cJSON *b = solve_json(nd_text);
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "jsonutil.h"
+#include "jsonw.h"
 
 static int syntax_ok(const char *s, size_t n)
 {
@@ -164,12 +165,15 @@ Test(json, arrays)
 {
     double x[] = {1.5, -2.0, 0.1};
     unsigned char f[] = {0, 1, 7};
-    cJSON *o = cJSON_CreateObject();
-    cr_assert_eq(ju_add_number_array(o, "x", x, 3, 2.0), 0);
-    cr_assert_eq(ju_add_flag_array(o, "f", f, 3), 0);
-    cr_assert_eq(ju_add_number_array(o, "empty", x, 0, 1.0), 0);
-    char *s = cJSON_PrintUnformatted(o);
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_num_array(&w, "x", x, 3, 2.0);
+    jw_flag_array(&w, "f", f, 3);
+    jw_num_array(&w, "empty", x, 0, 1.0);
+    jw_end_obj(&w);
+    char *s = sb_finish(&b);
     cr_expect_str_eq(s, "{\"x\":[3,-4,0.2],\"f\":[0,1,1],\"empty\":[]}");
     free(s);
-    cJSON_Delete(o);
 }
