@@ -65,11 +65,11 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
         char field[FIELD_LEN];
         size_t k;
 
-        fd_join(field, path, key);
         for (k = 0; known[k] && strcmp(known[k], key) != 0; k++)
             ;
         if (!known[k]) {
             char list[160] = "";
+            fd_join(field, path, key);
             for (k = 0; known[k]; k++) {
                 strcat(list, k ? ", " : "");
                 strcat(list, known[k]);
@@ -77,9 +77,12 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
             return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s",
                           field, *path ? path : "the request", list);
         }
-        for (const cJSON *d = obj->child; d != c; d = d->next)
-            if (d->string && strcmp(d->string, key) == 0)
+        for (const cJSON *d = obj->child; d != c; d = d->next) {
+            if (d->string && strcmp(d->string, key) == 0) {
+                fd_join(field, path, key);
                 return fd_bad(err, "duplicate_field", field, "field \"%s\" is given twice", field);
+            }
+        }
     }
     return 0;
 }
@@ -93,10 +96,11 @@ int fd_get_object(const cJSON *obj, const char *path, const char *key, const cJS
     char field[FIELD_LEN];
     if (!v)
         return 0;
-    fd_join(field, path, key);
-    if (!cJSON_IsObject(v))
+    if (!cJSON_IsObject(v)) {
+        fd_join(field, path, key);
         return fd_bad(err, "invalid_type", field, "%s must be an object, not %s", field,
                       fd_type_name(v));
+    }
     *out = v;
     return 1;
 }
@@ -108,6 +112,11 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     char field[FIELD_LEN];
+    if (v && cJSON_IsNumber(v) && isfinite(v->valuedouble)) {
+        *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
+        return 1;
+    }
+    /* The field's name is written only for an error. */
     fd_join(field, path, key);
     if (!v) {
         if (required)
@@ -117,11 +126,8 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
     if (!cJSON_IsNumber(v))
         return fd_bad(err, "invalid_type", field, "%s must be a number, not %s", field,
                       fd_type_name(v));
-    if (!isfinite(v->valuedouble))
-        return fd_bad(err, "invalid_value", field,
-                      "%s must be a finite number (this one overflows a double)", field);
-    *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
-    return 1;
+    return fd_bad(err, "invalid_value", field,
+                  "%s must be a finite number (this one overflows a double)", field);
 }
 
 /* Member key as an integer that fits an int (6, 6.0 and 6e0 are all 6). */
@@ -132,11 +138,12 @@ int fd_get_int(const cJSON *obj, const char *path, const char *key, int *out, hd
     int rc = fd_get_number(obj, path, key, 0, &x, err);
     if (rc <= 0)
         return rc;
-    fd_join(field, path, key);
-    if (x != floor(x))
-        return fd_bad(err, "invalid_value", field, "%s must be an integer", field);
-    if (x < INT_MIN || x > INT_MAX)
-        return fd_bad(err, "invalid_value", field, "%s is out of range for an integer", field);
+    if (x != floor(x) || x < INT_MIN || x > INT_MAX) {
+        fd_join(field, path, key);
+        return fd_bad(err, "invalid_value", field,
+                      x != floor(x) ? "%s must be an integer" : "%s is out of range for an integer",
+                      field);
+    }
     *out = (int)x;
     return 1;
 }
@@ -147,10 +154,11 @@ int fd_get_bool(const cJSON *obj, const char *path, const char *key, int *out, h
     char field[FIELD_LEN];
     if (!v)
         return 0;
-    fd_join(field, path, key);
-    if (!cJSON_IsBool(v))
+    if (!cJSON_IsBool(v)) {
+        fd_join(field, path, key);
         return fd_bad(err, "invalid_type", field, "%s must be true or false, not %s", field,
                       fd_type_name(v));
+    }
     *out = cJSON_IsTrue(v);
     return 1;
 }
@@ -163,6 +171,13 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
     char field[FIELD_LEN], list[128] = "";
     if (!v)
         return 0;
+    for (int i = 0; cJSON_IsString(v) && i < count; i++) {
+        if (strcmp(v->valuestring, name(i)) == 0) {
+            *out = i;
+            return 1;
+        }
+    }
+    /* The field's name and the choices are written only for an error. */
     fd_join(field, path, key);
     for (int i = 0; i < count; i++) {
         strcat(list, i ? "\", \"" : "\"");
@@ -172,11 +187,5 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
     if (!cJSON_IsString(v))
         return fd_bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
                       list, fd_type_name(v));
-    for (int i = 0; i < count; i++) {
-        if (strcmp(v->valuestring, name(i)) == 0) {
-            *out = i;
-            return 1;
-        }
-    }
     return fd_bad(err, "invalid_value", field, "%s must be one of %s", field, list);
 }
