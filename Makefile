@@ -36,7 +36,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map
+     $(BUILD)/failure_map $(BUILD)/peer_gsl
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -64,6 +64,10 @@ $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 # The batch bench runs the server's batch code in-process: it needs its objects.
 $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(APP_LIBS) $(LDFLAGS) -o $@
+
+# The peer program of bench/bench_peer.sh: GSL and libm only, no colimpact code.
+$(BUILD)/peer_gsl: $(BUILD)/bench/peer_gsl.o
+	$(CC) $(CFLAGS) $^ -lgsl -lgslcblas -lm $(LDFLAGS) -o $@
 
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
