@@ -3,7 +3,7 @@
 #   make / all     build build/colimpact, the core library and the tests
 #   make test      deps + build + every test
 #   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
-#   make bench     benchmarks: solve speed and accuracy, HTTP throughput (wrk)
+#   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -102,6 +102,7 @@ bench:
 	$(BUILD)/bench_regions
 	$(BUILD)/bench_fe
 	$(BUILD)/bench_batch
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact PEER_BIN=$(CURDIR)/$(BUILD)/peer_gsl bash bench/bench_peer.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 	$(MAKE) chart
