@@ -10,6 +10,8 @@
  * same request with "integrator":"adaptive","tolerance":1e-12|.  A refused
  * scene (a 422) is counted, not timed.  Rows: history 0 (one pass to the
  * proven separation) and the default history (400 samples: two passes).
+ * Targets: core median under 10 us (issue 6); line median at most 12 us
+ * without history and 150 us with the default history (issue 10).
  * `make bench`, or build/bench_batch alone. */
 #include "batch.h"
 
@@ -203,5 +205,19 @@ int main(void)
     printf("\ntarget (issue 6): median under 10 us at C_R error under 1e-4: %s (history 0: "
            "median %.2f us, worst C_R error %.2e)\n",
            met ? "met" : "NOT met", rows[0].core_med, rows[0].worst);
+    /* Issue 10: the whole line (parse + solve + print), median over the scenes. */
+    const double line_target[2] = {12.0, 150.0};
+    for (int k = 0; k < 2; k++) {
+        double med = rows[k].line_med, lim = line_target[k];
+        char verdict[96];
+        if (med <= lim)
+            snprintf(verdict, sizeof verdict, "met");
+        else
+            snprintf(verdict, sizeof verdict, "MISSED (by %.2f us, %.1fx the target)", med - lim,
+                     med / lim);
+        printf("target (issue 10): line median at most %g us %s: %s (median %.2f us)\n", lim,
+               k == 0 ? "without history" : "with the default history (400 samples)", verdict,
+               med);
+    }
     return 0;
 }
