@@ -4,11 +4,21 @@
 # Starts the server on loopback (--threads 2, --port 0, a temporary --db),
 # then runs wrk against it, DURATION seconds at CONNECTIONS connections for:
 #   1. a cached solve   (one first-order request, warmed first: every answer a hit)
-#   2. uncached solves  (m = 1 + k*1e-7, every request distinct: solve + store)
+#   2. uncached solves  (m = 1 + k*1e-7, every request distinct: solve + store),
+#                       "history":0
 #   3. GET /healthz     (the server's own overhead)
-# Every solve body has "history":0.  The server and wrk share this machine's
-# cores (wrk -t$WRK_THREADS, default 1), so the numbers are for both on the
-# same 2 cores.  Targets (cached solve): >= 20,000 req/s, p99 < 5 ms, no errors.
+# then stops it (SIGTERM) and starts a second server, same flags, on a fresh
+# cache for
+#   4. uncached solves with the default history (400 samples), after which
+#      that server is stopped with SIGTERM (it drains its cache writes) and
+#      the cache growth per answer is measured: the size of the cache file
+#      and its -wal over the rows of the table `results` (python3's sqlite3).
+# The server and wrk share this machine's cores (wrk -t$WRK_THREADS, default
+# 1), so the numbers are for both on the same 2 cores.  Targets:
+#   cached solve               >= 20,000 req/s, p99 < 5 ms, 0 errors
+#   uncached, history 0        >= 0.3 x this run's /healthz req/s, p99 < 50 ms, 0 errors
+#   uncached, default history  >= 0.05 x this run's /healthz req/s, p99 < 50 ms, 0 errors
+#   cache growth               at most 25 KB (25,000 bytes) per default-history answer
 #
 # Environment: COLIMPACT_BIN (default build/colimpact), DURATION (10),
 # CONNECTIONS (50), WRK_THREADS (1), SERVER_THREADS (2), BENCH_STRICT=1 to
@@ -23,6 +33,7 @@ duration=${DURATION:-10}
 conns=${CONNECTIONS:-50}
 wrk_threads=${WRK_THREADS:-1}
 server_threads=${SERVER_THREADS:-2}
+python=${PYTHON:-python3}
 export BENCH_DIR="$here" WRK_THREADS="$wrk_threads"
 
 if ! command -v wrk >/dev/null 2>&1; then
@@ -37,24 +48,30 @@ fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/colimpact-bench.XXXXXX")
 server_pid=""
 wrk_pid=""
+# SIGTERM and wait: the server finishes its requests and its cache writes.
+stop_server() {
+    [ -n "$server_pid" ] || return 0
+    if kill -0 "$server_pid" 2>/dev/null; then
+        kill -TERM "$server_pid" 2>/dev/null || true
+        for _ in $(seq 1 600); do
+            kill -0 "$server_pid" 2>/dev/null || break
+            sleep 0.1
+        done
+        if kill -0 "$server_pid" 2>/dev/null; then
+            echo "bench_http: server did not stop within 60 s of SIGTERM; killing it" >&2
+            kill -KILL "$server_pid" 2>/dev/null || true
+        fi
+    fi
+    wait "$server_pid" 2>/dev/null || true
+    server_pid=""
+}
 cleanup() {
     local rc=$?
     if [ -n "$wrk_pid" ]; then
         kill -TERM "$wrk_pid" 2>/dev/null || true
         wait "$wrk_pid" 2>/dev/null || true
     fi
-    if [ -n "$server_pid" ] && kill -0 "$server_pid" 2>/dev/null; then
-        kill -TERM "$server_pid" 2>/dev/null || true
-        for _ in $(seq 1 100); do
-            kill -0 "$server_pid" 2>/dev/null || break
-            sleep 0.1
-        done
-        if kill -0 "$server_pid" 2>/dev/null; then
-            echo "bench_http: server did not stop on SIGTERM; killing it" >&2
-            kill -KILL "$server_pid" 2>/dev/null || true
-        fi
-        wait "$server_pid" 2>/dev/null || true
-    fi
+    stop_server
     rm -rf "$work"
     exit "$rc"
 }
@@ -62,26 +79,31 @@ trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 
-"$bin" serve --bind 127.0.0.1 --port 0 --db "$work/bench.db" --threads "$server_threads" \
-    >"$work/server.out" 2>"$work/server.log" &
-server_pid=$!
-
+# A server on the cache file $1 with the log $2; sets server_pid and url.
 url=""
-for _ in $(seq 1 150); do
-    url=$(sed -n 's/.*listening on \(http:\/\/[0-9.]*:[0-9]*\).*/\1/p' "$work/server.log" | head -n 1)
-    [ -n "$url" ] && break
-    if ! kill -0 "$server_pid" 2>/dev/null; then
-        echo "bench_http: the server exited before listening:" >&2
-        cat "$work/server.log" >&2
+start_server() {
+    local db=$1 log=$2
+    "$bin" serve --bind 127.0.0.1 --port 0 --db "$db" --threads "$server_threads" \
+        >>"$work/server.out" 2>"$log" &
+    server_pid=$!
+    url=""
+    for _ in $(seq 1 150); do
+        url=$(sed -n 's/.*listening on \(http:\/\/[0-9.]*:[0-9]*\).*/\1/p' "$log" | head -n 1)
+        [ -n "$url" ] && break
+        if ! kill -0 "$server_pid" 2>/dev/null; then
+            echo "bench_http: the server exited before listening:" >&2
+            cat "$log" >&2
+            exit 1
+        fi
+        sleep 0.1
+    done
+    if [ -z "$url" ]; then
+        echo "bench_http: no 'listening on' line from the server within 15 s:" >&2
+        cat "$log" >&2
         exit 1
     fi
-    sleep 0.1
-done
-if [ -z "$url" ]; then
-    echo "bench_http: no 'listening on' line from the server within 15 s:" >&2
-    cat "$work/server.log" >&2
-    exit 1
-fi
+}
+start_server "$work/bench.db" "$work/server.log"
 
 cached_body='{"model":"first_order","params":{"m":6,"v":1,"e":0.01,"alpha":0},"options":{"history":0}}'
 # Warm the cache: the second answer must be a hit.
@@ -100,7 +122,8 @@ fi
 
 cores=$(nproc 2>/dev/null || echo '?')
 echo "== HTTP bench: $url, server --threads $server_threads, wrk -t$wrk_threads -c$conns -d${duration}s --latency"
-echo "   (server and wrk share this machine's $cores cores; every solve body has \"history\":0)"
+echo "   (server and wrk share this machine's $cores cores; solve bodies have \"history\":0 but in"
+echo "   uncached_hist, which runs on a second server with a fresh cache)"
 
 declare -A rps p50 p99 reqs non2xx sockerr
 run() { # name script path
@@ -140,35 +163,87 @@ run() { # name script path
 run cached_solve solve_cached.lua /v1/solve
 run uncached_solve solve_uncached.lua /v1/solve
 run healthz healthz.lua /healthz
+stop_server
 
-hits=$(grep -c ' hit$' "$work/server.log" || true)
-misses=$(grep -c ' miss$' "$work/server.log" || true)
+# The default-history workload on a fresh cache; the cache is measured with
+# the server stopped (its writes drained).
+start_server "$work/hist.db" "$work/server_hist.log"
+echo
+echo "   (second server for uncached_hist: $url, fresh cache)"
+run uncached_hist solve_uncached_hist.lua /v1/solve
+stop_server
+cache_line=$("$python" -c '
+import os, sqlite3, sys
+db = sys.argv[1]
+size = sum(os.path.getsize(p) for p in (db, db + "-wal") if os.path.exists(p))
+con = sqlite3.connect("file:%s?mode=ro" % db, uri=True)
+rows = con.execute("SELECT count(*) FROM results").fetchone()[0]
+con.close()
+print(size, rows)
+' "$work/hist.db")
+read -r cache_bytes cache_rows <<<"$cache_line"
+
+hits=$(cat "$work/server.log" "$work/server_hist.log" | grep -c ' hit$' || true)
+misses=$(cat "$work/server.log" "$work/server_hist.log" | grep -c ' miss$' || true)
+
+# The verdict of workload $1: at least $2 req/s, p99 under $3 ms, no errors;
+# $4 says the target.  "met (...)" or "MISSED by ... (...)".
+verdict() {
+    local name=$1 min=$2 p99max=$3 what=$4 errs short
+    errs=$((non2xx[$name] + sockerr[$name]))
+    short=$(awk -v r="${rps[$name]}" -v m="$min" -v p="${p99[$name]}" -v pm="$p99max" \
+        -v e="$errs" 'BEGIN {
+        s = ""
+        if (r < m) s = sprintf("%.0f req/s (needs %.1fx)", m - r, r > 0 ? m / r : 0)
+        if (!(p < pm)) s = s sprintf("%sp99 %.1f ms over", s == "" ? "" : ", ", p - pm)
+        if (e > 0) s = s sprintf("%s%d errors", s == "" ? "" : ", ", e)
+        print s }')
+    if [ -z "$short" ]; then
+        echo "met ($what)"
+    else
+        echo "MISSED by $short ($what)"
+    fi
+}
 
 echo
-echo "== Summary (wrk -t$wrk_threads -c$conns -d${duration}s, server --threads $server_threads, history 0)"
+echo "== Summary (wrk -t$wrk_threads -c$conns -d${duration}s, server --threads $server_threads)"
 printf '%-16s %12s %10s %10s %12s %8s %8s  %s\n' workload 'req/s' 'p50 ms' 'p99 ms' '2xx' 'non-2xx' 'sock err' 'target'
 missed=0
-for name in cached_solve uncached_solve healthz; do
+h_rps=${rps[healthz]}
+for name in cached_solve uncached_solve uncached_hist healthz; do
     ok2xx=$((reqs[$name] - non2xx[$name]))
-    target='-'
-    if [ "$name" = cached_solve ]; then
-        if awk -v r="${rps[$name]}" -v p="${p99[$name]}" 'BEGIN { exit !(r >= 20000 && p < 5) }' &&
-            [ "${non2xx[$name]}" -eq 0 ] && [ "${sockerr[$name]}" -eq 0 ]; then
-            target='met (>= 20000 req/s, p99 < 5 ms, 0 errors)'
-        else
-            target='MISSED (>= 20000 req/s, p99 < 5 ms, 0 errors)'
-            missed=1
-        fi
-    elif [ "${non2xx[$name]}" -ne 0 ] || [ "${sockerr[$name]}" -ne 0 ]; then
-        target='ERRORS (target: 0)'
-        missed=1
-    else
-        target='0 errors'
-    fi
+    case $name in
+    cached_solve)
+        target=$(verdict "$name" 20000 5 '>= 20000 req/s, p99 < 5 ms, 0 errors') ;;
+    uncached_solve)
+        min=$(awk -v h="$h_rps" 'BEGIN { printf "%.0f", 0.3 * h }')
+        target=$(verdict "$name" "$min" 50 ">= 0.3 x healthz = $min req/s, p99 < 50 ms, 0 errors") ;;
+    uncached_hist)
+        min=$(awk -v h="$h_rps" 'BEGIN { printf "%.0f", 0.05 * h }')
+        target=$(verdict "$name" "$min" 50 ">= 0.05 x healthz = $min req/s, p99 < 50 ms, 0 errors") ;;
+    *)
+        target=$(verdict "$name" 0 1e9 '0 errors') ;;
+    esac
+    case $target in MISSED*) missed=1 ;; esac
     printf '%-16s %12s %10s %10s %12s %8s %8s  %s\n' "$name" "${rps[$name]}" "${p50[$name]}" \
         "${p99[$name]}" "$ok2xx" "${non2xx[$name]}" "${sockerr[$name]}" "$target"
 done
-echo "server log: $hits cache hits, $misses misses over the whole bench"
+if [ "${cache_rows:-0}" -gt 0 ]; then
+    per=$((cache_bytes / cache_rows))
+    if [ "$per" -le 25000 ]; then
+        target="met (at most 25,000 bytes per answer)"
+    else
+        target=$(awk -v p="$per" 'BEGIN { printf "MISSED by %d bytes, %.1fx (at most 25,000 bytes per answer)", p - 25000, p / 25000 }')
+        missed=1
+    fi
+else
+    per='-'
+    target="MISSED (no rows stored)"
+    missed=1
+fi
+echo "cache growth per default-history answer: $per bytes ($cache_bytes bytes in the cache file"
+echo "   and its -wal after SIGTERM, $cache_rows rows in results): $target"
+echo "server logs: $hits cache hits, $misses misses over the whole bench"
 
 if [ "$missed" -ne 0 ] && [ "${BENCH_STRICT:-0}" = 1 ]; then
     exit 1
