@@ -107,7 +107,7 @@ start_server "$work/bench.db" "$work/server.log"
 
 cached_body='{"model":"first_order","params":{"m":6,"v":1,"e":0.01,"alpha":0},"options":{"history":0}}'
 # Warm the cache: the second answer must be a hit.
-for i in 1 2; do
+for _ in 1 2; do
     code=$(curl -sS -o "$work/warm.json" -D "$work/warm.head" -w '%{http_code}' \
         -H 'Content-Type: application/json' --data-binary "$cached_body" "$url/v1/solve")
     if [ "$code" != 200 ]; then

@@ -88,7 +88,6 @@ echo "   GSL rkf45 at 1e-4, regula falsi events), whole processes, 24 scenes, $r
 echo "   (load average before: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?') on $cores cores;"
 echo "   other work on the machine makes the times noisy: read the pair-by-pair ratios)"
 
-declare -A verdict
 summary=()
 missed=0
 for case in nohist hist; do
@@ -121,7 +120,6 @@ EOF
         v=$(awk -v r="$rmed" 'BEGIN { printf "MISSED by %.1fx (peer / colimpact = %.3f, target >= 3: colimpact needs to be %.1f times faster)", 3 / r, r, 3 / r }')
         missed=1
     fi
-    verdict[$case]=$v
     printf '\n-- %s\n' "$label"
     printf '   colimpact batch: median %10.2f us per line\n' "$mc"
     printf '   peer_gsl:        median %10.2f us per line\n' "$mp"
