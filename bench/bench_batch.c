@@ -216,8 +216,7 @@ int main(void)
             snprintf(verdict, sizeof verdict, "MISSED (by %.2f us, %.1fx the target)", med - lim,
                      med / lim);
         printf("target (issue 10): line median at most %g us %s: %s (median %.2f us)\n", lim,
-               k == 0 ? "without history" : "with the default history (400 samples)", verdict,
-               med);
+               k == 0 ? "without history" : "with the default history (400 samples)", verdict, med);
     }
     return 0;
 }

@@ -200,9 +200,8 @@ static int run(solver *sv, int n_hist, double hist_end, answer *ans)
     for (long n = 0; t < stop; n++) {
         double y0[4], t0 = t, g0[EV_N], g1[EV_N];
         memcpy(y0, y, sizeof y);
-        if (n >= MAX_STEPS ||
-            gsl_odeiv2_evolve_apply(sv->ev, sv->ctl, sv->step, &sv->sys, &t, stop, &h, y) !=
-                GSL_SUCCESS)
+        if (n >= MAX_STEPS || gsl_odeiv2_evolve_apply(sv->ev, sv->ctl, sv->step, &sv->sys, &t, stop,
+                                                      &h, y) != GSL_SUCCESS)
             return -1;
         for (int k = 0; k < EV_N; k++) {
             g0[k] = event_value(md, k, y0);
@@ -259,7 +258,7 @@ static int run(solver *sv, int n_hist, double hist_end, answer *ans)
         }
     }
     if (!cr_found)
-        ans->cr = y[2]; /* never left the wall up to the cap */
+        ans->cr = y[2];       /* never left the wall up to the cap */
     while (k_hist < n_hist) { /* samples lost to rounding at the very end */
         print_sample(md, k_hist == n_hist - 1 ? hist_end : k_hist * dt, y);
         k_hist++;
