@@ -3,7 +3,7 @@
 #   make / all     build build/colimpact, the core library and the tests
 #   make test      deps + build + every test
 #   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
-#   make bench     benchmarks: solve speed and accuracy, HTTP throughput (wrk)
+#   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -36,7 +36,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map
+     $(BUILD)/failure_map $(BUILD)/peer_gsl
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -64,6 +64,10 @@ $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 # The batch bench runs the server's batch code in-process: it needs its objects.
 $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(APP_LIBS) $(LDFLAGS) -o $@
+
+# The peer program of bench/bench_peer.sh: GSL and libm only, no colimpact code.
+$(BUILD)/peer_gsl: $(BUILD)/bench/peer_gsl.o
+	$(CC) $(CFLAGS) $^ -lgsl -lgslcblas -lm $(LDFLAGS) -o $@
 
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
@@ -98,6 +102,7 @@ bench:
 	$(BUILD)/bench_regions
 	$(BUILD)/bench_fe
 	$(BUILD)/bench_batch
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact PEER_BIN=$(CURDIR)/$(BUILD)/peer_gsl bash bench/bench_peer.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 	$(MAKE) chart
