@@ -17,9 +17,9 @@ WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototyp
 OPT     ?= -O2 -g -fno-math-errno
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
 LDLIBS   = -lgsl -lgslcblas -lm -lpthread
-APP_LIBS = -lmicrohttpd -lsqlite3 -lcjson -lpthread $(LDLIBS)
+APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 
-DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libmicrohttpd-dev \
+DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev libmicrohttpd-dev \
            libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml
 BENCH_PKGS = wrk
 PYTHON   = /usr/bin/python3

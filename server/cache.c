@@ -2,26 +2,43 @@
  * cache.c - the SQLite result cache (see cache.h).
  *
  * Schema (version CACHE_SCHEMA_VERSION):
- *   results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL,
- *           created INTEGER NOT NULL)
- *   meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)   -- 'schema_version' -> '1'
+ *   results(id INTEGER PRIMARY KEY, created INTEGER NOT NULL, size INTEGER NOT NULL,
+ *           enc INTEGER NOT NULL, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL)
+ *   meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)
+ *     'schema_version' -> '2'
+ *     'stored_bytes'   -> sum(size): kept in step by every write transaction
+ *                         and recomputed by cache_prepare
+ * size is the bytes of key plus stored body; enc says how body is stored
+ * (cache_codec.h: 0 raw, 1 zstd).  The small columns come before key and
+ * body so that reading id and size, as eviction by bytes does, stays on the
+ * table's leaf pages (a column after a long body would be read through its
+ * overflow chain).
+ *
+ * Version 1 was results(id, key, body, created) with raw bodies: it is
+ * upgraded in place by cache_prepare (renamed, copied into the new table
+ * with enc 0, dropped), so its rows still hit.
  *
  * A put is INSERT OR REPLACE: a new or replaced key gets a fresh id, larger than
  * every id in the table (SQLite's rowid is max(rowid) + 1), so ids are the
  * insertion order and the oldest rows are the lowest ids.
  *
- * Eviction, on the hot path, costs one O(log n) lookup: inside the put's write
- * transaction, with new = the id just inserted and old = min(id), the table
- * holds at most new - old + 1 rows (the ids are distinct).  When that bound
- * exceeds max_rows, every row with id <= new - keep is deleted (keep = 90% of
- * max_rows), a batch of about 10% of the rows.  The bound is computed from the
- * shared table inside the write lock, so it holds across any number of
- * connections and processes, with no counter to keep in step.  The amortised
- * cost is one row deleted per put, in batches (the put that triggers one also
- * frees about max_rows / 10 rows).  Replacements leave gaps in the ids; the
- * bound then overestimates the rows and an eviction may leave fewer than 90%
- * of max_rows, never more than max_rows: what is kept is always the newest
- * rows.  (The service puts after a miss, so replacements are rare.)
+ * Eviction by rows costs one O(log n) lookup per transaction: with new = the
+ * id just inserted and old = min(id), the table holds at most new - old + 1
+ * rows (the ids are distinct).  When that bound exceeds max_rows, every row
+ * with id <= new - keep is deleted (keep = 90% of max_rows), a batch of about
+ * 10% of the rows.  The bound is computed from the shared table inside the
+ * write lock, so it holds across any number of connections and processes.
+ * Replacements leave gaps in the ids; the bound then overestimates the rows
+ * and an eviction may leave fewer than 90% of max_rows, never more than
+ * max_rows: what is kept is always the newest rows.
+ *
+ * Eviction by bytes: the transaction reads stored_bytes, adds what it
+ * inserts, subtracts what it replaces and evicts, and writes it back, all
+ * under the write lock (so it is exact for every writer of the file, all of
+ * which are this code).  When it exceeds max_bytes, the oldest rows are
+ * deleted until it is at most 90% of max_bytes.  So after every commit the
+ * stored bytes are within the bound; the file is larger by SQLite's page
+ * overhead, the key index and the WAL.
  *
  * Corruption is detected at cache_prepare: a file SQLite refuses
  * (SQLITE_NOTADB, SQLITE_CORRUPT), a schema that is not exactly ours (the
@@ -34,6 +51,9 @@
  */
 #include "cache.h"
 
+#include "cache_codec.h"
+#include "cache_writer.h"
+
 #include <errno.h>
 #include <sqlite3.h>
 #include <stdarg.h>
@@ -44,20 +64,32 @@
 #include <time.h>
 #include <unistd.h>
 
-#define CACHE_SCHEMA_VERSION "1"
+#define CACHE_SCHEMA_VERSION "2"
 #define CACHE_BUSY_MS        5000
 #define CACHE_ERR_LEN        512
 
 #define RESULTS_DEF                                                                                \
+    "results(id INTEGER PRIMARY KEY, created INTEGER NOT NULL, size INTEGER NOT NULL, "            \
+    "enc INTEGER NOT NULL, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL)"
+#define RESULTS_DEF_V1                                                                             \
     "results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL, "               \
     "created INTEGER NOT NULL)"
+/* sum(size), or stored_bytes when present (cache_prepare keeps it present). */
+#define STORED_BYTES_SQL                                                                           \
+    "SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE name = 'stored_bytes'), "      \
+    "(SELECT coalesce(sum(size), 0) FROM results))"
+#define SET_STORED_BYTES_SQL "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', ?1)"
 #define META_DEF "meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)"
 
 struct cache_db {
     sqlite3 *db;
-    sqlite3_stmt *get, *put, *oldest, *count, *evict, *begin, *commit, *rollback;
+    sqlite3_stmt *get, *put, *old_size, *oldest, *count, *sum_upto, *evict, *scan, *get_bytes,
+        *set_bytes, *begin, *commit, *rollback;
     long max_rows;
-    long keep; /* rows left after an eviction */
+    long keep;           /* rows left after an eviction */
+    long long max_bytes; /* 0: no byte bound */
+    cc_codec *codec;     /* this connection's zstd contexts */
+    cache_writer *writer; /* not owned; NULL: puts commit synchronously */
     char err[CACHE_ERR_LEN];
 };
 
@@ -187,12 +219,14 @@ static int table_sql(sqlite3 *db, const char *name, char *out, size_t outlen)
     return first_text(st, out, outlen);
 }
 
-/* Schema, meta version and integrity of an open database. */
-static check_result check_db(sqlite3 *db, char *why, size_t len)
+/* Schema, meta version and integrity of an open database; *version is the
+   schema version found (1 or 2) when CHECK_OK. */
+static check_result check_db(sqlite3 *db, int *version, char *why, size_t len)
 {
     char buf[512];
     int rc;
 
+    *version = 0;
     /* The first read of the file: garbage fails here with SQLITE_NOTADB. */
     rc = query_text(
         db, "SELECT count(*) FROM sqlite_schema WHERE name NOT LIKE 'sqlite\\_%' ESCAPE '\\'", buf,
@@ -213,27 +247,36 @@ static check_result check_db(sqlite3 *db, char *why, size_t len)
             snprintf(why, len, "foreign schema (unexpected %.200s)", buf);
             return CHECK_BAD;
         }
-        static const char *const names[2] = {"results", "meta"};
-        static const char *const defs[2] = {"CREATE TABLE " RESULTS_DEF, "CREATE TABLE " META_DEF};
-        for (int i = 0; i < 2; i++) {
-            rc = table_sql(db, names[i], buf, sizeof buf);
-            if (rc != SQLITE_OK)
-                return check_failure(db, rc, "reading the schema", why, len);
-            if (strcmp(buf, defs[i]) != 0) {
-                snprintf(why, len, "foreign schema (table %s %s)", names[i],
-                         buf[0] ? "differs" : "missing");
-                return CHECK_BAD;
-            }
+        rc = table_sql(db, "meta", buf, sizeof buf);
+        if (rc != SQLITE_OK)
+            return check_failure(db, rc, "reading the schema", why, len);
+        if (strcmp(buf, "CREATE TABLE " META_DEF) != 0) {
+            snprintf(why, len, "foreign schema (table meta %s)", buf[0] ? "differs" : "missing");
+            return CHECK_BAD;
+        }
+        /* The results table says which version this is; meta must agree. */
+        rc = table_sql(db, "results", buf, sizeof buf);
+        if (rc != SQLITE_OK)
+            return check_failure(db, rc, "reading the schema", why, len);
+        const char *want;
+        if (strcmp(buf, "CREATE TABLE " RESULTS_DEF) == 0) {
+            want = CACHE_SCHEMA_VERSION;
+        } else if (strcmp(buf, "CREATE TABLE " RESULTS_DEF_V1) == 0) {
+            want = "1";
+        } else {
+            snprintf(why, len, "foreign schema (table results %s)", buf[0] ? "differs" : "missing");
+            return CHECK_BAD;
         }
         rc =
             query_text(db, "SELECT value FROM meta WHERE name = 'schema_version'", buf, sizeof buf);
         if (rc != SQLITE_OK)
             return check_failure(db, rc, "reading meta", why, len);
-        if (strcmp(buf, CACHE_SCHEMA_VERSION) != 0) {
-            snprintf(why, len, "foreign schema (version '%.100s', expected %s)", buf,
-                     CACHE_SCHEMA_VERSION);
+        if (strcmp(buf, want) != 0) {
+            snprintf(why, len, "foreign schema (version '%.100s', its tables are version %s)", buf,
+                     want);
             return CHECK_BAD;
         }
+        *version = (int)strtol(want, NULL, 10);
     }
 
     rc = query_text(db, "PRAGMA integrity_check(1)", buf, sizeof buf);
@@ -264,30 +307,68 @@ static int set_wal(sqlite3 *db, char *why, size_t len)
     return 0;
 }
 
-static int create_schema(sqlite3 *db, char *why, size_t len)
+/* Runs sql (several statements, the last of them COMMIT) as one
+   transaction; 0, or -1 with why (rolled back). */
+static int exec_txn(sqlite3 *db, const char *sql, const char *what, char *why, size_t len)
 {
-    if (set_wal(db, why, len) != 0)
-        return -1;
     char *errmsg = NULL;
-    int rc = sqlite3_exec(db,
-                          "PRAGMA synchronous=NORMAL;"
-                          "BEGIN IMMEDIATE;"
-                          "CREATE TABLE IF NOT EXISTS " RESULTS_DEF ";"
-                          "CREATE TABLE IF NOT EXISTS " META_DEF ";"
-                          "INSERT OR IGNORE INTO meta(name, value) "
-                          "VALUES ('schema_version', '" CACHE_SCHEMA_VERSION "');"
-                          "COMMIT;",
-                          NULL, NULL, &errmsg);
+    int rc = sqlite3_exec(db, sql, NULL, NULL, &errmsg);
     if (rc != SQLITE_OK) {
         char msg[256];
         sqlite_reason(db, msg, sizeof msg);
-        snprintf(why, len, "cannot create the schema: %s", errmsg ? errmsg : msg);
+        snprintf(why, len, "%s: %s", what, errmsg ? errmsg : msg);
         sqlite3_free(errmsg);
         if (!sqlite3_get_autocommit(db))
             sqlite3_exec(db, "ROLLBACK", NULL, NULL, NULL);
         return -1;
     }
     return 0;
+}
+
+static int create_schema(sqlite3 *db, char *why, size_t len)
+{
+    if (set_wal(db, why, len) != 0)
+        return -1;
+    return exec_txn(db,
+                    "PRAGMA synchronous=NORMAL;"
+                    "BEGIN IMMEDIATE;"
+                    "CREATE TABLE IF NOT EXISTS " RESULTS_DEF ";"
+                    "CREATE TABLE IF NOT EXISTS " META_DEF ";"
+                    "INSERT OR IGNORE INTO meta(name, value) "
+                    "VALUES ('schema_version', '" CACHE_SCHEMA_VERSION "');"
+                    "INSERT OR IGNORE INTO meta(name, value) VALUES ('stored_bytes', '0');"
+                    "COMMIT;",
+                    "cannot create the schema", why, len);
+}
+
+/* A version-1 file made version 2 in one transaction: the rows keep their
+   ids (the age order) and their bodies, stored raw (enc 0).  Renaming the
+   old table first keeps the new table's stored CREATE text exactly ours
+   (SQLite quotes a name that ALTER TABLE RENAME writes).  Then stored_bytes
+   is recomputed, as at every start. */
+static int upgrade_or_recount(sqlite3 *db, int version, char *why, size_t len)
+{
+    if (version == 1)
+        return exec_txn(db,
+                        "BEGIN IMMEDIATE;"
+                        "ALTER TABLE results RENAME TO results_v1;"
+                        "CREATE TABLE " RESULTS_DEF ";"
+                        "INSERT INTO results(id, created, size, enc, key, body) "
+                        "SELECT id, created, length(CAST(key AS BLOB)) + length(CAST(body AS BLOB)),"
+                        " 0, key, body FROM results_v1 ORDER BY id;"
+                        "DROP TABLE results_v1;"
+                        "UPDATE meta SET value = '" CACHE_SCHEMA_VERSION
+                        "' WHERE name = 'schema_version';"
+                        "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "
+                        "(SELECT coalesce(sum(size), 0) FROM results));"
+                        "COMMIT;",
+                        "cannot upgrade the schema from version 1", why, len);
+    return exec_txn(db,
+                    "BEGIN IMMEDIATE;"
+                    "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "
+                    "(SELECT coalesce(sum(size), 0) FROM results));"
+                    "COMMIT;",
+                    "cannot count the stored bytes", why, len);
 }
 
 /* Busy handler: sleeps of 20 us doubling to 1 ms, up to about CACHE_BUSY_MS
@@ -459,10 +540,13 @@ int cache_prepare(const char *path, int *rebuilt, char *warn, size_t warnlen)
             warnf(warn, warnlen, "cache: %s: %s", path, why);
             return -1;
         }
-        cr = check_db(db, why, sizeof why);
+        int version = 0;
+        cr = check_db(db, &version, why, sizeof why);
         if (cr == CHECK_OK || cr == CHECK_EMPTY) {
             int rc = cr == CHECK_EMPTY ? create_schema(db, why, sizeof why)
                                        : set_wal(db, why, sizeof why);
+            if (rc == 0 && cr == CHECK_OK)
+                rc = upgrade_or_recount(db, version, why, sizeof why);
             sqlite3_close(db);
             if (rc == 0)
                 return 0;
@@ -514,11 +598,13 @@ void cache_close(cache_db *c)
 {
     if (!c)
         return;
-    sqlite3_stmt *all[] = {c->get,   c->put,   c->oldest, c->count,
-                           c->evict, c->begin, c->commit, c->rollback};
+    sqlite3_stmt *all[] = {c->get,      c->put,       c->old_size, c->oldest, c->count,
+                           c->sum_upto, c->evict,     c->scan,     c->get_bytes,
+                           c->set_bytes, c->begin,    c->commit,   c->rollback};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         sqlite3_finalize(all[i]);
     sqlite3_close(c->db);
+    cc_free(c->codec);
     free(c);
 }
 
@@ -532,6 +618,10 @@ cache_db *cache_open(const char *path, long max_rows)
     c->max_rows = max_rows;
     c->keep = max_rows - max_rows / 10;
     snprintf(c->err, sizeof c->err, "no error");
+    if (!(c->codec = cc_new())) {
+        free(c);
+        return NULL;
+    }
     /* No SQLITE_OPEN_CREATE: a missing file means cache_prepare was not run. */
     if (sqlite3_open_v2(path, &c->db, SQLITE_OPEN_READWRITE, NULL) != SQLITE_OK) {
         cache_close(c);
@@ -539,14 +629,25 @@ cache_db *cache_open(const char *path, long max_rows)
     }
     sqlite3_busy_handler(c->db, busy_wait, NULL);
     char why[256];
+    /* secure_delete off: zeroing the pages of evicted rows (Debian builds
+       SQLite with it on) would write every evicted byte once more. */
     if (sqlite3_db_readonly(c->db, "main") == 1 || set_wal(c->db, why, sizeof why) != 0 ||
-        sqlite3_exec(c->db, "PRAGMA synchronous=NORMAL", NULL, NULL, NULL) != SQLITE_OK ||
-        prepare_stmt(c, "SELECT body FROM results WHERE key = ?1", &c->get) != 0 ||
-        prepare_stmt(c, "INSERT OR REPLACE INTO results(key, body, created) VALUES (?1, ?2, ?3)",
+        sqlite3_exec(c->db, "PRAGMA synchronous=NORMAL; PRAGMA secure_delete=OFF", NULL, NULL,
+                     NULL) != SQLITE_OK ||
+        prepare_stmt(c, "SELECT enc, body FROM results WHERE key = ?1", &c->get) != 0 ||
+        prepare_stmt(c,
+                     "INSERT OR REPLACE INTO results(created, size, enc, key, body) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5)",
                      &c->put) != 0 ||
+        prepare_stmt(c, "SELECT size FROM results WHERE key = ?1", &c->old_size) != 0 ||
         prepare_stmt(c, "SELECT min(id) FROM results", &c->oldest) != 0 ||
         prepare_stmt(c, "SELECT count(*) FROM results", &c->count) != 0 ||
+        prepare_stmt(c, "SELECT coalesce(sum(size), 0) FROM results WHERE id <= ?1",
+                     &c->sum_upto) != 0 ||
         prepare_stmt(c, "DELETE FROM results WHERE id <= ?1", &c->evict) != 0 ||
+        prepare_stmt(c, "SELECT id, size FROM results ORDER BY id", &c->scan) != 0 ||
+        prepare_stmt(c, STORED_BYTES_SQL, &c->get_bytes) != 0 ||
+        prepare_stmt(c, SET_STORED_BYTES_SQL, &c->set_bytes) != 0 ||
         prepare_stmt(c, "BEGIN IMMEDIATE", &c->begin) != 0 ||
         prepare_stmt(c, "COMMIT", &c->commit) != 0 ||
         prepare_stmt(c, "ROLLBACK", &c->rollback) != 0) {
@@ -554,6 +655,18 @@ cache_db *cache_open(const char *path, long max_rows)
         return NULL;
     }
     return c;
+}
+
+void cache_limit_bytes(cache_db *c, long long max_bytes)
+{
+    if (c)
+        c->max_bytes = max_bytes > 0 ? max_bytes : 0;
+}
+
+void cache_use_writer(cache_db *c, cache_writer *w)
+{
+    if (c)
+        c->writer = w;
 }
 
 const char *cache_last_error(const cache_db *c)
@@ -573,6 +686,10 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
         snprintf(c->err, sizeof c->err, "get: NULL argument");
         return CACHE_ERR;
     }
+    /* Queued answers first: one that is not there now has been committed
+       (the writer leaves an entry queued until its commit returns). */
+    if (c->writer && cw_find(c->writer, key, body, len) == CACHE_OK)
+        return CACHE_OK;
     cache_rc ret = CACHE_ERR;
     double deadline = now_ms() + CACHE_BUSY_MS;
     int rc;
@@ -590,22 +707,18 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
     if (rc == SQLITE_DONE) {
         ret = CACHE_MISS;
     } else if (rc == SQLITE_ROW) {
-        const void *b = sqlite3_column_blob(c->get, 0);
-        int n = sqlite3_column_bytes(c->get, 0);
+        int enc = sqlite3_column_int(c->get, 0);
+        const void *b = sqlite3_column_blob(c->get, 1);
+        int n = sqlite3_column_bytes(c->get, 1);
         if (n > 0 && !b) {
             set_err(c, "get");
             goto out;
         }
-        char *copy = malloc((size_t)n + 1);
-        if (!copy) {
-            snprintf(c->err, sizeof c->err, "get: out of memory (%d bytes)", n);
+        if (cc_decode(c->codec, enc, b, (size_t)n, body, len) != 0) {
+            snprintf(c->err, sizeof c->err,
+                     "get: the stored body (%d bytes, encoding %d) does not decode", n, enc);
             goto out;
         }
-        if (n > 0)
-            memcpy(copy, b, (size_t)n);
-        copy[n] = '\0';
-        *body = copy;
-        *len = (size_t)n;
         ret = CACHE_OK;
     } else {
         set_err(c, "get");
@@ -632,26 +745,180 @@ static int step_retry(cache_db *c, sqlite3_stmt *st, double deadline, const char
     }
 }
 
-/* The eviction check inside the put transaction: 0 or -1 (error set). */
-static int evict(cache_db *c)
+/* The first column of a one-row statement as an integer (bound already);
+   0 or -1 (error set).  Resets st. */
+static int step_int64(cache_db *c, sqlite3_stmt *st, sqlite3_int64 *out, const char *what)
 {
-    sqlite3_int64 newest = sqlite3_last_insert_rowid(c->db);
-    int rc = sqlite3_step(c->oldest);
-    if (rc != SQLITE_ROW) {
-        set_err(c, "put: oldest row");
-        sqlite3_reset(c->oldest);
+    int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW)
+        *out = sqlite3_column_int64(st, 0);
+    else
+        set_err(c, what);
+    sqlite3_reset(st);
+    sqlite3_clear_bindings(st);
+    return rc == SQLITE_ROW ? 0 : -1;
+}
+
+/* Deletes every row with id <= cutoff, subtracting their bytes from *total;
+   0 or -1 (error set). */
+static int evict_upto(cache_db *c, sqlite3_int64 cutoff, sqlite3_int64 *total)
+{
+    sqlite3_int64 freed = 0;
+    sqlite3_bind_int64(c->sum_upto, 1, cutoff);
+    if (step_int64(c, c->sum_upto, &freed, "put: evicted bytes") != 0)
         return -1;
-    }
-    sqlite3_int64 oldest = sqlite3_column_int64(c->oldest, 0);
-    sqlite3_reset(c->oldest);
-    if (newest - oldest + 1 <= (sqlite3_int64)c->max_rows)
-        return 0;
-    sqlite3_bind_int64(c->evict, 1, newest - (sqlite3_int64)c->keep);
-    rc = sqlite3_step(c->evict);
+    sqlite3_bind_int64(c->evict, 1, cutoff);
+    int rc = sqlite3_step(c->evict);
     if (rc != SQLITE_DONE)
         set_err(c, "put: eviction");
     sqlite3_reset(c->evict);
+    *total -= freed;
     return rc == SQLITE_DONE ? 0 : -1;
+}
+
+/* The eviction inside the put transaction, by rows then by bytes: 0 or -1
+   (error set).  *total: the stored bytes, updated. */
+static int evict(cache_db *c, sqlite3_int64 *total)
+{
+    sqlite3_int64 newest = sqlite3_last_insert_rowid(c->db), oldest = 0;
+    if (step_int64(c, c->oldest, &oldest, "put: oldest row") != 0)
+        return -1;
+    if (newest - oldest + 1 > (sqlite3_int64)c->max_rows &&
+        evict_upto(c, newest - (sqlite3_int64)c->keep, total) != 0)
+        return -1;
+    if (c->max_bytes <= 0 || *total <= c->max_bytes)
+        return 0;
+
+    /* The oldest rows, until what is left fits in 90% of the bound. */
+    sqlite3_int64 target = c->max_bytes - c->max_bytes / 10, freed = 0, cutoff = -1;
+    int rc = SQLITE_DONE;
+    while (*total - freed > target && (rc = sqlite3_step(c->scan)) == SQLITE_ROW) {
+        cutoff = sqlite3_column_int64(c->scan, 0);
+        freed += sqlite3_column_int64(c->scan, 1);
+    }
+    if (*total - freed > target && rc != SQLITE_DONE) {
+        set_err(c, "put: eviction scan");
+        sqlite3_reset(c->scan);
+        return -1;
+    }
+    sqlite3_reset(c->scan);
+    return cutoff < 0 ? 0 : evict_upto(c, cutoff, total);
+}
+
+/* One insert inside the transaction; *total updated.  0 or -1 (error set). */
+static int insert_row(cache_db *c, const char *key, int enc, const void *data, size_t n,
+                      sqlite3_int64 *total)
+{
+    sqlite3_int64 size = (sqlite3_int64)(strlen(key) + n), old = 0;
+    sqlite3_bind_text(c->old_size, 1, key, -1, SQLITE_STATIC);
+    int rc = sqlite3_step(c->old_size);
+    if (rc == SQLITE_ROW)
+        old = sqlite3_column_int64(c->old_size, 0);
+    else if (rc != SQLITE_DONE)
+        set_err(c, "put: replaced row");
+    sqlite3_reset(c->old_size);
+    sqlite3_clear_bindings(c->old_size);
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+        return -1;
+
+    rc = sqlite3_bind_int64(c->put, 1, (sqlite3_int64)time(NULL));
+    if (rc == SQLITE_OK)
+        rc = sqlite3_bind_int64(c->put, 2, size);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_bind_int(c->put, 3, enc);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_bind_text(c->put, 4, key, -1, SQLITE_STATIC);
+    if (rc == SQLITE_OK)
+        rc = n > 0 ? sqlite3_bind_blob64(c->put, 5, data, (sqlite3_uint64)n, SQLITE_STATIC)
+                   : sqlite3_bind_zeroblob(c->put, 5, 0);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_step(c->put);
+    if (rc != SQLITE_DONE)
+        set_err(c, "put: insert");
+    sqlite3_reset(c->put);
+    sqlite3_clear_bindings(c->put);
+    if (rc != SQLITE_DONE)
+        return -1;
+    *total += size - old;
+    return 0;
+}
+
+cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
+{
+    if (!c)
+        return CACHE_ERR;
+    if (!items && n > 0) {
+        snprintf(c->err, sizeof c->err, "put: NULL argument");
+        return CACHE_ERR;
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!items[i].key || (!items[i].body && items[i].len > 0)) {
+            snprintf(c->err, sizeof c->err, "put: NULL argument");
+            return CACHE_ERR;
+        }
+    if (n == 0)
+        return CACHE_OK;
+
+    /* Compress before taking the write lock: other writers wait only for
+       the inserts. */
+    typedef struct {
+        int enc;
+        void *frame; /* NULL: the body is stored raw */
+        size_t len;
+    } encoded;
+    encoded *e = calloc(n, sizeof *e);
+    if (!e) {
+        snprintf(c->err, sizeof c->err, "put: out of memory");
+        return CACHE_ERR;
+    }
+    cache_rc ret = CACHE_ERR;
+    sqlite3_int64 total = 0;
+    double deadline;
+    int rc;
+    for (size_t i = 0; i < n; i++)
+        if (cc_encode(c->codec, items[i].body, items[i].len, &e[i].enc, &e[i].frame,
+                      &e[i].len) != 0) {
+            snprintf(c->err, sizeof c->err, "put: compression failed (out of memory?)");
+            goto done;
+        }
+
+    deadline = now_ms() + CACHE_BUSY_MS;
+    if (step_retry(c, c->begin, deadline, "put: begin") != SQLITE_DONE)
+        goto done;
+    if (step_int64(c, c->get_bytes, &total, "put: stored bytes") != 0)
+        goto fail;
+    for (size_t i = 0; i < n; i++) {
+        const void *data = e[i].frame ? e[i].frame : (const void *)items[i].body;
+        size_t len = e[i].frame ? e[i].len : items[i].len;
+        if (insert_row(c, items[i].key, e[i].enc, data, len, &total) != 0)
+            goto fail;
+    }
+    if (evict(c, &total) != 0)
+        goto fail;
+    sqlite3_bind_int64(c->set_bytes, 1, total);
+    rc = sqlite3_step(c->set_bytes);
+    if (rc != SQLITE_DONE)
+        set_err(c, "put: stored bytes");
+    sqlite3_reset(c->set_bytes);
+    sqlite3_clear_bindings(c->set_bytes);
+    if (rc != SQLITE_DONE)
+        goto fail;
+
+    if (step_retry(c, c->commit, deadline, "put: commit") != SQLITE_DONE)
+        goto fail;
+    ret = CACHE_OK;
+    goto done;
+
+fail:
+    if (!sqlite3_get_autocommit(c->db)) {
+        sqlite3_step(c->rollback);
+        sqlite3_reset(c->rollback);
+    }
+done:
+    for (size_t i = 0; i < n; i++)
+        free(e[i].frame);
+    free(e);
+    return ret;
 }
 
 cache_rc cache_put(cache_db *c, const char *key, const char *body, size_t len)
@@ -662,35 +929,10 @@ cache_rc cache_put(cache_db *c, const char *key, const char *body, size_t len)
         snprintf(c->err, sizeof c->err, "put: NULL argument");
         return CACHE_ERR;
     }
-    double deadline = now_ms() + CACHE_BUSY_MS;
-    if (step_retry(c, c->begin, deadline, "put: begin") != SQLITE_DONE)
-        return CACHE_ERR;
-
-    int rc = sqlite3_bind_text(c->put, 1, key, -1, SQLITE_STATIC);
-    if (rc == SQLITE_OK)
-        rc = len > 0 ? sqlite3_bind_blob64(c->put, 2, body, (sqlite3_uint64)len, SQLITE_STATIC)
-                     : sqlite3_bind_zeroblob(c->put, 2, 0);
-    if (rc == SQLITE_OK)
-        rc = sqlite3_bind_int64(c->put, 3, (sqlite3_int64)time(NULL));
-    if (rc == SQLITE_OK)
-        rc = sqlite3_step(c->put);
-    if (rc != SQLITE_DONE)
-        set_err(c, "put: insert");
-    sqlite3_reset(c->put);
-    sqlite3_clear_bindings(c->put);
-    if (rc != SQLITE_DONE || evict(c) != 0)
-        goto fail;
-
-    if (step_retry(c, c->commit, deadline, "put: commit") != SQLITE_DONE)
-        goto fail;
-    return CACHE_OK;
-
-fail:
-    if (!sqlite3_get_autocommit(c->db)) {
-        sqlite3_step(c->rollback);
-        sqlite3_reset(c->rollback);
-    }
-    return CACHE_ERR;
+    if (c->writer)
+        return cw_submit(c->writer, key, body, len);
+    cache_item item = {key, body, len};
+    return cache_put_batch(c, &item, 1);
 }
 
 long cache_count(cache_db *c)
@@ -705,4 +947,12 @@ long cache_count(cache_db *c)
         set_err(c, "count");
     sqlite3_reset(c->count);
     return n;
+}
+
+long long cache_stored_bytes(cache_db *c)
+{
+    if (!c)
+        return -1;
+    sqlite3_int64 n = -1;
+    return step_int64(c, c->get_bytes, &n, "stored bytes") == 0 ? (long long)n : -1;
 }

@@ -6,8 +6,19 @@
  * a busy timeout, and one connection per worker thread with persistent
  * prepared statements.  Keys are the canonical request texts of the handler
  * (hd_canonical_request: they carry the service and model versions, so a new
- * model version misses); values are response bodies, stored as produced.
- * The number of rows is bounded: past the bound the oldest rows are evicted.
+ * model version misses); values are response bodies, stored compressed
+ * (cache_codec.h) and given back as produced.
+ *
+ * The table is bounded in rows and, optionally, in stored bytes (key plus
+ * stored body, page overhead not counted): past either bound the oldest rows
+ * are evicted.  The bounds hold after every write transaction.
+ *
+ * Writes: cache_put on a plain connection commits before it returns.  In the
+ * server every connection is given the shared writer (cache_use_writer):
+ * then cache_put only queues a copy for the writer thread, which commits in
+ * batches (cache_writer.h), and cache_get looks at the queued answers first,
+ * so an answer is found from the moment its put returns.
+ *
  * No function here aborts or crashes on a bad database: it reports and the
  * caller answers without the cache.
  */
@@ -17,40 +28,74 @@
 #include <stddef.h>
 
 typedef struct cache_db cache_db;
+struct cache_writer;
 
 typedef enum {
-    CACHE_OK = 0, /* found (get) / stored (put) */
+    CACHE_OK = 0, /* found (get) / stored, or queued with a writer (put) */
     CACHE_MISS,   /* get: no such key */
-    CACHE_ERR     /* SQLite failed: the message is in cache_last_error() */
+    CACHE_ERR,    /* SQLite failed: the message is in cache_last_error() */
+    CACHE_DROPPED /* put with a writer: its queue was full, nothing stored */
 } cache_rc;
 
+/* One row of cache_put_batch: key (NUL-terminated) -> body[0..len). */
+typedef struct {
+    const char *key;
+    const char *body;
+    size_t len;
+} cache_item;
+
 /* At start, before any cache_open: create the file and its schema, or check
- * an existing one (PRAGMA integrity_check).  A file that is not a database,
- * is corrupt or has a foreign schema is moved aside to "<path>.corrupt" (with
- * its -wal and -shm) and a new one is created; then *rebuilt = 1 and a
- * one-line warning is written to warn.  Returns 0, or -1 when no usable
- * database can be made at path (warn says why). */
+ * an existing one (PRAGMA integrity_check).  A file of schema version 1 is
+ * upgraded in place (one transaction; its rows are kept and still hit, their
+ * bodies stay uncompressed until they are replaced or evicted).  A file that
+ * is not a database, is corrupt or has a foreign schema is moved aside to
+ * "<path>.corrupt" (with its -wal and -shm) and a new one is created; then
+ * *rebuilt = 1 and a one-line warning is written to warn.  Returns 0, or -1
+ * when no usable database can be made at path (warn says why). */
 int cache_prepare(const char *path, int *rebuilt, char *warn, size_t warnlen);
 
-/* A connection for the calling thread (not to be shared between threads).
- * max_rows bounds the table (> 0).  NULL on failure. */
+/* A connection for the calling thread (not to be shared between threads at
+ * once; it may be handed to another thread).  max_rows bounds the table
+ * (> 0); no byte bound until cache_limit_bytes.  NULL on failure. */
 cache_db *cache_open(const char *path, long max_rows);
 
-/* Look key up.  On CACHE_OK *body is a malloc'd copy (caller frees) of
- * *len bytes, NUL-terminated. */
+/* Bounds the stored bytes (keys plus stored bodies) in the writes of this
+ * connection: past max_bytes the oldest rows are evicted down to 90% of it.
+ * 0 (the default): no byte bound. */
+void cache_limit_bytes(cache_db *db, long long max_bytes);
+
+/* From now on cache_put queues to w and cache_get looks in w's queue first.
+ * w is not owned: it must outlive the connection (cache_close it first). */
+void cache_use_writer(cache_db *db, struct cache_writer *w);
+
+/* Look key up (the writer's queue first, when there is one).  On CACHE_OK
+ * *body is a malloc'd copy (caller frees) of *len bytes, NUL-terminated.
+ * CACHE_ERR also when a stored row cannot be decoded. */
 cache_rc cache_get(cache_db *db, const char *key, char **body, size_t *len);
 
-/* Store (or replace) key -> body in one immediate transaction; evicts the
- * oldest rows when the table exceeds max_rows. */
+/* Store (or replace) key -> body.  Without a writer: one immediate
+ * transaction, with eviction, committed on return.  With a writer: a copy
+ * is queued (CACHE_OK) or, the queue being full, dropped (CACHE_DROPPED);
+ * it never waits for SQLite.  The caller keeps key and body. */
 cache_rc cache_put(cache_db *db, const char *key, const char *body, size_t len);
+
+/* Stores n rows in one immediate transaction (bodies compressed first,
+ * outside the lock), then evicts by rows and by bytes; all or nothing.
+ * Never goes through a writer (it is what the writer calls). */
+cache_rc cache_put_batch(cache_db *db, const cache_item *items, size_t n);
 
 /* Rows in the table (-1 on error). */
 long cache_count(cache_db *db);
 
+/* Stored bytes of the table as the last committed write left them (keys
+ * plus stored bodies; -1 on error). */
+long long cache_stored_bytes(cache_db *db);
+
 /* The last SQLite error message of this connection. */
 const char *cache_last_error(const cache_db *db);
 
-/* Finalize the statements and close (safe on NULL). */
+/* Finalize the statements and close (safe on NULL).  Does not stop a writer
+ * given with cache_use_writer. */
 void cache_close(cache_db *db);
 
 #endif

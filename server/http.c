@@ -8,6 +8,7 @@
 #include "analysis.h"
 #include "batch.h"
 #include "cache.h"
+#include "cache_writer.h"
 #include "handler.h"
 
 #include <arpa/inet.h>
@@ -32,6 +33,7 @@ enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIF
 typedef struct {
     const http_config *cfg;
     pthread_key_t db_key; /* this thread's cache connection */
+    cache_writer *writer; /* commits every thread's puts (cache_writer.h) */
     atomic_int inflight;  /* solves computing now (the 503 cap) */
     atomic_int active;    /* requests from first callback to completion */
 } server;
@@ -63,6 +65,8 @@ void http_config_default(http_config *cfg)
     cfg->threads = n > 0 && n < 256 ? (int)n : 2;
     cfg->max_inflight = 0; /* = threads */
     cfg->cache_rows = 100000;
+    cfg->cache_bytes = 512LL * 1024 * 1024;
+    cfg->cache_queue = CW_QUEUE_ROWS;
     cfg->conn_timeout_s = 30;
     cfg->max_connections = 1024;
 }
@@ -143,8 +147,10 @@ static cache_db *thread_cache(server *sv)
                     "warning: cache %s cannot be opened in this thread; answering "
                     "without it\n",
                     sv->cfg->db);
-        else
+        else {
+            cache_use_writer(db, sv->writer); /* puts never wait for a commit */
             pthread_setspecific(sv->db_key, db);
+        }
     }
     return db;
 }
@@ -351,6 +357,12 @@ int http_serve(const http_config *cfg_in)
         fprintf(stderr, "colimpact: pthread_key_create failed\n");
         return 1;
     }
+    cw_config wc;
+    cw_config_default(&wc);
+    wc.max_rows = cfg.cache_rows;
+    wc.max_bytes = cfg.cache_bytes;
+    wc.queue_rows = cfg.cache_queue > 0 ? (size_t)cfg.cache_queue : CW_QUEUE_ROWS;
+    sv.writer = NULL;
     /* Block the shutdown signals in every thread; the main thread waits. */
     sigset_t sigs;
     sigemptyset(&sigs);
@@ -358,6 +370,14 @@ int http_serve(const http_config *cfg_in)
     sigaddset(&sigs, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &sigs, NULL);
     signal(SIGPIPE, SIG_IGN);
+    /* Started after the signals are blocked: the writer thread inherits the
+       mask, so sigwait below is the one that takes SIGTERM. */
+    char why[256] = "";
+    if (!(sv.writer = cw_start(cfg.db, &wc, why, sizeof why))) {
+        fprintf(stderr, "colimpact: cannot use the cache %s: %s\n", cfg.db, why);
+        pthread_key_delete(sv.db_key);
+        return 1;
+    }
 
     struct MHD_Daemon *d = MHD_start_daemon(
         flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
@@ -367,6 +387,7 @@ int http_serve(const http_config *cfg_in)
     if (!d) {
         fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
                 strerror(errno));
+        cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
         return 1;
     }
@@ -393,6 +414,7 @@ int http_serve(const http_config *cfg_in)
     MHD_stop_daemon(d); /* joins the workers: their cache connections close */
     if (lsock != MHD_INVALID_SOCKET)
         close(lsock);
+    cw_stop(sv.writer); /* commits every answer still queued */
     pthread_key_delete(sv.db_key);
     fprintf(stderr, "colimpact: stopped\n");
     return 0;

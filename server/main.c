@@ -30,6 +30,12 @@ static const char usage_text[] =
     "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
+    "                         [--cache-mb N] [--cache-queue N]\n"
+    "         --cache-rows N   rows kept in the cache (default 100000)\n"
+    "         --cache-mb N     MiB of keys and compressed bodies kept (default 512)\n"
+    "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
+    "                          more are served but not cached)\n"
+    "         past either bound the oldest rows are evicted\n"
     "       colimpact --version\n"
     "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
 
@@ -182,6 +188,10 @@ static int cmd_serve(int argc, char **argv)
             cfg.max_inflight = (int)n;
         else if (strcmp(opt, "--cache-rows") == 0 && (n = parse_count(val, 1, 100000000L)) >= 0)
             cfg.cache_rows = n;
+        else if (strcmp(opt, "--cache-mb") == 0 && (n = parse_count(val, 1, 16L * 1024 * 1024)) >= 0)
+            cfg.cache_bytes = (long long)n * 1024 * 1024;
+        else if (strcmp(opt, "--cache-queue") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
+            cfg.cache_queue = (int)n;
         else {
             fprintf(stderr, "colimpact serve: bad option or value: %s %s\n", opt, val);
             fputs(usage_text, stderr);

@@ -4,7 +4,9 @@
  * two threads on their own connections, cache_prepare on missing, valid,
  * empty, garbage, truncated, corrupt and foreign files and on a directory
  * where nothing can be created, errors reported instead of aborting, a busy
- * writer waited for, and durability of acknowledged commits across SIGKILL.
+ * writer waited for, durability of acknowledged commits across SIGKILL, the
+ * bound in stored bytes, compressed rows, and the in-place upgrade of a
+ * version-1 file.
  * Every test works in its own mkdtemp directory, removed afterwards.
  */
 #include <criterion/criterion.h>
@@ -425,6 +427,228 @@ Test(cache, eviction_across_connections)
     cache_close(b);
 }
 
+/* ------------------------------------------------------------ byte bound */
+
+/* One integer from a query on a direct connection. */
+static long long sql_int(const char *path, const char *sql)
+{
+    sqlite3 *db = NULL;
+    sqlite3_stmt *st = NULL;
+    cr_assert_eq(sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    cr_assert_eq(sqlite3_prepare_v2(db, sql, -1, &st, NULL), SQLITE_OK, "%s: %s", sql,
+                 sqlite3_errmsg(db));
+    cr_assert_eq(sqlite3_step(st), SQLITE_ROW, "%s: %s", sql, sqlite3_errmsg(db));
+    long long v = sqlite3_column_int64(st, 0);
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return v;
+}
+
+#define SUM_SIZES "SELECT coalesce(sum(length(CAST(key AS BLOB)) + length(body)), 0) FROM results"
+
+/* Keys plus stored bodies stay within the bound after every put, the count
+   kept is exact, and what is kept is the newest rows, down to no less than
+   90% of the bound minus one row. */
+Test(cache, byte_bound_keeps_newest)
+{
+    char path[PATH_LEN];
+    tpath(path, "bytes.db");
+    const long long max = 100000;
+    cache_db *c = prepared(path, 1000000);
+    cache_limit_bytes(c, max);
+    char key[64], body[1000];
+    const int n = 600;
+    for (int i = 0; i < n; i++) {
+        snprintf(key, sizeof key, "b-%d", i);
+        put_ok(c, key, body, body_for(key, body, sizeof body));
+        long long stored = cache_stored_bytes(c);
+        cr_assert(stored > 0 && stored <= max, "after put %d: %lld bytes stored (max %lld)", i,
+                  stored, max);
+        cr_assert(has_key(c, key), "the newest row %s was evicted", key);
+        if (i % 97 == 0)
+            cr_assert_eq(stored, sql_int(path, SUM_SIZES), "after put %d", i);
+    }
+    cr_assert_eq(cache_stored_bytes(c), sql_int(path, SUM_SIZES));
+    int first = -1;
+    for (int i = 0; i < n; i++) {
+        snprintf(key, sizeof key, "b-%d", i);
+        int has = has_key(c, key);
+        if (has && first < 0)
+            first = i;
+        cr_assert(first < 0 || has, "row %d missing, yet %d (older) kept", i, first);
+    }
+    cr_assert(first > 0, "nothing was evicted");
+    long long stored = cache_stored_bytes(c);
+    cr_assert(stored >= max - max / 10 - 1100, "evicted too much: %lld bytes left of %lld", stored,
+              max);
+    cache_close(c);
+}
+
+/* One transaction far over the bound: still within it after the commit,
+   the newest rows of the batch kept. */
+Test(cache, byte_bound_one_large_batch)
+{
+    char path[PATH_LEN];
+    tpath(path, "batch.db");
+    const long long max = 50000;
+    cache_db *c = prepared(path, 1000000);
+    cache_limit_bytes(c, max);
+    enum { N = 300 };
+    static char keys[N][32], bodies[N][1000];
+    cache_item items[N];
+    for (int i = 0; i < N; i++) {
+        snprintf(keys[i], sizeof keys[i], "big-%d", i);
+        items[i] = (cache_item){keys[i], bodies[i], body_for(keys[i], bodies[i], sizeof bodies[i])};
+    }
+    cr_assert_eq(cache_put_batch(c, items, N), CACHE_OK, "%s", cache_last_error(c));
+    long long stored = cache_stored_bytes(c);
+    cr_assert(stored <= max && stored >= max - max / 10 - 1100, "%lld bytes stored (max %lld)",
+              stored, max);
+    cr_assert_eq(stored, sql_int(path, SUM_SIZES));
+    expect_body(c, keys[N - 1], bodies[N - 1], items[N - 1].len);
+    cr_assert(!has_key(c, keys[0]));
+    cache_close(c);
+}
+
+/* A replaced row's old bytes leave the count. */
+Test(cache, byte_count_replacement)
+{
+    char path[PATH_LEN];
+    tpath(path, "repl.db");
+    cache_db *c = prepared(path, 100);
+    put_ok(c, "k", "0123456789", 10);
+    cr_assert_eq(cache_stored_bytes(c), 11);
+    put_ok(c, "k", "01234", 5);
+    cr_assert_eq(cache_stored_bytes(c), 6);
+    put_ok(c, "other", "x", 1);
+    cr_assert_eq(cache_stored_bytes(c), 12);
+    cache_close(c);
+    /* cache_prepare recounts: a count put out of step by hand is repaired. */
+    exec_sql(path, "UPDATE meta SET value = '999' WHERE name = 'stored_bytes'");
+    c = prepared(path, 100);
+    cr_assert_eq(cache_stored_bytes(c), 12);
+    cache_close(c);
+}
+
+/* ------------------------------------------------------------- compression */
+
+/* A JSON answer-like body: compressible, as the real ones are. */
+static size_t json_like(int seed, char *out, size_t cap)
+{
+    size_t n = (size_t)snprintf(out, cap, "{\"seed\":%d,\"history\":[", seed);
+    for (int i = 0; n + 64 < cap && i < 2000; i++)
+        n += (size_t)snprintf(out + n, cap - n, "%s{\"tau\":%.6f,\"w\":%.9f}", i ? "," : "",
+                              i * 0.01, 1e-3 * (double)((i * 7919 + seed) % 1000));
+    n += (size_t)snprintf(out + n, cap - n, "],\"cached\":false}");
+    return n;
+}
+
+Test(cache, compressible_bodies_stored_compressed)
+{
+    char path[PATH_LEN];
+    tpath(path, "z.db");
+    cache_db *c = prepared(path, 100);
+    static char body[60000];
+    size_t len = json_like(7, body, sizeof body);
+    cr_assert(len > 30000);
+    put_ok(c, "json", body, len);
+    put_ok(c, "tiny", "{}", 2);
+    expect_body(c, "json", body, len);
+    expect_body(c, "tiny", "{}", 2);
+    cr_assert_eq(sql_int(path, "SELECT enc FROM results WHERE key = 'json'"), 1);
+    cr_assert_eq(sql_int(path, "SELECT enc FROM results WHERE key = 'tiny'"), 0);
+    long long stored = sql_int(path, "SELECT length(body) FROM results WHERE key = 'json'");
+    cr_assert(stored < (long long)len / 2, "%lld stored bytes for a %zu-byte JSON body", stored,
+              len);
+    /* A damaged frame is an error, not a crash nor a wrong answer. */
+    exec_sql(path, "UPDATE results SET body = substr(body, 1, 40) WHERE key = 'json'");
+    char *got = NULL;
+    size_t n = 0;
+    cr_assert_eq(cache_get(c, "json", &got, &n), CACHE_ERR);
+    cr_assert_null(got);
+    cache_close(c);
+}
+
+/* --------------------------------------------------------------- upgrade */
+
+#define V1_SCHEMA                                                                                  \
+    "CREATE TABLE results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT "        \
+    "NULL, created INTEGER NOT NULL);"                                                             \
+    "CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL);"                               \
+    "INSERT INTO meta VALUES ('schema_version', '1');"
+
+/* A version-1 file, as the old code wrote it (raw bodies, WAL), with rows
+   v1-0..n-1 whose bodies are body_for's, inserted through SQLite's own
+   binding as the old cache_put did. */
+static void make_v1(const char *path, int n)
+{
+    exec_sql(path, "PRAGMA journal_mode=WAL;" V1_SCHEMA);
+    sqlite3 *db = NULL;
+    sqlite3_stmt *st = NULL;
+    cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
+    cr_assert_eq(sqlite3_prepare_v2(db,
+                                    "INSERT INTO results(key, body, created) VALUES (?1, ?2, 0)",
+                                    -1, &st, NULL),
+                 SQLITE_OK);
+    char key[64], body[1000];
+    for (int i = 0; i < n; i++) {
+        snprintf(key, sizeof key, "v1-%d", i);
+        size_t len = body_for(key, body, sizeof body);
+        sqlite3_bind_text(st, 1, key, -1, SQLITE_TRANSIENT);
+        sqlite3_bind_blob(st, 2, body, (int)len, SQLITE_TRANSIENT);
+        cr_assert_eq(sqlite3_step(st), SQLITE_DONE, "%s", sqlite3_errmsg(db));
+        sqlite3_reset(st);
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+}
+
+Test(cache, upgrade_v1_in_place)
+{
+    char path[PATH_LEN];
+    tpath(path, "v1.db");
+    make_v1(path, 40);
+    long long v1_bytes = sql_int(path, SUM_SIZES);
+
+    int rebuilt = -1;
+    char warn[WARN_LEN] = "unset";
+    cr_assert_eq(cache_prepare(path, &rebuilt, warn, sizeof warn), 0, "%s", warn);
+    cr_assert_eq(rebuilt, 0, "a version-1 file was rebuilt, not upgraded: %s", warn);
+    cr_assert_str_eq(warn, "");
+    char corrupt[PATH_LEN + 16];
+    snprintf(corrupt, sizeof corrupt, "%s.corrupt", path);
+    cr_assert(!file_exists(corrupt));
+    cr_assert_eq(sql_int(path, "SELECT CAST(value AS INTEGER) FROM meta "
+                               "WHERE name = 'schema_version'"),
+                 2);
+    cr_assert_eq(sql_int(path, "SELECT count(*) FROM results WHERE enc = 0"), 40);
+    cr_assert_eq(sql_int(path, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_v1'"), 0);
+    expect_integrity_ok(path);
+
+    cache_db *c = cache_open(path, 45);
+    cr_assert_not_null(c);
+    cr_assert_eq(cache_count(c), 40);
+    cr_assert_eq(cache_stored_bytes(c), v1_bytes);
+    char key[64], body[1000];
+    for (int i = 0; i < 40; i++) { /* every old row hits, byte for byte */
+        snprintf(key, sizeof key, "v1-%d", i);
+        expect_body(c, key, body, body_for(key, body, sizeof body));
+    }
+    /* The age order survived: new rows evict the oldest old ones first. */
+    fill(c, "new", 10);
+    cr_assert(!has_key(c, "v1-0"), "the oldest version-1 row outlived the eviction");
+    cr_assert(has_key(c, "v1-39") && has_key(c, "new-9"));
+    cr_assert_eq(cache_stored_bytes(c), sql_int(path, SUM_SIZES));
+    cache_close(c);
+
+    /* A second start finds version 2 and leaves it be. */
+    cr_assert_eq(cache_prepare(path, &rebuilt, warn, sizeof warn), 0, "%s", warn);
+    cr_assert_eq(rebuilt, 0);
+    c = cache_open(path, 45);
+    cr_assert(has_key(c, "v1-39"));
+    cache_close(c);
+}
+
 /* ----------------------------------------------------------------- threads */
 
 #define THREAD_PUTS 2000
@@ -531,8 +755,8 @@ static void *locker_main(void *arg)
     char c = 1;
     if (sqlite3_open(l->path, &db) == SQLITE_OK &&
         sqlite3_exec(db,
-                     "BEGIN IMMEDIATE; INSERT INTO results(key, body, created) "
-                     "VALUES ('locker', x'41', 0)",
+                     "BEGIN IMMEDIATE; INSERT INTO results(created, size, enc, key, body) "
+                     "VALUES (0, 7, 0, 'locker', x'41')",
                      NULL, NULL, NULL) == SQLITE_OK) {
         l->ok = 1;
         c = 0;
@@ -788,6 +1012,11 @@ Test(cache, prepare_foreign_schema)
         "NULL, created INTEGER NOT NULL);"
         "CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL);"
         "INSERT INTO meta VALUES ('schema_version', '2');",
+        /* our current tables, a future schema version */
+        "CREATE TABLE results(id INTEGER PRIMARY KEY, created INTEGER NOT NULL, size INTEGER NOT "
+        "NULL, enc INTEGER NOT NULL, key TEXT NOT NULL UNIQUE, body BLOB NOT NULL);"
+        "CREATE TABLE meta(name TEXT PRIMARY KEY, value TEXT NOT NULL);"
+        "INSERT INTO meta VALUES ('schema_version', '3');",
         /* our tables without the meta row */
         "CREATE TABLE results(id INTEGER PRIMARY KEY, key TEXT NOT NULL UNIQUE, body BLOB NOT "
         "NULL, created INTEGER NOT NULL);"

@@ -451,11 +451,31 @@ def test_canonical_variants_hit(make_server):
 
 
 def db_rows(path):
+    """(key, stored body) of every row, oldest first (bodies may be zstd frames)."""
     con = sqlite3.connect(path)
     try:
         return con.execute("SELECT key, body FROM results ORDER BY id").fetchall()
     finally:
         con.close()
+
+
+def db_value(path, sql, args=()):
+    con = sqlite3.connect(path)
+    try:
+        return con.execute(sql, args).fetchone()[0]
+    finally:
+        con.close()
+
+
+def wait_db(path, sql, pred, timeout=10.0):
+    """Polls sql's one value until pred holds (the writer thread commits
+    after the answer is sent); returns the last value."""
+    deadline = time.monotonic() + timeout
+    while True:
+        v = db_value(path, sql)
+        if pred(v) or time.monotonic() > deadline:
+            return v
+        time.sleep(0.01)
 
 
 def test_model_version_change_misses(make_server, tmp_path):
@@ -470,11 +490,14 @@ def test_model_version_change_misses(make_server, tmp_path):
     con = sqlite3.connect(db)
     cols = [(r[1], r[2].upper(), r[3], r[5]) for r in con.execute("PRAGMA table_info(results)")]
     con.close()
+    # Schema version 2: the small columns first, then key and the stored body.
     assert cols == [
         ("id", "INTEGER", 0, 1),
+        ("created", "INTEGER", 1, 0),
+        ("size", "INTEGER", 1, 0),
+        ("enc", "INTEGER", 1, 0),
         ("key", "TEXT", 1, 0),
         ("body", "BLOB", 1, 0),
-        ("created", "INTEGER", 1, 0),
     ], cols
     rows = db_rows(db)
     assert len(rows) == 1, rows
@@ -554,6 +577,9 @@ def test_cache_rows_bound(make_server, tmp_path):
     bodies = [{"params": {"m": 11 + i, "v": 1, "e": 0.01}, "options": {"history": 0}} for i in range(5)]
     for b in bodies:
         assert s.solve(b).header("X-Cache") == "miss"
+    # Eviction happens when the writer commits: until then a queued answer
+    # still hits.  Wait for the fifth row (ids count from 1 in a new file).
+    assert wait_db(db, "SELECT max(id) FROM results", lambda v: v == 5) == 5
     assert s.solve(bodies[-1]).header("X-Cache") == "hit"
     assert s.solve(bodies[0]).header("X-Cache") == "miss", "the oldest row was not evicted"
     s.stop_and_check()
@@ -818,27 +844,34 @@ def test_signal_lets_inflight_finish(make_server, contract, sig):
 
 def test_failed_cache_write_still_answers(make_server, tmp_path):
     """A cache that fails under the server (its table dropped by another
-    process) costs the caching, never the answer."""
+    process) costs the caching, never the answer.  The request thread only
+    queues its answer, so its log line says "miss"; the writer thread logs
+    the failed write.  (Before the writer thread, the request's own line said
+    miss(write-failed).)"""
     db = str(tmp_path / "dropped.db")
     # One worker thread: its cache connection exists before the drop (a
     # thread opening one after it runs without a cache, logged "-").
     s = make_server(args=("--threads", "1"), db=db)
     first = s.solve({"params": {"m": 6.5, "v": 1, "e": 0.01}, "options": {"history": 0}})
     assert first.status == 200 and first.header("X-Cache") == "miss"
+    assert wait_db(db, "SELECT count(*) FROM results", lambda v: v == 1) == 1
     con = sqlite3.connect(db)
     con.execute("DROP TABLE results")
     con.commit()
     con.close()
     mark = s.mark()
     body = {"params": {"m": 6.75, "v": 1, "e": 0.01}, "options": {"history": 0}}
-    for _ in range(2):
+    failed = lambda l: "cache: a write of" in l and "failed" in l
+    for i in range(2):
         r = s.solve(body)
         assert r.status == 200, r.body[:300]
         doc = json.loads(r.body)
         assert doc["cached"] is False and 0 < doc["cr"] < 1
+        if i == 0:  # the first put's failure, before asking again
+            lines = s.wait_lines(failed, 1, since=mark)
+            assert len(lines) == 1 and "no such table" in lines[0], s.log_lines(mark)
     lines = s.wait_lines(lambda l: "/v1/solve 200" in l, 2, since=mark)
-    assert len(lines) == 2
-    assert all("write-failed" in l for l in lines), lines
+    assert len(lines) == 2 and all(l.endswith(" miss") for l in lines), lines
 
 
 SWEEP = "/v1/sweep"
