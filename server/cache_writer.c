@@ -329,7 +329,7 @@ void cw_stop(cache_writer *w)
     pthread_join(w->thread, NULL); /* the writer empties the queue first */
     if (w->st.dropped || w->st.failed)
         fprintf(stderr,
-                "colimpact: cache: writer stopped (%zu answers drained): %llu committed, %llu "
+                "colimpact: cache: writer stopped (%zu queued at the stop): %llu committed, %llu "
                 "dropped (queue full), %llu lost to failed writes\n",
                 queued, w->st.committed, w->st.dropped, w->st.failed);
     cache_close(w->db);
