@@ -524,13 +524,70 @@ def test_model_version_change_misses(make_server, tmp_path):
     assert len(db_rows(db)) == 2
 
 
+KILL_ROUNDS = 20
+KILL_QUEUE = 64  # --cache-queue: what one kill -9 may lose, at most (plus drops)
+
+
+def kill9_body(r, k):
+    """Round r's k-th write: distinct everywhere; every 4th has the default
+    400-sample history (a 47 KB answer), the others 20 samples."""
+    b = {"params": {"m": 40 + r + k * 1e-3, "v": 0.7, "e": 0.02}}
+    if k % 4:
+        b["options"] = {"history": 20}
+    return b
+
+
+def kill9_load(s, r, seconds):
+    """Two clients writing distinct solves until s is killed after `seconds`.
+    Returns (acknowledged [(body, reply)], sent but unanswered [body])."""
+    stop = threading.Event()
+    lock = threading.Lock()
+    acked, unanswered = [], []
+    counter = itertools.count()
+
+    def client():
+        while not stop.is_set():
+            k = next(counter)
+            b = kill9_body(r, k)
+            try:
+                reply = s.solve(b, timeout=5)
+            except Exception:
+                with lock:
+                    unanswered.append(b)
+                return
+            with lock:
+                if reply.status == 200:
+                    acked.append((b, reply))
+                else:
+                    unanswered.append(b)
+
+    threads = [threading.Thread(target=client) for _ in range(2)]
+    for t in threads:
+        t.start()
+    time.sleep(seconds)
+    s.kill9()
+    stop.set()
+    for t in threads:
+        t.join(10)
+    return acked, unanswered
+
+
 def test_kill9_keeps_cache(make_server, tmp_path):
+    """Answers stored before a crash survive it; then KILL_ROUNDS rounds of
+    write load, kill -9 and restart: after each kill the file passes
+    integrity_check, every row in it is an answer that hits and equals the
+    first answer and the command line's (but for cost.compute_ms and
+    cached), and the acknowledged answers missing are at most what was
+    queued (--cache-queue) plus the writes dropped (logged
+    miss(write-failed)).  The writer commits asynchronously, so an answer
+    acknowledged just before the kill may be missing: that is the bound."""
     db = str(tmp_path / "crash.db")
     bodies = [
         {"model": "first_order", "params": {"m": 3 + i * 0.25, "v": 1.2, "e": 0.01}, "options": {"history": 20}}
         for i in range(8)
     ]
-    s = make_server(db=db)
+    args = ["--cache-queue", str(KILL_QUEUE), "--threads", "2"]
+    s = make_server(args, db=db)
     misses = []
     for b in bodies:
         m = s.solve(b)
@@ -538,36 +595,60 @@ def test_kill9_keeps_cache(make_server, tmp_path):
         misses.append(m)
     for m, b in zip(misses, bodies):  # stored: answered from the cache
         assert_hit_of(m, s.solve(b))
+    assert wait_db(db, "SELECT count(*) FROM results", lambda v: v == len(bodies)) == len(bodies)
 
-    # Crash in the middle of a stream of writes.
-    stop = threading.Event()
+    everything = []  # (body, first reply) of every row found, for the reference check
+    rows_before = len(bodies)
+    for r in range(KILL_ROUNDS):
+        mark = s.mark()
+        acked, unanswered = kill9_load(s, r, 0.25 + 0.02 * (r % 5))
+        dropped = sum(1 for l in s.log_lines(mark) if "/v1/solve 200" in l and "write-failed" in l)
+        assert acked, "round %d: no answer before the kill" % r
+        con = sqlite3.connect(db)
+        try:
+            assert con.execute("PRAGMA integrity_check").fetchall() == [("ok",)], "round %d" % r
+            rows_after = con.execute("SELECT count(*) FROM results").fetchone()[0]
+        finally:
+            con.close()
 
-    def writer():
-        k = 0
-        while not stop.is_set():
-            k += 1
-            try:
-                s.solve({"params": {"m": 40 + k * 1e-3, "v": 0.7, "e": 0.02}, "options": {"history": 0}}, timeout=5)
-            except Exception:
-                return
+        s = make_server(args, db=db)
+        assert "corrupt" not in s.stderr_text(), s.stderr_text()
+        found = missing = 0
+        for b, first in acked:
+            again = s.solve(b)
+            assert again.status == 200
+            if again.header("X-Cache") == "hit":
+                assert_hit_of(first, again)
+                everything.append((b, first))
+                found += 1
+            else:
+                missing += 1
+        # Unanswered requests may have been stored before the kill too.
+        found_unanswered = sum(1 for b in unanswered if s.solve(b).header("X-Cache") == "hit")
+        assert rows_after - rows_before == found + found_unanswered, (
+            "round %d: %d new rows in the file, %d of them answers asked for"
+            % (r, rows_after - rows_before, found + found_unanswered))
+        print("kill -9 round %d: %d acknowledged, %d lost, %d dropped, %d unanswered (%d stored)"
+              % (r, len(acked), missing, dropped, len(unanswered), found_unanswered))
+        assert missing <= KILL_QUEUE + dropped, "round %d: %d acknowledged answers lost (queue %d, %d dropped)" % (
+            r, missing, KILL_QUEUE, dropped)
+        # The re-asked misses are stored now: wait for them before the next round.
+        expect = rows_after + missing + (len(unanswered) - found_unanswered)
+        rows_before = wait_db(db, "SELECT count(*) FROM results", lambda v: v == expect)
+        assert rows_before == expect, "round %d: %d rows, expected %d" % (r, rows_before, expect)
 
-    t = threading.Thread(target=writer)
-    t.start()
-    time.sleep(0.4)
-    s.kill9()
-    stop.set()
-    t.join(10)
-
-    s2 = make_server(db=db)
     for m, b in zip(misses, bodies):
-        assert_hit_of(m, s2.solve(b))
-    s2.stop_and_check()
-    con = sqlite3.connect(db)
-    try:
-        assert con.execute("PRAGMA integrity_check").fetchall() == [("ok",)]
-        assert con.execute("SELECT count(*) FROM results").fetchone()[0] >= len(bodies)
-    finally:
-        con.close()
+        assert_hit_of(m, s.solve(b))
+    s.stop_and_check()
+    # Every row found is the command line's answer (one batch run for all).
+    lines = "\n".join(json.dumps(b) for b, _ in everything) + "\n"
+    ref = subprocess.run([BIN, "batch"], input=lines.encode(), capture_output=True, cwd=TOP, timeout=300)
+    assert ref.returncode == 0, ref.stderr[:300]
+    refs = [json.loads(l) for l in ref.stdout.decode().splitlines()]
+    assert len(refs) == len(everything)
+    for (b, first), want in zip(everything, refs):
+        assert strip_volatile(first.json()) == strip_volatile(want), b
+    assert len(everything) >= KILL_ROUNDS, "only %d rows checked" % len(everything)
 
 
 def test_cache_rows_bound(make_server, tmp_path):
