@@ -35,7 +35,7 @@ static const char usage_text[] =
     "         --cache-mb N     MiB of keys and compressed bodies kept (default 512)\n"
     "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
     "                          more are served but not cached)\n"
-    "         past either bound the oldest rows are evicted\n"
+    "         past --cache-rows or --cache-mb the oldest rows are evicted\n"
     "       colimpact --version\n"
     "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
 

@@ -182,3 +182,18 @@ def test_v1_file_upgraded_rows_hit(make_server, tmp_path):
         assert con.execute("PRAGMA integrity_check").fetchall() == [("ok",)]
     finally:
         con.close()
+
+
+def test_cache_flags_checked():
+    """--cache-mb and --cache-queue take a whole number >= 1 (exit 2
+    otherwise, with the usage); the usage documents both."""
+    import subprocess
+
+    from conftest import BIN
+
+    for args in (["--cache-mb", "0"], ["--cache-mb", "1.5"], ["--cache-queue", "0"], ["--cache-queue", "x"]):
+        r = subprocess.run([BIN, "serve", "--port", "0"] + args, capture_output=True, timeout=10)
+        assert r.returncode == 2, (args, r.returncode)
+        assert b"usage" in r.stderr
+    usage = subprocess.run([BIN, "--help"], capture_output=True, timeout=10).stdout.decode()
+    assert "--cache-mb N" in usage and "--cache-queue N" in usage and "default 512" in usage
