@@ -79,16 +79,16 @@
     "SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE name = 'stored_bytes'), "      \
     "(SELECT coalesce(sum(size), 0) FROM results))"
 #define SET_STORED_BYTES_SQL "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', ?1)"
-#define META_DEF "meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)"
+#define META_DEF             "meta(name TEXT PRIMARY KEY, value TEXT NOT NULL)"
 
 struct cache_db {
     sqlite3 *db;
     sqlite3_stmt *get, *put, *old_size, *oldest, *count, *sum_upto, *evict, *scan, *get_bytes,
         *set_bytes, *begin, *commit, *rollback;
     long max_rows;
-    long keep;           /* rows left after an eviction */
-    long long max_bytes; /* 0: no byte bound */
-    cc_codec *codec;     /* this connection's zstd contexts */
+    long keep;            /* rows left after an eviction */
+    long long max_bytes;  /* 0: no byte bound */
+    cc_codec *codec;      /* this connection's zstd contexts */
     cache_writer *writer; /* not owned; NULL: puts commit synchronously */
     char err[CACHE_ERR_LEN];
 };
@@ -349,20 +349,20 @@ static int create_schema(sqlite3 *db, char *why, size_t len)
 static int upgrade_or_recount(sqlite3 *db, int version, char *why, size_t len)
 {
     if (version == 1)
-        return exec_txn(db,
-                        "BEGIN IMMEDIATE;"
-                        "ALTER TABLE results RENAME TO results_v1;"
-                        "CREATE TABLE " RESULTS_DEF ";"
-                        "INSERT INTO results(id, created, size, enc, key, body) "
-                        "SELECT id, created, length(CAST(key AS BLOB)) + length(CAST(body AS BLOB)),"
-                        " 0, key, body FROM results_v1 ORDER BY id;"
-                        "DROP TABLE results_v1;"
-                        "UPDATE meta SET value = '" CACHE_SCHEMA_VERSION
-                        "' WHERE name = 'schema_version';"
-                        "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "
-                        "(SELECT coalesce(sum(size), 0) FROM results));"
-                        "COMMIT;",
-                        "cannot upgrade the schema from version 1", why, len);
+        return exec_txn(
+            db,
+            "BEGIN IMMEDIATE;"
+            "ALTER TABLE results RENAME TO results_v1;"
+            "CREATE TABLE " RESULTS_DEF ";"
+            "INSERT INTO results(id, created, size, enc, key, body) "
+            "SELECT id, created, length(CAST(key AS BLOB)) + length(CAST(body AS BLOB)),"
+            " 0, key, body FROM results_v1 ORDER BY id;"
+            "DROP TABLE results_v1;"
+            "UPDATE meta SET value = '" CACHE_SCHEMA_VERSION "' WHERE name = 'schema_version';"
+            "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "
+            "(SELECT coalesce(sum(size), 0) FROM results));"
+            "COMMIT;",
+            "cannot upgrade the schema from version 1", why, len);
     return exec_txn(db,
                     "BEGIN IMMEDIATE;"
                     "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "
@@ -598,9 +598,9 @@ void cache_close(cache_db *c)
 {
     if (!c)
         return;
-    sqlite3_stmt *all[] = {c->get,      c->put,       c->old_size, c->oldest, c->count,
-                           c->sum_upto, c->evict,     c->scan,     c->get_bytes,
-                           c->set_bytes, c->begin,    c->commit,   c->rollback};
+    sqlite3_stmt *all[] = {c->get,      c->put,    c->old_size, c->oldest,    c->count,
+                           c->sum_upto, c->evict,  c->scan,     c->get_bytes, c->set_bytes,
+                           c->begin,    c->commit, c->rollback};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         sqlite3_finalize(all[i]);
     sqlite3_close(c->db);
@@ -876,8 +876,8 @@ cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
     double deadline;
     int rc;
     for (size_t i = 0; i < n; i++)
-        if (cc_encode(c->codec, items[i].body, items[i].len, &e[i].enc, &e[i].frame,
-                      &e[i].len) != 0) {
+        if (cc_encode(c->codec, items[i].body, items[i].len, &e[i].enc, &e[i].frame, &e[i].len) !=
+            0) {
             snprintf(c->err, sizeof c->err, "put: compression failed (out of memory?)");
             goto done;
         }

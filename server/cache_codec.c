@@ -75,8 +75,7 @@ int cc_decode(cc_codec *cc, int enc, const void *data, size_t n, char **body, si
     if (enc != CC_ZSTD || !data)
         return -1;
     unsigned long long size = ZSTD_getFrameContentSize(data, n);
-    if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN ||
-        size > CC_MAX_DECODE)
+    if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > CC_MAX_DECODE)
         return -1;
     if (!cc->dctx && !(cc->dctx = ZSTD_createDCtx()))
         return -1;

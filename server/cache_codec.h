@@ -19,7 +19,7 @@
 /* The encodings, as stored in the enc column (never renumber). */
 enum { CC_RAW = 0, CC_ZSTD = 1 };
 
-#define CC_LEVEL      1                  /* zstd level of stored bodies */
+#define CC_LEVEL      1                      /* zstd level of stored bodies */
 #define CC_MAX_DECODE (256u * 1024u * 1024u) /* largest body a row may decode to, bytes */
 
 typedef struct cc_codec cc_codec;

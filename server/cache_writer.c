@@ -223,7 +223,8 @@ static void *writer_main(void *arg)
                 w->fail_logged = t;
                 unsigned long long failed = w->st.failed;
                 pthread_mutex_unlock(&w->mu);
-                fprintf(stderr, "colimpact: cache: a write of %zu answers failed (%llu lost so far): %s\n",
+                fprintf(stderr,
+                        "colimpact: cache: a write of %zu answers failed (%llu lost so far): %s\n",
                         n, failed, why);
                 pthread_mutex_lock(&w->mu);
             }

@@ -29,20 +29,20 @@
 
 #include "cache.h"
 
-#define CW_QUEUE_ROWS  1024                 /* default queue_rows */
+#define CW_QUEUE_ROWS  1024                   /* default queue_rows */
 #define CW_QUEUE_BYTES (128u * 1024u * 1024u) /* default queue_bytes */
-#define CW_BATCH_ROWS  256                  /* default batch_rows */
-#define CW_BATCH_MS    2.0                  /* default batch_ms */
+#define CW_BATCH_ROWS  256                    /* default batch_rows */
+#define CW_BATCH_MS    2.0                    /* default batch_ms */
 
 typedef struct cache_writer cache_writer;
 
 typedef struct {
-    long max_rows;        /* the table's row bound (> 0, as cache_open) */
-    long long max_bytes;  /* the table's byte bound (cache_limit_bytes; 0: none) */
-    size_t queue_rows;    /* answers accepted and not yet committed, at most (0: default) */
-    size_t queue_bytes;   /* their keys and bodies, bytes at most (0: default) */
-    size_t batch_rows;    /* rows per transaction, at most (0: default) */
-    double batch_ms;      /* wait for a fuller batch, ms after the oldest queued (< 0: default) */
+    long max_rows;       /* the table's row bound (> 0, as cache_open) */
+    long long max_bytes; /* the table's byte bound (cache_limit_bytes; 0: none) */
+    size_t queue_rows;   /* answers accepted and not yet committed, at most (0: default) */
+    size_t queue_bytes;  /* their keys and bodies, bytes at most (0: default) */
+    size_t batch_rows;   /* rows per transaction, at most (0: default) */
+    double batch_ms;     /* wait for a fuller batch, ms after the oldest queued (< 0: default) */
 } cw_config;
 
 /* Counters since cw_start. */

@@ -7,25 +7,25 @@
 #define COLIMPACT_HTTP_H
 
 typedef struct {
-    const char *bind;    /* listen address, IPv4 or IPv6 literal; default 127.0.0.1 */
-    int port;            /* 0: any free port (the "listening on" line says which) */
-    const char *db;      /* SQLite cache file; default colimpact.db */
-    int threads;         /* worker threads; default the number of cores */
-    int max_inflight;    /* concurrent solves before 503; default = threads */
-    long cache_rows;     /* rows kept in the cache before eviction */
+    const char *bind;      /* listen address, IPv4 or IPv6 literal; default 127.0.0.1 */
+    int port;              /* 0: any free port (the "listening on" line says which) */
+    const char *db;        /* SQLite cache file; default colimpact.db */
+    int threads;           /* worker threads; default the number of cores */
+    int max_inflight;      /* concurrent solves before 503; default = threads */
+    long cache_rows;       /* rows kept in the cache before eviction */
     long long cache_bytes; /* stored bytes (keys + compressed bodies) before eviction */
-    int cache_queue;     /* answers waiting for the cache writer, at most (more are dropped) */
-    int conn_timeout_s;  /* idle connection timeout, seconds */
-    int max_connections; /* open connections at once */
+    int cache_queue;       /* answers waiting for the cache writer, at most (then dropped) */
+    int conn_timeout_s;    /* idle connection timeout, seconds */
+    int max_connections;   /* open connections at once */
 } http_config;
 
 /* Defaults as documented (threads from the machine). */
 void http_config_default(http_config *cfg);
 
 /* Serve until SIGINT or SIGTERM; then finish in-flight requests, commit the
- * cache writer's queue, close the cache and return 0.  Returns 1 (with a message on stderr) when the server
- * cannot start.  Call from the main thread before any other thread exists:
- * it blocks the two signals for every thread it starts. */
+ * cache writer's queue, close the cache and return 0.  Returns 1 (with a
+ * message on stderr) when the server cannot start.  Call from the main thread before any other
+ * thread exists: it blocks the two signals for every thread it starts. */
 int http_serve(const http_config *cfg);
 
 #endif

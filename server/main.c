@@ -188,7 +188,8 @@ static int cmd_serve(int argc, char **argv)
             cfg.max_inflight = (int)n;
         else if (strcmp(opt, "--cache-rows") == 0 && (n = parse_count(val, 1, 100000000L)) >= 0)
             cfg.cache_rows = n;
-        else if (strcmp(opt, "--cache-mb") == 0 && (n = parse_count(val, 1, 16L * 1024 * 1024)) >= 0)
+        else if (strcmp(opt, "--cache-mb") == 0 &&
+                 (n = parse_count(val, 1, 16L * 1024 * 1024)) >= 0)
             cfg.cache_bytes = (long long)n * 1024 * 1024;
         else if (strcmp(opt, "--cache-queue") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
             cfg.cache_queue = (int)n;

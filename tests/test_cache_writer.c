@@ -154,8 +154,7 @@ Test(writer, batches)
     cr_assert_eq(st.queued, 0);
     /* 5 is the least (100 rows each); the submits take well under the
        200 ms a partial batch waits, so a few more would be a slow machine. */
-    cr_assert(st.batches >= 5 && st.batches <= 10, "%llu transactions for 450 rows",
-              st.batches);
+    cr_assert(st.batches >= 5 && st.batches <= 10, "%llu transactions for 450 rows", st.batches);
     cr_assert_eq(rows(), 450);
     cw_stop(w);
 }
@@ -273,8 +272,8 @@ Test(writer, codec_round_trips)
     static char json[50000];
     size_t len = 0;
     for (int i = 0; len + 40 < sizeof json; i++)
-        len += (size_t)snprintf(json + len, sizeof json - len, "{\"tau\":%d.25,\"w\":0.%06d},",
-                                i, (i * 7919) % 1000000);
+        len += (size_t)snprintf(json + len, sizeof json - len, "{\"tau\":%d.25,\"w\":0.%06d},", i,
+                                (i * 7919) % 1000000);
     int enc = -1;
     void *frame = NULL;
     size_t flen = 0;
