@@ -96,7 +96,7 @@ paths:
             first answer otherwise (its `cost` included).
           headers:
             X-Cache:
-              description: "`hit` (from the cache) or `miss` (computed now and stored)."
+              description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full)."
               schema: {type: string, enum: [hit, miss]}
           content:
             application/json:
