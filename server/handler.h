@@ -59,7 +59,7 @@ typedef enum {
     HD_CACHE_NONE = 0,    /* no cache, or the request failed before a lookup */
     HD_CACHE_HIT,         /* answered from the cache ("cached":true) */
     HD_CACHE_MISS,        /* computed and stored */
-    HD_CACHE_WRITE_FAILED /* computed; the store failed (answered all the same) */
+    HD_CACHE_WRITE_FAILED /* computed, not stored: the store failed or the writer queue was full */
 } hd_cache_state;
 
 /* hd_solve with a result cache (db may be NULL: then it is hd_solve).  The
