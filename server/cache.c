@@ -344,12 +344,16 @@ static int create_schema(sqlite3 *db, char *why, size_t len)
 /* A version-1 file made version 2 in one transaction: the rows keep their
    ids (the age order) and their bodies, stored raw (enc 0).  Renaming the
    old table first keeps the new table's stored CREATE text exactly ours
-   (SQLite quotes a name that ALTER TABLE RENAME writes).  Then stored_bytes
-   is recomputed, as at every start. */
+   (SQLite quotes a name that ALTER TABLE RENAME writes).  The copy leaves
+   the old table's pages free inside the file, doubling it: VACUUM gives them
+   back, and the checkpoint empties the WAL that both wrote (this connection
+   does not checkpoint on close).  Both are only housekeeping: their failure
+   (a full disk) leaves a good version-2 file.  For a version-2 file,
+   stored_bytes is recomputed, as at every start. */
 static int upgrade_or_recount(sqlite3 *db, int version, char *why, size_t len)
 {
-    if (version == 1)
-        return exec_txn(
+    if (version == 1) {
+        int rc = exec_txn(
             db,
             "BEGIN IMMEDIATE;"
             "ALTER TABLE results RENAME TO results_v1;"
@@ -363,6 +367,12 @@ static int upgrade_or_recount(sqlite3 *db, int version, char *why, size_t len)
             "(SELECT coalesce(sum(size), 0) FROM results));"
             "COMMIT;",
             "cannot upgrade the schema from version 1", why, len);
+        if (rc == 0) {
+            sqlite3_exec(db, "VACUUM", NULL, NULL, NULL);
+            sqlite3_exec(db, "PRAGMA wal_checkpoint(TRUNCATE)", NULL, NULL, NULL);
+        }
+        return rc;
+    }
     return exec_txn(db,
                     "BEGIN IMMEDIATE;"
                     "INSERT OR REPLACE INTO meta(name, value) VALUES ('stored_bytes', "

@@ -623,6 +623,8 @@ Test(cache, upgrade_v1_in_place)
                  2);
     cr_assert_eq(sql_int(path, "SELECT count(*) FROM results WHERE enc = 0"), 40);
     cr_assert_eq(sql_int(path, "SELECT count(*) FROM sqlite_schema WHERE name = 'results_v1'"), 0);
+    /* The old table's pages went back (VACUUM), not left free in the file. */
+    cr_assert_eq(sql_int(path, "PRAGMA freelist_count"), 0);
     expect_integrity_ok(path);
 
     cache_db *c = cache_open(path, 45);
