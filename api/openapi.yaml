@@ -115,7 +115,7 @@ paths:
             (`"format": "csv"` there is an item error naming `format`).
           headers:
             X-Cache:
-              description: "`hit` (from the cache) or `miss` (computed now and stored)."
+              description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full)."
               schema: {type: string, enum: [hit, miss]}
           content:
             application/json:
