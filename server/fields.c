@@ -116,6 +116,8 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
         *out = v->valuedouble == 0 ? 0.0 : v->valuedouble;
         return 1;
     }
+    if (!v && !required)
+        return 0;
     /* The field's name is written only for an error. */
     fd_join(field, path, key);
     if (!v) {

@@ -14,18 +14,33 @@ void jw_init(jwriter *w, strbuf *b)
     w->has[0] = 0;
 }
 
-/* The comma and "key": before a value. */
-static void member(jwriter *w, const char *key)
+/* The comma and "key": before a value, with room for extra more bytes
+   after them; 0, or -1 when the buffer failed (nothing to write then). */
+static int member_room(jwriter *w, const char *key, size_t extra)
 {
     strbuf *b = w->b;
+    size_t klen = key ? strlen(key) : 0;
+    if (sb_reserve(b, klen + 4 + extra) != 0)
+        return -1;
+    char *p = b->s + b->len;
     if (w->has[w->depth])
-        sb_putc(b, ',');
+        *p++ = ',';
     w->has[w->depth] = 1;
-    if (key) {
-        sb_putc(b, '"');
-        sb_puts(b, key); /* keys are the service's own names: nothing to escape */
-        sb_put(b, "\":", 2);
+    if (key) { /* keys are the service's own names: nothing to escape */
+        *p++ = '"';
+        memcpy(p, key, klen);
+        p += klen;
+        *p++ = '"';
+        *p++ = ':';
     }
+    b->len = (size_t)(p - b->s);
+    b->s[b->len] = '\0';
+    return 0;
+}
+
+static void member(jwriter *w, const char *key)
+{
+    member_room(w, key, 0);
 }
 
 static void open_with(jwriter *w, const char *key, char c)
@@ -68,8 +83,10 @@ void jw_end_arr(jwriter *w)
 
 void jw_num(jwriter *w, const char *key, double x)
 {
-    member(w, key);
-    sb_number(w->b, x);
+    strbuf *b = w->b;
+    if (member_room(w, key, JU_NUMBER_BUF) != 0)
+        return;
+    b->len += (size_t)ju_format_number(x, b->s + b->len);
 }
 
 void jw_long(jwriter *w, const char *key, long x)
@@ -98,8 +115,10 @@ void jw_str(jwriter *w, const char *key, const char *s, size_t max)
     static const char hex[] = "0123456789abcdef";
     strbuf *b = w->b;
     size_t n = strnlen(s, max), run = 0;
-    member(w, key);
-    sb_putc(b, '"');
+    if (member_room(w, key, n + 2) != 0)
+        return;
+    b->s[b->len++] = '"';
+    b->s[b->len] = '\0';
     /* Runs of plain bytes in one copy; cJSON's escapes for the rest. */
     for (size_t i = 0; i < n; i++) {
         unsigned char c = (unsigned char)s[i];
