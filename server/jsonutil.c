@@ -4,8 +4,9 @@
  */
 #include "jsonutil.h"
 
+#include "dtoa.h"
+
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -277,25 +278,13 @@ int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why)
     return rc;
 }
 
-/* ---- exact numbers -------------------------------------------------------- */
+/* ---- exact numbers (server/dtoa.c) ---------------------------------------- */
+
+_Static_assert(JU_NUMBER_BUF >= DTOA_BUF, "ju_format_number's buffer holds dtoa_shortest's text");
 
 int ju_format_number(double x, char *buf)
 {
-    int len = 0;
-    if (!isfinite(x)) {
-        memcpy(buf, "null", 5);
-        return 4;
-    }
-    if (x == 0) {
-        memcpy(buf, "0", 2);
-        return 1;
-    }
-    for (int prec = 15; prec <= 17; prec++) {
-        len = snprintf(buf, JU_NUMBER_BUF, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    return len;
+    return dtoa_shortest(x, buf);
 }
 
 static int add_item(cJSON *obj, const char *name, cJSON *item)
@@ -320,8 +309,8 @@ int ju_add_number(cJSON *obj, const char *name, double x)
 
 int ju_add_long(cJSON *obj, const char *name, long x)
 {
-    char buf[JU_NUMBER_BUF];
-    snprintf(buf, sizeof buf, "%ld", x);
+    char buf[DTOA_BUF];
+    dtoa_long(x, buf);
     return add_item(obj, name, cJSON_CreateRaw(buf));
 }
 

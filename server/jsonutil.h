@@ -31,13 +31,15 @@
 int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why);
 
 /* The shortest of %.15g, %.16g, %.17g that reads back to exactly x, "0" for
-   both zeros, "null" for a non-finite x.  buf holds at least JU_NUMBER_BUF
-   bytes.  Returns the length written. */
+   both zeros, "null" for a non-finite x, NUL-terminated; computed without
+   printf by dtoa_shortest() (server/dtoa.h), byte-identical.  buf holds at
+   least JU_NUMBER_BUF bytes.  Returns the length written. */
 int ju_format_number(double x, char *buf);
 
 /* Add name: x to obj, x written by ju_format_number (JSON null if x is not
    finite). */
 int ju_add_number(cJSON *obj, const char *name, double x);
+/* x in decimal, the text of %ld (dtoa_long()). */
 int ju_add_long(cJSON *obj, const char *name, long x);
 int ju_add_bool(cJSON *obj, const char *name, int x);
 /* A string of at most max bytes (stops at a NUL before that). */

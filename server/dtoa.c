@@ -1,0 +1,378 @@
+/*
+ * dtoa.c - shortest round-trip decimal text of doubles (Ryu), in %g layout.
+ * See dtoa.h.  The powers of five come from tools/gen_dtoa_tables.py.
+ *
+ * Ryu in brief: x = m2 * 2^e2 reads back from every decimal strictly inside
+ * (or, m2 even, on the ends of) the interval [x - ulp/2, x + ulp/2].  Scale
+ * x and both ends by 2^e2 / 10^e10 with one 64 x 128 bit multiplication by
+ * a power of five (the tables), chosen so that the three scaled integers
+ * vm < vr < vp keep about 17 digits; then drop decimal digits while the
+ * interval still holds a number with fewer digits, and round vr to the
+ * digits that remain.
+ */
+#include "dtoa.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dtoa_tables.h"
+
+#ifndef __SIZEOF_INT128__
+#error "dtoa.c needs unsigned __int128 (gcc or clang on a 64-bit target)"
+#endif
+__extension__ typedef unsigned __int128 u128;
+
+#define MANT_BITS 52
+#define EXP_BIAS  1023
+#define EXP_SPECIAL 0x7ff /* exponent field of inf and NaN */
+
+/* "00" .. "99" back to back: two digits per division. */
+static const char PAIRS[201] = "00010203040506070809101112131415161718192021222324"
+                               "25262728293031323334353637383940414243444546474849"
+                               "50515253545556575859606162636465666768697071727374"
+                               "75767778798081828384858687888990919293949596979899";
+
+static const uint64_t POW10[20] = {1u,
+                                   10u,
+                                   100u,
+                                   1000u,
+                                   10000u,
+                                   100000u,
+                                   1000000u,
+                                   10000000u,
+                                   100000000u,
+                                   1000000000u,
+                                   10000000000u,
+                                   100000000000u,
+                                   1000000000000u,
+                                   10000000000000u,
+                                   100000000000000u,
+                                   1000000000000000u,
+                                   10000000000000000u,
+                                   100000000000000000u,
+                                   1000000000000000000u,
+                                   10000000000000000000u};
+
+/* Bit length of 5^e, floor(log10(2^e)), floor(log10(5^e)) by integer
+   arithmetic; exact for 0 <= e <= 1076 (the generator checks that range,
+   which covers every exponent used here). */
+static inline int pow5_bits(int e)
+{
+    return (int)(((uint32_t)e * 1217359u) >> 19) + 1;
+}
+
+static inline int log10_pow2(int e)
+{
+    return (int)(((uint32_t)e * 78913u) >> 18);
+}
+
+static inline int log10_pow5(int e)
+{
+    return (int)(((uint32_t)e * 732923u) >> 20);
+}
+
+/* Bits [j, j + 64) of the 192-bit product m * mul, mul a table entry
+   {low, high}; 64 <= j < 192. */
+static inline uint64_t mul_shift(uint64_t m, const uint64_t mul[2], int j)
+{
+    u128 lo = (u128)m * mul[0];
+    u128 hi = (u128)m * mul[1];
+    return (uint64_t)(((lo >> 64) + hi) >> (j - 64));
+}
+
+/* v != 0 divisible by 5^p? */
+static inline int multiple_of_pow5(uint64_t v, int p)
+{
+    int n = 0;
+    while (v % 5 == 0) {
+        v /= 5;
+        n++;
+    }
+    return n >= p;
+}
+
+/* v divisible by 2^p (p < 64)? */
+static inline int multiple_of_pow2(uint64_t v, int p)
+{
+    return (v & ((UINT64_C(1) << p) - 1)) == 0;
+}
+
+/* Decimal digits of v >= 1 (v < 2^64). */
+static inline int digit_count(uint64_t v)
+{
+    int t = ((64 - __builtin_clzll(v)) * 1233) >> 12; /* floor or ceil of log10 */
+    return t + (v >= POW10[t]);
+}
+
+/* The n decimal digits of v into dst (no NUL), right to left in pairs. */
+static void put_digits(char *dst, uint64_t v, int n)
+{
+    char *p = dst + n;
+    while (v >= 100) {
+        uint64_t q = v / 100;
+        p -= 2;
+        memcpy(p, PAIRS + 2 * (v - 100 * q), 2);
+        v = q;
+    }
+    if (v >= 10) {
+        p -= 2;
+        memcpy(p, PAIRS + 2 * v, 2);
+    } else {
+        *--p = (char)('0' + v);
+    }
+}
+
+/* value = digits * 10^exp, digits without trailing zeros. */
+typedef struct {
+    uint64_t digits;
+    int exp;
+} decimal;
+
+static inline decimal strip_zeros(decimal d)
+{
+    while (d.digits % 10 == 0) {
+        d.digits /= 10;
+        d.exp++;
+    }
+    return d;
+}
+
+/* An integer x in [1, 2^53): its digits are the shortest decimal (the
+   interval is at most 1 wide, so no other integer reads back).  Returns 0
+   if x is not such an integer. */
+static int small_integer(uint64_t mant, int bexp, decimal *d)
+{
+    const int e2 = bexp - EXP_BIAS - MANT_BITS; /* x = m2 * 2^e2 */
+    const uint64_t m2 = mant | (UINT64_C(1) << MANT_BITS);
+    if (e2 > 0 || e2 < -MANT_BITS || (m2 & ((UINT64_C(1) << -e2) - 1)) != 0)
+        return 0;
+    d->digits = m2 >> -e2;
+    d->exp = 0;
+    return 1;
+}
+
+/* Ryu for a normal double (exponent field 1 .. 2046): the shortest decimal
+   that reads back to x, and among several the one nearest to x (exact
+   halves to even). */
+static decimal shortest(uint64_t mant, int bexp)
+{
+    /* x = mv * 2^e2 with mv = 4 m2: two spare bits so that the interval's
+       ends, half an ulp away, are integers too. */
+    const int e2 = bexp - EXP_BIAS - MANT_BITS - 2;
+    const uint64_t mv = 4 * (mant | (UINT64_C(1) << MANT_BITS));
+    /* Round-half-even reading: an even mantissa owns its interval's ends. */
+    const int ends_in = (mant & 1) == 0;
+    /* At a power of two the ulp below is half the ulp above, so the lower
+       end is a quarter ulp away (not at the smallest normal: the
+       subnormals below have the same spacing). */
+    const uint64_t mm_shift = mant != 0 || bexp <= 1;
+    uint64_t vr, vp, vm;
+    int e10;
+    /* The digits removed from vm (vr) are all zero so far: known exactly
+       only where the power of five is small; needed for an end that belongs
+       to the interval and for exact halves. */
+    int vm_zeros = 0, vr_zeros = 0;
+
+    if (e2 >= 0) {
+        /* x / 10^q = mv * 2^(e2 - q) / 5^q: by the table's 2^k / 5^q. */
+        const int q = log10_pow2(e2) - (e2 > 3);
+        const int j = -e2 + q + DTOA_POW5_INV_BITS + pow5_bits(q) - 1;
+        e10 = q;
+        vr = mul_shift(mv, DTOA_POW5_INV[q], j);
+        vp = mul_shift(mv + 2, DTOA_POW5_INV[q], j);
+        vm = mul_shift(mv - 1 - mm_shift, DTOA_POW5_INV[q], j);
+        if (q <= 21) {
+            /* 5^q can divide at most one of mv - 1 - mm_shift, mv, mv + 2. */
+            if (mv % 5 == 0)
+                vr_zeros = multiple_of_pow5(mv, q);
+            else if (ends_in)
+                vm_zeros = multiple_of_pow5(mv - 1 - mm_shift, q);
+            else
+                vp -= (uint64_t)multiple_of_pow5(mv + 2, q); /* vp itself is outside */
+        }
+    } else {
+        /* x / 10^e10 = mv * 5^i / 2^q with e10 = q + e2, i = -e2 - q: by the
+           table's 5^i. */
+        const int q = log10_pow5(-e2) - (-e2 > 1);
+        const int i = -e2 - q;
+        const int j = q - (pow5_bits(i) - DTOA_POW5_BITS);
+        e10 = q + e2;
+        vr = mul_shift(mv, DTOA_POW5[i], j);
+        vp = mul_shift(mv + 2, DTOA_POW5[i], j);
+        vm = mul_shift(mv - 1 - mm_shift, DTOA_POW5[i], j);
+        if (q <= 1) {
+            /* mv has two trailing zero bits, mv + 2 one, mv - 1 - mm_shift
+               one iff mm_shift. */
+            vr_zeros = 1;
+            if (ends_in)
+                vm_zeros = mm_shift == 1;
+            else
+                vp--;
+        } else if (q < 63) {
+            /* The exact product has q trailing decimal zeros iff mv has q
+               trailing binary zeros (the fives are plenty: -e2 >= q). */
+            vr_zeros = multiple_of_pow2(mv, q);
+        }
+    }
+
+    int removed = 0;
+    uint64_t out;
+    if (vm_zeros || vr_zeros) {
+        /* Rare exact case: follow the removed digits one by one. */
+        unsigned last = 0; /* the last digit removed from vr */
+        while (vp / 10 > vm / 10) {
+            vm_zeros &= vm % 10 == 0;
+            vr_zeros &= last == 0;
+            last = (unsigned)(vr % 10);
+            vr /= 10;
+            vp /= 10;
+            vm /= 10;
+            removed++;
+        }
+        if (vm_zeros) {
+            /* The lower end itself belongs: it may be shorter still. */
+            while (vm % 10 == 0) {
+                vr_zeros &= last == 0;
+                last = (unsigned)(vr % 10);
+                vr /= 10;
+                vp /= 10;
+                vm /= 10;
+                removed++;
+            }
+        }
+        if (vr_zeros && last == 5 && vr % 2 == 0)
+            last = 4; /* exactly half: round to even */
+        out = vr + ((vr == vm && (!ends_in || !vm_zeros)) || last >= 5);
+    } else {
+        /* Common case: only the rounding digit matters. */
+        int up = 0;
+        if (vp / 100 > vm / 100) { /* most numbers lose two digits or more */
+            up = vr % 100 >= 50;
+            vr /= 100;
+            vp /= 100;
+            vm /= 100;
+            removed += 2;
+        }
+        while (vp / 10 > vm / 10) {
+            up = vr % 10 >= 5;
+            vr /= 10;
+            vp /= 10;
+            vm /= 10;
+            removed++;
+        }
+        /* vr == vm: vr lies below the (excluded) lower end, take vr + 1. */
+        out = vr + (vr == vm || up);
+    }
+    return strip_zeros((decimal){out, e10 + removed});
+}
+
+/* The old snprintf code, kept for the few inputs where the shortest
+   decimal is not what %.15g/%.16g/%.17g printed (see dtoa_shortest). */
+static int printf_path(double x, char *buf)
+{
+    int len = 0;
+    for (int prec = 15; prec <= 17; prec++) {
+        len = snprintf(buf, DTOA_BUF, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x)
+            break;
+    }
+    return len;
+}
+
+/* d with k digits as %.{P}g writes it, P = max(15, k). */
+static int layout(decimal d, int k, int neg, char *buf)
+{
+    const int x10 = d.exp + k - 1; /* exponent of the first digit */
+    const int prec = k > 15 ? k : 15;
+    char digs[20];
+    char *p = buf;
+
+    put_digits(digs, d.digits, k);
+    if (neg)
+        *p++ = '-';
+    if (x10 < -4 || x10 >= prec) { /* d.ddde+XX */
+        int e = x10 < 0 ? -x10 : x10;
+        *p++ = digs[0];
+        if (k > 1) {
+            *p++ = '.';
+            memcpy(p, digs + 1, (size_t)(k - 1));
+            p += k - 1;
+        }
+        *p++ = 'e';
+        *p++ = x10 < 0 ? '-' : '+';
+        if (e >= 100) {
+            *p++ = (char)('0' + e / 100);
+            e %= 100;
+        }
+        memcpy(p, PAIRS + 2 * e, 2);
+        p += 2;
+    } else if (x10 < 0) { /* 0.000ddd */
+        memcpy(p, "0.0000", (size_t)(1 - x10));
+        p += 1 - x10;
+        memcpy(p, digs, (size_t)k);
+        p += k;
+    } else if (k <= x10 + 1) { /* ddd000 */
+        memcpy(p, digs, (size_t)k);
+        p += k;
+        memset(p, '0', (size_t)(x10 + 1 - k));
+        p += x10 + 1 - k;
+    } else { /* ddd.ddd */
+        memcpy(p, digs, (size_t)(x10 + 1));
+        p += x10 + 1;
+        *p++ = '.';
+        memcpy(p, digs + x10 + 1, (size_t)(k - x10 - 1));
+        p += k - x10 - 1;
+    }
+    *p = '\0';
+    return (int)(p - buf);
+}
+
+int dtoa_shortest(double x, char *buf)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    const int neg = (int)(bits >> 63);
+    const int bexp = (int)(bits >> MANT_BITS) & EXP_SPECIAL;
+    const uint64_t mant = bits & ((UINT64_C(1) << MANT_BITS) - 1);
+    decimal d;
+
+    if (bexp == EXP_SPECIAL) {
+        memcpy(buf, "null", 5);
+        return 4;
+    }
+    if (bexp == 0) {
+        if (mant == 0) {
+            memcpy(buf, "0", 2);
+            return 1;
+        }
+        /* Subnormal: the ulp is so wide that several 15-digit decimals read
+           back, and %.15g printed the nearest, not Ryu's shortest. */
+        return printf_path(x, buf);
+    }
+    if (small_integer(mant, bexp, &d))
+        d = strip_zeros(d);
+    else
+        d = shortest(mant, bexp);
+    const int k = digit_count(d.digits);
+    /* A power of two has the narrower interval below it: the shortest may
+       then have 16 digits above x while the correctly rounded 16 digits
+       (below x) do not read back, and %.17g was printed. */
+    if (k == 16 && mant == 0 && bexp > 1)
+        return printf_path(x, buf);
+    return layout(d, k, neg, buf);
+}
+
+int dtoa_long(long x, char *buf)
+{
+    /* The magnitude as unsigned: -LONG_MIN does not fit a long. */
+    uint64_t u = x < 0 ? 0u - (uint64_t)x : (uint64_t)x;
+    char *p = buf;
+    int n = u ? digit_count(u) : 1;
+    if (x < 0)
+        *p++ = '-';
+    put_digits(p, u, n);
+    p[n] = '\0';
+    return (int)(p - buf) + n;
+}
