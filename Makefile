@@ -36,7 +36,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map
+     $(BUILD)/failure_map $(BUILD)/bench_dtoa
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -65,6 +65,10 @@ $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(APP_LIBS) $(LDFLAGS) -o $@
 
+# The number-writing bench times server/dtoa.c against snprintf.
+$(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o
+	$(CC) $(CFLAGS) $^ -lm $(LDFLAGS) -o $@
+
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
@@ -86,7 +90,9 @@ test: deps
 	$(MAKE) all
 	$(MAKE) check
 
+# tests/test_dtoa.c's random samples: 10^6 instead of 10^7 (see there).
 sanitize: deps
+	COLIMPACT_DTOA_SAMPLES=1000000 \
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	  LDFLAGS="-fsanitize=address,undefined" TEST_ARGS=--no-early-exit check
 
@@ -98,6 +104,7 @@ bench:
 	$(BUILD)/bench_regions
 	$(BUILD)/bench_fe
 	$(BUILD)/bench_batch
+	$(BUILD)/bench_dtoa
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 	$(MAKE) chart

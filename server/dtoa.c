@@ -74,12 +74,14 @@ static inline int log10_pow5(int e)
 }
 
 /* Bits [j, j + 64) of the 192-bit product m * mul, mul a table entry
-   {low, high}; 64 <= j < 192. */
+   {low, high}; 64 < j < 128 (118 .. 125 here, checked by the generator),
+   so two 64-bit shifts do, without a variable 128-bit shift. */
 static inline uint64_t mul_shift(uint64_t m, const uint64_t mul[2], int j)
 {
     u128 lo = (u128)m * mul[0];
-    u128 hi = (u128)m * mul[1];
-    return (uint64_t)(((lo >> 64) + hi) >> (j - 64));
+    u128 sum = (lo >> 64) + (u128)m * mul[1];
+    int s = j - 64;
+    return ((uint64_t)sum >> s) | ((uint64_t)(sum >> 64) << (64 - s));
 }
 
 /* v != 0 divisible by 5^p? */
@@ -106,22 +108,40 @@ static inline int digit_count(uint64_t v)
     return t + (v >= POW10[t]);
 }
 
-/* The n decimal digits of v into dst (no NUL), right to left in pairs. */
-static void put_digits(char *dst, uint64_t v, int n)
+/* The n decimal digits of v into dst (no NUL), right to left in pairs;
+   eight at a time by 32-bit arithmetic once one 64-bit division has split
+   them off (cheaper than 64-bit divisions all the way). */
+static inline void put_digits(char *dst, uint64_t v, int n)
 {
     char *p = dst + n;
-    while (v >= 100) {
-        uint64_t q = v / 100;
-        p -= 2;
-        memcpy(p, PAIRS + 2 * (v - 100 * q), 2);
+    while (v >= 100000000u) {
+        uint64_t q = v / 100000000u;
+        uint32_t lo = (uint32_t)(v - q * 100000000u);
+        uint32_t c = lo % 10000u, d = lo / 10000u;
+        memcpy(p - 2, PAIRS + 2 * (c % 100u), 2);
+        memcpy(p - 4, PAIRS + 2 * (c / 100u), 2);
+        memcpy(p - 6, PAIRS + 2 * (d % 100u), 2);
+        memcpy(p - 8, PAIRS + 2 * (d / 100u), 2);
+        p -= 8;
         v = q;
     }
-    if (v >= 10) {
-        p -= 2;
-        memcpy(p, PAIRS + 2 * v, 2);
-    } else {
-        *--p = (char)('0' + v);
+    uint32_t w = (uint32_t)v;
+    while (w >= 10000u) {
+        uint32_t c = w % 10000u;
+        w /= 10000u;
+        memcpy(p - 2, PAIRS + 2 * (c % 100u), 2);
+        memcpy(p - 4, PAIRS + 2 * (c / 100u), 2);
+        p -= 4;
     }
+    if (w >= 100u) {
+        memcpy(p - 2, PAIRS + 2 * (w % 100u), 2);
+        w /= 100u;
+        p -= 2;
+    }
+    if (w >= 10u)
+        memcpy(p - 2, PAIRS + 2 * w, 2);
+    else
+        p[-1] = (char)('0' + w);
 }
 
 /* value = digits * 10^exp, digits without trailing zeros. */
@@ -246,21 +266,38 @@ static decimal shortest(uint64_t mant, int bexp)
             last = 4; /* exactly half: round to even */
         out = vr + ((vr == vm && (!ends_in || !vm_zeros)) || last >= 5);
     } else {
-        /* Common case: only the rounding digit matters. */
+        /* Common case: only the most significant removed digit decides the
+           rounding, so digits may go in blocks: 8 while possible, then 4, 2
+           and 1 (whether n digits can go is monotone in n).  Short decimals
+           such as 1.29 lose 14 or more digits in four steps. */
         int up = 0;
-        if (vp / 100 > vm / 100) { /* most numbers lose two digits or more */
-            up = vr % 100 >= 50;
-            vr /= 100;
-            vp /= 100;
-            vm /= 100;
+        while (vp / 100000000u > vm / 100000000u) {
+            up = vr % 100000000u >= 50000000u;
+            vr /= 100000000u;
+            vp /= 100000000u;
+            vm /= 100000000u;
+            removed += 8;
+        }
+        if (vp / 10000u > vm / 10000u) {
+            up = vr % 10000u >= 5000u;
+            vr /= 10000u;
+            vp /= 10000u;
+            vm /= 10000u;
+            removed += 4;
+        }
+        if (vp / 100u > vm / 100u) {
+            up = vr % 100u >= 50u;
+            vr /= 100u;
+            vp /= 100u;
+            vm /= 100u;
             removed += 2;
         }
-        while (vp / 10 > vm / 10) {
-            up = vr % 10 >= 5;
-            vr /= 10;
-            vp /= 10;
-            vm /= 10;
-            removed++;
+        if (vp / 10u > vm / 10u) {
+            up = vr % 10u >= 5u;
+            vr /= 10u;
+            vp /= 10u;
+            vm /= 10u;
+            removed += 1;
         }
         /* vr == vm: vr lies below the (excluded) lower end, take vr + 1. */
         out = vr + (vr == vm || up);
@@ -281,27 +318,26 @@ static int printf_path(double x, char *buf)
     return len;
 }
 
-/* d with k digits as %.{P}g writes it, P = max(15, k). */
+/* d with k digits as %.{P}g writes it, P = max(15, k), into buf (at
+   least DTOA_BUF bytes: the fixed-size copies below may write scratch bytes
+   past the text, never past 25 bytes).  The digits go straight to their
+   place; the few bytes before the point are moved afterwards. */
 static int layout(decimal d, int k, int neg, char *buf)
 {
     const int x10 = d.exp + k - 1; /* exponent of the first digit */
     const int prec = k > 15 ? k : 15;
-    char digs[20];
-    char *p = buf;
+    char *p = buf + neg;
 
-    put_digits(digs, d.digits, k);
-    if (neg)
-        *p++ = '-';
+    buf[0] = '-';
     if (x10 < -4 || x10 >= prec) { /* d.ddde+XX */
         int e = x10 < 0 ? -x10 : x10;
-        *p++ = digs[0];
-        if (k > 1) {
-            *p++ = '.';
-            memcpy(p, digs + 1, (size_t)(k - 1));
-            p += k - 1;
-        }
-        *p++ = 'e';
-        *p++ = x10 < 0 ? '-' : '+';
+        put_digits(p + 1, d.digits, k);
+        p[0] = p[1];
+        p[1] = '.';
+        p += k == 1 ? 1 : k + 1;
+        p[0] = 'e';
+        p[1] = x10 < 0 ? '-' : '+';
+        p += 2;
         if (e >= 100) {
             *p++ = (char)('0' + e / 100);
             e %= 100;
@@ -309,21 +345,22 @@ static int layout(decimal d, int k, int neg, char *buf)
         memcpy(p, PAIRS + 2 * e, 2);
         p += 2;
     } else if (x10 < 0) { /* 0.000ddd */
-        memcpy(p, "0.0000", (size_t)(1 - x10));
+        memcpy(p, "0.0000", 6);
         p += 1 - x10;
-        memcpy(p, digs, (size_t)k);
+        put_digits(p, d.digits, k);
         p += k;
     } else if (k <= x10 + 1) { /* ddd000 */
-        memcpy(p, digs, (size_t)k);
+        put_digits(p, d.digits, k);
         p += k;
-        memset(p, '0', (size_t)(x10 + 1 - k));
+        for (int z = 0; z < x10 + 1 - k; z += 8)
+            memcpy(p + z, "00000000", 8);
         p += x10 + 1 - k;
     } else { /* ddd.ddd */
-        memcpy(p, digs, (size_t)(x10 + 1));
-        p += x10 + 1;
-        *p++ = '.';
-        memcpy(p, digs + x10 + 1, (size_t)(k - x10 - 1));
-        p += k - x10 - 1;
+        put_digits(p + 1, d.digits, k);
+        for (int i = 0; i <= x10; i++)
+            p[i] = p[i + 1];
+        p[x10 + 1] = '.';
+        p += k + 1;
     }
     *p = '\0';
     return (int)(p - buf);

@@ -54,12 +54,21 @@ def check_approximations():
 
 
 def index_ranges():
-    """Largest q (e2 >= 0) and largest i (e2 < 0) that dtoa.c computes."""
-    q_max = max(log10_pow2(e2) - (e2 > 3) for e2 in range(0, E2_MAX + 1))
-    i_max = 0
+    """Largest q (e2 >= 0) and largest i (e2 < 0) that dtoa.c computes; on
+    the way, checks that its shift j stays in (64, 128), which mul_shift
+    assumes."""
+    q_max = i_max = 0
+    for e2 in range(0, E2_MAX + 1):
+        q = log10_pow2(e2) - (e2 > 3)
+        j = -e2 + q + POW5_INV_BITS + pow5bits(q) - 1
+        assert 64 < j < 128, ("shift", e2, j)
+        q_max = max(q_max, q)
     for e2 in range(E2_MIN, 0):
         q = log10_pow5(-e2) - (-e2 > 1)
-        i_max = max(i_max, -e2 - q)
+        i = -e2 - q
+        j = q - (pow5bits(i) - POW5_BITS)
+        assert 64 < j < 128, ("shift", e2, j)
+        i_max = max(i_max, i)
     return q_max, i_max
 
 
