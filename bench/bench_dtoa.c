@@ -5,8 +5,8 @@
  * each (fixed seed): random finite 64-bit patterns (every exponent alike),
  * and typical result values: a third computed full-precision numbers
  * between 1e-6 and 1e4 (like 0.0123456789...), a third short decimals
- * (like 1.29 or -3.4e-5), a third small integers.  Per method and set the
- * best of PASSES passes, in ns per number; then the ratio
+ * (like 1.29 or -3.4e-5), a third small integers.  Per method and set, ns
+ * per number (the best of PASSES passes, block by block); then the ratio
  * snprintf(%.17g) / dtoa_shortest over both sets and the target line.
  * `make bench`, or build/bench_dtoa alone. */
 #include "dtoa.h"
@@ -21,6 +21,7 @@
 
 #define NV     200000
 #define PASSES 5
+#define BLOCK  2000
 #define TARGET 10.0 /* issue 10: at least 10x faster than snprintf("%.17g") */
 
 static uint64_t splitmix(uint64_t *s)
@@ -91,22 +92,36 @@ static void typical_values(double *x, int n, uint64_t seed)
     }
 }
 
-/* Best of PASSES, ns per number; *sink keeps the work observable. */
-static double time_method(int (*fn)(double, char *), const double *x, int n, long *sink)
+/* ns per number of each method over x[0..n): the set is cut into blocks
+   of BLOCK numbers, each block timed PASSES times for every method in turn
+   and its minimum kept; the minima are summed.  Interleaved and blockwise,
+   so that another process taking the core (this VM is shared) spoils a
+   block of one pass, not a whole method.  *sink keeps the work observable. */
+static void time_methods(int (*const *fns)(double, char *), int nf, const double *x, int n,
+                         double *ns, long *sink)
 {
     char buf[DTOA_BUF];
-    double best = 1e30;
-    for (int p = 0; p < PASSES; p++) {
-        long len = 0;
-        double t0 = now_s();
-        for (int i = 0; i < n; i++)
-            len += fn(x[i], buf) + buf[0];
-        double t = now_s() - t0;
-        if (t < best)
-            best = t;
-        *sink += len;
+    for (int f = 0; f < nf; f++)
+        ns[f] = 0;
+    for (int b = 0; b < n; b += BLOCK) {
+        int e = b + BLOCK < n ? b + BLOCK : n;
+        double best[8] = {1e30, 1e30, 1e30, 1e30, 1e30, 1e30, 1e30, 1e30};
+        for (int p = 0; p < PASSES; p++)
+            for (int f = 0; f < nf; f++) {
+                long len = 0;
+                double t0 = now_s();
+                for (int i = b; i < e; i++)
+                    len += fns[f](x[i], buf) + buf[0];
+                double t = now_s() - t0;
+                if (t < best[f])
+                    best[f] = t;
+                *sink += len;
+            }
+        for (int f = 0; f < nf; f++)
+            ns[f] += best[f];
     }
-    return best * 1e9 / n;
+    for (int f = 0; f < nf; f++)
+        ns[f] *= 1e9 / n;
 }
 
 int main(void)
@@ -119,12 +134,12 @@ int main(void)
 
     random_patterns(sets[0], NV, 1);
     typical_values(sets[1], NV, 2);
-    printf("bench_dtoa: ns per number, best of %d passes over %d numbers per set\n", PASSES, NV);
+    printf("bench_dtoa: ns per number, %d numbers per set, blocks of %d: the best of %d passes each\n",
+           NV, BLOCK, PASSES);
     printf("%-24s %16s %22s %15s %9s\n", "set", "snprintf %.17g", "old ju_format_number",
            "dtoa_shortest", "ratio");
     for (int s = 0; s < 2; s++) {
-        for (int f = 0; f < 3; f++)
-            ns[s][f] = time_method(fns[f], sets[s], NV, &sink);
+        time_methods(fns, 3, sets[s], NV, ns[s], &sink);
         printf("%-24s %16.1f %22.1f %15.1f %8.1fx\n", names[s], ns[s][0], ns[s][1], ns[s][2],
                ns[s][0] / ns[s][2]);
     }

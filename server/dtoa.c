@@ -73,15 +73,35 @@ static inline int log10_pow5(int e)
     return (int)(((uint32_t)e * 732923u) >> 20);
 }
 
-/* Bits [j, j + 64) of the 192-bit product m * mul, mul a table entry
-   {low, high}; 64 < j < 128 (118 .. 125 here, checked by the generator),
-   so two 64-bit shifts do, without a variable 128-bit shift. */
-static inline uint64_t mul_shift(uint64_t m, const uint64_t mul[2], int j)
+/* Bits [s, s + 64) of h, 0 < s < 64: two 64-bit shifts, not the branchy
+   variable 128-bit one. */
+static inline uint64_t shift_right(u128 h, int s)
 {
-    u128 lo = (u128)m * mul[0];
-    u128 sum = (lo >> 64) + (u128)m * mul[1];
-    int s = j - 64;
-    return ((uint64_t)sum >> s) | ((uint64_t)(sum >> 64) << (64 - s));
+    return ((uint64_t)h >> s) | ((uint64_t)(h >> 64) << (64 - s));
+}
+
+/* vr, vp, vm = bits [j, j + 64) of the 192-bit products mv * mul,
+   (mv + 2) * mul and (mv - 1 - mm_shift) * mul, with mv = 4 m2 and mul a
+   table entry {low, high} (below 2^126); 64 < j < 128 (118 .. 125 here,
+   checked by the generator).  Two multiplications, for m2 * mul: the three
+   products are 4 times it plus or minus a small multiple of mul. */
+static inline void mul_shift_all(uint64_t m2, const uint64_t mul[2], int j, uint64_t mm_shift,
+                                 uint64_t *vr, uint64_t *vp, uint64_t *vm)
+{
+    const u128 lo = (u128)m2 * mul[0];
+    const uint64_t l = (uint64_t)lo;                     /* m2 * mul = h 2^64 + l */
+    const u128 h = (lo >> 64) + (u128)m2 * mul[1];       /* below 2^115 */
+    const uint64_t l4 = l << 2;                          /* times 4 */
+    const u128 h4 = (h << 2) | (l >> 62);
+    const uint64_t add_l = mul[0] << 1;                  /* 2 mul */
+    const u128 add_h = ((u128)mul[1] << 1) | (mul[0] >> 63);
+    const uint64_t sub_l = mul[0] << mm_shift;           /* (1 + mm_shift) mul */
+    const u128 sub_h = ((u128)mul[1] << mm_shift) | ((mul[0] >> 63) & mm_shift);
+    const uint64_t lp = l4 + add_l;
+    const int s = j - 64;
+    *vr = shift_right(h4, s);
+    *vp = shift_right(h4 + add_h + (lp < l4), s);
+    *vm = shift_right(h4 - sub_h - (l4 < sub_l), s);
 }
 
 /* v != 0 divisible by 5^p? */
@@ -164,11 +184,12 @@ static inline decimal strip_zeros(decimal d)
    if x is not such an integer. */
 static int small_integer(uint64_t mant, int bexp, decimal *d)
 {
-    const int e2 = bexp - EXP_BIAS - MANT_BITS; /* x = m2 * 2^e2 */
+    /* x = m2 * 2^-sh; sh wraps to a large value when x >= 2^53. */
+    const unsigned sh = (unsigned)(EXP_BIAS + MANT_BITS - bexp);
     const uint64_t m2 = mant | (UINT64_C(1) << MANT_BITS);
-    if (e2 > 0 || e2 < -MANT_BITS || (m2 & ((UINT64_C(1) << -e2) - 1)) != 0)
+    if (sh > MANT_BITS || (m2 & ((UINT64_C(1) << sh) - 1)) != 0)
         return 0;
-    d->digits = m2 >> -e2;
+    d->digits = m2 >> sh;
     d->exp = 0;
     return 1;
 }
@@ -200,9 +221,7 @@ static decimal shortest(uint64_t mant, int bexp)
         const int q = log10_pow2(e2) - (e2 > 3);
         const int j = -e2 + q + DTOA_POW5_INV_BITS + pow5_bits(q) - 1;
         e10 = q;
-        vr = mul_shift(mv, DTOA_POW5_INV[q], j);
-        vp = mul_shift(mv + 2, DTOA_POW5_INV[q], j);
-        vm = mul_shift(mv - 1 - mm_shift, DTOA_POW5_INV[q], j);
+        mul_shift_all(mv >> 2, DTOA_POW5_INV[q], j, mm_shift, &vr, &vp, &vm);
         if (q <= 21) {
             /* 5^q can divide at most one of mv - 1 - mm_shift, mv, mv + 2. */
             if (mv % 5 == 0)
@@ -219,9 +238,7 @@ static decimal shortest(uint64_t mant, int bexp)
         const int i = -e2 - q;
         const int j = q - (pow5_bits(i) - DTOA_POW5_BITS);
         e10 = q + e2;
-        vr = mul_shift(mv, DTOA_POW5[i], j);
-        vp = mul_shift(mv + 2, DTOA_POW5[i], j);
-        vm = mul_shift(mv - 1 - mm_shift, DTOA_POW5[i], j);
+        mul_shift_all(mv >> 2, DTOA_POW5[i], j, mm_shift, &vr, &vp, &vm);
         if (q <= 1) {
             /* mv has two trailing zero bits, mv + 2 one, mv - 1 - mm_shift
                one iff mm_shift. */
@@ -265,11 +282,13 @@ static decimal shortest(uint64_t mant, int bexp)
         if (vr_zeros && last == 5 && vr % 2 == 0)
             last = 4; /* exactly half: round to even */
         out = vr + ((vr == vm && (!ends_in || !vm_zeros)) || last >= 5);
+        return strip_zeros((decimal){out, e10 + removed});
     } else {
         /* Common case: only the most significant removed digit decides the
            rounding, so digits may go in blocks: 8 while possible, then 4, 2
            and 1 (whether n digits can go is monotone in n).  Short decimals
-           such as 1.29 lose 14 or more digits in four steps. */
+           such as 1.29 lose 14 or more digits in four steps.  (Branch-free
+           selection measured slower: more work than the mispredictions.) */
         int up = 0;
         while (vp / 100000000u > vm / 100000000u) {
             up = vr % 100000000u >= 50000000u;
@@ -299,10 +318,12 @@ static decimal shortest(uint64_t mant, int bexp)
             vm /= 10u;
             removed += 1;
         }
-        /* vr == vm: vr lies below the (excluded) lower end, take vr + 1. */
+        /* vr == vm: vr lies below the (excluded) lower end, take vr + 1.
+           No trailing zero then: out is in (vm, vp] and no multiple of 10
+           is (the last test above failed). */
         out = vr + (vr == vm || up);
+        return (decimal){out, e10 + removed};
     }
-    return strip_zeros((decimal){out, e10 + removed});
 }
 
 /* The old snprintf code, kept for the few inputs where the shortest
@@ -396,7 +417,7 @@ int dtoa_shortest(double x, char *buf)
     /* A power of two has the narrower interval below it: the shortest may
        then have 16 digits above x while the correctly rounded 16 digits
        (below x) do not read back, and %.17g was printed. */
-    if (k == 16 && mant == 0 && bexp > 1)
+    if (mant == 0 && k == 16 && bexp > 1)
         return printf_path(x, buf);
     return layout(d, k, neg, buf);
 }
