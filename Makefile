@@ -90,9 +90,7 @@ test: deps
 	$(MAKE) all
 	$(MAKE) check
 
-# tests/test_dtoa.c's random samples: 10^6 instead of 10^7 (see there).
 sanitize: deps
-	COLIMPACT_DTOA_SAMPLES=1000000 \
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	  LDFLAGS="-fsanitize=address,undefined" TEST_ARGS=--no-early-exit check
 

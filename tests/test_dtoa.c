@@ -7,11 +7,13 @@
  * Sample counts: COLIMPACT_DTOA_SAMPLES random 64-bit patterns (default
  * 10^7, split over RANDOM_PARTS tests so that Criterion runs them in
  * parallel) for the round trip and the identity, a tenth of it (10^6) for
- * the shortest-ness.  `make sanitize` sets a smaller count: under ASan the
- * oracle (three snprintf and strtod per number) is several times slower.
- * The edges (subnormals, powers of two and ten, integers...) are always
- * checked in full.  Failures are counted and the first few printed: a
- * Criterion assertion per number would cost more than the number.
+ * the shortest-ness; set it lower for a quick run.  The time goes to the
+ * oracle (up to three snprintf and strtod per number, about 2.5 us for
+ * random patterns), glibc code that the sanitizer build does not
+ * instrument: `make sanitize` keeps the full count.  The edges
+ * (subnormals, powers of two and ten, integers...) are always checked in
+ * full.  Failures are counted and the first few printed: a Criterion
+ * assertion per number would cost more than the number.
  */
 #include <criterion/criterion.h>
 
@@ -397,14 +399,16 @@ Test(dtoa, long_integers)
     long checked = 0;
     for (long i = -1000000; i <= 1000000; i++, checked++)
         check_long(i);
-    long p = 1;
-    for (int e = 0; e <= 18; e++, p *= 10, checked += 6) {
+    for (long p = 1;; p *= 10) { /* 10^0 .. 10^18 and their neighbours */
         check_long(p);
         check_long(p - 1);
         check_long(p + 1);
         check_long(-p);
         check_long(-p + 1);
         check_long(-p - 1);
+        checked += 6;
+        if (p > LONG_MAX / 10)
+            break;
     }
     check_long(LONG_MAX);
     check_long(LONG_MIN);
