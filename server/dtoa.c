@@ -164,10 +164,13 @@ static inline void put_digits(char *dst, uint64_t v, int n)
         p[-1] = (char)('0' + w);
 }
 
-/* value = digits * 10^exp, digits without trailing zeros. */
+/* value = digits * 10^exp, digits without trailing zeros.  raised: the
+   last digit was rounded up only because the correctly rounded one lies
+   outside the rounding interval (see dtoa_shortest). */
 typedef struct {
     uint64_t digits;
     int exp;
+    int raised;
 } decimal;
 
 static inline decimal strip_zeros(decimal d)
@@ -191,6 +194,7 @@ static int small_integer(uint64_t mant, int bexp, decimal *d)
         return 0;
     d->digits = m2 >> sh;
     d->exp = 0;
+    d->raised = 0;
     return 1;
 }
 
@@ -281,8 +285,9 @@ static decimal shortest(uint64_t mant, int bexp)
         }
         if (vr_zeros && last == 5 && vr % 2 == 0)
             last = 4; /* exactly half: round to even */
-        out = vr + ((vr == vm && (!ends_in || !vm_zeros)) || last >= 5);
-        return strip_zeros((decimal){out, e10 + removed});
+        const int below = vr == vm && (!ends_in || !vm_zeros);
+        out = vr + (below || last >= 5);
+        return strip_zeros((decimal){out, e10 + removed, below && last < 5});
     } else {
         /* Common case: only the most significant removed digit decides the
            rounding, so digits may go in blocks: 8 while possible, then 4, 2
@@ -322,7 +327,7 @@ static decimal shortest(uint64_t mant, int bexp)
            No trailing zero then: out is in (vm, vp] and no multiple of 10
            is (the last test above failed). */
         out = vr + (vr == vm || up);
-        return (decimal){out, e10 + removed};
+        return (decimal){out, e10 + removed, vr == vm && !up};
     }
 }
 
@@ -414,10 +419,14 @@ int dtoa_shortest(double x, char *buf)
     else
         d = shortest(mant, bexp);
     const int k = digit_count(d.digits);
-    /* A power of two has the narrower interval below it: the shortest may
-       then have 16 digits above x while the correctly rounded 16 digits
-       (below x) do not read back, and %.17g was printed. */
-    if (mant == 0 && k == 16 && bexp > 1)
+    /* Ryu's digits are the correctly rounded ones (what %.{k}g prints)
+       unless raised.  That happens only at a power of two, whose interval
+       is narrower below x: the shortest may have 16 digits above x while
+       the correctly rounded 16 digits (below x) do not read back, and then
+       %.17g was printed.  (46 powers of two; k <= 15 or 17 cannot differ,
+       as one 15-digit decimal at most fits in the interval and the
+       correctly rounded 17 always do.) */
+    if (d.raised && k == 16 && mant == 0 && bexp > 1)
         return printf_path(x, buf);
     return layout(d, k, neg, buf);
 }

@@ -24,7 +24,10 @@
    X >= P, no trailing zeros, no trailing '.', '-' for negative numbers.
    Both zeros give "0", NaN and +-inf give "null".  Subnormal numbers
    (|x| < 2.2250738585072014e-308), where %.15g is not the shortest, keep
-   their 15 correctly rounded digits (that snprintf path is kept for them). */
+   the old text too (15 correctly rounded digits when they read back): they
+   and 46 powers of two (whose correctly rounded 16 digits do not read back
+   although a 16-digit decimal does) still go through that snprintf code,
+   all other numbers through Ryu. */
 int dtoa_shortest(double x, char *buf);
 
 /* x in decimal, NUL-terminated, into buf (at least DTOA_BUF bytes), the
