@@ -8,7 +8,8 @@
  * ("the shortest of %.15g, %.16g, %.17g that reads back"), tested against
  * that code in tests/test_dtoa.c.
  *
- * Thread-safe: no global state, no locale, no allocation.
+ * Thread-safe: no global state, no allocation; no locale either, except on
+ * the snprintf path kept for a few inputs (below), as before.
  */
 #ifndef COLIMPACT_DTOA_H
 #define COLIMPACT_DTOA_H
@@ -18,7 +19,8 @@
 /* x as JSON number text, NUL-terminated, into buf (at least DTOA_BUF
    bytes); returns the length without the NUL.  The text is what
        for (p = 15; p <= 17; p++) if (strtod(%.{p}g of x) == x) break;
-   ends with, i.e. %.{P}g with P = max(15, k), k the digit count of the
+   ends with, i.e. (but for the inputs named last) %.{P}g with
+   P = max(15, k), k the digit count of the
    shortest round trip: exponent form (e+XX / e-XX, at least two exponent
    digits) iff the decimal exponent X of the first digit has X < -4 or
    X >= P, no trailing zeros, no trailing '.', '-' for negative numbers.
