@@ -19,17 +19,17 @@
 /* x as JSON number text, NUL-terminated, into buf (at least DTOA_BUF
    bytes); returns the length without the NUL.  The text is what
        for (p = 15; p <= 17; p++) if (strtod(%.{p}g of x) == x) break;
-   ends with, i.e. (but for the inputs named last) %.{P}g with
-   P = max(15, k), k the digit count of the
-   shortest round trip: exponent form (e+XX / e-XX, at least two exponent
-   digits) iff the decimal exponent X of the first digit has X < -4 or
-   X >= P, no trailing zeros, no trailing '.', '-' for negative numbers.
-   Both zeros give "0", NaN and +-inf give "null".  Subnormal numbers
-   (|x| < 2.2250738585072014e-308), where %.15g is not the shortest, keep
-   the old text too (15 correctly rounded digits when they read back): they
-   and 46 powers of two (whose correctly rounded 16 digits do not read back
-   although a 16-digit decimal does) still go through that snprintf code,
-   all other numbers through Ryu. */
+   ends with.  But for the inputs named last, that is %.{P}g with
+   P = max(15, k), k the digit count of the shortest round trip: exponent
+   form (e+XX / e-XX, at least two exponent digits) iff the decimal
+   exponent X of the first digit has X < -4 or X >= P, no trailing zeros,
+   no trailing '.', '-' for negative numbers.  Both zeros give "0", NaN and
+   +-inf give "null".  Subnormal numbers (|x| < 2.2250738585072014e-308),
+   where %.15g is not the shortest, keep the old text too (15 correctly
+   rounded digits when they read back): they and 46 powers of two (whose
+   correctly rounded 16 digits do not read back although a 16-digit
+   decimal does) still go through that snprintf code, all other numbers
+   through Ryu. */
 int dtoa_shortest(double x, char *buf);
 
 /* x in decimal, NUL-terminated, into buf (at least DTOA_BUF bytes), the
