@@ -198,6 +198,30 @@ static int small_integer(uint64_t mant, int bexp, decimal *d)
     return 1;
 }
 
+/* Ryu's step 3: x = mv * 2^e2 (mv = 4 m2) and its interval's ends,
+   (mv + 2) 2^e2 and (mv - 1 - mm_shift) 2^e2, divided by 10^e10 and
+   truncated, into vr, vp, vm; returns e10, and Ryu's q in *q (e10 for
+   e2 >= 0, e10 - e2 below), which the exactness tests need.  10^e10 is
+   chosen a power of ten below the bare digits: 17 to 19 digits remain. */
+static inline int scale(int e2, uint64_t m2, uint64_t mm_shift, uint64_t *vr, uint64_t *vp,
+                        uint64_t *vm, int *q)
+{
+    if (e2 >= 0) {
+        /* x / 10^q = mv * 2^(e2 - q) / 5^q: by the table's 2^k / 5^q. */
+        *q = log10_pow2(e2) - (e2 > 3);
+        const int j = -e2 + *q + DTOA_POW5_INV_BITS + pow5_bits(*q) - 1;
+        mul_shift_all(m2, DTOA_POW5_INV[*q], j, mm_shift, vr, vp, vm);
+        return *q;
+    }
+    /* x / 10^e10 = mv * 5^i / 2^q with e10 = q + e2, i = -e2 - q: by the
+       table's 5^i. */
+    *q = log10_pow5(-e2) - (-e2 > 1);
+    const int i = -e2 - *q;
+    const int j = *q - (pow5_bits(i) - DTOA_POW5_BITS);
+    mul_shift_all(m2, DTOA_POW5[i], j, mm_shift, vr, vp, vm);
+    return *q + e2;
+}
+
 /* Ryu for a normal double (exponent field 1 .. 2046): the shortest decimal
    that reads back to x, and among several the one nearest to x (exact
    halves to even). */
@@ -214,18 +238,14 @@ static decimal shortest(uint64_t mant, int bexp)
        subnormals below have the same spacing). */
     const uint64_t mm_shift = mant != 0 || bexp <= 1;
     uint64_t vr, vp, vm;
-    int e10;
+    int q;
+    const int e10 = scale(e2, mv >> 2, mm_shift, &vr, &vp, &vm, &q);
     /* The digits removed from vm (vr) are all zero so far: known exactly
        only where the power of five is small; needed for an end that belongs
        to the interval and for exact halves. */
     int vm_zeros = 0, vr_zeros = 0;
 
     if (e2 >= 0) {
-        /* x / 10^q = mv * 2^(e2 - q) / 5^q: by the table's 2^k / 5^q. */
-        const int q = log10_pow2(e2) - (e2 > 3);
-        const int j = -e2 + q + DTOA_POW5_INV_BITS + pow5_bits(q) - 1;
-        e10 = q;
-        mul_shift_all(mv >> 2, DTOA_POW5_INV[q], j, mm_shift, &vr, &vp, &vm);
         if (q <= 21) {
             /* 5^q can divide at most one of mv - 1 - mm_shift, mv, mv + 2. */
             if (mv % 5 == 0)
@@ -236,13 +256,6 @@ static decimal shortest(uint64_t mant, int bexp)
                 vp -= (uint64_t)multiple_of_pow5(mv + 2, q); /* vp itself is outside */
         }
     } else {
-        /* x / 10^e10 = mv * 5^i / 2^q with e10 = q + e2, i = -e2 - q: by the
-           table's 5^i. */
-        const int q = log10_pow5(-e2) - (-e2 > 1);
-        const int i = -e2 - q;
-        const int j = q - (pow5_bits(i) - DTOA_POW5_BITS);
-        e10 = q + e2;
-        mul_shift_all(mv >> 2, DTOA_POW5[i], j, mm_shift, &vr, &vp, &vm);
         if (q <= 1) {
             /* mv has two trailing zero bits, mv + 2 one, mv - 1 - mm_shift
                one iff mm_shift. */
@@ -331,8 +344,30 @@ static decimal shortest(uint64_t mant, int bexp)
     }
 }
 
-/* The old snprintf code, kept for the few inputs where the shortest
-   decimal is not what %.15g/%.16g/%.17g printed (see dtoa_shortest). */
+/* What %.17g prints for a power of two x = 2^(e2 + 54) (exponent field
+   above 1): its correctly rounded 17 digits.  Ryu's vr = floor(x / 10^e10)
+   has 18 or 19 digits when e10 was taken a power of ten lower (then
+   x / 10^e10 >= 10 * 2^54), and is x or 10 x, exact, when not; dropping
+   the digits past 17 rounds half up.  No exact half: that would need the
+   decimal expansion of x to end at its 18th digit with a 5, which among
+   the powers of two only 2^-25 does, and its shortest has 17 digits. */
+static decimal pow2_digits17(int bexp)
+{
+    const int e2 = bexp - EXP_BIAS - MANT_BITS - 2;
+    uint64_t vr, vp, vm;
+    int q, removed = 0;
+    const int e10 = scale(e2, UINT64_C(1) << MANT_BITS, 0, &vr, &vp, &vm, &q);
+    const int extra = digit_count(vr) - 17; /* 0, 1 or 2 */
+    if (extra > 0) {
+        const uint64_t unit = POW10[extra], r = vr / unit;
+        vr = r + (vr - r * unit >= unit / 2);
+        removed = extra;
+    }
+    return strip_zeros((decimal){vr, e10 + removed, 0});
+}
+
+/* The old snprintf code, kept for the subnormal numbers (see
+   dtoa_shortest). */
 static int printf_path(double x, char *buf)
 {
     int len = 0;
@@ -426,8 +461,10 @@ int dtoa_shortest(double x, char *buf)
        %.17g was printed.  (46 powers of two; k <= 15 or 17 cannot differ,
        as one 15-digit decimal at most fits in the interval and the
        correctly rounded 17 always do.) */
-    if (d.raised && k == 16 && mant == 0 && bexp > 1)
-        return printf_path(x, buf);
+    if (d.raised && k == 16 && mant == 0 && bexp > 1) {
+        d = pow2_digits17(bexp);
+        return layout(d, digit_count(d.digits), neg, buf);
+    }
     return layout(d, k, neg, buf);
 }
 

@@ -26,10 +26,10 @@
    no trailing '.', '-' for negative numbers.  Both zeros give "0", NaN and
    +-inf give "null".  Subnormal numbers (|x| < 2.2250738585072014e-308),
    where %.15g is not the shortest, keep the old text too (15 correctly
-   rounded digits when they read back): they and 46 powers of two (whose
-   correctly rounded 16 digits do not read back although a 16-digit
-   decimal does) still go through that snprintf code, all other numbers
-   through Ryu. */
+   rounded digits when they read back): they still go through that
+   snprintf code.  46 powers of two, whose correctly rounded 16 digits do
+   not read back although a 16-digit decimal does, get the correctly
+   rounded 17 digits, as before.  Every normal number goes through Ryu. */
 int dtoa_shortest(double x, char *buf);
 
 /* x in decimal, NUL-terminated, into buf (at least DTOA_BUF bytes), the
