@@ -36,7 +36,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map $(BUILD)/peer_gsl
+     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -68,6 +68,10 @@ $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcol
 # The peer program of bench/bench_peer.sh: GSL and libm only, no colimpact code.
 $(BUILD)/peer_gsl: $(BUILD)/bench/peer_gsl.o
 	$(CC) $(CFLAGS) $^ -lgsl -lgslcblas -lm $(LDFLAGS) -o $@
+
+# The number-writing bench times server/dtoa.c against snprintf.
+$(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o
+	$(CC) $(CFLAGS) $^ -lm $(LDFLAGS) -o $@
 
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
@@ -103,6 +107,7 @@ bench:
 	$(BUILD)/bench_fe
 	$(BUILD)/bench_batch
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact PEER_BIN=$(CURDIR)/$(BUILD)/peer_gsl bash bench/bench_peer.sh
+	$(BUILD)/bench_dtoa
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 	$(MAKE) chart

@@ -4,8 +4,9 @@
  */
 #include "jsonutil.h"
 
+#include "dtoa.h"
+
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -277,23 +278,11 @@ int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why)
     return rc;
 }
 
-/* ---- exact numbers -------------------------------------------------------- */
+/* ---- exact numbers (server/dtoa.c) ---------------------------------------- */
+
+_Static_assert(JU_NUMBER_BUF >= DTOA_BUF, "ju_format_number's buffer holds dtoa_shortest's text");
 
 int ju_format_number(double x, char *buf)
 {
-    int len = 0;
-    if (!isfinite(x)) {
-        memcpy(buf, "null", 5);
-        return 4;
-    }
-    if (x == 0) {
-        memcpy(buf, "0", 2);
-        return 1;
-    }
-    for (int prec = 15; prec <= 17; prec++) {
-        len = snprintf(buf, JU_NUMBER_BUF, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    return len;
+    return dtoa_shortest(x, buf);
 }

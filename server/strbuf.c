@@ -3,6 +3,7 @@
  */
 #include "strbuf.h"
 
+#include "dtoa.h"
 #include "jsonutil.h"
 
 #include <stdarg.h>
@@ -90,20 +91,9 @@ void sb_number(strbuf *b, double x)
 
 void sb_long(strbuf *b, long x)
 {
-    char digits[24];
-    unsigned long u = x < 0 ? 0UL - (unsigned long)x : (unsigned long)x;
-    int n = 0;
-    do {
-        digits[n++] = (char)('0' + u % 10);
-        u /= 10;
-    } while (u);
-    if (sb_reserve(b, (size_t)n + 1) != 0)
+    if (sb_reserve(b, DTOA_BUF) != 0)
         return;
-    if (x < 0)
-        b->s[b->len++] = '-';
-    while (n > 0)
-        b->s[b->len++] = digits[--n];
-    b->s[b->len] = '\0';
+    b->len += (size_t)dtoa_long(x, b->s + b->len);
 }
 
 char *sb_finish(strbuf *b)

@@ -104,9 +104,11 @@ def main():
               (sum(map(len, a.values())), sum(map(len, b.values())), len(pairs)))
         if missing:
             print("%d old exchanges have no new counterpart (requests made anew each run):" % missing)
-            for k in a:
-                if len(a[k]) > len(b.get(k, [])):
-                    print("   ", k[0], k[1], k[2][:100])
+            shown = [k for k in a if len(a[k]) > len(b.get(k, []))]
+            for k in shown[:10]:
+                print("   ", k[0], k[1], k[2][:100])
+            if len(shown) > 10:
+                print("    ... and %d more" % (len(shown) - 10))
     byte, value, diffs = compare(pairs)
     print("%d answers: %d byte-identical, %d value-identical, %d differ" %
           (len(pairs), byte, value, len(diffs)))
