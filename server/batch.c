@@ -68,10 +68,29 @@ static int is_blank(const char *s, size_t n)
     return 1;
 }
 
-/* One answer line; 0, or -1 if out failed. */
-static int put_line(FILE *out, const char *body)
+/* Bytes of in already read into its buffer: a next line that needs no
+   wait.  glibc only (the fields gnulib's freadahead reads); elsewhere 0,
+   which flushes after every line. */
+static size_t input_ahead(FILE *in)
 {
-    if (fputs(body, out) == EOF || fputc('\n', out) == EOF || fflush(out) != 0) {
+#if defined(__GLIBC__)
+    return in && in->_IO_read_ptr < in->_IO_read_end
+               ? (size_t)(in->_IO_read_end - in->_IO_read_ptr)
+               : 0;
+#else
+    (void)in;
+    return 0;
+#endif
+}
+
+/* One answer line, flushed when the next request line is not already
+   buffered: a tool that sends a line and waits gets its answer at once,
+   while a file of lines is answered in large writes, not one per line.
+   0, or -1 if out failed. */
+static int put_line(FILE *out, FILE *in, const char *body)
+{
+    if (fputs(body, out) == EOF || fputc('\n', out) == EOF ||
+        (input_ahead(in) == 0 && fflush(out) != 0)) {
         fprintf(stderr, "colimpact: cannot write the answer: %s\n", strerror(errno));
         return -1;
     }
@@ -86,7 +105,7 @@ static int put_error(FILE *out, long line, int status, const char *code, const c
     hd_reply_error(&r, status, code, field, "%s", msg);
     add_status(&r, line);
     int exit_code = hd_exit_code(r.body ? r.http_status : 500);
-    int rc = put_line(out, r.body ? r.body : oom_item);
+    int rc = put_line(out, NULL, r.body ? r.body : oom_item);
     free(r.body);
     return rc < 0 ? -1 : exit_code;
 }
@@ -139,7 +158,7 @@ int hd_batch_stream(FILE *in, FILE *out, long max_lines)
         }
         hd_reply r;
         hd_batch_item(buf, n, NULL, line, &r, NULL);
-        if (put_line(out, r.body ? r.body : oom_item) < 0) {
+        if (put_line(out, in, r.body ? r.body : oom_item) < 0) {
             free(r.body);
             free(buf);
             return 1;
@@ -152,6 +171,10 @@ int hd_batch_stream(FILE *in, FILE *out, long max_lines)
             break;
     }
     free(buf);
+    if (fflush(out) != 0) {
+        fprintf(stderr, "colimpact: cannot write the answer: %s\n", strerror(errno));
+        return 1;
+    }
     return worst;
 }
 

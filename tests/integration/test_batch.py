@@ -8,8 +8,10 @@ validate against api/openapi.yaml.
 """
 
 import json
+import select
+import subprocess
 
-from conftest import check_json, cli_solve, top_path
+from conftest import BIN, TOP, check_json, cli_solve, top_path
 from test_http import (
     JSON_HEADERS,
     MIB,
@@ -151,3 +153,28 @@ def test_wrong_method_is_405(server, contract):
     r = server.request("GET", BATCH)
     expect_error(contract, r, 405, "method_not_allowed", path=BATCH, method="get")
     assert r.header("Allow") == "POST"
+
+
+def test_batch_answers_each_line_before_the_next_is_sent():
+    """A tool on a pipe sends a line and waits: its answer must come
+    without the next line or the end of the input (the output is flushed
+    whenever no further request line is buffered)."""
+
+    p = subprocess.Popen([BIN, "batch", "-"], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, cwd=TOP)
+    try:
+        for m in (6, 7, 8):
+            p.stdin.write(json.dumps({"model": "first_order", "params": {"m": m, "v": 1},
+                                      "options": {"history": 0}}).encode() + b"\n")
+            p.stdin.flush()
+            ready, _, _ = select.select([p.stdout], [], [], 10)
+            assert ready, "no answer to line m=%s within 10 s while the pipe stays open" % m
+            answer = json.loads(p.stdout.readline())
+            assert answer["params"]["m"] == m
+        p.stdin.close()
+        assert p.stdout.read() == b""
+        assert p.wait(timeout=30) == 0
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
