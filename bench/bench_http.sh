@@ -170,7 +170,9 @@ stop_server
 start_server "$work/hist.db" "$work/server_hist.log"
 echo
 echo "   (second server for uncached_hist: $url, fresh cache)"
-run uncached_hist solve_uncached_hist.lua /v1/solve
+export BENCH_HISTORY=default
+run uncached_hist solve_uncached.lua /v1/solve
+unset BENCH_HISTORY
 stop_server
 cache_line=$("$python" -c '
 import os, sqlite3, sys
