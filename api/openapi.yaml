@@ -35,6 +35,33 @@ info:
     spelling of an integer (`6`, `6.0`, `6e0`) within the 32-bit range.
     Key order and number spelling do not change the answer.
 
+    Strict HTTP (before any route is looked at; JSON errors, code
+    `bad_request` with the header's name or `path` as `field`, then
+    `Connection: close`, since nothing after a request whose framing is
+    doubtful can be read safely): two `Content-Length` headers (even
+    equal), `Content-Length` with `Transfer-Encoding`, two
+    `Transfer-Encoding` headers, `Transfer-Encoding` in HTTP/1.0, a list
+    other than one `chunked`, a header name with whitespace before the
+    colon (`Transfer-Encoding : chunked`), an HTTP/1.1 request without
+    `Host` or with two, and a request target with a NUL byte, `%00`, a
+    space or control byte, or a byte above 0x7e (percent-encode it) are a
+    400; a transfer coding other than `chunked` (`gzip`) is a 501
+    `not_implemented` naming `Transfer-Encoding`.  A POST must say
+    `Content-Type: application/json` or `application/<x>+json` (any case,
+    parameters allowed, a `charset` must be `utf-8`); anything else, two
+    of them or none at all is a 415 `unsupported_media_type` naming
+    `Content-Type` (the connection is kept): a web page can send
+    `text/plain`, a form or a typeless body to a local server without a
+    CORS preflight, but not JSON, and no preflight is granted (`OPTIONS` is
+    a 405).  HEAD is answered on every GET endpoint: the GET's status and
+    headers, no body.  A few malformed requests are refused by
+    libmicrohttpd itself before the service sees them, with its own small
+    HTML page: a malformed request line (400), a `Content-Length` that is
+    not a number (400), malformed chunked framing (400), a request line or
+    headers over the 32 KiB connection buffer (414, 431) and an HTTP
+    version other than 1.0 and 1.1 (505); the library offers no hook
+    there.
+
     Numbers in responses read back to exactly the double the service
     computed (shortest of 15, 16 or 17 significant digits); a value that is
     not finite is written as null.
@@ -172,6 +199,10 @@ paths:
                 unstable:
                   value: {"error": {"code": "unstable_step", "field": "options.step",
                                     "message": "step 5 exceeds the stability limit 2.83/omega_max = 2.82834 at impact"}}
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
@@ -209,6 +240,17 @@ paths:
                   status: {type: string, enum: [ok]}
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+    head:
+      summary: Liveness, headers only
+      operationId: healthzHead
+      description: The GET's status and headers (`Content-Type`, `Content-Length`), no body.
+      responses:
+        '200':
+          description: As GET, without the body.
+        '400':
+          description: As GET (a refused request target or header), without the body.
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
   /v1/version:
     get:
       summary: Versions of the service and of each model (part of every cache key)
@@ -229,6 +271,17 @@ paths:
                     type: object
                     required: [linear, first_order]
                     additionalProperties: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+    head:
+      summary: Versions, headers only
+      operationId: versionHead
+      description: The GET's status and headers (`Content-Type`, `Content-Length`), no body.
+      responses:
+        '200':
+          description: As GET, without the body.
+        '400':
+          description: As GET (a refused request target or header), without the body.
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
   /v1/regions:
@@ -273,6 +326,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -337,6 +394,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -397,6 +458,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -457,10 +522,49 @@ paths:
                 $ref: '#/components/schemas/Error'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+    head:
+      summary: Region of a point, headers only
+      operationId: classifyHead
+      description: The GET's status and headers (`Content-Type`, `Content-Length`, `X-Cache`; the map is computed on a miss as for GET), no body.
+      parameters:
+        - {name: m, in: query, required: true, schema: {type: number}}
+        - {name: v, in: query, required: true, schema: {type: number}}
+        - {name: e, in: query, schema: {type: number, default: 0}}
+        - {name: alpha, in: query, schema: {type: number, default: 0}}
+        - {name: N, in: query, schema: {type: integer, default: 1}}
+      responses:
+        '200':
+          description: As GET, without the body.
+        '400':
+          description: As GET (a refused request target or header), without the body.
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
 components:
   responses:
+    UnsupportedMediaType:
+      description: |
+        The body is not declared JSON: `Content-Type` missing, repeated or
+        not `application/json` / `application/<x>+json` (parameters
+        allowed, a `charset` must be `utf-8`); code
+        `unsupported_media_type`, field `Content-Type`.  The body is not
+        read as a request; the connection is kept.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            {"error": {"code": "unsupported_media_type", "field": "Content-Type",
+                       "message": "Content-Type \"text/plain\" is not accepted: send application/json or application/*+json (a charset must be utf-8)"}}
+    NotImplementedCoding:
+      description: |
+        A transfer coding other than `chunked` (code `not_implemented`,
+        field `Transfer-Encoding`), answered at once; the connection closes.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
     MethodNotAllowed:
-      description: The path exists with another method (code `method_not_allowed`; see `Allow`).
+      description: "The path exists with another method (code `method_not_allowed`; `Allow` lists the methods: `POST`, or `GET, HEAD`)."
       headers:
         Allow:
           schema: {type: string}
@@ -1084,7 +1188,8 @@ components:
               enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
                      invalid_value, invalid_request, io_error, too_large, unstable_step,
                      limit_exceeded, model_error, not_implemented, out_of_memory, internal,
-                     not_found, method_not_allowed, overloaded]
+                     not_found, method_not_allowed, overloaded, bad_request,
+                     unsupported_media_type]
             message: {type: string, description: "What is wrong, for a person."}
             field:
               type: string

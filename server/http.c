@@ -2,6 +2,8 @@
  * http.c - libmicrohttpd transport only: routing, body limits, the cap on
  * concurrent solves, one cache connection per worker thread, one log line
  * per request, clean shutdown.  Every answer is the handler's JSON.
+ * What is refused before routing (framing, request target, Host, media
+ * type) is decided by http_strict.h.
  */
 #include "http.h"
 
@@ -10,6 +12,7 @@
 #include "cache.h"
 #include "cache_writer.h"
 #include "handler.h"
+#include "http_strict.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -18,6 +21,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,12 +45,17 @@ typedef struct {
 /* Per-request state, from the first callback to the completion notice. */
 typedef struct {
     enum route route;
+    int started; /* the first handler call (headers only) is done */
     int method_ok;
+    int bad_media; /* a POST body not declared JSON: the 415 in media */
     int too_large;
     int answered; /* a response is queued (413 on the headers) */
     char *body;
     size_t len, cap;
     double t0;
+    uintptr_t target_end; /* where the raw target's string ends (on_uri) */
+    hs_refusal early;     /* refused before routing, answered at once */
+    hs_refusal media;
 } request;
 
 static double now_ms(void)
@@ -77,9 +86,9 @@ static enum route route_of(const char *url, const char **allow)
         const char *path, *allow;
         enum route r;
     } table[] = {
-        {"/healthz", "GET", R_HEALTH},  {"/v1/version", "GET", R_VERSION},
-        {"/v1/solve", "POST", R_SOLVE}, {"/v1/regions", "POST", R_REGIONS},
-        {"/v1/sweep", "POST", R_SWEEP}, {"/v1/classify", "GET", R_CLASSIFY},
+        {"/healthz", "GET, HEAD", R_HEALTH},  {"/v1/version", "GET, HEAD", R_VERSION},
+        {"/v1/solve", "POST", R_SOLVE},       {"/v1/regions", "POST", R_REGIONS},
+        {"/v1/sweep", "POST", R_SWEEP},       {"/v1/classify", "GET, HEAD", R_CLASSIFY},
         {"/v1/batch", "POST", R_BATCH},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
@@ -89,6 +98,18 @@ static enum route route_of(const char *url, const char **allow)
         }
     *allow = NULL;
     return R_NONE;
+}
+
+/* Whether method is one of allow's ", "-separated methods (the Allow value). */
+static int method_allowed(const char *allow, const char *method)
+{
+    size_t n = strlen(method);
+    for (const char *p = allow; p && n > 0; p = strchr(p, ',')) {
+        p += *p == ',' ? 2 : 0;
+        if (strncmp(p, method, n) == 0 && (p[n] == ',' || p[n] == '\0'))
+            return 1;
+    }
+    return 0;
 }
 
 static void log_line(const char *method, const char *url, int status, double ms, hd_cache_state cs)
@@ -175,7 +196,12 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     int svg = 0;
     const char *ctype = NULL;
 
-    if (r == R_NONE) {
+    if (rq->early.status) { /* the framing or the target: nothing to route */
+        status = rq->early.status;
+        body = hd_error_body(rq->early.code, rq->early.message, rq->early.field);
+        h1 = MHD_HTTP_HEADER_CONNECTION;
+        v1 = "close";
+    } else if (r == R_NONE) {
         status = 404;
         body = hd_error_body("not_found", "no such endpoint", "path");
     } else if (!rq->method_ok) {
@@ -183,6 +209,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = hd_error_body("method_not_allowed", "method not allowed here (see Allow)", "method");
         h1 = MHD_HTTP_HEADER_ALLOW;
         v1 = allow;
+    } else if (rq->bad_media) {
+        status = rq->media.status;
+        body = hd_error_body(rq->media.code, rq->media.message, rq->media.field);
     } else if (rq->too_large) {
         status = 413;
         body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");
@@ -243,29 +272,94 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
 }
 
+static request *new_request(server *sv)
+{
+    request *rq = calloc(1, sizeof *rq);
+    if (rq) {
+        atomic_fetch_add(&sv->active, 1);
+        rq->t0 = now_ms();
+    }
+    return rq;
+}
+
+/* The request line is read, its headers not yet: the raw target (before
+ * percent-decoding and before the query is split off) is checked here, the
+ * one place libmicrohttpd shows it.  The request state starts here too and
+ * becomes *con_cls; on_completed frees it, even when the library refuses
+ * the headers itself. */
+static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
+{
+    (void)conn;
+    request *rq = new_request(cls);
+    if (rq) {
+        size_t n = strlen(uri);
+        hs_check_target(uri, n, &rq->early);
+        rq->target_end = (uintptr_t)uri + n;
+    }
+    return rq;
+}
+
+static enum MHD_Result count_header(void *cls, enum MHD_ValueKind kind, const char *key,
+                                    const char *value)
+{
+    (void)kind;
+    hs_headers_add(cls, key, value ? value : "");
+    return MHD_YES;
+}
+
+/* Whether a raw NUL cut the target's string short.  libmicrohttpd 0.9.75
+ * keeps the request line in place, the version right after the target and
+ * its space, so a version that starts later than one byte past the
+ * string's end means the target went on past a NUL.  Only addresses are
+ * compared (nothing is read), within the line's buffer. */
+static int target_cut(const request *rq, const char *version)
+{
+    uintptr_t v = (uintptr_t)version;
+    return rq->target_end && version[0] && v > rq->target_end + 1 && v - rq->target_end < 65536;
+}
+
+/* The first handler call, headers only: what http_strict.h refuses, the
+ * route and method, an oversized Content-Length.  Returns 1 when the answer
+ * must go now (a refusal or 413), which makes the library close the
+ * connection after it; every other error waits for the body, so keep-alive
+ * survives it. */
+static int intake(struct MHD_Connection *conn, const char *url, const char *method,
+                  const char *version, request *rq)
+{
+    rq->started = 1;
+    hs_headers h;
+    memset(&h, 0, sizeof h);
+    MHD_get_connection_values(conn, MHD_HEADER_KIND, count_header, &h);
+    if (!rq->early.status && target_cut(rq, version))
+        hs_refuse_nul_target(&rq->early);
+    if (!rq->early.status)
+        hs_check_headers(&h, strcmp(version, MHD_HTTP_VERSION_1_0) == 0, &rq->early);
+    if (rq->early.status)
+        return 1;
+    const char *allow = NULL;
+    rq->route = route_of(url, &allow);
+    rq->method_ok = allow && method_allowed(allow, method);
+    if (rq->method_ok && strcmp(allow, "POST") == 0)
+        rq->bad_media = hs_check_media(&h, &rq->media);
+    const char *cl =
+        MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
+    if (cl && strtoull(cl, NULL, 10) > HD_MAX_BODY)
+        rq->too_large = 1;
+    return rq->too_large;
+}
+
 static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const char *url,
                                   const char *method, const char *version, const char *upload,
                                   size_t *upload_size, void **con_cls)
 {
     server *sv = cls;
     request *rq = *con_cls;
-    (void)version;
-    if (!rq) {
-        /* First call: headers only.  Answering now would force
-           Connection: close, so only an oversized body is refused here. */
-        rq = calloc(1, sizeof *rq);
-        if (!rq)
-            return MHD_NO;
-        atomic_fetch_add(&sv->active, 1);
-        rq->t0 = now_ms();
-        const char *allow = NULL;
-        rq->route = route_of(url, &allow);
-        rq->method_ok = allow && strcmp(method, allow) == 0;
-        *con_cls = rq;
-        const char *cl =
-            MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
-        if (cl && strtoull(cl, NULL, 10) > HD_MAX_BODY) {
-            rq->too_large = 1;
+    if (!rq) /* on_uri could not allocate */
+        rq = *con_cls = new_request(sv);
+    if (!rq)
+        return MHD_NO;
+    if (!rq->started) {
+        if (intake(conn, url, method, version, rq)) {
             rq->answered = 1;
             return dispatch(sv, conn, url, method, rq);
         }
@@ -276,7 +370,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         return MHD_YES;
     }
     if (*upload_size > 0) {
-        if (!rq->too_large && rq->method_ok &&
+        if (!rq->too_large && rq->method_ok && !rq->bad_media &&
             (rq->route == R_SOLVE || rq->route == R_SWEEP || rq->route == R_REGIONS ||
              rq->route == R_BATCH)) {
             if (rq->len + *upload_size > HD_MAX_BODY) {
@@ -395,7 +489,11 @@ int http_serve(const http_config *cfg_in)
         flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg.threads, MHD_OPTION_CONNECTION_TIMEOUT,
         (unsigned)cfg.conn_timeout_s, MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg.max_connections,
-        MHD_OPTION_NOTIFY_COMPLETED, on_completed, &sv, MHD_OPTION_END);
+        MHD_OPTION_NOTIFY_COMPLETED, on_completed, &sv,
+        /* The raw request target, before decoding; 0: the library's strict
+           mode refuses a missing Host with an HTML page and a space in the
+           target with no answer at all; intake() refuses both as JSON. */
+        MHD_OPTION_URI_LOG_CALLBACK, on_uri, &sv, MHD_OPTION_STRICT_FOR_CLIENT, 0, MHD_OPTION_END);
     if (!d) {
         fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
                 strerror(errno));
