@@ -86,9 +86,9 @@ static enum route route_of(const char *url, const char **allow)
         const char *path, *allow;
         enum route r;
     } table[] = {
-        {"/healthz", "GET, HEAD", R_HEALTH},  {"/v1/version", "GET, HEAD", R_VERSION},
-        {"/v1/solve", "POST", R_SOLVE},       {"/v1/regions", "POST", R_REGIONS},
-        {"/v1/sweep", "POST", R_SWEEP},       {"/v1/classify", "GET, HEAD", R_CLASSIFY},
+        {"/healthz", "GET, HEAD", R_HEALTH}, {"/v1/version", "GET, HEAD", R_VERSION},
+        {"/v1/solve", "POST", R_SOLVE},      {"/v1/regions", "POST", R_REGIONS},
+        {"/v1/sweep", "POST", R_SWEEP},      {"/v1/classify", "GET, HEAD", R_CLASSIFY},
         {"/v1/batch", "POST", R_BATCH},
     };
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
@@ -272,6 +272,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
 }
 
+/* A request's state, counted in sv->active until on_completed. */
 static request *new_request(server *sv)
 {
     request *rq = calloc(1, sizeof *rq);
@@ -299,6 +300,8 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
     return rq;
 }
 
+/* MHD_get_connection_values callback: every header line, repeats included
+ * (MHD_lookup_connection_value would see only the first). */
 static enum MHD_Result count_header(void *cls, enum MHD_ValueKind kind, const char *key,
                                     const char *value)
 {

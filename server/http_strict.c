@@ -62,8 +62,8 @@ void hs_headers_add(hs_headers *h, const char *name, const char *value)
 #if defined(__GNUC__)
 __attribute__((format(printf, 5, 6)))
 #endif
-static int refuse(hs_refusal *out, int status, const char *code, const char *field, const char *fmt,
-                  ...)
+static int
+refuse(hs_refusal *out, int status, const char *code, const char *field, const char *fmt, ...)
 {
     va_list ap;
     out->status = status;

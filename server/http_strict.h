@@ -42,10 +42,10 @@ void hs_headers_add(hs_headers *h, const char *name, const char *value);
  * non-token byte (RFC 9112 5.1: "Name : v" must be refused), Content-Length
  * twice, Transfer-Encoding twice, both together, Transfer-Encoding in
  * HTTP/1.0, a coding other than chunked (501), a value other than exactly
- * "chunked" (any case: the only one the library frames), then Host missing in HTTP/1.1 or repeated.  http10: the
- * request line said HTTP/1.0.  Returns 1 and fills *out when refused
- * (400 bad_request or 501 not_implemented, field the header's name,
- * close set), else 0. */
+ * "chunked" (any case: the only one the library frames), then Host missing
+ * in HTTP/1.1 or repeated.  http10: the request line said HTTP/1.0.
+ * Returns 1 and fills *out when refused (400 bad_request or 501
+ * not_implemented, field the header's name, close set), else 0. */
 int hs_check_headers(const hs_headers *h, int http10, hs_refusal *out);
 
 /* The request target as received (before percent-decoding), len bytes:

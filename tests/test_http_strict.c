@@ -84,9 +84,16 @@ Test(http_strict, transfer_codings)
         const char *te;
         int status;
     } cases[] = {
-        {"chunked", 0},       {"CHUNKED", 0},    {"gzip", 501},           {"gzip, chunked", 501},
-        {"chunked;x=1", 501}, {"identity", 501}, {"chunked, chunked", 400}, {" chunked ", 400},
-        {"chunked,", 400},    {"", 400},
+        {"chunked", 0},
+        {"CHUNKED", 0},
+        {"gzip", 501},
+        {"gzip, chunked", 501},
+        {"chunked;x=1", 501},
+        {"identity", 501},
+        {"chunked, chunked", 400},
+        {" chunked ", 400},
+        {"chunked,", 400},
+        {"", 400},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const char *n[] = {"Host", "Transfer-Encoding"};
@@ -194,8 +201,7 @@ Test(http_strict, media_refusals_are_415_and_keep_the_connection)
     cr_assert_str_eq(r.code, "unsupported_media_type");
     cr_assert_str_eq(r.field, "Content-Type");
     cr_assert(!r.close);
-    cr_assert(strstr(r.message, "application/json") && strstr(r.message, "+json"), "%s",
-              r.message);
+    cr_assert(strstr(r.message, "application/json") && strstr(r.message, "+json"), "%s", r.message);
 
     hs_headers_add(&h, "Content-Type", "application/json");
     memset(&r, 0, sizeof r);
