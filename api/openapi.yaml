@@ -548,6 +548,10 @@ components:
         allowed, a `charset` must be `utf-8`); code
         `unsupported_media_type`, field `Content-Type`.  The body is not
         read as a request; the connection is kept.
+      headers:
+        Accept-Post:
+          description: "What a POST may send: `application/json, application/*+json`."
+          schema: {type: string}
       content:
         application/json:
           schema:

@@ -209,9 +209,11 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = hd_error_body("method_not_allowed", "method not allowed here (see Allow)", "method");
         h1 = MHD_HTTP_HEADER_ALLOW;
         v1 = allow;
-    } else if (rq->bad_media) {
+    } else if (rq->bad_media) { /* RFC 9110 15.5.16: say what would be accepted */
         status = rq->media.status;
         body = hd_error_body(rq->media.code, rq->media.message, rq->media.field);
+        h1 = "Accept-Post";
+        v1 = "application/json, application/*+json";
     } else if (rq->too_large) {
         status = 413;
         body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");

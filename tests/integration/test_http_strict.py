@@ -249,6 +249,7 @@ def test_post_not_declared_json_is_415(server, contract, path, ctype):
         err = expect_error(contract, r, 415, "unsupported_media_type", "Content-Type", path=path)
         assert "application/json" in err["message"] and "+json" in err["message"], err
         assert r.header("X-Cache") is None, "the body was solved anyway"
+        assert r.header("Accept-Post") == "application/json, application/*+json"
         # the connection is kept: the same socket answers the next request
         again = send(conn, "GET", "/healthz")
         assert again.status == 200
