@@ -56,11 +56,12 @@ info:
     a 405).  HEAD is answered on every GET endpoint: the GET's status and
     headers, no body.  A few malformed requests are refused by
     libmicrohttpd itself before the service sees them, with its own small
-    HTML page: a malformed request line (400), a `Content-Length` that is
-    not a number (400), malformed chunked framing (400), a request line or
-    headers over the 32 KiB connection buffer (414, 431) and an HTTP
-    version other than 1.0 and 1.1 (505); the library offers no hook
-    there.
+    HTML page, and close the connection: a malformed request line (400),
+    a `Content-Length` that is not a number (400), malformed chunked
+    framing (400), a `Content-Length` or chunk size past 64 bits (413), a
+    request line, headers or trailers over the 32 KiB connection buffer
+    (414, 431; a chunk line over it: 500) and an HTTP version other than
+    1.x (505); the library offers no hook there.
 
     Numbers in responses read back to exactly the double the service
     computed (shortest of 15, 16 or 17 significant digits); a value that is

@@ -37,6 +37,24 @@ def answers_until_close(server, data, timeout=10):
     the server closes; return (list of (status, headers, body), seconds).
     More than one answer means the server read a second request out of
     what the first one's framing made its body."""
+    raw, secs = bytes_until_close(server, data, timeout)
+    out = []
+    while raw:
+        end = raw.find(b"\r\n\r\n")
+        assert end >= 0, "incomplete answer: %r" % raw[:300]
+        lines = raw[:end].decode("latin-1").split("\r\n")
+        headers = {}
+        for l in lines[1:]:
+            k, _, v = l.partition(":")
+            headers[k.strip().lower()] = v.strip()
+        n = int(headers.get("content-length", "0"))
+        out.append((int(lines[0].split()[1]), headers, raw[end + 4 : end + 4 + n]))
+        raw = raw[end + 4 + n :]
+    return out, secs
+
+
+def bytes_until_close(server, data, timeout=10):
+    """What the server sends back for data until it closes, and the seconds."""
     t0 = time.monotonic()
     s = socket.create_connection((server.host, server.port), timeout=timeout)
     raw = b""
@@ -56,19 +74,7 @@ def answers_until_close(server, data, timeout=10):
             raw += chunk
     finally:
         s.close()
-    out = []
-    while raw:
-        end = raw.find(b"\r\n\r\n")
-        assert end >= 0, "incomplete answer: %r" % raw[:300]
-        lines = raw[:end].decode("latin-1").split("\r\n")
-        headers = {}
-        for l in lines[1:]:
-            k, _, v = l.partition(":")
-            headers[k.strip().lower()] = v.strip()
-        n = int(headers.get("content-length", "0"))
-        out.append((int(lines[0].split()[1]), headers, raw[end + 4 : end + 4 + n]))
-        raw = raw[end + 4 + n :]
-    return out, time.monotonic() - t0
+    return raw, time.monotonic() - t0
 
 
 def post_head(path=SOLVE, extra=""):
@@ -328,6 +334,32 @@ def test_head_documented(contract):
 def test_415_documented(contract):
     for path in POST_PATHS:
         assert contract.response_schema(path, "post", 415), "no 415 documented on POST %s" % path
+
+
+# ---------------------------------------------------------------------------
+# What libmicrohttpd 0.9.75 still refuses itself (HTML; README, openapi)
+
+LIBRARY_REFUSALS = [
+    ("request-line", b"GARBAGE /healthz\r\n\r\n", 400),
+    ("http09", b"GET /healthz\r\n\r\n", 400),
+    ("content-length-abc", post_head(extra="Content-Length: abc\r\n") + BODY, 400),
+    ("chunk-syntax", post_head(extra="Transfer-Encoding: chunked\r\n") + b"zz\r\n" + BODY + b"\r\n0\r\n\r\n", 400),
+    ("content-length-65-bits", post_head(extra="Content-Length: 99999999999999999999999\r\n"), 413),
+    ("uri-70k", b"GET /healthz?" + b"a" * 70000 + b" HTTP/1.1\r\nHost: x\r\n\r\n", 414),
+    ("header-40k", b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-A: " + b"a" * 40000 + b"\r\n\r\n", 431),
+    ("http2", b"GET /healthz HTTP/2.0\r\nHost: x\r\n\r\n", 505),
+]
+
+
+@pytest.mark.parametrize("data,status", [c[1:] for c in LIBRARY_REFUSALS], ids=[c[0] for c in LIBRARY_REFUSALS])
+def test_library_refusals_as_documented(server, data, status):
+    """The cases the library answers before the service sees them: the
+    status the docs give, and the connection closed (the request after it
+    is not answered).  Raw bytes: 0.9.75 sends some of these status lines
+    and headers twice."""
+    raw, secs = bytes_until_close(server, data + SMUGGLED)
+    assert raw.startswith(b"HTTP/1.1 %d " % status), raw[:200]
+    assert b"HTTP/1.1 200 " not in raw and secs < 5, (raw[-300:], secs)
 
 
 # ---------------------------------------------------------------------------
