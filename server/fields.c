@@ -57,6 +57,13 @@ const char *fd_type_name(const cJSON *v)
     return "an invalid value";
 }
 
+/* Append s to the list in buf (size bytes), cut rather than overflow. */
+static void list_add(char *buf, size_t size, const char *s)
+{
+    size_t n = strlen(buf);
+    snprintf(buf + n, size - n, "%s", s);
+}
+
 /* Refuse keys of obj not in known, and repeated keys (cJSON keeps both). */
 int fd_check_keys(const cJSON *obj, const char *path, const char *const known[], hd_reply *err)
 {
@@ -68,11 +75,11 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
         for (k = 0; known[k] && strcmp(known[k], key) != 0; k++)
             ;
         if (!known[k]) {
-            char list[160] = "";
+            char list[512] = ""; /* the solve options' 14 keys passed 160 bytes */
             fd_join(field, path, key);
             for (k = 0; known[k]; k++) {
-                strcat(list, k ? ", " : "");
-                strcat(list, known[k]);
+                list_add(list, sizeof list, k ? ", " : "");
+                list_add(list, sizeof list, known[k]);
             }
             return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s",
                           field, *path ? path : "the request", list);
@@ -182,10 +189,10 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
     /* The field's name and the choices are written only for an error. */
     fd_join(field, path, key);
     for (int i = 0; i < count; i++) {
-        strcat(list, i ? "\", \"" : "\"");
-        strcat(list, name(i));
+        list_add(list, sizeof list, i ? "\", \"" : "\"");
+        list_add(list, sizeof list, name(i));
     }
-    strcat(list, "\"");
+    list_add(list, sizeof list, "\"");
     if (!cJSON_IsString(v))
         return fd_bad(err, "invalid_type", field, "%s must be a string (one of %s), not %s", field,
                       list, fd_type_name(v));
