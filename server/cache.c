@@ -90,6 +90,8 @@ struct cache_db {
     long long max_bytes;  /* 0: no byte bound */
     cc_codec *codec;      /* this connection's zstd contexts */
     cache_writer *writer; /* not owned; NULL: puts commit synchronously */
+    unsigned long gen;    /* the file generation it was opened on (cache_set_generation) */
+    int code;             /* extended SQLite code of the last failure (0: none or not SQLite) */
     char err[CACHE_ERR_LEN];
 };
 
@@ -593,7 +595,17 @@ static void set_err(cache_db *c, const char *what)
 {
     char msg[256];
     sqlite_reason(c->db, msg, sizeof msg);
-    snprintf(c->err, sizeof c->err, "%s: %s (code %d)", what, msg, sqlite3_extended_errcode(c->db));
+    c->code = sqlite3_extended_errcode(c->db);
+    snprintf(c->err, sizeof c->err, "%s: %s (code %d)", what, msg, c->code);
+}
+
+/* A failed lookup on a connection of the writer's tells the writer when the
+   failure says something about the file (cache_writer.h: cw_report). */
+static void report_failure(cache_db *c)
+{
+    cache_failure f = cache_failure_of(c);
+    if (c->writer && f != CACHE_FAIL_TRANSIENT)
+        cw_report(c->writer, c->gen, f, c->err);
 }
 
 static int prepare_stmt(cache_db *c, const char *sql, sqlite3_stmt **st)
@@ -700,6 +712,7 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
        (the writer leaves an entry queued until its commit returns). */
     if (c->writer && cw_find(c->writer, key, body, len) == CACHE_OK)
         return CACHE_OK;
+    c->code = 0;
     cache_rc ret = CACHE_ERR;
     double deadline = now_ms() + CACHE_BUSY_MS;
     int rc;
@@ -732,6 +745,7 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
         ret = CACHE_OK;
     } else {
         set_err(c, "get");
+        report_failure(c);
     }
 out:
     sqlite3_reset(c->get);
@@ -868,6 +882,7 @@ cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
         }
     if (n == 0)
         return CACHE_OK;
+    c->code = 0;
 
     /* Compress before taking the write lock: other writers wait only for
        the inserts. */
@@ -965,4 +980,78 @@ long long cache_stored_bytes(cache_db *c)
         return -1;
     sqlite3_int64 n = -1;
     return step_int64(c, c->get_bytes, &n, "stored bytes") == 0 ? (long long)n : -1;
+}
+
+/* ------------------------------------------------- failures while running */
+
+cache_failure cache_failure_of(const cache_db *c)
+{
+    if (!c || c->code == 0)
+        return CACHE_FAIL_TRANSIENT;
+    if (c->code == SQLITE_READONLY_DBMOVED)
+        return CACHE_FAIL_MOVED;
+    switch (c->code & 0xff) {
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+        return CACHE_FAIL_CORRUPT;
+    case SQLITE_FULL:
+    case SQLITE_READONLY:
+    case SQLITE_IOERR:
+    case SQLITE_CANTOPEN:
+    case SQLITE_PERM:
+        return CACHE_FAIL_UNUSABLE;
+    default:
+        return CACHE_FAIL_TRANSIENT;
+    }
+}
+
+void cache_set_generation(cache_db *c, unsigned long gen)
+{
+    if (c)
+        c->gen = gen;
+}
+
+unsigned long cache_generation(const cache_db *c)
+{
+    return c ? c->gen : 0;
+}
+
+void cache_close_moved(cache_db *c)
+{
+    if (c && c->db)
+        sqlite3_db_config(c->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
+    cache_close(c);
+}
+
+int cache_recover(const char *path, int corrupt, int *rebuilt, char *warn, size_t warnlen)
+{
+    char why[768];
+    int dummy;
+    if (!rebuilt)
+        rebuilt = &dummy;
+    *rebuilt = 0;
+    put_str(warn, warnlen, "");
+    if (!path || !*path) {
+        put_str(warn, warnlen, "cache: no database path");
+        return -1;
+    }
+    if (!corrupt) {
+        /* The -wal and -shm at path are the old file's: a new file must
+           not be read through them. */
+        remove_orphans(path);
+        return cache_prepare(path, rebuilt, warn, warnlen);
+    }
+    if (move_aside(path, why, sizeof why) != 0) {
+        warnf(warn, warnlen, "cache: %s is corrupt and %s", path, why);
+        return -1;
+    }
+    if (create_fresh(path, why, sizeof why) != 0) {
+        warnf(warn, warnlen, "cache: %s was corrupt, moved to %s.corrupt; new database: %s", path,
+              path, why);
+        return -1;
+    }
+    *rebuilt = 1;
+    warnf(warn, warnlen, "cache: %s was corrupt; moved to %s.corrupt, new cache created", path,
+          path);
+    return 0;
 }

@@ -98,4 +98,38 @@ const char *cache_last_error(const cache_db *db);
  * given with cache_use_writer. */
 void cache_close(cache_db *db);
 
+/* ---- While running (the writer uses these: cache_writer.h) ---- */
+
+/* What the last failure of a connection says about its file. */
+typedef enum {
+    CACHE_FAIL_TRANSIENT = 0, /* none, busy, out of memory, ...: try again later */
+    CACHE_FAIL_CORRUPT,       /* SQLITE_CORRUPT or SQLITE_NOTADB: the file is damaged */
+    CACHE_FAIL_MOVED,         /* SQLITE_READONLY_DBMOVED: the file was deleted or renamed */
+    CACHE_FAIL_UNUSABLE       /* full disk, read-only, I/O error, permissions */
+} cache_failure;
+
+cache_failure cache_failure_of(const cache_db *db);
+
+/* The writer's generation of the file a connection was opened on (0 by
+ * default).  With a writer, cache_get reports its non-transient failures to
+ * it (cw_report) with this generation, so that a stale connection's report
+ * about a file already replaced is ignored. */
+void cache_set_generation(cache_db *db, unsigned long gen);
+unsigned long cache_generation(const cache_db *db);
+
+/* cache_close for a connection whose file was deleted, replaced or moved
+ * aside: no checkpoint on close, so the -wal at the path (which may be a new
+ * file's by now) is neither written nor deleted. */
+void cache_close_moved(cache_db *db);
+
+/* After the file at path was found deleted, replaced (corrupt = 0) or
+ * corrupt or truncated (corrupt = 1) while running, with the connections to
+ * the old file closed or about to be closed with cache_close_moved:
+ * corrupt: the file and its -wal, -shm are moved aside to "<path>.corrupt"
+ * and a new database is created (*rebuilt = 1); otherwise the -wal and -shm
+ * left at path (the old file's) are removed and cache_prepare runs on what is
+ * at path now (a new database when there is none; a file that is not one of
+ * ours is moved aside).  0, or -1 with warn saying why. */
+int cache_recover(const char *path, int corrupt, int *rebuilt, char *warn, size_t warnlen);
+
 #endif

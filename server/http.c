@@ -10,6 +10,7 @@
 #include "cache.h"
 #include "cache_writer.h"
 #include "handler.h"
+#include "jsonw.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -137,22 +138,38 @@ static char *dup_str(const char *s)
     return d;
 }
 
+/* This thread's connection for the current cache file (cw_connection:
+   reopened after the file was replaced), or NULL when the cache is off. */
 static cache_db *thread_cache(server *sv)
 {
     cache_db *db = pthread_getspecific(sv->db_key);
-    if (!db) {
-        db = cache_open(sv->cfg->db, sv->cfg->cache_rows);
-        if (!db)
-            fprintf(stderr,
-                    "warning: cache %s cannot be opened in this thread; answering "
-                    "without it\n",
-                    sv->cfg->db);
-        else {
-            cache_use_writer(db, sv->writer); /* puts never wait for a commit */
-            pthread_setspecific(sv->db_key, db);
-        }
-    }
-    return db;
+    cache_db *now = cw_connection(sv->writer, db);
+    if (now != db)
+        pthread_setspecific(sv->db_key, now);
+    if (!now && cw_state(sv->writer, NULL, 0))
+        fprintf(stderr,
+                "warning: cache %s cannot be opened in this thread; answering "
+                "without it\n",
+                sv->cfg->db);
+    return now;
+}
+
+/* GET /healthz: {"status":"ok"}, and while the cache is off (cache_writer.h)
+   {"status":"ok","cache":"off","cache_reason":"..."}. */
+static char *health_body(server *sv)
+{
+    char why[512];
+    if (cw_state(sv->writer, why, sizeof why))
+        return dup_str("{\"status\":\"ok\"}");
+    strbuf b = STRBUF_INIT;
+    jwriter jw;
+    jw_init(&jw, &b);
+    jw_obj(&jw, NULL);
+    jw_str(&jw, "status", "ok", 2);
+    jw_str(&jw, "cache", "off", 3);
+    jw_str(&jw, "cache_reason", why, sizeof why);
+    jw_end_obj(&jw);
+    return sb_finish(&b);
 }
 
 /* What the client's Accept header lets the answer be. */
@@ -188,7 +205,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");
     } else if (r == R_HEALTH) {
         status = 200;
-        body = dup_str("{\"status\":\"ok\"}");
+        body = health_body(sv);
     } else if (r == R_VERSION) {
         status = 200;
         body = dup_str("{\"service\":\"" CI_VERSION
@@ -327,6 +344,27 @@ static void close_thread_cache(void *p)
     cache_close(p);
 }
 
+/* The cache at start: prepared and written by its writer, or, when there is
+   no usable database at db, off with a warning (the writer tries again).
+   NULL only when the writer itself cannot start. */
+static cache_writer *start_cache(const char *db, const cw_config *wc)
+{
+    char warn[512] = "", why[256] = "";
+    int rebuilt = 0;
+    if (cache_prepare(db, &rebuilt, warn, sizeof warn) != 0) {
+        fprintf(stderr, "warning: cache off (answering without it; retrying): %s\n", warn);
+        return cw_start_off(db, wc, warn);
+    }
+    if (rebuilt)
+        fprintf(stderr, "warning: %s\n", warn);
+    cache_writer *w = cw_start(db, wc, why, sizeof why);
+    if (w)
+        return w;
+    snprintf(warn, sizeof warn, "cache: %s: %s", db, why);
+    fprintf(stderr, "warning: cache off (answering without it; retrying): %s\n", warn);
+    return cw_start_off(db, wc, warn);
+}
+
 int http_serve(const http_config *cfg_in)
 {
     http_config cfg = *cfg_in;
@@ -352,15 +390,6 @@ int http_serve(const http_config *cfg_in)
         return 1;
     }
 
-    char warn[512] = "";
-    int rebuilt = 0;
-    if (cache_prepare(cfg.db, &rebuilt, warn, sizeof warn) != 0) {
-        fprintf(stderr, "colimpact: cannot use the cache %s: %s\n", cfg.db, warn);
-        return 1;
-    }
-    if (rebuilt)
-        fprintf(stderr, "warning: %s\n", warn);
-
     server sv;
     sv.cfg = &cfg;
     atomic_init(&sv.inflight, 0);
@@ -384,9 +413,8 @@ int http_serve(const http_config *cfg_in)
     signal(SIGPIPE, SIG_IGN);
     /* Started after the signals are blocked: the writer thread inherits the
        mask, so sigwait below is the one that takes SIGTERM. */
-    char why[256] = "";
-    if (!(sv.writer = cw_start(cfg.db, &wc, why, sizeof why))) {
-        fprintf(stderr, "colimpact: cannot use the cache %s: %s\n", cfg.db, why);
+    if (!(sv.writer = start_cache(cfg.db, &wc))) {
+        fprintf(stderr, "colimpact: cannot start the cache writer (out of memory?)\n");
         pthread_key_delete(sv.db_key);
         return 1;
     }
