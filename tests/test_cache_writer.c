@@ -5,7 +5,12 @@
  * queue dropping and counting while a lock holds the writer up and the
  * queued rows landing after, a failed write counted, cw_stop committing
  * what is queued, duplicates queued once; zstd round trips, raw storage of
- * what does not compress, damaged frames refused.
+ * what does not compress, damaged frames refused.  The file watched (issue
+ * 11): a cache off at start says why and hands out no connection, then
+ * turns on when the path becomes usable; a deleted file is recreated and the
+ * connections reopened; a replacing file of garbage and a reported
+ * corruption are moved aside to <db>.corrupt; a stale connection's report is
+ * ignored; a full disk while running turns the cache off.
  */
 #include <criterion/criterion.h>
 
@@ -15,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -261,6 +267,188 @@ Test(writer, failed_write_counted)
     cr_assert_eq(st.committed, 1);
     cw_stop(w);
     cr_assert(committed("kept") && !committed("lost"));
+}
+
+/* ------------------------------------------------------- the file, watched */
+
+static cache_writer *start_watching(double check_ms)
+{
+    cw_config cfg;
+    cw_config_default(&cfg);
+    cfg.batch_ms = 0;
+    cfg.check_ms = check_ms;
+    char err[256] = "";
+    cache_writer *w = cw_start(path, &cfg, err, sizeof err);
+    cr_assert_not_null(w, "cw_start: %s", err);
+    return w;
+}
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = {ms / 1000, (ms % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+}
+
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+static ino_t inode_of(const char *p)
+{
+    struct stat st;
+    cr_assert_eq(stat(p, &st), 0, "stat %s: %s", p, strerror(errno));
+    return st.st_ino;
+}
+
+/* Waits up to ms for cw_state to be want; returns the final state. */
+static int wait_state(cache_writer *w, int want, long ms)
+{
+    for (long t = 0; t < ms && cw_state(w, NULL, 0) != want; t += 10)
+        sleep_ms(10);
+    return cw_state(w, NULL, 0);
+}
+
+/* Waits up to ms for the generation of a fresh connection to differ from
+   gen; returns that connection (NULL when off). */
+static cache_db *wait_new_generation(cache_writer *w, unsigned long gen, long ms)
+{
+    cache_db *c = NULL;
+    for (long t = 0; t < ms; t += 10) {
+        c = cw_connection(w, c);
+        if (c && cache_generation(c) != gen)
+            return c;
+        sleep_ms(10);
+    }
+    return c;
+}
+
+static void put_and_commit(cache_writer *w, cache_db *c, const char *key)
+{
+    cr_assert_eq(cache_put(c, key, "{\"cr\":1}", 8), CACHE_OK);
+    cw_flush(w);
+    cr_assert(committed(key), "%s not committed", key);
+}
+
+static int found(cache_db *c, const char *key)
+{
+    char *b = NULL;
+    size_t n = 0;
+    cache_rc rc = cache_get(c, key, &b, &n);
+    free(b);
+    return rc == CACHE_OK;
+}
+
+Test(writer, off_at_start_then_on)
+{
+    char dirpath[PATH_LEN + 8];
+    snprintf(dirpath, sizeof dirpath, "%s/d.db", tdir);
+    cr_assert_eq(mkdir(dirpath, 0755), 0);
+    cw_config cfg;
+    cw_config_default(&cfg);
+    cache_writer *w = cw_start_off(dirpath, &cfg, "cache: d.db: not a regular file");
+    cr_assert_not_null(w);
+    char why[512];
+    cr_assert_eq(cw_state(w, why, sizeof why), 0);
+    cr_assert_str_eq(why, "cache: d.db: not a regular file");
+    cr_assert_null(cw_connection(w, NULL), "a connection while off");
+    cr_assert_eq(cw_submit(w, "k", "v", 1), CACHE_OK); /* queued, then dropped */
+    cw_flush(w);
+    cw_stats st;
+    cw_get_stats(w, &st);
+    cr_assert_eq(st.failed, 1);
+    /* Still unusable at the first try (after 1 s): still off, same reason. */
+    sleep_ms(1300);
+    cr_assert_eq(cw_state(w, why, sizeof why), 0);
+    cr_assert(strstr(why, "not a regular file"), "%s", why);
+    cr_assert_eq(rmdir(dirpath), 0);
+    cr_assert_eq(wait_state(w, 1, 8000), 1, "the cache did not come back");
+    cr_assert_eq(cw_state(w, why, sizeof why), 1);
+    cr_assert_str_eq(why, "");
+    cache_db *c = cw_connection(w, NULL);
+    cr_assert_not_null(c);
+    cr_assert_eq(cache_put(c, "back", "{}", 2), CACHE_OK);
+    cw_flush(w);
+    cr_assert(found(c, "back"));
+    cache_close(c);
+    cw_stop(w);
+}
+
+Test(writer, deleted_file_recreated)
+{
+    cache_writer *w = start_watching(20);
+    cache_db *c = cw_connection(w, NULL);
+    cr_assert_not_null(c);
+    unsigned long gen = cache_generation(c);
+    put_and_commit(w, c, "old");
+    cr_assert(found(c, "old"));
+    cr_assert_eq(unlink(path), 0);
+    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cr_assert_not_null(c2, "no connection after the delete");
+    cr_assert_neq(cache_generation(c2), gen, "the delete was not noticed");
+    cr_assert(exists(path), "no new file at the path");
+    cr_assert_eq(cw_state(w, NULL, 0), 1);
+    cr_assert(!found(c2, "old"), "the new file has the old row");
+    put_and_commit(w, c2, "new");
+    cr_assert(found(c2, "new"));
+    cache_close(c2);
+    cw_stop(w);
+    cr_assert(committed("new") && !committed("old"));
+}
+
+Test(writer, replaced_by_garbage_moved_aside)
+{
+    cache_writer *w = start_watching(20);
+    cache_db *c = cw_connection(w, NULL);
+    cr_assert_not_null(c);
+    unsigned long gen = cache_generation(c);
+    put_and_commit(w, c, "old");
+    char tmp[PATH_LEN + 8], aside[PATH_LEN + 16];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    snprintf(aside, sizeof aside, "%s.corrupt", path);
+    FILE *f = fopen(tmp, "wb");
+    cr_assert_not_null(f);
+    for (int i = 0; i < 200; i++)
+        fputs("this is not an SQLite database, it only stands where one was\n", f);
+    fclose(f);
+    ino_t garbage = inode_of(tmp);
+    cr_assert_eq(rename(tmp, path), 0);
+    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cr_assert(c2 && cache_generation(c2) != gen, "the replacement was not noticed");
+    cr_assert_eq(inode_of(aside), garbage, "the garbage was not moved to .corrupt");
+    cr_assert_neq(inode_of(path), garbage);
+    put_and_commit(w, c2, "new");
+    cache_close(c2);
+    cw_stop(w);
+    cr_assert(committed("new"));
+}
+
+Test(writer, reported_corruption_moved_aside_stale_report_ignored)
+{
+    cache_writer *w = start_watching(60000); /* only reports make it look */
+    cache_db *c = cw_connection(w, NULL);
+    cr_assert_not_null(c);
+    unsigned long gen = cache_generation(c);
+    put_and_commit(w, c, "old");
+    char aside[PATH_LEN + 16];
+    snprintf(aside, sizeof aside, "%s.corrupt", path);
+    ino_t first = inode_of(path);
+    cw_report(w, gen - 1, CACHE_FAIL_CORRUPT, "stale");
+    sleep_ms(200);
+    cr_assert(!exists(aside), "a stale connection's report moved the file");
+    cr_assert_eq(cache_generation(cw_connection(w, c)), gen);
+    cw_report(w, gen, CACHE_FAIL_TRANSIENT, "busy");
+    sleep_ms(100);
+    cr_assert(!exists(aside), "a transient failure moved the file");
+    cw_report(w, gen, CACHE_FAIL_CORRUPT, "get: database disk image is malformed");
+    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cr_assert(c2 && cache_generation(c2) != gen, "the report was not acted on");
+    cr_assert_eq(inode_of(aside), first, "the reported file is not at .corrupt");
+    cr_assert(!found(c2, "old"));
+    put_and_commit(w, c2, "new");
+    cache_close(c2);
+    cw_stop(w);
 }
 
 /* ------------------------------------------------------------------ codec */
