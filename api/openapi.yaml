@@ -115,7 +115,7 @@ paths:
             (`"format": "csv"` there is an item error naming `format`).
           headers:
             X-Cache:
-              description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full)."
+              description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full).  Absent while the cache is off (see /healthz): the answer is computed and not stored."
               schema: {type: string, enum: [hit, miss]}
           content:
             application/json:
@@ -194,8 +194,22 @@ paths:
                 $ref: '#/components/schemas/Error'
   /healthz:
     get:
-      summary: Liveness
+      summary: Liveness, and whether the result cache is in use
       operationId: healthz
+      description: >
+        `{"status":"ok"}` exactly while the result cache is on.  A cache
+        database that cannot be used (at start: a read-only directory or file,
+        a full disk, a path that is not a file; while running: a full disk, a
+        read-only file system, an I/O error) turns the cache off instead of
+        stopping the server: every request is still answered, computed and
+        not stored (no `X-Cache` header), and this answer adds
+        `"cache":"off"` and `cache_reason`, the warning the log also has.
+        The server tries the path again after 1 s, then twice as long each
+        time up to 16 s, and turns the cache back on when it can (then
+        `{"status":"ok"}` again).  A database file deleted, replaced or
+        truncated while running, or found corrupt by a lookup or a write, is
+        replaced by a new one (a corrupt, truncated or foreign file is moved
+        aside to `<db>.corrupt`) without turning the cache off.
       responses:
         '200':
           description: The server answers.
@@ -207,6 +221,16 @@ paths:
                 additionalProperties: false
                 properties:
                   status: {type: string, enum: [ok]}
+                  cache:
+                    type: string
+                    enum: ['off']
+                    description: Present only while the cache is off.
+                  cache_reason:
+                    type: string
+                    description: "Why the cache is off (present with `cache`), e.g. `cache: /var/lib/colimpact.db: cannot create the database: directory /var/lib: Read-only file system`."
+                dependencies:
+                  cache: [cache_reason]
+                  cache_reason: [cache]
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
   /v1/version:
