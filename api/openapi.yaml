@@ -228,9 +228,12 @@ paths:
                   cache_reason:
                     type: string
                     description: "Why the cache is off (present with `cache`), e.g. `cache: /var/lib/colimpact.db: cannot create the database: directory /var/lib: Read-only file system`."
-                dependencies:
-                  cache: [cache_reason]
-                  cache_reason: [cache]
+                anyOf: # both or neither
+                  - required: [cache, cache_reason]
+                  - not:
+                      anyOf:
+                        - required: [cache]
+                        - required: [cache_reason]
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
   /v1/version:
