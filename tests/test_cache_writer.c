@@ -310,11 +310,11 @@ static int wait_state(cache_writer *w, int want, long ms)
     return cw_state(w, NULL, 0);
 }
 
-/* Waits up to ms for the generation of a fresh connection to differ from
-   gen; returns that connection (NULL when off). */
-static cache_db *wait_new_generation(cache_writer *w, unsigned long gen, long ms)
+/* Waits up to ms for the generation of the connection (c, renewed by
+   cw_connection, which closes the stale one) to differ from gen; returns
+   that connection (NULL when off). */
+static cache_db *wait_new_generation(cache_writer *w, cache_db *c, unsigned long gen, long ms)
 {
-    cache_db *c = NULL;
     for (long t = 0; t < ms; t += 10) {
         c = cw_connection(w, c);
         if (c && cache_generation(c) != gen)
@@ -384,7 +384,7 @@ Test(writer, deleted_file_recreated)
     put_and_commit(w, c, "old");
     cr_assert(found(c, "old"));
     cr_assert_eq(unlink(path), 0);
-    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cache_db *c2 = wait_new_generation(w, c, gen, 5000);
     cr_assert_not_null(c2, "no connection after the delete");
     cr_assert_neq(cache_generation(c2), gen, "the delete was not noticed");
     cr_assert(exists(path), "no new file at the path");
@@ -414,7 +414,7 @@ Test(writer, replaced_by_garbage_moved_aside)
     fclose(f);
     ino_t garbage = inode_of(tmp);
     cr_assert_eq(rename(tmp, path), 0);
-    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cache_db *c2 = wait_new_generation(w, c, gen, 5000);
     cr_assert(c2 && cache_generation(c2) != gen, "the replacement was not noticed");
     cr_assert_eq(inode_of(aside), garbage, "the garbage was not moved to .corrupt");
     cr_assert_neq(inode_of(path), garbage);
@@ -442,7 +442,7 @@ Test(writer, reported_corruption_moved_aside_stale_report_ignored)
     sleep_ms(100);
     cr_assert(!exists(aside), "a transient failure moved the file");
     cw_report(w, gen, CACHE_FAIL_CORRUPT, "get: database disk image is malformed");
-    cache_db *c2 = wait_new_generation(w, gen, 5000);
+    cache_db *c2 = wait_new_generation(w, c, gen, 5000);
     cr_assert(c2 && cache_generation(c2) != gen, "the report was not acted on");
     cr_assert_eq(inode_of(aside), first, "the reported file is not at .corrupt");
     cr_assert(!found(c2, "old"));
