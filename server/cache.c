@@ -47,6 +47,10 @@
  * permissions, read-only) leaves it alone and returns -1, so that a healthy
  * cache is never thrown away for a transient reason.
  *
+ * While running, corruption is what a lookup or a write reports as
+ * SQLITE_CORRUPT / SQLITE_NOTADB (cache_failure_of); the connection tells
+ * its writer, which moves the file aside with cache_recover (as at start).
+ *
  * No global mutable state; one cache_db per thread.
  */
 #include "cache.h"

@@ -24,7 +24,9 @@ void http_config_default(http_config *cfg);
 
 /* Serve until SIGINT or SIGTERM; then finish in-flight requests, commit the
  * cache writer's queue, close the cache and return 0.  Returns 1 (with a
- * message on stderr) when the server cannot start.  Call from the main thread before any other
+ * message on stderr) when the server cannot start (it cannot listen); an
+ * unusable cache does not stop it: the cache is off, with a warning on stderr
+ * and in /healthz, until the writer can turn it on (cache_writer.h).  Call from the main thread before any other
  * thread exists: it blocks the two signals for every thread it starts. */
 int http_serve(const http_config *cfg);
 
