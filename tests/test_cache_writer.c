@@ -451,6 +451,51 @@ Test(writer, reported_corruption_moved_aside_stale_report_ignored)
     cw_stop(w);
 }
 
+/* A write that fails with SQLITE_CORRUPT (pages garbled in place: the same
+   file, the same size, so only the write can tell) moves the file aside. */
+Test(writer, corrupt_write_moves_aside)
+{
+    cache_writer *w = start_watching(60000); /* no periodic check */
+    cache_db *c = cw_connection(w, NULL);
+    cr_assert_not_null(c);
+    unsigned long gen = cache_generation(c);
+    char key[300];
+    for (int i = 0; i < 200; i++) {
+        key_of(key, sizeof key, i);
+        cr_assert_eq(cache_put(c, key, key, strlen(key)), CACHE_OK);
+    }
+    cw_flush(w);
+    /* Every row into the main file, the WAL reset (so every connection
+       rereads its pages), then all pages but the first garbled. */
+    sqlite3 *db = NULL;
+    cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
+    cr_assert_eq(sqlite3_exec(db, "PRAGMA wal_checkpoint(TRUNCATE)", NULL, NULL, NULL), SQLITE_OK);
+    sqlite3_close(db);
+    struct stat st;
+    cr_assert_eq(stat(path, &st), 0);
+    cr_assert_gt(st.st_size, 4 * 4096);
+    FILE *f = fopen(path, "r+b");
+    cr_assert_not_null(f);
+    cr_assert_eq(fseek(f, 4096, SEEK_SET), 0);
+    for (long i = 4096; i < (long)st.st_size; i++)
+        fputc(0xa5, f);
+    fclose(f);
+    char aside[PATH_LEN + 16];
+    snprintf(aside, sizeof aside, "%s.corrupt", path);
+    ino_t first = inode_of(path);
+    cr_assert_eq(cw_submit(w, "after", "x", 1), CACHE_OK);
+    cw_flush(w);
+    cw_stats s1;
+    cw_get_stats(w, &s1);
+    cr_assert_eq(s1.failed, 1, "the write into the garbled file did not fail");
+    cache_db *c2 = wait_new_generation(w, c, gen, 5000);
+    cr_assert(c2 && cache_generation(c2) != gen, "the corrupt write was not acted on");
+    cr_assert_eq(inode_of(aside), first);
+    put_and_commit(w, c2, "new");
+    cache_close(c2);
+    cw_stop(w);
+}
+
 /* ------------------------------------------------------------------ codec */
 
 Test(writer, codec_round_trips)
