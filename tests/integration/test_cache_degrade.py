@@ -123,7 +123,10 @@ def integrity_ok(db):
 
 
 def run_mount(args):
-    r = subprocess.run(["mount"] + args, capture_output=True, text=True)
+    try:
+        r = subprocess.run(["mount"] + args, capture_output=True, text=True)
+    except OSError as e:  # no mount(8) at all
+        pytest.skip("cannot run mount: %s" % e)
     if r.returncode != 0:
         pytest.skip("mount %s not permitted here: %s" % (" ".join(args), (r.stderr or r.stdout).strip()))
 
