@@ -62,7 +62,9 @@ def bytes_until_close(server, data, timeout=10):
         try:
             s.sendall(data)
             s.shutdown(socket.SHUT_WR)
-        except (BrokenPipeError, ConnectionResetError):
+        except OSError:
+            # The server may answer and close before the last bytes are
+            # sent (a 414 on a long target): EPIPE, ECONNRESET or ENOTCONN.
             pass
         while True:
             try:
