@@ -3,6 +3,7 @@
 #   make / all     build build/colimpact, the core library and the tests
 #   make test      deps + build + every test
 #   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
+#   make fuzz      the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan), each FUZZ_SECONDS (60)
 #   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
@@ -30,9 +31,9 @@ TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c bench
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
-HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
+HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h fuzz/*.h)
 
-.PHONY: all deps test check sanitize bench run clean format docs chart
+.PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -98,6 +99,60 @@ sanitize: deps
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
 	  LDFLAGS="-fsanitize=address,undefined" TEST_ARGS=--no-early-exit check
 
+# Fuzzing (fuzz/, README "Fuzzing").  The project's objects are built again
+# into build-fuzz/ by clang with coverage, ASan and UBSan (-fsanitize=
+# fuzzer-no-link, the harnesses linked with -fsanitize=fuzzer); each harness
+# then runs FUZZ_SECONDS with its seed corpus fuzz/corpus/<target>/, its
+# reproducers fuzz/regressions/<target>/ and the dictionary fuzz/json.dict.
+# New corpus entries and crash / leak / timeout inputs go to FUZZ_SCRATCH,
+# never into the repository.  An input slower than the target's -timeout
+# (seconds, FUZZ_TIMEOUTS) is a failure like a crash; FUZZ_GUARD=0 drops the
+# harnesses' stand-in for the work budget (fuzz/fuzz_guard.c).  Fails when
+# any target failed (all of them are run).
+FUZZ_SECONDS  ?= 60
+FUZZ_BUILD    ?= build-fuzz
+FUZZ_SCRATCH  ?= $(FUZZ_BUILD)/scratch
+FUZZ_TARGETS  ?= solve batch regions sweep classify cache
+FUZZ_TIMEOUTS  = solve:10 batch:10 regions:20 sweep:10 classify:20 cache:10
+FUZZ_GUARD    ?= 1
+FUZZ_ARGS     ?=
+FUZZ_PKGS      = clang libclang-rt-14-dev
+FUZZ_OPT       = -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
+                 -fno-sanitize-recover=all $(if $(filter 0,$(FUZZ_GUARD)),-DFUZZ_NO_GUARD)
+FUZZ_BINS      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz_%)
+
+$(BUILD)/fuzz_%: $(BUILD)/fuzz/fuzz_%.o $(BUILD)/fuzz/fuzz_common.o $(BUILD)/fuzz/fuzz_guard.o \
+                 $(SERVER_OBJ) $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) -fsanitize=fuzzer,address,undefined $^ $(APP_LIBS) $(LDFLAGS) -o $@
+
+fuzz-build: $(FUZZ_BINS)
+
+fuzz:
+	$(MAKE) deps EXTRA_PKGS="$(FUZZ_PKGS)"
+	$(MAKE) BUILD=$(FUZZ_BUILD) CC=clang OPT="$(FUZZ_OPT)" fuzz-build
+	$(MAKE) fuzz-run
+
+fuzz-run:
+	@failed=""; \
+	for t in $(FUZZ_TARGETS); do \
+	  to=10; for x in $(FUZZ_TIMEOUTS); do [ "$${x%%:*}" = "$$t" ] && to=$${x#*:}; done; \
+	  dict=-dict=fuzz/json.dict; [ "$$t" = cache ] && dict=; \
+	  mkdir -p $(FUZZ_SCRATCH)/$$t $(FUZZ_SCRATCH)/artifacts; \
+	  dirs="$(FUZZ_SCRATCH)/$$t fuzz/corpus/$$t"; \
+	  [ -d fuzz/regressions/$$t ] && dirs="$$dirs fuzz/regressions/$$t"; \
+	  echo "== fuzz_$$t: $(FUZZ_SECONDS) s, -timeout=$$to"; \
+	  if $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=$$to $$dict \
+	       -artifact_prefix=$(FUZZ_SCRATCH)/artifacts/$$t- -print_final_stats=1 \
+	       $(FUZZ_ARGS) $$dirs > $(FUZZ_SCRATCH)/$$t.log 2>&1; then \
+	    grep -E '^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec' \
+	      $(FUZZ_SCRATCH)/$$t.log | tr '\n' ' '; echo; \
+	  else \
+	    tail -n 60 $(FUZZ_SCRATCH)/$$t.log; echo "FAILED: fuzz_$$t (log $(FUZZ_SCRATCH)/$$t.log)"; \
+	    failed="$$failed $$t"; \
+	  fi; \
+	done; \
+	if [ -n "$$failed" ]; then echo "fuzz failed:$$failed"; exit 1; fi
+
 bench:
 	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
 	$(MAKE) all
@@ -133,4 +188,4 @@ format:
 	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c
 
 clean:
-	rm -rf build build-san build-clang
+	rm -rf build build-san build-clang build-fuzz

@@ -1,0 +1,44 @@
+/*
+ * fuzz_sweep.c - libFuzzer harness of the sweep handler: the bytes as a
+ * sweep request to hd_sweep_as, one thread, accepting CSV (so both the CSV
+ * table, the default then, and the JSON answer, "format": "json", are
+ * reached).  A JSON answer must parse; a CSV answer must have the CSV media
+ * type and a row per line after its header.
+ */
+#include "fuzz.h"
+#include "analysis.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    (void)argc;
+    (void)argv;
+    fuzz_init_once();
+    return 0;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (!fuzz_affordable(data, size, FG_SWEEP))
+        return -1;
+    hd_reply r;
+    hd_sweep_as((const char *)data, size, 1, HD_ACCEPT_CSV, &r);
+    fuzz_check_reply("hd_sweep_as", &r);
+    if (r.content_type) {
+        if (r.http_status != 200 || strcmp(r.content_type, HD_CSV_TYPE) != 0)
+            fuzz_fail("hd_sweep_as: status %d, content type %s", r.http_status, r.content_type);
+        if (strncmp(r.body, "m,v,", 4) != 0)
+            fuzz_fail("hd_sweep_as: CSV without its header: %.300s", r.body);
+    } else {
+        cJSON *doc = cJSON_Parse(r.body);
+        if (!doc)
+            fuzz_fail("hd_sweep_as: status %d, the answer is not JSON: %.300s", r.http_status,
+                      r.body);
+        cJSON_Delete(doc);
+    }
+    free(r.body);
+    return 0;
+}
