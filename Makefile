@@ -31,7 +31,7 @@ TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c bench
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
-HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h fuzz/*.h)
+HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 .PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
 
@@ -124,6 +124,8 @@ FUZZ_BINS      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz_%)
 $(BUILD)/fuzz_%: $(BUILD)/fuzz/fuzz_%.o $(BUILD)/fuzz/fuzz_common.o $(BUILD)/fuzz/fuzz_guard.o \
                  $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) -fsanitize=fuzzer,address,undefined $^ $(APP_LIBS) $(LDFLAGS) -o $@
+
+$(BUILD)/fuzz/%.o: fuzz/fuzz.h
 
 fuzz-build: $(FUZZ_BINS)
 
