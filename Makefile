@@ -146,7 +146,7 @@ fuzz-run:
 	  if $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=$$to $$dict \
 	       -artifact_prefix=$(FUZZ_SCRATCH)/artifacts/$$t- -print_final_stats=1 \
 	       $(FUZZ_ARGS) $$dirs > $(FUZZ_SCRATCH)/$$t.log 2>&1; then \
-	    grep -E '^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec' \
+	    grep -E '^#[0-9]+.*DONE|stat::average_exec_per_sec|stat::slowest_unit_time_sec' \
 	      $(FUZZ_SCRATCH)/$$t.log | tr '\n' ' '; echo; \
 	  else \
 	    tail -n 60 $(FUZZ_SCRATCH)/$$t.log; echo "FAILED: fuzz_$$t (log $(FUZZ_SCRATCH)/$$t.log)"; \
