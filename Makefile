@@ -110,7 +110,7 @@ sanitize: deps
 # harnesses' stand-in for the work budget (fuzz/fuzz_guard.c).  Fails when
 # any target failed (all of them are run).
 FUZZ_SECONDS  ?= 60
-FUZZ_BUILD    ?= build-fuzz
+FUZZ_BUILD    ?= build-fuzz$(if $(filter 0,$(FUZZ_GUARD)),-noguard)
 FUZZ_SCRATCH  ?= $(FUZZ_BUILD)/scratch
 FUZZ_TARGETS  ?= solve batch regions sweep classify cache
 FUZZ_TIMEOUTS  = solve:10 batch:10 regions:20 sweep:10 classify:20 cache:10
@@ -190,4 +190,4 @@ format:
 	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c
 
 clean:
-	rm -rf build build-san build-clang build-fuzz
+	rm -rf build build-san build-clang build-fuzz build-fuzz-noguard

@@ -6,7 +6,7 @@
  * /dev/shm when there is one, else $TMPDIR or /tmp), removed after it.  The
  * input is read as
  *
- *   byte 0        max_rows = 1 + b % 16
+ *   byte 0        max_rows = 1 + b % 16 (0xff: the file mode, prepare_file)
  *   byte 1        bit 0: a byte bound, 256 + 64 * (b >> 1) bytes
  *   then ops      at most FUZZ_CACHE_OPS, each an opcode byte and its operands
  *
@@ -221,8 +221,45 @@ static void remove_db(const char *path)
     }
 }
 
+/* Byte 0 = 0xff: the rest is written as the database file (a damaged,
+   foreign or valid one); cache_prepare must leave a usable cache there
+   (kept or rebuilt), which then stores and finds a row. */
+static void prepare_file(const char *path, const uint8_t *data, size_t size)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f || fwrite(data, 1, size, f) != size || fclose(f) != 0)
+        fuzz_fail("cannot write %s", path);
+    int rebuilt = -1;
+    char warn[512] = "";
+    if (cache_prepare(path, &rebuilt, warn, sizeof warn) != 0)
+        fuzz_fail("cache_prepare on a bad file failed: %s", warn);
+    if (rebuilt != 0 && rebuilt != 1)
+        fuzz_fail("cache_prepare: rebuilt = %d", rebuilt);
+    cache_db *db = cache_open(path, 100);
+    if (!db)
+        fuzz_fail("cache_open after cache_prepare failed (rebuilt %d)", rebuilt);
+    char *got = NULL;
+    size_t n = 0;
+    if (cache_put(db, "fuzz", "{}", 2) != CACHE_OK)
+        fuzz_fail("put after prepare (rebuilt %d): %s", rebuilt, cache_last_error(db));
+    if (cache_get(db, "fuzz", &got, &n) != CACHE_OK || n != 2 || memcmp(got, "{}", 2) != 0)
+        fuzz_fail("get after prepare (rebuilt %d): %s", rebuilt, cache_last_error(db));
+    free(got);
+    cache_count(db);
+    cache_close(db);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+    if (size > 0 && data[0] == 0xff) {
+        char path[320], aside[340];
+        snprintf(path, sizeof path, "%s/file.db", dir);
+        snprintf(aside, sizeof aside, "%s.corrupt", path);
+        prepare_file(path, data + 1, size - 1);
+        remove_db(path);
+        remove_db(aside);
+        return 0;
+    }
     reader r = {data, size};
     uint8_t b0 = 0, b1 = 0;
     take(&r, &b0);

@@ -20,8 +20,9 @@
  *   tau_end     > 200            the end of the run
  *   tolerance   < 1e-10          adaptive / rk4 accuracy
  *   fe_elements > 32             elements per bay
- *   model "fe" with N > 16 or eps_E < 1e-4 (elements x bays; the axial
- *                                step shrinks with sqrt(eps_E))
+ *   model "fe" with N x fe_elements (default 8) > 64, or eps_E < 1e-4:
+ *                                the work grows as the square of the
+ *                                elements (8 x 8: 0.6 s; 8 bays x 64: 9 s)
  *   points      > 40, values [>40 numbers]   sweep points
  *   grid        [> 40 nodes]     region grid per axis (default 61 x 25
  *                                is left alone: only larger grids refused)
@@ -83,14 +84,14 @@ static int walk(const cJSON *o, int depth)
             if (!cJSON_GetObjectItemCaseSensitive(opt, "fe_elements") &&
                 cJSON_GetObjectItemCaseSensitive(opt, "tolerance"))
                 return 0; /* the mesh doubled to accuracy */
-            /* fe work grows with the bays and as eps_E falls */
+            /* fe work grows as the square of the elements (bays x
+               elements per bay: the step shrinks with the element) and
+               as eps_E falls */
+            double per_bay = num(opt, "fe_elements", 8);
             const char *sec[2] = {"params", "physical"};
             for (int k = 0; k < 2; k++) {
                 const cJSON *p = cJSON_GetObjectItemCaseSensitive(o, sec[k]);
-                const cJSON *n = cJSON_GetObjectItemCaseSensitive(p, "N");
-                const cJSON *eps = cJSON_GetObjectItemCaseSensitive(p, "eps_E");
-                if ((cJSON_IsNumber(n) && n->valuedouble > 16) ||
-                    (cJSON_IsNumber(eps) && eps->valuedouble < 1e-4))
+                if (num(p, "N", 1) * per_bay > 64 || num(p, "eps_E", 1) < 1e-4)
                     return 0;
             }
         }
