@@ -69,9 +69,10 @@ $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcol
 $(BUILD)/peer_gsl: $(BUILD)/bench/peer_gsl.o
 	$(CC) $(CFLAGS) $^ -lgsl -lgslcblas -lm $(LDFLAGS) -o $@
 
-# The number-writing bench times server/dtoa.c against snprintf.
-$(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o
-	$(CC) $(CFLAGS) $^ -lm $(LDFLAGS) -o $@
+# The number-writing bench times server/dtoa.c against snprintf, on numbers
+# of real answers too (the core library computes them).
+$(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ -lgsl -lgslcblas -lm $(LDFLAGS) -o $@
 
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
