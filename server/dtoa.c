@@ -1,6 +1,21 @@
 /*
- * dtoa.c - shortest round-trip decimal text of doubles (Ryu), in %g layout.
- * See dtoa.h.  The powers of five come from tools/gen_dtoa_tables.py.
+ * dtoa.c - shortest round-trip decimal text of doubles (Schubfach, and Ryu
+ * for the powers of two), in %g layout.  See dtoa.h.  The powers of ten
+ * and five come from tools/gen_dtoa_tables.py.
+ *
+ * Schubfach in brief (Raffaello Giulietti, "The Schubfach way to render
+ * doubles", 2020): x = c * 2^q reads back from every decimal inside (or,
+ * c even, on the ends of) [x - 2^q / 2, x + 2^q / 2].  With
+ * k = floor(log10(2^q)), s = floor(x / 10^k) has 16 or 17 digits and the
+ * interval is 1 to 10 units of 10^k wide: it holds at most one multiple of
+ * 10 (then the shortest: 10 floor(s / 10) or the next one), else s or
+ * s + 1, the nearer to x if both.  x and the two ends, times 4 so that
+ * the ends are integers too, are scaled by 10^-k with one 64 x 128 bit
+ * product each, rounded to odd: the result is exact when even, and the
+ * comparisons with the (even) candidates times 4 come out as with the
+ * exact values.  At a power of two the interval below x is half as wide,
+ * and 46 of them need their correctly rounded 17 digits (dtoa.h): those go
+ * through Ryu, below.
  *
  * Ryu in brief: x = m2 * 2^e2 reads back from every decimal strictly inside
  * (or, m2 even, on the ends of) the interval [x - ulp/2, x + ulp/2].  Scale
@@ -23,6 +38,14 @@
 #error "dtoa.c needs unsigned __int128 (gcc or clang on a 64-bit target)"
 #endif
 __extension__ typedef unsigned __int128 u128;
+
+/* The rare paths stay out of line: the common one then needs no stack
+   frame (no registers saved and restored). */
+#if defined(__GNUC__)
+#define NOINLINE __attribute__((noinline))
+#else
+#define NOINLINE
+#endif
 
 #define MANT_BITS 52
 #define EXP_BIAS  1023
@@ -173,29 +196,27 @@ typedef struct {
     int raised;
 } decimal;
 
+/* d.digits != 0 without its trailing zeros: 8 at a time while possible
+   (at most twice), then 4, 2 and 1 (at most 7 remain). */
 static inline decimal strip_zeros(decimal d)
 {
-    while (d.digits % 10 == 0) {
-        d.digits /= 10;
-        d.exp++;
+    while (d.digits % 100000000u == 0) {
+        d.digits /= 100000000u;
+        d.exp += 8;
+    }
+    if (d.digits % 10000u == 0) {
+        d.digits /= 10000u;
+        d.exp += 4;
+    }
+    if (d.digits % 100u == 0) {
+        d.digits /= 100u;
+        d.exp += 2;
+    }
+    if (d.digits % 10u == 0) {
+        d.digits /= 10u;
+        d.exp += 1;
     }
     return d;
-}
-
-/* An integer x in [1, 2^53): its digits are the shortest decimal (the
-   interval is at most 1 wide, so no other integer reads back).  Returns 0
-   if x is not such an integer. */
-static int small_integer(uint64_t mant, int bexp, decimal *d)
-{
-    /* x = m2 * 2^-sh; sh wraps to a large value when x >= 2^53. */
-    const unsigned sh = (unsigned)(EXP_BIAS + MANT_BITS - bexp);
-    const uint64_t m2 = mant | (UINT64_C(1) << MANT_BITS);
-    if (sh > MANT_BITS || (m2 & ((UINT64_C(1) << sh) - 1)) != 0)
-        return 0;
-    d->digits = m2 >> sh;
-    d->exp = 0;
-    d->raised = 0;
-    return 1;
 }
 
 /* Ryu's step 3: x = mv * 2^e2 (mv = 4 m2) and its interval's ends,
@@ -344,6 +365,99 @@ static decimal shortest(uint64_t mant, int bexp)
     }
 }
 
+/* ---- Schubfach (every normal double but the powers of two) ---------------- */
+
+/* floor(q log10(2)) and floor(e log2(10)) for either sign (arithmetic
+   shift of a negative int, as gcc and clang do); exact over the range used
+   (q in -1074 .. 971, e = -k in -292 .. 324: checked by the generator). */
+static inline int floor_log10_pow2(int q)
+{
+    return (q * 315653) >> 20;
+}
+
+static inline int floor_log2_pow10(int e)
+{
+    return (e * 1741647) >> 19;
+}
+
+/* g * cp / 2^128 rounded to odd: the floor, its lowest bit set when the
+   product had a fraction.  g = {low, high} is 10^-k rounded up; the
+   excess g - 10^-k 2^.. adds less than cp < 2^59 to a product whose
+   fraction is counted in units of 2^-128, so an exact result stays exact
+   (Schubfach's proof bounds the inexact ones away from integers). */
+static inline uint64_t round_to_odd(const uint64_t g[2], uint64_t cp)
+{
+    const u128 x = (u128)g[0] * cp;
+    const u128 z = (u128)g[1] * cp + (uint64_t)(x >> 64); /* floor(g cp / 2^64) */
+    return (uint64_t)(z >> 64) | ((uint64_t)z != 0);
+}
+
+/* The shortest decimal that reads back to x = c 2^q, c = 2^52 + mant, for
+   a normal x that is no power of two (mant != 0) or the smallest normal
+   (its interval is symmetric too): the nearest to x among several, exact
+   halves to even.  Returns 1 when the digits are s or s + 1, 16 or 17
+   digits without trailing zeros (no shorter decimal is in the interval),
+   0 when a multiple of 10 is (then d has its trailing zeros stripped). */
+static inline int schubfach(uint64_t mant, int bexp, decimal *d)
+{
+    const uint64_t c = mant | (UINT64_C(1) << MANT_BITS);
+    const int q = bexp - EXP_BIAS - MANT_BITS;
+    const uint64_t odd = c & 1; /* c odd: the ends do not read back (half to even) */
+    const int k = floor_log10_pow2(q);
+    const int h = q + floor_log2_pow10(-k) + 1; /* 1 .. 4 */
+    const uint64_t *g = DTOA_POW10[-k - DTOA_POW10_MIN];
+    const uint64_t cb = c << 2;
+    /* 4 x / 10^k and the interval's ends at 4 (x -+ 2^q / 2) / 10^k. */
+    const uint64_t vb = round_to_odd(g, cb << h);
+    const uint64_t vbl = round_to_odd(g, (cb - 2) << h) + odd;
+    const uint64_t vbr = round_to_odd(g, (cb + 2) << h) - odd;
+    const uint64_t s = vb >> 2;
+    /* vbl, vbr now are the smallest and largest 4 y (y integer) inside:
+       an odd (inexact) end compares with the even 4 y as its exact value
+       does; an exact end is in or out with c even or odd. */
+    const uint64_t sp10 = s / 10 * 10;
+    const int upin = vbl <= sp10 << 2, wpin = (sp10 + 10) << 2 <= vbr;
+    if (upin != wpin) {
+        *d = strip_zeros((decimal){wpin ? sp10 + 10 : sp10, k, 0});
+        return 0;
+    }
+    /* s or s + 1: the one inside, or (both in) the nearer, vb against the
+       midpoint 4 s + 2, a tie to even.  Without branches: which one it is
+       varies from number to number, a branch would often be mispredicted. */
+    const uint64_t mid = (s << 2) + 2;
+    const int uin = vbl <= s << 2, win = (s + 1) << 2 <= vbr;
+    const int nearer_up = (vb > mid) | ((vb == mid) & (int)(s & 1));
+    *d = (decimal){s + (uint64_t)(win & ((uin ^ 1) | nearer_up)), k, 0};
+    return 1;
+}
+
+/* 8 digits of v < 10^8, zero-padded, as the ASCII bytes of a 64-bit word in
+   memory order (first digit in the lowest address): split into 4-digit
+   halves in 32-bit lanes, then 2-digit pairs in 16-bit lanes, then digits
+   in bytes, each by a multiplication that divides every lane at once
+   (10486 / 2^20 is 1/100 for x < 10^4, 103 / 2^10 is 1/10 for x < 100). */
+static inline uint64_t digits8(uint32_t v)
+{
+    const uint64_t hi = v / 10000u, lo = v % 10000u;
+    uint64_t x = hi | (lo << 32);
+    const uint64_t h100 = ((x * 10486u) >> 20) & UINT64_C(0x0000007F0000007F);
+    x = h100 | ((x - h100 * 100u) << 16);
+    const uint64_t h10 = ((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F);
+    x = h10 | ((x - h10 * 10u) << 8);
+    x += UINT64_C(0x3030303030303030);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    x = __builtin_bswap64(x);
+#endif
+    return x;
+}
+
+/* d with k = 16 or 17 digits (d.digits in [10^15, 10^17)) as %.{k}g
+   writes it: 0.000ddd and d.ddd to dddddd.ddd straight into place, the
+   other forms by layout(); writes at most 25 bytes of buf. */
+static int layout_long(decimal d, int neg, char *buf);
+
+/* ---- Ryu (the powers of two) ---------------------------------------------- */
+
 /* What %.17g prints for a power of two x = 2^(e2 + 54) (exponent field
    above 1): its correctly rounded 17 digits.  Ryu's vr = floor(x / 10^e10)
    has 18 or 19 digits when e10 was taken a power of ten lower (then
@@ -383,7 +497,7 @@ static int printf_path(double x, char *buf)
    least DTOA_BUF bytes: the fixed-size copies below may write scratch bytes
    past the text, never past 25 bytes).  The digits go straight to their
    place; the few bytes before the point are moved afterwards. */
-static int layout(decimal d, int k, int neg, char *buf)
+static NOINLINE int layout(decimal d, int k, int neg, char *buf)
 {
     const int x10 = d.exp + k - 1; /* exponent of the first digit */
     const int prec = k > 15 ? k : 15;
@@ -427,14 +541,62 @@ static int layout(decimal d, int k, int neg, char *buf)
     return (int)(p - buf);
 }
 
-int dtoa_shortest(double x, char *buf)
+static int layout_long(decimal d, int neg, char *buf)
+{
+    const uint64_t v = d.digits;
+    const int k = 16 + (v >= 10000000000000000u);
+    const int x10 = d.exp + k - 1; /* exponent of the first digit */
+    char *p = buf + neg;
+
+    buf[0] = '-';
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (x10 >= -4 && x10 <= 5) {
+        /* The 17 digits of v (the first a 0 when k = 16) go to s, after
+           the z = max(0, -x10) zeros of 0.000ddd or where d.ddd's digits
+           would be without the point; then the text's first 8 bytes, made
+           from the first 8 digits in a register, overwrite the start:
+           "0." and the zeros before the digits, or the n = x10 + 1 digits
+           before the point, the point and the digits after it.  Both forms
+           by the same code (which one varies from number to number: a
+           branch would be mispredicted), no load of what was just
+           stored. */
+        const uint64_t first = v / 10000000000000000u;
+        const uint64_t rest = v - first * 10000000000000000u;
+        const uint64_t hi = rest / 100000000u;
+        const uint64_t a = digits8((uint32_t)hi);
+        const uint64_t b = digits8((uint32_t)(rest - hi * 100000000u));
+        const uint64_t f = '0' + first;
+        const int z = x10 < 0 ? -x10 : 0, n = x10 < 0 ? 1 : x10 + 1;
+        char *s = p + 1 + z + k - 17;
+        s[0] = (char)f;
+        memcpy(s + 1, &a, 8);
+        memcpy(s + 9, &b, 8);
+        const uint64_t dw = k == 17 ? f | (a << 8) : a; /* the first 8 digits */
+        const uint64_t keep = (UINT64_C(1) << (8 * n)) - 1;         /* n bytes */
+        const uint64_t zeros = (UINT64_C(1) << (8 * (1 + z))) - 1; /* 1 + z bytes */
+        uint64_t point, lead;
+        memcpy(&lead, "0.000000", 8);
+        point = (dw & keep) | ((uint64_t)'.' << (8 * n)) | ((dw << 8) & ~((keep << 8) | 0xFF));
+        lead = (lead & zeros) | (dw << (8 * (1 + z)));
+        const uint64_t w = x10 < 0 ? lead : point;
+        memcpy(p, &w, 8);
+        p += 1 + z + k;
+        *p = '\0';
+        return (int)(p - buf);
+    }
+#endif
+    return layout(d, k, neg, buf);
+}
+
+/* Every number but the normal ones that are no power of two: NaN, inf,
+   zeros, subnormals, the powers of two (by Ryu). */
+static NOINLINE int other_numbers(double x, char *buf)
 {
     uint64_t bits;
     memcpy(&bits, &x, sizeof bits);
     const int neg = (int)(bits >> 63);
     const int bexp = (int)(bits >> MANT_BITS) & EXP_SPECIAL;
     const uint64_t mant = bits & ((UINT64_C(1) << MANT_BITS) - 1);
-    decimal d;
 
     if (bexp == EXP_SPECIAL) {
         memcpy(buf, "null", 5);
@@ -446,13 +608,10 @@ int dtoa_shortest(double x, char *buf)
             return 1;
         }
         /* Subnormal: the ulp is so wide that several 15-digit decimals read
-           back, and %.15g printed the nearest, not Ryu's shortest. */
+           back, and %.15g printed the nearest, not the shortest. */
         return printf_path(x, buf);
     }
-    if (small_integer(mant, bexp, &d))
-        d = strip_zeros(d);
-    else
-        d = shortest(mant, bexp);
+    decimal d = shortest(mant, bexp);
     const int k = digit_count(d.digits);
     /* Ryu's digits are the correctly rounded ones (what %.{k}g prints)
        unless raised.  That happens only at a power of two, whose interval
@@ -461,11 +620,30 @@ int dtoa_shortest(double x, char *buf)
        %.17g was printed.  (46 powers of two; k <= 15 or 17 cannot differ,
        as one 15-digit decimal at most fits in the interval and the
        correctly rounded 17 always do.) */
-    if (d.raised && k == 16 && mant == 0 && bexp > 1) {
+    if (d.raised && k == 16) {
         d = pow2_digits17(bexp);
         return layout(d, digit_count(d.digits), neg, buf);
     }
     return layout(d, k, neg, buf);
+}
+
+int dtoa_shortest(double x, char *buf)
+{
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    const int bexp = (int)(bits >> MANT_BITS) & EXP_SPECIAL;
+    const uint64_t mant = bits & ((UINT64_C(1) << MANT_BITS) - 1);
+    decimal d;
+
+    /* Normal (exponent field 1 .. 2046) and no power of two but the
+       smallest normal, whose interval is symmetric too (the subnormals
+       below have the same spacing): Schubfach. */
+    if ((unsigned)(bexp - 1) >= EXP_SPECIAL - 1 || (mant == 0 && bexp > 1))
+        return other_numbers(x, buf);
+    const int neg = (int)(bits >> 63);
+    if (schubfach(mant, bexp, &d))
+        return layout_long(d, neg, buf);
+    return layout(d, digit_count(d.digits), neg, buf);
 }
 
 int dtoa_long(long x, char *buf)
