@@ -380,16 +380,33 @@ static inline int floor_log2_pow10(int e)
     return (e * 1741647) >> 19;
 }
 
-/* g * cp / 2^128 rounded to odd: the floor, its lowest bit set when the
-   product had a fraction.  g = {low, high} is 10^-k rounded up; the
-   excess g - 10^-k 2^.. adds less than cp < 2^59 to a product whose
-   fraction is counted in units of 2^-128, so an exact result stays exact
-   (Schubfach's proof bounds the inexact ones away from integers). */
-static inline uint64_t round_to_odd(const uint64_t g[2], uint64_t cp)
+/* r / 2^64 rounded to odd, for r = floor(P / 2^64) of a product P: the
+   floor, its lowest bit set when P / 2^128 had a fraction. */
+static inline uint64_t to_odd(u128 r)
 {
-    const u128 x = (u128)g[0] * cp;
-    const u128 z = (u128)g[1] * cp + (uint64_t)(x >> 64); /* floor(g cp / 2^64) */
-    return (uint64_t)(z >> 64) | ((uint64_t)z != 0);
+    return (uint64_t)(r >> 64) | ((uint64_t)r != 0);
+}
+
+/* g * 4 c 2^h / 2^128 and the same for 4 c -+ 2 (the interval's ends),
+   each rounded to odd, into *vb, *vbl, *vbr.  g = {low, high} is 10^-k
+   rounded up; its excess over the exact value adds less than
+   2^59 > 4 c 2^h to products whose fractions are counted in units of
+   2^-128, so an exact result stays exact (and Schubfach's proof bounds
+   the inexact ones away from integers).  One 192-bit product P = g cp,
+   cp = 4 c 2^h; the ends are P -+ g 2^(h+1), exactly. */
+static inline void scaled_interval(const uint64_t g[2], uint64_t c, int h, uint64_t *vb,
+                                   uint64_t *vbl, uint64_t *vbr)
+{
+    const uint64_t cp = c << (h + 2);
+    const u128 lo = (u128)g[0] * cp;
+    const u128 up = (u128)g[1] * cp + (uint64_t)(lo >> 64); /* P = up 2^64 + p0 */
+    const uint64_t p0 = (uint64_t)lo;
+    const int sh = h + 1; /* 2 .. 5 */
+    const uint64_t d0 = g[0] << sh;                                      /* D = g 2^sh = */
+    const u128 dup = ((u128)g[1] << sh) | (g[0] >> (64 - sh));          /* dup 2^64 + d0 */
+    *vb = to_odd(up);
+    *vbl = to_odd(up - dup - (p0 < d0));
+    *vbr = to_odd(up + dup + (uint64_t)(p0 + d0 < p0));
 }
 
 /* The shortest decimal that reads back to x = c 2^q, c = 2^52 + mant, for
@@ -406,11 +423,11 @@ static inline int schubfach(uint64_t mant, int bexp, decimal *d)
     const int k = floor_log10_pow2(q);
     const int h = q + floor_log2_pow10(-k) + 1; /* 1 .. 4 */
     const uint64_t *g = DTOA_POW10[-k - DTOA_POW10_MIN];
-    const uint64_t cb = c << 2;
     /* 4 x / 10^k and the interval's ends at 4 (x -+ 2^q / 2) / 10^k. */
-    const uint64_t vb = round_to_odd(g, cb << h);
-    const uint64_t vbl = round_to_odd(g, (cb - 2) << h) + odd;
-    const uint64_t vbr = round_to_odd(g, (cb + 2) << h) - odd;
+    uint64_t vb, vbl, vbr;
+    scaled_interval(g, c, h, &vb, &vbl, &vbr);
+    vbl += odd;
+    vbr -= odd;
     const uint64_t s = vb >> 2;
     /* vbl, vbr now are the smallest and largest 4 y (y integer) inside:
        an odd (inexact) end compares with the even 4 y as its exact value
@@ -432,20 +449,23 @@ static inline int schubfach(uint64_t mant, int bexp, decimal *d)
 }
 
 /* 8 digits of v < 10^8, zero-padded, as the ASCII bytes of a 64-bit word in
-   memory order (first digit in the lowest address): split into 4-digit
-   halves in 32-bit lanes, then 2-digit pairs in 16-bit lanes, then digits
-   in bytes, each by a multiplication that divides every lane at once
-   (10486 / 2^20 is 1/100 for x < 10^4, 103 / 2^10 is 1/10 for x < 100). */
+   memory order (first digit in the lowest address).  Split in lanes, all
+   lanes at once: the word first holds v in the low 32 bits, then two
+   4-digit numbers in 32-bit lanes, then four 2-digit ones in 16-bit lanes,
+   then the digits in bytes, the more significant part in the higher lane;
+   each step takes the quotient q of every lane by one multiplication
+   (109951163 / 2^40 is 1/10^4 for v < 10^8, 5243 / 2^19 is 1/100 for
+   x < 10^4, 103 / 2^10 is 1/10 for x < 100) and adds q (2^L - D): q to the
+   upper lane, the remainder left in the lower one.  A final byte swap puts
+   the first digit first. */
 static inline uint64_t digits8(uint32_t v)
 {
-    const uint64_t hi = v / 10000u, lo = v % 10000u;
-    uint64_t x = hi | (lo << 32);
-    const uint64_t h100 = ((x * 10486u) >> 20) & UINT64_C(0x0000007F0000007F);
-    x = h100 | ((x - h100 * 100u) << 16);
-    const uint64_t h10 = ((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F);
-    x = h10 | ((x - h10 * 10u) << 8);
+    uint64_t x = v;
+    x += ((x * 109951163u) >> 40) * ((UINT64_C(1) << 32) - 10000u);
+    x += (((x * 5243u) >> 19) & UINT64_C(0x0000007F0000007F)) * ((1u << 16) - 100u);
+    x += (((x * 103u) >> 10) & UINT64_C(0x000F000F000F000F)) * ((1u << 8) - 10u);
     x += UINT64_C(0x3030303030303030);
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_BIG_ENDIAN__
     x = __builtin_bswap64(x);
 #endif
     return x;
@@ -560,11 +580,9 @@ static int layout_long(decimal d, int neg, char *buf)
            by the same code (which one varies from number to number: a
            branch would be mispredicted), no load of what was just
            stored. */
-        const uint64_t first = v / 10000000000000000u;
-        const uint64_t rest = v - first * 10000000000000000u;
-        const uint64_t hi = rest / 100000000u;
-        const uint64_t a = digits8((uint32_t)hi);
-        const uint64_t b = digits8((uint32_t)(rest - hi * 100000000u));
+        const uint64_t first = v / 10000000000000000u, q8 = v / 100000000u;
+        const uint64_t a = digits8((uint32_t)(q8 - first * 100000000u));
+        const uint64_t b = digits8((uint32_t)(v - q8 * 100000000u));
         const uint64_t f = '0' + first;
         const int z = x10 < 0 ? -x10 : 0, n = x10 < 0 ? 1 : x10 + 1;
         char *s = p + 1 + z + k - 17;
