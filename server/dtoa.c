@@ -412,9 +412,9 @@ static inline void scaled_interval(const uint64_t g[2], uint64_t c, int h, uint6
 /* The shortest decimal that reads back to x = c 2^q, c = 2^52 + mant, for
    a normal x that is no power of two (mant != 0) or the smallest normal
    (its interval is symmetric too): the nearest to x among several, exact
-   halves to even.  Returns 1 when the digits are s or s + 1, 16 or 17
-   digits without trailing zeros (no shorter decimal is in the interval),
-   0 when a multiple of 10 is (then d has its trailing zeros stripped). */
+   halves to even.  Into *d without trailing zeros, and returns 1, when it
+   has 15 to 17 digits (s or s + 1, or the multiple of 10 with one zero),
+   else the multiple of 10 as it is (more zeros to strip) and returns 0. */
 static inline int schubfach(uint64_t mant, int bexp, decimal *d)
 {
     const uint64_t c = mant | (UINT64_C(1) << MANT_BITS);
@@ -432,20 +432,23 @@ static inline int schubfach(uint64_t mant, int bexp, decimal *d)
     /* vbl, vbr now are the smallest and largest 4 y (y integer) inside:
        an odd (inexact) end compares with the even 4 y as its exact value
        does; an exact end is in or out with c even or odd. */
-    const uint64_t sp10 = s / 10 * 10;
+    /* A multiple of 10 inside (at most one: the interval is less than 10
+       wide): sp or sp + 1 times 10, with sp = floor(s / 10).  Else s or
+       s + 1: the one inside, or (both in) the nearer, vb against the
+       midpoint 4 s + 2, a tie to even.  Chosen without branches: which
+       case it is varies from number to number, and a branch would often
+       be mispredicted. */
+    const uint64_t sp = s / 10, sp10 = sp * 10;
     const int upin = vbl <= sp10 << 2, wpin = (sp10 + 10) << 2 <= vbr;
-    if (upin != wpin) {
-        *d = strip_zeros((decimal){wpin ? sp10 + 10 : sp10, k, 0});
-        return 0;
-    }
-    /* s or s + 1: the one inside, or (both in) the nearer, vb against the
-       midpoint 4 s + 2, a tie to even.  Without branches: which one it is
-       varies from number to number, a branch would often be mispredicted. */
+    const int shorter = upin ^ wpin;
     const uint64_t mid = (s << 2) + 2;
     const int uin = vbl <= s << 2, win = (s + 1) << 2 <= vbr;
     const int nearer_up = (vb > mid) | ((vb == mid) & (int)(s & 1));
-    *d = (decimal){s + (uint64_t)(win & ((uin ^ 1) | nearer_up)), k, 0};
-    return 1;
+    const uint64_t v = shorter ? sp + (uint64_t)wpin : s + (uint64_t)(win & ((uin ^ 1) | nearer_up));
+    *d = (decimal){v, k + shorter, 0};
+    /* v % 10 == 0 only for a multiple of 100 (s + 1 would be the multiple
+       of 10 found first). */
+    return v % 10 != 0;
 }
 
 /* 8 digits of v < 10^8, zero-padded, as the ASCII bytes of a 64-bit word in
@@ -471,9 +474,10 @@ static inline uint64_t digits8(uint32_t v)
     return x;
 }
 
-/* d with k = 16 or 17 digits (d.digits in [10^15, 10^17)) as %.{k}g
-   writes it: 0.000ddd and d.ddd to dddddd.ddd straight into place, the
-   other forms by layout(); writes at most 25 bytes of buf. */
+/* d with k = 15 to 17 digits (d.digits in [10^14, 10^17), no trailing
+   zero) as %.{P}g writes it, P = max(15, k): 0.000ddd and d.ddd to
+   dddddd.ddd straight into place, the other forms by layout(); writes at
+   most 25 bytes of buf. */
 static int layout_long(decimal d, int neg, char *buf);
 
 /* ---- Ryu (the powers of two) ---------------------------------------------- */
@@ -563,33 +567,34 @@ static NOINLINE int layout(decimal d, int k, int neg, char *buf)
 
 static int layout_long(decimal d, int neg, char *buf)
 {
-    const uint64_t v = d.digits;
-    const int k = 16 + (v >= 10000000000000000u);
+    const int k = 15 + (d.digits >= 1000000000000000u) + (d.digits >= 10000000000000000u);
     const int x10 = d.exp + k - 1; /* exponent of the first digit */
     char *p = buf + neg;
 
     buf[0] = '-';
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
     if (x10 >= -4 && x10 <= 5) {
-        /* The 17 digits of v (the first a 0 when k = 16) go to s, after
-           the z = max(0, -x10) zeros of 0.000ddd or where d.ddd's digits
-           would be without the point; then the text's first 8 bytes, made
-           from the first 8 digits in a register, overwrite the start:
-           "0." and the zeros before the digits, or the n = x10 + 1 digits
-           before the point, the point and the digits after it.  Both forms
-           by the same code (which one varies from number to number: a
-           branch would be mispredicted), no load of what was just
-           stored. */
+        /* v: the digits padded to 17 with zeros on the right (past the
+           text's end, overwritten by the NUL or left as scratch).  They go
+           to s, after the z = max(0, -x10) zeros of 0.000ddd or where
+           d.ddd's digits would be without the point; then the text's first
+           8 bytes, made from the first 8 digits in a register, overwrite
+           the start: "0." and the zeros before the digits, or the
+           n = x10 + 1 digits before the point, the point and the digits
+           after it.  Both forms by the same code (which one varies from
+           number to number: a branch would be mispredicted), no load of
+           what was just stored. */
+        const uint64_t v = d.digits * (k == 17 ? 1u : k == 16 ? 10u : 100u);
         const uint64_t first = v / 10000000000000000u, q8 = v / 100000000u;
         const uint64_t a = digits8((uint32_t)(q8 - first * 100000000u));
         const uint64_t b = digits8((uint32_t)(v - q8 * 100000000u));
         const uint64_t f = '0' + first;
         const int z = x10 < 0 ? -x10 : 0, n = x10 < 0 ? 1 : x10 + 1;
-        char *s = p + 1 + z + k - 17;
+        char *s = p + 1 + z;
         s[0] = (char)f;
         memcpy(s + 1, &a, 8);
         memcpy(s + 9, &b, 8);
-        const uint64_t dw = k == 17 ? f | (a << 8) : a; /* the first 8 digits */
+        const uint64_t dw = f | (a << 8); /* the first 8 digits */
         const uint64_t keep = (UINT64_C(1) << (8 * n)) - 1;         /* n bytes */
         const uint64_t zeros = (UINT64_C(1) << (8 * (1 + z))) - 1; /* 1 + z bytes */
         uint64_t point, lead;
@@ -661,6 +666,7 @@ int dtoa_shortest(double x, char *buf)
     const int neg = (int)(bits >> 63);
     if (schubfach(mant, bexp, &d))
         return layout_long(d, neg, buf);
+    d = strip_zeros(d);
     return layout(d, digit_count(d.digits), neg, buf);
 }
 
