@@ -367,6 +367,14 @@ static decimal shortest(uint64_t mant, int bexp)
 
 /* ---- Schubfach (every normal double but the powers of two) ---------------- */
 
+/* Schubfach's common result: x = w 10^exp (w in [10^15, 10^17), 16 or 17
+   digits) and its k significant digits (15 to 17, w's without the trailing
+   zero it has when a shorter decimal was found). */
+typedef struct {
+    uint64_t w;
+    int exp, k;
+} fast_decimal;
+
 /* floor(q log10(2)) and floor(e log2(10)) for either sign (arithmetic
    shift of a negative int, as gcc and clang do); exact over the range used
    (q in -1074 .. 971, e = -k in -292 .. 324: checked by the generator). */
@@ -412,10 +420,10 @@ static inline void scaled_interval(const uint64_t g[2], uint64_t c, int h, uint6
 /* The shortest decimal that reads back to x = c 2^q, c = 2^52 + mant, for
    a normal x that is no power of two (mant != 0) or the smallest normal
    (its interval is symmetric too): the nearest to x among several, exact
-   halves to even.  Into *d without trailing zeros, and returns 1, when it
-   has 15 to 17 digits (s or s + 1, or the multiple of 10 with one zero),
-   else the multiple of 10 as it is (more zeros to strip) and returns 0. */
-static inline int schubfach(uint64_t mant, int bexp, decimal *d)
+   halves to even.  Returns 1 when it has 15 to 17 digits (s or s + 1, or
+   the multiple of 10 with one zero), in *fast; else 0 and the multiple of
+   10 in *d, its zeros not all stripped. */
+static inline int schubfach(uint64_t mant, int bexp, fast_decimal *fast, decimal *d)
 {
     const uint64_t c = mant | (UINT64_C(1) << MANT_BITS);
     const int q = bexp - EXP_BIAS - MANT_BITS;
@@ -444,11 +452,18 @@ static inline int schubfach(uint64_t mant, int bexp, decimal *d)
     const uint64_t mid = (s << 2) + 2;
     const int uin = vbl <= s << 2, win = (s + 1) << 2 <= vbr;
     const int nearer_up = (vb > mid) | ((vb == mid) & (int)(s & 1));
-    const uint64_t v = shorter ? sp + (uint64_t)wpin : s + (uint64_t)(win & ((uin ^ 1) | nearer_up));
-    *d = (decimal){v, k + shorter, 0};
-    /* v % 10 == 0 only for a multiple of 100 (s + 1 would be the multiple
-       of 10 found first). */
-    return v % 10 != 0;
+    const uint64_t up = (uint64_t)(win & ((uin ^ 1) | nearer_up));
+    const uint64_t v = shorter ? sp + (uint64_t)wpin : s + up;
+    if (v % 10 == 0) {
+        /* A multiple of 100 (s + 1 would be the multiple of 10 found
+           first): more zeros to strip. */
+        *d = (decimal){v, k + shorter, 0};
+        return 0;
+    }
+    /* The value at s's scale: 16 or 17 digits, the last a 0 if shorter. */
+    const uint64_t w = shorter ? sp10 + 10 * (uint64_t)wpin : s + up;
+    *fast = (fast_decimal){w, k, 17 - (w < 10000000000000000u) - shorter};
+    return 1;
 }
 
 /* 8 digits of v < 10^8, zero-padded, as the ASCII bytes of a 64-bit word in
@@ -474,11 +489,10 @@ static inline uint64_t digits8(uint32_t v)
     return x;
 }
 
-/* d with k = 15 to 17 digits (d.digits in [10^14, 10^17), no trailing
-   zero) as %.{P}g writes it, P = max(15, k): 0.000ddd and d.ddd to
+/* f as %.{P}g writes it, P = max(15, f.k): 0.000ddd and d.ddd to
    dddddd.ddd straight into place, the other forms by layout(); writes at
    most 25 bytes of buf. */
-static int layout_long(decimal d, int neg, char *buf);
+static int layout_long(fast_decimal f, int neg, char *buf);
 
 /* ---- Ryu (the powers of two) ---------------------------------------------- */
 
@@ -565,10 +579,11 @@ static NOINLINE int layout(decimal d, int k, int neg, char *buf)
     return (int)(p - buf);
 }
 
-static int layout_long(decimal d, int neg, char *buf)
+static int layout_long(fast_decimal fd, int neg, char *buf)
 {
-    const int k = 15 + (d.digits >= 1000000000000000u) + (d.digits >= 10000000000000000u);
-    const int x10 = d.exp + k - 1; /* exponent of the first digit */
+    const int long17 = fd.w >= 10000000000000000u;
+    const int k = fd.k;
+    const int x10 = fd.exp + 15 + long17; /* exponent of the first digit */
     char *p = buf + neg;
 
     buf[0] = '-';
@@ -584,7 +599,7 @@ static int layout_long(decimal d, int neg, char *buf)
            after it.  Both forms by the same code (which one varies from
            number to number: a branch would be mispredicted), no load of
            what was just stored. */
-        const uint64_t v = d.digits * (k == 17 ? 1u : k == 16 ? 10u : 100u);
+        const uint64_t v = long17 ? fd.w : fd.w * 10;
         const uint64_t first = v / 10000000000000000u, q8 = v / 100000000u;
         const uint64_t a = digits8((uint32_t)(q8 - first * 100000000u));
         const uint64_t b = digits8((uint32_t)(v - q8 * 100000000u));
@@ -608,7 +623,8 @@ static int layout_long(decimal d, int neg, char *buf)
         return (int)(p - buf);
     }
 #endif
-    return layout(d, k, neg, buf);
+    const uint64_t unit = 16 + long17 - k ? 10u : 1u; /* the trailing zero when shorter */
+    return layout((decimal){fd.w / unit, x10 - k + 1, 0}, k, neg, buf);
 }
 
 /* Every number but the normal ones that are no power of two: NaN, inf,
@@ -664,8 +680,9 @@ int dtoa_shortest(double x, char *buf)
     if ((unsigned)(bexp - 1) >= EXP_SPECIAL - 1 || (mant == 0 && bexp > 1))
         return other_numbers(x, buf);
     const int neg = (int)(bits >> 63);
-    if (schubfach(mant, bexp, &d))
-        return layout_long(d, neg, buf);
+    fast_decimal f;
+    if (schubfach(mant, bexp, &f, &d))
+        return layout_long(f, neg, buf);
     d = strip_zeros(d);
     return layout(d, digit_count(d.digits), neg, buf);
 }
