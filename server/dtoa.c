@@ -453,15 +453,16 @@ static inline int schubfach(uint64_t mant, int bexp, fast_decimal *fast, decimal
     const int uin = vbl <= s << 2, win = (s + 1) << 2 <= vbr;
     const int nearer_up = (vb > mid) | ((vb == mid) & (int)(s & 1));
     const uint64_t up = (uint64_t)(win & ((uin ^ 1) | nearer_up));
-    const uint64_t v = shorter ? sp + (uint64_t)wpin : s + up;
-    if (v % 10 == 0) {
+    /* The value at s's scale: 16 or 17 digits, the last a 0 if shorter;
+       selected by a mask (gcc makes a ternary a branch here). */
+    const uint64_t m = 0 - (uint64_t)shorter;
+    const uint64_t w = ((sp10 + 10 * (uint64_t)wpin) & m) | ((s + up) & ~m);
+    if (((sp + (uint64_t)wpin) % 10 == 0) & shorter) { /* one rare branch */
         /* A multiple of 100 (s + 1 would be the multiple of 10 found
            first): more zeros to strip. */
-        *d = (decimal){v, k + shorter, 0};
+        *d = (decimal){sp + (uint64_t)wpin, k + 1, 0};
         return 0;
     }
-    /* The value at s's scale: 16 or 17 digits, the last a 0 if shorter. */
-    const uint64_t w = shorter ? sp10 + 10 * (uint64_t)wpin : s + up;
     *fast = (fast_decimal){w, k, 17 - (w < 10000000000000000u) - shorter};
     return 1;
 }
@@ -600,7 +601,8 @@ static int layout_long(fast_decimal fd, int neg, char *buf)
            number to number: a branch would be mispredicted), no load of
            what was just stored. */
         const uint64_t v = long17 ? fd.w : fd.w * 10;
-        const uint64_t first = v / 10000000000000000u, q8 = v / 100000000u;
+        const uint64_t q8 = v / 100000000u;
+        const uint64_t first = (q8 * UINT64_C(1441151881)) >> 57; /* q8 / 10^8 for q8 < 10^9 */
         const uint64_t a = digits8((uint32_t)(q8 - first * 100000000u));
         const uint64_t b = digits8((uint32_t)(v - q8 * 100000000u));
         const uint64_t f = '0' + first;
