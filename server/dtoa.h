@@ -2,8 +2,10 @@
  * dtoa.h - exact, fast decimal text of numbers for the JSON output.
  *
  * dtoa_shortest() writes a double as the shortest decimal that reads back
- * (strtod) to exactly the same double, found with Ryu (Ulf Adams, "Ryu:
- * fast float-to-string conversion", PLDI 2018), laid out like printf's %g.
+ * (strtod) to exactly the same double, found with Schubfach (Raffaello
+ * Giulietti, "The Schubfach way to render doubles", 2020), or at the powers
+ * of two with Ryu (Ulf Adams, "Ryu: fast float-to-string conversion", PLDI
+ * 2018), laid out like printf's %g.
  * Its text is byte for byte what the service printed before with snprintf
  * ("the shortest of %.15g, %.16g, %.17g that reads back"), tested against
  * that code in tests/test_dtoa.c.
@@ -29,7 +31,8 @@
    rounded digits when they read back): they still go through that
    snprintf code.  46 powers of two, whose correctly rounded 16 digits do
    not read back although a 16-digit decimal does, get the correctly
-   rounded 17 digits, as before.  Every normal number goes through Ryu. */
+   rounded 17 digits, as before.  Every normal number goes through
+   Schubfach but the powers of two, through Ryu. */
 int dtoa_shortest(double x, char *buf);
 
 /* x in decimal, NUL-terminated, into buf (at least DTOA_BUF bytes), the

@@ -31,7 +31,7 @@ int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why);
 
 /* The shortest of %.15g, %.16g, %.17g that reads back to exactly x, "0" for
    both zeros, "null" for a non-finite x, NUL-terminated: the text of
-   dtoa_shortest() (server/dtoa.h, Ryu), byte-identical to that snprintf
+   dtoa_shortest() (server/dtoa.h, Schubfach), byte-identical to that snprintf
    loop.  buf holds at least JU_NUMBER_BUF bytes.  Returns the length
    written. */
 int ju_format_number(double x, char *buf);

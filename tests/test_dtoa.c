@@ -383,6 +383,79 @@ Test(dtoa, random_short_decimals)
     expect_no_failures(checked);
 }
 
+/* ---- every binary exponent -------------------------------------------------- */
+
+/* check(), and dtoa_shortest wrote nothing at or past buf + DTOA_BUF (its
+   fixed-size stores may write scratch bytes past the text, not past the
+   buffer). */
+static void check_guarded(double x)
+{
+    char got[DTOA_BUF + 16];
+    memset(got, 'X', sizeof got);
+    dtoa_shortest(x, got);
+    for (int i = DTOA_BUF; i < (int)sizeof got; i++)
+        if (got[i] != 'X') {
+            got[DTOA_BUF - 1] = '\0';
+            fail("wrote past DTOA_BUF", x, got, "nothing there");
+            break;
+        }
+    check(x);
+}
+
+/* Every exponent field 1 .. 2046 (each decimal scale of the conversion,
+   each table entry) with mantissas of every trailing-zero count 0 .. 51
+   (the products exact or not, exact halves), the extremes 1, 2, 3 and the
+   largest, and the neighbours of the power of two, where the interval is
+   asymmetric (mantissa 0 at this exponent, the largest at the one below):
+   the identity, the buffer bound, and the digit count (linear search) on
+   a part of them. */
+Test(dtoa, every_exponent)
+{
+    long checked = 0;
+    uint64_t s = SEED ^ 5;
+    const uint64_t mask = (UINT64_C(1) << 52) - 1;
+    for (uint64_t e = 1; e <= 2046; e++) {
+        const uint64_t hi = e << 52;
+        static const uint64_t fixed[] = {0, 1, 2, 3, (UINT64_C(1) << 52) - 1, (UINT64_C(1) << 52) - 2,
+                                         UINT64_C(1) << 51, (UINT64_C(1) << 51) + 1};
+        for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++, checked += 2) {
+            check_guarded(from_bits(hi | fixed[i]));
+            check_guarded(-from_bits(hi | fixed[i]));
+        }
+        for (int j = 0; j < 52; j++, checked += 2) {
+            uint64_t m = ((splitmix(&s) | 1) << j) & mask;
+            check_guarded(from_bits(hi | m));
+            check_guarded(-from_bits(hi | m));
+        }
+        /* Next to the power of two 2^(e - 1023): the asymmetric interval
+           at it, the symmetric ones around (mantissa 1 here, the largest
+           mantissa below). */
+        double p = from_bits(hi);
+        check_digits(p, brute_shortest_linear(p));
+        check_digits(nextafter(p, INFINITY), brute_shortest_linear(nextafter(p, INFINITY)));
+        if (e > 1)
+            check_digits(nextafter(p, 0), brute_shortest_linear(nextafter(p, 0)));
+        checked += 3;
+    }
+    expect_no_failures(checked);
+}
+
+/* The products exact and the exact halves (ties to even) occur for small
+   binary exponents, where x / 10^k has few binary places: every exponent
+   field within 80 of 2^0 with every mantissa from a dense set (the 2^12
+   patterns in the top and in the bottom bits). */
+Test(dtoa, exact_scales_and_ties)
+{
+    long checked = 0;
+    for (uint64_t e = 1023 - 80; e <= 1023 + 80; e++) {
+        for (uint64_t m = 0; m < 4096; m++, checked += 2) {
+            check(from_bits((e << 52) | (m << 40)));
+            check(from_bits((e << 52) | m));
+        }
+    }
+    expect_no_failures(checked);
+}
+
 /* ---- dtoa_long ---------------------------------------------------------------- */
 
 static void check_long(long x)
