@@ -1,8 +1,10 @@
-"""server/dtoa_tables.h, the powers of five of server/dtoa.c, is exactly what
-tools/gen_dtoa_tables.py writes: the script is run into a temporary file and
-the result compared byte for byte with the committed header (so neither can
-be edited alone).  The script's own checks (the C code's integer logarithms
-exact over the range, the shifts inside 64..128 bits) run on the way."""
+"""server/dtoa_tables.h, the powers of ten (Schubfach) and of five (Ryu) of
+server/dtoa.c, is exactly what tools/gen_dtoa_tables.py writes: the script is
+run into a temporary file and the result compared byte for byte with the
+committed header (so neither can be edited alone).  The script's own checks
+run on the way: the C code's integer logarithms exact over the range,
+Schubfach's shift h in 1..4, its powers of ten in [2^127, 2^128), Ryu's
+shifts inside 64..128 bits."""
 import os
 import subprocess
 import sys
