@@ -21,6 +21,25 @@ ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fm
 #endif
     ;
 
+/* 1 when the caller has asked the run to stop (colimpact.h, ci_options.cancel). */
+static inline int ci_cancelled(const ci_options *o)
+{
+    return o->cancel && atomic_load_explicit(o->cancel, memory_order_relaxed) != 0;
+}
+
+/* The check of a loop, called once per step: reads the flag at the first
+ * call and then every CI_CANCEL_EVERY calls.  *countdown starts at 1. */
+static inline int ci_cancel_tick(const ci_options *o, int *countdown)
+{
+    if (--*countdown > 0)
+        return 0;
+    *countdown = CI_CANCEL_EVERY;
+    return ci_cancelled(o);
+}
+
+/* The error of a stopped run. */
+ci_status ci_fail_cancelled(ci_error *err, const char *what, long steps);
+
 /* ---- one point of a response, any model ------------------------------ */
 typedef struct {
     double tau, u0, du0, f, df; /* state */

@@ -21,6 +21,7 @@
 #ifndef COLIMPACT_H
 #define COLIMPACT_H
 
+#include <stdatomic.h>
 #include <stddef.h>
 
 #define CI_VERSION "0.1.0"
@@ -49,6 +50,10 @@
 #define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
 #define CI_ACCURACY_DEFAULT  0.01 /* auto: target |C_R error| when none is given */
 #define CI_FE_AUTO_MAX       64   /* auto and fe-to-accuracy: most elements per bay tried */
+#define CI_MAX_SECONDS_MAX   86400.0 /* options.max_seconds, at most */
+
+/* Steps between two reads of ci_options.cancel in a loop (a power of two). */
+#define CI_CANCEL_EVERY 256
 
 /* Status codes of every core call. */
 typedef enum {
@@ -58,7 +63,8 @@ typedef enum {
     CI_ELIMIT,    /* a work limit (steps, history) would be exceeded */
     CI_EMODEL,    /* valid input the model cannot answer (singular mass matrix, ...) */
     CI_ENOMEM,    /* the history could not be allocated */
-    CI_ENOTIMPL   /* model not available in this version */
+    CI_ENOTIMPL,  /* model not available in this version */
+    CI_ECANCELLED /* *options.cancel was set (deadline or client gone): stopped, no answer */
 } ci_status;
 
 /* Error detail: the field (JSON path-like name, e.g. "params.m") and why. */
@@ -133,6 +139,17 @@ typedef struct {
                                  the mesh (elements per bay refined until met, at most
                                  CI_FE_AUTO_MAX; without it the default 8).  On the wire it is
                                  options.tolerance of an auto or fe request. */
+    double max_seconds;       /* work budget, seconds of compute: 0 = none (the default).  The
+                                 core does not time itself: ci_estimate_work() compares its
+                                 estimate with it, and the caller that wants a deadline sets
+                                 *cancel when it passes.  In [0, CI_MAX_SECONDS_MAX]. */
+    const atomic_int *cancel; /* NULL: never.  Otherwise read (relaxed) every CI_CANCEL_EVERY
+                                 steps of every long loop (fe, rk4, explicit, paper, adaptive,
+                                 linear scan), between the points of a sweep and the solves of a
+                                 region map: once nonzero the call stops within about a
+                                 millisecond and returns CI_ECANCELLED (no result).  Owned by the
+                                 caller, who may set it from another thread; not part of the
+                                 question (cache keys ignore it). */
 } ci_options;
 
 typedef struct {
@@ -224,6 +241,29 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
    On failure res holds no allocation and err says why.  Thread-safe. */
 ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci_result *res,
                    ci_error *err);
+
+/* The estimated cost of a request (core/work.c says how it was measured). */
+typedef struct {
+    double seconds; /* estimated compute time, seconds of one core of the machine the
+                       constants were measured on */
+    double product; /* the dominant product: element-steps (fe), steps (first-order),
+                       solves (linear, regions), points (sweeps) */
+    char field[64]; /* the request field that drives it ("options.fe_elements", "params.N",
+                       "options.tolerance", "points", "grid", ...) */
+    char what[256]; /* the product in words, for a refusal */
+} ci_work;
+
+/* Estimate what ci_solve(model, p, o) costs, before any work: time steps
+   from the step rule of the model (the finite element critical step of one
+   element, the first-order integrators' measured step counts) times the
+   measured cost of a step, two passes with a history; capped by
+   o->max_steps.  p and o need not be checked (no allocation, no solve; a
+   few microseconds).  Fills *w. */
+void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, ci_work *w);
+
+/* CI_OK when w fits max_seconds (0 = no limit); otherwise CI_ELIMIT with
+   err->field = w->field and a message naming the product and the limit. */
+ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err);
 
 /* Release the history arrays of a result (safe on a zeroed result). */
 void ci_result_free(ci_result *res);

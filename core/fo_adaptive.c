@@ -85,8 +85,13 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     const double cap = ci_tau_cap(p, tau_min_end);
     fo_phase ph = {1, 0, 0.0};
     long steps = 0;
+    int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
+        if (ci_cancel_tick(o, &cancel_countdown)) {
+            st = ci_fail_cancelled(err, "the adaptive solve", steps);
+            goto out;
+        }
         if (steps >= o->max_steps) {
             st = ci_fail(err, CI_ELIMIT, "options.max_steps",
                          "the solve needs more than max_steps = %ld steps (at tau = %.6g)",

@@ -156,7 +156,12 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
     double limit_seen = 0.0, gprev[FO_EV_COUNT], hmax = 0.0;
     fo_event_values(&sy, 1, &x, gprev);
     long steps = 0;
+    int cancel_countdown = 1;
     for (;;) {
+        if (ci_cancel_tick(o, &cancel_countdown)) {
+            ci_result_free(res);
+            return ci_fail_cancelled(err, "the rk4 solve", steps);
+        }
         if (steps >= o->max_steps) {
             ci_result_free(res);
             return ci_fail(err, CI_ELIMIT, "options.max_steps",

@@ -88,8 +88,13 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     double limit_seen = 0.0;
     double u1dd = 0.0; /* paper: lagged wall-end acceleration */
     long steps = 0;
+    int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
+        if (ci_cancel_tick(o, &cancel_countdown)) {
+            ci_result_free(res);
+            return ci_fail_cancelled(err, "the first-order solve", steps);
+        }
         if (steps >= o->max_steps) {
             ci_result_free(res);
             return ci_fail(err, CI_ELIMIT, "options.max_steps",

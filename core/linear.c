@@ -152,6 +152,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
     double t = 0.0, tau_proof = 0.0;
     const double cap = ci_tau_cap(p, tau_min_end);
     long steps = 0;
+    int cancel_countdown = 1;
     lin_phase ph;
     lin_phase_init(&ph, Mc, Kc, qs, 0.0, q0, dq0);
     ci_point pt;
@@ -234,6 +235,10 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
         if (t >= cap && t >= tau_min_end) {
             rec_warn(res, "separation not proven by tau = %.6g", t);
             break;
+        }
+        if (ci_cancel_tick(o, &cancel_countdown)) {
+            ci_result_free(res);
+            return ci_fail_cancelled(err, "the linear solution", steps);
         }
         if (steps > o->max_steps) {
             ci_result_free(res);

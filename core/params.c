@@ -32,6 +32,13 @@ ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fm
     return st;
 }
 
+ci_status ci_fail_cancelled(ci_error *err, const char *what, long steps)
+{
+    return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
+                   "%s cancelled after %ld steps: the deadline passed or the client went away",
+                   what, steps);
+}
+
 /* A number that must be finite and within [lo, hi]. */
 static ci_status check_range(ci_error *err, const char *field, double x, double lo, double hi,
                              int lo_open)
@@ -116,6 +123,8 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
                        "options.fe_scaled_inertia = %d must be 0 or 1", o->fe_scaled_inertia);
     if (o->accuracy != 0.0 &&
         (st = check_range(err, "options.tolerance", o->accuracy, 1e-8, 0.5, 0)))
+        return st;
+    if ((st = check_range(err, "options.max_seconds", o->max_seconds, 0.0, CI_MAX_SECONDS_MAX, 0)))
         return st;
     if (o->fe_scene < 0 || o->fe_scene > 2)
         return ci_fail(err, CI_EINVAL, "options.fe_scene",
@@ -261,6 +270,8 @@ const char *ci_status_name(ci_status s)
         return "out_of_memory";
     case CI_ENOTIMPL:
         return "not_implemented";
+    case CI_ECANCELLED:
+        return "cancelled";
     }
     return "unknown";
 }

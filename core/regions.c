@@ -907,6 +907,14 @@ done:
 
 /* ---- the whole computation --------------------------------------------- */
 
+static ci_status regions_cancelled(ci_error *err, int gm, int gv)
+{
+    return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
+                   "the %d x %d region map was cancelled: the deadline passed or the client "
+                   "went away",
+                   gm, gv);
+}
+
 ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -1028,6 +1036,10 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
         refine_job job = {base, opt, &g, out->tol_m, tasks, NULL, nt, 0};
         refine_all(&job, threads);
     }
+    if (ci_cancelled(&opt)) { /* its solves failed fast: the edges are not answers */
+        st = regions_cancelled(err, gm, gv);
+        goto fail;
+    }
     for (int k = 0; k < nt; k++) {
         out->solves += tasks[k].solves;
         out->failed_edges += tasks[k].kind == EDGE_FAILED;
@@ -1055,6 +1067,10 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
             goto fail;
         } else if (*counts[l] > 1)
             qsort(*sets[l], (size_t)*counts[l], sizeof **sets[l], branch_cmp);
+    if (ci_cancelled(&opt)) {
+        st = regions_cancelled(err, gm, gv);
+        goto fail;
+    }
     if ((st = euler_line(&base, &g, box, &out->euler, &out->n_euler, &out->euler_skipped))) {
         ci_fail(err, st, "", "out of memory");
         goto fail;

@@ -148,12 +148,21 @@ void ci_regions_req_default(ci_regions_req *rq);
 /* Compute the curves of rq.  Validates the request: CI_EINVAL with
    err->field "e", "alpha" (also when 2 alpha^2 >= m_lo), "N", "m_range",
    "v_range", "grid", "tol_m", "threads" or "options.<name>" for rq->solve.
+   CI_ECANCELLED when rq->solve.cancel was set (read inside every solve and
+   between the grid's rows and the refinement stages).
    On CI_OK out is filled and owns its arrays; on failure out owns nothing
    (CI_ENOMEM if an allocation failed).  The cost is grid_m * grid_v solves
    plus ~4-8 per crossing edge and per added point (adaptive: 10-100 us a
    solve; explicit: a few us to a millisecond, growing with sqrt(m)); every
    root find is capped at 100 iterations.  err may be NULL. */
 ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err);
+
+/* The estimated cost of ci_regions_compute(rq) before any work: the grid's
+   solves plus the refinement of about WK_REGIONS_CROSSINGS crossing edges per
+   level per node of the longer axis (more solves each at a smaller tol_m),
+   times the mean estimated solve over the box (ci_estimate_work), over the
+   threads; field "grid".  rq need not be checked.  Fills *w. */
+void ci_regions_estimate(const ci_regions_req *rq, ci_work *w);
 
 /* Release every array of r and zero it (safe on a zeroed struct, and twice). */
 void ci_regions_free(ci_regions *r);

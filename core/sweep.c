@@ -54,6 +54,11 @@ static void *sweep_worker(void *arg)
         int i = atomic_fetch_add(&job->next, 1);
         if (i >= job->n)
             return NULL;
+        if (ci_cancelled(&job->opt)) { /* the rest is not solved */
+            memset(&job->out[i], 0, sizeof job->out[i]);
+            job->out[i].status = CI_ECANCELLED;
+            continue;
+        }
         sweep_one(job, i);
     }
 }
@@ -104,5 +109,10 @@ ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt,
     sweep_worker(&job);
     for (int t = 0; t < started; t++)
         pthread_join(tid[t], NULL);
+    if (ci_cancelled(opt))
+        return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
+                       "the sweep of %d points was cancelled: the deadline passed or the client "
+                       "went away",
+                       n);
     return CI_OK;
 }

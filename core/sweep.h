@@ -30,9 +30,17 @@ typedef struct {
  * uses opt with history 0 and cr_only set.  A point the model cannot answer
  * carries its status (the sweep goes on); the call itself fails (CI_EINVAL,
  * err set) only for bad arguments: base, options, n outside [1,
- * CI_SWEEP_MAX], a value that makes the parameters invalid.  out has n
+ * CI_SWEEP_MAX], a value that makes the parameters invalid; and CI_ECANCELLED
+ * when opt->cancel was set during the sweep (the points not solved carry
+ * CI_ECANCELLED; the flag is read between points and inside every solve).  out has n
  * elements, owned by the caller.  Allocates nothing; thread-safe. */
 ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
                    const double *values, int n, int threads, ci_sweep_point *out, ci_error *err);
+
+/* The estimated cost of that ci_sweep (colimpact.h ci_estimate_work per
+   point, cr_only): the sum over threads, at least the slowest point; field
+   "points".  Fills *w. */
+void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
+                       const double *values, int n, int threads, ci_work *w);
 
 #endif
