@@ -283,6 +283,10 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     }
     if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0)
         goto done;
+    ci_work work;
+    ci_sweep_estimate((ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads, &work);
+    if (hd_budget_admit(&opt, &work, out) < 0)
+        goto done;
     pts = malloc((size_t)n * sizeof *pts);
     if (!pts) {
         hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
@@ -531,6 +535,14 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
         }
         if (state)
             *state = HD_CACHE_MISS;
+    }
+    ci_work work;
+    ci_regions_estimate(&rq, &work);
+    if (hd_budget_admit(&rq.solve, &work, out) < 0) {
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        return;
     }
     memset(&cerr, 0, sizeof cerr);
     double t0 = now_ms();

@@ -15,6 +15,7 @@
 #include <errno.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
@@ -29,6 +30,17 @@
 
 enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY, R_BATCH };
 
+#define WATCHDOG_TICK_MS 10 /* the watchdog's period: a deadline is seen within it */
+
+/* The work budget of one computing request (handler.h hd_budget), watched
+   by the watchdog thread: its deadline, and its client's socket. */
+typedef struct {
+    pthread_mutex_t mu; /* in_use and fd against the watchdog */
+    int in_use;
+    int fd; /* the client's socket, -1 unknown */
+    hd_budget b;
+} budget_slot;
+
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
     const http_config *cfg;
@@ -36,6 +48,9 @@ typedef struct {
     cache_writer *writer; /* commits every thread's puts (cache_writer.h) */
     atomic_int inflight;  /* solves computing now (the 503 cap) */
     atomic_int active;    /* requests from first callback to completion */
+    budget_slot *slots;   /* max_inflight of them: one per computing request */
+    int n_slots;
+    atomic_int stop;      /* the watchdog's */
 } server;
 
 /* Per-request state, from the first callback to the completion notice. */
@@ -69,6 +84,7 @@ void http_config_default(http_config *cfg)
     cfg->cache_queue = CW_QUEUE_ROWS;
     cfg->conn_timeout_s = 30;
     cfg->max_connections = 1024;
+    cfg->max_request_s = HTTP_MAX_REQUEST_S_DEFAULT;
 }
 
 static enum route route_of(const char *url, const char **allow)
@@ -162,6 +178,103 @@ static hd_accept accept_of(struct MHD_Connection *conn)
     return hd_format_from_accept(a) == HD_FORMAT_CSV ? HD_ACCEPT_CSV : HD_ACCEPT_JSON;
 }
 
+static long long mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (long long)ts.tv_sec * 1000000LL + ts.tv_nsec / 1000;
+}
+
+/* A free slot for a computation on conn, bound to this thread (NULL if none
+   is free: then no budget applies; the in-flight cap keeps one free). */
+static budget_slot *budget_begin(server *sv, struct MHD_Connection *conn)
+{
+    const union MHD_ConnectionInfo *ci =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+    for (int i = 0; i < sv->n_slots; i++) {
+        budget_slot *s = &sv->slots[i];
+        pthread_mutex_lock(&s->mu);
+        if (!s->in_use) {
+            int max = sv->cfg->max_request_s;
+            s->in_use = 1;
+            s->fd = ci ? ci->connect_fd : -1;
+            s->b.max_seconds = max;
+            s->b.limit_s = max;
+            s->b.estimated = 0.0;
+            s->b.start_us = mono_us();
+            atomic_store(&s->b.cancel, 0);
+            atomic_store(&s->b.deadline_us, max > 0 ? s->b.start_us + max * 1000000LL : 0);
+            pthread_mutex_unlock(&s->mu);
+            hd_budget_bind(&s->b);
+            return s;
+        }
+        pthread_mutex_unlock(&s->mu);
+    }
+    return NULL;
+}
+
+/* The end of the computation: the slot is free again; a cancelled one is
+   logged (why, after how long). */
+static void budget_end(budget_slot *s, const char *method, const char *url, int status)
+{
+    if (!s)
+        return;
+    hd_budget_bind(NULL);
+    pthread_mutex_lock(&s->mu);
+    int why = atomic_load(&s->b.cancel);
+    double ms = (double)(mono_us() - s->b.start_us) / 1e3;
+    s->in_use = 0;
+    pthread_mutex_unlock(&s->mu);
+    if (why == 2)
+        fprintf(stderr, "%s %s: client disconnected: computation cancelled after %.1f ms (%d)\n",
+                method, url, ms, status);
+    else if (why == 1 && status == 503)
+        fprintf(stderr, "%s %s: deadline of %g s passed: computation cancelled after %.1f ms\n",
+                method, url, s->b.limit_s, ms);
+}
+
+/* 1 when the peer has closed the connection (EOF or an error on it).  The
+   request body is read in full before the computation starts, so there is
+   nothing to read unless the client has gone or pipelines (then not gone). */
+static int client_gone(int fd)
+{
+    struct pollfd p = {fd, POLLIN, 0};
+    if (poll(&p, 1, 0) <= 0)
+        return 0;
+    if (p.revents & (POLLHUP | POLLERR | POLLNVAL))
+        return 1;
+    char c;
+    ssize_t n = recv(fd, &c, 1, MSG_PEEK | MSG_DONTWAIT);
+    return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
+}
+
+/* The watchdog: every WATCHDOG_TICK_MS, a computation past its deadline or
+   whose client went away gets its cancel flag set (the core stops within
+   CI_CANCEL_EVERY steps).  The handler runs in the connection's thread,
+   which cannot see the disconnect itself until it answers. */
+static void *watchdog(void *arg)
+{
+    server *sv = arg;
+    struct timespec tick = {0, WATCHDOG_TICK_MS * 1000000L};
+    while (!atomic_load(&sv->stop)) {
+        long long now = mono_us();
+        for (int i = 0; i < sv->n_slots; i++) {
+            budget_slot *s = &sv->slots[i];
+            pthread_mutex_lock(&s->mu);
+            if (s->in_use && atomic_load(&s->b.cancel) == 0) {
+                long long d = atomic_load(&s->b.deadline_us);
+                if (d > 0 && now >= d)
+                    atomic_store(&s->b.cancel, 1);
+                else if (s->fd >= 0 && client_gone(s->fd))
+                    atomic_store(&s->b.cancel, 2);
+            }
+            pthread_mutex_unlock(&s->mu);
+        }
+        nanosleep(&tick, NULL);
+    }
+    return NULL;
+}
+
 static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
                                 const char *method, request *rq)
 {
@@ -206,6 +319,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             v1 = retry;
         } else {
             hd_reply rep = {500, NULL, NULL};
+            budget_slot *bs = budget_begin(sv, conn);
             if (r == R_BATCH) /* one worker, items in order, each through the cache */
                 hd_batch(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, NULL, NULL);
             else if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
@@ -222,6 +336,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
             else
                 hd_solve_as(rq->body ? rq->body : "", rq->len, thread_cache(sv), accept_of(conn),
                             &rep, &cs);
+            budget_end(bs, method, url, rep.http_status);
             atomic_fetch_sub(&sv->inflight, 1);
             status = rep.http_status;
             body = rep.body;
@@ -327,6 +442,41 @@ static void close_thread_cache(void *p)
     cache_close(p);
 }
 
+static void budget_slots_free(server *sv)
+{
+    for (int i = 0; i < sv->n_slots; i++)
+        pthread_mutex_destroy(&sv->slots[i].mu);
+    free(sv->slots);
+    sv->slots = NULL;
+}
+
+/* n slots (one per computation the in-flight cap lets run) and the watchdog. */
+static int budget_start(server *sv, int n, pthread_t *wd)
+{
+    sv->n_slots = n;
+    sv->slots = calloc((size_t)n, sizeof *sv->slots);
+    if (!sv->slots)
+        return -1;
+    for (int i = 0; i < n; i++) {
+        pthread_mutex_init(&sv->slots[i].mu, NULL);
+        sv->slots[i].fd = -1;
+        atomic_init(&sv->slots[i].b.cancel, 0);
+        atomic_init(&sv->slots[i].b.deadline_us, 0);
+    }
+    if (pthread_create(wd, NULL, watchdog, sv) != 0) {
+        budget_slots_free(sv);
+        return -1;
+    }
+    return 0;
+}
+
+static void budget_stop(server *sv, pthread_t wd)
+{
+    atomic_store(&sv->stop, 1);
+    pthread_join(wd, NULL);
+    budget_slots_free(sv);
+}
+
 int http_serve(const http_config *cfg_in)
 {
     http_config cfg = *cfg_in;
@@ -365,6 +515,7 @@ int http_serve(const http_config *cfg_in)
     sv.cfg = &cfg;
     atomic_init(&sv.inflight, 0);
     atomic_init(&sv.active, 0);
+    atomic_init(&sv.stop, 0);
     if (pthread_key_create(&sv.db_key, close_thread_cache) != 0) {
         fprintf(stderr, "colimpact: pthread_key_create failed\n");
         return 1;
@@ -390,6 +541,13 @@ int http_serve(const http_config *cfg_in)
         pthread_key_delete(sv.db_key);
         return 1;
     }
+    pthread_t wd;
+    if (budget_start(&sv, cfg.max_inflight, &wd) != 0) {
+        fprintf(stderr, "colimpact: cannot start the watchdog\n");
+        cw_stop(sv.writer);
+        pthread_key_delete(sv.db_key);
+        return 1;
+    }
 
     struct MHD_Daemon *d = MHD_start_daemon(
         flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
@@ -399,6 +557,7 @@ int http_serve(const http_config *cfg_in)
     if (!d) {
         fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
                 strerror(errno));
+        budget_stop(&sv, wd);
         cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
         return 1;
@@ -424,6 +583,7 @@ int http_serve(const http_config *cfg_in)
         fprintf(stderr, "colimpact: %d requests still open after %d s; closing them\n",
                 atomic_load(&sv.active), SHUTDOWN_WAIT_S);
     MHD_stop_daemon(d); /* joins the workers: their cache connections close */
+    budget_stop(&sv, wd);
     if (lsock != MHD_INVALID_SOCKET)
         close(lsock);
     cw_stop(sv.writer); /* commits every answer still queued */

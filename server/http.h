@@ -6,6 +6,8 @@
 #ifndef COLIMPACT_HTTP_H
 #define COLIMPACT_HTTP_H
 
+#define HTTP_MAX_REQUEST_S_DEFAULT 30
+
 typedef struct {
     const char *bind;      /* listen address, IPv4 or IPv6 literal; default 127.0.0.1 */
     int port;              /* 0: any free port (the "listening on" line says which) */
@@ -17,6 +19,8 @@ typedef struct {
     int cache_queue;       /* answers waiting for the cache writer, at most (then dropped) */
     int conn_timeout_s;    /* idle connection timeout, seconds */
     int max_connections;   /* open connections at once */
+    int max_request_s;     /* work budget of a request, seconds (default 30; 0 = none): the
+                              estimate is refused above it, the computation cancelled at it */
 } http_config;
 
 /* Defaults as documented (threads from the machine). */

@@ -30,7 +30,11 @@ static const char usage_text[] =
     "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
-    "                         [--cache-mb N] [--cache-queue N]\n"
+    "                         [--cache-mb N] [--cache-queue N] [--max-request-seconds N]\n"
+    "         --max-request-seconds N  work budget of one request (default 30; 0 = none):\n"
+    "                          refused before any work when its estimate is over\n"
+    "                          (422 limit_exceeded), stopped at the deadline (503\n"
+    "                          deadline_exceeded); a client that leaves stops its work\n"
     "         --cache-rows N   rows kept in the cache (default 100000)\n"
     "         --cache-mb N     MiB of keys and compressed bodies kept (default 512)\n"
     "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
@@ -191,6 +195,9 @@ static int cmd_serve(int argc, char **argv)
         else if (strcmp(opt, "--cache-mb") == 0 &&
                  (n = parse_count(val, 1, 16L * 1024 * 1024)) >= 0)
             cfg.cache_bytes = (long long)n * 1024 * 1024;
+        else if (strcmp(opt, "--max-request-seconds") == 0 &&
+                 (n = parse_count(val, 0, (long)CI_MAX_SECONDS_MAX)) >= 0)
+            cfg.max_request_s = (int)n;
         else if (strcmp(opt, "--cache-queue") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
             cfg.cache_queue = (int)n;
         else {

@@ -27,12 +27,12 @@ static const char *const physical_keys[] = {
 static const char *const options_keys[] = {
     "history",   "integrator",        "step",    "tolerance",   "tau_end",
     "max_steps", "allow_unstable",    "damping", "fe_elements", "fe_geometric",
-    "fe_scene",  "fe_scaled_inertia", NULL};
+    "fe_scene",  "fe_scaled_inertia", "max_seconds", NULL};
 /* A solve's options: the core's, and what of the answer is written. */
 static const char *const solve_options_keys[] = {
     "history",   "integrator",        "step",    "tolerance",      "tau_end",
     "max_steps", "allow_unstable",    "damping", "fe_elements",    "fe_geometric",
-    "fe_scene",  "fe_scaled_inertia", "fields",  "history_series", NULL};
+    "fe_scene",  "fe_scaled_inertia", "fields",  "history_series", "max_seconds", NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)
@@ -147,6 +147,7 @@ static int parse_options(const cJSON *o, const char *const keys[], const ci_para
         fd_get_bool(o, path, "fe_geometric", &opt->fe_geometric, err) < 0 ||
         fd_get_int(o, path, "fe_scene", &opt->fe_scene, err) < 0 ||
         fd_get_bool(o, path, "fe_scaled_inertia", &opt->fe_scaled_inertia, err) < 0 ||
+        fd_get_number(o, path, "max_seconds", 0, &opt->max_seconds, err) < 0 ||
         (has_damping = fd_get_object(o, path, "damping", &damping, err)) < 0)
         return -1;
     opt->integrator = (ci_integrator)integrator;
