@@ -1,0 +1,434 @@
+/*
+ * test_budget.c - the work budget: the cancel flag stops every long loop of
+ * the core quickly (fe, rk4, explicit, paper, adaptive, linear, sweep,
+ * region map), and the estimate before any work refuses the 10-hour finite
+ * element request and the other known runaways while it admits every
+ * api/examples request and the benchmark scenes.
+ */
+#include <criterion/criterion.h>
+
+#include <dirent.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "analysis.h"
+#include "batch.h"
+#include "handler.h"
+#include "regions.h"
+#include "sweep.h"
+#include "test_proc.h"
+#include "testutil.h"
+
+#define CANCEL_AFTER_S 0.05 /* the canceller's wait */
+#define STOP_WITHIN_S  0.1  /* from the flag to the return */
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+TestSuite(budget, .init = tu_setup);
+
+/* ---- cancellation --------------------------------------------------------- */
+
+typedef struct {
+    atomic_int flag;
+    double set_at; /* when the flag was set */
+} canceller;
+
+static void *cancel_later(void *arg)
+{
+    canceller *c = arg;
+    struct timespec w = {0, (long)(CANCEL_AFTER_S * 1e9)};
+    nanosleep(&w, NULL);
+    c->set_at = now_s();
+    atomic_store(&c->flag, 1);
+    return NULL;
+}
+
+typedef ci_status (*run_fn)(const atomic_int *cancel, void *ctx);
+
+/* Runs f with a flag set after CANCEL_AFTER_S: it must return CI_ECANCELLED
+   within STOP_WITHIN_S of the flag (so it must also have run that long). */
+static void expect_cancelled(const char *what, run_fn f, void *ctx)
+{
+    canceller c;
+    atomic_init(&c.flag, 0);
+    c.set_at = 0.0;
+    pthread_t t;
+    cr_assert_eq(pthread_create(&t, NULL, cancel_later, &c), 0);
+    ci_status st = f(&c.flag, ctx);
+    double back = now_s();
+    pthread_join(t, NULL);
+    cr_assert_eq(st, CI_ECANCELLED, "%s: status %s, not cancelled (finished before the flag?)",
+                 what, ci_status_name(st));
+    cr_assert_gt(c.set_at, 0.0);
+    cr_assert_lt(back - c.set_at, STOP_WITHIN_S, "%s: stopped %.3f s after the flag", what,
+                 back - c.set_at);
+}
+
+typedef struct {
+    ci_model model;
+    ci_params p;
+    ci_options o;
+} solve_case;
+
+static ci_status run_solve(const atomic_int *cancel, void *ctx)
+{
+    solve_case *sc = ctx;
+    sc->o.cancel = cancel;
+    ci_result r;
+    ci_error e;
+    ci_status st = ci_solve(sc->model, &sc->p, &sc->o, &r, &e);
+    if (st == CI_OK)
+        ci_result_free(&r);
+    else if (st == CI_ECANCELLED)
+        cr_expect_str_eq(e.field, "options.max_seconds");
+    return st;
+}
+
+/* A first-order solve at a fixed small step over a long tau_end: about
+   10^7 steps, far longer than CI_CANCEL_AFTER_S. */
+static solve_case fo_long(ci_integrator integ)
+{
+    solve_case sc = {CI_MODEL_FIRST_ORDER, {6.0, 1.0, 0.01, 0.0, 1, 0.0}, {0}};
+    ci_options_default(&sc.o);
+    sc.o.integrator = integ;
+    sc.o.history = 0;
+    sc.o.step = 1e-5;
+    sc.o.tau_end = 100.0;
+    sc.o.max_steps = CI_STEPS_HARD_MAX;
+    return sc;
+}
+
+Test(budget, cancel_fe)
+{
+    solve_case sc = {CI_MODEL_FE, {6.0, 1.0, 0.01, 0.0, 100, 1e-3}, {0}};
+    ci_options_default(&sc.o);
+    sc.o.history = 0;
+    sc.o.fe_elements = 8; /* 800 elements, ~1.7 s */
+    expect_cancelled("fe", run_solve, &sc);
+}
+
+Test(budget, cancel_fe_drop)
+{
+    solve_case sc = {CI_MODEL_FE, {6.0, 1.0, 0.01, 0.0, 100, 1e-3}, {0}};
+    ci_options_default(&sc.o);
+    sc.o.history = 0;
+    sc.o.fe_elements = 8;
+    sc.o.fe_scene = 1;
+    sc.o.tau_end = 1000.0;
+    expect_cancelled("fe drop test", run_solve, &sc);
+}
+
+Test(budget, cancel_rk4)
+{
+    solve_case sc = fo_long(CI_INT_RK4);
+    expect_cancelled("rk4", run_solve, &sc);
+}
+
+Test(budget, cancel_explicit)
+{
+    solve_case sc = fo_long(CI_INT_EXPLICIT);
+    expect_cancelled("explicit", run_solve, &sc);
+}
+
+Test(budget, cancel_paper)
+{
+    solve_case sc = fo_long(CI_INT_PAPER);
+    sc.o.step = 0.0; /* the paper's own step */
+    sc.o.tau_end = 1e5;
+    expect_cancelled("paper", run_solve, &sc);
+}
+
+Test(budget, cancel_adaptive)
+{
+    solve_case sc = fo_long(CI_INT_ADAPTIVE);
+    sc.o.step = 0.0;
+    sc.o.tolerance = 1e-12;
+    sc.o.tau_end = CI_TAU_END_MAX;
+    expect_cancelled("adaptive", run_solve, &sc);
+}
+
+Test(budget, cancel_auto)
+{
+    /* auto at a tight tolerance goes on to finite elements at 64 el/bay */
+    solve_case sc = {CI_MODEL_AUTO, {6.0, 1.0, 0.01, 0.0, 20, 1e-3}, {0}};
+    ci_options_default(&sc.o);
+    sc.o.history = 0;
+    sc.o.accuracy = 1e-8;
+    expect_cancelled("auto", run_solve, &sc);
+}
+
+typedef struct {
+    double *values;
+    int n;
+    ci_sweep_point *out;
+} sweep_case;
+
+static ci_status run_sweep(const atomic_int *cancel, void *ctx)
+{
+    sweep_case *sc = ctx;
+    ci_params base = {1.0, 1.0, 0.01, 0.0, 1, 0.0};
+    ci_options o;
+    ci_options_default(&o);
+    o.integrator = CI_INT_EXPLICIT;
+    o.tolerance = 1e-10;
+    o.cancel = cancel;
+    ci_error e;
+    return ci_sweep(CI_MODEL_FIRST_ORDER, &base, &o, CI_VARY_M, sc->values, sc->n, 2, sc->out, &e);
+}
+
+Test(budget, cancel_sweep)
+{
+    sweep_case sc = {malloc(CI_SWEEP_MAX * sizeof(double)), CI_SWEEP_MAX,
+                     malloc(CI_SWEEP_MAX * sizeof(ci_sweep_point))};
+    cr_assert(sc.values && sc.out);
+    for (int i = 0; i < sc.n; i++)
+        sc.values[i] = 100.0 + i;
+    expect_cancelled("sweep", run_sweep, &sc);
+    int cancelled = 0;
+    for (int i = 0; i < sc.n; i++)
+        cancelled += sc.out[i].status == CI_ECANCELLED;
+    cr_expect_gt(cancelled, 0, "no point was left unsolved");
+    free(sc.values);
+    free(sc.out);
+}
+
+static ci_status run_regions(const atomic_int *cancel, void *ctx)
+{
+    (void)ctx;
+    ci_regions_req rq;
+    ci_regions_req_default(&rq);
+    rq.m_lo = CI_M_MIN;
+    rq.m_hi = CI_M_MAX;
+    rq.v_lo = CI_V_MIN;
+    rq.v_hi = CI_V_MAX;
+    rq.grid_m = rq.grid_v = CI_REGIONS_GRID_MAX;
+    rq.threads = 2;
+    rq.solve.cancel = cancel;
+    ci_regions r;
+    ci_error e;
+    ci_status st = ci_regions_compute(&rq, &r, &e);
+    if (st == CI_OK)
+        ci_regions_free(&r);
+    return st;
+}
+
+Test(budget, cancel_regions)
+{
+    expect_cancelled("regions", run_regions, NULL);
+}
+
+Test(budget, no_flag_no_change)
+{
+    /* a flag that stays 0 changes nothing */
+    atomic_int zero;
+    atomic_init(&zero, 0);
+    ci_params p = {6.0, 1.0, 0.01, 0.0, 1, 1e-3};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    ci_result a, b;
+    ci_error e;
+    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &a, &e), CI_OK);
+    o.cancel = &zero;
+    cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &b, &e), CI_OK);
+    cr_expect_eq(a.cr_raw, b.cr_raw);
+    cr_expect_eq(a.steps, b.steps);
+    ci_result_free(&a);
+    ci_result_free(&b);
+}
+
+/* ---- the estimate --------------------------------------------------------- */
+
+#define BUDGET_S 30.0 /* the server's default */
+
+Test(budget, refuses_the_10_hour_request)
+{
+    ci_params p = {6.0, 1.0, 0.01, 0.0, 1000, 1e-3};
+    ci_options o;
+    ci_options_default(&o);
+    o.fe_elements = 256;
+    o.history = 0;
+    double t0 = now_s();
+    ci_work w;
+    ci_estimate_work(CI_MODEL_FE, &p, &o, &w);
+    ci_error e;
+    ci_status st = ci_work_check(&w, BUDGET_S, &e);
+    double dt = now_s() - t0;
+    cr_assert_eq(st, CI_ELIMIT);
+    cr_expect_str_eq(e.field, "options.fe_elements");
+    cr_expect(strstr(e.message, "256000 elements") != NULL, "%s", e.message);
+    cr_expect(strstr(e.message, "30 s") != NULL, "%s", e.message);
+    cr_expect_gt(w.seconds, 3600.0, "the estimate %.3g s is not hours", w.seconds);
+    cr_expect_lt(dt, 0.1);
+    /* at the default mesh the bays drive it */
+    o.fe_elements = 8;
+    ci_estimate_work(CI_MODEL_FE, &p, &o, &w);
+    cr_expect_str_eq(w.field, "params.N");
+}
+
+Test(budget, refuses_the_other_runaways)
+{
+    ci_work w;
+    ci_error e;
+    /* auto at tolerance 1e-8 with N = 1000 */
+    ci_params p = {6.0, 1.0, 0.01, 0.0, 1000, 1e-3};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.accuracy = 1e-8;
+    ci_estimate_work(CI_MODEL_AUTO, &p, &o, &w);
+    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_ELIMIT, "auto 1e-8: %.3g s", w.seconds);
+    cr_expect_str_eq(e.field, "options.tolerance");
+    /* a 10,000-point auto sweep with eps_E at 1e-8 */
+    static double vals[CI_SWEEP_MAX];
+    for (int i = 0; i < CI_SWEEP_MAX; i++)
+        vals[i] = 1.0 + i * 0.01;
+    ci_params b = {1.0, 1.0, 0.01, 0.0, 1, 1e-3};
+    ci_sweep_estimate(CI_MODEL_AUTO, &b, &o, CI_VARY_M, vals, CI_SWEEP_MAX, 1, &w);
+    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_ELIMIT, "sweep: %.3g s", w.seconds);
+    cr_expect_str_eq(e.field, "points");
+    /* the widest box at 400 x 400 with tol_m 1e-6 */
+    ci_regions_req rq;
+    ci_regions_req_default(&rq);
+    rq.m_lo = CI_M_MIN;
+    rq.m_hi = CI_M_MAX;
+    rq.v_lo = CI_V_MIN;
+    rq.v_hi = CI_V_MAX;
+    rq.grid_m = rq.grid_v = CI_REGIONS_GRID_MAX;
+    rq.tol_m = 1e-6;
+    rq.threads = 2;
+    ci_regions_estimate(&rq, &w);
+    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_ELIMIT, "regions: %.3g s", w.seconds);
+    cr_expect_str_eq(e.field, "grid");
+    /* no limit: nothing refused */
+    cr_expect_eq(ci_work_check(&w, 0.0, &e), CI_OK);
+}
+
+Test(budget, admits_the_benchmark_scenes)
+{
+    ci_work w;
+    ci_error e;
+    ci_params p = {6.0, 1.0, 0.01, 0.0, 1, 1e-3};
+    ci_options o;
+    ci_options_default(&o);
+    const int ne[] = {8, 16, 32, 64, 256};
+    for (int i = 0; i < 5; i++) { /* bench_fe and beyond */
+        o.fe_elements = ne[i];
+        ci_estimate_work(CI_MODEL_FE, &p, &o, &w);
+        cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "fe %d el/bay: %s", ne[i],
+                     e.message);
+    }
+    /* bench_solve: every integrator over its grid of scenes */
+    const double ms[] = {0.01, 1, 100, 1e4}, vs[] = {0.01, 1, 30};
+    const ci_integrator ig[] = {CI_INT_RK4, CI_INT_EXPLICIT, CI_INT_PAPER, CI_INT_ADAPTIVE};
+    const double tols[] = {3e-5, 1e-8, 1e-12};
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 3; b++)
+            for (int c = 0; c < 4; c++)
+                for (int d = 0; d < 3; d++) {
+                    ci_params q = {ms[a], vs[b], 0.01, 0.0, 1, 0.0};
+                    ci_options_default(&o);
+                    o.integrator = ig[c];
+                    o.tolerance = tols[d];
+                    ci_estimate_work(CI_MODEL_FIRST_ORDER, &q, &o, &w);
+                    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "%s", e.message);
+                    ci_estimate_work(CI_MODEL_AUTO, &q, &o, &w);
+                    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "%s", e.message);
+                }
+    /* bench_regions: the default box and grid, one thread */
+    ci_regions_req rq;
+    ci_regions_req_default(&rq);
+    ci_regions_estimate(&rq, &w);
+    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "%s", e.message);
+    /* bench_sweep: 200 points of m at 1e-8, explicit */
+    static double vals[200];
+    for (int i = 0; i < 200; i++)
+        vals[i] = 0.01 * pow(1e5, i / 199.0);
+    ci_params b = {1.0, 1.0, 0.01, 0.0, 1, 0.0};
+    ci_options_default(&o);
+    o.integrator = CI_INT_EXPLICIT;
+    o.tolerance = 1e-8;
+    ci_sweep_estimate(CI_MODEL_FIRST_ORDER, &b, &o, CI_VARY_M, vals, 200, 1, &w);
+    cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "%s", e.message);
+}
+
+/* Every api/examples request through its handler under the server's
+   default budget, with the flag already set: a request the estimate admits
+   is cancelled at once (503), one it refuses answers 422 limit_exceeded. */
+Test(budget, admits_every_example)
+{
+    char dir[4096];
+    tp_path(dir, sizeof dir, "api/examples");
+    DIR *d = opendir(dir);
+    cr_assert_not_null(d, "cannot open %s", dir);
+    struct dirent *de;
+    int n = 0;
+    while ((de = readdir(d)) != NULL) {
+        const char *name = de->d_name;
+        if (!strstr(name, ".json") || strstr(name, ".jsonl"))
+            continue;
+        char path[4096 + 256];
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        char *t = tp_read_file(path, NULL);
+        cr_assert_not_null(t, "cannot read %s", path);
+        hd_budget b;
+        memset(&b, 0, sizeof b);
+        b.max_seconds = BUDGET_S;
+        atomic_init(&b.cancel, 1);
+        atomic_init(&b.deadline_us, 0);
+        hd_budget_bind(&b);
+        hd_reply rep = {0, NULL, NULL};
+        int svg = 0;
+        if (strncmp(name, "sweep", 5) == 0)
+            hd_sweep_as(t, strlen(t), 1, HD_ACCEPT_JSON, &rep);
+        else if (strncmp(name, "regions", 7) == 0)
+            hd_regions(t, strlen(t), 2, NULL, &rep, NULL, &svg);
+        else if (strncmp(name, "batch", 5) == 0)
+            hd_batch(t, strlen(t), NULL, &rep, NULL, NULL);
+        else
+            hd_solve_as(t, strlen(t), NULL, HD_ACCEPT_JSON, &rep, NULL);
+        hd_budget_bind(NULL);
+        cr_assert_not_null(rep.body);
+        cr_expect(strstr(rep.body, "limit_exceeded") == NULL, "%s refused: %s", name, rep.body);
+        if (strncmp(name, "batch", 5) != 0) {
+            cr_expect_eq(rep.http_status, 503, "%s: %d %s", name, rep.http_status, rep.body);
+            cr_expect(strstr(rep.body, "deadline_exceeded") != NULL, "%s: %s", name, rep.body);
+        }
+        free(rep.body);
+        free(t);
+        n++;
+    }
+    closedir(d);
+    cr_expect_geq(n, 10, "only %d examples", n);
+}
+
+Test(budget, request_asks_for_less)
+{
+    /* options.max_seconds below the estimate: refused, naming the product */
+    const char req[] = "{\"model\":\"fe\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01,\"eps_E\":0.001,"
+                       "\"N\":100},\"options\":{\"fe_elements\":8,\"history\":0,"
+                       "\"max_seconds\":0.01}}";
+    hd_reply rep = {0, NULL, NULL};
+    hd_solve_as(req, strlen(req), NULL, HD_ACCEPT_JSON, &rep, NULL); /* no budget bound */
+    cr_assert_eq(rep.http_status, 422, "%s", rep.body);
+    cr_expect(strstr(rep.body, "\"limit_exceeded\"") && strstr(rep.body, "\"params.N\""), "%s",
+              rep.body);
+    free(rep.body);
+    /* out of range */
+    const char bad[] = "{\"model\":\"linear\",\"params\":{\"m\":6,\"v\":1},\"options\":"
+                       "{\"max_seconds\":-1}}";
+    hd_solve_as(bad, strlen(bad), NULL, HD_ACCEPT_JSON, &rep, NULL);
+    cr_expect_eq(rep.http_status, 400, "%s", rep.body);
+    cr_expect(strstr(rep.body, "options.max_seconds") != NULL, "%s", rep.body);
+    free(rep.body);
+}
