@@ -163,7 +163,15 @@ paths:
             options.max_steps steps, field `options.max_steps`),
             `model_error` (for instance a singular mass matrix in free
             flight), `not_implemented` (the finite element drop test with
-            alpha != 0, field `params.alpha`).
+            alpha != 0, field `params.alpha`).  Also `limit_exceeded` before
+            any work when the estimated cost exceeds the work budget
+            (`options.max_seconds`, at most the server's
+            `--max-request-seconds`, default 30 s): the message names the
+            product (elements x bays x time steps for fe, steps for
+            first-order) and the limit, the field what drives it
+            (`options.fe_elements` or `params.N` for fe, `options.tolerance`
+            for auto / fe to a tolerance, `options.step`,
+            `options.tolerance` or `params.m` for first-order).
           content:
             application/json:
               schema:
@@ -172,6 +180,9 @@ paths:
                 unstable:
                   value: {"error": {"code": "unstable_step", "field": "options.step",
                                     "message": "step 5 exceeds the stability limit 2.83/omega_max = 2.82834 at impact"}}
+                over_budget:
+                  value: {"error": {"code": "limit_exceeded", "field": "options.fe_elements",
+                                    "message": "estimated 3.84e+04 s of work exceeds the limit of 30 s (options.max_seconds, at most the server's --max-request-seconds): 256 elements/bay x 1000 bays = 256000 elements x 2e+06 steps = 5.12e+11 element-steps; options.fe_elements drives it"}}
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
@@ -184,7 +195,13 @@ paths:
           description: |
             More solves in progress than the server's `--max-inflight`
             (default: its thread count); code `overloaded`.  Retry after the
-            `Retry-After` seconds.
+            `Retry-After` seconds.  Or code `deadline_exceeded` (field
+            `options.max_seconds`, no Retry-After): the computation passed
+            its deadline (`options.max_seconds`, at most the server's
+            `--max-request-seconds`) and was stopped; a smaller request
+            (fewer elements, bays, points, a looser tolerance) fits.  A
+            client that disconnects has its computation stopped the same way
+            (the server's log says so).
           headers:
             Retry-After:
               schema: {type: integer}
@@ -282,13 +299,16 @@ paths:
               schema:
                 $ref: '#/components/schemas/Error'
         '422':
-          description: A valid request the model cannot answer.
+          description: A valid request the model cannot answer, or `limit_exceeded` before any work when the grid size times the estimated cost of a solve exceeds the work budget (field `grid`; see /v1/solve).
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
         '503':
-          description: Too many computations in flight (`Retry-After`).
+          description: |
+            Too many computations in flight (`overloaded`, `Retry-After`), or
+            the computation passed its deadline (`deadline_exceeded`, see
+            /v1/solve).
           content:
             application/json:
               schema:
@@ -345,8 +365,19 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '422':
+          description: |
+            `limit_exceeded` before any work: the points times the model's
+            estimated cost per point exceed the work budget (field `points`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
         '503':
-          description: Too many computations in flight (`Retry-After`).
+          description: |
+            Too many computations in flight (`overloaded`, `Retry-After`), or
+            the computation passed its deadline (`deadline_exceeded`, see
+            /v1/solve).
           content:
             application/json:
               schema:
@@ -406,7 +437,12 @@ paths:
               schema:
                 $ref: '#/components/schemas/Error'
         '503':
-          description: Too many computations in flight (`Retry-After`); a batch counts as one.
+          description: |
+            Too many computations in flight (`overloaded`, `Retry-After`); a
+            batch counts as one.  The items share one work budget and one
+            deadline: an item estimated past what is left is answered 422
+            `limit_exceeded` (field `items`), items cut by the deadline 503
+            `deadline_exceeded`, each in its place.
           content:
             application/json:
               schema:
@@ -824,6 +860,20 @@ components:
           minimum: 1
           maximum: 20000000
           description: Refuse (422 `limit_exceeded`) a solve needing more time steps.
+        max_seconds:
+          type: number
+          default: 0
+          minimum: 0
+          maximum: 86400
+          description: |
+            The work budget of this request in seconds, 0 = the server's.
+            Over HTTP the limit is the smaller of this and the server's
+            `--max-request-seconds` (default 30): a request whose estimated
+            cost exceeds it is refused before any work (422
+            `limit_exceeded`), one that runs past it is stopped (503
+            `deadline_exceeded`).  On the command line only the estimate is
+            checked (no deadline).  Not part of the question: the cache key
+            ignores it.
         allow_unstable:
           type: boolean
           default: false
@@ -1084,7 +1134,7 @@ components:
               enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
                      invalid_value, invalid_request, io_error, too_large, unstable_step,
                      limit_exceeded, model_error, not_implemented, out_of_memory, internal,
-                     not_found, method_not_allowed, overloaded]
+                     not_found, method_not_allowed, overloaded, deadline_exceeded]
             message: {type: string, description: "What is wrong, for a person."}
             field:
               type: string

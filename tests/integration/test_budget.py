@@ -1,0 +1,129 @@
+"""The work budget over HTTP: a request whose estimate exceeds the budget is
+refused before any work, one that runs past its deadline is stopped with
+503 deadline_exceeded, and a client that disconnects has its computation
+cancelled (the log says so)."""
+
+import json
+import socket
+import time
+
+from conftest import Reply
+from test_http import JSON_HEADERS, SOLVE, expect_error
+
+# Measured on main: 256,000 elements at ~17 ms a step, ~10 hours.
+TEN_HOURS = {
+    "model": "fe",
+    "params": {"m": 6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": 1000},
+    "options": {"fe_elements": 256, "history": 0},
+}
+
+
+def expensive_but_allowed(k=0):
+    """About 1.7 s of finite elements (800 elements, ~28,000 steps),
+    estimated at 0.5 s: admitted under a 1 s budget."""
+    return {
+        "model": "fe",
+        "params": {"m": 6 + k * 1e-6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": 100},
+        "options": {"fe_elements": 8, "history": 0},
+    }
+
+
+def test_ten_hour_request_refused_fast(make_server, contract):
+    s = make_server()
+    body = json.dumps(TEN_HOURS).encode()
+    conn = s.connection()
+    try:
+        conn.connect()
+        t0 = time.monotonic()
+        conn.request("POST", SOLVE, body, JSON_HEADERS)
+        resp = conn.getresponse()
+        data = resp.read()
+        took = time.monotonic() - t0
+    finally:
+        conn.close()
+    assert took < 0.1, "the refusal took %.3f s" % took
+
+    reply = Reply(resp.status, resp.headers, data)
+    err = expect_error(contract, reply, 422, "limit_exceeded", "options.fe_elements")
+    assert "256000 elements" in err["message"] and "30 s" in err["message"], err
+    print("10-hour request refused in %.1f ms" % (took * 1e3))
+
+
+def test_request_asks_for_less(make_server, contract):
+    s = make_server()
+    req = expensive_but_allowed(1)
+    req["options"]["max_seconds"] = 0.05
+    err = expect_error(contract, s.solve(req), 422, "limit_exceeded", "params.N")
+    assert "0.05 s" in err["message"], err
+
+
+def test_deadline_stops_the_computation(make_server, contract):
+    s = make_server(["--max-request-seconds", "1"])
+    since = s.mark()
+    t0 = time.monotonic()
+    reply = s.solve(expensive_but_allowed(2))
+    took = time.monotonic() - t0
+    err = expect_error(contract, reply, 503, "deadline_exceeded", "options.max_seconds")
+    assert "deadline of 1 s" in err["message"], err
+    assert 0.9 < took < 1.1, "answered after %.3f s, not at the 1 s deadline" % took
+    got = s.wait_lines(lambda l: "deadline of 1 s passed: computation cancelled" in l, 1, since)
+    assert got, "no cancel line in the log:\n%s" % "\n".join(s.log_lines(since))
+    # the server goes on answering
+    assert s.solve({"params": {"m": 6.5, "v": 1}, "options": {"history": 0}}).status == 200
+
+
+def test_request_deadline_shorter_than_the_server(make_server, contract):
+    s = make_server()  # 30 s
+    req = expensive_but_allowed(3)
+    req["options"]["max_seconds"] = 0.6  # estimated 0.53 s: admitted, runs ~1.7 s
+    t0 = time.monotonic()
+    reply = s.solve(req)
+    took = time.monotonic() - t0
+    err = expect_error(contract, reply, 503, "deadline_exceeded")
+    assert "deadline of 0.6 s" in err["message"], err
+    assert took < 0.6 + 0.1, "answered after %.3f s" % took
+
+
+def test_disconnect_cancels(make_server):
+    s = make_server()
+    since = s.mark()
+    body = json.dumps(expensive_but_allowed(4)).encode()
+    sock = socket.create_connection((s.host, s.port), timeout=10)
+    head = (
+        "POST %s HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+        "Content-Length: %d\r\n\r\n" % (SOLVE, len(body))
+    ).encode()
+    sock.sendall(head + body)
+    time.sleep(0.3)  # the computation is under way
+    t0 = time.monotonic()
+    sock.close()
+    got = s.wait_lines(lambda l: "client disconnected: computation cancelled" in l, 1, since, timeout=5)
+    seen = time.monotonic() - t0
+    assert got, "no cancel line in the log:\n%s" % "\n".join(s.log_lines(since))
+    assert seen < 0.5, "cancelled %.3f s after the disconnect" % seen
+    print(got[0])
+    # the worker is free again
+    assert s.solve({"params": {"m": 6.25, "v": 1}, "options": {"history": 0}}).status == 200
+
+
+def test_sweep_and_regions_refused(make_server, contract):
+    s = make_server()
+    sweep = {
+        "vary": "m",
+        "values": {"from": 1, "to": 30, "points": 10000, "log": True},
+        "fixed": {"v": 1, "e": 0.01, "eps_E": 0.001},
+        "model": "auto",
+        "options": {"tolerance": 1e-8},
+    }
+    r = s.request("POST", "/v1/sweep", json.dumps(sweep).encode(), JSON_HEADERS)
+    expect_error(contract, r, 422, "limit_exceeded", "points", path="/v1/sweep")
+    regions = {
+        "e": 0.01,
+        "N": 1,
+        "m_range": [1e-6, 1e6],
+        "v_range": [1e-6, 1e3],
+        "grid": [400, 400],
+        "tol_m": 1e-6,
+    }
+    r = s.request("POST", "/v1/regions", json.dumps(regions).encode(), JSON_HEADERS)
+    expect_error(contract, r, 422, "limit_exceeded", "grid", path="/v1/regions")
