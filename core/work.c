@@ -7,26 +7,37 @@
  *    are the estimated duration over the step: the critical step of one
  *    unstrained element (fe_beam_dt_crit, the solver's own bound) times
  *    FE_SAFETY, and a duration of WK_FE_TAU_CONTACT x pi v sqrt(m) (the linear
- *    contact) + WK_FE_TAU_EXTRA + WK_FE_TAU_ROUNDS x 2l/c, capped by the
- *    solver's cap and max_steps.  Measured (gcc -O2, the 2-core build
- *    machine, probe runs of ci_solve with history 0): 67-102 ns per element-step
- *    (m = 6, v = 1, eps_E = 1e-3: 8, 16, 32 el/bay at N = 1, 16 el/bay at N =
- *    4, 16; m = 100, v = 0.3; m = 1, v = 3, eps_E = 5e-3; eps_E = 1e-4);
- *    the durations 9.5-16.4 tau against 14-29 estimated (the estimate is the
- *    safe side by 1-2.3x).
+ *    contact) + WK_FE_TAU_EXTRA, or WK_FE_TAU_ROUNDS x 2l/c when longer
+ *    (many bays ring on), capped by the solver's cap and max_steps.
+ *    Measured (gcc -O2 on the 2-core build machine, unloaded; ci_solve with
+ *    history 0 timed by CLOCK_MONOTONIC): 67-102 ns per element-step (m = 6,
+ *    v = 1, eps_E = 1e-3 at 8, 16, 32 el/bay and N = 1, 16 el/bay at N = 4,
+ *    16, 8 el/bay at N = 100; m = 100, v = 0.3; m = 1, v = 3, eps_E = 5e-3;
+ *    eps_E = 1e-4).  Durations at N = 1: 9.5-16.4 tau against 14-29
+ *    estimated; at 8 el/bay for N = 2, 4, 8, 16, 32, 64, 100 (m = 6, v = 1,
+ *    eps_E = 1e-3): 9.4, 9.4, 10.2, 12.8, 28.3, 79.7, 179 against 16.5,
+ *    16.5, 16.5, 31.8, 63.6, 127, 198 (the estimate on the safe side by
+ *    1.1-2.5x).  The 10-hour request of the issue (256 el/bay x 1000 bays)
+ *    comes out at 3.8e4 s.
  *  - first-order: steps x ns per step, the steps from the integrator's step
  *    rule as measured over m = 0.01 .. 1e4 at tolerances 3e-5, 1e-8, 1e-10
  *    (rk4: 21-43694 steps, 75-130 ns each; explicit: 145-886323, 41-70 ns;
  *    adaptive: 11-617, 0.8-40 us): steps ~ K (1 + sqrt m) (3e-5 / tol)^p
  *    with K, p below (the estimate above the measured count but for two of
- *    the 30 points, at most 1.3x below), capped by max_steps.
+ *    the 30 points, at most 1.3x below), capped by max_steps; the adaptive
+ *    integrator also WK_ADAPT_PER_TAU steps per unit of a long tau_end (1.7
+ *    million steps to tau = 1e6 at m = 30, v = 3, tolerance 1e-12).
  *  - linear: a fixed WK_LINEAR_S per solve.
  * A request with a history runs twice (ci_solve: the end, then the samples).
- * auto counts its first-order run and, when eps_E is given, the finite element
- * meshes its tolerance may try (n/2, n and 2n el/bay, auto.h) plus the answer.
+ * auto counts its first-order run and, when eps_E is given, the finite
+ * element meshes its tolerance makes it try (n/2, n and one doubling, 2n
+ * el/bay, auto.h) plus the answer.  This is the expected cost, not a bound:
+ * where C_R keeps moving with the mesh the refinement doubles on up to
+ * CI_FE_AUTO_MAX (m = 1, v = 1, eps_E = 5e-3 at tolerance 1e-3: 64 el/bay,
+ * not 32, several times the estimate).
  * The constants are of one core of the machine they were measured on; a
  * server's budget is seconds of that core.  The deadline (ci_options.cancel)
- * covers what the estimate misjudges. */
+ * stops what the estimate misjudges, and a loaded machine's slowness. */
 #include "ci_internal.h"
 #include "auto.h"
 #include "fe_beam.h"
@@ -39,9 +50,10 @@
 #include <string.h>
 
 #define WK_FE_NS_ELSTEP   75e-9 /* s per element-step (67-102 measured) */
-#define WK_FE_TAU_CONTACT 1.5   /* x pi v sqrt(m) */
-#define WK_FE_TAU_EXTRA   5.0   /* tau after the contact until separation is judged */
-#define WK_FE_TAU_ROUNDS  2.0   /* x 2l/c */
+#define WK_FE_TAU_CONTACT 1.5  /* x pi v sqrt(m) */
+#define WK_FE_TAU_EXTRA   5.0  /* tau after the contact until separation is judged */
+#define WK_FE_TAU_ROUNDS  10.0 /* x 2l/c: many bays ring on (N = 32, 64, 100: 4.5, 6, 9) */
+#define WK_ADAPT_PER_TAU  2.0  /* adaptive steps per unit of a long tau_end (1.7 measured) */
 #define WK_FE_SETUP_S     2e-6  /* s per element: mesh, allocation */
 #define WK_RUN_S          10e-6 /* s per solve: set-up, recorder */
 #define WK_LINEAR_S       20e-6 /* s per linear solve */
@@ -85,8 +97,8 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n)
     if (o->fe_scaled_inertia)
         fe_beam_scale_inertia(&el);
     double dt = o->step > 0.0 ? o->step : FE_SAFETY * fe_beam_dt_crit(&el, L, 0.0) * tscale;
-    double tau = WK_FE_TAU_CONTACT * CI_PI * p->v * sqrt(p->m) + WK_FE_TAU_EXTRA +
-                 WK_FE_TAU_ROUNDS * 2.0 * tscale;
+    double tau = fmax(WK_FE_TAU_CONTACT * CI_PI * p->v * sqrt(p->m) + WK_FE_TAU_EXTRA,
+                      WK_FE_TAU_ROUNDS * 2.0 * tscale);
     tau = fmin(fmax(tau, o->tau_end), ci_tau_cap(p, o->tau_end));
     double steps = tau / dt;
     return fmin(steps, (double)o->max_steps);
@@ -110,7 +122,8 @@ static double fo_steps(const ci_params *p, const ci_options *o)
         double tau = fmax(2.0 * CI_PI * p->v * sqrt(p->m) + 10.0, o->tau_end);
         s = fmin(tau, ci_tau_cap(p, o->tau_end)) / o->step;
     } else if (o->integrator == CI_INT_ADAPTIVE)
-        s = WK_ADAPT_K * sqrt(sm) * (1.0 + 0.1 * log10(fmax(CI_TOLERANCE_DEFAULT / tol, 1.0)));
+        s = WK_ADAPT_K * sqrt(sm) * (1.0 + 0.1 * log10(fmax(CI_TOLERANCE_DEFAULT / tol, 1.0))) +
+            WK_ADAPT_PER_TAU * o->tau_end;
     else if (o->integrator == CI_INT_RK4)
         s = WK_RK4_K * sm * pow(CI_TOLERANCE_DEFAULT / tol, WK_RK4_P);
     else

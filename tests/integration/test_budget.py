@@ -18,13 +18,24 @@ TEN_HOURS = {
 }
 
 
-def expensive_but_allowed(k=0):
-    """About 1.7 s of finite elements (800 elements, ~28,000 steps),
-    estimated at 0.5 s: admitted under a 1 s budget."""
+def expensive_but_allowed():
+    """Finite elements to a tolerance: estimated at 0.29 s (the meshes 16,
+    32 and one doubling, 64 el/bay, counted), it refines to 64 el/bay and
+    takes about 3 s (C_R keeps moving with the mesh here): admitted under a
+    1 s budget, and far past it."""
     return {
         "model": "fe",
-        "params": {"m": 6 + k * 1e-6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": 100},
-        "options": {"fe_elements": 8, "history": 0},
+        "params": {"m": 1, "v": 1, "e": 0.01, "eps_E": 0.005, "N": 5},
+        "options": {"tolerance": 1e-3, "history": 0},
+    }
+
+
+def too_dear_for(seconds):
+    """800 finite elements for ~31,000 steps: estimated at 1.9 s."""
+    return {
+        "model": "fe",
+        "params": {"m": 6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": 100},
+        "options": {"fe_elements": 8, "history": 0, "max_seconds": seconds},
     }
 
 
@@ -51,17 +62,15 @@ def test_ten_hour_request_refused_fast(make_server, contract):
 
 def test_request_asks_for_less(make_server, contract):
     s = make_server()
-    req = expensive_but_allowed(1)
-    req["options"]["max_seconds"] = 0.05
-    err = expect_error(contract, s.solve(req), 422, "limit_exceeded", "params.N")
-    assert "0.05 s" in err["message"], err
+    err = expect_error(contract, s.solve(too_dear_for(0.5)), 422, "limit_exceeded", "params.N")
+    assert "0.5 s" in err["message"] and "800 elements" in err["message"], err
 
 
 def test_deadline_stops_the_computation(make_server, contract):
     s = make_server(["--max-request-seconds", "1"])
     since = s.mark()
     t0 = time.monotonic()
-    reply = s.solve(expensive_but_allowed(2))
+    reply = s.solve(expensive_but_allowed())
     took = time.monotonic() - t0
     err = expect_error(contract, reply, 503, "deadline_exceeded", "options.max_seconds")
     assert "deadline of 1 s" in err["message"], err
@@ -74,8 +83,8 @@ def test_deadline_stops_the_computation(make_server, contract):
 
 def test_request_deadline_shorter_than_the_server(make_server, contract):
     s = make_server()  # 30 s
-    req = expensive_but_allowed(3)
-    req["options"]["max_seconds"] = 0.6  # estimated 0.53 s: admitted, runs ~1.7 s
+    req = expensive_but_allowed()
+    req["options"]["max_seconds"] = 0.6  # estimated 0.29 s: admitted, runs ~3 s
     t0 = time.monotonic()
     reply = s.solve(req)
     took = time.monotonic() - t0
@@ -87,7 +96,7 @@ def test_request_deadline_shorter_than_the_server(make_server, contract):
 def test_disconnect_cancels(make_server):
     s = make_server()
     since = s.mark()
-    body = json.dumps(expensive_but_allowed(4)).encode()
+    body = json.dumps(expensive_but_allowed()).encode()
     sock = socket.create_connection((s.host, s.port), timeout=10)
     head = (
         "POST %s HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
