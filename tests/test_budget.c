@@ -432,3 +432,37 @@ Test(budget, request_asks_for_less)
     cr_expect(strstr(rep.body, "options.max_seconds") != NULL, "%s", rep.body);
     free(rep.body);
 }
+
+/* A batch's items share one budget: under 4 s, two items estimated at 1.9 s
+   each are admitted (and cancelled at once by the set flag), the third is
+   refused naming the items; a cheap fourth still fits (admitted, then
+   cancelled like the others: the flag is set). */
+Test(budget, batch_items_share_the_budget)
+{
+    const char item[] = "{\"model\":\"fe\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01,\"eps_E\":0.001,"
+                        "\"N\":100},\"options\":{\"fe_elements\":8,\"history\":0}}";
+    const char cheap[] = "{\"model\":\"linear\",\"params\":{\"m\":6,\"v\":1},\"options\":"
+                         "{\"history\":0}}";
+    char body[2048];
+    snprintf(body, sizeof body, "{\"requests\":[%s,%s,%s,%s]}", item, item, item, cheap);
+    hd_budget b;
+    memset(&b, 0, sizeof b);
+    b.max_seconds = 4.0;
+    atomic_init(&b.cancel, 1);
+    atomic_init(&b.deadline_us, 0);
+    hd_budget_bind(&b);
+    hd_reply rep = {0, NULL, NULL};
+    hd_batch(body, strlen(body), NULL, &rep, NULL, NULL);
+    hd_budget_bind(NULL);
+    cr_assert_eq(rep.http_status, 200, "%s", rep.body);
+    const char *p = rep.body;
+    const char *want[4] = {"deadline_exceeded", "deadline_exceeded", "limit_exceeded",
+                             "deadline_exceeded"};
+    for (int k = 0; k < 4; k++) {
+        const char *at = strstr(p, want[k]);
+        cr_assert_not_null(at, "item %d: no %s in %s", k, want[k], rep.body);
+        p = at + 1;
+    }
+    cr_expect(strstr(rep.body, "\"field\":\"items\"") != NULL, "%s", rep.body);
+    free(rep.body);
+}
