@@ -68,11 +68,13 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
         for (k = 0; known[k] && strcmp(known[k], key) != 0; k++)
             ;
         if (!known[k]) {
-            char list[160] = "";
+            char list[512] = "";
+            size_t used = 0;
             fd_join(field, path, key);
-            for (k = 0; known[k]; k++) {
-                strcat(list, k ? ", " : "");
-                strcat(list, known[k]);
+            /* bounded: a longer list is cut, never overflows */
+            for (k = 0; known[k] && used < sizeof list; k++) {
+                int w = snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", known[k]);
+                used += w > 0 ? (size_t)w : 0;
             }
             return fd_bad(err, "unknown_field", field, "unknown field \"%s\"; %s accepts: %s",
                           field, *path ? path : "the request", list);
