@@ -46,10 +46,10 @@
 #define CI_E_MAX             100.0
 #define CI_TAU_END_MAX       1e6
 #define CI_ALPHA_MAX         10.0
-#define CI_TOLERANCE_DEFAULT 3e-5 /* rk4, explicit: target C_R error; adaptive: rtol */
-#define CI_CR_LINEAR         0.98 /* region boundary linear / transition */
-#define CI_ACCURACY_DEFAULT  0.01 /* auto: target |C_R error| when none is given */
-#define CI_FE_AUTO_MAX       64   /* auto and fe-to-accuracy: most elements per bay tried */
+#define CI_TOLERANCE_DEFAULT 3e-5    /* rk4, explicit: target C_R error; adaptive: rtol */
+#define CI_CR_LINEAR         0.98    /* region boundary linear / transition */
+#define CI_ACCURACY_DEFAULT  0.01    /* auto: target |C_R error| when none is given */
+#define CI_FE_AUTO_MAX       64      /* auto and fe-to-accuracy: most elements per bay tried */
 #define CI_MAX_SECONDS_MAX   86400.0 /* options.max_seconds, at most */
 
 /* Steps between two reads of ci_options.cancel in a loop (a power of two). */

@@ -50,10 +50,10 @@
 #include <string.h>
 
 #define WK_FE_NS_ELSTEP   75e-9 /* s per element-step (67-102 measured) */
-#define WK_FE_TAU_CONTACT 1.5  /* x pi v sqrt(m) */
-#define WK_FE_TAU_EXTRA   5.0  /* tau after the contact until separation is judged */
-#define WK_FE_TAU_ROUNDS  10.0 /* x 2l/c: many bays ring on (N = 32, 64, 100: 4.5, 6, 9) */
-#define WK_ADAPT_PER_TAU  2.0  /* adaptive steps per unit of a long tau_end (1.7 measured) */
+#define WK_FE_TAU_CONTACT 1.5   /* x pi v sqrt(m) */
+#define WK_FE_TAU_EXTRA   5.0   /* tau after the contact until separation is judged */
+#define WK_FE_TAU_ROUNDS  10.0  /* x 2l/c: many bays ring on (N = 32, 64, 100: 4.5, 6, 9) */
+#define WK_ADAPT_PER_TAU  2.0   /* adaptive steps per unit of a long tau_end (1.7 measured) */
 #define WK_FE_SETUP_S     2e-6  /* s per element: mesh, allocation */
 #define WK_RUN_S          10e-6 /* s per solve: set-up, recorder */
 #define WK_LINEAR_S       20e-6 /* s per linear solve */
@@ -66,15 +66,15 @@
 #define WK_ADAPT_K        40.0
 #define WK_ADAPT_NS       3e-6
 
-static void work_set(ci_work *w, double seconds, double product, const char *field,
-                     const char *fmt, ...)
+static void work_set(ci_work *w, double seconds, double product, const char *field, const char *fmt,
+                     ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
 #endif
     ;
 
-static void work_set(ci_work *w, double seconds, double product, const char *field,
-                     const char *fmt, ...)
+static void work_set(ci_work *w, double seconds, double product, const char *field, const char *fmt,
+                     ...)
 {
     va_list ap;
     w->seconds = seconds;
@@ -177,17 +177,17 @@ void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, c
         }
         s = passes * fe_run(p, o, n, &units);
         work_set(w, s, units, n > FE_ELEMENTS_DEFAULT ? "options.fe_elements" : "params.N",
-                 "%d elements/bay x %d bays = %d elements x %.3g steps%s = %.3g element-steps",
-                 n, p->N, n * p->N, units / passes / ((double)n * p->N),
+                 "%d elements/bay x %d bays = %d elements x %.3g steps%s = %.3g element-steps", n,
+                 p->N, n * p->N, units / passes / ((double)n * p->N),
                  passes > 1 ? " x 2 passes (history)" : "", units);
         return;
     }
     if (model == CI_MODEL_FIRST_ORDER) {
         s = passes * fo_run(p, o, &units);
         work_set(w, s, units,
-                 o->step > 0.0                            ? "options.step"
-                 : o->tolerance < CI_TOLERANCE_DEFAULT    ? "options.tolerance"
-                                                          : "params.m",
+                 o->step > 0.0                         ? "options.step"
+                 : o->tolerance < CI_TOLERANCE_DEFAULT ? "options.tolerance"
+                                                       : "params.m",
                  "first-order %s: %.3g steps%s", ci_integrator_name(o->integrator), units,
                  passes > 1 ? " (2 passes: history)" : "");
         return;
@@ -282,7 +282,10 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
     for (int i = 0; i < 8; i++)
         for (int j = 0; j < 8; j++, k++) {
             ci_params p = {rq->m_lo * pow(rq->m_hi / rq->m_lo, i / 7.0),
-                           rq->v_lo * pow(rq->v_hi / rq->v_lo, j / 7.0), rq->e, rq->alpha, rq->N,
+                           rq->v_lo * pow(rq->v_hi / rq->v_lo, j / 7.0),
+                           rq->e,
+                           rq->alpha,
+                           rq->N,
                            0.0};
             sum += fo_run(&p, &o, NULL);
         }

@@ -84,9 +84,9 @@ void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
         int http;
         const char *code;
     } map[] = {
-        {CI_EINVAL, 400, "invalid_request"},   {CI_EUNSTABLE, 422, "unstable_step"},
-        {CI_ELIMIT, 422, "limit_exceeded"},    {CI_EMODEL, 422, "model_error"},
-        {CI_ENOTIMPL, 422, "not_implemented"}, {CI_ENOMEM, 500, "out_of_memory"},
+        {CI_EINVAL, 400, "invalid_request"},       {CI_EUNSTABLE, 422, "unstable_step"},
+        {CI_ELIMIT, 422, "limit_exceeded"},        {CI_EMODEL, 422, "model_error"},
+        {CI_ENOTIMPL, 422, "not_implemented"},     {CI_ENOMEM, 500, "out_of_memory"},
         {CI_ECANCELLED, 503, "deadline_exceeded"},
     };
     char field[sizeof err->field + 1], message[sizeof err->message + 1];

@@ -50,7 +50,7 @@ typedef struct {
     atomic_int active;    /* requests from first callback to completion */
     budget_slot *slots;   /* max_inflight of them: one per computing request */
     int n_slots;
-    atomic_int stop;      /* the watchdog's */
+    atomic_int stop; /* the watchdog's */
 } server;
 
 /* Per-request state, from the first callback to the completion notice. */

@@ -25,14 +25,15 @@ static const char *const params_keys[] = {"m", "v", "e", "alpha", "N", "eps_E", 
 static const char *const physical_keys[] = {
     "E", "rho", "A", "I", "r", "L", "N", "mass", "v0", "angle_deg", "imperfection", NULL};
 static const char *const options_keys[] = {
-    "history",   "integrator",        "step",    "tolerance",   "tau_end",
-    "max_steps", "allow_unstable",    "damping", "fe_elements", "fe_geometric",
+    "history",   "integrator",        "step",        "tolerance",   "tau_end",
+    "max_steps", "allow_unstable",    "damping",     "fe_elements", "fe_geometric",
     "fe_scene",  "fe_scaled_inertia", "max_seconds", NULL};
 /* A solve's options: the core's, and what of the answer is written. */
 static const char *const solve_options_keys[] = {
-    "history",   "integrator",        "step",    "tolerance",      "tau_end",
-    "max_steps", "allow_unstable",    "damping", "fe_elements",    "fe_geometric",
-    "fe_scene",  "fe_scaled_inertia", "fields",  "history_series", "max_seconds", NULL};
+    "history",     "integrator",     "step",           "tolerance",
+    "tau_end",     "max_steps",      "allow_unstable", "damping",
+    "fe_elements", "fe_geometric",   "fe_scene",       "fe_scaled_inertia",
+    "fields",      "history_series", "max_seconds",    NULL};
 static const char *const damping_keys[] = {"c_u", "c_f", "zeta_u", "zeta_f", NULL};
 
 static const char *model_name(int i)

@@ -325,8 +325,7 @@ Test(budget, admits_the_benchmark_scenes)
     for (int i = 0; i < 5; i++) { /* bench_fe and beyond */
         o.fe_elements = ne[i];
         ci_estimate_work(CI_MODEL_FE, &p, &o, &w);
-        cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "fe %d el/bay: %s", ne[i],
-                     e.message);
+        cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "fe %d el/bay: %s", ne[i], e.message);
     }
     /* bench_solve: every integrator over its grid of scenes */
     const double ms[] = {0.01, 1, 100, 1e4}, vs[] = {0.01, 1, 30};
@@ -457,7 +456,7 @@ Test(budget, batch_items_share_the_budget)
     cr_assert_eq(rep.http_status, 200, "%s", rep.body);
     const char *p = rep.body;
     const char *want[4] = {"deadline_exceeded", "deadline_exceeded", "limit_exceeded",
-                             "deadline_exceeded"};
+                           "deadline_exceeded"};
     for (int k = 0; k < 4; k++) {
         const char *at = strstr(p, want[k]);
         cr_assert_not_null(at, "item %d: no %s in %s", k, want[k], rep.body);
