@@ -28,12 +28,12 @@ static inline int ci_cancelled(const ci_options *o)
 }
 
 /* The check of a loop, called once per step: reads the flag at the first
- * call and then every CI_CANCEL_EVERY calls.  *countdown starts at 1. */
-static inline int ci_cancel_tick(const ci_options *o, int *countdown)
+ * call and then every `every` calls.  *countdown starts at 1. */
+static inline int ci_cancel_tick(const ci_options *o, int *countdown, int every)
 {
     if (--*countdown > 0)
         return 0;
-    *countdown = CI_CANCEL_EVERY;
+    *countdown = every;
     return ci_cancelled(o);
 }
 

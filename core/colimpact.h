@@ -52,8 +52,12 @@
 #define CI_FE_AUTO_MAX       64      /* auto and fe-to-accuracy: most elements per bay tried */
 #define CI_MAX_SECONDS_MAX   86400.0 /* options.max_seconds, at most */
 
-/* Steps between two reads of ci_options.cancel in a loop (a power of two). */
-#define CI_CANCEL_EVERY 256
+/* Steps between two reads of ci_options.cancel in the loops whose steps
+   cost tens of nanoseconds (rk4, explicit, paper, the linear scan); the
+   finite element loops (microseconds a step) read it every step, the
+   adaptive one every CI_CANCEL_EVERY_SLOW steps. */
+#define CI_CANCEL_EVERY      256
+#define CI_CANCEL_EVERY_SLOW 16
 
 /* Status codes of every core call. */
 typedef enum {
@@ -143,11 +147,12 @@ typedef struct {
                                  core does not time itself: ci_estimate_work() compares its
                                  estimate with it, and the caller that wants a deadline sets
                                  *cancel when it passes.  In [0, CI_MAX_SECONDS_MAX]. */
-    const atomic_int *cancel; /* NULL: never.  Otherwise read (relaxed) every CI_CANCEL_EVERY
-                                 steps of every long loop (fe, rk4, explicit, paper, adaptive,
-                                 linear scan), between the points of a sweep and the solves of a
-                                 region map: once nonzero the call stops within about a
-                                 millisecond and returns CI_ECANCELLED (no result).  Owned by the
+    const atomic_int *cancel; /* NULL: never.  Otherwise read (relaxed) in every long loop (fe
+                                 every step, adaptive every CI_CANCEL_EVERY_SLOW steps, rk4,
+                                 explicit, paper, linear scan every CI_CANCEL_EVERY), between
+                                 the points of a sweep and the stages of a region map: once
+                                 nonzero the call stops within about a millisecond and returns
+                                 CI_ECANCELLED (no result).  Owned by the
                                  caller, who may set it from another thread; not part of the
                                  question (cache keys ignore it). */
 } ci_options;

@@ -535,13 +535,13 @@ static ci_status fe_run_begin(const fe_mesh *me, const fe_units *un, const ci_pa
 
 /* The next step: FE_SAFETY times the critical step now, or the fixed one
  * (refused once the shortening elements bring the critical step below it,
- * unless allow_unstable); max_steps; the cancel flag every CI_CANCEL_EVERY
- * steps.  *hmax follows the largest. */
+ * unless allow_unstable); max_steps; the cancel flag (every step: a step
+ * costs microseconds, the read a nanosecond).  *hmax follows the largest. */
 static ci_status fe_step_size(const fe_mesh *me, const fe_units *un, const ci_options *o,
                               double dt_fixed, long steps, double tau, double *dt, double *hmax,
                               ci_error *err)
 {
-    if (steps % CI_CANCEL_EVERY == 0 && ci_cancelled(o)) /* step 0 included */
+    if (ci_cancelled(o))
         return ci_fail_cancelled(err, "the finite element solve", steps);
     if (steps >= o->max_steps)
         return ci_fail(err, CI_ELIMIT, "options.max_steps",

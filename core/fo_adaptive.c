@@ -88,7 +88,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
-        if (ci_cancel_tick(o, &cancel_countdown)) {
+        if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY_SLOW)) {
             st = ci_fail_cancelled(err, "the adaptive solve", steps);
             goto out;
         }

@@ -236,7 +236,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
             rec_warn(res, "separation not proven by tau = %.6g", t);
             break;
         }
-        if (ci_cancel_tick(o, &cancel_countdown)) {
+        if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY)) {
             ci_result_free(res);
             return ci_fail_cancelled(err, "the linear solution", steps);
         }
