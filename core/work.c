@@ -28,6 +28,13 @@
  *    integrator also WK_ADAPT_PER_TAU steps per unit of a long tau_end (1.7
  *    million steps to tau = 1e6 at m = 30, v = 3, tolerance 1e-12).
  *  - linear: a fixed WK_LINEAR_S per solve.
+ *  - region maps: grid + refinement solves x the mean estimated solve over
+ *    an 8 x 8 sample of the box.  The adaptive cr_only solves of a map cost
+ *    less than a single full solve: measured (one thread, e = 0.01) 0.039
+ *    ms a solve on the default box against 0.45 estimated, 0.44 ms on the
+ *    widest box (20 x 20) against 1.27: the map estimate is on the safe
+ *    side by 3-12x (the 400 x 400 widest box: 113 s estimated; 1.8e5
+ *    solves at 0.44 ms on 2 threads extrapolate to about 40 s).
  * A request with a history runs twice (ci_solve: the end, then the samples).
  * auto counts its first-order run and, when eps_E is given, the finite
  * element meshes its tolerance makes it try (n/2, n and one doubling, 2n
