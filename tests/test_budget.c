@@ -94,15 +94,17 @@ static ci_status run_solve(const atomic_int *cancel, void *ctx)
     return st;
 }
 
-/* A first-order solve at a fixed small step over a long tau_end: about
-   10^7 steps, far longer than CI_CANCEL_AFTER_S. */
+/* A first-order solve at a fixed tiny step: the contact alone needs more
+   than CI_STEPS_HARD_MAX steps (2.6 s explicit, 3.4 s rk4 to that limit),
+   far longer than CANCEL_AFTER_S.  (At 1e-5 the run is over in 0.1 s: the
+   proven separation is flown in closed form, whatever tau_end.) */
 static solve_case fo_long(ci_integrator integ)
 {
     solve_case sc = {CI_MODEL_FIRST_ORDER, {6.0, 1.0, 0.01, 0.0, 1, 0.0}, {0}};
     ci_options_default(&sc.o);
     sc.o.integrator = integ;
     sc.o.history = 0;
-    sc.o.step = 1e-5;
+    sc.o.step = 1e-7;
     sc.o.tau_end = 100.0;
     sc.o.max_steps = CI_STEPS_HARD_MAX;
     return sc;
