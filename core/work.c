@@ -18,7 +18,11 @@
  *    eps_E = 1e-3): 9.4, 9.4, 10.2, 12.8, 28.3, 79.7, 179 against 16.5,
  *    16.5, 16.5, 31.8, 63.6, 127, 198 (the estimate on the safe side by
  *    1.1-2.5x).  The 10-hour request of the issue (256 el/bay x 1000 bays)
- *    comes out at 3.8e4 s.
+ *    comes out at 3.8e4 s.  Low in the collapse region (v sqrt(m) > 1),
+ *    where the response goes on after the contact (deformation phase,
+ *    further contacts) to 6-11 x pi v sqrt(m): m = 30, v = 3, 16 el/bay runs
+ *    to tau = 400-561 and takes 7-11x the estimate (N = 1 .. 32); not
+ *    modelled yet, the deadline stops it.
  *  - first-order: steps x ns per step, the steps from the integrator's step
  *    rule as measured over m = 0.01 .. 1e4 at tolerances 3e-5, 1e-8, 1e-10
  *    (rk4: 21-43694 steps, 75-130 ns each; explicit: 145-886323, 41-70 ns;

@@ -19,14 +19,15 @@ TEN_HOURS = {
 
 
 def expensive_but_allowed():
-    """Finite elements to a tolerance: estimated at 0.29 s (the meshes 16,
-    32 and one doubling, 64 el/bay, counted), it refines to 64 el/bay and
-    takes about 3 s (C_R keeps moving with the mesh here): admitted under a
-    1 s budget, and far past it."""
+    """Finite elements in the collapse region: estimated at 0.80 s (the
+    estimate's duration is the contact, pi v sqrt(m) and a margin), the
+    response goes on for 561 tau (deformation phase, more contacts) and
+    takes about 3.6 s (512 elements, 61,500 steps): admitted under a 1 s
+    budget, and far past it."""
     return {
         "model": "fe",
-        "params": {"m": 1, "v": 1, "e": 0.01, "eps_E": 0.005, "N": 5},
-        "options": {"tolerance": 1e-3, "history": 0},
+        "params": {"m": 30, "v": 3, "e": 0.01, "eps_E": 0.001, "N": 32},
+        "options": {"fe_elements": 16, "history": 0},
     }
 
 
@@ -84,13 +85,13 @@ def test_deadline_stops_the_computation(make_server, contract):
 def test_request_deadline_shorter_than_the_server(make_server, contract):
     s = make_server()  # 30 s
     req = expensive_but_allowed()
-    req["options"]["max_seconds"] = 0.6  # estimated 0.29 s: admitted, runs ~3 s
+    req["options"]["max_seconds"] = 0.9  # estimated 0.80 s: admitted, runs ~3.6 s
     t0 = time.monotonic()
     reply = s.solve(req)
     took = time.monotonic() - t0
     err = expect_error(contract, reply, 503, "deadline_exceeded")
-    assert "deadline of 0.6 s" in err["message"], err
-    assert took < 0.6 + 0.1, "answered after %.3f s" % took
+    assert "deadline of 0.9 s" in err["message"], err
+    assert took < 0.9 + 0.1, "answered after %.3f s" % took
 
 
 def test_disconnect_cancels(make_server):
