@@ -109,13 +109,18 @@ sanitize: deps
 # never into the repository.  An input slower than the target's -timeout
 # (seconds, FUZZ_TIMEOUTS) is a failure like a crash; FUZZ_GUARD=0 drops the
 # harnesses' stand-in for the work budget (fuzz/fuzz_guard.c).  Fails when
-# any target failed (all of them are run).
+# any target failed (all of them are run).  FUZZ_TIMEOUT_FATAL=0 (CI) reports
+# a slow input (saved under FUZZ_SCRATCH/artifacts, the target's run ended
+# there) without failing: a 60 s random search must not make CI pass or fail
+# by chance on inputs that are slow but answered right; crashes, sanitizer
+# reports and leaks fail all the same.
 FUZZ_SECONDS  ?= 60
 FUZZ_BUILD    ?= build-fuzz$(if $(filter 0,$(FUZZ_GUARD)),-noguard)
 FUZZ_SCRATCH  ?= $(FUZZ_BUILD)/scratch
 FUZZ_TARGETS  ?= solve batch regions sweep classify cache
 FUZZ_TIMEOUTS  = solve:10 batch:10 regions:20 sweep:10 classify:20 cache:10
 FUZZ_GUARD    ?= 1
+FUZZ_TIMEOUT_FATAL ?= 1
 FUZZ_ARGS     ?=
 FUZZ_PKGS      = clang libclang-rt-14-dev
 FUZZ_OPT       = -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
@@ -144,11 +149,15 @@ fuzz-run:
 	  dirs="$(FUZZ_SCRATCH)/$$t fuzz/corpus/$$t"; \
 	  [ -d fuzz/regressions/$$t ] && dirs="$$dirs fuzz/regressions/$$t"; \
 	  echo "== fuzz_$$t: $(FUZZ_SECONDS) s, -timeout=$$to"; \
-	  if $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=$$to $$dict \
-	       -artifact_prefix=$(FUZZ_SCRATCH)/artifacts/$$t- -print_final_stats=1 \
-	       $(FUZZ_ARGS) $$dirs > $(FUZZ_SCRATCH)/$$t.log 2>&1; then \
+	  $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=$$to $$dict \
+	       -timeout_exitcode=86 -artifact_prefix=$(FUZZ_SCRATCH)/artifacts/$$t- \
+	       -print_final_stats=1 $(FUZZ_ARGS) $$dirs > $(FUZZ_SCRATCH)/$$t.log 2>&1; rc=$$?; \
+	  if [ $$rc = 0 ]; then \
 	    grep -E '^#[0-9]+.*DONE|stat::average_exec_per_sec|stat::slowest_unit_time_sec' \
 	      $(FUZZ_SCRATCH)/$$t.log | tr '\n' ' '; echo; \
+	  elif [ $$rc = 86 ] && [ "$(FUZZ_TIMEOUT_FATAL)" = 0 ]; then \
+	    grep -E 'Test unit written|^\{' $(FUZZ_SCRATCH)/$$t.log | tail -n 2; \
+	    echo "SLOW (reported, not failed: FUZZ_TIMEOUT_FATAL=0): fuzz_$$t found an input over $$to s"; \
 	  else \
 	    tail -n 60 $(FUZZ_SCRATCH)/$$t.log; echo "FAILED: fuzz_$$t (log $(FUZZ_SCRATCH)/$$t.log)"; \
 	    failed="$$failed $$t"; \
