@@ -6,8 +6,8 @@ info:
     An elastic column of N bays with a mass at one end strikes a rigid wall.
     colimpact computes the coefficient of restitution C_R, the response
     region, loads, phases, contacts, energies and time histories with the
-    linear solution or the first-order nonlinear 2-DOF model (model spec:
-    shared/spec/model.md; names that must not drift: shared/spec/interface.md).
+    linear solution or the first-order nonlinear 2-DOF model (the physics:
+    docs/model.md).
 
     The command line runs the same handler on the same JSON:
     `colimpact solve [FILE|-]` prints the response (or the error object) on
@@ -20,7 +20,7 @@ info:
     worst line (2 over 1 over 0) after every line.
 
     Units. Times are in tau and loads in units of the Euler load P_E
-    whatever the input (model spec Section 2); for physical input the SI
+    whatever the input (docs/model.md, nondimensional form); for physical input the SI
     values are added under names that say so (`derived`, `history_si`,
     `..._s`, `..._N`, `..._ms`).
 
@@ -872,7 +872,7 @@ components:
       type: object
       additionalProperties: false
       required: [m, v]
-      description: Nondimensional parameters (model spec Section 2).
+      description: Nondimensional parameters (docs/model.md, nondimensional form).
       properties:
         m:
           type: number
@@ -909,7 +909,7 @@ components:
       additionalProperties: false
       required: [E, rho, A, L, mass, v0]
       description: |
-        Physical input in SI units (model spec Section 1). Exactly one of `I`
+        Physical input in SI units (docs/model.md, the scene). Exactly one of `I`
         and `r` (both, or neither, is a 400 with field `physical.I`). Every
         length, modulus and mass is > 0 and at most 1e30. The derived
         nondimensional parameters must lie within the limits of `Params`;
@@ -1067,7 +1067,7 @@ components:
       type: object
       additionalProperties: false
       description: |
-        Viscous damping C = diag(c_u, c_f) (model spec Section 3), given
+        Viscous damping C = diag(c_u, c_f) (docs/model.md, the first-order model), given
         either as coefficients {c_u, c_f} or as ratios {zeta_u, zeta_f}, with
         c_u = 2 zeta_u v sqrt(m) and c_f = zeta_f v; an omitted member is 0.
         Mixing the two forms is a 400 with field `options.damping`. The
@@ -1168,7 +1168,7 @@ components:
         energy:
           type: object
           required: [initial, rebound, final, drift, damping_work]
-          description: Energy terms of H in units of E A l eps_E^2 (model spec Section 3).
+          description: Energy terms of H in units of E A l eps_E^2 (docs/model.md, the first-order model).
           properties:
             initial: {$ref: '#/components/schemas/Energy'}
             rebound: {$ref: '#/components/schemas/Energy'}
@@ -1179,7 +1179,7 @@ components:
           type: array
           maxItems: 8
           items: {type: string}
-          description: Validity checks (model spec Section 6), with numbers.
+          description: Validity checks (docs/model.md, where each model holds), with numbers.
         history:
           $ref: '#/components/schemas/History'
         history_si:

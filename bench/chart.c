@@ -16,7 +16,7 @@
  * elements per bay, automatic step, cr_only; its own error is estimated by
  * its difference from FE_CHECK_EL elements and reported in the CSV header).
  *
- * Like with like (model spec Section 5): the finite element C_R is the mass
+ * Like with like (docs/model.md, what a solve reports): the finite element C_R is the mass
  * velocity at the sustained lift-off and compares with the first-order
  * cr_liftoff, so "C_R error vs FE" is |cr_liftoff - FE cr_raw| for the
  * first-order and linear methods and |cr_raw - FE cr_raw| for the finite

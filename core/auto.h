@@ -1,5 +1,5 @@
 /* auto.h - measured error bounds of the cheap models and the `auto` model
- * choice (model spec Section 6; issue 6).  Internal to core/.
+ * choice (docs/model.md, where each model holds; issue 6).  Internal to core/.
  *
  * Every bound is on |C_R - C_R_FE|, C_R_FE the converged finite element
  * answer (for the first-order model its cr_liftoff, spec Section 5), in the

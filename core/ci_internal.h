@@ -85,7 +85,7 @@ void rec_warn(ci_result *res, const char *fmt, ...)
 /* Hot-loop pieces of the recorder, inline. */
 #include <math.h>
 
-/* H of a point (model spec Section 3). */
+/* H of a point (docs/model.md, the first-order model). */
 static inline double rec_H(const ci_rec *r, const ci_point *pt)
 {
     double v2 = r->v * r->v, fe = pt->f - r->e;

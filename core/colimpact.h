@@ -5,9 +5,9 @@
  * The core solves the scene with the linear solution (closed form / exact
  * modal) or the first-order approximate nonlinear 2-DOF model, and reports
  * C_R, the response region, loads, phases, contacts, energies and warnings.
- * Physics: shared/spec/model.md.  Names: shared/spec/interface.md.
+ * Physics: docs/model.md.  Names: api/openapi.yaml.
  *
- * Units.  Everything here is nondimensional as in the model spec unless a
+ * Units.  Everything here is nondimensional as in docs/model.md unless a
  * name says otherwise: time tau, axial displacement u_bar, flexural
  * amplitude f_bar = f/r, loads in units of P_E (negative = compression in
  * histories; peak loads are reported as positive magnitudes of compression).
@@ -78,7 +78,7 @@ typedef struct {
     char message[256];
 } ci_error;
 
-/* Nondimensional parameters (model spec Section 2). */
+/* Nondimensional parameters (docs/model.md, nondimensional form). */
 typedef struct {
     double m;     /* mass parameter, > 0 */
     double v;     /* velocity parameter, > 0 */
@@ -88,7 +88,7 @@ typedef struct {
     double eps_E; /* Euler strain, 0 < eps_E < 1, or 0 when unknown */
 } ci_params;
 
-/* Physical input in SI units (model spec Section 1). Give I or r (the other 0). */
+/* Physical input in SI units (docs/model.md, the scene). Give I or r (the other 0). */
 typedef struct {
     double E;            /* Young's modulus, Pa */
     double rho;          /* density, kg/m^3 */
@@ -125,7 +125,7 @@ typedef struct {
     double tolerance;         /* accuracy target: rk4/explicit step control, adaptive rtol */
     double tau_end;           /* integrate at least to here; 0 = stop once separation is proven */
     int history;              /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
-    double c_u, c_f;          /* viscous damping coefficients (model spec Section 3), >= 0 */
+    double c_u, c_f;          /* viscous damping coefficients (docs/model.md, the first-order model), >= 0 */
     long max_steps;           /* refuse (CI_ELIMIT) a solve needing more steps */
     int allow_unstable;       /* 1: run an unstable step anyway and report divergence */
     int cr_only;              /* 1: stop at the C_R moment (sweeps, region boundaries): C_R,
@@ -163,7 +163,7 @@ typedef struct {
     double tau_peak;
 } ci_contact;
 
-/* Energy terms of H (model spec Section 3), in units of E A l eps_E^2. */
+/* Energy terms of H (docs/model.md, the first-order model), in units of E A l eps_E^2. */
 typedef struct {
     double tau;
     double T_m; /* mass kinetic, m v^2 u0'^2 / 2 */
@@ -211,7 +211,7 @@ typedef struct {
     int n_warnings;
 
     double error_estimate; /* estimated bound on |C_R error| against the converged finite element
-                              answer (model spec Section 6, core/auto.h); -1 = unknown */
+                              answer (docs/model.md, where each model holds, core/auto.h); -1 = unknown */
     double f_max_primary;  /* largest |f| before the C_R moment (first-order, linear) */
     int fe_elements;       /* finite elements per bay used (fe), 0 otherwise */
 

@@ -1,5 +1,5 @@
 /* fe_beam.h - one two-node corotational 2-D Euler-Bernoulli beam element
- * (model spec Section 7; field notes "Corotational beams").
+ * (docs/model.md, the finite element model; field notes "Corotational beams").
  *
  * Units: any consistent set (the solver uses l = E = rho = A = 1).  Lengths
  * in length units, angles in radians, forces in force units.  Nodal degrees
@@ -48,7 +48,7 @@ double fe_beam_node_inertia(const fe_beam *el);
    r^2/L0^2), r^2 = EI/EA, at least 3 times the physical value.  Elements
    shorter than sqrt(12) r keep theirs (their lateral mode exceeds the axial
    limit anyway).  The mass matrix then depends on the mesh, which is why it
-   is an option, not the default (model spec Section 7). */
+   is an option, not the default (docs/model.md, the finite element model). */
 void fe_beam_scale_inertia(fe_beam *el);
 
 /* Critical step of the lumped element at chord length L and axial force N

@@ -1,4 +1,4 @@
-/* fe_solve.c - the nonlinear finite element model (model spec Section 7).
+/* fe_solve.c - the nonlinear finite element model (docs/model.md, the finite element model).
  *
  * Mesh: N bays of n corotational Euler-Bernoulli elements (fe_beam.h) along
  * the stress-free imperfect shape y = e sin(N pi s / l), x = s.  Node 0 is the

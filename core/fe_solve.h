@@ -1,4 +1,4 @@
-/* fe_solve.h - the nonlinear finite element model of the scene (model spec
+/* fe_solve.h - the nonlinear finite element model of the scene (docs/model.md
  * Section 7): explicit central differences on a corotational beam mesh.
  * Internal to core/. */
 #ifndef FE_SOLVE_H
@@ -35,7 +35,7 @@
  * tau_min_end: integrate at least to here.
  *
  * Scene (o->fe_scene): 0 the paper's scene above (the default).  1 and 2
- * the drop test (model spec Section 7, last bullet): a rigid mass m_a
+ * the drop test (docs/model.md, the finite element model, last bullet): a rigid mass m_a
  * moving at v0 along the column axis strikes the top end (node N n) of the
  * initially resting, stress-free column of the same N bays, imperfection and
  * elements, whose base (node 0) is fixed in x and y, with its rotation free

@@ -152,7 +152,7 @@ ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_e
     ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
     if (st != CI_OK)
         return st;
-    /* Impact (model spec Section 3): u0 = 0, u0' = -1, f = e, f' = 2 alpha. */
+    /* Impact (docs/model.md, the first-order model): u0 = 0, u0' = -1, f = e, f' = 2 alpha. */
     *x0 = (fo_state){0.0, p->e, -1.0, 2.0 * p->alpha};
     fo_point(sy, 1, 0.0, x0, pt0);
     rec_step(rec, pt0, 0.0);

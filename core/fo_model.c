@@ -1,4 +1,4 @@
-/* fo_model.c - the first-order 2-DOF equations (model spec Section 3):
+/* fo_model.c - the first-order 2-DOF equations (docs/model.md, the first-order model):
  * accelerations in contact and in free flight, tangent frequencies for the
  * stability limit, loads, and the bound that proves permanent separation. */
 #include "ci_internal.h"

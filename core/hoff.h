@@ -1,6 +1,6 @@
 /*
  * hoff.h - the ultimate dynamic load: Hoff's constant-rate problem, the
- * m -> infinity limit of the first-order model (model spec Sections 3 and 8).
+ * m -> infinity limit of the first-order model (docs/model.md, the first-order model).
  *
  * The mass end is driven at constant rate, u0 = -tau (so u0'' = 0); the wall
  * end stays on the wall while P < 0; the flexural amplitude obeys the

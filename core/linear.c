@@ -1,4 +1,4 @@
-/* linear.c - the linear solution (model spec Section 4).  Each phase is a
+/* linear.c - the linear solution (docs/model.md, the linear solution).  Each phase is a
  * constant-coefficient 2-DOF system M q'' + K q = F solved exactly by modal
  * superposition (for alpha = 0 it is the closed form
  * u0 = -v sqrt(m) sin(tau / (v sqrt(m)))); contact ends when P = u0 returns

@@ -1,5 +1,5 @@
 /* params.c - defaults, validation with a reason per field, physical SI
- * input -> nondimensional parameters (model spec Sections 1-2), names. */
+ * input -> nondimensional parameters (docs/model.md), names. */
 #include "ci_internal.h"
 
 #include <math.h>

@@ -2,7 +2,7 @@
  * regions.h - the region boundaries (the paper's interaction curves, its
  * Figs. 10-11) in the (m, v) plane, for given e, alpha, N, over a box
  * [m_lo, m_hi] x [v_lo, v_hi] in log-log coordinates.  Units as in
- * colimpact.h: everything nondimensional (model spec Section 2).
+ * colimpact.h: everything nondimensional (docs/model.md, nondimensional form).
  *
  * Curves:
  *   lt     C_R = CI_CR_LINEAR (0.98): linear / transition

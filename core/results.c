@@ -1,4 +1,4 @@
-/* results.c - the results every solve reports (model spec Section 5), built
+/* results.c - the results every solve reports (docs/model.md, what a solve reports), built
  * from the events and steps any model reports: C_R, region, peaks, phases,
  * contacts, rebounds, energies, drift, warnings and the sampled history. */
 #include "ci_internal.h"

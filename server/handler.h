@@ -4,8 +4,7 @@
  * Both transports (the command line now, HTTP later) call hd_solve() on the
  * request body and send back hd_reply.body with hd_reply.http_status (the
  * command line turns the status into its exit code with hd_exit_code()).
- * The contract is api/openapi.yaml; the names that must not drift are in
- * shared/spec/interface.md.
+ * The contract is api/openapi.yaml.
  *
  * The work is split in three steps so that a cache can sit between them:
  *

@@ -46,7 +46,7 @@ static const char *str(const cJSON *o, const char *key)
     return cJSON_IsString(v) ? v->valuestring : "";
 }
 
-/* The interface's fields of a solve response (shared/spec/interface.md). */
+/* The interface's fields of a solve response (api/openapi.yaml). */
 static void check_solve_response(const char *name, const cJSON *o)
 {
     static const char *const numbers[] = {"cr",
@@ -123,7 +123,7 @@ static void check_example(const char *file, const cJSON *o)
     const cJSON *cost = tp_get(o, "cost"), *hist = tp_get(o, "history");
     if (strcmp(file, "solve_first_order.json") == 0) {
         /* The README's worked example: m = 6, v = 1, e = 0.01 lies in the
-           transition region (model spec Section 8). */
+           transition region (docs/model.md, the paper's results). */
         cr_expect_str_eq(str(o, "model"), "first_order");
         cr_expect_str_eq(str(o, "region"), "transition");
     } else if (strcmp(file, "solve_linear.json") == 0) {

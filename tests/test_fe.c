@@ -1,4 +1,4 @@
-/* test_fe.c - the nonlinear finite element model (model spec Section 7):
+/* test_fe.c - the nonlinear finite element model (docs/model.md, the finite element model):
  * the corotational element, the Euler load of a pinned column, the axial rod
  * benchmarks, the energy balance, agreement with the first-order model and
  * the refusals. */

@@ -154,7 +154,7 @@ Test(fe_limits, critical_step_follows_tension)
               dt_exact);
 }
 
-/* The rotary inertia study (model spec Section 7).  The physical rho I l0/2
+/* The rotary inertia study (docs/model.md, the finite element model).  The physical rho I l0/2
    converges with the mesh; raising it so that the axial limit governs the
    step (options.fe_scaled_inertia) takes fewer steps but moves C_R by an
    amount that changes with the mesh (measured, m = 6, v = 1: +0.0014 at

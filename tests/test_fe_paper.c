@@ -1,4 +1,4 @@
-/* test_fe_paper.c - the finite element model (model spec Section 7) against
+/* test_fe_paper.c - the finite element model (docs/model.md, the finite element model) against
  * the paper's first-order pictures (Section 8): the Fig. 13 histories in the
  * transition region, the Fig. 15 collapse, and the convergence of the finite
  * element C_R with the time step and the mesh.  Every tolerance below is a

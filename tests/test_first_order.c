@@ -82,7 +82,7 @@ Test(first_order, adaptive_converges_with_tolerance)
     cr_assert(b.energy_drift < 1e-9, "drift %g", b.energy_drift);
 }
 
-/* H drift (model spec Section 3): bounded and shrinking with the step. */
+/* H drift (docs/model.md, the first-order model): bounded and shrinking with the step. */
 Test(first_order, energy_drift_shrinks_with_step)
 {
     const ci_params ps[] = {

@@ -1,5 +1,5 @@
 /* test_paper.c - the source paper's statements that the first-order model
- * can show (model spec Section 8), on the adaptive reference and on the
+ * can show (docs/model.md, the paper's results), on the adaptive reference and on the
  * default explicit integrator. */
 #include "testutil.h"
 
@@ -83,7 +83,7 @@ Test(paper, oblique_impact_lowers_restitution)
 }
 
 /* C_R comes from P1 and lies 0.01 to 0.04 below the lift-off velocity in
- * the transition region (model spec Section 5). */
+ * the transition region (docs/model.md, what a solve reports). */
 Test(paper, cr_below_liftoff_velocity)
 {
     const double ms[] = {4.5, 6.0, 8.0, 10.1};

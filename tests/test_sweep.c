@@ -1,6 +1,6 @@
 /* test_sweep.c - ci_sweep (parallel sweeps along m or v) against single
  * solves, its argument checks, the paper's sweeps (Figs. 8, 9, 12, 14 of
- * the source paper; model spec Section 8), and Hoff's constant-rate problem
+ * the source paper; docs/model.md, the paper's results), and Hoff's constant-rate problem
  * (ci_hoff_ultimate), the m -> infinity limit of the primary peak load.
  * The measured numbers are logged (run with --verbose to see them). */
 #include "hoff.h"

@@ -1,6 +1,6 @@
 """Integration tests of `colimpact serve` over real HTTP (see conftest.py).
 
-What is checked, against api/openapi.yaml and shared/spec/interface.md:
+What is checked, against api/openapi.yaml:
 examples and the bad-request catalogue, 404/405/413/422/503 for real, the
 SQLite cache (hits byte for byte, canonical keys, model-version change,
 kill -9, corrupt file), parallel keep-alive clients against the command
