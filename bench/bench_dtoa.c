@@ -17,6 +17,7 @@
  * `make bench`, or build/bench_dtoa alone. */
 #include "colimpact.h"
 #include "dtoa.h"
+#include "../tests/dtoa_oracle.h"
 
 #include "bench_util.h"
 
@@ -51,25 +52,6 @@ static int with_snprintf(double x, char *buf)
     return snprintf(buf, DTOA_BUF, "%.17g", x);
 }
 
-/* ju_format_number before server/dtoa.c. */
-static int old_format(double x, char *buf)
-{
-    int len = 0;
-    if (!isfinite(x)) {
-        memcpy(buf, "null", 5);
-        return 4;
-    }
-    if (x == 0) {
-        memcpy(buf, "0", 2);
-        return 1;
-    }
-    for (int prec = 15; prec <= 17; prec++) {
-        len = snprintf(buf, DTOA_BUF, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    return len;
-}
 
 static void random_patterns(double *x, int n, uint64_t seed)
 {

@@ -27,31 +27,12 @@
 #include <string.h>
 
 #include "dtoa.h"
+#include "dtoa_oracle.h"
 
 #define RANDOM_PARTS   8
 #define SHORTEST_PARTS 2
 #define SEED           UINT64_C(0x636f6c696d706163) /* "colimpac" */
 
-/* ---- the oracle: ju_format_number before dtoa.c ---------------------------- */
-
-static int old_format(double x, char *buf)
-{
-    int len = 0;
-    if (!isfinite(x)) {
-        memcpy(buf, "null", 5);
-        return 4;
-    }
-    if (x == 0) {
-        memcpy(buf, "0", 2);
-        return 1;
-    }
-    for (int prec = 15; prec <= 17; prec++) {
-        len = snprintf(buf, DTOA_BUF, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    return len;
-}
 
 /* ---- helpers ---------------------------------------------------------------- */
 
