@@ -513,18 +513,27 @@ static void remove_orphans(const char *path)
     free(shm);
 }
 
-int cache_prepare(const char *path, int *rebuilt, char *warn, size_t warnlen)
+/* The start of cache_prepare and cache_recover: nothing rebuilt, no
+   warning yet; -1 (with the warning) when there is no path. */
+static int report_start(const char *path, int *rebuilt, char *warn, size_t warnlen)
 {
-    char why[768];
-    int dummy;
-    if (!rebuilt)
-        rebuilt = &dummy;
     *rebuilt = 0;
     put_str(warn, warnlen, "");
     if (!path || !*path) {
         put_str(warn, warnlen, "cache: no database path");
         return -1;
     }
+    return 0;
+}
+
+int cache_prepare(const char *path, int *rebuilt, char *warn, size_t warnlen)
+{
+    char why[768];
+    int dummy;
+    if (!rebuilt)
+        rebuilt = &dummy;
+    if (report_start(path, rebuilt, warn, warnlen) != 0)
+        return -1;
 
     struct stat st;
     if (stat(path, &st) != 0) {
@@ -1033,12 +1042,8 @@ int cache_recover(const char *path, int corrupt, int *rebuilt, char *warn, size_
     int dummy;
     if (!rebuilt)
         rebuilt = &dummy;
-    *rebuilt = 0;
-    put_str(warn, warnlen, "");
-    if (!path || !*path) {
-        put_str(warn, warnlen, "cache: no database path");
+    if (report_start(path, rebuilt, warn, warnlen) != 0)
         return -1;
-    }
     if (!corrupt) {
         /* The -wal and -shm at path are the old file's: a new file must
            not be read through them. */
