@@ -355,8 +355,9 @@ Test(output, csv_is_the_history_table_with_si_columns_for_physical_input)
             const cJSON *s = cJSON_GetObjectItemCaseSensitive(
                 cJSON_GetObjectItemCaseSensitive(full, cols[k][0]), cols[k][1]);
             double want = cJSON_GetArrayItem(s, i)->valuedouble, got = csv_cell(r.body, i, k);
-            cr_expect(got == want || (fabs(got - want) <= 1e-15 * fabs(want)),
-                      "row %d %s.%s: %.17g vs %.17g", i, cols[k][0], cols[k][1], got, want);
+            /* The same writer and the same double: equal, not close. */
+            cr_expect(got == want, "row %d %s.%s: %.17g vs %.17g", i, cols[k][0], cols[k][1], got,
+                      want);
         }
     }
     free(r.body);
