@@ -315,7 +315,7 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
         return;
     i = skip_ws(json, len, member_value(json, len, member)) + 1; /* '[' */
     sb_put(&b, head, sizeof head - 1);
-    for (int k = 0; k < count && !fail; k++) {
+    for (int k = 0; k < count && !fail && !hd_budget_deferred(); k++) {
         size_t start = skip_ws(json, len, i), end = skip_value(json, len, start);
         hd_reply r = {500, NULL, NULL};
         hd_cache_state cs = HD_CACHE_NONE;

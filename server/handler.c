@@ -43,6 +43,11 @@ void hd_budget_bind(hd_budget *b)
     tl_budget = b;
 }
 
+int hd_budget_deferred(void)
+{
+    return tl_budget && tl_budget->deferred;
+}
+
 int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
 {
     hd_budget *b = tl_budget;
@@ -62,6 +67,11 @@ int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
                        "the limit of %g s per request (options.max_seconds, at most the "
                        "server's --max-request-seconds): split the batch",
                        b->estimated + w->seconds, limit);
+        return -1;
+    }
+    if (b->defer_above_s > 0.0 && b->estimated + w->seconds > b->defer_above_s) {
+        b->deferred = 1;
+        hd_reply_error(out, 503, "deferred", NULL, "the request runs in the long lane");
         return -1;
     }
     b->estimated += w->seconds;

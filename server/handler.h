@@ -163,6 +163,8 @@ typedef struct {
     long long start_us;       /* when the computation started */
     double limit_s;           /* the limit that applied (for the messages) */
     double estimated;         /* estimated seconds admitted so far (a batch's items add up) */
+    double defer_above_s;     /* > 0: work estimated above it is not done here (deferred) */
+    int deferred;             /* set by hd_budget_admit: the request must run elsewhere */
 } hd_budget;
 
 /* Bind b (NULL: none) to the calling thread for the requests it handles
@@ -171,8 +173,16 @@ void hd_budget_bind(hd_budget *b);
 
 /* Admit work w for options opt under the bound budget (or opt->max_seconds
    alone): 0 with opt->cancel set to the budget's flag, or -1 with out the
-   422 limit_exceeded reply. */
+   422 limit_exceeded reply.  Work within the limits but estimated (with
+   what the request admitted before) above the budget's defer_above_s is
+   not admitted either: -1, the budget marked deferred and out a 503 that
+   the transport does not send; it runs the request again where long work
+   may run (the HTTP server's long lane), with defer_above_s 0. */
 int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out);
+
+/* 1 when the bound budget has deferred the request (a batch stops at
+   once: its items run again elsewhere). */
+int hd_budget_deferred(void);
 
 /* A stored answer's "cached":false (its last occurrence) made true, in
    place; returns body. */

@@ -14,6 +14,8 @@
 #include "handler.h"
 #include "http_strict.h"
 #include "jsonw.h"
+#include "lane.h"
+#include "watchdog.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -27,6 +29,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
@@ -35,27 +38,16 @@
 
 enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY, R_BATCH };
 
-#define WATCHDOG_TICK_MS 10 /* the watchdog's period: a deadline is seen within it */
-
-/* The work budget of one computing request (handler.h hd_budget), watched
-   by the watchdog thread: its deadline, and its client's socket. */
-typedef struct {
-    pthread_mutex_t mu; /* in_use and fd against the watchdog */
-    int in_use;
-    int fd; /* the client's socket, -1 unknown */
-    hd_budget b;
-} budget_slot;
-
 /* Per-server state shared by the worker threads (owned by http_serve). */
 typedef struct {
     const http_config *cfg;
     pthread_key_t db_key; /* this thread's cache connection */
     cache_writer *writer; /* commits every thread's puts (cache_writer.h) */
-    atomic_int inflight;  /* solves computing now (the 503 cap) */
+    atomic_int inflight;  /* short-lane solves computing now (the 503 cap) */
     atomic_int active;    /* requests from first callback to completion */
-    budget_slot *slots;   /* max_inflight of them: one per computing request */
-    int n_slots;
-    atomic_int stop; /* the watchdog's */
+    watchdog *wd;         /* deadlines of computations and of arriving requests */
+    lane *long_lane;      /* long work, its connections suspended meanwhile */
+    double short_s;       /* estimated seconds above which work goes to the long lane */
 } server;
 
 /* Per-request state, from the first callback to the completion notice. */
@@ -72,6 +64,18 @@ typedef struct {
     uintptr_t target_end; /* where the raw target's string ends (on_uri) */
     hs_refusal early;     /* refused before routing, answered at once */
     hs_refusal media;
+    /* What a computation needs, copied off the connection so that a
+       long-lane worker can run it (compute()). */
+    hd_accept accept;
+    char *query[5]; /* classify's m, v, e, alpha, N (NULL: absent) */
+    hd_reply rep;
+    hd_cache_state cs;
+    int svg;
+    wd_slot *slot;               /* the computation's budget */
+    struct MHD_Connection *conn; /* for the long lane's resume */
+    server *sv;
+    int suspended;      /* waiting for the long lane */
+    atomic_int replied; /* the long lane's answer is in rep */
 } request;
 
 static double now_ms(void)
@@ -93,7 +97,12 @@ void http_config_default(http_config *cfg)
     cfg->cache_bytes = 512LL * 1024 * 1024;
     cfg->cache_queue = CW_QUEUE_ROWS;
     cfg->conn_timeout_s = 30;
-    cfg->max_connections = 1024;
+    cfg->max_connections = 0;
+    cfg->max_connections_per_ip = HTTP_PER_IP_DEFAULT;
+    cfg->request_read_s = HTTP_READ_S_DEFAULT;
+    cfg->long_threads = 0;
+    cfg->long_queue = HTTP_LONG_QUEUE_DEFAULT;
+    cfg->short_lane_ms = HTTP_SHORT_LANE_MS_DEFAULT;
     cfg->max_request_s = HTTP_MAX_REQUEST_S_DEFAULT;
 }
 
@@ -115,6 +124,14 @@ static enum route route_of(const char *url, const char **allow)
         }
     *allow = NULL;
     return R_NONE;
+}
+
+/* The path of route r, for the log. */
+static const char *route_path(enum route r)
+{
+    static const char *const path[] = {"-",         "/healthz",    "/v1/version",  "/v1/solve",
+                                       "/v1/sweep", "/v1/regions", "/v1/classify", "/v1/batch"};
+    return path[r];
 }
 
 /* Whether method is one of allow's ", "-separated methods (the Allow value). */
@@ -216,101 +233,139 @@ static hd_accept accept_of(struct MHD_Connection *conn)
     return hd_format_from_accept(a) == HD_FORMAT_CSV ? HD_ACCEPT_CSV : HD_ACCEPT_JSON;
 }
 
-static long long mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (long long)ts.tv_sec * 1000000LL + ts.tv_nsec / 1000;
-}
-
-/* A free slot for a computation on conn, bound to this thread (NULL if none
-   is free: then no budget applies; the in-flight cap keeps one free). */
-static budget_slot *budget_begin(server *sv, struct MHD_Connection *conn)
+/* The connection's read-deadline record (on_connection), or NULL. */
+static wd_conn *conn_watch(struct MHD_Connection *conn)
 {
     const union MHD_ConnectionInfo *ci =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_SOCKET_CONTEXT);
+    return ci ? ci->socket_context : NULL;
+}
+
+/* Run the request's handler in the calling thread, its budget bound by
+   the caller: rq->rep, rq->cs and rq->svg are the answer.  Uses only what
+   rq holds (no connection call): a long-lane worker runs it too. */
+static void compute(server *sv, request *rq)
+{
+    const char *body = rq->body ? rq->body : "";
+    hd_reply rep = {500, NULL, NULL};
+    rq->cs = HD_CACHE_NONE;
+    rq->svg = 0;
+    switch (rq->route) {
+    case R_BATCH: /* one worker, items in order, each through the cache */
+        hd_batch(body, rq->len, thread_cache(sv), &rep, NULL, NULL);
+        break;
+    case R_SWEEP: /* one worker: the pool's other threads serve the rest */
+        hd_sweep_as(body, rq->len, 1, rq->accept, &rep);
+        break;
+    case R_CLASSIFY:
+        hd_classify((const char *const *)rq->query, hd_threads(), thread_cache(sv), &rep, &rq->cs);
+        break;
+    case R_REGIONS: /* every core: a map is costly once, then cached */
+        hd_regions(body, rq->len, hd_threads(), thread_cache(sv), &rep, &rq->cs, &rq->svg);
+        break;
+    default:
+        hd_solve_as(body, rq->len, thread_cache(sv), rq->accept, &rep, &rq->cs);
+        break;
+    }
+    rq->rep = rep;
+}
+
+/* A long-lane worker's job: the request's computation, then its connection
+   resumed (on_request answers).  One that waited past its deadline, or
+   whose client left, is not started. */
+static void run_long(void *arg)
+{
+    request *rq = arg;
+    hd_budget *b = wd_slot_budget(rq->slot);
+    int why = b ? atomic_load(&b->cancel) : 0;
+    if (why) {
+        rq->cs = HD_CACHE_NONE;
+        hd_reply_error(&rq->rep, 503, "deadline_exceeded", "options.max_seconds",
+                       why == 2 ? "the client disconnected before the computation started"
+                                : "the request waited in the long lane's queue past its "
+                                  "deadline of %g s; retry later or ask for less work",
+                       b->limit_s);
+    } else {
+        hd_budget_bind(b);
+        compute(rq->sv, rq);
+        hd_budget_bind(NULL);
+    }
+    atomic_store(&rq->replied, 1);
+    MHD_resume_connection(rq->conn);
+}
+
+/* The answer of a computing route, sent or (long work) handed to the long
+   lane with the connection suspended: then 1 and nothing is queued yet. */
+static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
+{
+    static const char *const qkeys[5] = {"m", "v", "e", "alpha", "N"};
+    const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
-    for (int i = 0; i < sv->n_slots; i++) {
-        budget_slot *s = &sv->slots[i];
-        pthread_mutex_lock(&s->mu);
-        if (!s->in_use) {
-            int max = sv->cfg->max_request_s;
-            s->in_use = 1;
-            s->fd = ci ? ci->connect_fd : -1;
-            s->b.max_seconds = max;
-            s->b.limit_s = max;
-            s->b.estimated = 0.0;
-            s->b.start_us = mono_us();
-            atomic_store(&s->b.cancel, 0);
-            atomic_store(&s->b.deadline_us, max > 0 ? s->b.start_us + max * 1000000LL : 0);
-            pthread_mutex_unlock(&s->mu);
-            hd_budget_bind(&s->b);
-            return s;
+    rq->accept = accept_of(conn);
+    if (rq->route == R_CLASSIFY)
+        for (int k = 0; k < 5; k++) {
+            const char *v = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, qkeys[k]);
+            rq->query[k] = v ? dup_str(v) : NULL;
         }
-        pthread_mutex_unlock(&s->mu);
-    }
-    return NULL;
-}
-
-/* The end of the computation: the slot is free again; a cancelled one is
-   logged (why, after how long). */
-static void budget_end(budget_slot *s, const char *method, const char *url, int status)
-{
-    if (!s)
-        return;
+    rq->slot = wd_slot_begin(sv->wd, ci ? ci->connect_fd : -1, sv->cfg->max_request_s);
+    hd_budget *b = wd_slot_budget(rq->slot);
+    if (b)
+        b->defer_above_s = sv->short_s;
+    hd_budget_bind(b);
+    compute(sv, rq);
     hd_budget_bind(NULL);
-    pthread_mutex_lock(&s->mu);
-    int why = atomic_load(&s->b.cancel);
-    double ms = (double)(mono_us() - s->b.start_us) / 1e3;
-    s->in_use = 0;
-    pthread_mutex_unlock(&s->mu);
-    if (why == 2)
-        fprintf(stderr, "%s %s: client disconnected: computation cancelled after %.1f ms (%d)\n",
-                method, url, ms, status);
-    else if (why == 1 && status == 503)
-        fprintf(stderr, "%s %s: deadline of %g s passed: computation cancelled after %.1f ms\n",
-                method, url, s->b.limit_s, ms);
-}
-
-/* 1 when the peer has closed the connection (EOF or an error on it).  The
-   request body is read in full before the computation starts, so there is
-   nothing to read unless the client has gone or pipelines (then not gone). */
-static int client_gone(int fd)
-{
-    struct pollfd p = {fd, POLLIN, 0};
-    if (poll(&p, 1, 0) <= 0)
+    if (!b || !b->deferred)
         return 0;
-    if (p.revents & (POLLHUP | POLLERR | POLLNVAL))
-        return 1;
-    char c;
-    ssize_t n = recv(fd, &c, 1, MSG_PEEK | MSG_DONTWAIT);
-    return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR);
+    /* Long work: again from the start in the long lane, the same deadline. */
+    free(rq->rep.body);
+    rq->rep.body = NULL;
+    b->deferred = 0;
+    b->defer_above_s = 0.0;
+    b->estimated = 0.0;
+    if (lane_reserve(sv->long_lane) != 0) {
+        rq->cs = HD_CACHE_NONE;
+        hd_reply_error(&rq->rep, 503, "overloaded", NULL,
+                       "the long lane is full (%d running, %d waiting); retry shortly",
+                       lane_running(sv->long_lane), lane_waiting(sv->long_lane));
+        return 0;
+    }
+    rq->sv = sv;
+    rq->conn = conn;
+    rq->suspended = 1;
+    MHD_suspend_connection(conn); /* before the worker can resume it */
+    lane_submit(sv->long_lane, run_long, rq);
+    return 1;
 }
 
-/* The watchdog: every WATCHDOG_TICK_MS, a computation past its deadline or
-   whose client went away gets its cancel flag set (the core stops within
-   CI_CANCEL_EVERY steps).  The handler runs in the connection's thread,
-   which cannot see the disconnect itself until it answers. */
-static void *watchdog(void *arg)
+/* Queue the answer of a computation (rq->rep, taken over). */
+static enum MHD_Result send_computed(server *sv, struct MHD_Connection *conn, const char *url,
+                                     const char *method, request *rq)
 {
-    server *sv = arg;
-    struct timespec tick = {0, WATCHDOG_TICK_MS * 1000000L};
-    while (!atomic_load(&sv->stop)) {
-        long long now = mono_us();
-        for (int i = 0; i < sv->n_slots; i++) {
-            budget_slot *s = &sv->slots[i];
-            pthread_mutex_lock(&s->mu);
-            if (s->in_use && atomic_load(&s->b.cancel) == 0) {
-                long long d = atomic_load(&s->b.deadline_us);
-                if (d > 0 && now >= d)
-                    atomic_store(&s->b.cancel, 1);
-                else if (s->fd >= 0 && client_gone(s->fd))
-                    atomic_store(&s->b.cancel, 2);
-            }
-            pthread_mutex_unlock(&s->mu);
-        }
-        nanosleep(&tick, NULL);
+    (void)sv;
+    int status = rq->rep.http_status;
+    char *body = rq->rep.body;
+    const char *ctype = rq->rep.content_type, *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
+    rq->rep.body = NULL;
+    wd_slot_end(rq->slot, method, url, status);
+    rq->slot = NULL;
+    if (status == 503 && body && strstr(body, "\"overloaded\"")) {
+        h1 = MHD_HTTP_HEADER_RETRY_AFTER;
+        v1 = "1";
     }
-    return NULL;
+    hd_cache_state cs = rq->cs;
+    if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED) {
+        h2 = "X-Cache";
+        v2 = cs == HD_CACHE_HIT ? "hit" : "miss";
+    }
+    if (!body) { /* out of memory even for the error text */
+        status = 500;
+        body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
+                       "\"field\":null}}");
+    }
+    log_line(method, url, status, now_ms() - rq->t0, cs);
+    if (rq->svg && status == 200)
+        ctype = "image/svg+xml";
+    return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
 }
 
 static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
@@ -318,15 +373,12 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
 {
     const char *allow = NULL;
     enum route r = route_of(url, &allow);
-    hd_cache_state cs = HD_CACHE_NONE;
     int status;
     char *body;
-    const char *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
-    char retry[16];
-    int svg = 0;
-    const char *ctype = NULL;
+    const char *h1 = NULL, *v1 = NULL;
 
-    if (rq->early.status) { /* the framing or the target: nothing to route */
+    wd_conn_reading(conn_watch(conn), 0); /* the request is in: computing and answering */
+    if (rq->early.status) {               /* the framing or the target: nothing to route */
         status = rq->early.status;
         body = hd_error_body(rq->early.code, rq->early.message, rq->early.field);
         h1 = MHD_HTTP_HEADER_CONNECTION;
@@ -356,54 +408,25 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
                        "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
                        "\",\"first_order\":\"" CI_MODEL_VERSION_FO
                        "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
+    } else if (atomic_fetch_add(&sv->inflight, 1) >= sv->cfg->max_inflight) {
+        atomic_fetch_sub(&sv->inflight, 1);
+        status = 503;
+        body = hd_error_body("overloaded", "too many solves in progress; retry shortly", NULL);
+        h1 = MHD_HTTP_HEADER_RETRY_AFTER;
+        v1 = "1";
     } else {
-        int n = atomic_fetch_add(&sv->inflight, 1);
-        if (n >= sv->cfg->max_inflight) {
-            atomic_fetch_sub(&sv->inflight, 1);
-            status = 503;
-            body = hd_error_body("overloaded", "too many solves in progress; retry shortly", NULL);
-            snprintf(retry, sizeof retry, "%d", 1);
-            h1 = MHD_HTTP_HEADER_RETRY_AFTER;
-            v1 = retry;
-        } else {
-            hd_reply rep = {500, NULL, NULL};
-            budget_slot *bs = budget_begin(sv, conn);
-            if (r == R_BATCH) /* one worker, items in order, each through the cache */
-                hd_batch(rq->body ? rq->body : "", rq->len, thread_cache(sv), &rep, NULL, NULL);
-            else if (r == R_SWEEP) /* one worker: the pool's other threads serve the rest */
-                hd_sweep_as(rq->body ? rq->body : "", rq->len, 1, accept_of(conn), &rep);
-            else if (r == R_CLASSIFY) {
-                static const char *const keys[5] = {"m", "v", "e", "alpha", "N"};
-                const char *q[5];
-                for (int k = 0; k < 5; k++)
-                    q[k] = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, keys[k]);
-                hd_classify(q, hd_threads(), thread_cache(sv), &rep, &cs);
-            } else if (r == R_REGIONS) /* every core: a map is costly once, then cached */
-                hd_regions(rq->body ? rq->body : "", rq->len, hd_threads(), thread_cache(sv), &rep,
-                           &cs, &svg);
-            else
-                hd_solve_as(rq->body ? rq->body : "", rq->len, thread_cache(sv), accept_of(conn),
-                            &rep, &cs);
-            budget_end(bs, method, url, rep.http_status);
-            atomic_fetch_sub(&sv->inflight, 1);
-            status = rep.http_status;
-            body = rep.body;
-            ctype = rep.content_type;
-            if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED) {
-                h2 = "X-Cache";
-                v2 = cs == HD_CACHE_HIT ? "hit" : "miss";
-            }
-        }
+        rq->route = r;
+        int deferred = start_compute(sv, conn, rq);
+        atomic_fetch_sub(&sv->inflight, 1);
+        return deferred ? MHD_YES : send_computed(sv, conn, url, method, rq);
     }
     if (!body) { /* out of memory even for the error text */
         status = 500;
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
                        "\"field\":null}}");
     }
-    log_line(method, url, status, now_ms() - rq->t0, cs);
-    if (svg && status == 200)
-        ctype = "image/svg+xml";
-    return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
+    log_line(method, url, status, now_ms() - rq->t0, HD_CACHE_NONE);
+    return answer(conn, status, body, "application/json", h1, v1, NULL, NULL);
 }
 
 /* A request's state, counted in sv->active until on_completed. */
@@ -424,7 +447,7 @@ static request *new_request(server *sv)
  * the headers itself. */
 static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
 {
-    (void)conn;
+    wd_conn_begun(conn_watch(conn));
     request *rq = new_request(cls);
     if (rq) {
         size_t n = strlen(uri);
@@ -502,6 +525,12 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         }
         return MHD_YES;
     }
+    if (rq->suspended) { /* resumed by the long lane: its answer is ready */
+        if (!atomic_load(&rq->replied))
+            return MHD_YES;
+        rq->suspended = 0;
+        return send_computed(sv, conn, url, method, rq);
+    }
     if (rq->answered) { /* discard what still arrives */
         *upload_size = 0;
         return MHD_YES;
@@ -542,14 +571,46 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
                          enum MHD_RequestTerminationCode toe)
 {
     server *sv = cls;
-    (void)conn;
     (void)toe;
     request *rq = *con_cls;
+    wd_conn_reading(conn_watch(conn), 1); /* the next request's clock */
     if (rq) {
+        wd_slot_end(rq->slot, "(closed)", route_path(rq->route), 0); /* no answer was sent */
+        for (int k = 0; k < 5; k++)
+            free(rq->query[k]);
+        free(rq->rep.body);
         free(rq->body);
         free(rq);
         *con_cls = NULL;
         atomic_fetch_sub(&sv->active, 1);
+    }
+}
+
+/* Every connection is registered with the watchdog while it is open, for
+   its read deadline; the closed notice comes before the library closes the
+   socket (watchdog.h). */
+static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_context,
+                          enum MHD_ConnectionNotificationCode toe)
+{
+    server *sv = cls;
+    if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
+        const union MHD_ConnectionInfo *fd =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+        const union MHD_ConnectionInfo *ad =
+            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+        char addr[INET6_ADDRSTRLEN] = "";
+        if (ad && ad->client_addr && ad->client_addr->sa_family == AF_INET)
+            inet_ntop(AF_INET,
+                      &((const struct sockaddr_in *)(const void *)ad->client_addr)->sin_addr, addr,
+                      sizeof addr);
+        else if (ad && ad->client_addr && ad->client_addr->sa_family == AF_INET6)
+            inet_ntop(AF_INET6,
+                      &((const struct sockaddr_in6 *)(const void *)ad->client_addr)->sin6_addr,
+                      addr, sizeof addr);
+        *socket_context = fd ? wd_conn_open(sv->wd, fd->connect_fd, addr) : NULL;
+    } else {
+        wd_conn_close(sv->wd, *socket_context);
+        *socket_context = NULL;
     }
 }
 
@@ -579,39 +640,43 @@ static cache_writer *start_cache(const char *db, const cw_config *wc)
     return cw_start_off(db, wc, warn);
 }
 
-static void budget_slots_free(server *sv)
+/* The open-file limit raised to its hard limit, and the connections it
+   allows: what the caller asked for (0: HTTP_MAX_CONNECTIONS_DEFAULT), at
+   most the descriptors left after HTTP_FD_RESERVE for the cache, logs and
+   threads. */
+static int connection_total(int asked)
 {
-    for (int i = 0; i < sv->n_slots; i++)
-        pthread_mutex_destroy(&sv->slots[i].mu);
-    free(sv->slots);
-    sv->slots = NULL;
+    struct rlimit rl;
+    long fds = 1024;
+    if (getrlimit(RLIMIT_NOFILE, &rl) == 0) {
+        if (rl.rlim_cur < rl.rlim_max) {
+            rlim_t want = rl.rlim_max == RLIM_INFINITY ? 1048576 : rl.rlim_max;
+            struct rlimit up = {want, rl.rlim_max};
+            if (setrlimit(RLIMIT_NOFILE, &up) == 0)
+                rl.rlim_cur = want;
+        }
+        fds = rl.rlim_cur == RLIM_INFINITY ? 1048576L : (long)rl.rlim_cur;
+    }
+    long room = fds - HTTP_FD_RESERVE;
+    long want = asked > 0 ? asked : HTTP_MAX_CONNECTIONS_DEFAULT;
+    if (room < 16)
+        room = 16;
+    if (want > room) {
+        fprintf(stderr,
+                "warning: %ld connections asked for, %ld file descriptors allow %ld; serving %ld\n",
+                want, fds, room, room);
+        want = room;
+    }
+    return (int)want;
 }
 
-/* n slots (one per computation the in-flight cap lets run) and the watchdog. */
-static int budget_start(server *sv, int n, pthread_t *wd)
+/* Resume every connection still waiting for the long lane (shutdown past
+   its wait): their computations are cancelled, the workers answer them. */
+static void finish_long_lane(server *sv)
 {
-    sv->n_slots = n;
-    sv->slots = calloc((size_t)n, sizeof *sv->slots);
-    if (!sv->slots)
-        return -1;
-    for (int i = 0; i < n; i++) {
-        pthread_mutex_init(&sv->slots[i].mu, NULL);
-        sv->slots[i].fd = -1;
-        atomic_init(&sv->slots[i].b.cancel, 0);
-        atomic_init(&sv->slots[i].b.deadline_us, 0);
-    }
-    if (pthread_create(wd, NULL, watchdog, sv) != 0) {
-        budget_slots_free(sv);
-        return -1;
-    }
-    return 0;
-}
-
-static void budget_stop(server *sv, pthread_t wd)
-{
-    atomic_store(&sv->stop, 1);
-    pthread_join(wd, NULL);
-    budget_slots_free(sv);
+    wd_cancel_all(sv->wd);
+    lane_stop(sv->long_lane); /* runs what waits (at once: cancelled) and joins */
+    sv->long_lane = NULL;
 }
 
 int http_serve(const http_config *cfg_in)
@@ -619,14 +684,21 @@ int http_serve(const http_config *cfg_in)
     http_config cfg = *cfg_in;
     if (cfg.max_inflight <= 0)
         cfg.max_inflight = cfg.threads;
+    if (cfg.long_threads <= 0)
+        cfg.long_threads = cfg.threads;
+    if (cfg.long_queue < 0)
+        cfg.long_queue = HTTP_LONG_QUEUE_DEFAULT;
+    cfg.max_connections = connection_total(cfg.max_connections);
     union {
         struct sockaddr sa;
         struct sockaddr_in in4;
         struct sockaddr_in6 in6;
     } addr;
     memset(&addr, 0, sizeof addr);
-    /* ITC: MHD_quiesce_daemon needs it with a thread pool. */
-    unsigned flags = MHD_USE_AUTO_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC;
+    /* ITC: MHD_quiesce_daemon needs it with a thread pool; suspend and
+       resume: the long lane. */
+    unsigned flags =
+        MHD_USE_AUTO_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC | MHD_ALLOW_SUSPEND_RESUME;
     if (inet_pton(AF_INET, cfg.bind, &addr.in4.sin_addr) == 1) {
         addr.in4.sin_family = AF_INET;
         addr.in4.sin_port = htons((uint16_t)cfg.port);
@@ -640,10 +712,11 @@ int http_serve(const http_config *cfg_in)
     }
 
     server sv;
+    memset(&sv, 0, sizeof sv);
     sv.cfg = &cfg;
+    sv.short_s = cfg.short_lane_ms / 1e3;
     atomic_init(&sv.inflight, 0);
     atomic_init(&sv.active, 0);
-    atomic_init(&sv.stop, 0);
     if (pthread_key_create(&sv.db_key, close_thread_cache) != 0) {
         fprintf(stderr, "colimpact: pthread_key_create failed\n");
         return 1;
@@ -668,9 +741,13 @@ int http_serve(const http_config *cfg_in)
         pthread_key_delete(sv.db_key);
         return 1;
     }
-    pthread_t wd;
-    if (budget_start(&sv, cfg.max_inflight, &wd) != 0) {
-        fprintf(stderr, "colimpact: cannot start the watchdog\n");
+    /* A slot for every computation that can be under way: the short lane's
+       cap and the long lane's running and waiting places. */
+    sv.wd = wd_start(cfg.max_inflight + cfg.long_threads + cfg.long_queue, cfg.request_read_s);
+    sv.long_lane = sv.wd ? lane_start(cfg.long_threads, cfg.long_queue, LANE_NICE) : NULL;
+    if (!sv.long_lane) {
+        fprintf(stderr, "colimpact: cannot start the watchdog or the long lane\n");
+        wd_stop(sv.wd);
         cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
         return 1;
@@ -680,7 +757,9 @@ int http_serve(const http_config *cfg_in)
         flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg.threads, MHD_OPTION_CONNECTION_TIMEOUT,
         (unsigned)cfg.conn_timeout_s, MHD_OPTION_CONNECTION_LIMIT, (unsigned)cfg.max_connections,
-        MHD_OPTION_NOTIFY_COMPLETED, on_completed, &sv,
+        MHD_OPTION_PER_IP_CONNECTION_LIMIT, (unsigned)cfg.max_connections_per_ip,
+        MHD_OPTION_NOTIFY_COMPLETED, on_completed, &sv, MHD_OPTION_NOTIFY_CONNECTION, on_connection,
+        &sv,
         /* The raw request target, before decoding; 0: the library's strict
            mode refuses a missing Host with an HTML page and a space in the
            target with no answer at all; intake() refuses both as JSON. */
@@ -688,16 +767,20 @@ int http_serve(const http_config *cfg_in)
     if (!d) {
         fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
                 strerror(errno));
-        budget_stop(&sv, wd);
+        lane_stop(sv.long_lane);
+        wd_stop(sv.wd);
         cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
         return 1;
     }
     const union MHD_DaemonInfo *info = MHD_get_daemon_info(d, MHD_DAEMON_INFO_BIND_PORT);
     int port = info ? info->port : cfg.port;
-    fprintf(stderr, "listening on http://%s%s%s:%d (threads %d, max in flight %d, db %s)\n",
+    fprintf(stderr,
+            "listening on http://%s%s%s:%d (threads %d, max in flight %d, long lane %d + %d "
+            "waiting above %g ms, connections %d, %d per address, db %s)\n",
             strchr(cfg.bind, ':') ? "[" : "", cfg.bind, strchr(cfg.bind, ':') ? "]" : "", port,
-            cfg.threads, cfg.max_inflight, cfg.db);
+            cfg.threads, cfg.max_inflight, cfg.long_threads, cfg.long_queue, cfg.short_lane_ms,
+            cfg.max_connections, cfg.max_connections_per_ip, cfg.db);
     fflush(stderr);
 
     int sig = 0;
@@ -713,8 +796,12 @@ int http_serve(const http_config *cfg_in)
     if (atomic_load(&sv.active) > 0)
         fprintf(stderr, "colimpact: %d requests still open after %d s; closing them\n",
                 atomic_load(&sv.active), SHUTDOWN_WAIT_S);
-    MHD_stop_daemon(d); /* joins the workers: their cache connections close */
-    budget_stop(&sv, wd);
+    /* No connection may stay suspended when the library stops. */
+    finish_long_lane(&sv);
+    for (int i = 0; i < 100 && atomic_load(&sv.active) > 0; i++)
+        nanosleep(&tick, NULL); /* the resumed answers go out */
+    MHD_stop_daemon(d);         /* joins the workers: their cache connections close */
+    wd_stop(sv.wd);
     if (lsock != MHD_INVALID_SOCKET)
         close(lsock);
     cw_stop(sv.writer); /* commits every answer still queued */

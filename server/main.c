@@ -31,10 +31,26 @@ static const char usage_text[] =
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
     "                         [--cache-mb N] [--cache-queue N] [--max-request-seconds N]\n"
+    "                         [--long-threads N] [--long-queue N] [--short-lane-ms X]\n"
+    "                         [--max-connections N] [--max-connections-per-ip N]\n"
+    "                         [--request-read-seconds N] [--idle-answer-seconds N]\n"
     "         --max-request-seconds N  work budget of one request (default 30; 0 = none):\n"
     "                          refused before any work when its estimate is over\n"
     "                          (422 limit_exceeded), stopped at the deadline (503\n"
     "                          deadline_exceeded); a client that leaves stops its work\n"
+    "         --short-lane-ms X  work estimated above X ms (default 20) runs in the long\n"
+    "                          lane, so that it never holds a thread that cheap requests\n"
+    "                          (health, cache hits, small solves) need\n"
+    "         --long-threads N --long-queue N  the long lane's workers (default: --threads)\n"
+    "                          and waiting places (default 16); when both are taken a\n"
+    "                          long request is answered 503 with Retry-After at once\n"
+    "         --max-connections N  open at once (default 8192, or what the open-file\n"
+    "                          limit allows); --max-connections-per-ip N (default 128)\n"
+    "         --request-read-seconds N  a request's headers and body must arrive within\n"
+    "                          N s of the connection's start or of its previous answer\n"
+    "                          (default 10; 0 = no limit); then the connection is closed\n"
+    "         --idle-answer-seconds N  an answer the client does not read for N s is\n"
+    "                          dropped with its connection (default 30)\n"
     "         --cache-rows N   rows kept in the cache (default 100000)\n"
     "         --cache-mb N     MiB of keys and compressed bodies kept (default 512)\n"
     "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
@@ -164,6 +180,18 @@ static long parse_count(const char *s, long lo, long hi)
     return v;
 }
 
+/* A number of milliseconds in [0, 1e7] (--short-lane-ms): 0, or -1. */
+static int parse_ms(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno || end == s || *end || !(v >= 0.0 && v <= 1e7))
+        return -1;
+    *out = v;
+    return 0;
+}
+
 static int cmd_serve(int argc, char **argv)
 {
     http_config cfg;
@@ -200,6 +228,21 @@ static int cmd_serve(int argc, char **argv)
             cfg.max_request_s = (int)n;
         else if (strcmp(opt, "--cache-queue") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
             cfg.cache_queue = (int)n;
+        else if (strcmp(opt, "--long-threads") == 0 && (n = parse_count(val, 1, 64)) >= 0)
+            cfg.long_threads = (int)n;
+        else if (strcmp(opt, "--long-queue") == 0 && (n = parse_count(val, 0, 4096)) >= 0)
+            cfg.long_queue = (int)n;
+        else if (strcmp(opt, "--short-lane-ms") == 0 && parse_ms(val, &cfg.short_lane_ms) == 0)
+            ;
+        else if (strcmp(opt, "--max-connections") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
+            cfg.max_connections = (int)n;
+        else if (strcmp(opt, "--max-connections-per-ip") == 0 &&
+                 (n = parse_count(val, 0, 1000000L)) >= 0)
+            cfg.max_connections_per_ip = (int)n;
+        else if (strcmp(opt, "--request-read-seconds") == 0 && (n = parse_count(val, 0, 3600)) >= 0)
+            cfg.request_read_s = (int)n;
+        else if (strcmp(opt, "--idle-answer-seconds") == 0 && (n = parse_count(val, 1, 3600)) >= 0)
+            cfg.conn_timeout_s = (int)n;
         else {
             fprintf(stderr, "colimpact serve: bad option or value: %s %s\n", opt, val);
             fputs(usage_text, stderr);

@@ -371,14 +371,12 @@ def start_request(s, body):
 
 
 def test_overload_503(make_server, contract):
-    """Two slow solves at once with --threads 2 --max-inflight 1: the second
-    is refused with 503 and Retry-After.  The second connection is opened
-    0.15 s after the first solve started: libmicrohttpd's pool hands each
-    connection to one worker thread, and the thread busy with the first
-    solve cannot accept it, so it reaches the other (idle) thread, which
-    must refuse.  (Opened at the same instant, both connections can land on
-    one thread, and the second then just waits.)"""
-    s = make_server(["--threads", "2", "--max-inflight", "1"])
+    """Two slow solves at once with one long-lane worker and no waiting
+    place (--long-threads 1 --long-queue 0): the second is refused at once
+    with 503 and Retry-After, while the first is answered.  A slow solve is
+    long work (estimated above --short-lane-ms), so the cap that applies is
+    the long lane's, wherever libmicrohttpd puts the connection."""
+    s = make_server(["--threads", "2", "--long-threads", "1", "--long-queue", "0"])
     # The slow solve must really be slow, else the test proves nothing.
     t0 = time.monotonic()
     r = s.request("POST", SOLVE, slow_body(uniq()).encode(), JSON_HEADERS)
