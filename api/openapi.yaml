@@ -225,12 +225,19 @@ paths:
                 $ref: '#/components/schemas/Error'
         '503':
           description: |
-            More solves in progress than the server's `--max-inflight`
-            (default: its thread count); code `overloaded`.  Retry after the
-            `Retry-After` seconds.  Or code `deadline_exceeded` (field
-            `options.max_seconds`, no Retry-After): the computation passed
-            its deadline (`options.max_seconds`, at most the server's
-            `--max-request-seconds`) and was stopped; a smaller request
+            The lane the request needs is full; code `overloaded`.  Short
+            work (estimated under the server's `--short-lane-ms`, default
+            20 ms) is refused when more than `--max-inflight` run at once;
+            long work (above it: finite elements, maps, large sweeps and
+            batches) when the long lane's `--long-threads` workers and
+            `--long-queue` waiting places (default 16) are all taken.
+            Answered at once; retry after the `Retry-After` seconds.  Or
+            code `deadline_exceeded` (field `options.max_seconds`, no
+            Retry-After): the computation passed its deadline
+            (`options.max_seconds`, at most the server's
+            `--max-request-seconds`, counted from the request's arrival, so
+            a long request's wait in the queue counts) and was stopped, or
+            was not started; a smaller request
             (fewer elements, bays, points, a looser tolerance) fits.  A
             client that disconnects has its computation stopped the same way
             (the server's log says so).
