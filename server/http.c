@@ -290,6 +290,7 @@ static void run_long(void *arg)
         compute(rq->sv, rq);
         hd_budget_bind(NULL);
     }
+    lane_release(rq->sv->long_lane); /* before the client can send its next request */
     atomic_store(&rq->replied, 1);
     MHD_resume_connection(rq->conn);
 }

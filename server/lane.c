@@ -20,7 +20,7 @@ struct lane {
     pthread_cond_t more; /* a job queued, or stop */
     job *ring;           /* threads + queue places */
     int cap, head, count;
-    int reserved; /* places taken: queued + running + reserved, <= cap */
+    int reserved; /* places taken (reserved, queued or running), <= cap */
     int running;
     int stop;
     int nice_incr;
@@ -50,7 +50,6 @@ static void *worker(void *arg)
         j.fn(j.arg);
         pthread_mutex_lock(&l->mu);
         l->running--;
-        l->reserved--;
     }
     pthread_mutex_unlock(&l->mu);
     return NULL;

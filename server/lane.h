@@ -26,12 +26,15 @@ typedef struct lane lane;
 lane *lane_start(int threads, int queue, int nice_incr);
 
 /* Reserve a place for one job: 0, or -1 when threads + queue places are
-   taken (then answer 503 at once).  A reservation is used by lane_submit
-   or given back by lane_release. */
+   taken (then answer 503 at once).  lane_release gives it back: a job
+   calls it when its work is done, before it hands its result on, so that
+   the client's next request finds the place free; a reservation that is
+   not used is given back the same way. */
 int lane_reserve(lane *l);
 void lane_release(lane *l);
 
-/* Run fn(arg) on a worker, in a reserved place (never fails). */
+/* Run fn(arg) on a worker, in a reserved place (never fails); fn calls
+   lane_release(l) once. */
 void lane_submit(lane *l, void (*fn)(void *), void *arg);
 
 /* Jobs waiting and running now (for logs and metrics). */

@@ -32,6 +32,7 @@ static double mono_ms(void)
 }
 
 typedef struct {
+    lane *l;
     atomic_int *gate; /* the job waits while *gate == 0 */
     atomic_int *done;
     int order;
@@ -46,6 +47,7 @@ static void job(void *p)
         sleep_ms(1);
     if (a->log)
         a->log[atomic_fetch_add(a->log_n, 1)] = a->order;
+    lane_release(a->l);
     atomic_fetch_add(a->done, 1);
 }
 
@@ -56,7 +58,7 @@ Test(lane, places_are_threads_plus_queue_and_come_back)
     atomic_int gate = 0, done = 0;
     job_arg a[5];
     for (int i = 0; i < 5; i++) {
-        a[i] = (job_arg){&gate, &done, i, NULL, NULL};
+        a[i] = (job_arg){l, &gate, &done, i, NULL, NULL};
         cr_assert_eq(lane_reserve(l), 0, "place %d of 5", i);
         lane_submit(l, job, &a[i]);
     }
@@ -69,9 +71,6 @@ Test(lane, places_are_threads_plus_queue_and_come_back)
     for (int i = 0; i < 2000 && atomic_load(&done) < 5; i++)
         sleep_ms(1);
     cr_assert_eq(atomic_load(&done), 5);
-    for (int i = 0; i < 200 && lane_reserve(l) != 0; i++)
-        sleep_ms(1); /* the last worker gives its place back after the job */
-    lane_release(l);
     for (int i = 0; i < 5; i++)
         cr_assert_eq(lane_reserve(l), 0, "place %d again", i);
     cr_assert_eq(lane_reserve(l), -1);
@@ -88,7 +87,7 @@ Test(lane, one_worker_runs_in_order_and_stop_drains)
     int log[8];
     job_arg a[8];
     for (int i = 0; i < 8; i++) {
-        a[i] = (job_arg){NULL, &done, i, log, &log_n};
+        a[i] = (job_arg){l, NULL, &done, i, log, &log_n};
         cr_assert_eq(lane_reserve(l), 0);
         lane_submit(l, job, &a[i]);
     }
