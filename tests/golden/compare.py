@@ -4,6 +4,7 @@
     compare.py batch OLD.jsonl NEW.jsonl      answers of `colimpact batch`, line by line
     compare.py suite OLD.jsonl NEW.jsonl      exchanges recorded by the integration
                                               suite (COLIMPACT_RECORD=FILE)
+    compare.py record OLD.jsonl NEW.jsonl     two recordings of record.py
 
 Answers are parsed and compared bit for bit (Python reads a JSON number to
 the nearest double, so equal doubles are equal floats; -0.0 and 0.0 are told
@@ -83,6 +84,14 @@ def main():
             print("line counts differ: %d != %d" % (len(old), len(new)))
             return 1
         pairs = [("line %d" % (i + 1), a, b) for i, (a, b) in enumerate(zip(old, new))]
+    elif mode == "record":
+        a = [json.loads(x) for x in old]
+        b = [json.loads(x) for x in new]
+        if [x["label"] for x in a] != [x["label"] for x in b]:
+            print("the recordings hold different requests: record both with the same COUNT and SEED")
+            return 1
+        pairs = [(x["label"][:100], (x["status"], x["answer"]), (y["status"], y["answer"]))
+                 for x, y in zip(a, b)]
     else:
         # Pair the suite's exchanges by request (method, path, body) in order of
         # occurrence; a request answered differently on purpose (timing, load)
