@@ -36,10 +36,22 @@
 
 #define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
 
-enum route { R_NONE, R_HEALTH, R_VERSION, R_SOLVE, R_SWEEP, R_REGIONS, R_CLASSIFY, R_BATCH };
+typedef struct server server;
+typedef struct request request;
+
+/* One endpoint (the table `routes` below): its path, the methods it allows
+   (the Allow value), whether it reads a request body, whether it computes
+   (then it is budgeted and runs in a lane: start_compute) and the function
+   that answers it into rq->rep (and rq->cs, rq->svg).  A new endpoint is
+   one line of the table and its run function. */
+typedef struct {
+    const char *path, *allow;
+    int body, computes;
+    void (*run)(server *sv, request *rq);
+} route;
 
 /* Per-server state shared by the worker threads (owned by http_serve). */
-typedef struct {
+struct server {
     const http_config *cfg;
     pthread_key_t db_key; /* this thread's cache connection */
     cache_writer *writer; /* commits every thread's puts (cache_writer.h) */
@@ -48,12 +60,12 @@ typedef struct {
     watchdog *wd;         /* deadlines of computations and of arriving requests */
     lane *long_lane;      /* long work, its connections suspended meanwhile */
     double short_s;       /* estimated seconds above which work goes to the long lane */
-} server;
+};
 
 /* Per-request state, from the first callback to the completion notice. */
-typedef struct {
-    enum route route;
-    int started; /* the first handler call (headers only) is done */
+struct request {
+    const route *route; /* NULL: no such path */
+    int started;        /* the first handler call (headers only) is done */
     int method_ok;
     int bad_media; /* a POST body not declared JSON: the 415 in media */
     int too_large;
@@ -76,7 +88,7 @@ typedef struct {
     server *sv;
     int suspended;      /* waiting for the long lane */
     atomic_int replied; /* the long lane's answer is in rep */
-} request;
+};
 
 static double now_ms(void)
 {
@@ -104,34 +116,6 @@ void http_config_default(http_config *cfg)
     cfg->long_queue = HTTP_LONG_QUEUE_DEFAULT;
     cfg->short_lane_ms = HTTP_SHORT_LANE_MS_DEFAULT;
     cfg->max_request_s = HTTP_MAX_REQUEST_S_DEFAULT;
-}
-
-static enum route route_of(const char *url, const char **allow)
-{
-    static const struct {
-        const char *path, *allow;
-        enum route r;
-    } table[] = {
-        {"/healthz", "GET, HEAD", R_HEALTH}, {"/v1/version", "GET, HEAD", R_VERSION},
-        {"/v1/solve", "POST", R_SOLVE},      {"/v1/regions", "POST", R_REGIONS},
-        {"/v1/sweep", "POST", R_SWEEP},      {"/v1/classify", "GET, HEAD", R_CLASSIFY},
-        {"/v1/batch", "POST", R_BATCH},
-    };
-    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
-        if (strcmp(url, table[i].path) == 0) {
-            *allow = table[i].allow;
-            return table[i].r;
-        }
-    *allow = NULL;
-    return R_NONE;
-}
-
-/* The path of route r, for the log. */
-static const char *route_path(enum route r)
-{
-    static const char *const path[] = {"-",         "/healthz",    "/v1/version",  "/v1/solve",
-                                       "/v1/sweep", "/v1/regions", "/v1/classify", "/v1/batch"};
-    return path[r];
 }
 
 /* Whether method is one of allow's ", "-separated methods (the Allow value). */
@@ -241,33 +225,80 @@ static wd_conn *conn_watch(struct MHD_Connection *conn)
     return ci ? ci->socket_context : NULL;
 }
 
+static void run_health(server *sv, request *rq)
+{
+    rq->rep.http_status = 200;
+    rq->rep.body = health_body(sv);
+}
+
+static void run_version(server *sv, request *rq)
+{
+    (void)sv;
+    rq->rep.http_status = 200;
+    rq->rep.body = dup_str("{\"service\":\"" CI_VERSION
+                           "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
+                           "\",\"first_order\":\"" CI_MODEL_VERSION_FO
+                           "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
+}
+
+static const char *body_of(const request *rq)
+{
+    return rq->body ? rq->body : "";
+}
+
+static void run_solve(server *sv, request *rq)
+{
+    hd_solve_as(body_of(rq), rq->len, thread_cache(sv), rq->accept, &rq->rep, &rq->cs);
+}
+
+/* One worker: the pool's other threads serve the rest. */
+static void run_sweep(server *sv, request *rq)
+{
+    (void)sv;
+    hd_sweep_as(body_of(rq), rq->len, 1, rq->accept, &rq->rep);
+}
+
+/* Every core: a map is costly once, then cached. */
+static void run_regions(server *sv, request *rq)
+{
+    hd_regions(body_of(rq), rq->len, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs, &rq->svg);
+}
+
+static void run_classify(server *sv, request *rq)
+{
+    hd_classify((const char *const *)rq->query, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
+}
+
+/* One worker, items in order, each through the cache. */
+static void run_batch(server *sv, request *rq)
+{
+    hd_batch(body_of(rq), rq->len, thread_cache(sv), &rq->rep, NULL, NULL);
+}
+
+static const route routes[] = {
+    {"/healthz", "GET, HEAD", 0, 0, run_health}, {"/v1/version", "GET, HEAD", 0, 0, run_version},
+    {"/v1/solve", "POST", 1, 1, run_solve},      {"/v1/sweep", "POST", 1, 1, run_sweep},
+    {"/v1/regions", "POST", 1, 1, run_regions},  {"/v1/classify", "GET, HEAD", 0, 1, run_classify},
+    {"/v1/batch", "POST", 1, 1, run_batch},
+};
+
+static const route *route_of(const char *url)
+{
+    for (size_t i = 0; i < sizeof routes / sizeof routes[0]; i++)
+        if (strcmp(url, routes[i].path) == 0)
+            return &routes[i];
+    return NULL;
+}
+
 /* Run the request's handler in the calling thread, its budget bound by
    the caller: rq->rep, rq->cs and rq->svg are the answer.  Uses only what
    rq holds (no connection call): a long-lane worker runs it too. */
 static void compute(server *sv, request *rq)
 {
-    const char *body = rq->body ? rq->body : "";
-    hd_reply rep = {500, NULL, NULL};
+    rq->rep = (hd_reply){500, NULL, NULL};
     rq->cs = HD_CACHE_NONE;
     rq->svg = 0;
-    switch (rq->route) {
-    case R_BATCH: /* one worker, items in order, each through the cache */
-        hd_batch(body, rq->len, thread_cache(sv), &rep, NULL, NULL);
-        break;
-    case R_SWEEP: /* one worker: the pool's other threads serve the rest */
-        hd_sweep_as(body, rq->len, 1, rq->accept, &rep);
-        break;
-    case R_CLASSIFY:
-        hd_classify((const char *const *)rq->query, hd_threads(), thread_cache(sv), &rep, &rq->cs);
-        break;
-    case R_REGIONS: /* every core: a map is costly once, then cached */
-        hd_regions(body, rq->len, hd_threads(), thread_cache(sv), &rep, &rq->cs, &rq->svg);
-        break;
-    default:
-        hd_solve_as(body, rq->len, thread_cache(sv), rq->accept, &rep, &rq->cs);
-        break;
-    }
-    rq->rep = rep;
+    rq->route->run(sv, rq);
 }
 
 /* A long-lane worker's job: the request's computation, then its connection
@@ -303,7 +334,7 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
     rq->accept = accept_of(conn);
-    if (rq->route == R_CLASSIFY)
+    if (rq->route->run == run_classify)
         for (int k = 0; k < 5; k++) {
             const char *v = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, qkeys[k]);
             rq->query[k] = v ? dup_str(v) : NULL;
@@ -372,8 +403,7 @@ static enum MHD_Result send_computed(server *sv, struct MHD_Connection *conn, co
 static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
                                 const char *method, request *rq)
 {
-    const char *allow = NULL;
-    enum route r = route_of(url, &allow);
+    const route *r = rq->route;
     int status;
     char *body;
     const char *h1 = NULL, *v1 = NULL;
@@ -384,14 +414,14 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = hd_error_body(rq->early.code, rq->early.message, rq->early.field);
         h1 = MHD_HTTP_HEADER_CONNECTION;
         v1 = "close";
-    } else if (r == R_NONE) {
+    } else if (!r) {
         status = 404;
         body = hd_error_body("not_found", "no such endpoint", "path");
     } else if (!rq->method_ok) {
         status = 405;
         body = hd_error_body("method_not_allowed", "method not allowed here (see Allow)", "method");
         h1 = MHD_HTTP_HEADER_ALLOW;
-        v1 = allow;
+        v1 = r->allow;
     } else if (rq->bad_media) { /* RFC 9110 15.5.16: say what would be accepted */
         status = rq->media.status;
         body = hd_error_body(rq->media.code, rq->media.message, rq->media.field);
@@ -400,15 +430,9 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     } else if (rq->too_large) {
         status = 413;
         body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");
-    } else if (r == R_HEALTH) {
-        status = 200;
-        body = health_body(sv);
-    } else if (r == R_VERSION) {
-        status = 200;
-        body = dup_str("{\"service\":\"" CI_VERSION
-                       "\",\"api\":\"v1\",\"models\":{\"linear\":\"" CI_MODEL_VERSION_LINEAR
-                       "\",\"first_order\":\"" CI_MODEL_VERSION_FO
-                       "\",\"fe\":\"" CI_MODEL_VERSION_FE "\"}}");
+    } else if (!r->computes) { /* answered at once, no budget */
+        compute(sv, rq);
+        return send_computed(sv, conn, url, method, rq);
     } else if (atomic_fetch_add(&sv->inflight, 1) >= sv->cfg->max_inflight) {
         atomic_fetch_sub(&sv->inflight, 1);
         status = 503;
@@ -416,7 +440,6 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         h1 = MHD_HTTP_HEADER_RETRY_AFTER;
         v1 = "1";
     } else {
-        rq->route = r;
         int deferred = start_compute(sv, conn, rq);
         atomic_fetch_sub(&sv->inflight, 1);
         return deferred ? MHD_YES : send_computed(sv, conn, url, method, rq);
@@ -497,10 +520,9 @@ static int intake(struct MHD_Connection *conn, const char *url, const char *meth
         hs_check_headers(&h, strcmp(version, MHD_HTTP_VERSION_1_0) == 0, &rq->early);
     if (rq->early.status)
         return 1;
-    const char *allow = NULL;
-    rq->route = route_of(url, &allow);
-    rq->method_ok = allow && method_allowed(allow, method);
-    if (rq->method_ok && strcmp(allow, "POST") == 0)
+    rq->route = route_of(url);
+    rq->method_ok = rq->route && method_allowed(rq->route->allow, method);
+    if (rq->method_ok && rq->route->body)
         rq->bad_media = hs_check_media(&h, &rq->media);
     const char *cl =
         MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_CONTENT_LENGTH);
@@ -537,9 +559,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         return MHD_YES;
     }
     if (*upload_size > 0) {
-        if (!rq->too_large && rq->method_ok && !rq->bad_media &&
-            (rq->route == R_SOLVE || rq->route == R_SWEEP || rq->route == R_REGIONS ||
-             rq->route == R_BATCH)) {
+        if (!rq->too_large && rq->method_ok && !rq->bad_media && rq->route->body) {
             if (rq->len + *upload_size > HD_MAX_BODY) {
                 rq->too_large = 1;
                 free(rq->body);
@@ -576,7 +596,8 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     request *rq = *con_cls;
     wd_conn_reading(conn_watch(conn), 1); /* the next request's clock */
     if (rq) {
-        wd_slot_end(rq->slot, "(closed)", route_path(rq->route), 0); /* no answer was sent */
+        /* no answer was sent */
+        wd_slot_end(rq->slot, "(closed)", rq->route ? rq->route->path : "-", 0);
         for (int k = 0; k < 5; k++)
             free(rq->query[k]);
         free(rq->rep.body);
