@@ -4,7 +4,7 @@
  * order (output.h), then, for a physical request, the same series in SI
  * units under their SI names.  Numbers are written exactly, as in JSON.
  */
-#include "handler.h"
+#include "response.h"
 #include "strbuf.h"
 
 #include <math.h>

@@ -7,7 +7,7 @@
 #ifndef COLIMPACT_FIELDS_H
 #define COLIMPACT_FIELDS_H
 
-#include "handler.h"
+#include "reply.h"
 
 #include <cjson/cJSON.h>
 

@@ -5,124 +5,12 @@
 #include "handler.h"
 
 #include "cache.h"
+#include "response.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-int hd_exit_code(int http_status)
-{
-    if (http_status >= 200 && http_status < 300)
-        return 0;
-    /* 422: a valid request the model cannot answer is a failed computation. */
-    if (http_status >= 400 && http_status < 500 && http_status != 422)
-        return 2;
-    return 1;
-}
-
-void hd_reply_error(hd_reply *out, int http_status, const char *code, const char *field,
-                    const char *fmt, ...)
-{
-    char msg[1024];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    out->body = hd_error_body(code, msg, field);
-    out->http_status = out->body ? http_status : 500;
-    out->content_type = NULL;
-}
-
-/* The budget of the request this thread handles (handler.h). */
-static _Thread_local hd_budget *tl_budget;
-
-void hd_budget_bind(hd_budget *b)
-{
-    tl_budget = b;
-}
-
-int hd_budget_deferred(void)
-{
-    return tl_budget && tl_budget->deferred;
-}
-
-int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
-{
-    hd_budget *b = tl_budget;
-    double limit = opt->max_seconds;
-    if (b && b->max_seconds > 0.0 && (!(limit > 0.0) || limit > b->max_seconds))
-        limit = b->max_seconds;
-    ci_error err;
-    if (ci_work_check(w, limit, &err) != CI_OK) {
-        hd_reply_core_error(out, CI_ELIMIT, &err);
-        return -1;
-    }
-    if (!b)
-        return 0;
-    if (limit > 0.0 && b->estimated + w->seconds > limit) { /* a batch's items together */
-        hd_reply_error(out, 422, "limit_exceeded", "items",
-                       "the items so far and this one are estimated at %.3g s together, over "
-                       "the limit of %g s per request (options.max_seconds, at most the "
-                       "server's --max-request-seconds): split the batch",
-                       b->estimated + w->seconds, limit);
-        return -1;
-    }
-    if (b->defer_above_s > 0.0 && b->estimated + w->seconds > b->defer_above_s) {
-        b->deferred = 1;
-        hd_reply_error(out, 503, "deferred", NULL, "the request runs in the long lane");
-        return -1;
-    }
-    b->estimated += w->seconds;
-    if (limit > 0.0) { /* the request may ask for less than the server's deadline */
-        long long d = b->start_us + (long long)(limit * 1e6);
-        long long cur = atomic_load(&b->deadline_us);
-        if (cur == 0 || d < cur)
-            atomic_store(&b->deadline_us, d);
-        if (b->limit_s == 0.0 || limit < b->limit_s)
-            b->limit_s = limit;
-    }
-    opt->cancel = &b->cancel;
-    return 0;
-}
-
-void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
-{
-    static const struct {
-        ci_status status;
-        int http;
-        const char *code;
-    } map[] = {
-        {CI_EINVAL, 400, "invalid_request"},       {CI_EUNSTABLE, 422, "unstable_step"},
-        {CI_ELIMIT, 422, "limit_exceeded"},        {CI_EMODEL, 422, "model_error"},
-        {CI_ENOTIMPL, 422, "not_implemented"},     {CI_ENOMEM, 500, "out_of_memory"},
-        {CI_ECANCELLED, 503, "deadline_exceeded"},
-    };
-    char field[sizeof err->field + 1], message[sizeof err->message + 1];
-    int http = 500;
-    const char *code = "internal";
-
-    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++) {
-        if (map[i].status == status) {
-            http = map[i].http;
-            code = map[i].code;
-        }
-    }
-    /* The core's strings need not be NUL-terminated at full length. */
-    snprintf(field, sizeof field, "%.*s", (int)sizeof err->field, err->field);
-    snprintf(message, sizeof message, "%.*s", (int)sizeof err->message, err->message);
-    if (!message[0])
-        snprintf(message, sizeof message, "the core failed (%s)", ci_status_name(status));
-    if (status == CI_ECANCELLED && tl_budget && atomic_load(&tl_budget->cancel) == 1) {
-        hd_reply_error(out, http, code, field,
-                       "the computation ran past its deadline of %g s (options.max_seconds, at "
-                       "most the server's --max-request-seconds %g) and was stopped: %s",
-                       tl_budget->limit_s, tl_budget->max_seconds, message);
-        return;
-    }
-    hd_reply_error(out, http, code, field, "%s", message);
-}
 
 static double now_ms(void)
 {

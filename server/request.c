@@ -8,7 +8,8 @@
  * only the coefficients) and an explicit step of 0 (the core's "automatic").
  */
 #include "fields.h"
-#include "handler.h"
+#include "budget.h"
+#include "request.h"
 #include "jsonutil.h"
 #include "jsonw.h"
 

@@ -9,7 +9,7 @@
  * options.fields and options.history_series choose what is written
  * (output.h); by default everything is.
  */
-#include "handler.h"
+#include "response.h"
 #include "jsonw.h"
 
 #include <stdlib.h>
@@ -296,20 +296,5 @@ char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double comp
     sb_reserve(&b, guess);
     jw_init(&w, &b);
     put_answer(&w, req, r, compute_ms);
-    return sb_finish(&b);
-}
-
-char *hd_error_body(const char *code, const char *message, const char *field)
-{
-    strbuf b = STRBUF_INIT;
-    jwriter w;
-    jw_init(&w, &b);
-    jw_obj(&w, NULL);
-    jw_obj(&w, "error");
-    jw_str(&w, "code", code, 64);
-    jw_str(&w, "message", message ? message : "", 1024);
-    jw_str_or_null(&w, "field", field, 160);
-    jw_end_obj(&w);
-    jw_end_obj(&w);
     return sb_finish(&b);
 }

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "handler.h"
+#include "response.h"
 #include "jsonutil.h"
 #include "test_proc.h"
 

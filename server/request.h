@@ -1,0 +1,56 @@
+/*
+ * request.h - a solve request read, checked and written canonically
+ * (request.c), and the readers the sweep and regions parsers share.
+ */
+#ifndef COLIMPACT_REQUEST_H
+#define COLIMPACT_REQUEST_H
+
+#include <stddef.h>
+
+#include "colimpact.h"
+#include "output.h"
+#include "reply.h"
+
+#define HD_MAX_BODY (1024u * 1024u) /* bytes of a request body (413 above) */
+
+/* A validated solve request: everything ci_solve() needs, defaults filled. */
+typedef struct {
+    ci_model model;     /* as requested; CI_MODEL_AUTO lets the core choose */
+    ci_params params;   /* validated; derived from phys when physical != 0 */
+    ci_options options; /* validated; damping resolved to c_u, c_f */
+    int physical;       /* 1: the request gave "physical" (SI) input */
+    ci_physical phys;   /* the SI input (when physical) */
+    ci_scales scales;   /* nondimensional -> SI factors (when physical) */
+    hd_output output;   /* what of the answer is written, and how */
+} hd_solve_req;
+
+/* Parse and validate a solve request.  Returns 0 with *req filled, or -1
+   with *err set to the error reply (400, or 413 if len > HD_MAX_BODY; 500
+   with a NULL body if even the error text could not be allocated); *err is
+   untouched on success. */
+int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *err);
+
+/* Canonical text of a validated request: fixed key order, every default
+   written out, numbers in their shortest exact form, the service and model
+   versions included.  Two requests get the same text exactly when they ask
+   the core the same question (key order, number spelling, omitted defaults
+   and damping ratios versus coefficients do not matter).  malloc'd; NULL if
+   out of memory. */
+char *hd_canonical_request(const hd_solve_req *req);
+
+/* The pieces of request parsing that the sweep and regions parsers share. */
+struct cJSON;
+/* Strict syntax (413 above HD_MAX_BODY, 400 bad_json) then cJSON; *root
+   to be freed with cJSON_Delete.  0 or -1 with err set. */
+int hd_parse_json(const char *json, size_t len, struct cJSON **root, hd_reply *err);
+/* A params object at path (keys m, v, e, alpha, N, eps_E; m and v required
+   except the one named optional, may be NULL).  No range checks. */
+int hd_parse_params(const struct cJSON *o, const char *path, const char *optional, ci_params *p,
+                    hd_reply *err);
+/* The solve options object (o may be NULL: defaults), checked by the core.
+   model: for auto and fe, options.tolerance is the target on C_R
+   (ci_options.accuracy); otherwise the integrator's tolerance. */
+int hd_parse_options(const struct cJSON *o, const ci_params *p, ci_model model, ci_options *opt,
+                     hd_reply *err);
+
+#endif
