@@ -56,7 +56,6 @@
 #include "cache.h"
 
 #include "cache_codec.h"
-#include "cache_writer.h"
 
 #include <errno.h>
 #include <sqlite3.h>
@@ -90,12 +89,13 @@ struct cache_db {
     sqlite3_stmt *get, *put, *old_size, *oldest, *count, *sum_upto, *evict, *scan, *get_bytes,
         *set_bytes, *begin, *commit, *rollback;
     long max_rows;
-    long keep;            /* rows left after an eviction */
-    long long max_bytes;  /* 0: no byte bound */
-    cc_codec *codec;      /* this connection's zstd contexts */
-    cache_writer *writer; /* not owned; NULL: puts commit synchronously */
-    unsigned long gen;    /* the file generation it was opened on (cache_set_generation) */
-    int code;             /* extended SQLite code of the last failure (0: none or not SQLite) */
+    long keep;              /* rows left after an eviction */
+    long long max_bytes;    /* 0: no byte bound */
+    cc_codec *codec;        /* this connection's zstd contexts */
+    const cache_sink *sink; /* not owned; NULL: puts commit synchronously */
+    void *sink_ctx;
+    unsigned long gen; /* the file generation it was opened on (cache_set_generation) */
+    int code;          /* extended SQLite code of the last failure (0: none or not SQLite) */
     char err[CACHE_ERR_LEN];
 };
 
@@ -612,13 +612,13 @@ static void set_err(cache_db *c, const char *what)
     snprintf(c->err, sizeof c->err, "%s: %s (code %d)", what, msg, c->code);
 }
 
-/* A failed lookup on a connection of the writer's tells the writer when the
-   failure says something about the file (cache_writer.h: cw_report). */
+/* A failed lookup on a connection with a sink tells it when the failure
+   says something about the file (the writer's cw_report). */
 static void report_failure(cache_db *c)
 {
     cache_failure f = cache_failure_of(c);
-    if (c->writer && f != CACHE_FAIL_TRANSIENT)
-        cw_report(c->writer, c->gen, f, c->err);
+    if (c->sink && f != CACHE_FAIL_TRANSIENT)
+        c->sink->report(c->sink_ctx, c->gen, (int)f, c->err);
 }
 
 static int prepare_stmt(cache_db *c, const char *sql, sqlite3_stmt **st)
@@ -698,10 +698,12 @@ void cache_limit_bytes(cache_db *c, long long max_bytes)
         c->max_bytes = max_bytes > 0 ? max_bytes : 0;
 }
 
-void cache_use_writer(cache_db *c, cache_writer *w)
+void cache_use_sink(cache_db *c, const cache_sink *sink, void *ctx)
 {
-    if (c)
-        c->writer = w;
+    if (c) {
+        c->sink = sink;
+        c->sink_ctx = ctx;
+    }
 }
 
 const char *cache_last_error(const cache_db *c)
@@ -723,7 +725,7 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
     }
     /* Queued answers first: one that is not there now has been committed
        (the writer leaves an entry queued until its commit returns). */
-    if (c->writer && cw_find(c->writer, key, body, len) == CACHE_OK)
+    if (c->sink && c->sink->find(c->sink_ctx, key, body, len) == CACHE_OK)
         return CACHE_OK;
     c->code = 0;
     cache_rc ret = CACHE_ERR;
@@ -967,8 +969,8 @@ cache_rc cache_put(cache_db *c, const char *key, const char *body, size_t len)
         snprintf(c->err, sizeof c->err, "put: NULL argument");
         return CACHE_ERR;
     }
-    if (c->writer)
-        return cw_submit(c->writer, key, body, len);
+    if (c->sink)
+        return c->sink->submit(c->sink_ctx, key, body, len);
     cache_item item = {key, body, len};
     return cache_put_batch(c, &item, 1);
 }

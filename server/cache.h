@@ -14,7 +14,7 @@
  * are evicted.  The bounds hold after every write transaction.
  *
  * Writes: cache_put on a plain connection commits before it returns.  In the
- * server every connection is given the shared writer (cache_use_writer):
+ * server every connection is given the shared writer (cache_use_sink):
  * then cache_put only queues a copy for the writer thread, which commits in
  * batches (cache_writer.h), and cache_get looks at the queued answers first,
  * so an answer is found from the moment its put returns.
@@ -28,7 +28,6 @@
 #include <stddef.h>
 
 typedef struct cache_db cache_db;
-struct cache_writer;
 
 typedef enum {
     CACHE_OK = 0, /* found (get) / stored, or queued with a writer (put) */
@@ -64,9 +63,23 @@ cache_db *cache_open(const char *path, long max_rows);
  * 0 (the default): no byte bound. */
 void cache_limit_bytes(cache_db *db, long long max_bytes);
 
-/* From now on cache_put queues to w and cache_get looks in w's queue first.
- * w is not owned: it must outlive the connection (cache_close it first). */
-void cache_use_writer(cache_db *db, struct cache_writer *w);
+/* Where a connection's writes go instead of its own transactions: the
+ * server's writer thread (cache_writer.h) gives every connection one.  The
+ * connection does not know who implements it, so the SQLite layer does not
+ * depend on the writer that uses it. */
+typedef struct {
+    /* Queue a copy of key -> body: CACHE_OK, or CACHE_DROPPED when full. */
+    cache_rc (*submit)(void *ctx, const char *key, const char *body, size_t len);
+    /* A queued answer for key (CACHE_OK with a malloc'd copy), else CACHE_MISS. */
+    cache_rc (*find)(void *ctx, const char *key, char **body, size_t *len);
+    /* A lookup failed for a reason that is about the file (cache_failure_of). */
+    void (*report)(void *ctx, unsigned long gen, int failure, const char *why);
+} cache_sink;
+
+/* From now on cache_put goes to sink and cache_get asks its find first.
+ * sink and ctx are not owned: they must outlive the connection (cache_close
+ * it first). */
+void cache_use_sink(cache_db *db, const cache_sink *sink, void *ctx);
 
 /* Look key up (the writer's queue first, when there is one).  On CACHE_OK
  * *body is a malloc'd copy (caller frees) of *len bytes, NUL-terminated.
@@ -95,7 +108,7 @@ long long cache_stored_bytes(cache_db *db);
 const char *cache_last_error(const cache_db *db);
 
 /* Finalize the statements and close (safe on NULL).  Does not stop a writer
- * given with cache_use_writer. */
+ * given with cache_use_sink. */
 void cache_close(cache_db *db);
 
 /* ---- While running (the writer uses these: cache_writer.h) ---- */
@@ -111,8 +124,8 @@ typedef enum {
 cache_failure cache_failure_of(const cache_db *db);
 
 /* The writer's generation of the file a connection was opened on (0 by
- * default).  With a writer, cache_get reports its non-transient failures to
- * it (cw_report) with this generation, so that a stale connection's report
+ * default).  With a sink, cache_get reports its non-transient failures to
+ * it (its report) with this generation, so that a stale connection's report
  * about a file already replaced is ignored. */
 void cache_set_generation(cache_db *db, unsigned long gen);
 unsigned long cache_generation(const cache_db *db);

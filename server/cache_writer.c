@@ -26,8 +26,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#define LOG_EVERY_MS  1000.0 /* at most one drop (or failure) line a second */
-#define REASON_LEN    512
+#define LOG_EVERY_MS   1000.0 /* at most one drop (or failure) line a second */
+#define REASON_LEN     512
 #define FIRST_RETRY_MS 1000.0 /* first try to turn back on, ms after turning off */
 
 typedef struct {
@@ -350,8 +350,7 @@ void cw_report(cache_writer *w, unsigned long gen, cache_failure f, const char *
     if (!w || f == CACHE_FAIL_TRANSIENT)
         return;
     pthread_mutex_lock(&w->mu);
-    if (gen == atomic_load(&w->gen) && atomic_load(&w->on) &&
-        w->report == CACHE_FAIL_TRANSIENT) {
+    if (gen == atomic_load(&w->gen) && atomic_load(&w->on) && w->report == CACHE_FAIL_TRANSIENT) {
         w->report = f;
         snprintf(w->report_why, sizeof w->report_why, "%s", why ? why : "");
         pthread_cond_signal(&w->wake);
@@ -489,6 +488,30 @@ static cache_writer *new_writer(const char *path, const cw_config *cfg_in)
     return w;
 }
 
+/* The writer as a connection's sink (cache.h): what cache_put and
+   cache_get call, without cache.c knowing the writer. */
+static cache_rc sink_submit(void *ctx, const char *key, const char *body, size_t len)
+{
+    return cw_submit(ctx, key, body, len);
+}
+
+static cache_rc sink_find(void *ctx, const char *key, char **body, size_t *len)
+{
+    return cw_find(ctx, key, body, len);
+}
+
+static void sink_report(void *ctx, unsigned long gen, int failure, const char *why)
+{
+    cw_report(ctx, gen, (cache_failure)failure, why);
+}
+
+static const cache_sink writer_sink = {sink_submit, sink_find, sink_report};
+
+void cw_attach(cache_writer *w, cache_db *c)
+{
+    cache_use_sink(c, &writer_sink, w);
+}
+
 /* Starts w's thread; frees w and returns NULL when it cannot. */
 static cache_writer *run_writer(cache_writer *w)
 {
@@ -577,7 +600,7 @@ cache_db *cw_connection(cache_writer *w, cache_db *cur)
     cache_db *c = cache_open(w->path, w->cfg.max_rows);
     if (c) {
         cache_limit_bytes(c, w->cfg.max_bytes);
-        cache_use_writer(c, w);
+        cw_attach(w, c);
         cache_set_generation(c, gen);
     }
     return c;

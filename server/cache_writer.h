@@ -46,12 +46,12 @@
 
 #include "cache.h"
 
-#define CW_QUEUE_ROWS  1024                   /* default queue_rows */
-#define CW_QUEUE_BYTES (128u * 1024u * 1024u) /* default queue_bytes */
-#define CW_BATCH_ROWS  256                    /* default batch_rows */
-#define CW_BATCH_MS    2.0                    /* default batch_ms */
-#define CW_CHECK_MS    1000.0                 /* default check_ms */
-#define CW_RETRY_MAX_MS 16000.0               /* longest wait between two tries to turn back on */
+#define CW_QUEUE_ROWS   1024                   /* default queue_rows */
+#define CW_QUEUE_BYTES  (128u * 1024u * 1024u) /* default queue_bytes */
+#define CW_BATCH_ROWS   256                    /* default batch_rows */
+#define CW_BATCH_MS     2.0                    /* default batch_ms */
+#define CW_CHECK_MS     1000.0                 /* default check_ms */
+#define CW_RETRY_MAX_MS 16000.0                /* longest wait between two tries to turn back on */
 
 typedef struct cache_writer cache_writer;
 
@@ -97,6 +97,10 @@ int cw_state(cache_writer *w, char *reason, size_t len);
    generation; NULL when the cache is off or the file cannot be opened now.
    Two atomic loads when cur is current. */
 cache_db *cw_connection(cache_writer *w, cache_db *cur);
+
+/* From now on c's puts go to w's queue and its lookups look there first
+   (cache.h cache_use_sink).  w must outlive c. */
+void cw_attach(cache_writer *w, cache_db *c);
 
 /* A connection of generation gen failed with f (cache_failure_of), why:
    the writer checks the file at once; a corruption of the current file moves

@@ -110,7 +110,7 @@ Test(writer, found_before_commit)
     cache_writer *w = start(16, 256, 60000);
     cache_db *c = cache_open(path, 1000);
     cr_assert_not_null(c);
-    cache_use_writer(c, w);
+    cw_attach(w, c);
     const char *body = "{\"cr\":0.5,\"cached\":false}";
     cr_assert_eq(cache_put(c, "k1", body, strlen(body)), CACHE_OK);
     char *got = NULL;
