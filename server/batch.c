@@ -74,9 +74,8 @@ static int is_blank(const char *s, size_t n)
 static size_t input_ahead(FILE *in)
 {
 #if defined(__GLIBC__)
-    return in && in->_IO_read_ptr < in->_IO_read_end
-               ? (size_t)(in->_IO_read_end - in->_IO_read_ptr)
-               : 0;
+    return in && in->_IO_read_ptr < in->_IO_read_end ? (size_t)(in->_IO_read_end - in->_IO_read_ptr)
+                                                     : 0;
 #else
     (void)in;
     return 0;

@@ -56,6 +56,7 @@
 #include "cache.h"
 
 #include "cache_codec.h"
+#include "clock.h"
 
 #include <errno.h>
 #include <sqlite3.h>
@@ -159,13 +160,6 @@ static char *path_with(const char *path, const char *suffix)
         memcpy(s + a, suffix, b + 1);
     }
     return s;
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
 }
 
 /* Runs a statement that returns at most one text value (a PRAGMA that
@@ -729,7 +723,7 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
         return CACHE_OK;
     c->code = 0;
     cache_rc ret = CACHE_ERR;
-    double deadline = now_ms() + CACHE_BUSY_MS;
+    double deadline = clock_ms() + CACHE_BUSY_MS;
     int rc;
     for (;;) {
         if (sqlite3_bind_text(c->get, 1, key, -1, SQLITE_STATIC) != SQLITE_OK) {
@@ -737,7 +731,7 @@ cache_rc cache_get(cache_db *c, const char *key, char **body, size_t *len)
             goto out;
         }
         rc = sqlite3_step(c->get);
-        if ((rc & 0xff) != SQLITE_BUSY || now_ms() >= deadline)
+        if ((rc & 0xff) != SQLITE_BUSY || clock_ms() >= deadline)
             break;
         sqlite3_reset(c->get);
         sqlite3_sleep(1);
@@ -778,7 +772,7 @@ static int step_retry(cache_db *c, sqlite3_stmt *st, double deadline, const char
         if (rc != SQLITE_DONE && rc != SQLITE_ROW)
             set_err(c, what);
         sqlite3_reset(st);
-        if ((rc & 0xff) != SQLITE_BUSY || now_ms() >= deadline)
+        if ((rc & 0xff) != SQLITE_BUSY || clock_ms() >= deadline)
             return rc;
         sqlite3_sleep(1);
     }
@@ -922,7 +916,7 @@ cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
             goto done;
         }
 
-    deadline = now_ms() + CACHE_BUSY_MS;
+    deadline = clock_ms() + CACHE_BUSY_MS;
     if (step_retry(c, c->begin, deadline, "put: begin") != SQLITE_DONE)
         goto done;
     if (step_int64(c, c->get_bytes, &total, "put: stored bytes") != 0)

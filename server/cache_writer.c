@@ -16,6 +16,8 @@
  */
 #include "cache_writer.h"
 
+#include "clock.h"
+
 #include <errno.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -68,13 +70,6 @@ struct cache_writer {
     double next_check; /* ms: the next check of the file, or try to turn on */
     double retry_ms;   /* while off: the wait before the next try */
 };
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
 
 static uint64_t hash_key(const char *key)
 {
@@ -135,7 +130,7 @@ cache_rc cw_submit(cache_writer *w, const char *key, const char *body, size_t le
     }
     if (w->count == w->cfg.queue_rows || w->bytes + need > w->cfg.queue_bytes) {
         w->st.dropped++;
-        double t = now_ms();
+        double t = clock_ms();
         int log = !w->dropping && t - w->drop_logged >= LOG_EVERY_MS;
         w->dropping = 1;
         if (log)
@@ -156,7 +151,7 @@ cache_rc cw_submit(cache_writer *w, const char *key, const char *body, size_t le
     e->key = copy;
     e->body = copy + klen + 1;
     e->len = len;
-    e->t = now_ms();
+    e->t = clock_ms();
     w->count++;
     w->bytes += need;
     atomic_store(&w->pending, w->count);
@@ -209,13 +204,13 @@ static int check_due(cache_writer *w, double t)
 static size_t next_batch(cache_writer *w)
 {
     double t;
-    while (w->count == 0 && !w->stopping && !check_due(w, t = now_ms())) {
+    while (w->count == 0 && !w->stopping && !check_due(w, t = clock_ms())) {
         struct timespec ts = deadline_in(w->next_check - t);
         pthread_cond_timedwait(&w->wake, &w->mu, &ts);
     }
     while (w->count > 0 && w->count < w->cfg.batch_rows && !w->stopping) {
         double due = slot(w, 0)->t + w->cfg.batch_ms;
-        t = now_ms();
+        t = clock_ms();
         if (t >= due)
             break;
         struct timespec ts = deadline_in(due - t);
@@ -267,7 +262,7 @@ static void turn_off(cache_writer *w, const char *reason)
     w->db = NULL;
     set_state(w, 0, reason, 1);
     w->retry_ms = FIRST_RETRY_MS;
-    w->next_check = now_ms() + w->retry_ms;
+    w->next_check = clock_ms() + w->retry_ms;
     fprintf(stderr, "warning: cache off (answering without it; retrying): %s\n", reason);
 }
 
@@ -279,7 +274,7 @@ static void try_on(cache_writer *w)
     if (cache_prepare(w->path, &rebuilt, warn, sizeof warn) == 0 &&
         open_conn(w, warn, sizeof warn) == 0) {
         set_state(w, 1, "", 1);
-        w->next_check = now_ms() + w->cfg.check_ms;
+        w->next_check = clock_ms() + w->cfg.check_ms;
         if (rebuilt)
             fprintf(stderr, "warning: %s\n", warn);
         fprintf(stderr, "colimpact: cache on again: %s\n", w->path);
@@ -289,7 +284,7 @@ static void try_on(cache_writer *w)
     snprintf(w->reason, sizeof w->reason, "%s", warn);
     pthread_mutex_unlock(&w->mu);
     w->retry_ms = w->retry_ms * 2 < CW_RETRY_MAX_MS ? w->retry_ms * 2 : CW_RETRY_MAX_MS;
-    w->next_check = now_ms() + w->retry_ms;
+    w->next_check = clock_ms() + w->retry_ms;
 }
 
 /* The file at path is no longer the one the connections have (what says
@@ -307,7 +302,7 @@ static void recover(cache_writer *w, int corrupt, const char *what)
         return;
     }
     set_state(w, 1, "", 1);
-    w->next_check = now_ms() + w->cfg.check_ms;
+    w->next_check = clock_ms() + w->cfg.check_ms;
     fprintf(stderr, "warning: cache: %s %s while running; %s\n", w->path, what,
             rebuilt ? warn : "new cache created");
 }
@@ -316,11 +311,11 @@ static void recover(cache_writer *w, int corrupt, const char *what)
 static void maintain(cache_writer *w, cache_failure report, const char *why)
 {
     if (!atomic_load(&w->on)) {
-        if (now_ms() >= w->next_check)
+        if (clock_ms() >= w->next_check)
             try_on(w);
         return;
     }
-    w->next_check = now_ms() + w->cfg.check_ms;
+    w->next_check = clock_ms() + w->cfg.check_ms;
     char what[REASON_LEN + 64];
     if (report == CACHE_FAIL_CORRUPT) {
         snprintf(what, sizeof what, "is corrupt (%s)", why);
@@ -387,7 +382,7 @@ static void *writer_main(void *arg)
         size_t n = next_batch(w);
         if (n == 0 && w->stopping)
             break;
-        if (check_due(w, now_ms())) {
+        if (check_due(w, clock_ms())) {
             cache_failure f = w->report;
             char why[REASON_LEN];
             snprintf(why, sizeof why, "%s", w->report_why);
@@ -424,7 +419,7 @@ static void *writer_main(void *arg)
             w->st.committed += n;
         } else {
             w->st.failed += n;
-            double t = now_ms();
+            double t = clock_ms();
             if (t - w->fail_logged >= LOG_EVERY_MS) {
                 w->fail_logged = t;
                 unsigned long long failed = w->st.failed;
@@ -549,7 +544,7 @@ cache_writer *cw_start(const char *path, const cw_config *cfg_in, char *err, siz
         return NULL;
     }
     atomic_store(&w->on, 1);
-    w->next_check = now_ms() + w->cfg.check_ms;
+    w->next_check = clock_ms() + w->cfg.check_ms;
     if (!(w = run_writer(w)) && err)
         snprintf(err, errlen, "cannot start the writer thread");
     return w;
@@ -561,7 +556,7 @@ cache_writer *cw_start_off(const char *path, const cw_config *cfg, const char *r
     if (!w)
         return NULL;
     snprintf(w->reason, sizeof w->reason, "%s", reason && *reason ? reason : "unusable");
-    w->next_check = now_ms() + w->retry_ms;
+    w->next_check = clock_ms() + w->retry_ms;
     return run_writer(w);
 }
 

@@ -47,8 +47,8 @@ __extension__ typedef unsigned __int128 u128;
 #define NOINLINE
 #endif
 
-#define MANT_BITS 52
-#define EXP_BIAS  1023
+#define MANT_BITS   52
+#define EXP_BIAS    1023
 #define EXP_SPECIAL 0x7ff /* exponent field of inf and NaN */
 
 /* "00" .. "99" back to back: two digits per division. */
@@ -112,13 +112,13 @@ static inline void mul_shift_all(uint64_t m2, const uint64_t mul[2], int j, uint
                                  uint64_t *vr, uint64_t *vp, uint64_t *vm)
 {
     const u128 lo = (u128)m2 * mul[0];
-    const uint64_t l = (uint64_t)lo;                     /* m2 * mul = h 2^64 + l */
-    const u128 h = (lo >> 64) + (u128)m2 * mul[1];       /* below 2^115 */
-    const uint64_t l4 = l << 2;                          /* times 4 */
+    const uint64_t l = (uint64_t)lo;               /* m2 * mul = h 2^64 + l */
+    const u128 h = (lo >> 64) + (u128)m2 * mul[1]; /* below 2^115 */
+    const uint64_t l4 = l << 2;                    /* times 4 */
     const u128 h4 = (h << 2) | (l >> 62);
-    const uint64_t add_l = mul[0] << 1;                  /* 2 mul */
+    const uint64_t add_l = mul[0] << 1; /* 2 mul */
     const u128 add_h = ((u128)mul[1] << 1) | (mul[0] >> 63);
-    const uint64_t sub_l = mul[0] << mm_shift;           /* (1 + mm_shift) mul */
+    const uint64_t sub_l = mul[0] << mm_shift; /* (1 + mm_shift) mul */
     const u128 sub_h = ((u128)mul[1] << mm_shift) | ((mul[0] >> 63) & mm_shift);
     const uint64_t lp = l4 + add_l;
     const int s = j - 64;
@@ -409,9 +409,9 @@ static inline void scaled_interval(const uint64_t g[2], uint64_t c, int h, uint6
     const u128 lo = (u128)g[0] * cp;
     const u128 up = (u128)g[1] * cp + (uint64_t)(lo >> 64); /* P = up 2^64 + p0 */
     const uint64_t p0 = (uint64_t)lo;
-    const int sh = h + 1; /* 2 .. 5 */
-    const uint64_t d0 = g[0] << sh;                                      /* D = g 2^sh = */
-    const u128 dup = ((u128)g[1] << sh) | (g[0] >> (64 - sh));          /* dup 2^64 + d0 */
+    const int sh = h + 1;                                      /* 2 .. 5 */
+    const uint64_t d0 = g[0] << sh;                            /* D = g 2^sh = */
+    const u128 dup = ((u128)g[1] << sh) | (g[0] >> (64 - sh)); /* dup 2^64 + d0 */
     *vb = to_odd(up);
     *vbl = to_odd(up - dup - (p0 < d0));
     *vbr = to_odd(up + dup + (uint64_t)(p0 + d0 < p0));
@@ -611,8 +611,8 @@ static int layout_long(fast_decimal fd, int neg, char *buf)
         s[0] = (char)f;
         memcpy(s + 1, &a, 8);
         memcpy(s + 9, &b, 8);
-        const uint64_t dw = f | (a << 8); /* the first 8 digits */
-        const uint64_t keep = (UINT64_C(1) << (8 * n)) - 1;         /* n bytes */
+        const uint64_t dw = f | (a << 8);                          /* the first 8 digits */
+        const uint64_t keep = (UINT64_C(1) << (8 * n)) - 1;        /* n bytes */
         const uint64_t zeros = (UINT64_C(1) << (8 * (1 + z))) - 1; /* 1 + z bytes */
         uint64_t point, lead;
         memcpy(&lead, "0.000000", 8);

@@ -5,19 +5,13 @@
 #include "handler.h"
 
 #include "cache.h"
+#include "clock.h"
 #include "response.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
 
 /* The stored body says "cached":false; a hit answers it with true.  The
  * flag is a top-level field written after every history, so its last
@@ -101,9 +95,9 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     }
     memset(&res, 0, sizeof res);
     memset(&err, 0, sizeof err);
-    t0 = now_ms();
+    t0 = clock_ms();
     st = ci_solve(req.model, &req.params, &req.options, &res, &err);
-    ms = now_ms() - t0;
+    ms = clock_ms() - t0;
     if (st != CI_OK) {
         free(key);
         hd_reply_core_error(out, st, &err);

@@ -11,6 +11,7 @@
 #include "batch.h"
 #include "cache.h"
 #include "cache_writer.h"
+#include "clock.h"
 #include "handler.h"
 #include "http_strict.h"
 #include "jsonw.h"
@@ -89,13 +90,6 @@ struct request {
     int suspended;      /* waiting for the long lane */
     atomic_int replied; /* the long lane's answer is in rep */
 };
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
 
 void http_config_default(http_config *cfg)
 {
@@ -394,7 +388,7 @@ static enum MHD_Result send_computed(server *sv, struct MHD_Connection *conn, co
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
                        "\"field\":null}}");
     }
-    log_line(method, url, status, now_ms() - rq->t0, cs);
+    log_line(method, url, status, clock_ms() - rq->t0, cs);
     if (rq->svg && status == 200)
         ctype = "image/svg+xml";
     return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
@@ -449,7 +443,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
                        "\"field\":null}}");
     }
-    log_line(method, url, status, now_ms() - rq->t0, HD_CACHE_NONE);
+    log_line(method, url, status, clock_ms() - rq->t0, HD_CACHE_NONE);
     return answer(conn, status, body, "application/json", h1, v1, NULL, NULL);
 }
 
@@ -459,7 +453,7 @@ static request *new_request(server *sv)
     request *rq = calloc(1, sizeof *rq);
     if (rq) {
         atomic_fetch_add(&sv->active, 1);
-        rq->t0 = now_ms();
+        rq->t0 = clock_ms();
     }
     return rq;
 }

@@ -4,6 +4,8 @@
  */
 #include "watchdog.h"
 
+#include "clock.h"
+
 #include <errno.h>
 #include <poll.h>
 #include <pthread.h>
@@ -42,13 +44,6 @@ struct watchdog {
     atomic_int stop;
     pthread_t thread;
 };
-
-static long long mono_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (long long)ts.tv_sec * 1000000LL + ts.tv_nsec / 1000;
-}
 
 /* 1 when the peer has closed the connection (EOF or an error on it).  The
    request body is read in full before the computation starts, so there is
@@ -110,7 +105,7 @@ static void *watch(void *arg)
     watchdog *w = arg;
     struct timespec tick = {0, WD_TICK_MS * 1000000L};
     for (unsigned t = 0; !atomic_load(&w->stop); t++) {
-        long long now = mono_us();
+        long long now = clock_us();
         check_slots(w, now);
         if (w->read_us > 0 && t % WD_CONN_SCAN_TICKS == 0)
             check_conns(w, now);
@@ -184,7 +179,7 @@ wd_slot *wd_slot_begin(watchdog *w, int fd, double max_s)
             s->b.estimated = 0.0;
             s->b.defer_above_s = 0.0;
             s->b.deferred = 0;
-            s->b.start_us = mono_us();
+            s->b.start_us = clock_us();
             atomic_store(&s->b.cancel, 0);
             atomic_store(&s->b.deadline_us,
                          max_s > 0 ? s->b.start_us + (long long)(max_s * 1e6) : 0);
@@ -207,7 +202,7 @@ void wd_slot_end(wd_slot *s, const char *method, const char *url, int status)
         return;
     pthread_mutex_lock(&s->mu);
     int why = atomic_load(&s->b.cancel);
-    double ms = (double)(mono_us() - s->b.start_us) / 1e3;
+    double ms = (double)(clock_us() - s->b.start_us) / 1e3;
     double limit = s->b.limit_s;
     s->in_use = 0;
     s->fd = -1;
@@ -237,7 +232,7 @@ wd_conn *wd_conn_open(watchdog *w, int fd, const char *addr)
     if (!c)
         return NULL;
     c->fd = fd;
-    atomic_init(&c->since_us, mono_us());
+    atomic_init(&c->since_us, clock_us());
     atomic_init(&c->begun, 0);
     if (addr)
         snprintf(c->addr, sizeof c->addr, "%s", addr);
@@ -258,7 +253,7 @@ void wd_conn_reading(wd_conn *c, int reading)
         atomic_store(&c->since_us, 0);
         atomic_store(&c->begun, 0);
     } else if (atomic_load(&c->since_us) == 0)
-        atomic_store(&c->since_us, mono_us());
+        atomic_store(&c->since_us, clock_us());
 }
 
 void wd_conn_begun(wd_conn *c)
