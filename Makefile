@@ -16,7 +16,8 @@ BUILD   ?= build
 CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g -fno-math-errno
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver
+# -MMD -MP: each object's header dependencies, written beside it (.d).
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver -MMD -MP
 LDLIBS   = -lgsl -lgslcblas -lm -lpthread
 APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 
@@ -27,15 +28,18 @@ PYTHON   = /usr/bin/python3
 
 CORE_SRC   = $(wildcard core/*.c)
 SERVER_SRC = $(filter-out server/main.c,$(wildcard server/*.c))
-TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c bench/pareto.c
+TEST_SRC   = $(wildcard tests/test_*.c) tests/testutil.c tests/sv_oracle.c
+# The bench programs' own logic (the chart's Pareto front) is tested apart:
+# the test binary of the service links no bench code.
+BENCH_TEST_SRC = $(wildcard tests/bench/test_*.c) bench/pareto.c
 CORE_OBJ   = $(CORE_SRC:%.c=$(BUILD)/%.o)
 SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
-HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
+BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
 
-all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
+all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
      $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa
 
@@ -49,9 +53,11 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
-$(BUILD)/%.o: %.c $(HEADERS)
+$(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
+
+-include $(wildcard $(BUILD)/*/*.d $(BUILD)/*/*/*.d)
 
 $(BUILD)/libcolimpact.a: $(CORE_OBJ)
 	ar rcs $@ $^
@@ -61,6 +67,9 @@ $(BUILD)/colimpact: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 
 $(BUILD)/test_all: $(TEST_OBJ) $(SERVER_OBJ) $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ -lcriterion $(APP_LIBS) $(LDFLAGS) -o $@
+
+$(BUILD)/test_bench: $(BENCH_TEST_OBJ)
+	$(CC) $(CFLAGS) $^ -lcriterion -lm $(LDFLAGS) -o $@
 
 # The batch bench runs the server's batch code in-process: it needs its objects.
 $(BUILD)/bench_batch: $(BUILD)/bench/bench_batch.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
@@ -87,8 +96,9 @@ $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
 
 # Tests find the binary and the examples through these variables.  The
 # Criterion suite, then the HTTP integration tests against the real server.
-check: $(BUILD)/colimpact $(BUILD)/test_all
+check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench
 	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
+	$(BUILD)/test_bench $(TEST_ARGS)
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) PYTHONDONTWRITEBYTECODE=1 \
 	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration
 

@@ -1,7 +1,7 @@
 /* test_chart.c - the Pareto front selection of the speed-accuracy chart
  * (bench/pareto.c): a hand-made case, ties, failed settings, and a brute
  * force check of the definition on pseudo-random points. */
-#include "../bench/pareto.h"
+#include "../../bench/pareto.h"
 
 #include <criterion/criterion.h>
 #include <math.h>
