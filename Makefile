@@ -8,7 +8,7 @@
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
-#   make format    clang-format every C file (.clang-format)
+#   make format    clang-format every C file (.clang-format); make format-check: CI's check
 #   make clean
 
 CC      ?= cc
@@ -37,7 +37,7 @@ SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
+.PHONY: all deps test check format-check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -206,8 +206,14 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 	$(BUILD)/chart docs
 	$(BUILD)/failure_map docs
 
+FORMAT_FILES = core/*.[ch] server/*.[ch] tests/*.[ch] tests/bench/*.c bench/*.[ch] fuzz/*.[ch]
+
 format:
-	clang-format -i core/*.[ch] server/*.[ch] tests/*.[ch] bench/*.c
+	clang-format -i $(FORMAT_FILES)
+
+# CI's check: every C file as clang-format (.clang-format) writes it.
+format-check:
+	clang-format --dry-run -Werror $(FORMAT_FILES)
 
 clean:
 	rm -rf build build-san build-clang build-fuzz build-fuzz-noguard
