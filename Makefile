@@ -206,7 +206,9 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 	$(BUILD)/chart docs
 	$(BUILD)/failure_map docs
 
-FORMAT_FILES = core/*.[ch] server/*.[ch] tests/*.[ch] tests/bench/*.c bench/*.[ch] fuzz/*.[ch]
+# server/dtoa_tables.h is generated (tools/gen_dtoa_tables.py), aligned as a table.
+FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard core/*.[ch] server/*.[ch] tests/*.[ch] \
+               tests/bench/*.c bench/*.[ch] fuzz/*.[ch]))
 
 format:
 	clang-format -i $(FORMAT_FILES)

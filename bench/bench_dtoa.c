@@ -52,7 +52,6 @@ static int with_snprintf(double x, char *buf)
     return snprintf(buf, DTOA_BUF, "%.17g", x);
 }
 
-
 static void random_patterns(double *x, int n, uint64_t seed)
 {
     for (int i = 0; i < n;) {
@@ -230,8 +229,8 @@ int main(void)
         const double *x = s == 0 ? real : sets[s - 1];
         const int n = s == 0 ? nreal : NV;
         time_methods(fns, 3, x, n, ns[s], &sink);
-        printf("%-24s %8d %16.1f %22.1f %15.1f %8.1fx\n", names[s], n, ns[s][0], ns[s][1],
-               ns[s][2], ns[s][0] / ns[s][2]);
+        printf("%-24s %8d %16.1f %22.1f %15.1f %8.1fx\n", names[s], n, ns[s][0], ns[s][1], ns[s][2],
+               ns[s][0] / ns[s][2]);
     }
     double ratio = ns[0][0] / ns[0][2];
     printf("ratio snprintf(%%.17g) / dtoa_shortest on the numbers of real answers: %.1fx (old "

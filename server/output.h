@@ -30,16 +30,17 @@ struct cJSON;
 typedef enum { HD_FORMAT_JSON = 0, HD_FORMAT_CSV = 1 } hd_format;
 
 /* The top-level members of a solve answer, in the order they are written. */
-#define HD_ANSWER_FIELDS(X)                                                                        \
-    X(model)                                                                                       \
-    X(model_requested) X(integrator) X(reason) X(error_estimate) X(fe_elements) X(params)          \
-        X(derived) X(cr) X(cr_raw) X(cr_by) X(tau_cr) X(region) X(cr_liftoff) X(tau_liftoff)       \
-            X(peak_load) X(tau_peak) X(peak_load_primary) X(tau_peak_primary) X(linear_peak_load)  \
-                X(tau_deformation) X(contacts) X(n_contacts) X(contacts_truncated) X(rebounds)     \
-                    X(tau_separation) X(separated) X(tau_proof) X(final_velocity) X(tau_end)       \
-                        X(energy) X(warnings) X(history) X(history_si) X(peak_load_N)              \
-                            X(peak_load_primary_N) X(t_deformation_s) X(t_separation_s)            \
-                                X(rebound_velocity_ms) X(cost) X(cached) X(versions)
+// clang-format off
+#define HD_ANSWER_FIELDS(X)                                                                 \
+    X(model) X(model_requested) X(integrator) X(reason) X(error_estimate) X(fe_elements)    \
+    X(params) X(derived) X(cr) X(cr_raw) X(cr_by) X(tau_cr) X(region) X(cr_liftoff)         \
+    X(tau_liftoff) X(peak_load) X(tau_peak) X(peak_load_primary) X(tau_peak_primary)        \
+    X(linear_peak_load) X(tau_deformation) X(contacts) X(n_contacts) X(contacts_truncated)  \
+    X(rebounds) X(tau_separation) X(separated) X(tau_proof) X(final_velocity) X(tau_end)    \
+    X(energy) X(warnings) X(history) X(history_si) X(peak_load_N) X(peak_load_primary_N)    \
+    X(t_deformation_s) X(t_separation_s) X(rebound_velocity_ms) X(cost) X(cached)           \
+    X(versions)
+// clang-format on
 
 #define HD_FIELD_ENUM(name) HD_F_##name,
 typedef enum { HD_ANSWER_FIELDS(HD_FIELD_ENUM) HD_F_COUNT } hd_field;

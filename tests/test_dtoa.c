@@ -33,7 +33,6 @@
 #define SHORTEST_PARTS 2
 #define SEED           UINT64_C(0x636f6c696d706163) /* "colimpac" */
 
-
 /* ---- helpers ---------------------------------------------------------------- */
 
 /* splitmix64: its state only advances by the constant, so part p of a run
@@ -186,14 +185,38 @@ static void random_part(int part)
     expect_no_failures(checked);
 }
 
-Test(dtoa, random_patterns_0) { random_part(0); }
-Test(dtoa, random_patterns_1) { random_part(1); }
-Test(dtoa, random_patterns_2) { random_part(2); }
-Test(dtoa, random_patterns_3) { random_part(3); }
-Test(dtoa, random_patterns_4) { random_part(4); }
-Test(dtoa, random_patterns_5) { random_part(5); }
-Test(dtoa, random_patterns_6) { random_part(6); }
-Test(dtoa, random_patterns_7) { random_part(7); }
+Test(dtoa, random_patterns_0)
+{
+    random_part(0);
+}
+Test(dtoa, random_patterns_1)
+{
+    random_part(1);
+}
+Test(dtoa, random_patterns_2)
+{
+    random_part(2);
+}
+Test(dtoa, random_patterns_3)
+{
+    random_part(3);
+}
+Test(dtoa, random_patterns_4)
+{
+    random_part(4);
+}
+Test(dtoa, random_patterns_5)
+{
+    random_part(5);
+}
+Test(dtoa, random_patterns_6)
+{
+    random_part(6);
+}
+Test(dtoa, random_patterns_7)
+{
+    random_part(7);
+}
 
 /* The shortest-ness on normal numbers (a subnormal keeps %.15g's 15 digits,
    longer than the shortest: dtoa.h); another stream of patterns. */
@@ -213,8 +236,14 @@ static void shortest_part(int part)
     expect_no_failures(checked);
 }
 
-Test(dtoa, shortest_0) { shortest_part(0); }
-Test(dtoa, shortest_1) { shortest_part(1); }
+Test(dtoa, shortest_0)
+{
+    shortest_part(0);
+}
+Test(dtoa, shortest_1)
+{
+    shortest_part(1);
+}
 
 /* ---- edges ---------------------------------------------------------------- */
 
@@ -270,7 +299,7 @@ Test(dtoa, subnormals_and_the_smallest_normals)
     /* The smallest subnormals, the largest ones, and the smallest normals. */
     for (uint64_t u = 1; u <= 100000; u++, checked += 6) {
         check_both_signs(from_bits(u));
-        check_both_signs(from_bits(UINT64_C(0x0010000000000000) - u)); /* largest subnormals */
+        check_both_signs(from_bits(UINT64_C(0x0010000000000000) - u));     /* largest subnormals */
         check_both_signs(from_bits(UINT64_C(0x0010000000000000) + u - 1)); /* smallest normals */
     }
     uint64_t s = SEED ^ 1;
@@ -397,8 +426,14 @@ Test(dtoa, every_exponent)
     const uint64_t mask = (UINT64_C(1) << 52) - 1;
     for (uint64_t e = 1; e <= 2046; e++) {
         const uint64_t hi = e << 52;
-        static const uint64_t fixed[] = {0, 1, 2, 3, (UINT64_C(1) << 52) - 1, (UINT64_C(1) << 52) - 2,
-                                         UINT64_C(1) << 51, (UINT64_C(1) << 51) + 1};
+        static const uint64_t fixed[] = {0,
+                                         1,
+                                         2,
+                                         3,
+                                         (UINT64_C(1) << 52) - 1,
+                                         (UINT64_C(1) << 52) - 2,
+                                         UINT64_C(1) << 51,
+                                         (UINT64_C(1) << 51) + 1};
         for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++, checked += 2) {
             check_guarded(from_bits(hi | fixed[i]));
             check_guarded(-from_bits(hi | fixed[i]));
