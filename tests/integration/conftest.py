@@ -208,6 +208,8 @@ class Server:
         if rc is None:
             self.proc.kill()
             self.proc.wait()
+        # Reported here; the fixtures' teardown must not report it again.
+        self.returncode = self.proc.returncode
         raise AssertionError(
             "%s did not print 'listening on' within %.0f s (exit %r); stderr:\n%s"
             % (" ".join(cmd), timeout, rc, self.stderr_text())
