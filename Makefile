@@ -5,6 +5,7 @@
 #   make sanitize  the whole suite under AddressSanitizer + UBSan (leaks too)
 #   make fuzz      the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan), each FUZZ_SECONDS (60)
 #   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
+#   make soak      SOAK_SECONDS (300) of mixed load under wrk, p99 < 50 ms and 0 errors (not in make test)
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -33,7 +34,7 @@ SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
-.PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench run clean format docs chart
+.PHONY: all deps test check sanitize fuzz fuzz-build fuzz-run bench soak run clean format docs chart
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -178,6 +179,18 @@ bench:
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=1 bash bench/bench_http.sh
 	$(MAKE) chart
+
+# The soak (tests/soak/soak.sh): the server on a free port and a temporary
+# cache, the cache warmed, then wrk (16 connections, this machine) for
+# SOAK_SECONDS with the mix of tests/soak/mixed.lua (mostly cheap requests,
+# 0.5 % long ones); fails when p99 >= 50 ms or on any 4xx, 5xx or socket
+# error.  Not part of make test or CI (COLIMPACT_SOAK=1 runs a 10 s version
+# from pytest: tests/integration/test_soak.py).
+SOAK_SECONDS ?= 300
+soak:
+	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
+	$(MAKE) $(BUILD)/colimpact
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SOAK_SECONDS=$(SOAK_SECONDS) bash tests/soak/soak.sh
 
 # Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps
