@@ -9,13 +9,16 @@ full long queue is answered 503 `overloaded` with Retry-After at once.
 Latencies are measured with time.monotonic() around raw sockets
 (netload.py): every probe and every map is a NEW connection (connect, send,
 read the whole answer; the accept is included, as for a health check).  The
-250 x 250 maps of the default box take about 2.6 s each alone on this
-2-core VM (67,000 solves); each has its own e so that no answer comes from
-the cache.
+250 x 250 maps of the default box take 1.1-2.6 s each alone on this 2-core
+VM (67,000 solves; the more the machine is shared, the longer); each has
+its own e so that no answer comes from the cache.
 
-On main before the lanes (and with COLIMPACT_BASELINE=1, which drops the new
-flags, see netload.py) these tests fail: the server refuses the flags, or
-/healthz waits seconds behind the maps and the third map gets no 503.
+Before the lanes (main at 7edcacb; or a server without them with
+COLIMPACT_BASELINE=1, which drops the new flags, see netload.py) these tests
+fail: the server refuses the flags, or /healthz waits seconds behind the
+maps (0 of 225 probes answered within 3 s), the third map is answered 200
+after 3 s instead of a 503, and /healthz waits ~100 ms for the abandoned
+maps' cancellation.
 """
 
 import socket
@@ -111,11 +114,17 @@ def test_full_long_queue_answers_503_at_once(make_server):
     # second waits, the third is refused at once.
     s = make_server(serve_args("--threads", 2, "--long-threads", 1, "--long-queue", 1))
     first = exchange_async(s.host, s.port, raw_request("POST", REGIONS, big_map(0.020)), "map1", timeout=25)
-    time.sleep(0.3)
+    time.sleep(0.15)
     second = exchange_async(s.host, s.port, raw_request("POST", REGIONS, big_map(0.021)), "map2", timeout=25)
-    time.sleep(0.3)
+    time.sleep(0.15)
     third = exchange(s.host, s.port, raw_request("POST", REGIONS, big_map(0.022)), "map3", timeout=12)
     print("third map:", third, third.headers, third.body[:200])
+    first[0].join(30)
+    one = first[1][0]
+    assert one is not None and one.ok, "the first map: %r" % one
+    assert end_of(one) > third.ended, (
+        "the first map (%r) ended before the third was answered: the lane was not full, the maps "
+        "are too fast for this test" % one)
     assert third.ok, "the third map got no answer: %r" % third
     assert third.status == 503, "the third map: %d, not 503, after %.0f ms" % (third.status, third.latency * 1e3)
     assert third.latency < 0.100, "the 503 took %.1f ms" % (third.latency * 1e3)

@@ -11,20 +11,24 @@ timed with time.monotonic() from before connect() to the last byte of the
 answer (netload.py); the slow connections and the probes each run in one
 selectors loop of their own, so the test process is not the bottleneck.
 
-On main before this work (and with COLIMPACT_BASELINE=1, which drops the new
-flags, see netload.py) these tests fail: the flags are refused, or the
-1,024-connection cap and the 30 s idle timeout (reset by every header line)
-let the slow connections hold the server.
+Before this work (main at 7edcacb; or a server without it with
+COLIMPACT_BASELINE=1, which drops the new flags, see netload.py) these tests
+fail: the flags are refused, or the 1,024-connection cap and the 30 s idle
+timeout (reset by every header line) let the slow connections hold the
+server (0 of 67 probes from 127.0.0.2 answered within 3 s).
 """
 
 import http.client
+import re
 import resource
 import select
 import socket
+import subprocess
 import time
 
 import pytest
 
+from conftest import BIN
 from netload import Prober, SlowClients, exchange, percentile, raw_request, serve_args, summary
 
 SLOW = 2000
@@ -50,6 +54,14 @@ def nofile():
     resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
 
 
+def default_per_ip():
+    """The per-address limit's default, as `colimpact serve --help` says it."""
+    out = subprocess.run([BIN, "serve", "--help"], capture_output=True, text=True, timeout=10).stdout
+    m = re.search(r"--max-connections-per-ip N \(default ([0-9]+)\)", out)
+    assert m, "serve --help does not say the default of --max-connections-per-ip:\n%s" % out
+    return int(m.group(1))
+
+
 def settled_open_count(slow, quiet=0.3, timeout=3.0):
     """The slow connections still open once no close was seen for `quiet` s."""
     deadline = time.monotonic() + timeout
@@ -71,7 +83,8 @@ def settled_open_count(slow, quiet=0.3, timeout=3.0):
         # lifted, headers may take 30 s): 2,000 connections really open while
         # the probes run -- the issue's done-when.
         "all_held",
-        # The defaults: at most 64 of them admitted from one address.
+        # The defaults: at most --max-connections-per-ip's default (as
+        # serve --help says it) admitted from one address.
         "defaults",
     ],
 )
@@ -123,8 +136,10 @@ def test_healthz_from_another_address_while_2000_slow_connections(make_server, n
             % (SLOW, slow.connected, held, held_end, sorted(slow.closed.values())[:10]))
         assert not slow.answered, "a slow client got an answer: %r" % list(slow.answered.values())[:3]
     else:
-        assert 1 <= held <= 64, ("%d connections from 127.0.0.1 open with the default per-address "
-                                 "limit (64)" % held)
+        limit = default_per_ip()
+        assert limit < SLOW, "the default per-address limit %d does not limit %d connections" % (limit, SLOW)
+        assert 1 <= held <= limit, ("%d connections from 127.0.0.1 open with the default per-address "
+                                    "limit (%d)" % (held, limit))
     assert after.ok and after.status == 200, "no answer once the slow clients left: %r" % after
 
 
