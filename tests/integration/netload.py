@@ -328,7 +328,8 @@ class SlowClients(threading.Thread):
     every `drip` seconds (staggered), never ending the request.  Counts
     the connections established, and records the time (since its start)
     at which the server closed each one (EOF or reset) and any bytes it
-    answered.  stop() closes them all."""
+    answered.  finish() sends the blank line that ends each open request;
+    stop() closes them all."""
 
     def __init__(self, host, port, n, source="127.0.0.1", drip=3.0,
                  first=b"GET /healthz HTTP/1.1\r\nHost: x\r\n"):
@@ -337,8 +338,10 @@ class SlowClients(threading.Thread):
         self.drip, self.first = drip, first
         self.started = threading.Event()  # every connect() issued and done or failed
         self.stopping = threading.Event()
+        self.finishing = threading.Event()
         self.t0 = None
         self.connected = 0  # established and the partial request sent
+        self.connected_ids = set()
         self.connect_failed = 0
         self.closed = {}  # index -> seconds since t0 when the server closed it
         self.answered = {}  # index -> first bytes the server sent
@@ -347,6 +350,19 @@ class SlowClients(threading.Thread):
 
     def open_count(self):
         return self.connected - len(self.closed)
+
+    def finish(self, timeout=10.0):
+        """End every open request (its blank line) and wait until each open
+        connection has an answer or was closed: the number answered 200."""
+        open_before = set(self.connected_ids) - set(self.closed)
+        self.finishing.set()
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            pending = [i for i in open_before if i not in self.answered and i not in self.closed]
+            if not pending:
+                break
+            time.sleep(0.05)
+        return sum(1 for v in list(self.answered.values()) if v.startswith(b"HTTP/1.1 200"))
 
     def stop(self):
         self.stopping.set()
@@ -380,8 +396,17 @@ class SlowClients(threading.Thread):
         # for EOF; the drip schedule is one line per connection per `drip` s.
         next_drip = {}
         deadline_connect = time.monotonic() + 10
+        finished = False
         while not self.stopping.is_set():
             now = time.monotonic()
+            if self.finishing.is_set() and not finished and not connecting:
+                finished = True
+                next_drip.clear()
+                for s in socks.values():
+                    try:
+                        s.send(b"\r\n")
+                    except OSError:
+                        pass  # seen as a close by recv
             if connecting and now > deadline_connect:
                 for i, s in connecting.items():
                     sel.unregister(s)
@@ -406,6 +431,7 @@ class SlowClients(threading.Thread):
                     except OSError:
                         pass  # seen as a close below
                     self.connected += 1
+                    self.connected_ids.add(i)
                     socks[i] = s
                     sel.modify(s, selectors.EVENT_READ, i)
                     next_drip[i] = time.monotonic() + self.drip * (1 + (i % 100) / 100.0)

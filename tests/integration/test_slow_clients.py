@@ -106,6 +106,9 @@ def test_healthz_from_another_address_while_2000_slow_connections(make_server, n
         probe.start()
         probe.join(20)
         held_end = slow.open_count()
+        early_answers = dict(slow.answered)
+        # Each connection still open now ends its request: all must be answered.
+        answered_200 = slow.finish() if variant == "all_held" else None
     finally:
         slow.stop()
     # The slow clients are gone: the server must be answering again at once.
@@ -120,9 +123,10 @@ def test_healthz_from_another_address_while_2000_slow_connections(make_server, n
         # time: it is killed instead.
         s.kill9()
     print("%s: %d slow connections established, %d failed to connect, %d open when the probes "
-          "started, %d at the end; %d header lines dripped; answers to slow clients: %d"
+          "started, %d at the end; %d header lines dripped; %s of them answered 200 once they "
+          "ended their requests"
           % (variant, slow.connected, slow.connect_failed, held, held_end, slow.lines_sent,
-             len(slow.answered)))
+             answered_200 if answered_200 is not None else "(not asked)"))
     print("healthz from 127.0.0.2:", summary(res))
 
     assert len(res) >= 60, "only %d probes" % len(res)
@@ -134,7 +138,12 @@ def test_healthz_from_another_address_while_2000_slow_connections(make_server, n
             "the server did not hold the %d slow connections: %d established, %d open at the start "
             "of the probes, %d at the end (closed after: %s)"
             % (SLOW, slow.connected, held, held_end, sorted(slow.closed.values())[:10]))
-        assert not slow.answered, "a slow client got an answer: %r" % list(slow.answered.values())[:3]
+        assert not early_answers, "a slow client got an answer: %r" % list(early_answers.values())[:3]
+        # (From the client's side a connection the server never accepted, in
+        # the listen backlog, looks open too: their answers say it held them.)
+        assert answered_200 == SLOW, (
+            "%s of the %d slow connections answered 200 once they ended their requests (%d closed)"
+            % (answered_200, SLOW, len(slow.closed)))
     else:
         limit = default_per_ip()
         assert limit < SLOW, "the default per-address limit %d does not limit %d connections" % (limit, SLOW)
