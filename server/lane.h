@@ -16,7 +16,7 @@
 #ifndef COLIMPACT_LANE_H
 #define COLIMPACT_LANE_H
 
-#define LANE_NICE 10 /* added to the workers' nice value */
+#define LANE_NICE 19 /* added to the workers' nice value (19: the lowest priority) */
 
 typedef struct lane lane;
 
