@@ -1,7 +1,7 @@
 /*
  * analysis.h - handlers of the analysis requests built on many solves:
- * sweeps (and, with issue 4's region maps, regions).  Same reply type and
- * error objects as the solve handler (handler.h).
+ * sweeps, region maps and the classification of a point from a map.  Same
+ * reply type and error objects as the solve handler (handler.h).
  */
 #ifndef COLIMPACT_ANALYSIS_H
 #define COLIMPACT_ANALYSIS_H

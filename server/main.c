@@ -1,14 +1,16 @@
 /*
  * main.c - the colimpact command line.
  *
- *   colimpact solve [FILE|-]     solve request (stdin without FILE or with -)
- *   colimpact batch [FILE|-]     JSON lines of solve requests (batch.h)
+ *   colimpact solve   [FILE|-]   solve request (stdin without FILE or with -)
+ *   colimpact batch   [FILE|-]   JSON lines of solve requests (batch.h)
+ *   colimpact sweep   [FILE|-]   sweep request (analysis.h)
+ *   colimpact regions [FILE|-]   region map request (analysis.h)
+ *   colimpact serve   [flags]    the HTTP server (http.h)
  *   colimpact --version
  *
  * The response goes to stdout with a trailing newline; exit 0 on success,
  * 2 for a bad request (the same error object as HTTP 400/413), 1 when the
- * computation failed.  serve runs the HTTP server (http.h); regions and sweep
- * come in a later issue.
+ * computation failed.
  */
 #include "analysis.h"
 #include "batch.h"

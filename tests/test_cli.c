@@ -394,7 +394,7 @@ Test(cli, computation_failures_exit_1)
     tp_run_free(&r);
 }
 
-/* The README's worked example (issue 2, "Done when"): the default answer's
+/* The README's worked example: the default answer's
  * C_R agrees with the adaptive reference to 1e-4 and the region is
  * transition. */
 Test(cli, worked_example_matches_reference)

@@ -1,4 +1,4 @@
-/* test_failures.c - the failure map (issue 6): for each place a method
+/* test_failures.c - the failure map: for each place a method
  * stops being trustworthy, a scene that provokes it, the measured failure,
  * and the warning or error the service gives instead of a silent number.
  * Elsewhere: the explicit and paper steppers' stability limit

@@ -1,4 +1,4 @@
-"""Load and latency helpers of the availability tests (issue 11): test_lanes.py
+"""Load and latency helpers of the availability tests: test_lanes.py
 and test_slow_clients.py.
 
 Everything here uses raw sockets and measures with time.monotonic():
@@ -17,8 +17,8 @@ Everything here uses raw sockets and measures with time.monotonic():
   partial request and then one header line every `drip` seconds, never
   finishing; it records which connections the server closed and when.
 
-The new `serve` flags of issue 11 (two lanes, connection limits) are not on
-main yet.  `serve_args()` passes them; with COLIMPACT_BASELINE=1 it drops
+The `serve` flags of the two lanes and the connection limits are
+new.  `serve_args()` passes them; with COLIMPACT_BASELINE=1 it drops
 them, so that the same harness can be pointed at a server that does not know
 them and report what it measures there (the assertions still apply, and fail
 on such a server: that is the point of them).
@@ -48,7 +48,7 @@ def baseline():
 
 def serve_args(*args):
     """The serve arguments (flag, value, flag, value...); without the flags of
-    issue 11 when COLIMPACT_BASELINE=1."""
+    the lanes when COLIMPACT_BASELINE=1."""
     args = [str(a) for a in args]
     if not baseline():
         return args

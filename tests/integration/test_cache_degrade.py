@@ -1,4 +1,4 @@
-"""A cache that degrades instead of stopping (issue 11), over real HTTP.
+"""A cache that degrades instead of stopping, over real HTTP.
 
 At start, an unusable database turns the cache off: the server starts,
 answers every solve (200, no X-Cache header, never a hit), logs a warning

@@ -1,4 +1,4 @@
-"""Two lanes (issue 11): cheap requests never wait behind long ones.
+"""Two lanes: cheap requests never wait behind long ones.
 
 The server computes long work (region maps, large sweeps and batches, finite
 elements above a cost) in a bounded pool of its own (`--long-threads`,
@@ -13,7 +13,7 @@ read the whole answer; the accept is included, as for a health check).  The
 VM (67,000 solves; the more the machine is shared, the longer); each has
 its own e so that no answer comes from the cache.
 
-Before the lanes (main at 7edcacb; or a server without them with
+Before the lanes (a server without them, run with
 COLIMPACT_BASELINE=1, which drops the new flags, see netload.py) these tests
 fail: the server refuses the flags, or /healthz waits seconds behind the
 maps (0 of 225 probes answered within 3 s), the third map is answered 200

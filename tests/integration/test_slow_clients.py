@@ -1,4 +1,4 @@
-"""Slow clients cannot lock the door (issue 11): a per-address connection
+"""Slow clients cannot lock the door: a per-address connection
 limit (`--max-connections-per-ip`, default 64), a total well above 1024
 (`--max-connections`), and a deadline for a request's headers and body
 (`--request-read-seconds`, default 10, counted from the connection's start
@@ -11,7 +11,7 @@ timed with time.monotonic() from before connect() to the last byte of the
 answer (netload.py); the slow connections and the probes each run in one
 selectors loop of their own, so the test process is not the bottleneck.
 
-Before this work (main at 7edcacb; or a server without it with
+Before this work (a server without it, run with
 COLIMPACT_BASELINE=1, which drops the new flags, see netload.py) these tests
 fail: the flags are refused, or the 1,024-connection cap and the 30 s idle
 timeout (reset by every header line) let the slow connections hold the

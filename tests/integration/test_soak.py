@@ -1,7 +1,7 @@
 """The soak in short: tests/soak/soak.sh for 10 s (`make soak` runs it for
 SOAK_SECONDS, default 300): wrk with 16 connections on this machine, the
 mixed load of tests/soak/mixed.lua (0.5 % long requests), 0 errors and p99
-under 50 ms (issue 11's done-when).
+under 50 ms.
 
 The p99 is over every request, each timed by mixed.lua from its sending to
 its answer (wrk's own percentiles are corrected for coordinated omission,
@@ -10,7 +10,7 @@ which the long requests of a closed loop turn into nonsense; see mixed.lua).
 NOT in `make test` for now: it runs only with COLIMPACT_SOAK=1 (otherwise it
 is skipped, saying so).  Whether it joins `make test` is to be decided once
 its stability is known: it measures a tail latency on a shared 2-core
-machine, and takes ~15 s.  Before the two lanes (main at 7edcacb) it fails:
+machine, and takes ~15 s.  Before the two lanes it fails:
 p99 148 ms in a 10 s run (the long requests hold the threads the cheap
 ones need); with them (main at 4a815f1) p99 was 6.9 ms.
 """
