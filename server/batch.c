@@ -8,6 +8,7 @@
 #include "strbuf.h"
 
 #include "fields.h"
+#include "jsonutil.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -181,69 +182,19 @@ int hd_batch_stream(FILE *in, FILE *out, long max_lines)
 
 /* The request texts are taken from the body as sent, byte for byte, so that
    every item gets exactly the single solve's answer (and error message).
-   The body has passed the strict syntax check: these scanners only have to
-   find where a value ends. */
-
-static int is_ws(char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r';
-}
-
-static size_t skip_ws(const char *s, size_t n, size_t i)
-{
-    while (i < n && is_ws(s[i]))
-        i++;
-    return i;
-}
-
-static size_t skip_string(const char *s, size_t n, size_t i)
-{
-    for (i++; i < n; i++) {
-        if (s[i] == '\\')
-            i++;
-        else if (s[i] == '"')
-            return i + 1;
-    }
-    return n;
-}
-
-static size_t skip_value(const char *s, size_t n, size_t i)
-{
-    if (i >= n)
-        return n;
-    if (s[i] == '"')
-        return skip_string(s, n, i);
-    if (s[i] == '{' || s[i] == '[') {
-        int depth = 0;
-        while (i < n) {
-            char c = s[i];
-            if (c == '"') {
-                i = skip_string(s, n, i);
-                continue;
-            }
-            if (c == '{' || c == '[')
-                depth++;
-            else if ((c == '}' || c == ']') && --depth == 0)
-                return i + 1;
-            i++;
-        }
-        return n;
-    }
-    while (i < n && s[i] != ',' && s[i] != ']' && s[i] != '}' && !is_ws(s[i]))
-        i++;
-    return i;
-}
+   The body has passed the strict syntax check, whose scanner (jsonutil.h)
+   finds where each value ends. */
 
 /* Offset of the value of the k-th member of the top-level object. */
 static size_t member_value(const char *s, size_t n, int k)
 {
-    size_t i = skip_ws(s, n, 0) + 1; /* '{' */
+    size_t i = ju_skip_ws(s, n, 0) + 1; /* '{' */
     for (int m = 0; i < n; m++) {
-        i = skip_string(s, n, skip_ws(s, n, i));
-        i = skip_ws(s, n, skip_ws(s, n, i) + 1); /* ':' */
+        i = ju_value_end(s, n, ju_skip_ws(s, n, i));   /* the key */
+        i = ju_skip_ws(s, n, ju_skip_ws(s, n, i) + 1); /* ':' */
         if (m == k)
             return i;
-        i = skip_ws(s, n, skip_value(s, n, i)) + 1; /* ',' */
+        i = ju_skip_ws(s, n, ju_value_end(s, n, i)) + 1; /* ',' */
     }
     return n;
 }
@@ -312,13 +263,13 @@ void hd_batch_limited(const char *json, size_t len, struct cache_db *db, size_t 
     out->body = NULL;
     if (parse_batch(json, len, &count, &member, out) < 0)
         return;
-    i = skip_ws(json, len, member_value(json, len, member)) + 1; /* '[' */
+    i = ju_skip_ws(json, len, member_value(json, len, member)) + 1; /* '[' */
     sb_put(&b, head, sizeof head - 1);
     for (int k = 0; k < count && !fail && !hd_budget_deferred(); k++) {
-        size_t start = skip_ws(json, len, i), end = skip_value(json, len, start);
+        size_t start = ju_skip_ws(json, len, i), end = ju_value_end(json, len, start);
         hd_reply r = {500, NULL, NULL};
         hd_cache_state cs = HD_CACHE_NONE;
-        i = skip_ws(json, len, end) + 1; /* ',' or ']' */
+        i = ju_skip_ws(json, len, end) + 1; /* ',' or ']' */
         if (!full) {
             hd_batch_item(json + start, end - start, db, 0, &r, &cs);
             /* +2: the comma and the closing bracket still to come */

@@ -278,6 +278,19 @@ int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why)
     return rc;
 }
 
+size_t ju_skip_ws(const char *s, size_t len, size_t i)
+{
+    scan p = {(const unsigned char *)s, len, i < len ? i : len, 0, NULL};
+    skip_ws(&p);
+    return p.i;
+}
+
+size_t ju_value_end(const char *s, size_t len, size_t i)
+{
+    scan p = {(const unsigned char *)s, len, i < len ? i : len, 0, NULL};
+    return scan_value(&p) == 0 ? p.i : len;
+}
+
 /* ---- exact numbers (server/dtoa.c) ---------------------------------------- */
 
 _Static_assert(JU_NUMBER_BUF >= DTOA_BUF, "ju_format_number's buffer holds dtoa_shortest's text");

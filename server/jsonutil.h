@@ -29,6 +29,12 @@
    NULL). */
 int ju_check_syntax(const char *s, size_t len, size_t *off, const char **why);
 
+/* Offsets in a document ju_check_syntax accepted: past the whitespace at
+   s[i..], and past the value (of any kind) that starts at s[i]; len when
+   the text ends first. */
+size_t ju_skip_ws(const char *s, size_t len, size_t i);
+size_t ju_value_end(const char *s, size_t len, size_t i);
+
 /* The shortest of %.15g, %.16g, %.17g that reads back to exactly x, "0" for
    both zeros, "null" for a non-finite x, NUL-terminated: the text of
    dtoa_shortest() (server/dtoa.h, Schubfach), byte-identical to that snprintf
