@@ -16,6 +16,7 @@
 #include "http_strict.h"
 #include "jsonw.h"
 #include "lane.h"
+#include "strbuf.h"
 #include "watchdog.h"
 
 #include <arpa/inet.h>
@@ -71,8 +72,7 @@ struct request {
     int bad_media; /* a POST body not declared JSON: the 415 in media */
     int too_large;
     int answered; /* a response is queued (413 on the headers) */
-    char *body;
-    size_t len, cap;
+    strbuf body;  /* the request body as it arrives (at most HD_MAX_BODY) */
     double t0;
     uintptr_t target_end; /* where the raw target's string ends (on_uri) */
     hs_refusal early;     /* refused before routing, answered at once */
@@ -237,25 +237,26 @@ static void run_version(server *sv, request *rq)
 
 static const char *body_of(const request *rq)
 {
-    return rq->body ? rq->body : "";
+    return rq->body.s ? rq->body.s : "";
 }
 
 static void run_solve(server *sv, request *rq)
 {
-    hd_solve_as(body_of(rq), rq->len, thread_cache(sv), rq->accept, &rq->rep, &rq->cs);
+    hd_solve_as(body_of(rq), rq->body.len, thread_cache(sv), rq->accept, &rq->rep, &rq->cs);
 }
 
 /* One worker: the pool's other threads serve the rest. */
 static void run_sweep(server *sv, request *rq)
 {
     (void)sv;
-    hd_sweep_as(body_of(rq), rq->len, 1, rq->accept, &rq->rep);
+    hd_sweep_as(body_of(rq), rq->body.len, 1, rq->accept, &rq->rep);
 }
 
 /* Every core: a map is costly once, then cached. */
 static void run_regions(server *sv, request *rq)
 {
-    hd_regions(body_of(rq), rq->len, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs, &rq->svg);
+    hd_regions(body_of(rq), rq->body.len, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs,
+               &rq->svg);
 }
 
 static void run_classify(server *sv, request *rq)
@@ -266,7 +267,7 @@ static void run_classify(server *sv, request *rq)
 /* One worker, items in order, each through the cache. */
 static void run_batch(server *sv, request *rq)
 {
-    hd_batch(body_of(rq), rq->len, thread_cache(sv), &rq->rep, NULL, NULL);
+    hd_batch(body_of(rq), rq->body.len, thread_cache(sv), &rq->rep, NULL, NULL);
 }
 
 static const route routes[] = {
@@ -554,25 +555,13 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     }
     if (*upload_size > 0) {
         if (!rq->too_large && rq->method_ok && !rq->bad_media && rq->route->body) {
-            if (rq->len + *upload_size > HD_MAX_BODY) {
+            if (rq->body.len + *upload_size > HD_MAX_BODY) {
                 rq->too_large = 1;
-                free(rq->body);
-                rq->body = NULL;
-                rq->len = 0;
+                sb_free(&rq->body);
             } else {
-                if (rq->len + *upload_size + 1 > rq->cap) {
-                    size_t cap = rq->cap ? rq->cap : 4096;
-                    while (cap < rq->len + *upload_size + 1)
-                        cap *= 2;
-                    char *nb = realloc(rq->body, cap);
-                    if (!nb)
-                        return MHD_NO;
-                    rq->body = nb;
-                    rq->cap = cap;
-                }
-                memcpy(rq->body + rq->len, upload, *upload_size);
-                rq->len += *upload_size;
-                rq->body[rq->len] = '\0';
+                sb_put(&rq->body, upload, *upload_size);
+                if (rq->body.fail)
+                    return MHD_NO;
             }
         }
         *upload_size = 0;
@@ -595,7 +584,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
         for (int k = 0; k < 5; k++)
             free(rq->query[k]);
         free(rq->rep.body);
-        free(rq->body);
+        sb_free(&rq->body);
         free(rq);
         *con_cls = NULL;
         atomic_fetch_sub(&sv->active, 1);
