@@ -117,6 +117,25 @@ typedef struct {
 
 typedef enum { CI_MODEL_AUTO = 0, CI_MODEL_LINEAR, CI_MODEL_FIRST_ORDER, CI_MODEL_FE } ci_model;
 typedef enum { CI_INT_EXPLICIT = 0, CI_INT_PAPER, CI_INT_ADAPTIVE, CI_INT_RK4 } ci_integrator;
+#define CI_INT_COUNT 4
+
+/* The work a computation actually did, in the units of the estimate
+ * (ci_estimate_work): every model run adds to it, from any thread (the
+ * solves of a sweep or a region map share one meter), a run that fails
+ * (cancelled, max_steps, unstable) the work it did until then.  Owned by
+ * the caller, zeroed by ci_meter_reset(); ci_meter_seconds() prices it. */
+typedef struct {
+    atomic_llong runs;                   /* model runs: two for a solve with a history, and
+                                            auto's trial runs */
+    atomic_llong fo_steps[CI_INT_COUNT]; /* first-order steps, by ci_integrator (the free
+                                            flight's scan steps included) */
+    atomic_llong ad_evals;               /* adaptive: right-hand side evaluations (rejected
+                                            steps and the events' re-steps included: what
+                                            its time follows) */
+    atomic_llong lin_steps;              /* linear model: scan steps */
+    atomic_llong fe_elsteps;             /* finite elements: time steps x elements */
+    atomic_llong fe_elements;            /* finite elements: elements set up, over the runs */
+} ci_meter;
 
 /* Solve options; ci_options_default() gives the documented defaults. */
 typedef struct {
@@ -155,6 +174,9 @@ typedef struct {
                                  CI_ECANCELLED (no result).  Owned by the
                                  caller, who may set it from another thread; not part of the
                                  question (cache keys ignore it). */
+    ci_meter *meter;          /* NULL: none.  Otherwise every model run adds the work it did
+                                 (ci_meter).  Owned by the caller; not part of the
+                                 question. */
 } ci_options;
 
 typedef struct {
@@ -269,6 +291,16 @@ void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, c
 /* CI_OK when w fits max_seconds (0 = no limit); otherwise CI_ELIMIT with
    err->field = w->field and a message naming the product and the limit. */
 ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err);
+
+/* Zero every count of m. */
+void ci_meter_reset(ci_meter *m);
+
+/* The work counted in m priced as the estimate prices it (seconds of one
+   core of the machine the constants were measured on): what
+   ci_estimate_work would say if it knew the counts exactly.  Deterministic,
+   unlike a wall time: ci_estimate_work(...).seconds >= ci_meter_seconds()
+   of the same computation is the estimate's promise in units of work. */
+double ci_meter_seconds(const ci_meter *m);
 
 /* Release the history arrays of a result (safe on a zeroed result). */
 void ci_result_free(ci_result *res);

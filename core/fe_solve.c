@@ -811,6 +811,8 @@ static ci_status fe_solve_drop(const ci_params *p, const ci_options *o, double t
     return CI_OK;
 fail:
     ci_result_free(res);
+    res->steps = steps; /* a failed run still reports its work (ci_meter) */
+    res->fe_elements = me.n;
     free(blk);
     return st;
 }
@@ -1018,6 +1020,8 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
     return CI_OK;
 fail:
     ci_result_free(res);
+    res->steps = steps; /* a failed run still reports its work (ci_meter) */
+    res->fe_elements = me.n;
     free(blk);
     return st;
 }

@@ -14,14 +14,16 @@
 typedef struct {
     const fo_sys *sy;
     int contact;
+    long evals; /* right-hand side evaluations: the run's work (ci_meter) */
 } ad_sys;
 
 /* y = (u0, f, u0', f', damping work) */
 static int ad_rhs(double t, const double y[], double dy[], void *params)
 {
     (void)t;
-    const ad_sys *as = params;
+    ad_sys *as = params;
     double au, af;
+    as->evals++;
     if (fo_accel(as->sy, as->contact, y[0], y[1], y[2], y[3], 0.0, y[3], 0.0, &au, &af))
         return GSL_EBADFUNC;
     dy[0] = y[2];
@@ -68,7 +70,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     ci_status st = fo_run_begin(p, o, tau_min_end, &sy, &rec, res, &x, &pt, err);
     if (st != CI_OK)
         return st;
-    ad_sys as = {&sy, 1};
+    ad_sys as = {&sy, 1, 0};
     gsl_odeiv2_system sys = {ad_rhs, NULL, 5, &as};
     ci_ode ode;
     st = ci_ode_open(&ode, sys, gsl_odeiv2_control_y_new(o->tolerance, o->tolerance),
@@ -88,6 +90,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
+        res->steps = steps; /* a failed run still reports its work (ci_meter) */
         if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY_SLOW)) {
             st = ci_fail_cancelled(err, "the adaptive solve", steps);
             goto out;
@@ -136,6 +139,8 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     fo_phase_finish(&rec, &ph, t, &pt, steps, hmax, CI_INT_ADAPTIVE);
     st = CI_OK;
 out:
+    if (o->meter) /* a failed run too */
+        atomic_fetch_add_explicit(&o->meter->ad_evals, as.evals, memory_order_relaxed);
     if (st != CI_OK)
         ci_result_free(res);
     ci_ode_close(&ode);

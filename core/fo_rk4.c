@@ -158,6 +158,7 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
     long steps = 0;
     int cancel_countdown = 1;
     for (;;) {
+        res->steps = steps; /* a failed run still reports its work (ci_meter) */
         if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY)) {
             ci_result_free(res);
             return ci_fail_cancelled(err, "the rk4 solve", steps);

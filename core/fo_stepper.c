@@ -91,6 +91,7 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
     int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
+        res->steps = steps; /* a failed run still reports its work (ci_meter) */
         if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY)) {
             ci_result_free(res);
             return ci_fail_cancelled(err, "the first-order solve", steps);

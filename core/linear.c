@@ -162,6 +162,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
     if (rec_want_sample(&rec, &ts))
         rec_sample(&rec, &pt);
     for (;;) {
+        res->steps = steps; /* a failed run still reports its work (ci_meter) */
         /* Scan the exact phase solution at a fraction of its shortest period
            for sign changes, then refine each on the exact solution. */
         double wmax = sqrt(fmax(fabs(ph.lam[0]), fabs(ph.lam[1])));
