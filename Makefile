@@ -37,7 +37,7 @@ HEADERS    = $(wildcard core/*.h server/*.h tests/*.h bench/*.h)
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa
+     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa $(BUILD)/bench_estimate
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
