@@ -60,22 +60,86 @@
 #include <stdio.h>
 #include <string.h>
 
-#define WK_FE_NS_ELSTEP   75e-9 /* s per element-step (67-102 measured) */
-#define WK_FE_TAU_CONTACT 1.5   /* x pi v sqrt(m) */
-#define WK_FE_TAU_EXTRA   5.0   /* tau after the contact until separation is judged */
-#define WK_FE_TAU_ROUNDS  10.0  /* x 2l/c: many bays ring on (N = 32, 64, 100: 4.5, 6, 9) */
-#define WK_ADAPT_PER_TAU  2.0   /* adaptive steps per unit of a long tau_end (1.7 measured) */
-#define WK_FE_SETUP_S     2e-6  /* s per element: mesh, allocation */
-#define WK_RUN_S          10e-6 /* s per solve: set-up, recorder */
-#define WK_LINEAR_S       20e-6 /* s per linear solve */
-#define WK_RK4_K          75.0
-#define WK_RK4_P          0.25
-#define WK_RK4_NS         110e-9
-#define WK_EXPL_K         200.0
-#define WK_EXPL_P         0.5
-#define WK_EXPL_NS        60e-9
-#define WK_ADAPT_K        40.0
-#define WK_ADAPT_NS       3e-6
+/* Prices: seconds per unit of work, `build/bench_estimate calibrate` (a
+   least-squares fit of the time of 10-36 solves per model against their
+   metered units, in relative error) on the 2-core build machine, raised to
+   its worst scene (time / fit 1.07-1.38, linear 2.0: its fixed part). */
+#define WK_RUN_S          2e-6   /* per model run: set-up, recorder (fit 0.8-1.5 us) */
+#define WK_RK4_NS         100e-9 /* per rk4 step (fit 87 ns, worst 1.11) */
+#define WK_EXPL_NS        65e-9  /* per explicit step (60 ns, 1.07) */
+#define WK_PAPER_NS       75e-9  /* per paper step (56 ns, 1.38) */
+#define WK_ADAPT_EVAL_NS  36e-9  /* per adaptive right-hand side evaluation (32.5 ns, 1.07) */
+#define WK_LIN_NS         100e-9 /* per linear scan step (82 ns; 1.25 us a run, worst 2.0) */
+#define WK_FE_NS_ELSTEP   105e-9 /* per element-step (92 ns, 1.15; 5.5 us a run) */
+#define WK_FE_SETUP_S     0.2e-6 /* per element of a run: mesh, allocation */
+#define WK_SAMPLE_S       50e-9  /* per history sample */
+
+/* First-order durations (fo_scales_of), in tau: the linear contact x
+   WK_T_LINEAR; the C_R moment past the Euler load 1.5 + 2.5/P + 8 v^(2/3)
+   + 0.4 v (the buckling time scale v^(2/3) of Hoff's problem, measured up
+   to v = 900); the whole response past it WK_T_RESP_P2 x m/(m + 2) x P^2
+   (the mass stopped by a column at its Euler load after m v^2 / 2 and
+   pushed back; measured 0.3 P^2 at m = 1 to 2.0 P^2 at m = 1e5). */
+#define WK_T_LINEAR       1.3
+#define WK_T_TRANSITION   1.6 /* past the Euler load the contact lasts longer */
+#define WK_T_CR_V23       8.0
+#define WK_T_CR_V         0.4
+#define WK_T_RESP_P2      2.5
+#define WK_COLLAPSE_M0    2.0
+/* Fixed-step integrators (fo_steps): WK_FO_C1 steps per radian of the
+   impact frequency over the step fraction kappa, WK_FO_S0 more (the
+   events); past the Euler load before C_R x max(1, WK_PRE_V v^WK_PRE_VP),
+   after it (fo_collapse_growth) x min(max(1, WK_POST_C m^WK_POST_MP)
+   min(P, WK_POST_PMAX)^(1/4), WK_POST_RAMP (P - 1.5)) x (WK_POST_B (1 +
+   (kappa / WK_CHATTER_K)^3) + WK_POST_A / kappa): steps = A/kappa + B, B
+   the chatter of the wall end (fits of 5 scenes over tolerances 1e-10 ..
+   1e-2: A 1.4-7.3, B 9-67 per impact radian), more of it at a coarse
+   step; a light mass (m < WK_LIGHT_M) bounces off like a linear one. */
+#define WK_FO_C1          1.5
+#define WK_FO_S0          20.0
+#define WK_FO_FLY         1.1 /* stepped free flight: x its frequency at impact */
+#define WK_FO_SCAN        5.0 /* closed-form free flight: scan steps per octave of its length */
+#define WK_PRE_V          1.1
+#define WK_PRE_VP         0.4
+#define WK_POST_C         0.8
+#define WK_POST_MP        0.28
+#define WK_POST_PMAX      300.0
+#define WK_POST_RAMP      2.0
+#define WK_POST_A         0.49
+#define WK_POST_B         3.7
+#define WK_CHATTER_K      0.3
+#define WK_LIGHT_M        0.3
+/* Not modelled (max_steps is the estimate): |e| over WK_FO_E_MAX (the
+   crooked column chatters from the start: up to 1e5 x the steps of a
+   straight one, or as few), 2 alpha^2 / m over WK_FO_ALPHA2M_MAX in free
+   flight (the free-flight mass matrix near singular). */
+#define WK_FO_E_MAX       2.0
+#define WK_FO_ALPHA2M_MAX 0.25
+/* Adaptive (right-hand side evaluations): WK_AD_EVALS0 a run (events
+   located by re-stepping), WK_AD_PER_RAD a radian (the half-radian step
+   limit: 2 steps of 13 evaluations; measured 21-30 from 1e-4 to 1e-10,
+   61-77 at 1e-12 .. 3e-12),
+   WK_AD_CHATTER a radian of chatter past the Euler load, x WK_AD_DAMPED
+   damped (up to a contact a radian); at most WK_AD_EVALS_STEP a step. */
+#define WK_AD_EVALS0      1500.0
+#define WK_AD_EVALS0_CR   1200.0 /* stopped at the C_R moment: fewer events */
+#define WK_AD_PER_RAD     30.0
+#define WK_AD_TOL         1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
+#define WK_AD_CHATTER     170.0
+#define WK_AD_DAMPED      15.0
+#define WK_AD_EVALS_STEP  100.0
+/* Finite elements (fe_steps): the first-order duration x WK_FE_T +
+   WK_FE_TAU_EXTRA, at least WK_FE_TAU_ROUNDS axial round trips; the step
+   of an unstrained element x WK_FE_DT_MARGIN x (1 - WK_FE_STRAIN_K
+   strain)^2, the impact strain w eps_E shortening the elements (not
+   modelled past WK_FE_STRAIN_MAX: crushed at once). */
+#define WK_FE_T           1.0
+#define WK_FE_TAU_EXTRA   5.0
+#define WK_FE_TAU_ROUNDS  10.0
+#define WK_FE_DT_MARGIN   0.9
+#define WK_FE_STRAIN_K    1.2
+#define WK_FE_STRAIN_MAX  0.4
+#define WK_MESH_K         0.2 /* fe to a tolerance: the mesh error K / n^2 (fe_refine) */
 
 static void work_set(ci_work *w, double seconds, double product, const char *field, const char *fmt,
                      ...)
@@ -96,7 +160,152 @@ static void work_set(ci_work *w, double seconds, double product, const char *fie
     va_end(ap);
 }
 
-/* Time steps of one finite element run at n elements per bay. */
+/* The time scales of a first-order scene (tau) and its fastest
+   frequencies at impact (rad per tau): what its step counts follow. */
+typedef struct {
+    double P;      /* v sqrt(m): the linear peak load */
+    double Ke;     /* sqrt(1 + e^2/2): a crooked column is softer axially, its contact longer */
+    double w_hi;   /* the fastest mode in contact at impact */
+    double w_free; /* the fastest mode in free flight at impact */
+    double T1;     /* the first contact: pi P Ke */
+    double T_cr;   /* to the C_R moment */
+    double T_resp; /* to the end of the response (separation proven, or the cap) */
+    double cap;    /* ci_tau_cap */
+} fo_scales;
+
+static void fo_scales_of(const ci_params *p, const ci_options *o, fo_scales *s)
+{
+    fo_sys sy;
+    fo_sys_init(&sy, p, o);
+    s->P = p->v * sqrt(p->m);
+    s->Ke = sqrt(1.0 + 0.5 * p->e * p->e);
+    s->w_hi = sqrt(fo_omega2_max(&sy, 1, 0.0, p->e));
+    s->w_free = sqrt(fo_omega2_max(&sy, 0, 0.0, p->e));
+    s->T1 = CI_PI * s->P * s->Ke;
+    s->cap = ci_tau_cap(p, o->tau_end);
+    double mf = p->m / (p->m + WK_COLLAPSE_M0);
+    if (s->P < 2.0) {
+        s->T_cr = WK_T_LINEAR * s->T1;
+    } else {
+        double hoff = 1.5 + 2.5 / s->P + WK_T_CR_V23 * cbrt(p->v * p->v) + WK_T_CR_V * p->v;
+        s->T_cr = fmin(WK_T_LINEAR * s->T1, hoff * s->Ke);
+    }
+    s->T_resp = s->P <= 1.0 ? WK_T_LINEAR * s->T1
+                            : fmax(WK_T_TRANSITION * s->T1, WK_T_RESP_P2 * mf * s->P * s->P * s->Ke);
+    s->T_resp = fmin(s->T_resp, s->cap);
+    s->T_cr = fmin(s->T_cr, s->T_resp);
+}
+
+/* The step fraction of the fixed-step integrators (fo_rk4.c rk4_kappa,
+   fo_stepper.c kappa_of). */
+static double fo_kappa(ci_integrator ig, double tol)
+{
+    if (ig == CI_INT_RK4)
+        return fmin(0.5, fmax(1e-3, 2.2 * sqrt(sqrt(tol))));
+    return fmin(0.5, fmax(1e-4, 4.0 * sqrt(tol)));
+}
+
+/* How much faster than at impact the response runs past the Euler load, a
+   full run (f grows, then the wall end chatters): with the mass, and the
+   load over Euler's up to WK_POST_PMAX; near the Euler load only a little. */
+static double fo_collapse_growth(const ci_params *p, const fo_scales *sc)
+{
+    double mm = fmax(1.0, WK_POST_C * pow(p->m, WK_POST_MP)) * sqrt(sqrt(fmin(sc->P, WK_POST_PMAX)));
+    return fmax(0.0, fmin(mm, WK_POST_RAMP * (sc->P - 1.5)));
+}
+
+/* Steps per radian of the impact frequency of a fixed-step integrator at
+   step fraction k: 1/k while the frequency stays near its impact value;
+   past the Euler load (P > 1) f grows and with it the frequency (before
+   C_R, by about v^0.4), then the wall end chatters against the wall (more
+   events the heavier the mass, more of them again at a coarse step). */
+static double fo_per_radian(const ci_params *p, const fo_scales *sc, double k, int cr_only)
+{
+    double per = 1.0 / k;
+    if (sc->P <= 1.0)
+        return per;
+    /* a light mass bounces off like a linear one: the growth in proportion
+       to m / (m + WK_LIGHT_M) */
+    double heavy = p->m / (p->m + WK_LIGHT_M);
+    double grow = fmax(1.0, WK_PRE_V * pow(p->v, WK_PRE_VP)) / k;
+    if (!cr_only) { /* the chatter after C_R, or f's growth if more */
+        double mm = fo_collapse_growth(p, sc);
+        double chatter = 1.0 + pow(k / WK_CHATTER_K, 3.0);
+        grow = fmax(grow, mm * (WK_POST_B * chatter + WK_POST_A / k));
+    }
+    return fmax(per, (1.0 - heavy) / k + heavy * grow);
+}
+
+/* Steps of one first-order run. */
+static double fo_steps(const ci_params *p, const ci_options *o)
+{
+    double tol = o->tolerance > 0.0 ? o->tolerance : CI_TOLERANCE_DEFAULT, s;
+    fo_scales sc;
+    fo_scales_of(p, o, &sc);
+    const int damped = o->c_u != 0.0 || o->c_f != 0.0;
+    const int exact_free = p->alpha == 0.0 && !damped && o->integrator != CI_INT_PAPER;
+    /* Outside what was measured the run is bounded only by max_steps: a
+       column crooked by more than WK_FO_E_MAX radii of gyration chatters
+       against the wall from the start; near 2 alpha^2 = m the free-flight
+       mass matrix nears singular and its frequency has no bound. */
+    const double most = o->integrator == CI_INT_ADAPTIVE ? WK_AD_EVALS_STEP * (double)o->max_steps
+                                                         : (double)o->max_steps;
+    /* cr_only ends at the C_R moment, but not before tau_end; damping can
+       draw the contact out and stall the mass (no bound proves the
+       separation then: the run goes to the cap) */
+    const int cr_only = o->cr_only && o->tau_end <= sc.T_cr && !damped;
+    if (fabs(p->e) > WK_FO_E_MAX ||
+        (!cr_only && 2.0 * p->alpha * p->alpha > WK_FO_ALPHA2M_MAX * p->m))
+        return most;
+    double T = cr_only      ? sc.T_cr
+               : damped     ? sc.cap
+               : o->cr_only ? fmin(sc.T_resp, o->tau_end)
+                            : sc.T_resp;
+    double T_end = fmin(fmax(T, o->tau_end), sc.cap);
+    /* the closed-form free flight scans ahead in a few steps a flight */
+    double scan = exact_free ? WK_FO_SCAN * log2(2.0 + T_end / fmax(sc.T1, 1e-300)) : 0.0;
+    if (o->step > 0.0 && o->integrator != CI_INT_ADAPTIVE) {
+        s = T_end / o->step + WK_FO_S0;
+    } else if (o->integrator == CI_INT_ADAPTIVE) {
+        /* right-hand side evaluations (13 a step of rk8pd), the half-radian
+           step limit or the accuracy's more steps a radian, events and
+           their re-steps a fixed part; past the Euler load as the
+           fixed-step ones; free flight always stepped */
+        double per = WK_AD_PER_RAD * fmax(1.0, pow(WK_AD_TOL / tol, 0.25)), grow = 1.0;
+        if (damped) /* the damped wall end chatters: up to a contact a radian */
+            per *= WK_AD_DAMPED;
+        if (sc.P > 1.0) {
+            double heavy = p->m / (p->m + WK_LIGHT_M);
+            grow = fmax(1.0, WK_PRE_V * pow(p->v, WK_PRE_VP));
+            if (!cr_only)
+                grow = fmax(grow, 1.0 + heavy * fo_collapse_growth(p, &sc) * WK_AD_CHATTER / per);
+        }
+        s = (cr_only ? WK_AD_EVALS0_CR : WK_AD_EVALS0) + (1.0 + fabs(p->e)) * T * sc.w_hi * per * grow +
+            WK_FO_FLY * (T_end - T) * sc.w_free * per;
+        /* max_steps bounds the steps, 13 evaluations and more each */
+        return fmin(s, most);
+    } else if (o->integrator == CI_INT_PAPER) {
+        /* one step throughout, from the impact frequency */
+        s = WK_FO_C1 * T_end * sc.w_hi / fo_kappa(o->integrator, tol) + WK_FO_S0;
+    } else {
+        double k = fo_kappa(o->integrator, tol);
+        /* free flight past the response: in closed form (a scan of a few
+           steps), or stepped at its frequency (rk4: at least half the
+           impact one, its floor) */
+        double w_fly = o->integrator == CI_INT_RK4 ? fmax(sc.w_free, 0.5 * sc.w_hi) : sc.w_free;
+        double fly = exact_free ? 0.0 : WK_FO_FLY * (T_end - T) * w_fly / k;
+        /* a crooked column (e ~ 1) chatters more, in proportion to 1 + |e| */
+        s = WK_FO_C1 * (1.0 + fabs(p->e)) * T * sc.w_hi * fo_per_radian(p, &sc, k, cr_only) + fly +
+            scan + WK_FO_S0;
+    }
+    return fmin(s, (double)o->max_steps);
+}
+
+/* Time steps of one finite element run at n elements per bay: its
+   duration over the critical step of one unstrained element (the solver's
+   bound; shorter as elements shorten).  The duration as the first-order
+   model's (fo_scales_of), at least WK_FE_TAU_ROUNDS axial round trips, and
+   for C_R an axial round trip longer (the lift-off must last that long). */
 static double fe_steps(const ci_params *p, const ci_options *o, int n)
 {
     const double eps = p->eps_E > 0.0 && p->eps_E < 1.0 ? p->eps_E : 1e-3;
@@ -108,9 +317,23 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n)
     if (o->fe_scaled_inertia)
         fe_beam_scale_inertia(&el);
     double dt = o->step > 0.0 ? o->step : FE_SAFETY * fe_beam_dt_crit(&el, L, 0.0) * tscale;
-    double tau = fmax(WK_FE_TAU_CONTACT * CI_PI * p->v * sqrt(p->m) + WK_FE_TAU_EXTRA,
-                      WK_FE_TAU_ROUNDS * 2.0 * tscale);
-    tau = fmin(fmax(tau, o->tau_end), ci_tau_cap(p, o->tau_end));
+    /* The impact strain v0/c = w eps_E shortens the elements, and with
+       them the critical step (axial as the length, bending as its
+       square); past WK_FE_STRAIN_MAX the column is crushed at once and
+       the steps have no bound but max_steps. */
+    double strain = p->N * CI_PI * p->v * eps * sqrt(eps);
+    if (strain > WK_FE_STRAIN_MAX)
+        return (double)o->max_steps;
+    if (o->step == 0.0) /* and the contact shortens them a little more */
+        dt *= WK_FE_DT_MARGIN * (1.0 - WK_FE_STRAIN_K * strain) * (1.0 - WK_FE_STRAIN_K * strain);
+    fo_scales sc;
+    fo_scales_of(p, o, &sc);
+    const double round = 2.0 * tscale; /* 2 l / c */
+    /* past the Euler load an elastic column buckles and carries the mass
+       back: C_R can come at the end of that long contact */
+    double tau = o->cr_only && o->tau_end <= sc.T_cr && sc.P <= 1.0 ? sc.T_cr + round : sc.T_resp;
+    tau = fmax(WK_FE_T * tau + WK_FE_TAU_EXTRA, WK_FE_TAU_ROUNDS * round);
+    tau = fmin(fmax(tau, o->tau_end), sc.cap);
     double steps = tau / dt;
     return fmin(steps, (double)o->max_steps);
 }
@@ -124,104 +347,193 @@ static double fe_run(const ci_params *p, const ci_options *o, int n, double *els
     return WK_RUN_S + el * WK_FE_SETUP_S + s * WK_FE_NS_ELSTEP;
 }
 
-/* Steps of one first-order run. */
-static double fo_steps(const ci_params *p, const ci_options *o)
+/* Scan steps of one linear run (linear.c: a twentieth of the shortest
+   period of the phase a step): the contact, then the free flight to the
+   proof (at once: the mass leaves at full speed) or to tau_end. */
+static double lin_steps(const ci_params *p, const ci_options *o)
 {
-    double tol = o->tolerance > 0.0 ? o->tolerance : CI_TOLERANCE_DEFAULT, s;
-    double sm = 1.0 + sqrt(p->m);
-    if (o->step > 0.0 && o->integrator != CI_INT_ADAPTIVE) {
-        double tau = fmax(2.0 * CI_PI * p->v * sqrt(p->m) + 10.0, o->tau_end);
-        s = fmin(tau, ci_tau_cap(p, o->tau_end)) / o->step;
-    } else if (o->integrator == CI_INT_ADAPTIVE)
-        s = WK_ADAPT_K * sqrt(sm) * (1.0 + 0.1 * log10(fmax(CI_TOLERANCE_DEFAULT / tol, 1.0))) +
-            WK_ADAPT_PER_TAU * o->tau_end;
-    else if (o->integrator == CI_INT_RK4)
-        s = WK_RK4_K * sm * pow(CI_TOLERANCE_DEFAULT / tol, WK_RK4_P);
-    else
-        s = WK_EXPL_K * sm * pow(CI_TOLERANCE_DEFAULT / tol, WK_EXPL_P);
+    ci_params q = *p;
+    q.e = 0.0; /* the linear stiffness: no flexural coupling */
+    fo_sys sy;
+    fo_sys_init(&sy, &q, o);
+    double wc = sqrt(fo_omega2_max(&sy, 1, 0.0, 0.0)), wf = sqrt(fo_omega2_max(&sy, 0, 0.0, 0.0));
+    double T1 = WK_T_LINEAR * CI_PI * p->v * sqrt(p->m);
+    double T_end = o->cr_only ? T1 : fmin(fmax(T1, o->tau_end), ci_tau_cap(p, o->tau_end));
+    double s = (T1 * wc + (T_end - T1) * wf) / (0.1 * CI_PI) + WK_FO_S0;
     return fmin(s, (double)o->max_steps);
 }
 
-static double fo_run(const ci_params *p, const ci_options *o, double *steps)
+/* The work of one run of one model, added to *wk: seconds, and its units
+   (steps, evaluations or element-steps) to *units. */
+typedef struct {
+    double seconds, units;
+} wk_sum;
+
+static void run_fo(const ci_params *p, const ci_options *o, wk_sum *wk)
 {
     double s = fo_steps(p, o);
-    double ns = o->integrator == CI_INT_ADAPTIVE ? WK_ADAPT_NS
-                : o->integrator == CI_INT_RK4    ? WK_RK4_NS
-                                                 : WK_EXPL_NS;
-    if (steps)
-        *steps += s;
-    return WK_RUN_S + s * ns;
+    double price = o->integrator == CI_INT_ADAPTIVE ? WK_ADAPT_EVAL_NS
+                   : o->integrator == CI_INT_RK4    ? WK_RK4_NS
+                   : o->integrator == CI_INT_PAPER  ? WK_PAPER_NS
+                                                    : WK_EXPL_NS;
+    wk->seconds += WK_RUN_S + s * price;
+    wk->units += s;
 }
 
-/* The meshes a tolerance makes fe try (auto_fe_refine: n/2, n, and one
-   doubling counted), cr_only runs, then the answer's mesh. */
-static double fe_accuracy(const ci_params *p, const ci_options *o, double target, int passes,
-                          double *elsteps, int *n_answer)
+static void run_lin(const ci_params *p, const ci_options *o, wk_sum *wk)
 {
-    int n = auto_fe_elements(target), n2 = 2 * n <= CI_FE_AUTO_MAX ? 2 * n : n;
-    double s = fe_run(p, o, n / 2 >= 2 ? n / 2 : 2, elsteps) + fe_run(p, o, n, elsteps);
-    if (n2 != n)
-        s += fe_run(p, o, n2, elsteps);
-    for (int k = 0; k < passes; k++)
-        s += fe_run(p, o, n2, elsteps);
-    *n_answer = n2;
-    return s;
+    double s = lin_steps(p, o);
+    wk->seconds += WK_RUN_S + s * WK_LIN_NS;
+    wk->units += s;
+}
+
+static void run_fe(const ci_params *p, const ci_options *o, int n, wk_sum *wk)
+{
+    double units = 0.0;
+    wk->seconds += fe_run(p, o, n, &units);
+    wk->units += units;
+}
+
+/* The meshes a tolerance makes fe try (auto_fe_refine): n/2 and n, then
+   doublings while C_R moves more than the target, all cr_only.  With
+   C_R(n) - C_R(inf) ~ K / n^2 two meshes differ by 3K / n^2.  Where the
+   mesh error is known small (m >= 6, eps_E <= 1e-3: K = WK_MESH_K, auto.c)
+   the doubling stops once 3K / n^2 is under the target, one more counted
+   (K up to 4 WK_MESH_K then): measured on 2360 random requests (m
+   0.1-1000, v 0.03-30, eps_E 1e-4-0.02, N 1-5, tolerance 1e-3-0.05), the
+   493 there needed K <= 0.6.  Elsewhere K reached 9.6 (light masses, eps_E
+   over 0.01: C_R jumps with the mesh), so every doubling up to
+   CI_FE_AUTO_MAX is counted: how far it goes cannot be known before.
+   *n_answer gets the last mesh. */
+static void fe_refine(const ci_params *p, const ci_options *o, double target, wk_sum *wk,
+                      int *n_answer)
+{
+    ci_options q = *o;
+    q.history = 0;
+    q.cr_only = 1;
+    q.accuracy = 0.0;
+    const int known = p->m >= 6.0 && p->eps_E > 0.0 && p->eps_E <= 1e-3 && o->fe_scene == 0;
+    int n = auto_fe_elements(target), extra = 1;
+    run_fe(p, &q, n / 2 >= 2 ? n / 2 : 2, wk);
+    run_fe(p, &q, n, wk);
+    while (2 * n <= CI_FE_AUTO_MAX &&
+           (!known || 3.0 * WK_MESH_K / ((double)n * n) > target || extra-- > 0)) {
+        n *= 2;
+        run_fe(p, &q, n, wk);
+    }
+    *n_answer = n;
+}
+
+/* What ci_solve runs for auto (auto.c auto_choose), as far as it can be
+   known before: linear when its bound meets the target; else the
+   first-order run whose bound decides (exact for alpha = 0; for alpha > 0
+   the bound needs the run's f_max, so finite elements are counted when
+   they may follow); else finite elements refined to the target (eps_E
+   given) or the first-order answer run again: both counted.  *fo_part
+   gets the first-order and linear runs, *n the last finite element mesh
+   (0: none). */
+static void auto_plan(const ci_params *p, const ci_options *o, int passes, wk_sum *wk,
+                      wk_sum *fo_part, int *n)
+{
+    const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
+    const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
+    ci_options q = *o;
+    q.history = 0;
+    *n = 0;
+    if (o->fe_scene != 0) {
+        fe_refine(p, o, target, wk, n);
+        for (int k = 0; k < passes; k++)
+            run_fe(p, o, *n, wk);
+        return;
+    }
+    if (auto_linear_bound(p) + axk <= target) {
+        for (int k = 0; k < passes; k++)
+            run_lin(p, o, fo_part);
+        wk->seconds += fo_part->seconds;
+        return;
+    }
+    if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
+        q.tolerance = 0.1 * target;
+    run_fo(p, &q, fo_part); /* the deciding run: the answer's first pass if chosen */
+    double fob = auto_fo_bound(p, q.integrator, q.tolerance, 0.0); /* f_max 0: the least */
+    if (p->alpha == 0.0 && fob + axk <= target) { /* first-order, surely */
+        for (int k = 1; k < passes; k++)
+            run_fo(p, &q, fo_part);
+    } else {
+        if (ax >= 0.0) {
+            fe_refine(p, o, target, wk, n);
+            for (int k = 0; k < passes; k++)
+                run_fe(p, o, *n, wk);
+        }
+        /* or the first-order answer after all (its bound met, or no model
+           better): its passes again, the deciding run not reused */
+        for (int k = 0; k < passes; k++)
+            run_fo(p, &q, fo_part);
+    }
+    wk->seconds += fo_part->seconds;
 }
 
 void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, ci_work *w)
 {
-    const int passes = o->history > 0 && !o->cr_only ? 2 : 1;
-    double units = 0.0, s;
+    /* ci_solve: a run without history finds the end, a second one samples
+       it (cr_only or not) */
+    const int passes = o->history > 0 ? 2 : 1;
+    const double samples = o->history > 0 ? (double)o->history * WK_SAMPLE_S : 0.0;
+    wk_sum wk = {samples, 0.0};
     if (model == CI_MODEL_LINEAR) {
-        work_set(w, passes * WK_LINEAR_S, passes, "params", "%d linear solution(s)", passes);
+        for (int k = 0; k < passes; k++)
+            run_lin(p, o, &wk);
+        work_set(w, wk.seconds, wk.units, o->tau_end > 0.0 ? "options.tau_end" : "params",
+                 "linear solution: %.3g scan steps%s", wk.units,
+                 passes > 1 ? " (2 passes: history)" : "");
         return;
     }
     if (model == CI_MODEL_FE) {
         int n = o->fe_elements ? o->fe_elements : FE_ELEMENTS_DEFAULT;
         if (o->fe_elements == 0 && o->accuracy > 0.0) {
-            s = fe_accuracy(p, o, o->accuracy, passes, &units, &n);
-            work_set(w, s, units, "options.tolerance",
+            fe_refine(p, o, o->accuracy, &wk, &n);
+            for (int k = 0; k < passes; k++)
+                run_fe(p, o, n, &wk);
+            work_set(w, wk.seconds, wk.units, "options.tolerance",
                      "finite elements to the tolerance %.2g: meshes up to %d el/bay x %d bays, "
                      "%.3g element-steps",
-                     o->accuracy, n, p->N, units);
+                     o->accuracy, n, p->N, wk.units);
             return;
         }
-        s = passes * fe_run(p, o, n, &units);
-        work_set(w, s, units, n > FE_ELEMENTS_DEFAULT ? "options.fe_elements" : "params.N",
+        for (int k = 0; k < passes; k++)
+            run_fe(p, o, n, &wk);
+        work_set(w, wk.seconds, wk.units, n > FE_ELEMENTS_DEFAULT ? "options.fe_elements" : "params.N",
                  "%d elements/bay x %d bays = %d elements x %.3g steps%s = %.3g element-steps", n,
-                 p->N, n * p->N, units / passes / ((double)n * p->N),
-                 passes > 1 ? " x 2 passes (history)" : "", units);
+                 p->N, n * p->N, wk.units / passes / ((double)n * p->N),
+                 passes > 1 ? " x 2 passes (history)" : "", wk.units);
         return;
     }
     if (model == CI_MODEL_FIRST_ORDER) {
-        s = passes * fo_run(p, o, &units);
-        work_set(w, s, units,
+        for (int k = 0; k < passes; k++)
+            run_fo(p, o, &wk);
+        work_set(w, wk.seconds, wk.units,
                  o->step > 0.0                         ? "options.step"
                  : o->tolerance < CI_TOLERANCE_DEFAULT ? "options.tolerance"
+                 : o->tau_end > 0.0                    ? "options.tau_end"
                                                        : "params.m",
-                 "first-order %s: %.3g steps%s", ci_integrator_name(o->integrator), units,
+                 "first-order %s: %.3g %s%s", ci_integrator_name(o->integrator), wk.units,
+                 o->integrator == CI_INT_ADAPTIVE ? "right-hand side evaluations" : "steps",
                  passes > 1 ? " (2 passes: history)" : "");
         return;
     }
-    /* auto: the first-order run that decides (at a tenth of the target for
-       the fixed-step integrators), then finite elements to the target */
+    wk_sum fo_part = {0.0, 0.0};
+    int n;
+    auto_plan(p, o, passes, &wk, &fo_part, &n);
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
-    ci_options q = *o;
-    if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
-        q.tolerance = 0.1 * target;
-    double fo_units = 0.0;
-    s = o->fe_scene != 0 ? 0.0 : passes * fo_run(p, &q, &fo_units);
-    if (p->eps_E > 0.0 || o->fe_scene != 0) {
-        int n;
-        s += fe_accuracy(p, o, target, passes, &units, &n);
-        work_set(w, s, units, o->accuracy > 0.0 ? "options.tolerance" : "params.N",
+    if (n > 0) {
+        work_set(w, wk.seconds, wk.units, o->accuracy > 0.0 ? "options.tolerance" : "params.N",
                  "auto to the tolerance %.2g: first-order %.3g steps, then finite element "
                  "meshes up to %d el/bay x %d bays, %.3g element-steps",
-                 target, fo_units, n, p->N, units);
+                 target, fo_part.units, n, p->N, wk.units);
         return;
     }
-    work_set(w, s, fo_units, o->accuracy > 0.0 ? "options.tolerance" : "params.m",
-             "auto to the tolerance %.2g: first-order %.3g steps", target, fo_units);
+    work_set(w, wk.seconds, fo_part.units, o->accuracy > 0.0 ? "options.tolerance" : "params.m",
+             "auto to the tolerance %.2g: first-order %.3g steps", target, fo_part.units);
 }
 
 ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err)
@@ -232,6 +544,16 @@ ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err)
                    "estimated %.3g s of work exceeds the limit of %g s (options.max_seconds, at "
                    "most the server's --max-request-seconds): %s; %s drives it",
                    w->seconds, max_seconds, w->what, w->field);
+}
+
+/* Threads: the second and later ones add WK_SPEEDUP of one (sweeps and
+   maps measured 1.65-1.8 x on 2 threads), WK_THREAD_S each to start. */
+#define WK_SPEEDUP     0.7
+#define WK_THREAD_S    50e-6
+
+static double speedup(int threads)
+{
+    return 1.0 + WK_SPEEDUP * (threads > 1 ? threads - 1 : 0);
 }
 
 void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
@@ -255,16 +577,26 @@ void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *
     if (threads < 1)
         threads = 1;
     /* the slowest point bounds it from below whatever the threads */
-    double t = fmax(s / threads, per_max);
+    double t = fmax(s / speedup(threads), per_max) + threads * WK_THREAD_S;
     work_set(w, t, n, "points",
              "%d points x %s solves (%.3g s each on average, the slowest %.3g s) on %d "
              "thread(s)",
              n, ci_model_name(model), s / (n > 0 ? n : 1), per_max, threads);
 }
 
-#define WK_REGIONS_EDGE_SOLVES 8.0 /* solves per crossing edge (regions.h: 4-8) */
-#define WK_REGIONS_CROSSINGS   3.0 /* crossing edges per level, per node of the longer axis */
-
+/* Region maps: the refinement of the crossings takes up to WK_RG_C1 solves
+   per node of the two axes (gm + gv) plus WK_RG_C2 (the added points of
+   long segments), x (1 + log2(1e-3 / tol_m) / 4), at least WK_RG_TOL_MIN
+   of it (measured on 450 random maps: at most 2.2 x (15 (gm + gv) + 300),
+   0 where no boundary crosses the box: their count depends on where the
+   curves run, unknown before); the Euler line for alpha != 0 about
+   WK_RG_EULER linear peak loads per node of m. */
+#define WK_RG_C1       33.0
+#define WK_RG_C2       660.0
+#define WK_RG_TOL_MIN  0.3
+#define WK_RG_SAMPLE   16
+#define WK_RG_EULER    60.0
+#define WK_LINPEAK_S   3e-6 /* a linear peak load at alpha != 0: a linear run */
 void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
 {
     int gm = rq->grid_m, gv = rq->grid_v;
@@ -287,26 +619,63 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
                                                       : CI_REGIONS_TOLERANCE_STEPPER;
     if (o.max_steps == 0)
         o.max_steps = CI_STEPS_DEFAULT_MAX;
-    /* a solve's cost over the grid: the mean of a coarse sample of it */
-    double sum = 0.0;
-    int k = 0;
-    for (int i = 0; i < 8; i++)
-        for (int j = 0; j < 8; j++, k++) {
-            ci_params p = {rq->m_lo * pow(rq->m_hi / rq->m_lo, i / 7.0),
-                           rq->v_lo * pow(rq->v_hi / rq->v_lo, j / 7.0),
+    /* a grid solve's cost: the mean over a sample of the box; a refining
+       one's: the mean where the curves run (past the linear region), if
+       more */
+    double sum = 0.0, sum_b = 0.0;
+    int k = 0, kb = 0;
+    const int ns = WK_RG_SAMPLE;
+    for (int i = 0; i < ns; i++)
+        for (int j = 0; j < ns; j++, k++) {
+            ci_params p = {rq->m_lo * pow(rq->m_hi / rq->m_lo, i / (ns - 1.0)),
+                           rq->v_lo * pow(rq->v_hi / rq->v_lo, j / (ns - 1.0)),
                            rq->e,
                            rq->alpha,
                            rq->N,
                            0.0};
-            sum += fo_run(&p, &o, NULL);
+            wk_sum one = {0.0, 0.0};
+            run_fo(&p, &o, &one);
+            sum += one.seconds;
+            if (p.v * sqrt(p.m) >= 0.5) {
+                sum_b += one.seconds;
+                kb++;
+            }
         }
-    double per = sum / k;
+    double per = sum / k, per_b = kb > 0 ? fmax(per, sum_b / kb) : per;
     double tol_m = rq->tol_m > 0.0 ? rq->tol_m : CI_REGIONS_TOL_M_DEFAULT;
-    double edge = WK_REGIONS_EDGE_SOLVES * (1.0 + 0.25 * log2(CI_REGIONS_TOL_M_DEFAULT / tol_m));
-    double solves = (double)gm * gv + 2.0 * WK_REGIONS_CROSSINGS * (gm > gv ? gm : gv) * edge;
+    double refine = (WK_RG_C1 * (gm + gv) + WK_RG_C2) *
+                    fmax(WK_RG_TOL_MIN, 1.0 + 0.25 * log2(CI_REGIONS_TOL_M_DEFAULT / tol_m));
+    double grid = (double)gm * gv, solves = grid + refine;
+    double euler = rq->alpha != 0.0 ? gm * WK_RG_EULER * WK_LINPEAK_S : 0.0;
     int threads = rq->threads < 1 ? 1 : rq->threads;
-    work_set(w, solves * per / threads, solves, "grid",
-             "%d x %d grid = %d solves + about %.0f refining the crossings (tol_m %.2g) = %.3g "
+    work_set(w, (grid * per + refine * per_b) / speedup(threads) + euler + threads * WK_THREAD_S,
+             solves, "grid",
+             "%d x %d grid = %d solves + up to %.0f refining the crossings (tol_m %.2g) = %.3g "
              "solves x %.3g s on %d thread(s)",
-             gm, gv, gm * gv, solves - (double)gm * gv, tol_m, solves, per, threads);
+             gm, gv, gm * gv, refine, tol_m, solves, (grid * per + refine * per_b) / solves,
+             threads);
+}
+
+void ci_meter_reset(ci_meter *m)
+{
+    atomic_store(&m->runs, 0);
+    for (int i = 0; i < CI_INT_COUNT; i++)
+        atomic_store(&m->fo_steps[i], 0);
+    atomic_store(&m->ad_evals, 0);
+    atomic_store(&m->lin_steps, 0);
+    atomic_store(&m->fe_elsteps, 0);
+    atomic_store(&m->fe_elements, 0);
+}
+
+double ci_meter_seconds(const ci_meter *m)
+{
+    double s = (double)atomic_load(&m->runs) * WK_RUN_S;
+    s += (double)atomic_load(&m->fo_steps[CI_INT_RK4]) * WK_RK4_NS;
+    s += (double)atomic_load(&m->fo_steps[CI_INT_EXPLICIT]) * WK_EXPL_NS;
+    s += (double)atomic_load(&m->fo_steps[CI_INT_PAPER]) * WK_PAPER_NS;
+    s += (double)atomic_load(&m->ad_evals) * WK_ADAPT_EVAL_NS;
+    s += (double)atomic_load(&m->lin_steps) * WK_LIN_NS;
+    s += (double)atomic_load(&m->fe_elsteps) * WK_FE_NS_ELSTEP;
+    s += (double)atomic_load(&m->fe_elements) * WK_FE_SETUP_S;
+    return s;
 }

@@ -434,12 +434,20 @@ Test(budget, request_asks_for_less)
     free(rep.body);
 }
 
-/* A batch's items share one budget: under 4 s, two items estimated at 1.9 s
-   each are admitted (and cancelled at once by the set flag), the third is
-   refused naming the items; a cheap fourth still fits (admitted, then
-   cancelled like the others: the flag is set). */
+/* A batch's items share one budget: under 2.5 times an item's estimate
+   (about 3 s each), two items are admitted (and cancelled at once by the
+   set flag), the third is refused naming the items; a cheap fourth still
+   fits (admitted, then cancelled like the others: the flag is set). */
 Test(budget, batch_items_share_the_budget)
 {
+    ci_params ip = {6.0, 1.0, 0.01, 0.0, 100, 1e-3};
+    ci_options io;
+    ci_options_default(&io);
+    io.fe_elements = 8;
+    io.history = 0;
+    ci_work iw;
+    ci_estimate_work(CI_MODEL_FE, &ip, &io, &iw);
+    cr_assert_gt(iw.seconds, 0.5, "the item is not long: %.3g s", iw.seconds);
     const char item[] = "{\"model\":\"fe\",\"params\":{\"m\":6,\"v\":1,\"e\":0.01,\"eps_E\":0.001,"
                         "\"N\":100},\"options\":{\"fe_elements\":8,\"history\":0}}";
     const char cheap[] = "{\"model\":\"linear\",\"params\":{\"m\":6,\"v\":1},\"options\":"
@@ -448,7 +456,7 @@ Test(budget, batch_items_share_the_budget)
     snprintf(body, sizeof body, "{\"requests\":[%s,%s,%s,%s]}", item, item, item, cheap);
     hd_budget b;
     memset(&b, 0, sizeof b);
-    b.max_seconds = 4.0;
+    b.max_seconds = 2.5 * iw.seconds;
     atomic_init(&b.cancel, 1);
     atomic_init(&b.deadline_us, 0);
     hd_budget_bind(&b);
