@@ -73,6 +73,15 @@
 #define WK_FE_NS_ELSTEP   105e-9 /* per element-step (92 ns, 1.15; 5.5 us a run) */
 #define WK_FE_SETUP_S     0.2e-6 /* per element of a run: mesh, allocation */
 #define WK_SAMPLE_S       50e-9  /* per history sample */
+/* A fixed step holding events (the wall end chattering: a contact every
+   few steps, each located by root finding) costs more: 220-480 ns an rk4
+   or explicit step measured at e = 100 or m = 3e4, e = 15 (x 2.5-5); a
+   run not modelled at max_steps may chatter throughout (1.6 us a step
+   seen: x 20). */
+#define WK_CHATTER_PRICE      3.0
+#define WK_CHATTER_UNMODELLED 20.0
+#define WK_CHATTER_E          0.3  /* |e| over it: chatter (at e = 0.01 collapse steps cost
+                                      107-115 ns: the plain price) */
 
 /* First-order durations (fo_scales_of), in tau: the linear contact x
    WK_T_LINEAR; the C_R moment past the Euler load 1.5 + 2.5/P + 8 v^(2/3)
@@ -98,6 +107,7 @@
 #define WK_FO_C1          1.5
 #define WK_FO_S0          20.0
 #define WK_FO_FLY         1.1 /* stepped free flight: x its frequency at impact */
+#define WK_FO_PROOF       8.0 /* ... and x (1 + |e|)^2 T1 at least, until the separation is proven */
 #define WK_FO_SCAN        5.0 /* closed-form free flight: scan steps per octave of its length */
 #define WK_PRE_V          1.1
 #define WK_PRE_VP         0.4
@@ -111,22 +121,28 @@
 #define WK_LIGHT_M        0.3
 /* Not modelled (max_steps is the estimate): |e| over WK_FO_E_MAX (the
    crooked column chatters from the start: up to 1e5 x the steps of a
-   straight one, or as few), 2 alpha^2 / m over WK_FO_ALPHA2M_MAX in free
-   flight (the free-flight mass matrix near singular). */
+   straight one, or as few), a stepped free flight whose mass matrix comes
+   within WK_FO_FREE_MARGIN of singular (fo_free_margin: alpha f or alpha^2
+   / m not small) or with alpha^2 / m past WK_FO_ALPHA2M, and the contact's
+   past WK_FO_CONTACT_MARGIN. */
 #define WK_FO_E_MAX       2.0
-#define WK_FO_ALPHA2M_MAX 0.25
+#define WK_FO_FREE_MARGIN 0.3
+#define WK_FO_ALPHA2M     0.01 /* alpha^2 / m over it (the model's own validity warning): the stepped
+                                  flight to the proof may last 60 contacts (light masses) */
+#define WK_FO_CONTACT_MARGIN 0.25 /* 2 alpha^2 / m over it: the contact mass matrix near singular */
 /* Adaptive (right-hand side evaluations): WK_AD_EVALS0 a run (events
    located by re-stepping), WK_AD_PER_RAD a radian (the half-radian step
    limit: 2 steps of 13 evaluations; measured 21-30 from 1e-4 to 1e-10,
    61-77 at 1e-12 .. 3e-12),
    WK_AD_CHATTER a radian of chatter past the Euler load, x WK_AD_DAMPED
    damped (up to a contact a radian); at most WK_AD_EVALS_STEP a step. */
-#define WK_AD_EVALS0      1500.0
-#define WK_AD_EVALS0_CR   1200.0 /* stopped at the C_R moment: fewer events */
+#define WK_AD_EVALS0      3200.0
+#define WK_AD_EVALS0_CR   2200.0 /* stopped at the C_R moment: fewer events */
 #define WK_AD_PER_RAD     30.0
 #define WK_AD_TOL         1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
 #define WK_AD_CHATTER     170.0
 #define WK_AD_DAMPED      15.0
+#define WK_AD_SAMPLE      14.0 /* evaluations per history sample (a re-step, 13) */
 #define WK_AD_EVALS_STEP  100.0
 /* Finite elements (fe_steps): the first-order duration x WK_FE_T +
    WK_FE_TAU_EXTRA, at least WK_FE_TAU_ROUNDS axial round trips; the step
@@ -139,6 +155,8 @@
 #define WK_FE_DT_MARGIN   0.9
 #define WK_FE_STRAIN_K    1.2
 #define WK_FE_STRAIN_MAX  0.4
+#define WK_FE_EPS_MAX     0.05 /* a squat block, not a column: not modelled */
+#define WK_FE_DROP_LIGHT_M 0.1
 #define WK_MESH_K         0.2 /* fe to a tolerance: the mesh error K / n^2 (fe_refine) */
 
 static void work_set(ci_work *w, double seconds, double product, const char *field, const char *fmt,
@@ -236,8 +254,23 @@ static double fo_per_radian(const ci_params *p, const fo_scales *sc, double k, i
     return fmax(per, (1.0 - heavy) / k + heavy * grow);
 }
 
-/* Steps of one first-order run. */
-static double fo_steps(const ci_params *p, const ci_options *o)
+/* How far the free-flight mass matrix is from singular along the flight:
+   its determinant shrinks as 1 - alpha f (f up to about |e| + 3) and, for
+   odd N, by 4 alpha^2 / m; the stepped flight's frequency rises as its
+   inverse square root.  1 for alpha = 0. */
+static double fo_free_margin(const ci_params *p)
+{
+    double d = 1.0 - p->alpha * (fabs(p->e) + 3.0);
+    if (p->N % 2 == 1)
+        d -= 4.0 * p->alpha * p->alpha / p->m;
+    return d;
+}
+
+/* Steps of one first-order run (adaptive: evaluations); *chatter gets 1
+   where a crooked column's wall end chatters (a step holds events then:
+   up to 5 x its time measured), 2 where the run is not modelled
+   (max_steps: chattering throughout, up to 20 x). */
+static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, double *end)
 {
     double tol = o->tolerance > 0.0 ? o->tolerance : CI_TOLERANCE_DEFAULT, s;
     fo_scales sc;
@@ -254,14 +287,29 @@ static double fo_steps(const ci_params *p, const ci_options *o)
        draw the contact out and stall the mass (no bound proves the
        separation then: the run goes to the cap) */
     const int cr_only = o->cr_only && o->tau_end <= sc.T_cr && !damped;
-    if (fabs(p->e) > WK_FO_E_MAX ||
-        (!cr_only && 2.0 * p->alpha * p->alpha > WK_FO_ALPHA2M_MAX * p->m))
+    *chatter = 2;
+    *end = sc.cap;
+    const double margin = fo_free_margin(p);
+    const int fly_unknown = !cr_only && !exact_free &&
+                            (margin < WK_FO_FREE_MARGIN || p->alpha * p->alpha > WK_FO_ALPHA2M * p->m);
+    if (fabs(p->e) > WK_FO_E_MAX || fly_unknown ||
+        2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m)
         return most;
+    /* the stepped free flight and, near 2 alpha^2 = m, the contact run faster */
+    const double fly_x = exact_free ? 1.0 : 1.0 / margin;
+    const double contact_x = 1.0 / (1.0 - 2.0 * p->alpha * p->alpha / p->m);
+    *chatter = fabs(p->e) > WK_CHATTER_E;
     double T = cr_only      ? sc.T_cr
                : damped     ? sc.cap
                : o->cr_only ? fmin(sc.T_resp, o->tau_end)
                             : sc.T_resp;
     double T_end = fmin(fmax(T, o->tau_end), sc.cap);
+    /* a stepped free flight lasts until the bound proves the separation:
+       up to WK_FO_PROOF contacts' time with alpha != 0 */
+    if (!exact_free && !cr_only)
+        T_end = fmin(fmax(T_end, WK_FO_PROOF * (1.0 + fabs(p->e)) * (1.0 + fabs(p->e)) * sc.T1),
+                     sc.cap);
+    *end = T_end;
     /* the closed-form free flight scans ahead in a few steps a flight */
     double scan = exact_free ? WK_FO_SCAN * log2(2.0 + T_end / fmax(sc.T1, 1e-300)) : 0.0;
     if (o->step > 0.0 && o->integrator != CI_INT_ADAPTIVE) {
@@ -280,23 +328,25 @@ static double fo_steps(const ci_params *p, const ci_options *o)
             if (!cr_only)
                 grow = fmax(grow, 1.0 + heavy * fo_collapse_growth(p, &sc) * WK_AD_CHATTER / per);
         }
-        s = (cr_only ? WK_AD_EVALS0_CR : WK_AD_EVALS0) + (1.0 + fabs(p->e)) * T * sc.w_hi * per * grow +
-            WK_FO_FLY * (T_end - T) * sc.w_free * per;
+        s = (cr_only ? WK_AD_EVALS0_CR : WK_AD_EVALS0) +
+            (1.0 + fabs(p->e)) * contact_x * T * sc.w_hi * per * grow +
+            WK_FO_FLY * fly_x * (T_end - T) * sc.w_free * per;
         /* max_steps bounds the steps, 13 evaluations and more each */
         return fmin(s, most);
     } else if (o->integrator == CI_INT_PAPER) {
         /* one step throughout, from the impact frequency */
-        s = WK_FO_C1 * T_end * sc.w_hi / fo_kappa(o->integrator, tol) + WK_FO_S0;
+        s = WK_FO_C1 * contact_x * T_end * sc.w_hi / fo_kappa(o->integrator, tol) + WK_FO_S0;
     } else {
         double k = fo_kappa(o->integrator, tol);
         /* free flight past the response: in closed form (a scan of a few
            steps), or stepped at its frequency (rk4: at least half the
            impact one, its floor) */
         double w_fly = o->integrator == CI_INT_RK4 ? fmax(sc.w_free, 0.5 * sc.w_hi) : sc.w_free;
-        double fly = exact_free ? 0.0 : WK_FO_FLY * (T_end - T) * w_fly / k;
+        double fly = exact_free ? 0.0 : WK_FO_FLY * fly_x * (T_end - T) * w_fly / k;
         /* a crooked column (e ~ 1) chatters more, in proportion to 1 + |e| */
-        s = WK_FO_C1 * (1.0 + fabs(p->e)) * T * sc.w_hi * fo_per_radian(p, &sc, k, cr_only) + fly +
-            scan + WK_FO_S0;
+        s = WK_FO_C1 * (1.0 + fabs(p->e)) * contact_x * T * sc.w_hi *
+                fo_per_radian(p, &sc, k, cr_only) +
+            fly + scan + WK_FO_S0;
     }
     return fmin(s, (double)o->max_steps);
 }
@@ -306,7 +356,7 @@ static double fo_steps(const ci_params *p, const ci_options *o)
    bound; shorter as elements shorten).  The duration as the first-order
    model's (fo_scales_of), at least WK_FE_TAU_ROUNDS axial round trips, and
    for C_R an axial round trip longer (the lift-off must last that long). */
-static double fe_steps(const ci_params *p, const ci_options *o, int n)
+static double fe_steps(const ci_params *p, const ci_options *o, int n, double *end)
 {
     const double eps = p->eps_E > 0.0 && p->eps_E < 1.0 ? p->eps_E : 1e-3;
     const double Npi = p->N * CI_PI, r = sqrt(eps) / Npi;
@@ -322,7 +372,8 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n)
        square); past WK_FE_STRAIN_MAX the column is crushed at once and
        the steps have no bound but max_steps. */
     double strain = p->N * CI_PI * p->v * eps * sqrt(eps);
-    if (strain > WK_FE_STRAIN_MAX)
+    *end = ci_tau_cap(p, o->tau_end);
+    if (strain > WK_FE_STRAIN_MAX || eps > WK_FE_EPS_MAX || fabs(p->e) > WK_FO_E_MAX)
         return (double)o->max_steps;
     if (o->step == 0.0) /* and the contact shortens them a little more */
         dt *= WK_FE_DT_MARGIN * (1.0 - WK_FE_STRAIN_K * strain) * (1.0 - WK_FE_STRAIN_K * strain);
@@ -333,15 +384,20 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n)
        back: C_R can come at the end of that long contact */
     double tau = o->cr_only && o->tau_end <= sc.T_cr && sc.P <= 1.0 ? sc.T_cr + round : sc.T_resp;
     tau = fmax(WK_FE_T * tau + WK_FE_TAU_EXTRA, WK_FE_TAU_ROUNDS * round);
+    /* a light mass on the drop test leaves too slowly to be judged gone
+       (C_R 1e-4 at m = 6e-5): to the cap */
+    if (o->fe_scene != 0 && p->m < WK_FE_DROP_LIGHT_M && !(o->cr_only && sc.P <= 1.0))
+        tau = sc.cap;
     tau = fmin(fmax(tau, o->tau_end), sc.cap);
+    *end = tau;
     double steps = tau / dt;
     return fmin(steps, (double)o->max_steps);
 }
 
 /* Seconds and element-steps of one finite element run. */
-static double fe_run(const ci_params *p, const ci_options *o, int n, double *elsteps)
+static double fe_run(const ci_params *p, const ci_options *o, int n, double *elsteps, double *end)
 {
-    double el = (double)p->N * n, s = el * fe_steps(p, o, n);
+    double el = (double)p->N * n, s = el * fe_steps(p, o, n, end);
     if (elsteps)
         *elsteps += s;
     return WK_RUN_S + el * WK_FE_SETUP_S + s * WK_FE_NS_ELSTEP;
@@ -350,7 +406,7 @@ static double fe_run(const ci_params *p, const ci_options *o, int n, double *els
 /* Scan steps of one linear run (linear.c: a twentieth of the shortest
    period of the phase a step): the contact, then the free flight to the
    proof (at once: the mass leaves at full speed) or to tau_end. */
-static double lin_steps(const ci_params *p, const ci_options *o)
+static double lin_steps(const ci_params *p, const ci_options *o, double *end)
 {
     ci_params q = *p;
     q.e = 0.0; /* the linear stiffness: no flexural coupling */
@@ -359,7 +415,15 @@ static double lin_steps(const ci_params *p, const ci_options *o)
     double wc = sqrt(fo_omega2_max(&sy, 1, 0.0, 0.0)), wf = sqrt(fo_omega2_max(&sy, 0, 0.0, 0.0));
     double T1 = WK_T_LINEAR * CI_PI * p->v * sqrt(p->m);
     double T_end = o->cr_only ? T1 : fmin(fmax(T1, o->tau_end), ci_tau_cap(p, o->tau_end));
-    double s = (T1 * wc + (T_end - T1) * wf) / (0.1 * CI_PI) + WK_FO_S0;
+    *end = T_end;
+    /* near singular the free flight's frequency rises with f */
+    double margin = fo_free_margin(p);
+    *end = ci_tau_cap(p, o->tau_end);
+    if ((!o->cr_only && margin < WK_FO_FREE_MARGIN) ||
+        2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m)
+        return (double)o->max_steps;
+    double near = 1.0 / margin;
+    double s = (T1 * wc + WK_FO_FLY * near * (T_end - T1) * wf) / (0.1 * CI_PI) + WK_FO_S0;
     return fmin(s, (double)o->max_steps);
 }
 
@@ -369,29 +433,73 @@ typedef struct {
     double seconds, units;
 } wk_sum;
 
-static void run_fo(const ci_params *p, const ci_options *o, wk_sum *wk)
+static void run_fo(const ci_params *p, const ci_options *o, wk_sum *wk, double *end)
 {
-    double s = fo_steps(p, o);
+    int chatter;
+    double e_;
+    double s = fo_steps(p, o, &chatter, end ? end : &e_);
+    if (o->integrator == CI_INT_ADAPTIVE) /* each sample a re-step of the step holding it */
+        s += WK_AD_SAMPLE * o->history;
     double price = o->integrator == CI_INT_ADAPTIVE ? WK_ADAPT_EVAL_NS
                    : o->integrator == CI_INT_RK4    ? WK_RK4_NS
                    : o->integrator == CI_INT_PAPER  ? WK_PAPER_NS
                                                     : WK_EXPL_NS;
+    if (o->integrator != CI_INT_ADAPTIVE) /* the adaptive events are evaluations, counted */
+        price *= chatter == 2 ? WK_CHATTER_UNMODELLED : chatter ? WK_CHATTER_PRICE : 1.0;
     wk->seconds += WK_RUN_S + s * price;
     wk->units += s;
 }
 
-static void run_lin(const ci_params *p, const ci_options *o, wk_sum *wk)
+static void run_lin(const ci_params *p, const ci_options *o, wk_sum *wk, double *end)
 {
-    double s = lin_steps(p, o);
+    double e_;
+    double s = lin_steps(p, o, end ? end : &e_);
     wk->seconds += WK_RUN_S + s * WK_LIN_NS;
     wk->units += s;
 }
 
-static void run_fe(const ci_params *p, const ci_options *o, int n, wk_sum *wk)
+static void run_fe(const ci_params *p, const ci_options *o, int n, wk_sum *wk, double *end)
 {
-    double units = 0.0;
-    wk->seconds += fe_run(p, o, n, &units);
+    double units = 0.0, e_;
+    wk->seconds += fe_run(p, o, n, &units, end ? end : &e_);
     wk->units += units;
+}
+
+/* The passes of ci_solve: a run without history finds the end, then, with
+   a history, a second one samples it (cr_only or not); first says whether
+   the first pass is to be counted (auto may have run it already). */
+static void passes_fo(const ci_params *p, const ci_options *o, int first, wk_sum *wk)
+{
+    ci_options q = *o;
+    q.history = 0;
+    double end;
+    run_fo(p, &q, first ? wk : &(wk_sum){0.0, 0.0}, &end);
+    /* the second goes on to at least the first's end, and from there to
+       its own cap if unproven: up to twice the first (solve.c) */
+    q.history = o->history;
+    q.tau_end = fmax(o->tau_end, end);
+    if (o->history > 0)
+        run_fo(p, &q, wk, NULL);
+}
+
+static void passes_lin(const ci_params *p, const ci_options *o, wk_sum *wk)
+{
+    ci_options q = *o;
+    double end;
+    run_lin(p, o, wk, &end);
+    q.tau_end = fmax(o->tau_end, end);
+    if (o->history > 0)
+        run_lin(p, &q, wk, NULL);
+}
+
+static void passes_fe(const ci_params *p, const ci_options *o, int n, wk_sum *wk)
+{
+    ci_options q = *o;
+    double end;
+    run_fe(p, o, n, wk, &end);
+    q.tau_end = fmax(o->tau_end, end);
+    if (o->history > 0)
+        run_fe(p, &q, n, wk, NULL);
 }
 
 /* The meshes a tolerance makes fe try (auto_fe_refine): n/2 and n, then
@@ -414,12 +522,12 @@ static void fe_refine(const ci_params *p, const ci_options *o, double target, wk
     q.accuracy = 0.0;
     const int known = p->m >= 6.0 && p->eps_E > 0.0 && p->eps_E <= 1e-3 && o->fe_scene == 0;
     int n = auto_fe_elements(target), extra = 1;
-    run_fe(p, &q, n / 2 >= 2 ? n / 2 : 2, wk);
-    run_fe(p, &q, n, wk);
+    run_fe(p, &q, n / 2 >= 2 ? n / 2 : 2, wk, NULL);
+    run_fe(p, &q, n, wk, NULL);
     while (2 * n <= CI_FE_AUTO_MAX &&
            (!known || 3.0 * WK_MESH_K / ((double)n * n) > target || extra-- > 0)) {
         n *= 2;
-        run_fe(p, &q, n, wk);
+        run_fe(p, &q, n, wk, NULL);
     }
     *n_answer = n;
 }
@@ -432,98 +540,83 @@ static void fe_refine(const ci_params *p, const ci_options *o, double target, wk
    given) or the first-order answer run again: both counted.  *fo_part
    gets the first-order and linear runs, *n the last finite element mesh
    (0: none). */
-static void auto_plan(const ci_params *p, const ci_options *o, int passes, wk_sum *wk,
-                      wk_sum *fo_part, int *n)
+static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_sum *fo_part,
+                      int *n)
 {
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
     const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
-    ci_options q = *o;
-    q.history = 0;
     *n = 0;
     if (o->fe_scene != 0) {
         fe_refine(p, o, target, wk, n);
-        for (int k = 0; k < passes; k++)
-            run_fe(p, o, *n, wk);
+        passes_fe(p, o, *n, wk);
         return;
     }
     if (auto_linear_bound(p) + axk <= target) {
-        for (int k = 0; k < passes; k++)
-            run_lin(p, o, fo_part);
+        passes_lin(p, o, fo_part);
         wk->seconds += fo_part->seconds;
         return;
     }
+    ci_options q = *o;
     if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
         q.tolerance = 0.1 * target;
-    run_fo(p, &q, fo_part); /* the deciding run: the answer's first pass if chosen */
+    passes_fo(p, &q, 1, fo_part); /* the deciding run is the answer's first pass if chosen */
     double fob = auto_fo_bound(p, q.integrator, q.tolerance, 0.0); /* f_max 0: the least */
-    if (p->alpha == 0.0 && fob + axk <= target) { /* first-order, surely */
-        for (int k = 1; k < passes; k++)
-            run_fo(p, &q, fo_part);
-    } else {
+    if (!(p->alpha == 0.0 && fob + axk <= target)) { /* not first-order surely */
         if (ax >= 0.0) {
             fe_refine(p, o, target, wk, n);
-            for (int k = 0; k < passes; k++)
-                run_fe(p, o, *n, wk);
+            passes_fe(p, o, *n, wk);
         }
         /* or the first-order answer after all (its bound met, or no model
-           better): its passes again, the deciding run not reused */
-        for (int k = 0; k < passes; k++)
-            run_fo(p, &q, fo_part);
+           better): its first pass again, the deciding run not reused */
+        passes_fo(p, &q, 1, fo_part);
     }
     wk->seconds += fo_part->seconds;
 }
 
 void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, ci_work *w)
 {
-    /* ci_solve: a run without history finds the end, a second one samples
-       it (cr_only or not) */
     const int passes = o->history > 0 ? 2 : 1;
-    const double samples = o->history > 0 ? (double)o->history * WK_SAMPLE_S : 0.0;
-    wk_sum wk = {samples, 0.0};
+    const char *two = passes > 1 ? " (2 passes: history)" : "";
+    wk_sum wk = {o->history > 0 ? (double)o->history * WK_SAMPLE_S : 0.0, 0.0};
     if (model == CI_MODEL_LINEAR) {
-        for (int k = 0; k < passes; k++)
-            run_lin(p, o, &wk);
+        passes_lin(p, o, &wk);
         work_set(w, wk.seconds, wk.units, o->tau_end > 0.0 ? "options.tau_end" : "params",
-                 "linear solution: %.3g scan steps%s", wk.units,
-                 passes > 1 ? " (2 passes: history)" : "");
+                 "linear solution: %.3g scan steps%s", wk.units, two);
         return;
     }
     if (model == CI_MODEL_FE) {
         int n = o->fe_elements ? o->fe_elements : FE_ELEMENTS_DEFAULT;
         if (o->fe_elements == 0 && o->accuracy > 0.0) {
             fe_refine(p, o, o->accuracy, &wk, &n);
-            for (int k = 0; k < passes; k++)
-                run_fe(p, o, n, &wk);
+            passes_fe(p, o, n, &wk);
             work_set(w, wk.seconds, wk.units, "options.tolerance",
                      "finite elements to the tolerance %.2g: meshes up to %d el/bay x %d bays, "
                      "%.3g element-steps",
                      o->accuracy, n, p->N, wk.units);
             return;
         }
-        for (int k = 0; k < passes; k++)
-            run_fe(p, o, n, &wk);
-        work_set(w, wk.seconds, wk.units, n > FE_ELEMENTS_DEFAULT ? "options.fe_elements" : "params.N",
+        passes_fe(p, o, n, &wk);
+        work_set(w, wk.seconds, wk.units,
+                 n > FE_ELEMENTS_DEFAULT ? "options.fe_elements" : "params.N",
                  "%d elements/bay x %d bays = %d elements x %.3g steps%s = %.3g element-steps", n,
                  p->N, n * p->N, wk.units / passes / ((double)n * p->N),
                  passes > 1 ? " x 2 passes (history)" : "", wk.units);
         return;
     }
     if (model == CI_MODEL_FIRST_ORDER) {
-        for (int k = 0; k < passes; k++)
-            run_fo(p, o, &wk);
+        passes_fo(p, o, 1, &wk);
         work_set(w, wk.seconds, wk.units,
                  o->step > 0.0                         ? "options.step"
                  : o->tolerance < CI_TOLERANCE_DEFAULT ? "options.tolerance"
                  : o->tau_end > 0.0                    ? "options.tau_end"
                                                        : "params.m",
                  "first-order %s: %.3g %s%s", ci_integrator_name(o->integrator), wk.units,
-                 o->integrator == CI_INT_ADAPTIVE ? "right-hand side evaluations" : "steps",
-                 passes > 1 ? " (2 passes: history)" : "");
+                 o->integrator == CI_INT_ADAPTIVE ? "right-hand side evaluations" : "steps", two);
         return;
     }
     wk_sum fo_part = {0.0, 0.0};
     int n;
-    auto_plan(p, o, passes, &wk, &fo_part, &n);
+    auto_plan(p, o, &wk, &fo_part, &n);
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
     if (n > 0) {
         work_set(w, wk.seconds, wk.units, o->accuracy > 0.0 ? "options.tolerance" : "params.N",
@@ -620,9 +713,10 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
     if (o.max_steps == 0)
         o.max_steps = CI_STEPS_DEFAULT_MAX;
     /* a grid solve's cost: the mean over a sample of the box; a refining
-       one's: the mean where the curves run (past the linear region), if
-       more */
-    double sum = 0.0, sum_b = 0.0;
+       one's: the mean where the curves run (past the linear region), at
+       least half the dearest of the sample (they may run where solves
+       cost most: 1.6 x the mean seen) */
+    double sum = 0.0, sum_b = 0.0, most = 0.0;
     int k = 0, kb = 0;
     const int ns = WK_RG_SAMPLE;
     for (int i = 0; i < ns; i++)
@@ -634,14 +728,15 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
                            rq->N,
                            0.0};
             wk_sum one = {0.0, 0.0};
-            run_fo(&p, &o, &one);
+            run_fo(&p, &o, &one, NULL);
             sum += one.seconds;
+            most = fmax(most, one.seconds);
             if (p.v * sqrt(p.m) >= 0.5) {
                 sum_b += one.seconds;
                 kb++;
             }
         }
-    double per = sum / k, per_b = kb > 0 ? fmax(per, sum_b / kb) : per;
+    double per = sum / k, per_b = fmax(kb > 0 ? fmax(per, sum_b / kb) : per, 0.5 * most);
     double tol_m = rq->tol_m > 0.0 ? rq->tol_m : CI_REGIONS_TOL_M_DEFAULT;
     double refine = (WK_RG_C1 * (gm + gv) + WK_RG_C2) *
                     fmax(WK_RG_TOL_MIN, 1.0 + 0.25 * log2(CI_REGIONS_TOL_M_DEFAULT / tol_m));
