@@ -123,8 +123,9 @@
    crooked column chatters from the start: up to 1e5 x the steps of a
    straight one, or as few), a stepped free flight whose mass matrix comes
    within WK_FO_FREE_MARGIN of singular (fo_free_margin: alpha f or alpha^2
-   / m not small) or with alpha^2 / m past WK_FO_ALPHA2M, and the contact's
-   past WK_FO_CONTACT_MARGIN. */
+   / m not small) or with alpha^2 / m past WK_FO_ALPHA2M, and a whole
+   response whose contact mass matrix is past WK_FO_CONTACT_MARGIN (a
+   cr_only run there: as the contact x 1 / (1 - 2 alpha^2 / m)). */
 #define WK_FO_E_MAX       2.0
 #define WK_FO_FREE_MARGIN 0.3
 #define WK_FO_ALPHA2M     0.01 /* alpha^2 / m over it (the model's own validity warning): the stepped
@@ -293,7 +294,7 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
     const int fly_unknown = !cr_only && !exact_free &&
                             (margin < WK_FO_FREE_MARGIN || p->alpha * p->alpha > WK_FO_ALPHA2M * p->m);
     if (fabs(p->e) > WK_FO_E_MAX || fly_unknown ||
-        2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m)
+        (!cr_only && 2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m))
         return most;
     /* the stepped free flight and, near 2 alpha^2 = m, the contact run faster */
     const double fly_x = exact_free ? 1.0 : 1.0 / margin;
