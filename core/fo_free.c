@@ -31,16 +31,33 @@ static double ff_g(double tau, void *ctx) /* > 0 once the end is back at the wal
     return -fo_uR(ff->sy, x.u0, x.f);
 }
 
+ci_status fo_fly_failed(ci_error *err, int back, const ci_options *o, double tau, const char *what,
+                        long steps)
+{
+    if (back == FO_FLY_CANCELLED)
+        return ci_fail_cancelled(err, what, steps);
+    return ci_fail(err, CI_ELIMIT, "options.max_steps",
+                   "the solve needs more than max_steps = %ld steps (stopped at tau = %.6g in a "
+                   "free flight)",
+                   o->max_steps, tau);
+}
+
 /* The scan advances by uR/D, where D bounds |uR'|, so no contact longer
  * than 0.01 v is stepped over. */
-int fo_free_fly(const fo_sys *sy, ci_rec *rec, double *tau, fo_state *x, double stop, long *steps)
+int fo_free_fly(const fo_sys *sy, ci_rec *rec, const ci_options *o, double *tau, fo_state *x,
+                double stop, long *steps)
 {
     ff_exact ff = {sy, *tau, x->u0, x->du0, x->f - sy->e, x->df * sy->v, 1.0 / sy->v};
     double R = hypot(ff.A, ff.B);
     double D = fabs(ff.V) + 0.5 * (fabs(sy->e) + R) * R * ff.w;
     double dmin = 0.01 * sy->v, t = *tau, g = ff_g(t, &ff), te = stop;
-    int back = 0;
+    int back = 0, countdown = 1;
     while (t < stop) {
+        if (ci_cancel_tick(o, &countdown, CI_CANCEL_EVERY) || *steps >= o->max_steps) {
+            back = ci_cancelled(o) ? FO_FLY_CANCELLED : FO_FLY_MAX_STEPS;
+            te = t;
+            break;
+        }
         double tn = t + fmax(dmin, -g / D);
         if (tn > stop)
             tn = stop;

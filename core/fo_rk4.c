@@ -231,9 +231,17 @@ ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_e
                 ci_result_free(res);
                 return rk4_singular(err, over_limit, tau, h, limit_seen);
             }
-            if (!contact && exact_free &&
-                fo_free_fly(&sy, &rec, &tau, &x,
-                            ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap, &steps)) {
+            int back = !contact && exact_free
+                           ? fo_free_fly(&sy, &rec, o, &tau, &x,
+                                         ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap,
+                                         &steps)
+                           : 0;
+            if (back < 0) {
+                ci_result_free(res);
+                res->steps = steps;
+                return fo_fly_failed(err, back, o, tau, "the rk4 solve", steps);
+            }
+            if (back) {
                 fo_phase_switch(&sy, &rec, &ph, tau, &x, err); /* re-contact: cannot fail */
                 contact = ph.contact;
                 rk4_acc(&sy, 1, &x, &au, &af);

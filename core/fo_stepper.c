@@ -231,9 +231,16 @@ ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_m
         x = xn;
         au = aun;
         af = afn;
-        if (!paper && crossing && !contact && exact_free &&
-            fo_free_fly(&sy, &rec, &tau, &x, ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap,
-                        &steps)) {
+        int back = !paper && crossing && !contact && exact_free
+                       ? fo_free_fly(&sy, &rec, o, &tau, &x,
+                                     ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap, &steps)
+                       : 0;
+        if (back < 0) {
+            ci_result_free(res);
+            res->steps = steps;
+            return fo_fly_failed(err, back, o, tau, "the first-order solve", steps);
+        }
+        if (back) {
             fo_phase_switch(&sy, &rec, &ph, tau, &x, err); /* re-contact: cannot fail */
             contact = ph.contact;
             fo_accel(&sy, 1, x.u0, x.f, x.du0, x.df, 0.0, x.df, 0.0, &au, &af);

@@ -305,6 +305,13 @@ static void *refine_worker(void *arg)
         int i = atomic_fetch_add(&job->next, 1);
         if (i >= job->n)
             return NULL;
+        if (ci_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
+            if (job->mids)
+                job->mids[i].t.kind = EDGE_FAILED;
+            else
+                job->tasks[i].kind = EDGE_FAILED;
+            continue;
+        }
         if (job->mids)
             mid_run(job, &job->mids[i]);
         else
@@ -812,8 +819,8 @@ static int euler_exit(const ci_params *base, const grid *g, const double *box, i
 /* v at each grid m with linear peak load 1 (NaN: none in the box, or the
  * bracket was not monotonic); where the line leaves the box between two
  * nodes, the crossing of the box edge is added. */
-static ci_status euler_line(const ci_params *base, const grid *g, const double *box, ci_curve **out,
-                            int *n_out, int *skipped)
+static ci_status euler_line(const ci_params *base, const ci_options *opt, const grid *g,
+                            const double *box, ci_curve **out, int *n_out, int *skipped)
 {
     int gm = g->gm, np = 0, nb = 0;
     *out = NULL;
@@ -831,6 +838,10 @@ static ci_status euler_line(const ci_params *base, const grid *g, const double *
     for (int i = 0; i < gm; i++) {
         double m = g->mn[i];
         vr[i] = NAN;
+        if (ci_cancelled(opt)) { /* each node of m: tens of linear solutions for alpha != 0 */
+            st = CI_ECANCELLED;
+            goto done;
+        }
         if (base->alpha == 0.0) {
             double v = 1.0 / sqrt(m);
             where[i] = v < box[2] ? -1 : v > box[3] ? 1 : 0;
@@ -1071,8 +1082,12 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
         st = regions_cancelled(err, gm, gv);
         goto fail;
     }
-    if ((st = euler_line(&base, &g, box, &out->euler, &out->n_euler, &out->euler_skipped))) {
-        ci_fail(err, st, "", "out of memory");
+    if ((st = euler_line(&base, &opt, &g, box, &out->euler, &out->n_euler,
+                         &out->euler_skipped))) {
+        if (st == CI_ECANCELLED)
+            regions_cancelled(err, gm, gv);
+        else
+            ci_fail(err, st, "", "out of memory");
         goto fail;
     }
     free(lm);
