@@ -138,7 +138,7 @@
    WK_AD_CHATTER a radian of chatter past the Euler load, x WK_AD_DAMPED
    damped (up to a contact a radian); at most WK_AD_EVALS_STEP a step. */
 #define WK_AD_EVALS0      3200.0
-#define WK_AD_EVALS0_CR   2200.0 /* stopped at the C_R moment: fewer events */
+#define WK_AD_EVALS0_CR   1500.0 /* stopped at the C_R moment: fewer events */
 #define WK_AD_PER_RAD     30.0
 #define WK_AD_TOL         1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
 #define WK_AD_CHATTER     170.0

@@ -8,6 +8,7 @@
 #include <criterion/criterion.h>
 
 #include <dirent.h>
+#include <limits.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -18,6 +19,8 @@
 
 #include "analysis.h"
 #include "batch.h"
+#include "ci_internal.h"
+#include "fo_free.h"
 #include "handler.h"
 #include "regions.h"
 #include "sweep.h"
@@ -227,6 +230,62 @@ static ci_status run_regions(const atomic_int *cancel, void *ctx)
 Test(budget, cancel_regions)
 {
     expect_cancelled("regions", run_regions, NULL);
+}
+
+/* The closed-form free flight (fo_free.c) scans ahead for the next
+   contact: on a grazing orbit (the wall end coming back to the wall every
+   flexural half period, the mass leaving at 1e-12) it steps 0.01 v at a
+   time, for as long as the flight lasts.  Called directly: no solve leaves
+   the wall this slowly, but the loop must read the flag. */
+typedef struct {
+    ci_params p;
+    ci_options o;
+    long steps;
+    int back;
+} fly_case;
+
+static ci_status run_fly(const atomic_int *cancel, void *ctx)
+{
+    fly_case *fc = ctx;
+    fc->o.cancel = cancel;
+    fo_sys sy;
+    fo_sys_init(&sy, &fc->p, &fc->o);
+    ci_result res;
+    ci_rec rec;
+    ci_error e;
+    cr_assert_eq(rec_init(&rec, &res, &fc->p, &fc->o, 0.0, &e), CI_OK);
+    double tau = 0.0;
+    fo_state x = {0.0, 0.0, 1e-12, 1000.0}; /* at the wall, f swinging through 0 */
+    fc->steps = 0;
+    fc->back = fo_free_fly(&sy, &rec, &fc->o, &tau, &x, 1e12, &fc->steps);
+    ci_result_free(&res);
+    return fc->back == FO_FLY_CANCELLED ? CI_ECANCELLED : CI_OK;
+}
+
+static fly_case fly_grazing(void)
+{
+    fly_case fc = {{1.0, 1e-3, 0.0, 0.0, 1, 0.0}, {0}, 0, 0};
+    ci_options_default(&fc.o);
+    fc.o.history = 0;
+    fc.o.max_steps = LONG_MAX; /* the flag alone stops it */
+    return fc;
+}
+
+Test(budget, cancel_free_flight)
+{
+    fly_case fc = fly_grazing();
+    expect_cancelled("free flight", run_fly, &fc);
+    cr_expect_gt(fc.steps, 1000, "the flight was not under way: %ld steps", fc.steps);
+}
+
+Test(budget, max_steps_in_free_flight)
+{
+    /* the scan's steps are the solve's: max_steps bounds them too */
+    fly_case fc = fly_grazing();
+    fc.o.max_steps = 100000;
+    run_fly(NULL, &fc);
+    cr_expect_eq(fc.back, FO_FLY_MAX_STEPS);
+    cr_expect_eq(fc.steps, 100000);
 }
 
 Test(budget, no_flag_no_change)
@@ -474,4 +533,325 @@ Test(budget, batch_items_share_the_budget)
     }
     cr_expect(strstr(rep.body, "\"field\":\"items\"") != NULL, "%s", rep.body);
     free(rep.body);
+}
+
+/* ---- the estimate against the work done ------------------------------------
+ * In units of work, not wall time: the core counts what a computation did
+ * (ci_options.meter: steps, element-steps, adaptive evaluations, runs) and
+ * ci_meter_seconds prices the counts as the estimate prices its own, so
+ * estimate >= metered is deterministic whatever the machine's load.  (The
+ * prices themselves are bench_estimate calibrate's.) */
+
+typedef enum { RQ_SOLVE, RQ_SWEEP, RQ_REGIONS } rq_kind;
+
+typedef struct {
+    rq_kind k;
+    ci_model model;
+    ci_params p;
+    ci_options o;
+    ci_vary vary;
+    double values[16];
+    int n;
+    ci_regions_req rq;
+    char what[200];
+} work_req;
+
+static void work_estimate(const work_req *r, ci_work *w)
+{
+    if (r->k == RQ_SOLVE)
+        ci_estimate_work(r->model, &r->p, &r->o, w);
+    else if (r->k == RQ_SWEEP)
+        ci_sweep_estimate(r->model, &r->p, &r->o, r->vary, r->values, r->n, 1, w);
+    else
+        ci_regions_estimate(&r->rq, w);
+}
+
+/* Runs r with a meter and the cancel flag; the status (a failed run still
+   counts its work). */
+static ci_status work_run(const work_req *r, ci_meter *mt, const atomic_int *cancel)
+{
+    ci_error e;
+    if (r->k == RQ_SOLVE) {
+        ci_options o = r->o;
+        o.meter = mt;
+        o.cancel = cancel;
+        ci_result res;
+        ci_status st = ci_solve(r->model, &r->p, &o, &res, &e);
+        if (st == CI_OK)
+            ci_result_free(&res);
+        return st;
+    }
+    if (r->k == RQ_SWEEP) {
+        ci_options o = r->o;
+        o.meter = mt;
+        o.cancel = cancel;
+        ci_sweep_point out[16];
+        return ci_sweep(r->model, &r->p, &o, r->vary, r->values, r->n, 1, out, &e);
+    }
+    ci_regions_req rq = r->rq;
+    rq.solve.meter = mt;
+    rq.solve.cancel = cancel;
+    ci_regions reg;
+    ci_status st = ci_regions_compute(&rq, &reg, &e);
+    if (st == CI_OK)
+        ci_regions_free(&reg);
+    return st;
+}
+
+/* A watchdog that sets the flag after `after` seconds unless told to stop. */
+typedef struct {
+    atomic_int flag, done;
+    double after;
+} work_watch;
+
+static void *work_watch_run(void *arg)
+{
+    work_watch *w = arg;
+    double t0 = now_s();
+    while (!atomic_load(&w->done)) {
+        if (now_s() - t0 > w->after) {
+            atomic_store(&w->flag, 1);
+            return NULL;
+        }
+        struct timespec ts = {0, 2000000};
+        nanosleep(&ts, NULL);
+    }
+    return NULL;
+}
+
+/* est / metered for r; 0 when the run had to be stopped (the estimate low
+   by more than 50 x: the watchdog's margin, loose for a loaded machine). */
+static double work_ratio(const work_req *r, ci_work *w)
+{
+    work_estimate(r, w);
+    ci_meter mt;
+    ci_meter_reset(&mt);
+    work_watch wd;
+    atomic_init(&wd.flag, 0);
+    atomic_init(&wd.done, 0);
+    wd.after = 1.0 + 50.0 * w->seconds;
+    pthread_t t;
+    cr_assert_eq(pthread_create(&t, NULL, work_watch_run, &wd), 0);
+    ci_status st = work_run(r, &mt, &wd.flag);
+    atomic_store(&wd.done, 1);
+    pthread_join(t, NULL);
+    if (st == CI_ECANCELLED && atomic_load(&wd.flag))
+        return 0.0;
+    return w->seconds / ci_meter_seconds(&mt);
+}
+
+static unsigned long long work_rng;
+
+static double work_u(void)
+{
+    work_rng = work_rng * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(work_rng >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static double work_logu(double lo, double hi)
+{
+    return lo * pow(hi / lo, work_u());
+}
+
+/* A request from the practical box: m [0.01, 1e4], v [0.01, 30], |e| up to
+   1, alpha up to 0.1 (alpha^2 / m <= 0.01, the model's own validity), any
+   integrator, tolerance, tau_end up to 1e4, history, damping; finite
+   elements up to 64 elements (eps_E 1e-4 .. 0.02, the drop tests, to a
+   tolerance); auto with and without eps_E; sweeps of up to 16 points and
+   maps of up to 10 x 10 nodes over part of the box. */
+static void work_random(work_req *r)
+{
+    memset(r, 0, sizeof *r);
+    ci_options_default(&r->o);
+    ci_params *p = &r->p;
+    p->m = work_logu(1e-2, 1e4);
+    p->v = work_logu(1e-2, 30.0);
+    p->e = (work_u() < 0.5 ? -1.0 : 1.0) * work_logu(1e-4, 1.0);
+    p->alpha = work_u() < 0.6 ? 0.0 : fmin(work_logu(1e-3, 0.1), 0.1 * sqrt(p->m));
+    p->N = work_u() < 0.6 ? 1 : 1 + (int)(work_u() * 8);
+    p->eps_E = work_u() < 0.5 ? 0.0 : work_logu(1e-4, 0.02);
+    double u = work_u();
+    r->k = u < 0.85 ? RQ_SOLVE : u < 0.93 ? RQ_SWEEP : RQ_REGIONS;
+    u = work_u();
+    r->model = u < 0.45   ? CI_MODEL_FIRST_ORDER
+               : u < 0.55 ? CI_MODEL_LINEAR
+               : u < 0.75 ? CI_MODEL_FE
+                          : CI_MODEL_AUTO;
+    ci_options *o = &r->o;
+    o->integrator = (ci_integrator)(int)(work_u() * 4);
+    if (work_u() < 0.5)
+        o->tolerance = o->integrator == CI_INT_ADAPTIVE ? work_logu(1e-11, 1e-6)
+                                                          : work_logu(1e-10, 1e-3);
+    o->history = work_u() < 0.5 ? 0 : work_u() < 0.5 ? 400 : (int)work_logu(2, 5000);
+    o->tau_end = work_u() < 0.75 ? 0.0 : work_logu(1.0, 1e4);
+    if (work_u() < 0.1)
+        o->c_u = work_logu(1e-4, 0.1);
+    if (r->model == CI_MODEL_FE || r->model == CI_MODEL_AUTO) {
+        if (r->model == CI_MODEL_FE && p->eps_E == 0.0)
+            p->eps_E = work_logu(1e-4, 0.02);
+        o->fe_elements = 2 + (int)(work_u() * 15);
+        while (o->fe_elements * p->N > 64)
+            p->N--;
+        o->fe_scene = work_u() < 0.15 ? 1 + (int)(work_u() * 2) : 0;
+        if (work_u() < 0.25) {
+            o->accuracy = work_logu(3e-3, 0.05);
+            if (r->model == CI_MODEL_FE)
+                o->fe_elements = 0;
+        }
+    }
+    if (r->k == RQ_SWEEP) {
+        o->history = 0;
+        r->vary = work_u() < 0.5 ? CI_VARY_M : CI_VARY_V;
+        r->n = 1 + (int)(work_u() * 16);
+        double lo = r->vary == CI_VARY_M ? work_logu(1e-2, 1e4) : work_logu(1e-2, 30.0);
+        for (int i = 0; i < r->n; i++)
+            r->values[i] = lo * (1.0 + 0.3 * i);
+        if (r->vary == CI_VARY_M && p->alpha > 0.1 * sqrt(lo))
+            p->alpha = 0.1 * sqrt(lo);
+    }
+    if (r->k == RQ_REGIONS) {
+        ci_regions_req *rq = &r->rq;
+        ci_regions_req_default(rq);
+        rq->e = p->e;
+        rq->N = p->N;
+        rq->m_lo = work_logu(1e-2, 1e3);
+        rq->m_hi = rq->m_lo * work_logu(2.0, 1e3);
+        rq->v_lo = work_logu(1e-2, 3.0);
+        rq->v_hi = rq->v_lo * work_logu(2.0, 1e2);
+        rq->alpha = p->alpha > 0.1 * sqrt(rq->m_lo) ? 0.1 * sqrt(rq->m_lo) : p->alpha;
+        rq->grid_m = 4 + (int)(work_u() * 7);
+        rq->grid_v = 4 + (int)(work_u() * 7);
+        if (work_u() < 0.3)
+            rq->tol_m = work_logu(1e-5, 1e-2);
+        if (work_u() < 0.3)
+            rq->solve.integrator = work_u() < 0.5 ? CI_INT_EXPLICIT : CI_INT_RK4;
+    }
+    snprintf(r->what, sizeof r->what,
+             "kind %d model %s m %.4g v %.4g e %.3g alpha %.3g N %d eps_E %.3g %s tol %.3g "
+             "acc %.3g hist %d tau_end %.3g c_u %.3g fe %d scene %d",
+             (int)r->k, ci_model_name(r->model), p->m, p->v, p->e, p->alpha, p->N, p->eps_E,
+             ci_integrator_name(o->integrator), o->tolerance, o->accuracy, o->history,
+             o->tau_end, o->c_u, o->fe_elements, o->fe_scene);
+}
+
+static int work_valid(const work_req *r)
+{
+    ci_error e;
+    if (r->k == RQ_REGIONS) {
+        ci_params b = {r->rq.m_lo, r->rq.v_lo, r->rq.e, r->rq.alpha, r->rq.N, 0.0};
+        return ci_params_check(&b, &e) == CI_OK;
+    }
+    if (ci_params_check(&r->p, &e) != CI_OK || ci_options_check(&r->o, &e) != CI_OK)
+        return 0;
+    for (int i = 0; r->k == RQ_SWEEP && i < r->n; i++) {
+        ci_params q = r->p;
+        if (r->vary == CI_VARY_M)
+            q.m = r->values[i];
+        else
+            q.v = r->values[i];
+        if (ci_params_check(&q, &e) != CI_OK)
+            return 0;
+    }
+    return 1;
+}
+
+#define WORK_REQUESTS 1000  /* random requests run */
+#define WORK_MAX_EST  0.02  /* s: only requests estimated at most this are run (a fast test; an
+                               underestimate is among them, an overestimate is what is left out) */
+
+Test(budget, estimate_covers_the_work_done, .timeout = 300)
+{
+    work_rng = 20261113;
+    int run = 0, tried = 0;
+    double lowest = HUGE_VAL;
+    char low_what[200] = "";
+    while (run < WORK_REQUESTS && tried < 100 * WORK_REQUESTS) {
+        tried++;
+        work_req r;
+        work_random(&r);
+        if (!work_valid(&r))
+            continue;
+        ci_work w;
+        work_estimate(&r, &w);
+        if (w.seconds > WORK_MAX_EST)
+            continue;
+        double ratio = work_ratio(&r, &w);
+        cr_expect(ratio > 0.0, "stopped: the estimate %.3g s was low by over 50 x: %s", w.seconds,
+                  r.what);
+        cr_expect_geq(ratio, 1.0, "estimate / work %.3f < 1: %s (%s)", ratio, r.what, w.what);
+        if (ratio < lowest) {
+            lowest = ratio;
+            snprintf(low_what, sizeof low_what, "%s", r.what);
+        }
+        run++;
+    }
+    cr_assert_eq(run, WORK_REQUESTS, "only %d requests of the box were run", run);
+    cr_log_info("estimate / work over %d random requests: lowest %.3f (%s)", run, lowest, low_what);
+}
+
+/* The requests the service sees most, and the long ones it must judge: the
+   estimate covers their work and is not far above it (5 x in units). */
+Test(budget, estimate_near_the_work_on_the_probes, .timeout = 120)
+{
+    work_req probes[12];
+    int n = 0;
+    work_req *r;
+#define SOLVE_PROBE(MODEL, M, V, N_, EPS, HIST)                                                    \
+    r = &probes[n++];                                                                              \
+    memset(r, 0, sizeof *r);                                                                       \
+    r->k = RQ_SOLVE;                                                                               \
+    r->model = MODEL;                                                                              \
+    r->p = (ci_params){M, V, 0.01, 0.0, N_, EPS};                                                  \
+    ci_options_default(&r->o);                                                                     \
+    r->o.history = HIST;                                                                           \
+    snprintf(r->what, sizeof r->what, "%s m %g v %g N %d eps_E %g history %d", ci_model_name(MODEL), \
+             (double)(M), (double)(V), N_, (double)(EPS), HIST)
+    SOLVE_PROBE(CI_MODEL_AUTO, 6, 1, 1, 0, 400); /* the default request */
+    SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 6, 1, 1, 0, 0);
+    SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 30, 3, 1, 0, 0); /* collapse */
+    SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 6, 1, 1, 0, 0);
+    r->o.integrator = CI_INT_EXPLICIT;
+    r->o.tolerance = 1e-8;
+    strcat(r->what, ", explicit at 1e-8");
+    SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 6, 1, 1, 0, 0);
+    r->o.integrator = CI_INT_ADAPTIVE;
+    strcat(r->what, ", adaptive");
+    SOLVE_PROBE(CI_MODEL_LINEAR, 6, 1, 1, 0, 0);
+    r->p.alpha = 0.05;
+    strcat(r->what, ", alpha 0.05");
+    SOLVE_PROBE(CI_MODEL_FE, 6, 1, 1, 1e-3, 0);
+    SOLVE_PROBE(CI_MODEL_FE, 6, 1, 4, 1e-3, 0);
+    r->o.fe_elements = 16;
+    strcat(r->what, ", 16 el/bay");
+    SOLVE_PROBE(CI_MODEL_FE, 30, 3, 1, 1e-3, 0); /* collapse: the long response */
+    r->o.fe_elements = 16;
+    strcat(r->what, ", 16 el/bay");
+    SOLVE_PROBE(CI_MODEL_FE, 6, 1, 1, 1e-3, 0);
+    r->o.fe_scene = 1;
+    strcat(r->what, ", the drop test");
+#undef SOLVE_PROBE
+    r = &probes[n++];
+    memset(r, 0, sizeof *r);
+    r->k = RQ_SWEEP;
+    r->model = CI_MODEL_FIRST_ORDER;
+    r->p = (ci_params){1.0, 1.0, 0.01, 0.0, 1, 0.0};
+    ci_options_default(&r->o);
+    r->vary = CI_VARY_M;
+    r->n = 16;
+    for (int i = 0; i < r->n; i++)
+        r->values[i] = 0.01 * pow(1e5, i / 15.0);
+    snprintf(r->what, sizeof r->what, "sweep of 16 m 0.01 .. 1000");
+    r = &probes[n++];
+    memset(r, 0, sizeof *r);
+    r->k = RQ_REGIONS;
+    ci_regions_req_default(&r->rq);
+    r->rq.e = 0.01;
+    snprintf(r->what, sizeof r->what, "the default map (61 x 25: classify's)");
+    for (int i = 0; i < n; i++) {
+        ci_work w;
+        double ratio = work_ratio(&probes[i], &w);
+        cr_expect_geq(ratio, 1.0, "%s: estimate / work %.3f", probes[i].what, ratio);
+        cr_expect_leq(ratio, 5.0, "%s: estimate / work %.3f (%s)", probes[i].what, ratio, w.what);
+        cr_log_info("%s: estimate / work %.2f", probes[i].what, ratio);
+    }
 }
