@@ -713,6 +713,12 @@ void hd_classify(const char *const query[5], int threads, struct cache_db *db, h
         o.cr_only = 1;
         o.integrator = CI_INT_ADAPTIVE;
         o.tolerance = 1e-10;
+        /* budgeted like any solve: refused over the limit, cancelled at
+           the deadline (a point far outside the box can be dear) */
+        ci_work work;
+        ci_estimate_work(CI_MODEL_FIRST_ORDER, &p, &o, &work);
+        if (hd_budget_admit(&o, &work, out) < 0)
+            return;
         ci_result r;
         st = ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &cerr);
         if (st != CI_OK) {

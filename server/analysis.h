@@ -39,7 +39,9 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
    cached on a miss); a point within the refinement tolerance of a
    boundary, outside the box or on a line that a curve does not cross is
    solved directly.  query: the five values as text (NULL: absent; e, alpha,
-   N default 0, 0, 1). */
+   N default 0, 0, 1).  The map and the direct solve go through the bound
+   work budget (handler.h hd_budget_admit): 422 limit_exceeded over it, 503
+   deadline_exceeded when stopped at the deadline. */
 void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
                  hd_cache_state *state);
 

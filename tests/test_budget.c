@@ -472,6 +472,53 @@ Test(budget, admits_every_example)
     cr_expect_geq(n, 10, "only %d examples", n);
 }
 
+/* classify: a point outside the mapped box is solved directly, through the
+   budget like any solve: cancelled by the bound budget's flag (503), and
+   refused when its estimate is over the limit (422). */
+Test(budget, classify_solve_is_budgeted)
+{
+    const char *q[5] = {"5000", "2", "0.01", NULL, NULL}; /* m past the box's 1000 */
+    hd_budget b;
+    memset(&b, 0, sizeof b);
+    b.max_seconds = BUDGET_S;
+    atomic_init(&b.cancel, 1);
+    atomic_init(&b.deadline_us, 0);
+    hd_budget_bind(&b);
+    hd_reply rep = {0, NULL, NULL};
+    hd_classify(q, 1, NULL, &rep, NULL);
+    hd_budget_bind(NULL);
+    cr_assert_not_null(rep.body);
+    cr_expect_eq(rep.http_status, 503, "%d %s", rep.http_status, rep.body);
+    cr_expect(strstr(rep.body, "deadline_exceeded") != NULL, "%s", rep.body);
+    free(rep.body);
+    /* a limit below the solve's estimate: refused before any work */
+    ci_params p = {5000.0, 2.0, 0.01, 0.0, 1, 0.0};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.cr_only = 1;
+    o.integrator = CI_INT_ADAPTIVE;
+    o.tolerance = 1e-10;
+    ci_work w;
+    ci_estimate_work(CI_MODEL_FIRST_ORDER, &p, &o, &w);
+    memset(&b, 0, sizeof b);
+    b.max_seconds = 0.5 * w.seconds;
+    atomic_init(&b.cancel, 0);
+    atomic_init(&b.deadline_us, 0);
+    hd_budget_bind(&b);
+    hd_classify(q, 1, NULL, &rep, NULL);
+    hd_budget_bind(NULL);
+    cr_assert_not_null(rep.body);
+    cr_expect_eq(rep.http_status, 422, "%d %s", rep.http_status, rep.body);
+    cr_expect(strstr(rep.body, "limit_exceeded") != NULL, "%s", rep.body);
+    free(rep.body);
+    /* without a budget (the command line) it is answered */
+    hd_classify(q, 1, NULL, &rep, NULL);
+    cr_expect_eq(rep.http_status, 200, "%d %s", rep.http_status, rep.body);
+    cr_expect(strstr(rep.body, "\"method\":\"solved\"") != NULL, "%s", rep.body);
+    free(rep.body);
+}
+
 Test(budget, request_asks_for_less)
 {
     /* options.max_seconds below the estimate: refused, naming the product */
