@@ -4,7 +4,9 @@ refused before any work, one that runs past its deadline is stopped with
 cancelled (the log says so)."""
 
 import json
+import signal
 import socket
+import threading
 import time
 
 from conftest import Reply
@@ -19,11 +21,10 @@ TEN_HOURS = {
 
 
 def expensive_but_allowed():
-    """Finite elements in the collapse region: estimated at 0.80 s (the
-    estimate's duration is the contact, pi v sqrt(m) and a margin), the
-    response goes on for 561 tau (deformation phase, more contacts) and
-    takes about 3.6 s (512 elements, 61,500 steps): admitted under a 1 s
-    budget, and far past it."""
+    """Finite elements in the collapse region: estimated at 4.2 s (the
+    collapse's long response counted: 561 tau, 512 elements, about 79,000
+    steps), takes about 3.6 s: admitted under the default 30 s, and long
+    enough to be under way when its client leaves."""
     return {
         "model": "fe",
         "params": {"m": 30, "v": 3, "e": 0.01, "eps_E": 0.001, "N": 32},
@@ -31,13 +32,39 @@ def expensive_but_allowed():
     }
 
 
-def too_dear_for(seconds):
-    """800 finite elements for ~31,000 steps: estimated at 1.9 s."""
+def too_dear_for(seconds, bays=100):
+    """8 elements a bay for ~35,500 steps at 100 bays: estimated at 3.0 s
+    (about 2 s measured); at 55 bays 0.89 s (about 0.55 s); at 50, 0.74 s."""
     return {
         "model": "fe",
-        "params": {"m": 6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": 100},
+        "params": {"m": 6, "v": 1, "e": 0.01, "eps_E": 0.001, "N": bays},
         "options": {"fe_elements": 8, "history": 0, "max_seconds": seconds},
     }
+
+
+def solve_while_stalled(s, body, stall_after=0.2, stall_for=1.0):
+    """The estimate is on the safe side: a run goes past its deadline only
+    on a machine slower than the one the estimate was measured on.  Be that
+    machine: stop the server (SIGSTOP) stall_after seconds into the request
+    for stall_for seconds, then let it go on.  Returns (reply, seconds from
+    the request to the answer, seconds from SIGCONT to the answer)."""
+    done = {}
+
+    def run():
+        done["reply"] = s.solve(body)
+        done["at"] = time.monotonic()
+
+    t = threading.Thread(target=run)
+    t0 = time.monotonic()
+    t.start()
+    time.sleep(stall_after)
+    s.proc.send_signal(signal.SIGSTOP)
+    time.sleep(stall_for)
+    s.proc.send_signal(signal.SIGCONT)
+    resumed = time.monotonic()
+    t.join(30)
+    assert "reply" in done, "no answer within 30 s of SIGCONT"
+    return done["reply"], done["at"] - t0, done["at"] - resumed
 
 
 def test_ten_hour_request_refused_fast(make_server, contract):
@@ -70,12 +97,12 @@ def test_request_asks_for_less(make_server, contract):
 def test_deadline_stops_the_computation(make_server, contract):
     s = make_server(["--max-request-seconds", "1"])
     since = s.mark()
-    t0 = time.monotonic()
-    reply = s.solve(expensive_but_allowed())
-    took = time.monotonic() - t0
+    # estimated at 0.89 s: admitted under 1 s; stalled past its deadline
+    reply, took, after = solve_while_stalled(s, too_dear_for(0, bays=55))
     err = expect_error(contract, reply, 503, "deadline_exceeded", "options.max_seconds")
     assert "deadline of 1 s" in err["message"], err
-    assert 0.9 < took < 1.1, "answered after %.3f s, not at the 1 s deadline" % took
+    assert after < 0.1, "answered %.3f s after the server went on, not at once" % after
+    assert took > 1.0, "answered after %.3f s, before the 1 s deadline" % took
     got = s.wait_lines(lambda l: "deadline of 1 s passed: computation cancelled" in l, 1, since)
     assert got, "no cancel line in the log:\n%s" % "\n".join(s.log_lines(since))
     # the server goes on answering
@@ -84,14 +111,11 @@ def test_deadline_stops_the_computation(make_server, contract):
 
 def test_request_deadline_shorter_than_the_server(make_server, contract):
     s = make_server()  # 30 s
-    req = expensive_but_allowed()
-    req["options"]["max_seconds"] = 0.9  # estimated 0.80 s: admitted, runs ~3.6 s
-    t0 = time.monotonic()
-    reply = s.solve(req)
-    took = time.monotonic() - t0
+    # estimated at 0.74 s: admitted under its own 0.9 s
+    reply, took, after = solve_while_stalled(s, too_dear_for(0.9, bays=50))
     err = expect_error(contract, reply, 503, "deadline_exceeded")
     assert "deadline of 0.9 s" in err["message"], err
-    assert took < 0.9 + 0.1, "answered after %.3f s" % took
+    assert after < 0.1, "answered %.3f s after the server went on" % after
 
 
 def test_disconnect_cancels(make_server):
