@@ -180,7 +180,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
                             ci_result *res, ci_error *err);
 
 /* One run of one model (the first-order one by o->integrator) to at least
-   tau_min_end, parameters and options already checked (solve.c). */
+   tau_min_end, parameters and options already checked (dispatch.c). */
 ci_status ci_run_model(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
                        ci_result *res, ci_error *err);
 
