@@ -3,8 +3,8 @@
  *
  *   colimpact solve   [FILE|-]   solve request (stdin without FILE or with -)
  *   colimpact batch   [FILE|-]   JSON lines of solve requests (batch.h)
- *   colimpact sweep   [FILE|-]   sweep request (analysis.h)
- *   colimpact regions [FILE|-]   region map request (analysis.h)
+ *   colimpact sweep   [FILE|-]   sweep request (sweep_handler.h)
+ *   colimpact regions [FILE|-]   region map request (regions_handler.h)
  *   colimpact serve   [flags]    the HTTP server (http.h)
  *   colimpact --version
  *

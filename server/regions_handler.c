@@ -1,0 +1,274 @@
+/*
+ * regions_handler.c - POST /v1/regions and `colimpact regions`: the region
+ * map request parsed, looked up in the cache, computed by the core and
+ * written as JSON (the interaction curves) or SVG (the map).
+ */
+#include "regions_handler.h"
+
+#include "cache.h"
+#include "clock.h"
+#include "fields.h"
+#include "jsonw.h"
+#include "regions.h"
+#include "svg.h"
+#include "sweep.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int hd_threads(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > CI_THREADS_MAX ? CI_THREADS_MAX : (int)n;
+}
+
+static const char *const regions_keys[] = {"e",    "alpha", "N",      "m_range", "v_range",
+                                           "grid", "tol_m", "format", "options", NULL};
+
+static const char *format_name(int i)
+{
+    return i == 0 ? "json" : "svg";
+}
+
+/* key: [lo, hi] with lo < hi, both finite and > 0. */
+static int get_range(const cJSON *root, const char *key, double *lo, double *hi, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, key);
+    if (!v)
+        return 0;
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", key, "%s must be an array of two numbers [lo, hi]", key);
+    *lo = v->child->valuedouble;
+    *hi = v->child->next->valuedouble;
+    if (!(*lo > 0 && *hi > *lo && isfinite(*hi)))
+        return fd_bad(err, "invalid_value", key, "%s must be [lo, hi] with 0 < lo < hi", key);
+    return 1;
+}
+
+static int get_grid(const cJSON *root, int *gm, int *gv, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "grid");
+    if (!v)
+        return 0;
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", "grid", "grid must be [nodes in m, nodes in v]");
+    double a = v->child->valuedouble, b = v->child->next->valuedouble;
+    if (a != floor(a) || b != floor(b) || a < CI_REGIONS_GRID_MIN || b < CI_REGIONS_GRID_MIN ||
+        a > CI_REGIONS_GRID_MAX || b > CI_REGIONS_GRID_MAX)
+        return fd_bad(err, "invalid_value", "grid", "grid nodes must be integers in [%d, %d]",
+                      CI_REGIONS_GRID_MIN, CI_REGIONS_GRID_MAX);
+    *gm = (int)a;
+    *gv = (int)b;
+    return 1;
+}
+
+/* The canonical text of a validated regions request (the cache key). */
+static char *regions_key(const ci_regions_req *rq, int svg)
+{
+    const ci_options *s = &rq->solve;
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_str(&w, "request", "regions", 16);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 64);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 64);
+    jw_str(&w, "linear", CI_MODEL_VERSION_LINEAR, 64);
+    jw_end_obj(&w);
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num(&w, "m_lo", rq->m_lo);
+    jw_num(&w, "m_hi", rq->m_hi);
+    jw_num(&w, "v_lo", rq->v_lo);
+    jw_num(&w, "v_hi", rq->v_hi);
+    jw_long(&w, "grid_m", rq->grid_m);
+    jw_long(&w, "grid_v", rq->grid_v);
+    jw_num(&w, "tol_m", rq->tol_m);
+    jw_str(&w, "format", svg ? "svg" : "json", 8);
+    jw_obj(&w, "options");
+    jw_str(&w, "integrator", ci_integrator_name(s->integrator), 32);
+    jw_num(&w, "step", s->step);
+    jw_num(&w, "tolerance", s->tolerance);
+    jw_num(&w, "c_u", s->c_u);
+    jw_num(&w, "c_f", s->c_f);
+    jw_long(&w, "max_steps", s->max_steps);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
+}
+
+static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n)
+{
+    jw_arr(w, name);
+    for (int k = 0; k < n; k++) {
+        jw_arr(w, NULL);
+        for (int i = 0; i < c[k].n; i++) {
+            jw_obj(w, NULL);
+            jw_num(w, "m", c[k].pts[i].m);
+            jw_num(w, "v", c[k].pts[i].v);
+            jw_end_obj(w);
+        }
+        jw_end_arr(w);
+    }
+    jw_end_arr(w);
+}
+
+static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int threads, double ms)
+{
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    double mr[2] = {rq->m_lo, rq->m_hi}, vr[2] = {rq->v_lo, rq->v_hi};
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num_array(&w, "m_range", mr, 2, 1.0);
+    jw_num_array(&w, "v_range", vr, 2, 1.0);
+    put_curves(&w, "linear_transition", r->lt, r->n_lt);
+    put_curves(&w, "transition_collapse", r->tc, r->n_tc);
+    put_curves(&w, "euler", r->euler, r->n_euler);
+    jw_arr(&w, "jumps");
+    for (int k = 0; k < r->n_jumps; k++) {
+        jw_obj(&w, NULL);
+        jw_num(&w, "m", r->jumps[k].m);
+        jw_num(&w, "v", r->jumps[k].v);
+        jw_num(&w, "level", r->jumps[k].level);
+        jw_num(&w, "cr_a", r->jumps[k].cr_a);
+        jw_num(&w, "cr_b", r->jumps[k].cr_b);
+        jw_end_obj(&w);
+    }
+    jw_end_arr(&w);
+    jw_num(&w, "tol_m", r->tol_m);
+    jw_num(&w, "tolerance", r->tolerance);
+    jw_obj(&w, "grid");
+    jw_long(&w, "m", r->grid_m);
+    jw_long(&w, "v", r->grid_v);
+    jw_end_obj(&w);
+    jw_obj(&w, "diagnostics");
+    jw_long(&w, "failed_nodes", r->failed_nodes);
+    jw_long(&w, "skipped_cells", r->skipped_cells);
+    jw_long(&w, "failed_edges", r->failed_edges);
+    jw_long(&w, "euler_skipped", r->euler_skipped);
+    jw_end_obj(&w);
+    jw_obj(&w, "cost");
+    jw_long(&w, "solves", r->solves);
+    jw_long(&w, "threads", threads);
+    jw_num(&w, "compute_ms", ms);
+    jw_end_obj(&w);
+    jw_bool(&w, "cached", 0);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 32);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
+}
+
+/* Parse and validate a regions request into rq (and *svg). */
+static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *svg, hd_reply *out)
+{
+    cJSON *root = NULL;
+    const cJSON *options = NULL;
+    int fmt = 0, rc = -1;
+    ci_regions_req_default(rq);
+    if (hd_parse_json(json, len, &root, out) < 0)
+        return -1;
+    if (!cJSON_IsObject(root)) {
+        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
+               fd_type_name(root));
+        goto done;
+    }
+    if (fd_check_keys(root, "", regions_keys, out) < 0 ||
+        fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
+        fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
+        fd_get_int(root, "", "N", &rq->N, out) < 0 ||
+        get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
+        get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0 ||
+        get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
+        fd_get_number(root, "", "tol_m", 0, &rq->tol_m, out) < 0 ||
+        fd_get_choice(root, "", "format", 2, format_name, &fmt, out) < 0 ||
+        fd_get_object(root, "", "options", &options, out) < 0)
+        goto done;
+    ci_params p0 = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
+    ci_options own = rq->solve; /* the regions' defaults (adaptive, its tolerance) */
+    if (hd_parse_options(options, &p0, CI_MODEL_FIRST_ORDER, &rq->solve, out) < 0)
+        goto done;
+    if (!options || !cJSON_GetObjectItemCaseSensitive(options, "integrator"))
+        rq->solve.integrator = own.integrator;
+    if (!options || !cJSON_GetObjectItemCaseSensitive(options, "tolerance"))
+        rq->solve.tolerance = own.tolerance; /* 0: the integrator's region default */
+    *svg = fmt == 1;
+    rc = 0;
+done:
+    cJSON_Delete(root);
+    return rc;
+}
+
+void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, hd_reply *out,
+                hd_cache_state *state, int *svg)
+{
+    ci_regions_req rq;
+    ci_regions r;
+    ci_error cerr;
+    char *key = NULL;
+
+    out->http_status = 500;
+    out->body = NULL;
+    *svg = 0;
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (parse_regions(json, len, &rq, svg, out) < 0)
+        return;
+    rq.threads = threads;
+    if (db && (key = regions_key(&rq, *svg)) != NULL) {
+        char *hit = NULL;
+        size_t hit_len = 0;
+        if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
+            free(key);
+            out->body = *svg ? hit : hd_mark_cached(hit);
+            out->http_status = 200;
+            if (state)
+                *state = HD_CACHE_HIT;
+            return;
+        }
+        if (state)
+            *state = HD_CACHE_MISS;
+    }
+    ci_work work;
+    ci_regions_estimate(&rq, &work);
+    if (hd_budget_admit(&rq.solve, &work, out) < 0) {
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        return;
+    }
+    memset(&cerr, 0, sizeof cerr);
+    double t0 = clock_ms();
+    ci_status st = ci_regions_compute(&rq, &r, &cerr);
+    double ms = clock_ms() - t0;
+    if (st != CI_OK) {
+        free(key);
+        hd_reply_core_error(out, st, &cerr);
+        return;
+    }
+    out->body = *svg ? svg_regions(&r, &rq) : regions_json(&rq, &r, threads, ms);
+    ci_regions_free(&r);
+    if (!out->body) {
+        free(key);
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+        return;
+    }
+    out->http_status = 200;
+    if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
+        *state = HD_CACHE_WRITE_FAILED;
+    free(key);
+}

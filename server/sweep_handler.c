@@ -1,0 +1,294 @@
+/*
+ * sweep_handler.c - POST /v1/sweep and `colimpact sweep`: strict parsing of
+ * a sweep request, the core's parallel sweep, the answer as JSON or CSV.
+ */
+#include "sweep_handler.h"
+
+#include "clock.h"
+#include "fields.h"
+#include "jsonw.h"
+#include "sweep.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const sweep_keys[] = {"vary",    "values", "fixed", "model",
+                                         "options", "format", NULL};
+static const char *const range_keys[] = {"from", "to", "points", "log", NULL};
+
+static const char *vary_name(int i)
+{
+    return i == 0 ? "m" : "v";
+}
+static const char *model_name(int i)
+{
+    return ci_model_name((ci_model)i);
+}
+
+/* values: an array of numbers, or {from, to, points, log (default true)}.
+ *vals is malloc'd (caller frees). */
+static int parse_values(const cJSON *root, double **vals, int *n, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "values");
+    *vals = NULL;
+    *n = 0;
+    if (!v)
+        return fd_bad(err, "missing_field", "values", "values is required");
+    if (cJSON_IsArray(v)) {
+        int count = cJSON_GetArraySize(v);
+        if (count < 1 || count > CI_SWEEP_MAX)
+            return fd_bad(err, "invalid_value", "values", "values takes 1 to %d numbers, not %d",
+                          CI_SWEEP_MAX, count);
+        double *x = malloc((size_t)count * sizeof *x);
+        if (!x)
+            return fd_bad(err, "invalid_value", "values", "out of memory");
+        int i = 0;
+        for (const cJSON *c = v->child; c; c = c->next, i++) {
+            if (!cJSON_IsNumber(c) || !isfinite(c->valuedouble)) {
+                char f[FIELD_LEN];
+                snprintf(f, sizeof f, "values[%d]", i);
+                free(x);
+                return fd_bad(err, "invalid_type", f, "%s must be a finite number", f);
+            }
+            x[i] = c->valuedouble;
+        }
+        *vals = x;
+        *n = count;
+        return 0;
+    }
+    if (!cJSON_IsObject(v))
+        return fd_bad(err, "invalid_type", "values",
+                      "values must be an array of numbers or {from, to, points, log}, not %s",
+                      fd_type_name(v));
+    double from = 0, to = 0;
+    int points = 0, logsp = 1;
+    if (fd_check_keys(v, "values", range_keys, err) < 0 ||
+        fd_get_number(v, "values", "from", 1, &from, err) < 0 ||
+        fd_get_number(v, "values", "to", 1, &to, err) < 0 ||
+        fd_get_int(v, "values", "points", &points, err) < 0 ||
+        fd_get_bool(v, "values", "log", &logsp, err) < 0)
+        return -1;
+    if (points < 2 || points > CI_SWEEP_MAX)
+        return fd_bad(err, "invalid_value", "values.points", "values.points must be in [2, %d]",
+                      CI_SWEEP_MAX);
+    if (logsp && !(from > 0 && to > 0))
+        return fd_bad(err, "invalid_value", "values.from", "a log sweep needs from > 0 and to > 0");
+    double *x = malloc((size_t)points * sizeof *x);
+    if (!x)
+        return fd_bad(err, "invalid_value", "values", "out of memory");
+    for (int i = 0; i < points; i++) {
+        double t = (double)i / (points - 1);
+        x[i] = logsp ? exp(log(from) + t * (log(to) - log(from))) : from + t * (to - from);
+    }
+    x[points - 1] = to; /* exactly the end asked for */
+    *vals = x;
+    *n = points;
+    return 0;
+}
+
+static void sweep_json(jwriter *w, ci_model model, ci_vary vary, const ci_params *base,
+                       const ci_sweep_point *pts, int n, int threads, double ms)
+{
+    long solves = 0, steps = 0;
+    jw_obj(w, NULL);
+    jw_str(w, "vary", vary == CI_VARY_M ? "m" : "v", 8);
+    jw_str(w, "model", ci_model_name(model), 32);
+    jw_obj(w, "fixed");
+    if (vary != CI_VARY_M)
+        jw_num(w, "m", base->m);
+    if (vary != CI_VARY_V)
+        jw_num(w, "v", base->v);
+    jw_num(w, "e", base->e);
+    jw_num(w, "alpha", base->alpha);
+    jw_long(w, "N", base->N);
+    jw_end_obj(w);
+    jw_arr(w, "points");
+    for (int i = 0; i < n; i++) {
+        jw_obj(w, NULL);
+        jw_num(w, "m", pts[i].m);
+        jw_num(w, "v", pts[i].v);
+        solves++;
+        if (pts[i].status != CI_OK) {
+            jw_obj(w, "error");
+            jw_str(w, "code", ci_status_name(pts[i].status), 32);
+            jw_str(w, "message", "the model cannot answer this point", 64);
+            jw_end_obj(w);
+            jw_end_obj(w);
+            continue;
+        }
+        steps += pts[i].steps;
+        jw_num(w, "cr", pts[i].cr);
+        jw_num(w, "cr_raw", pts[i].cr_raw);
+        jw_str(w, "region", ci_region_name(pts[i].region), 16);
+        jw_num(w, "peak_load", pts[i].peak_load_primary);
+        jw_num(w, "linear_peak_load", pts[i].linear_peak_load);
+        jw_str(w, "model", ci_model_name(pts[i].model), 16);
+        jw_end_obj(w);
+    }
+    jw_end_arr(w);
+    jw_obj(w, "cost");
+    jw_long(w, "solves", solves);
+    jw_long(w, "steps", steps);
+    jw_long(w, "threads", threads);
+    jw_num(w, "compute_ms", ms);
+    jw_end_obj(w);
+    jw_bool(w, "cached", 0);
+    jw_obj(w, "versions");
+    jw_str(w, "service", CI_VERSION, 32);
+    jw_str(w, "linear", CI_MODEL_VERSION_LINEAR, 32);
+    jw_str(w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(w);
+    jw_end_obj(w);
+}
+
+/* The points as a CSV table: the JSON point members as columns, empty
+   cells where a point has none (a point the model cannot answer has only
+   m, v and the error code). */
+static void sweep_csv(strbuf *b, const ci_sweep_point *pts, int n)
+{
+    sb_puts(b, "m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error\n");
+    for (int i = 0; i < n; i++) {
+        const ci_sweep_point *p = &pts[i];
+        sb_number(b, p->m);
+        sb_putc(b, ',');
+        sb_number(b, p->v);
+        if (p->status != CI_OK) {
+            sb_puts(b, ",,,,,,,");
+            sb_puts(b, ci_status_name(p->status));
+            sb_putc(b, '\n');
+            continue;
+        }
+        sb_putc(b, ',');
+        sb_number(b, p->cr);
+        sb_putc(b, ',');
+        sb_number(b, p->cr_raw);
+        sb_putc(b, ',');
+        sb_puts(b, ci_region_name(p->region));
+        sb_putc(b, ',');
+        sb_number(b, p->peak_load_primary);
+        sb_putc(b, ',');
+        sb_number(b, p->linear_peak_load);
+        sb_putc(b, ',');
+        sb_puts(b, ci_model_name(p->model));
+        sb_puts(b, ",\n");
+    }
+}
+
+static char *sweep_response(ci_model model, ci_vary vary, const ci_params *base,
+                            const ci_sweep_point *pts, int n, int threads, double ms, int csv)
+{
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    sb_reserve(&b, 512 + (size_t)n * 200);
+    if (csv) {
+        sweep_csv(&b, pts, n);
+    } else {
+        jw_init(&w, &b);
+        sweep_json(&w, model, vary, base, pts, n, threads, ms);
+    }
+    return sb_finish(&b);
+}
+
+static const char *table_format_name(int i)
+{
+    return i == HD_FORMAT_CSV ? "csv" : "json";
+}
+
+void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd_reply *out)
+{
+    cJSON *root = NULL;
+    const cJSON *fixed = NULL, *options = NULL;
+    double *vals = NULL;
+    int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
+    ci_params base;
+    ci_options opt;
+    ci_sweep_point *pts = NULL;
+    ci_error cerr;
+
+    out->http_status = 500;
+    out->body = NULL;
+    out->content_type = NULL;
+    memset(&cerr, 0, sizeof cerr);
+    if (hd_parse_json(json, len, &root, out) < 0)
+        return;
+    if (!cJSON_IsObject(root)) {
+        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
+               fd_type_name(root));
+        goto done;
+    }
+    if (fd_check_keys(root, "", sweep_keys, out) < 0 ||
+        fd_get_choice(root, "", "vary", 2, vary_name, &vary, out) < 0 ||
+        fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
+        fd_get_object(root, "", "options", &options, out) < 0 ||
+        (has_format = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, table_format_name,
+                                    &format, out)) < 0)
+        goto done;
+    if (!has_format && accept == HD_ACCEPT_CSV)
+        format = HD_FORMAT_CSV;
+    if (!cJSON_GetObjectItemCaseSensitive(root, "vary")) {
+        fd_bad(out, "missing_field", "vary", "vary (\"m\" or \"v\") is required");
+        goto done;
+    }
+    if (fd_get_object(root, "", "fixed", &fixed, out) <= 0) {
+        if (!out->body)
+            fd_bad(out, "missing_field", "fixed", "fixed (the other parameters) is required");
+        goto done;
+    }
+    if (hd_parse_params(fixed, "fixed", vary_name(vary), &base, out) < 0 ||
+        parse_values(root, &vals, &n, out) < 0)
+        goto done;
+    if (vary == CI_VARY_M)
+        base.m = vals[0];
+    else
+        base.v = vals[0];
+    ci_status st = ci_params_check(&base, &cerr);
+    if (st != CI_OK) {
+        /* name the fixed member, not params.* */
+        char f[sizeof cerr.field];
+        snprintf(f, sizeof f, "%s", cerr.field);
+        if (strncmp(f, "params.", 7) == 0)
+            snprintf(cerr.field, sizeof cerr.field, "%s.%s",
+                     strcmp(f + 7, vary_name(vary)) == 0 ? "values" : "fixed", f + 7);
+        if (strncmp(cerr.field, "values.", 7) == 0)
+            snprintf(cerr.field, sizeof cerr.field, "values[0]");
+        hd_reply_core_error(out, st, &cerr);
+        goto done;
+    }
+    if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0)
+        goto done;
+    ci_work work;
+    ci_sweep_estimate((ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads, &work);
+    if (hd_budget_admit(&opt, &work, out) < 0)
+        goto done;
+    pts = malloc((size_t)n * sizeof *pts);
+    if (!pts) {
+        hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
+        goto done;
+    }
+    double t0 = clock_ms();
+    st = ci_sweep((ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads, pts, &cerr);
+    double ms = clock_ms() - t0;
+    if (st != CI_OK) {
+        hd_reply_core_error(out, st, &cerr);
+        goto done;
+    }
+    out->body = sweep_response((ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms,
+                               format == HD_FORMAT_CSV);
+    if (out->body) {
+        out->http_status = 200;
+        out->content_type = format == HD_FORMAT_CSV ? HD_CSV_TYPE : NULL;
+    } else
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+done:
+    free(pts);
+    free(vals);
+    cJSON_Delete(root);
+}
+
+void hd_sweep(const char *json, size_t len, int threads, hd_reply *out)
+{
+    hd_sweep_as(json, len, threads, HD_ACCEPT_JSON, out);
+}
