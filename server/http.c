@@ -64,6 +64,11 @@ struct server {
     double short_s;       /* estimated seconds above which work goes to the long lane */
 };
 
+/* A response header beside Content-Type (name NULL: none). */
+typedef struct {
+    const char *name, *value;
+} header;
+
 /* Per-request state, from the first callback to the completion notice. */
 struct request {
     const route *route; /* NULL: no such path */
@@ -89,6 +94,7 @@ struct request {
     server *sv;
     int suspended;      /* waiting for the long lane */
     atomic_int replied; /* the long lane's answer is in rep */
+    header extra;       /* a header the answer carries (Allow, Accept-Post, ...) */
 };
 
 void http_config_default(http_config *cfg)
@@ -138,10 +144,9 @@ static void log_line(const char *method, const char *url, int status, double ms,
     fprintf(stderr, "%s %s %s %d %.3fms %s\n", when, method, url, status, ms, c);
 }
 
-/* Queue body (malloc'd, taken over) as a JSON answer. */
+/* Queue body (malloc'd, taken over) as the answer, with n headers. */
 static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body,
-                              const char *ctype, const char *hdr, const char *val, const char *hdr2,
-                              const char *val2)
+                              const char *ctype, const header *h, int n)
 {
     if (!body)
         return MHD_NO;
@@ -152,10 +157,9 @@ static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *bod
         return MHD_NO;
     }
     MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, ctype);
-    if (hdr)
-        MHD_add_response_header(r, hdr, val);
-    if (hdr2)
-        MHD_add_response_header(r, hdr2, val2);
+    for (int i = 0; i < n; i++)
+        if (h[i].name)
+            MHD_add_response_header(r, h[i].name, h[i].value);
     enum MHD_Result ret = MHD_queue_response(conn, (unsigned)status, r);
     MHD_destroy_response(r);
     return ret;
@@ -364,26 +368,23 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     return 1;
 }
 
-/* Queue the answer of a computation (rq->rep, taken over). */
-static enum MHD_Result send_computed(server *sv, struct MHD_Connection *conn, const char *url,
-                                     const char *method, request *rq)
+/* Queue the answer in rq->rep (taken over), with rq->extra, Retry-After on
+   an overloaded 503 and X-Cache when the cache was asked; log it. */
+static enum MHD_Result send_answer(struct MHD_Connection *conn, const char *url, const char *method,
+                                   request *rq)
 {
-    (void)sv;
     int status = rq->rep.http_status;
     char *body = rq->rep.body;
-    const char *ctype = rq->rep.content_type, *h1 = NULL, *v1 = NULL, *h2 = NULL, *v2 = NULL;
+    const char *ctype = rq->rep.content_type;
+    header h[3] = {rq->extra, {NULL, NULL}, {NULL, NULL}};
     rq->rep.body = NULL;
     wd_slot_end(rq->slot, method, url, status);
     rq->slot = NULL;
-    if (status == 503 && body && strstr(body, "\"overloaded\"")) {
-        h1 = MHD_HTTP_HEADER_RETRY_AFTER;
-        v1 = "1";
-    }
+    if (status == 503 && body && strstr(body, "\"overloaded\""))
+        h[1] = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
     hd_cache_state cs = rq->cs;
-    if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED) {
-        h2 = "X-Cache";
-        v2 = cs == HD_CACHE_HIT ? "hit" : "miss";
-    }
+    if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED)
+        h[2] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
     if (!body) { /* out of memory even for the error text */
         status = 500;
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
@@ -392,60 +393,47 @@ static enum MHD_Result send_computed(server *sv, struct MHD_Connection *conn, co
     log_line(method, url, status, clock_ms() - rq->t0, cs);
     if (rq->svg && status == 200)
         ctype = "image/svg+xml";
-    return answer(conn, status, body, ctype ? ctype : "application/json", h1, v1, h2, v2);
+    return answer(conn, status, body, ctype ? ctype : "application/json", h, 3);
+}
+
+/* An error answer decided here, not by a handler. */
+static void refuse(request *rq, int status, const char *code, const char *message,
+                   const char *field)
+{
+    rq->rep = (hd_reply){status, hd_error_body(code, message, field), NULL};
+    rq->cs = HD_CACHE_NONE;
 }
 
 static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const char *url,
                                 const char *method, request *rq)
 {
     const route *r = rq->route;
-    int status;
-    char *body;
-    const char *h1 = NULL, *v1 = NULL;
-
     wd_conn_reading(conn_watch(conn), 0); /* the request is in: computing and answering */
     if (rq->early.status) {               /* the framing or the target: nothing to route */
-        status = rq->early.status;
-        body = hd_error_body(rq->early.code, rq->early.message, rq->early.field);
-        h1 = MHD_HTTP_HEADER_CONNECTION;
-        v1 = "close";
+        refuse(rq, rq->early.status, rq->early.code, rq->early.message, rq->early.field);
+        rq->extra = (header){MHD_HTTP_HEADER_CONNECTION, "close"};
     } else if (!r) {
-        status = 404;
-        body = hd_error_body("not_found", "no such endpoint", "path");
+        refuse(rq, 404, "not_found", "no such endpoint", "path");
     } else if (!rq->method_ok) {
-        status = 405;
-        body = hd_error_body("method_not_allowed", "method not allowed here (see Allow)", "method");
-        h1 = MHD_HTTP_HEADER_ALLOW;
-        v1 = r->allow;
+        refuse(rq, 405, "method_not_allowed", "method not allowed here (see Allow)", "method");
+        rq->extra = (header){MHD_HTTP_HEADER_ALLOW, r->allow};
     } else if (rq->bad_media) { /* RFC 9110 15.5.16: say what would be accepted */
-        status = rq->media.status;
-        body = hd_error_body(rq->media.code, rq->media.message, rq->media.field);
-        h1 = "Accept-Post";
-        v1 = "application/json, application/*+json";
+        refuse(rq, rq->media.status, rq->media.code, rq->media.message, rq->media.field);
+        rq->extra = (header){"Accept-Post", "application/json, application/*+json"};
     } else if (rq->too_large) {
-        status = 413;
-        body = hd_error_body("too_large", "the request body exceeds 1 MiB", "body");
+        refuse(rq, 413, "too_large", "the request body exceeds 1 MiB", "body");
     } else if (!r->computes) { /* answered at once, no budget */
         compute(sv, rq);
-        return send_computed(sv, conn, url, method, rq);
     } else if (atomic_fetch_add(&sv->inflight, 1) >= sv->cfg->max_inflight) {
         atomic_fetch_sub(&sv->inflight, 1);
-        status = 503;
-        body = hd_error_body("overloaded", "too many solves in progress; retry shortly", NULL);
-        h1 = MHD_HTTP_HEADER_RETRY_AFTER;
-        v1 = "1";
+        refuse(rq, 503, "overloaded", "too many solves in progress; retry shortly", NULL);
     } else {
         int deferred = start_compute(sv, conn, rq);
         atomic_fetch_sub(&sv->inflight, 1);
-        return deferred ? MHD_YES : send_computed(sv, conn, url, method, rq);
+        if (deferred)
+            return MHD_YES;
     }
-    if (!body) { /* out of memory even for the error text */
-        status = 500;
-        body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
-                       "\"field\":null}}");
-    }
-    log_line(method, url, status, clock_ms() - rq->t0, HD_CACHE_NONE);
-    return answer(conn, status, body, "application/json", h1, v1, NULL, NULL);
+    return send_answer(conn, url, method, rq);
 }
 
 /* A request's state, counted in sv->active until on_completed. */
@@ -547,7 +535,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         if (!atomic_load(&rq->replied))
             return MHD_YES;
         rq->suspended = 0;
-        return send_computed(sv, conn, url, method, rq);
+        return send_answer(conn, url, method, rq);
     }
     if (rq->answered) { /* discard what still arrives */
         *upload_size = 0;
