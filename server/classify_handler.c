@@ -69,141 +69,187 @@ static int line_crossings(const cJSON *branches, double v, crossing *out, int ma
     return n;
 }
 
-void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
-                 hd_cache_state *state)
+/* What a classification found: the region, how, and why. */
+typedef struct {
+    ci_params p;
+    ci_region region;
+    const char *method; /* "boundaries" or "solved" */
+    char why[256];      /* "" : from the cached boundaries */
+    double cr, tol_m, nearest;
+    int solved;
+} verdict;
+
+/* The five query values: 0 with vd->p checked, or -1 with out set. */
+static int read_point(const char *const query[5], verdict *vd, hd_reply *out)
 {
-    double m = 0, v = 0, e = 0, alpha = 0, Nd = 1;
     static const char *const names[5] = {"m", "v", "e", "alpha", "N"};
-    out->http_status = 500;
-    out->body = NULL;
-    if (state)
-        *state = HD_CACHE_NONE;
-    if (query_number(query[0], names[0], 1, &m, out) < 0 ||
-        query_number(query[1], names[1], 1, &v, out) < 0 ||
-        query_number(query[2], names[2], 0, &e, out) < 0 ||
-        query_number(query[3], names[3], 0, &alpha, out) < 0 ||
-        query_number(query[4], names[4], 0, &Nd, out) < 0)
-        return;
-    if (Nd != floor(Nd) || Nd < 1 || Nd > CI_N_MAX) {
-        fd_bad(out, "invalid_value", "N", "N must be an integer in [1, %d]", CI_N_MAX);
-        return;
-    }
-    ci_params p = {m, v, e, alpha, (int)Nd, 0.0};
+    double x[5] = {0, 0, 0, 0, 1};
+    for (int k = 0; k < 5; k++)
+        if (query_number(query[k], names[k], k < 2, &x[k], out) < 0)
+            return -1;
+    if (x[4] != floor(x[4]) || x[4] < 1 || x[4] > CI_N_MAX)
+        return fd_bad(out, "invalid_value", "N", "N must be an integer in [1, %d]", CI_N_MAX);
+    vd->p = (ci_params){x[0], x[1], x[2], x[3], (int)x[4], 0.0};
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
-    ci_status st = ci_params_check(&p, &cerr);
+    ci_status st = ci_params_check(&vd->p, &cerr);
     if (st != CI_OK) {
         if (strncmp(cerr.field, "params.", 7) == 0)
             memmove(cerr.field, cerr.field + 7, strlen(cerr.field + 7) + 1);
         hd_reply_core_error(out, st, &cerr);
-        return;
+        return -1;
     }
-    /* The boundaries of the default box for (e, alpha, N), cached. */
-    ci_regions_req rq;
-    ci_regions_req_default(&rq);
-    char req[256];
-    snprintf(req, sizeof req, "{\"e\":%.17g,\"alpha\":%.17g,\"N\":%d}", e, alpha, p.N);
-    const char *method = "boundaries", *why = "";
-    char whybuf[256] = "";
-    double cr = NAN, tol_m = rq.tol_m;
-    ci_region region = CI_REGION_LINEAR;
-    int solved = 0, in_box = m >= rq.m_lo && m <= rq.m_hi && v >= rq.v_lo && v <= rq.v_hi;
-    double nearest = INFINITY;
-    if (in_box && 2 * alpha * alpha < rq.m_lo) {
-        hd_reply map;
-        int svg = 0;
-        hd_regions(req, strlen(req), threads, db, &map, state, &svg);
-        if (map.http_status != 200) {
-            *out = map;
-            return;
-        }
-        cJSON *doc = cJSON_Parse(map.body);
-        free(map.body);
-        if (!doc) {
-            hd_reply_error(out, 500, "internal", NULL, "cannot read the region map");
-            return;
-        }
-        tol_m = tp_num(doc, "tol_m");
-        /* For each level: the crossing nearest to m decides the side. */
-        const char *levels[2] = {"linear_transition", "transition_collapse"};
-        int above[2] = {-1, -1};
-        for (int k = 0; k < 2; k++) {
-            crossing cx[512];
-            int n = line_crossings(cJSON_GetObjectItemCaseSensitive(doc, levels[k]), v, cx, 512);
-            double best = INFINITY;
-            for (int i = 0; i < n; i++) {
-                double d = fabs(log(m) - cx[i].lnm);
-                if (d < best) {
-                    best = d;
-                    above[k] = (log(m) < cx[i].lnm) == cx[i].above_left;
-                }
+    return 0;
+}
+
+/* For each level, the crossing of line v nearest to m decides the side:
+   above[k] 1 (m below the boundary: the lower region), 0, or -1 when level
+   k's curve does not cross v.  vd->nearest is the nearest distance in ln m. */
+static void sides_of(const cJSON *doc, verdict *vd, int above[2])
+{
+    static const char *const levels[2] = {"linear_transition", "transition_collapse"};
+    double lm = log(vd->p.m);
+    for (int k = 0; k < 2; k++) {
+        crossing cx[512];
+        int n = line_crossings(cJSON_GetObjectItemCaseSensitive(doc, levels[k]), vd->p.v, cx, 512);
+        double best = INFINITY;
+        above[k] = -1;
+        for (int i = 0; i < n; i++) {
+            double d = fabs(lm - cx[i].lnm);
+            if (d < best) {
+                best = d;
+                above[k] = (lm < cx[i].lnm) == cx[i].above_left;
             }
-            if (best < nearest)
-                nearest = best;
         }
-        cJSON_Delete(doc);
-        if (above[0] < 0 || above[1] < 0) {
-            solved = 1;
-            why = "a level's curve does not cross this v inside the box";
-        } else if (nearest < 2.0 * log1p(tol_m)) {
-            solved = 1;
-            snprintf(whybuf, sizeof whybuf,
-                     "within %.3g%% in m of a boundary (the refinement tolerance is %.3g%%)",
-                     100 * expm1(nearest), 100 * tol_m);
-            why = whybuf;
-        } else {
-            region = above[0]   ? CI_REGION_LINEAR
+        if (best < vd->nearest)
+            vd->nearest = best;
+    }
+}
+
+/* The region from the cached boundaries of the default box for (e, alpha,
+   N) (the map computed and cached on a miss), or vd->solved with the
+   reason when the map cannot tell.  -1 with out set on a failure. */
+static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out,
+                    hd_cache_state *state)
+{
+    char req[256];
+    snprintf(req, sizeof req, "{\"e\":%.17g,\"alpha\":%.17g,\"N\":%d}", vd->p.e, vd->p.alpha,
+             vd->p.N);
+    hd_reply map;
+    int svg = 0;
+    hd_regions(req, strlen(req), threads, db, &map, state, &svg);
+    if (map.http_status != 200) {
+        *out = map;
+        return -1;
+    }
+    cJSON *doc = cJSON_Parse(map.body);
+    free(map.body);
+    if (!doc) {
+        hd_reply_error(out, 500, "internal", NULL, "cannot read the region map");
+        return -1;
+    }
+    vd->tol_m = tp_num(doc, "tol_m");
+    int above[2];
+    sides_of(doc, vd, above);
+    cJSON_Delete(doc);
+    if (above[0] < 0 || above[1] < 0) {
+        vd->solved = 1;
+        snprintf(vd->why, sizeof vd->why, "a level's curve does not cross this v inside the box");
+    } else if (vd->nearest < 2.0 * log1p(vd->tol_m)) {
+        vd->solved = 1;
+        snprintf(vd->why, sizeof vd->why,
+                 "within %.3g%% in m of a boundary (the refinement tolerance is %.3g%%)",
+                 100 * expm1(vd->nearest), 100 * vd->tol_m);
+    } else {
+        vd->region = above[0]   ? CI_REGION_LINEAR
                      : above[1] ? CI_REGION_TRANSITION
                                 : CI_REGION_COLLAPSE;
-        }
-    } else {
-        solved = 1;
-        why = "outside the mapped box m [0.01, 1000] x v [0.03, 30]";
     }
-    if (solved) {
-        method = "solved";
-        ci_options o; /* as the map's own solves: adaptive, tolerance 1e-10 */
-        ci_options_default(&o);
-        o.history = 0;
-        o.cr_only = 1;
-        o.integrator = CI_INT_ADAPTIVE;
-        o.tolerance = 1e-10;
-        /* budgeted like any solve: refused over the limit, cancelled at
-           the deadline (a point far outside the box can be dear) */
-        ci_work work;
-        ci_estimate_work(CI_MODEL_FIRST_ORDER, &p, &o, &work);
-        if (hd_budget_admit(&o, &work, out) < 0)
-            return;
-        ci_result r;
-        st = ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &cerr);
-        if (st != CI_OK) {
-            hd_reply_core_error(out, st, &cerr);
-            return;
-        }
-        cr = r.cr_raw;
-        region = r.region;
-        ci_result_free(&r);
+    return 0;
+}
+
+/* The point solved as the map's own solves are (adaptive, tolerance
+   1e-10, C_R only), budgeted like any solve: refused over the limit,
+   cancelled at the deadline (a point far outside the box can be dear). */
+static int solve_point(verdict *vd, hd_reply *out)
+{
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    o.cr_only = 1;
+    o.integrator = CI_INT_ADAPTIVE;
+    o.tolerance = 1e-10;
+    ci_work work;
+    ci_estimate_work(CI_MODEL_FIRST_ORDER, &vd->p, &o, &work);
+    if (hd_budget_admit(&o, &work, out) < 0)
+        return -1;
+    ci_result r;
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, &vd->p, &o, &r, &cerr);
+    if (st != CI_OK) {
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
     }
+    vd->method = "solved";
+    vd->cr = r.cr_raw;
+    vd->region = r.region;
+    ci_result_free(&r);
+    return 0;
+}
+
+static void write_verdict(const verdict *vd, hd_reply *out)
+{
     strbuf b = STRBUF_INIT;
     jwriter w;
     jw_init(&w, &b);
     jw_obj(&w, NULL);
-    jw_num(&w, "m", m);
-    jw_num(&w, "v", v);
-    jw_num(&w, "e", e);
-    jw_num(&w, "alpha", alpha);
-    jw_long(&w, "N", p.N);
-    jw_str(&w, "region", ci_region_name(region), 16);
-    jw_str(&w, "method", method, 16);
-    jw_str(&w, "reason", *why ? why : "from the cached boundaries", 256);
-    if (solved)
-        jw_num(&w, "cr_raw", cr);
-    if (isfinite(nearest))
-        jw_num(&w, "boundary_distance_m", expm1(nearest));
-    jw_num(&w, "tol_m", tol_m);
+    jw_num(&w, "m", vd->p.m);
+    jw_num(&w, "v", vd->p.v);
+    jw_num(&w, "e", vd->p.e);
+    jw_num(&w, "alpha", vd->p.alpha);
+    jw_long(&w, "N", vd->p.N);
+    jw_str(&w, "region", ci_region_name(vd->region), 16);
+    jw_str(&w, "method", vd->method, 16);
+    jw_str(&w, "reason", vd->why[0] ? vd->why : "from the cached boundaries", 256);
+    if (vd->solved)
+        jw_num(&w, "cr_raw", vd->cr);
+    if (isfinite(vd->nearest))
+        jw_num(&w, "boundary_distance_m", expm1(vd->nearest));
+    jw_num(&w, "tol_m", vd->tol_m);
     jw_end_obj(&w);
     out->body = sb_finish(&b);
     out->http_status = out->body ? 200 : 500;
     if (!out->body)
         hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
+}
+
+void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
+                 hd_cache_state *state)
+{
+    ci_regions_req rq;
+    ci_regions_req_default(&rq);
+    verdict vd = {.region = CI_REGION_LINEAR,
+                  .method = "boundaries",
+                  .cr = NAN,
+                  .tol_m = rq.tol_m,
+                  .nearest = INFINITY};
+    out->http_status = 500;
+    out->body = NULL;
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (read_point(query, &vd, out) < 0)
+        return;
+    const ci_params *p = &vd.p;
+    int in_box = p->m >= rq.m_lo && p->m <= rq.m_hi && p->v >= rq.v_lo && p->v <= rq.v_hi;
+    if (in_box && 2 * p->alpha * p->alpha < rq.m_lo) {
+        if (from_map(&vd, threads, db, out, state) < 0)
+            return;
+    } else {
+        vd.solved = 1;
+        snprintf(vd.why, sizeof vd.why, "outside the mapped box m [0.01, 1000] x v [0.03, 30]");
+    }
+    if (vd.solved && solve_point(&vd, out) < 0)
+        return;
+    write_verdict(&vd, out);
 }
