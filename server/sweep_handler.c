@@ -89,9 +89,23 @@ static int parse_values(const cJSON *root, double **vals, int *n, hd_reply *err)
     return 0;
 }
 
-static void sweep_json(jwriter *w, ci_model model, ci_vary vary, const ci_params *base,
-                       const ci_sweep_point *pts, int n, int threads, double ms)
+/* A computed sweep, for its writers. */
+typedef struct {
+    ci_model model;
+    ci_vary vary;
+    const ci_params *base;
+    const ci_sweep_point *pts;
+    int n, threads;
+    double ms; /* compute time */
+} sweep_answer;
+
+static void sweep_json(jwriter *w, const sweep_answer *a)
 {
+    ci_model model = a->model;
+    ci_vary vary = a->vary;
+    const ci_params *base = a->base;
+    const ci_sweep_point *pts = a->pts;
+    int n = a->n;
     long solves = 0, steps = 0;
     jw_obj(w, NULL);
     jw_str(w, "vary", vary == CI_VARY_M ? "m" : "v", 8);
@@ -132,8 +146,8 @@ static void sweep_json(jwriter *w, ci_model model, ci_vary vary, const ci_params
     jw_obj(w, "cost");
     jw_long(w, "solves", solves);
     jw_long(w, "steps", steps);
-    jw_long(w, "threads", threads);
-    jw_num(w, "compute_ms", ms);
+    jw_long(w, "threads", a->threads);
+    jw_num(w, "compute_ms", a->ms);
     jw_end_obj(w);
     jw_bool(w, "cached", 0);
     jw_obj(w, "versions");
@@ -177,17 +191,16 @@ static void sweep_csv(strbuf *b, const ci_sweep_point *pts, int n)
     }
 }
 
-static char *sweep_response(ci_model model, ci_vary vary, const ci_params *base,
-                            const ci_sweep_point *pts, int n, int threads, double ms, int csv)
+static char *sweep_response(const sweep_answer *a, int csv)
 {
     strbuf b = STRBUF_INIT;
     jwriter w;
-    sb_reserve(&b, 512 + (size_t)n * 200);
+    sb_reserve(&b, 512 + (size_t)a->n * 200);
     if (csv) {
-        sweep_csv(&b, pts, n);
+        sweep_csv(&b, a->pts, a->n);
     } else {
         jw_init(&w, &b);
-        sweep_json(&w, model, vary, base, pts, n, threads, ms);
+        sweep_json(&w, a);
     }
     return sb_finish(&b);
 }
@@ -275,8 +288,8 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    out->body = sweep_response((ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms,
-                               format == HD_FORMAT_CSV);
+    sweep_answer a = {(ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms};
+    out->body = sweep_response(&a, format == HD_FORMAT_CSV);
     if (out->body) {
         out->http_status = 200;
         out->content_type = format == HD_FORMAT_CSV ? HD_CSV_TYPE : NULL;
