@@ -672,6 +672,57 @@ static void finish_long_lane(server *sv)
     sv->long_lane = NULL;
 }
 
+/* An IPv4 or IPv6 listening address. */
+typedef union {
+    struct sockaddr sa;
+    struct sockaddr_in in4;
+    struct sockaddr_in6 in6;
+} listen_addr;
+
+/* The listening address of cfg->bind and cfg->port (IPv6 adds its flag to
+ *flags); 0, or 1 with a message. */
+static int parse_bind(const http_config *cfg, listen_addr *addr, unsigned *flags)
+{
+    memset(addr, 0, sizeof *addr);
+    if (inet_pton(AF_INET, cfg->bind, &addr->in4.sin_addr) == 1) {
+        addr->in4.sin_family = AF_INET;
+        addr->in4.sin_port = htons((uint16_t)cfg->port);
+    } else if (inet_pton(AF_INET6, cfg->bind, &addr->in6.sin6_addr) == 1) {
+        addr->in6.sin6_family = AF_INET6;
+        addr->in6.sin6_port = htons((uint16_t)cfg->port);
+        *flags |= MHD_USE_IPv6;
+    } else {
+        fprintf(stderr, "colimpact: --bind %s is not an IPv4 or IPv6 address\n", cfg->bind);
+        return 1;
+    }
+    return 0;
+}
+
+/* Stop accepting, let every request in progress be answered and sent
+   (MHD_stop_daemon alone would drop queued answers), then stop the
+   library, the watchdog and the cache writer, which commits what is
+   queued. */
+static void shut_down(server *sv, struct MHD_Daemon *d)
+{
+    MHD_socket lsock = MHD_quiesce_daemon(d);
+    struct timespec tick = {0, 10 * 1000 * 1000};
+    for (int i = 0; i < 100 * SHUTDOWN_WAIT_S && atomic_load(&sv->active) > 0; i++)
+        nanosleep(&tick, NULL);
+    if (atomic_load(&sv->active) > 0)
+        fprintf(stderr, "colimpact: %d requests still open after %d s; closing them\n",
+                atomic_load(&sv->active), SHUTDOWN_WAIT_S);
+    /* No connection may stay suspended when the library stops. */
+    finish_long_lane(sv);
+    for (int i = 0; i < 100 && atomic_load(&sv->active) > 0; i++)
+        nanosleep(&tick, NULL); /* the resumed answers go out */
+    MHD_stop_daemon(d);         /* joins the workers: their cache connections close */
+    wd_stop(sv->wd);
+    if (lsock != MHD_INVALID_SOCKET)
+        close(lsock);
+    cw_stop(sv->writer);
+    pthread_key_delete(sv->db_key);
+}
+
 int http_serve(const http_config *cfg_in)
 {
     http_config cfg = *cfg_in;
@@ -682,27 +733,13 @@ int http_serve(const http_config *cfg_in)
     if (cfg.long_queue < 0)
         cfg.long_queue = HTTP_LONG_QUEUE_DEFAULT;
     cfg.max_connections = connection_total(cfg.max_connections);
-    union {
-        struct sockaddr sa;
-        struct sockaddr_in in4;
-        struct sockaddr_in6 in6;
-    } addr;
-    memset(&addr, 0, sizeof addr);
+    listen_addr addr;
     /* ITC: MHD_quiesce_daemon needs it with a thread pool; suspend and
        resume: the long lane. */
     unsigned flags =
         MHD_USE_AUTO_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC | MHD_ALLOW_SUSPEND_RESUME;
-    if (inet_pton(AF_INET, cfg.bind, &addr.in4.sin_addr) == 1) {
-        addr.in4.sin_family = AF_INET;
-        addr.in4.sin_port = htons((uint16_t)cfg.port);
-    } else if (inet_pton(AF_INET6, cfg.bind, &addr.in6.sin6_addr) == 1) {
-        addr.in6.sin6_family = AF_INET6;
-        addr.in6.sin6_port = htons((uint16_t)cfg.port);
-        flags |= MHD_USE_IPv6;
-    } else {
-        fprintf(stderr, "colimpact: --bind %s is not an IPv4 or IPv6 address\n", cfg.bind);
+    if (parse_bind(&cfg, &addr, &flags) != 0)
         return 1;
-    }
 
     server sv;
     memset(&sv, 0, sizeof sv);
@@ -780,25 +817,7 @@ int http_serve(const http_config *cfg_in)
     sigwait(&sigs, &sig);
     fprintf(stderr, "colimpact: %s: finishing in-flight requests\n",
             sig == SIGINT ? "SIGINT" : "SIGTERM");
-    /* Stop accepting, let every request in progress be answered and sent
-       (MHD_stop_daemon alone would drop queued answers), then stop. */
-    MHD_socket lsock = MHD_quiesce_daemon(d);
-    struct timespec tick = {0, 10 * 1000 * 1000};
-    for (int i = 0; i < 100 * SHUTDOWN_WAIT_S && atomic_load(&sv.active) > 0; i++)
-        nanosleep(&tick, NULL);
-    if (atomic_load(&sv.active) > 0)
-        fprintf(stderr, "colimpact: %d requests still open after %d s; closing them\n",
-                atomic_load(&sv.active), SHUTDOWN_WAIT_S);
-    /* No connection may stay suspended when the library stops. */
-    finish_long_lane(&sv);
-    for (int i = 0; i < 100 && atomic_load(&sv.active) > 0; i++)
-        nanosleep(&tick, NULL); /* the resumed answers go out */
-    MHD_stop_daemon(d);         /* joins the workers: their cache connections close */
-    wd_stop(sv.wd);
-    if (lsock != MHD_INVALID_SOCKET)
-        close(lsock);
-    cw_stop(sv.writer); /* commits every answer still queued */
-    pthread_key_delete(sv.db_key);
+    shut_down(&sv, d);
     fprintf(stderr, "colimpact: stopped\n");
     return 0;
 }
