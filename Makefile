@@ -107,8 +107,10 @@ sanitize: deps
 # reproducers fuzz/regressions/<target>/ and the dictionary fuzz/json.dict.
 # New corpus entries and crash / leak / timeout inputs go to FUZZ_SCRATCH,
 # never into the repository.  An input slower than the target's -timeout
-# (seconds, FUZZ_TIMEOUTS) is a failure like a crash; FUZZ_GUARD=0 drops the
-# harnesses' stand-in for the work budget (fuzz/fuzz_guard.c).  Fails when
+# (seconds, FUZZ_TIMEOUTS) is a failure like a crash.  Every input runs under
+# the service's work budget (fuzz.h: refused over it, stopped at its
+# deadline); FUZZ_GUARD=0 drops the harnesses' rules on what the budget does
+# not count, the size of the answer (fuzz/fuzz_guard.c).  Fails when
 # any target failed (all of them are run).  FUZZ_TIMEOUT_FATAL=0 (CI) reports
 # a slow input (saved under FUZZ_SCRATCH/artifacts, the target's run ended
 # there) without failing: a 60 s random search must not make CI pass or fail

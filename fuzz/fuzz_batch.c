@@ -63,7 +63,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return -1;
     hd_reply r;
     int hits = -1, misses = -1;
+    fuzz_budget_begin(FUZZ_BUDGET_BATCH_S);
     hd_batch((const char *)data, size, NULL, &r, &hits, &misses);
+    fuzz_budget_end();
     fuzz_check_reply("hd_batch", &r);
     cJSON *doc = cJSON_Parse(r.body);
     if (!doc)
@@ -83,7 +85,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FILE *o = open_memstream(&out, &out_len);
     if (!in || !o)
         fuzz_fail("fmemopen / open_memstream failed");
+    fuzz_budget_begin(FUZZ_BUDGET_BATCH_S);
     int rc = hd_batch_stream(in, o, FUZZ_BATCH_LINES);
+    fuzz_budget_end();
     fclose(in);
     fclose(o);
     if (rc < 0 || rc > 2)

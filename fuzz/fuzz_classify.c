@@ -40,7 +40,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     hd_reply r;
     hd_cache_state state = HD_CACHE_HIT;
+    fuzz_budget_begin(FUZZ_BUDGET_REGION_S); /* the map, then maybe a solve */
     hd_classify(query, 1, NULL, &r, &state);
+    fuzz_budget_end();
     fuzz_check_reply("hd_classify", &r);
     if (state != HD_CACHE_NONE)
         fuzz_fail("hd_classify without a cache: cache state %d", (int)state);

@@ -25,7 +25,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     hd_reply r;
     hd_cache_state state = HD_CACHE_HIT;
     int svg = -1;
+    fuzz_budget_begin(FUZZ_BUDGET_REGION_S);
     hd_regions((const char *)data, size, 1, NULL, &r, &state, &svg);
+    fuzz_budget_end();
     fuzz_check_reply("hd_regions", &r);
     if (state != HD_CACHE_NONE)
         fuzz_fail("hd_regions without a cache: cache state %d", (int)state);

@@ -42,19 +42,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return -1;
     const char *json = (const char *)data;
     hd_reply r;
+    fuzz_budget_begin(FUZZ_BUDGET_SOLVE_S);
     hd_solve(json, size, &r);
+    fuzz_budget_end();
     fuzz_check_reply("hd_solve", &r);
     check_answer("hd_solve", &r);
     int json_status = r.http_status;
     free(r.body);
 
     hd_cache_state state = HD_CACHE_HIT;
+    fuzz_budget_begin(FUZZ_BUDGET_SOLVE_S);
     hd_solve_as(json, size, NULL, HD_ACCEPT_CSV, &r, &state);
+    fuzz_budget_end();
     fuzz_check_reply("hd_solve_as(csv)", &r);
     if (state != HD_CACHE_NONE)
         fuzz_fail("hd_solve_as without a cache: cache state %d", (int)state);
     check_answer("hd_solve_as(csv)", &r);
-    /* A request the JSON transport refuses as malformed, the CSV one does too. */
+    /* A request the JSON transport refuses as malformed, the CSV one does too
+       (a 503 of either run: stopped at the deadline, as may be the other). */
     if ((json_status == 400 || json_status == 413) && r.http_status == 200)
         fuzz_fail("hd_solve: %d, hd_solve_as(csv): 200", json_status);
     free(r.body);

@@ -25,7 +25,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!fuzz_affordable(data, size, FG_SWEEP))
         return -1;
     hd_reply r;
+    fuzz_budget_begin(FUZZ_BUDGET_SWEEP_S);
     hd_sweep_as((const char *)data, size, 1, HD_ACCEPT_CSV, &r);
+    fuzz_budget_end();
     fuzz_check_reply("hd_sweep_as", &r);
     if (r.content_type) {
         if (r.http_status != 200 || strcmp(r.content_type, HD_CSV_TYPE) != 0)
