@@ -58,6 +58,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Prices: seconds per unit of work, `build/bench_estimate calibrate` (a
@@ -107,7 +108,7 @@
 #define WK_FO_C1          1.5
 #define WK_FO_S0          20.0
 #define WK_FO_FLY         1.1 /* stepped free flight: x its frequency at impact */
-#define WK_FO_PROOF       8.0 /* ... and x (1 + |e|)^2 T1 at least, until the separation is proven */
+#define WK_PAPER_PROOF    8.0 /* paper, alpha != 0: its flight to the proof, x T1 (6.2 seen) */
 #define WK_FO_SCAN        5.0 /* closed-form free flight: scan steps per octave of its length */
 #define WK_PRE_V          1.1
 #define WK_PRE_VP         0.4
@@ -305,11 +306,6 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
                : o->cr_only ? fmin(sc.T_resp, o->tau_end)
                             : sc.T_resp;
     double T_end = fmin(fmax(T, o->tau_end), sc.cap);
-    /* a stepped free flight lasts until the bound proves the separation:
-       up to WK_FO_PROOF contacts' time with alpha != 0 */
-    if (!exact_free && !cr_only)
-        T_end = fmin(fmax(T_end, WK_FO_PROOF * (1.0 + fabs(p->e)) * (1.0 + fabs(p->e)) * sc.T1),
-                     sc.cap);
     *end = T_end;
     /* the closed-form free flight scans ahead in a few steps a flight */
     double scan = exact_free ? WK_FO_SCAN * log2(2.0 + T_end / fmax(sc.T1, 1e-300)) : 0.0;
@@ -335,7 +331,10 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
         /* max_steps bounds the steps, 13 evaluations and more each */
         return fmin(s, most);
     } else if (o->integrator == CI_INT_PAPER) {
-        /* one step throughout, from the impact frequency */
+        /* one step throughout, from the impact frequency; with alpha the
+           flight to the proof may last WK_PAPER_PROOF contacts */
+        if (p->alpha != 0.0 && !cr_only)
+            T_end = fmin(fmax(T_end, WK_PAPER_PROOF * sc.T1), sc.cap);
         s = WK_FO_C1 * contact_x * T_end * sc.w_hi / fo_kappa(o->integrator, tol) + WK_FO_S0;
     } else {
         double k = fo_kappa(o->integrator, tol);
@@ -689,8 +688,15 @@ void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *
 #define WK_RG_C2       660.0
 #define WK_RG_TOL_MIN  0.3
 #define WK_RG_SAMPLE   16
+#define WK_RG_BAND_HI  150.0
 #define WK_RG_EULER    60.0
 #define WK_LINPEAK_S   3e-6 /* a linear peak load at alpha != 0: a linear run */
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
 {
     int gm = rq->grid_m, gv = rq->grid_v;
@@ -714,12 +720,14 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
     if (o.max_steps == 0)
         o.max_steps = CI_STEPS_DEFAULT_MAX;
     /* a grid solve's cost: the mean over a sample of the box; a refining
-       one's: the mean where the curves run (past the linear region), at
-       least half the dearest of the sample (they may run where solves
-       cost most: 1.6 x the mean seen) */
-    double sum = 0.0, sum_b = 0.0, most = 0.0;
+       one's: the mean where the curves run (linear peak load P from
+       band_lo to WK_RG_BAND_HI: measured 1-110 for |e| <= 0.01, down to 0.47
+       at e = 0.1, 1e-4 at 0.3), or the sample's upper quartile if more */
+    double sum = 0.0, sum_b = 0.0, cost[WK_RG_SAMPLE * WK_RG_SAMPLE];
     int k = 0, kb = 0;
     const int ns = WK_RG_SAMPLE;
+    const double ae = fabs(rq->e);
+    const double band_lo = ae >= 0.3 ? 1e-4 : ae >= 0.05 ? 0.4 : 0.9;
     for (int i = 0; i < ns; i++)
         for (int j = 0; j < ns; j++, k++) {
             ci_params p = {rq->m_lo * pow(rq->m_hi / rq->m_lo, i / (ns - 1.0)),
@@ -731,13 +739,15 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
             wk_sum one = {0.0, 0.0};
             run_fo(&p, &o, &one, NULL);
             sum += one.seconds;
-            most = fmax(most, one.seconds);
-            if (p.v * sqrt(p.m) >= 0.5) {
+            cost[k] = one.seconds;
+            double P = p.v * sqrt(p.m);
+            if (P >= band_lo && P <= WK_RG_BAND_HI) {
                 sum_b += one.seconds;
                 kb++;
             }
         }
-    double per = sum / k, per_b = fmax(kb > 0 ? fmax(per, sum_b / kb) : per, 0.5 * most);
+    qsort(cost, (size_t)k, sizeof cost[0], cmp_double);
+    double per = sum / k, per_b = fmax(kb > 0 ? fmax(per, sum_b / kb) : per, cost[3 * k / 4]);
     double tol_m = rq->tol_m > 0.0 ? rq->tol_m : CI_REGIONS_TOL_M_DEFAULT;
     double refine = (WK_RG_C1 * (gm + gv) + WK_RG_C2) *
                     fmax(WK_RG_TOL_MIN, 1.0 + 0.25 * log2(CI_REGIONS_TOL_M_DEFAULT / tol_m));
