@@ -168,8 +168,9 @@ typedef struct {
                                  *cancel when it passes.  In [0, CI_MAX_SECONDS_MAX]. */
     const atomic_int *cancel; /* NULL: never.  Otherwise read (relaxed) in every long loop (fe
                                  every step, adaptive every CI_CANCEL_EVERY_SLOW steps, rk4,
-                                 explicit, paper, linear scan every CI_CANCEL_EVERY), between
-                                 the points of a sweep and the stages of a region map: once
+                                 explicit, paper, the free flight's scan, linear scan every
+                                 CI_CANCEL_EVERY), between the points of a sweep and the
+                                 refinement tasks and Euler-line nodes of a region map: once
                                  nonzero the call stops within about a millisecond and returns
                                  CI_ECANCELLED (no result).  Owned by the
                                  caller, who may set it from another thread; not part of the
@@ -280,12 +281,13 @@ typedef struct {
     char what[256]; /* the product in words, for a refusal */
 } ci_work;
 
-/* Estimate what ci_solve(model, p, o) costs, before any work: time steps
-   from the step rule of the model (the finite element critical step of one
-   element, the first-order integrators' measured step counts) times the
-   measured cost of a step, two passes with a history; capped by
-   o->max_steps.  p and o need not be checked (no allocation, no solve; a
-   few microseconds).  Fills *w. */
+/* Estimate what ci_solve(model, p, o) costs, before any work: units of
+   work (first-order steps, adaptive evaluations, element-steps; the runs
+   auto and a history make) times their measured prices (core/work.c),
+   each run capped by o->max_steps.  Meant to be at least the work the
+   solve does (ci_meter_seconds of it), see core/work.c for where it is
+   not and by how much it is above.  p and o need not be checked (no
+   allocation, no solve; microseconds).  Fills *w. */
 void ci_estimate_work(ci_model model, const ci_params *p, const ci_options *o, ci_work *w);
 
 /* CI_OK when w fits max_seconds (0 = no limit); otherwise CI_ELIMIT with

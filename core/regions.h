@@ -158,10 +158,11 @@ void ci_regions_req_default(ci_regions_req *rq);
 ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err);
 
 /* The estimated cost of ci_regions_compute(rq) before any work: the grid's
-   solves plus the refinement of about WK_REGIONS_CROSSINGS crossing edges per
-   level per node of the longer axis (more solves each at a smaller tol_m),
-   times the mean estimated solve over the box (ci_estimate_work), over the
-   threads; field "grid".  rq need not be checked.  Fills *w. */
+   solves at the mean estimate (ci_estimate_work) over a 16 x 16 sample of
+   the box, plus up to 33 (grid_m + grid_v) + 660 refining solves (more at
+   a smaller tol_m) at the mean where the curves run, over 1 + 0.7
+   (threads - 1); field "grid".  rq need not be checked (256 estimates:
+   well under a millisecond).  Fills *w. */
 void ci_regions_estimate(const ci_regions_req *rq, ci_work *w);
 
 /* Release every array of r and zero it (safe on a zeroed struct, and twice). */

@@ -38,8 +38,8 @@ ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt,
                    const double *values, int n, int threads, ci_sweep_point *out, ci_error *err);
 
 /* The estimated cost of that ci_sweep (colimpact.h ci_estimate_work per
-   point, cr_only): the sum over threads, at least the slowest point; field
-   "points".  Fills *w. */
+   point, cr_only): the sum over 1 + 0.7 (threads - 1), at least the
+   slowest point, and the threads' start; field "points".  Fills *w. */
 void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
                        const double *values, int n, int threads, ci_work *w);
 

@@ -1,52 +1,101 @@
 /* work.c - the cost of a request before any work (colimpact.h
- * ci_estimate_work, sweep.h ci_sweep_estimate, regions.h ci_regions_estimate).
+ * ci_estimate_work, sweep.h ci_sweep_estimate, regions.h ci_regions_estimate)
+ * and the price of the work one did (ci_meter_seconds).
  *
- * The estimate is the dominant product of the request times a measured cost
- * per unit:
- *  - finite elements: elements (N x fe_elements) x time steps.  The steps
- *    are the estimated duration over the step: the critical step of one
- *    unstrained element (fe_beam_dt_crit, the solver's own bound) times
- *    FE_SAFETY, and a duration of WK_FE_TAU_CONTACT x pi v sqrt(m) (the linear
- *    contact) + WK_FE_TAU_EXTRA, or WK_FE_TAU_ROUNDS x 2l/c when longer
- *    (many bays ring on), capped by the solver's cap and max_steps.
- *    Measured (gcc -O2 on the 2-core build machine, unloaded; ci_solve with
- *    history 0 timed by CLOCK_MONOTONIC): 67-102 ns per element-step (m = 6,
- *    v = 1, eps_E = 1e-3 at 8, 16, 32 el/bay and N = 1, 16 el/bay at N = 4,
- *    16, 8 el/bay at N = 100; m = 100, v = 0.3; m = 1, v = 3, eps_E = 5e-3;
- *    eps_E = 1e-4).  Durations at N = 1: 9.5-16.4 tau against 14-29
- *    estimated; at 8 el/bay for N = 2, 4, 8, 16, 32, 64, 100 (m = 6, v = 1,
- *    eps_E = 1e-3): 9.4, 9.4, 10.2, 12.8, 28.3, 79.7, 179 against 16.5,
- *    16.5, 16.5, 31.8, 63.6, 127, 198 (the estimate on the safe side by
- *    1.1-2.5x).  The 10-hour request of the issue (256 el/bay x 1000 bays)
- *    comes out at 3.8e4 s.  Low in the collapse region (v sqrt(m) > 1),
- *    where the response goes on after the contact (deformation phase,
- *    further contacts) to 6-11 x pi v sqrt(m): m = 30, v = 3, 16 el/bay runs
- *    to tau = 400-561 and takes 7-11x the estimate (N = 1 .. 32); not
- *    modelled yet, the deadline stops it.
- *  - first-order: steps x ns per step, the steps from the integrator's step
- *    rule as measured over m = 0.01 .. 1e4 at tolerances 3e-5, 1e-8, 1e-10
- *    (rk4: 21-43694 steps, 75-130 ns each; explicit: 145-886323, 41-70 ns;
- *    adaptive: 11-617, 0.8-40 us): steps ~ K (1 + sqrt m) (3e-5 / tol)^p
- *    with K, p below (the estimate above the measured count but for two of
- *    the 30 points, at most 1.3x below), capped by max_steps; the adaptive
- *    integrator also WK_ADAPT_PER_TAU steps per unit of a long tau_end (1.7
- *    million steps to tau = 1e6 at m = 30, v = 3, tolerance 1e-12).
- *  - linear: a fixed WK_LINEAR_S per solve.
- *  - region maps: grid + refinement solves x the mean estimated solve over
- *    an 8 x 8 sample of the box.  The adaptive cr_only solves of a map cost
- *    less than a single full solve: measured (one thread, e = 0.01) 0.039
- *    ms a solve on the default box against 0.45 estimated, 0.44 ms on the
- *    widest box (20 x 20) against 1.27: the map estimate is on the safe
- *    side by 3-12x (the 400 x 400 widest box: 113 s estimated; 1.8e5
- *    solves at 0.44 ms on 2 threads extrapolate to about 40 s).
- * A request with a history runs twice (ci_solve: the end, then the samples).
- * auto counts its first-order run and, when eps_E is given, the finite
- * element meshes its tolerance makes it try (n/2, n and one doubling, 2n
- * el/bay, auto.h) plus the answer.  This is the expected cost, not a bound:
- * where C_R keeps moving with the mesh the refinement doubles on up to
- * CI_FE_AUTO_MAX (m = 1, v = 1, eps_E = 5e-3 at tolerance 1e-3: 64 el/bay,
- * not 32, several times the estimate).
- * The constants are of one core of the machine they were measured on; a
+ * An estimate is units of work times a measured price per unit, the units
+ * those the core counts in ci_options.meter: first-order steps (rk4,
+ * explicit, paper), adaptive right-hand side evaluations, linear scan
+ * steps, finite element element-steps, and runs.  So the estimate can be
+ * checked against the work a computation did in the same units,
+ * deterministically (tests/test_budget.c), and the prices separately
+ * against the clock (`build/bench_estimate calibrate`).
+ *
+ * Units (each piece's constants below say what they were fitted on):
+ *  - first-order: the radians of the fastest mode at impact (fo_omega2_max)
+ *    over the scene's time scales (fo_scales_of: the contact pi P sqrt(1 +
+ *    e^2/2), P = v sqrt(m); the C_R moment; the whole response, past the
+ *    Euler load 2.5 m/(m+2) P^2, the mass stopped by a buckled column and
+ *    pushed back), over the step fraction kappa of the integrator, times
+ *    the growth past the Euler load (f grows, then the wall end chatters:
+ *    A/kappa + B per radian, more chatter at a coarse step), plus stepped
+ *    free flights to tau_end or the proof, the closed-form flight's scan,
+ *    damping (no proof: to the cap); adaptive in evaluations (a fixed part
+ *    for the events, 30 a radian, more below tolerance 1e-10).  A history
+ *    adds a second pass, as long as the first or up to twice when the first
+ *    ended unproven at the cap (solve.c).  Not modelled, estimated at
+ *    max_steps: |e| > 2, stepped free flights near a singular mass matrix
+ *    or with alpha^2/m > 0.01 (the model's own validity warning).
+ *  - finite elements: elements x the first-order duration (plus an axial
+ *    round trip for C_R, which past the Euler load may come at the end of
+ *    the long contact) over the critical step of one element, shortened by
+ *    the impact strain; not modelled past a strain of 0.4 or eps_E > 0.05.
+ *  - to a tolerance (fe, and auto when first-order's bound may fail): the
+ *    mesh doublings.  How many cannot be known before: where the mesh error
+ *    is known small (m >= 6, eps_E <= 1e-3) the K/n^2 prediction and one
+ *    more doubling; elsewhere every doubling up to CI_FE_AUTO_MAX (safe, but
+ *    16-270 x the typical refinement, which stops at once in 70% of 2360
+ *    random requests: see fe_refine).
+ *  - sweeps: the points' cr_only estimates; maps: the grid's solves at the
+ *    mean over a 16 x 16 sample, the refinement's up to 33 (gm + gv) + 660
+ *    solves (their number depends on where the curves run) at the mean
+ *    where they run; the threads as 1 + 0.7 (threads - 1).
+ *
+ * Measured (`build/bench_estimate random 1500 SEED 0.3`, 6 seeds, 9000
+ * random requests over the whole box of the API, each estimated at most
+ * 0.3 s; estimate / metered work): median 3.2-3.9, 1% quantile 1.1; under
+ * 1 in 9 (0.1%), worst 0.28 (adaptive at tolerance 2.7e-12 with v = 3e-6),
+ * and region maps of boxes spanning 10 decades of m with 5-21 nodes a side
+ * (0.52-0.95: their curves run through the dearest solves).  The high end
+ * is the corners estimated at max_steps (1e4-6e4 x).  Over the practical
+ * box (m 0.01-1e4, v 0.01-30, |e| <= 1, alpha^2/m <= 0.01, 1000 requests,
+ * test_budget.c) every estimate covers its work (lowest 1.10).
+ *
+ * The probe set (`build/bench_estimate`, gcc -O2, the 2-core shared build
+ * machine, ci_solve timed by CLOCK_MONOTONIC, best of 5 batches for
+ * requests under 50 ms) before and after this calibration, estimate /
+ * measured time:
+ *
+ *   request                                   before   after
+ *   auto default (m 6, v 1, history 400)        3.05    4.06
+ *   rk4 m 6 v 1 / m 0.01 v 0.03               3.6/5.9  4.2/3.7
+ *   rk4 m 1000 v 30 (collapse, 0.03 s)          0.00    4.67
+ *   rk4 m 30 v 3 (collapse)                     0.35    6.39
+ *   rk4 m 6 v 0.01 e 100                        0.00    333 (max_steps)
+ *   rk4 alpha 0.05 tau_end 1e4                  0.01    1.66
+ *   rk4 damped tau_end 1e3                      0.06    5.24
+ *   explicit m 30 v 3                           0.15    6.06
+ *   adaptive m 30 v 3 tol 1e-10                 0.27    4.38
+ *   adaptive m 1e4 v 1 tol 1e-10                stopped 3.06 (1.3 s)
+ *   fe 8 / 16 / 32 el/bay (m 6, v 1)          1.4-1.5  3.1-3.3
+ *   fe N 100 8 el/bay (2 s)                     0.93    1.82
+ *   fe m 30 v 3 16 el/bay (collapse)            0.14    2.49
+ *   fe m 30 v 3 N 4 16 el/bay                   0.14    2.19
+ *   fe m 1000 v 1 8 el/bay (collapse)           0.06    2.14
+ *   fe to tolerance 0.01 (m 6, v 1)             1.76    16.3
+ *   auto eps_E 1e-3, first-order answers        778     3.73
+ *   auto m 1 v 3 eps_E 5e-3 (fe)                6.24    316
+ *   auto eps_E 0.5 (fuzz/slow)                  stopped refused (29.6 s)
+ *   sweep 100 m rk4 / 200 explicit 1e-8       16.7/4.1  4.2/4.4
+ *   sweep 2 auto v 601 (fuzz/slow)              stopped refused (80 s)
+ *   map default box 61 x 25, 1 / 2 threads    14.7/9.3  5.6/6.9
+ *   map widest box 20 x 20                      4.32    9.33
+ *   map widest box 60 x 60, 2 threads           6.07    11.4
+ *
+ * ("stopped": the run passed 20 x its estimate + 1 s.)  In units of work
+ * the after column reads 1.5-4.5 for all but the refinements (10-275) and
+ * the max_steps corners; the rest of the ratio is the prices (the machine
+ * ran 1.3-1.6 x faster than the calibration's worst scene).  Cheap
+ * requests stay cheap: a default solve 74 us estimated (18 us measured), a
+ * 16-point sweep 1.2 ms, the default map 0.45 s (0.08 s on an idle core):
+ * all on the right side of a 20 ms short/long line but the map.
+ *
+ * Where it is not within 3 x and why: region maps (the refinement's count
+ * is not known before: 4 x on the default map, its grid exact); finite
+ * elements to a tolerance and auto that may refine (the doublings are not
+ * known before); adaptive solves (events cost 1000-3000 evaluations and
+ * vary); the max_steps corners.
+ *
+ * The prices are of one core of the machine they were measured on; a
  * server's budget is seconds of that core.  The deadline (ci_options.cancel)
  * stops what the estimate misjudges, and a loaded machine's slowness. */
 #include "ci_internal.h"
