@@ -274,8 +274,9 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
 typedef struct {
     double seconds; /* estimated compute time, seconds of one core of the machine the
                        constants were measured on */
-    double product; /* the dominant product: element-steps (fe), steps (first-order),
-                       solves (linear, regions), points (sweeps) */
+    double product; /* the dominant product: element-steps (fe), steps (first-order
+                       rk4, explicit, paper; linear: scan steps), right-hand side
+                       evaluations (adaptive), solves (regions), points (sweeps) */
     char field[64]; /* the request field that drives it ("options.fe_elements", "params.N",
                        "options.tolerance", "points", "grid", ...) */
     char what[256]; /* the product in words, for a refusal */

@@ -1,9 +1,12 @@
 /*
  * test_budget.c - the work budget: the cancel flag stops every long loop of
- * the core quickly (fe, rk4, explicit, paper, adaptive, linear, sweep,
- * region map), and the estimate before any work refuses the 10-hour finite
- * element request and the other known runaways while it admits every
- * api/examples request and the benchmark scenes.
+ * the core quickly (fe, rk4, explicit, paper, adaptive, linear, the free
+ * flight's scan, sweep, region map), and the estimate before any work
+ * refuses the 10-hour finite element request and the other known runaways
+ * while it admits every api/examples request and the benchmark scenes; it
+ * covers the work a computation does (in the core's own units, over random
+ * requests) and is near it on the probes; classify's direct solve is
+ * budgeted.
  */
 #include <criterion/criterion.h>
 
