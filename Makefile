@@ -175,6 +175,7 @@ bench:
 	$(BUILD)/bench_regions
 	$(BUILD)/bench_fe
 	$(BUILD)/bench_batch
+	$(BUILD)/bench_estimate
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact PEER_BIN=$(CURDIR)/$(BUILD)/peer_gsl bash bench/bench_peer.sh
 	$(BUILD)/bench_dtoa
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SERVER_THREADS=2 bash bench/bench_http.sh
