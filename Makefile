@@ -10,6 +10,7 @@
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
 #   make format    clang-format every C file (.clang-format); make format-check: CI's check
+#   make structure-check  no symbol cycle, no function over the size limits (CI)
 #   make clean
 
 CC      ?= cc
@@ -38,7 +39,7 @@ SERVER_OBJ = $(SERVER_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
-.PHONY: all deps test check format-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
+.PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
         format docs chart
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
@@ -229,6 +230,14 @@ FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard core/*.[ch] server/*
 
 format:
 	clang-format -i $(FORMAT_FILES)
+
+# The code's shape, checked in CI: no cycle in the objects' symbol graph
+# (tools/symbol_cycles.py) and no function over cognitive complexity 40, 100
+# lines or 7 parameters but those tools/complexity_allow.txt names with a
+# reason (tools/complexity.py; clang-tidy).
+structure-check: $(BUILD)/colimpact
+	$(PYTHON) tools/symbol_cycles.py $(CORE_OBJ) $(SERVER_OBJ)
+	$(PYTHON) tools/complexity.py
 
 # CI's check: every C file as clang-format (.clang-format) writes it.
 format-check:
