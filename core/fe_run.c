@@ -1,0 +1,258 @@
+/* fe_run.c - what both finite element scenes share: run start, step size,
+ * guards, the contact watch and run end (fe_int.h). */
+#include "fe_int.h"
+
+#include <math.h>
+
+/* After a force evaluation at tau with end-to-end extent `span` (reference
+   span0): returns 1 when the run must stop (folded, or rotations far out of
+   range). */
+int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, double span0)
+{
+    if (me->tmax > g->tmax)
+        g->tmax = me->tmax;
+    if (g->tau_rot == 0.0 && me->tmax > FE_ROT_LIMIT)
+        g->tau_rot = tau;
+    if (me->tmax > FE_ROT_STOP) {
+        g->tau_stop = tau;
+        return 1;
+    }
+    if (span < FE_FOLD_LIMIT * span0) {
+        g->tau_fold = tau;
+        return 1;
+    }
+    return 0;
+}
+
+/* Energy E against the impact energy E0 at tau: 0 fine (the balance error
+   g->drift, and g->drift_cr before the C_R moment, kept); 1 diverged after
+   the C_R moment (stop, keep what came before, warn); 2 diverged before it
+   (an error: nothing of the answer is known). */
+int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
+{
+    if (isfinite(E) && E <= FE_DIVERGED * E0) {
+        double dr = fabs(E - E0) / E0;
+        if (dr > g->drift)
+            g->drift = dr;
+        if (!rec->cr_done)
+            g->drift_cr = g->drift;
+        return 0;
+    }
+    if (rec->cr_done) {
+        g->tau_div = tau;
+        return 1;
+    }
+    return 2;
+}
+
+static void fe_run_guard_warn(const fe_guard *g, ci_result *res)
+{
+    if (g->tau_rot > 0.0)
+        rec_warn(res,
+                 "from tau = %.6g elements turn up to %.3g rad against their chords (limit "
+                 "%.2g): options.fe_elements is too coarse for this deformation, so the "
+                 "response from there on is not mesh-converged%s",
+                 g->tau_rot, g->tmax, FE_ROT_LIMIT,
+                 res->cr_found && res->tau_cr < g->tau_rot
+                     ? " (C_R and the primary peak come before it)"
+                     : "");
+    if (g->tau_stop > 0.0)
+        rec_warn(res,
+                 "the run stopped at tau = %.6g where elements turned more than %.2g rad "
+                 "against their chords (refine options.fe_elements to follow it further)",
+                 g->tau_stop, FE_ROT_STOP);
+    if (g->tau_div > 0.0)
+        rec_warn(res,
+                 "the late response diverged at tau = %.6g (energy balance off by more than "
+                 "%.0f%%), after the C_R moment: the run stops there, what came before stands",
+                 g->tau_div, 100.0 * (FE_DIVERGED - 1.0));
+    if (g->drift > FE_DRIFT_WARN && g->tau_div == 0.0)
+        rec_warn(res,
+                 "energy balance off by %.2g%% of the impact energy over the run (%.2g%% up to "
+                 "the C_R moment): the response after the primary rebound (later contacts, "
+                 "final velocity) is not converged",
+                 100.0 * g->drift, 100.0 * g->drift_cr);
+    if (g->tau_fold > 0.0)
+        rec_warn(res,
+                 "the column folded to %.2g of its length by tau = %.6g: the model has no "
+                 "self-contact, so the response is followed no further (what came before "
+                 "stands)",
+                 FE_FOLD_LIMIT, g->tau_fold);
+}
+
+static ci_point fe_run_lerp(const ci_point *a, const ci_point *b, double ts)
+{
+    ci_point q = *b;
+    double w = b->tau > a->tau ? (ts - a->tau) / (b->tau - a->tau) : 1.0;
+    q.tau = ts;
+    q.u0 = a->u0 + w * (b->u0 - a->u0);
+    q.du0 = a->du0 + w * (b->du0 - a->du0);
+    q.f = a->f + w * (b->f - a->f);
+    q.df = a->df + w * (b->df - a->df);
+    q.P = a->P + w * (b->P - a->P);
+    q.P1 = a->P1 + w * (b->P1 - a->P1);
+    q.contact = w < 0.5 ? a->contact : b->contact;
+    return q;
+}
+
+/* Report the step prev -> pt ending at time t (step dt) with the end in
+ * contact (now) or not.  Returns 1 when a lift-off starts at this step (the
+ * caller then fills w->lift_en); *confirmed = 1 when one is confirmed. */
+int fe_run_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *prev,
+                      const ci_point *pt, double t, double dt, double t_round, int now,
+                      int *confirmed)
+{
+    int started = 0;
+    double ts;
+    if (prev->du0 < 0.0 && pt->du0 >= 0.0)
+        rec_velocity_zero(rec, pt);
+    if (w->contact && !now) { /* the end leaves */
+        if (rec->in_contact && !w->pending) {
+            w->pending = 1;
+            w->lift = *prev;
+            w->t_lift = t - dt;
+            started = 1;
+        }
+    } else if (!w->contact && now) { /* it comes back */
+        if (w->pending) {
+            w->pending = 0;
+            w->micro++;
+            if (!rec->cr_done && (t - w->t_lift) / t_round > w->micro_max)
+                w->micro_max = (t - w->t_lift) / t_round;
+        } else {
+            if (w->t_cr_lift >= 0.0 && w->cr_sep == 0.0)
+                w->cr_sep = (t - w->t_cr_lift) / t_round;
+            rec_contact_start(rec, pt);
+        }
+    }
+    w->contact = now;
+    if (now)
+        rec_load(rec, pt);
+    *confirmed = 0;
+    if (w->pending && t - w->t_lift > t_round) {
+        w->pending = 0;
+        *confirmed = 1;
+        int first = !rec->cr_done;
+        rec_p1_zero(rec, &w->lift);
+        rec_contact_end(rec, &w->lift);
+        if (first) {
+            res->energy_rebound = w->lift_en;
+            w->t_cr_lift = w->t_lift;
+        }
+    }
+    while (rec_want_sample(rec, &ts) && ts <= pt->tau) {
+        ci_point q = fe_run_lerp(prev, pt, ts);
+        rec_sample(rec, &q);
+    }
+    return started;
+}
+
+/* The start of a run: a fixed step (o->step in tau, *dt_fixed in time, 0
+ * for the automatic one) above the critical step at impact is refused
+ * unless allow_unstable; the recorder; res->step_limit. */
+ci_status fe_run_begin(const fe_mesh *me, const fe_units *un, const ci_params *p,
+                       const ci_options *o, double tau_min_end, ci_rec *rec, ci_result *res,
+                       double *dt_fixed, ci_error *err)
+{
+    *dt_fixed = o->step > 0.0 ? o->step / un->tscale : 0.0;
+    if (*dt_fixed > me->dtc && !o->allow_unstable)
+        return ci_fail(err, CI_EUNSTABLE, "options.step",
+                       "options.step = %g exceeds the critical step %.6g (tau units) of this "
+                       "mesh at impact",
+                       o->step, me->dtc * un->tscale);
+    ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
+    if (st == CI_OK)
+        res->step_limit = me->dtc * un->tscale;
+    return st;
+}
+
+/* The next step: FE_SAFETY times the critical step now, or the fixed one
+ * (refused once the shortening elements bring the critical step below it,
+ * unless allow_unstable); max_steps; the cancel flag (every step: a step
+ * costs microseconds, the read a nanosecond).  *hmax follows the largest. */
+ci_status fe_run_step_size(const fe_mesh *me, const fe_units *un, const ci_options *o,
+                           double dt_fixed, long steps, double tau, double *dt, double *hmax,
+                           ci_error *err)
+{
+    if (ci_cancelled(o))
+        return ci_fail_cancelled(err, "the finite element solve", steps);
+    if (steps >= o->max_steps)
+        return ci_fail(err, CI_ELIMIT, "options.max_steps",
+                       "the finite element solve needs more than max_steps = %ld steps "
+                       "(stopped at tau = %.6g)",
+                       o->max_steps, tau);
+    *dt = FE_SAFETY * me->dtc;
+    if (dt_fixed > 0.0) {
+        if (dt_fixed > me->dtc && !o->allow_unstable)
+            return ci_fail(err, CI_EUNSTABLE, "options.step",
+                           "options.step = %g exceeds the critical step %.6g (tau units) "
+                           "reached at tau = %.6g as the elements shortened",
+                           o->step, me->dtc * un->tscale, tau);
+        *dt = dt_fixed;
+    }
+    if (*dt > *hmax)
+        *hmax = *dt;
+    return CI_OK;
+}
+
+/* The end of a run (stopped after the point pt): a divergence before the
+ * C_R moment (divergent == 2) is the error; otherwise the result's
+ * bookkeeping and the warnings of the guard and the mesh. */
+ci_status fe_run_end(const fe_mesh *me, const fe_units *un, const ci_options *o, const fe_guard *g,
+                     int divergent, double dt_fixed, double hmax, long steps, ci_rec *rec,
+                     const ci_point *pt, ci_result *res, ci_error *err)
+{
+    if (divergent == 2)
+        return ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
+                       "the finite element solution diverged at tau = %.6g (step %.6g against "
+                       "the critical step %.6g, tau units)",
+                       pt->tau, hmax * un->tscale, me->dtc * un->tscale);
+    res->steps = steps;
+    res->fe_elements = me->n;
+    res->step_used = hmax * un->tscale;
+    res->model = CI_MODEL_FE;
+    res->separated = 0; /* no bound proves it for the finite element model */
+    rec_finish(rec, pt);
+    fe_run_guard_warn(g, res);
+    fe_mesh_warn(res, me->n, o->fe_geometric);
+    res->energy_drift = g->drift;
+    return CI_OK;
+}
+
+/* A run past the cap stops with a warning (returns 1). */
+int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_min_end)
+{
+    if (tau < cap || tau < tau_min_end)
+        return 0;
+    rec_warn(res,
+             "separation not reached by tau = %.6g (the finite element model stops at this cap)",
+             tau);
+    return 1;
+}
+
+/* The merged separations, and whether C_R hangs on the threshold: one that
+ * came within 25% of 2l/c before the C_R moment means a small change of mesh
+ * or step can move C_R to the next lift-off. */
+void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what)
+{
+    if (w->cr_sep > 0.0 && w->cr_sep < 1.25)
+        rec_warn(res,
+                 "the separation that gave C_R lasted only %.2f of the axial round trip 2l/c "
+                 "before the end came back: so near the threshold that a small change of mesh "
+                 "or step can merge it into the contact and take C_R at a later lift-off",
+                 w->cr_sep);
+    if (w->micro == 0)
+        return;
+    if (w->micro_max > 0.75)
+        rec_warn(res,
+                 "%ld short separations %s (under the axial round trip 2l/c) were counted as "
+                 "part of the contact; one before the C_R moment lasted %.2f of 2l/c, so near "
+                 "the threshold that a small change of mesh or step can move C_R to the next "
+                 "lift-off",
+                 w->micro, what, w->micro_max);
+    else
+        rec_warn(res,
+                 "%ld short separations %s (under the axial round trip 2l/c) were counted as "
+                 "part of the contact",
+                 w->micro, what);
+}
