@@ -63,48 +63,103 @@ typedef struct {
     double cr_sep;    /* how long that one lasted before the end came back, in 2l/c (0: never) */
     ci_point lift;    /* state at the pending (or last confirmed) lift-off */
     double t_lift;
-    ci_energy lift_en; /* energies there: the caller fills them when a lift-off starts */
+    ci_energy lift_en; /* energies there: the scene's lift fills them when a lift-off starts */
 } fe_watch;
 
 /* fe_mesh.c */
+/* Internal forces, strain energies, axial force sum, critical step and
+   largest end rotation at the current nodes (into me). */
 void fe_mesh_forces(fe_mesh *me);
+/* The warning for a mesh too coarse to buckle right. */
 void fe_mesh_warn(ci_result *res, int n, int geometric);
+/* Kinetic energy of the nodes (lumped masses mx, inertias J). */
 double fe_mesh_kinetic(const fe_mesh *me);
+/* The reported point at time t with contact force R (compression
+   positive), in the spec's nondimensional units. */
 void fe_mesh_point(const fe_mesh *me, const fe_units *un, double t, double R, int contact,
                    ci_point *pt);
+/* The energies at tau in units of E A l eps_E^2 (T_m the mass node's). */
 void fe_mesh_energy(const fe_mesh *me, const fe_units *un, double tau, ci_energy *en);
+/* One block for the mesh's arrays (the caller frees it), or NULL. */
 char *fe_mesh_alloc(fe_mesh *me, int N, int n, int nc);
+/* The elements on the reference nodes, second moment I; lumped masses. */
 void fe_mesh_elements(fe_mesh *me, double I, const ci_options *o);
 
-/* fe_chord.c */
+/* fe_chord.c: the joints held on the moving chord (RATTLE), wall node's x
+   held when fix_w */
 void fe_chord_save(fe_mesh *me);
 void fe_chord_positions(fe_mesh *me, double dt, int fix_w);
+/* returns the constraint impulse on the wall node in x */
 double fe_chord_velocities(fe_mesh *me, int fix_w, double tol);
 
-/* fe_run.c */
-int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, double span0);
-int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau);
-int fe_run_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *prev,
-                      const ci_point *pt, double t, double dt, double t_round, int now,
-                      int *confirmed);
-ci_status fe_run_begin(const fe_mesh *me, const fe_units *un, const ci_params *p,
-                       const ci_options *o, double tau_min_end, ci_rec *rec, ci_result *res,
-                       double *dt_fixed, ci_error *err);
-ci_status fe_run_step_size(const fe_mesh *me, const fe_units *un, const ci_options *o,
-                           double dt_fixed, long steps, double tau, double *dt, double *hmax,
-                           ci_error *err);
-ci_status fe_run_end(const fe_mesh *me, const fe_units *un, const ci_options *o, const fe_guard *g,
-                     int divergent, double dt_fixed, double hmax, long steps, ci_rec *rec,
-                     const ci_point *pt, ci_result *res, ci_error *err);
-int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_min_end);
-void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what);
+/* A run of either scene: the request it answers, the model and the state of
+ * the time integration.  Time t in l/c (tau = t * un.tscale); energies in
+ * E A l (l = E = A = 1).  The request's pointers are borrowed; the mesh's
+ * block (blk) is the run's own, freed by fe_run_solve. */
+typedef struct fe_run {
+    /* the request */
+    const ci_params *p;
+    const ci_options *o;
+    double tau_min_end; /* integrate at least to here */
+    ci_result *res;
+    ci_error *err;
+    int n; /* elements per bay */
+    /* the model (the scene's setup fills it) */
+    fe_mesh me;
+    fe_units un;
+    char *blk; /* the mesh's one allocation (fe_mesh_alloc) */
+    double E0; /* impact energy */
+    /* the run */
+    ci_rec rec;
+    fe_guard guard;
+    fe_watch w;
+    ci_point pt, prev; /* the point just reported and the one before */
+    double dt_fixed;   /* the fixed step in time, 0 for the automatic one */
+    double hmax;       /* largest step taken */
+    double t, cap, t_round;
+    double D; /* dissipated at the contact (wall or mass) */
+    long steps;
+    int divergent; /* fe_run_guard_energy's last answer */
+    /* the contact state of the scene */
+    double a_end;          /* x acceleration of the struck end node, contact reaction included */
+    int held;              /* wall, chord constraints: the wall node held through the step */
+    int clamped;           /* drop test: the base's rotation held */
+    double xm, vm, am, mt; /* drop test: the mass's face, velocity, acceleration; top node mass */
+} fe_run;
 
-/* fe_scene_wall.c */
-ci_status fe_wall_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
-                        ci_error *err, int n);
+/* What makes a scene: its contact law, called by the one driver
+ * (fe_run_solve) in this order. */
+typedef struct {
+    /* units, mesh and masses, impact energy E0, forces evaluated; on failure
+       r->blk is NULL */
+    ci_status (*setup)(fe_run *r);
+    /* the first touch, and the first point r->pt */
+    void (*impact)(fe_run *r);
+    /* first half-kick, drift and the contact's arrival over dt; returns the
+       arrival impulse over dt (a contact force) */
+    double (*drift)(fe_run *r, double dt);
+    /* after the forces: the contact's reaction (*force, compression
+       positive), the second half-kick, the energy balance *E; returns 1 while
+       the end is in contact */
+    int (*settle)(fe_run *r, double dt, double *force, double *E);
+    /* r->pt from the state at r->t, contact force `force` */
+    void (*point)(fe_run *r, double force, int now);
+    /* the energies at a lift-off starting at r->prev, into r->w.lift_en */
+    void (*lift)(fe_run *r);
+    /* whether the end, apart for longer than 2l/c, has gone for good */
+    int (*apart)(const fe_run *r);
+    /* after a good run: damping work and the initial and final energies */
+    void (*finish)(fe_run *r);
+    const char *what;       /* what separates, for the warnings */
+    const char *apart_note; /* the warning that the separation is judged, not proven */
+} fe_law;
 
-/* fe_scene_drop.c */
-ci_status fe_drop_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
-                        ci_error *err, int n);
+/* fe_run.c: run the scene for r (request fields and n set); returns its
+   status, r->res filled on success, holding no allocation on failure. */
+ci_status fe_run_solve(fe_run *r, const fe_law *law);
+
+/* fe_scene_wall.c, fe_scene_drop.c */
+extern const fe_law fe_wall_law;
+extern const fe_law fe_drop_law;
 
 #endif

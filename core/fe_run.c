@@ -1,13 +1,18 @@
-/* fe_run.c - what both finite element scenes share: run start, step size,
- * guards, the contact watch and run end (fe_int.h). */
+/* fe_run.c - the one driver of both finite element scenes (fe_int.h): run
+ * start, step size, guards, the contact watch and run end; the scene's
+ * contact law (fe_law) supplies what differs.  Kick-drift-kick central
+ * differences, dt = FE_SAFETY times the smallest element critical step at
+ * the current lengths, re-evaluated every step. */
 #include "fe_int.h"
 
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* After a force evaluation at tau with end-to-end extent `span` (reference
    span0): returns 1 when the run must stop (folded, or rotations far out of
    range). */
-int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, double span0)
+static int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, double span0)
 {
     if (me->tmax > g->tmax)
         g->tmax = me->tmax;
@@ -28,7 +33,7 @@ int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double span, d
    g->drift, and g->drift_cr before the C_R moment, kept); 1 diverged after
    the C_R moment (stop, keep what came before, warn); 2 diverged before it
    (an error: nothing of the answer is known). */
-int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
+static int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
 {
     if (isfinite(E) && E <= FE_DIVERGED * E0) {
         double dr = fabs(E - E0) / E0;
@@ -95,13 +100,15 @@ static ci_point fe_run_lerp(const ci_point *a, const ci_point *b, double ts)
     return q;
 }
 
-/* Report the step prev -> pt ending at time t (step dt) with the end in
- * contact (now) or not.  Returns 1 when a lift-off starts at this step (the
- * caller then fills w->lift_en); *confirmed = 1 when one is confirmed. */
-int fe_run_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *prev,
-                      const ci_point *pt, double t, double dt, double t_round, int now,
-                      int *confirmed)
+/* Report the step r->prev -> r->pt ending at r->t (step dt) with the end
+ * in contact (now) or not.  Returns 1 when a lift-off starts at this step
+ * (the scene then fills r->w.lift_en); *confirmed = 1 when one is confirmed. */
+static int fe_run_watch_step(fe_run *r, double dt, int now, int *confirmed)
 {
+    fe_watch *w = &r->w;
+    ci_rec *rec = &r->rec;
+    const ci_point *prev = &r->prev, *pt = &r->pt;
+    const double t = r->t, t_round = r->t_round;
     int started = 0;
     double ts;
     if (prev->du0 < 0.0 && pt->du0 >= 0.0)
@@ -136,7 +143,7 @@ int fe_run_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *
         rec_p1_zero(rec, &w->lift);
         rec_contact_end(rec, &w->lift);
         if (first) {
-            res->energy_rebound = w->lift_en;
+            r->res->energy_rebound = w->lift_en;
             w->t_cr_lift = w->t_lift;
         }
     }
@@ -147,80 +154,83 @@ int fe_run_watch_step(fe_watch *w, ci_rec *rec, ci_result *res, const ci_point *
     return started;
 }
 
-/* The start of a run: a fixed step (o->step in tau, *dt_fixed in time, 0
+/* The start of a run: a fixed step (o->step in tau, r->dt_fixed in time, 0
  * for the automatic one) above the critical step at impact is refused
  * unless allow_unstable; the recorder; res->step_limit. */
-ci_status fe_run_begin(const fe_mesh *me, const fe_units *un, const ci_params *p,
-                       const ci_options *o, double tau_min_end, ci_rec *rec, ci_result *res,
-                       double *dt_fixed, ci_error *err)
+static ci_status fe_run_begin(fe_run *r)
 {
-    *dt_fixed = o->step > 0.0 ? o->step / un->tscale : 0.0;
-    if (*dt_fixed > me->dtc && !o->allow_unstable)
-        return ci_fail(err, CI_EUNSTABLE, "options.step",
+    const fe_mesh *me = &r->me;
+    const fe_units *un = &r->un;
+    const ci_options *o = r->o;
+    r->dt_fixed = o->step > 0.0 ? o->step / un->tscale : 0.0;
+    if (r->dt_fixed > me->dtc && !o->allow_unstable)
+        return ci_fail(r->err, CI_EUNSTABLE, "options.step",
                        "options.step = %g exceeds the critical step %.6g (tau units) of this "
                        "mesh at impact",
                        o->step, me->dtc * un->tscale);
-    ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
+    ci_status st = rec_init(&r->rec, r->res, r->p, o, r->tau_min_end, r->err);
     if (st == CI_OK)
-        res->step_limit = me->dtc * un->tscale;
+        r->res->step_limit = me->dtc * un->tscale;
     return st;
 }
 
-/* The next step: FE_SAFETY times the critical step now, or the fixed one
- * (refused once the shortening elements bring the critical step below it,
- * unless allow_unstable); max_steps; the cancel flag (every step: a step
- * costs microseconds, the read a nanosecond).  *hmax follows the largest. */
-ci_status fe_run_step_size(const fe_mesh *me, const fe_units *un, const ci_options *o,
-                           double dt_fixed, long steps, double tau, double *dt, double *hmax,
-                           ci_error *err)
+/* The next step *dt: FE_SAFETY times the critical step now, or the fixed
+ * one (refused once the shortening elements bring the critical step below
+ * it, unless allow_unstable); max_steps; the cancel flag (every step: a step
+ * costs microseconds, the read a nanosecond).  r->hmax follows the largest. */
+static ci_status fe_run_step_size(fe_run *r, double *dt)
 {
+    const fe_mesh *me = &r->me;
+    const ci_options *o = r->o;
+    const double tau = r->pt.tau;
     if (ci_cancelled(o))
-        return ci_fail_cancelled(err, "the finite element solve", steps);
-    if (steps >= o->max_steps)
-        return ci_fail(err, CI_ELIMIT, "options.max_steps",
+        return ci_fail_cancelled(r->err, "the finite element solve", r->steps);
+    if (r->steps >= o->max_steps)
+        return ci_fail(r->err, CI_ELIMIT, "options.max_steps",
                        "the finite element solve needs more than max_steps = %ld steps "
                        "(stopped at tau = %.6g)",
                        o->max_steps, tau);
     *dt = FE_SAFETY * me->dtc;
-    if (dt_fixed > 0.0) {
-        if (dt_fixed > me->dtc && !o->allow_unstable)
-            return ci_fail(err, CI_EUNSTABLE, "options.step",
+    if (r->dt_fixed > 0.0) {
+        if (r->dt_fixed > me->dtc && !o->allow_unstable)
+            return ci_fail(r->err, CI_EUNSTABLE, "options.step",
                            "options.step = %g exceeds the critical step %.6g (tau units) "
                            "reached at tau = %.6g as the elements shortened",
-                           o->step, me->dtc * un->tscale, tau);
-        *dt = dt_fixed;
+                           o->step, me->dtc * r->un.tscale, tau);
+        *dt = r->dt_fixed;
     }
-    if (*dt > *hmax)
-        *hmax = *dt;
+    if (*dt > r->hmax)
+        r->hmax = *dt;
     return CI_OK;
 }
 
-/* The end of a run (stopped after the point pt): a divergence before the
+/* The end of a run (stopped after the point r->pt): a divergence before the
  * C_R moment (divergent == 2) is the error; otherwise the result's
  * bookkeeping and the warnings of the guard and the mesh. */
-ci_status fe_run_end(const fe_mesh *me, const fe_units *un, const ci_options *o, const fe_guard *g,
-                     int divergent, double dt_fixed, double hmax, long steps, ci_rec *rec,
-                     const ci_point *pt, ci_result *res, ci_error *err)
+static ci_status fe_run_end(fe_run *r)
 {
-    if (divergent == 2)
-        return ci_fail(err, CI_EUNSTABLE, dt_fixed > 0.0 ? "options.step" : "model",
+    const fe_mesh *me = &r->me;
+    const double tscale = r->un.tscale;
+    ci_result *res = r->res;
+    if (r->divergent == 2)
+        return ci_fail(r->err, CI_EUNSTABLE, r->dt_fixed > 0.0 ? "options.step" : "model",
                        "the finite element solution diverged at tau = %.6g (step %.6g against "
                        "the critical step %.6g, tau units)",
-                       pt->tau, hmax * un->tscale, me->dtc * un->tscale);
-    res->steps = steps;
+                       r->pt.tau, r->hmax * tscale, me->dtc * tscale);
+    res->steps = r->steps;
     res->fe_elements = me->n;
-    res->step_used = hmax * un->tscale;
+    res->step_used = r->hmax * tscale;
     res->model = CI_MODEL_FE;
     res->separated = 0; /* no bound proves it for the finite element model */
-    rec_finish(rec, pt);
-    fe_run_guard_warn(g, res);
-    fe_mesh_warn(res, me->n, o->fe_geometric);
-    res->energy_drift = g->drift;
+    rec_finish(&r->rec, &r->pt);
+    fe_run_guard_warn(&r->guard, res);
+    fe_mesh_warn(res, me->n, r->o->fe_geometric);
+    res->energy_drift = r->guard.drift;
     return CI_OK;
 }
 
 /* A run past the cap stops with a warning (returns 1). */
-int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_min_end)
+static int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_min_end)
 {
     if (tau < cap || tau < tau_min_end)
         return 0;
@@ -233,7 +243,7 @@ int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_min_end)
 /* The merged separations, and whether C_R hangs on the threshold: one that
  * came within 25% of 2l/c before the C_R moment means a small change of mesh
  * or step can move C_R to the next lift-off. */
-void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what)
+static void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what)
 {
     if (w->cr_sep > 0.0 && w->cr_sep < 1.25)
         rec_warn(res,
@@ -255,4 +265,99 @@ void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what)
                  "%ld short separations %s (under the axial round trip 2l/c) were counted as "
                  "part of the contact",
                  w->micro, what);
+}
+
+/* After the run's start: the scene's impact (and first point), the
+ * bookkeeping from zero, the first sample. */
+static void fe_run_start(fe_run *r, const fe_law *law)
+{
+    r->cap = ci_tau_cap(r->p, r->tau_min_end);
+    r->t_round = 2.0; /* 2 l / c */
+    r->t = 0.0;
+    r->hmax = 0.0;
+    r->steps = 0;
+    r->divergent = 0;
+    memset(&r->guard, 0, sizeof r->guard);
+    memset(&r->w, 0, sizeof r->w);
+    r->w.t_cr_lift = -1.0;
+    r->w.contact = 1;
+    law->impact(r);
+    double ts;
+    if (rec_want_sample(&r->rec, &ts))
+        rec_sample(&r->rec, &r->pt);
+}
+
+/* Whether the run ends after the point just reported: C_R found for a
+ * cr_only request, the end apart for good (law->apart), or the cap. */
+static int fe_run_done(fe_run *r, const fe_law *law, int confirmed)
+{
+    const fe_watch *w = &r->w;
+    if (confirmed && r->o->cr_only && r->pt.tau >= r->tau_min_end)
+        return 1;
+    if (!r->rec.in_contact && !w->pending && !w->contact && r->pt.tau >= r->tau_min_end &&
+        r->t - w->t_lift > r->t_round && law->apart(r)) {
+        r->res->tau_separation = w->lift.tau;
+        return 1;
+    }
+    return fe_run_past_cap(r->res, r->pt.tau, r->cap, r->tau_min_end);
+}
+
+/* One kick-drift-kick step; *stop = 1 when the run ends after it. */
+static ci_status fe_run_step(fe_run *r, const fe_law *law, int *stop)
+{
+    double dt = 0.0, force, E;
+    ci_status st = fe_run_step_size(r, &dt);
+    if (st)
+        return st;
+    double Rimp = law->drift(r, dt);
+    r->t += dt;
+    r->steps++;
+    fe_mesh_forces(&r->me);
+    const double tau = r->t * r->un.tscale;
+    if (fe_run_guard_step(&r->guard, &r->me, tau, r->me.x[r->me.nn - 1] - r->me.x[0], r->un.xL0)) {
+        *stop = 1;
+        return CI_OK;
+    }
+    int now = law->settle(r, dt, &force, &E);
+    if ((r->divergent = fe_run_guard_energy(&r->guard, &r->rec, E, r->E0, tau)) != 0) {
+        *stop = 1;
+        return CI_OK;
+    }
+    r->prev = r->pt;
+    law->point(r, force + Rimp, now);
+    int confirmed;
+    if (fe_run_watch_step(r, dt, now, &confirmed))
+        law->lift(r);
+    *stop = fe_run_done(r, law, confirmed);
+    return CI_OK;
+}
+
+/* begin / step / end, with one cleanup exit */
+ci_status fe_run_solve(fe_run *r, const fe_law *law)
+{
+    int begun = 0;
+    r->blk = NULL;
+    ci_status st = law->setup(r);
+    if (st == CI_OK && (st = fe_run_begin(r)) == CI_OK) {
+        begun = 1;
+        fe_run_start(r, law);
+        int stop = 0;
+        while (st == CI_OK && !stop)
+            st = fe_run_step(r, law, &stop);
+        if (st == CI_OK)
+            st = fe_run_end(r);
+    }
+    ci_result *res = r->res;
+    if (st == CI_OK) {
+        law->finish(r);
+        fe_run_watch_warn(&r->w, res, law->what);
+        if (res->n_warnings < CI_MAX_WARNINGS && !r->rec.in_contact)
+            rec_warn(res, "%s", law->apart_note);
+    } else if (begun) {
+        ci_result_free(res);
+        res->steps = r->steps; /* a failed run still reports its work (ci_meter) */
+        res->fe_elements = r->me.n;
+    }
+    free(r->blk);
+    return st;
 }

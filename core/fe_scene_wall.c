@@ -34,8 +34,6 @@
 #include "fe_int.h"
 
 #include <math.h>
-#include <stdlib.h>
-#include <string.h>
 
 /* v += a h; the wall node's x acceleration is awx (wall reaction included). */
 static void fe_wall_kick(fe_mesh *me, double h, double awx)
@@ -48,191 +46,194 @@ static void fe_wall_kick(fe_mesh *me, double h, double awx)
     }
 }
 
-ci_status fe_wall_solve(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
-                        ci_error *err, int n)
+static ci_status fe_wall_setup(fe_run *r)
 {
-    const int ne = p->N * n, nn = ne + 1;
+    const ci_params *p = r->p;
+    const int n = r->n, ne = p->N * n, nn = ne + 1;
     const double eps = p->eps_E, Npi = p->N * CI_PI;
-    fe_units un;
-    un.eps = eps;
-    un.r = sqrt(eps) / Npi;
+    fe_units *un = &r->un;
+    un->eps = eps;
+    un->r = sqrt(eps) / Npi;
     const double alpha = atan(p->alpha / sqrt(eps)); /* alpha_bar = sqrt(eps_E) tan(alpha) */
-    un.ca = cos(alpha);
-    un.sa = sin(alpha);
-    un.xL0 = un.ca;
-    un.ma = p->m * un.ca * un.ca / (Npi * Npi * eps);
-    un.v0 = p->v * Npi * eps * sqrt(eps) / un.ca;
-    un.tscale = un.v0 * un.ca / eps;
-    const double I = un.r * un.r, ey = p->e * un.r;
+    un->ca = cos(alpha);
+    un->sa = sin(alpha);
+    un->xL0 = un->ca;
+    un->ma = p->m * un->ca * un->ca / (Npi * Npi * eps);
+    un->v0 = p->v * Npi * eps * sqrt(eps) / un->ca;
+    un->tscale = un->v0 * un->ca / eps;
+    const double I = un->r * un->r, ey = p->e * un->r;
 
-    fe_mesh me;
+    fe_mesh *me = &r->me;
     const int nc = p->alpha != 0.0 ? p->N - 1 : 0;
-    char *blk = fe_mesh_alloc(&me, p->N, n, nc);
-    if (!blk)
-        return ci_fail(err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
+    r->blk = fe_mesh_alloc(me, p->N, n, nc);
+    if (!r->blk)
+        return ci_fail(r->err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne, w = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
-        me.x[i] = s * un.ca - w * un.sa;
-        me.y[i] = s * un.sa + w * un.ca;
-        me.ph[i] = me.vy[i] = me.vph[i] = 0.0;
-        me.vx[i] = -un.v0;
+        me->x[i] = s * un->ca - w * un->sa;
+        me->y[i] = s * un->sa + w * un->ca;
+        me->ph[i] = me->vy[i] = me->vph[i] = 0.0;
+        me->vx[i] = -un->v0;
         /* the ends always, the joints too when the chord is the x axis */
-        me.fixy[i] = (unsigned char)(i % n == 0 && (me.nc == 0 || i == 0 || i == nn - 1));
+        me->fixy[i] = (unsigned char)(i % n == 0 && (me->nc == 0 || i == 0 || i == nn - 1));
     }
-    fe_mesh_elements(&me, I, o);
-    me.mx[nn - 1] += un.ma;
-    fe_mesh_forces(&me);
-    const double E0 = fe_mesh_kinetic(&me); /* impact energy */
-    double dt_fixed;
-    ci_rec rec;
-    ci_status st = fe_run_begin(&me, &un, p, o, tau_min_end, &rec, res, &dt_fixed, err);
-    if (st) {
-        free(blk);
-        return st;
-    }
-    const double cap = ci_tau_cap(p, tau_min_end);
-    const double t_round = 2.0; /* 2 l / c */
+    fe_mesh_elements(me, I, r->o);
+    me->mx[nn - 1] += un->ma;
+    fe_mesh_forces(me);
+    r->E0 = fe_mesh_kinetic(me); /* impact energy */
+    return CI_OK;
+}
 
-    /* impact: the wall node is stopped on the wall */
-    double D = 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
-    me.vx[0] = 0.0;
-    double awx = 0.0, R = 0.0, t = 0.0, hmax = 0.0;
-    int wall_held = 1; /* chord constraints: the wall node held through the step */
-    int divergent = 0;
-    fe_watch w;
-    fe_guard guard = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    memset(&w, 0, sizeof w);
-    w.t_cr_lift = -1.0;
-    w.contact = 1;
-    ci_point pt, prev;
-    long steps = 0;
-    fe_mesh_point(&me, &un, 0.0, 0.0, 1, &pt);
-    double ts;
-    if (rec_want_sample(&rec, &ts))
-        rec_sample(&rec, &pt);
-    for (;;) {
-        double dt;
-        if ((st = fe_run_step_size(&me, &un, o, dt_fixed, steps, pt.tau, &dt, &hmax, err)))
-            goto fail;
-        fe_wall_kick(&me, 0.5 * dt, awx);
-        if (me.nc > 0)
-            fe_chord_save(&me);
-        double Rimp = 0.0;
-        for (int i = 0; i < nn; i++) {
-            me.x[i] += me.vx[i] * dt;
-            me.y[i] += me.vy[i] * dt;
-            me.ph[i] += me.vph[i] * dt;
+/* impact: the wall node is stopped on the wall */
+static void fe_wall_impact(fe_run *r)
+{
+    fe_mesh *me = &r->me;
+    r->D = 0.5 * me->mx[0] * me->vx[0] * me->vx[0];
+    me->vx[0] = 0.0;
+    r->a_end = 0.0;
+    r->held = 1;
+    fe_mesh_point(me, &r->un, 0.0, 0.0, 1, &r->pt);
+}
+
+/* A drift that took the wall node through the wall: put it on the wall;
+   returns the wall's impulse over dt. */
+static double fe_wall_arrive(fe_run *r, double dt)
+{
+    fe_mesh *me = &r->me;
+    double xo = me->x[0] - me->vx[0] * dt, vpred = me->vx[0];
+    double vn = xo > 0.0 ? -xo / dt : 0.0;
+    double Rimp = me->mx[0] * (vn - vpred) / dt;
+    /* What the node brings to the wall: its kinetic energy at the start of
+       the step plus the work of the internal force over the path it actually
+       travelled (to x = 0), not the half-kicked velocity's energy, which
+       counts work over a path it never took (4.5% balance error at m = 6,
+       v = 3, eps_E = 5e-3 with that, 1.4% with this). */
+    double vs = vpred - 0.5 * dt * r->a_end;
+    r->D += 0.5 * me->mx[0] * (vs * vs - vn * vn) + me->fx[0] * xo;
+    me->vx[0] = vn;
+    me->x[0] = 0.0;
+    return Rimp;
+}
+
+static double fe_wall_drift(fe_run *r, double dt)
+{
+    fe_mesh *me = &r->me;
+    fe_wall_kick(me, 0.5 * dt, r->a_end);
+    if (me->nc > 0)
+        fe_chord_save(me);
+    double Rimp = 0.0;
+    for (int i = 0; i < me->nn; i++) {
+        me->x[i] += me->vx[i] * dt;
+        me->y[i] += me->vy[i] * dt;
+        me->ph[i] += me->vph[i] * dt;
+    }
+    if (me->x[0] < 0.0) /* arrival on the wall */
+        Rimp = fe_wall_arrive(r, dt);
+    if (me->nc > 0) {
+        /* held over the whole step if it was at its start or arrives now */
+        int fix_w = r->held || me->x[0] <= 0.0;
+        fe_chord_positions(me, dt, fix_w);
+        if (me->x[0] < 0.0) { /* the projection pushed the free end into the wall */
+            me->x[0] = 0.0;
+            r->D += 0.5 * me->mx[0] * me->vx[0] * me->vx[0];
+            me->vx[0] = 0.0;
+            fe_chord_positions(me, dt, 1);
         }
-        if (me.x[0] < 0.0) { /* arrival on the wall */
-            double xo = me.x[0] - me.vx[0] * dt, vpred = me.vx[0];
-            double vn = xo > 0.0 ? -xo / dt : 0.0;
-            Rimp = me.mx[0] * (vn - vpred) / dt;
-            /* What the node brings to the wall: its kinetic energy at the
-               start of the step plus the work of the internal force over the
-               path it actually travelled (to x = 0), not the half-kicked
-               velocity's energy, which counts work over a path it never
-               took (4.5% balance error at m = 6, v = 3, eps_E = 5e-3 with
-               that, 1.4% with this). */
-            double vs = vpred - 0.5 * dt * awx;
-            D += 0.5 * me.mx[0] * (vs * vs - vn * vn) + me.fx[0] * xo;
-            me.vx[0] = vn;
-            me.x[0] = 0.0;
-        }
-        if (me.nc > 0) {
-            /* held over the whole step if it was at its start or arrives now */
-            int fix_w = wall_held || me.x[0] <= 0.0;
-            fe_chord_positions(&me, dt, fix_w);
-            if (me.x[0] < 0.0) { /* the projection pushed the free end into the wall */
-                me.x[0] = 0.0;
-                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
-                me.vx[0] = 0.0;
-                fe_chord_positions(&me, dt, 1);
-            }
-        }
-        t += dt;
-        steps++;
-        fe_mesh_forces(&me);
-        if (fe_run_guard_step(&guard, &me, t * un.tscale, me.x[nn - 1] - me.x[0], un.xL0))
-            break;
-        double net = -me.fx[0];
-        R = 0.0;
-        if (me.nc > 0) {
-            /* The wall takes the joints' chord reactions on the wall node too.
-               A node on the wall is held to the end of the step (the wall
-               does no work on it); if the wall would have to pull, it is
-               released from the next step on. */
-            if (me.x[0] <= 0.0) {
-                D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
-                me.vx[0] = 0.0;
-                fe_wall_kick(&me, 0.5 * dt, 0.0);
-                double imp = fe_chord_velocities(&me, 1, 1e-12 * un.v0);
-                double push = -net - imp / (0.5 * dt); /* wall force, + = pushes */
-                wall_held = push >= 0.0;
-                R = wall_held ? push : 0.0;
-                awx = wall_held ? 0.0 : net / me.mx[0];
-            } else {
-                wall_held = 0;
-                awx = net / me.mx[0];
-                fe_wall_kick(&me, 0.5 * dt, awx);
-                fe_chord_velocities(&me, 0, 1e-12 * un.v0);
+    }
+    return Rimp;
+}
+
+/* The second half-kick with chord constraints.  The wall takes the joints'
+   chord reactions on the wall node too.  A node on the wall is held to the
+   end of the step (the wall does no work on it); if the wall would have to
+   pull, it is released from the next step on.  Returns the wall force. */
+static double fe_wall_settle_chord(fe_run *r, double dt, double net)
+{
+    fe_mesh *me = &r->me;
+    if (me->x[0] <= 0.0) {
+        r->D += 0.5 * me->mx[0] * me->vx[0] * me->vx[0];
+        me->vx[0] = 0.0;
+        fe_wall_kick(me, 0.5 * dt, 0.0);
+        double imp = fe_chord_velocities(me, 1, 1e-12 * r->un.v0);
+        double push = -net - imp / (0.5 * dt); /* wall force, + = pushes */
+        r->held = push >= 0.0;
+        r->a_end = r->held ? 0.0 : net / me->mx[0];
+        return r->held ? push : 0.0;
+    }
+    r->held = 0;
+    r->a_end = net / me->mx[0];
+    fe_wall_kick(me, 0.5 * dt, r->a_end);
+    fe_chord_velocities(me, 0, 1e-12 * r->un.v0);
+    return 0.0;
+}
+
+static int fe_wall_settle(fe_run *r, double dt, double *force, double *E)
+{
+    fe_mesh *me = &r->me;
+    double net = -me->fx[0];
+    double R = 0.0;
+    if (me->nc > 0) {
+        R = fe_wall_settle_chord(r, dt, net);
+    } else {
+        if (me->x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
+            R = -net;
+            r->a_end = 0.0;
+            if (me->vx[0] != 0.0) {
+                r->D += 0.5 * me->mx[0] * me->vx[0] * me->vx[0];
+                me->vx[0] = 0.0;
             }
         } else {
-            if (me.x[0] <= 0.0 && net <= 0.0) { /* resting on the wall */
-                R = -net;
-                awx = 0.0;
-                if (me.vx[0] != 0.0) {
-                    D += 0.5 * me.mx[0] * me.vx[0] * me.vx[0];
-                    me.vx[0] = 0.0;
-                }
-            } else {
-                awx = net / me.mx[0];
-            }
-            fe_wall_kick(&me, 0.5 * dt, awx);
+            r->a_end = net / me->mx[0];
         }
-        int now = me.x[0] <= 0.0 && (me.nc > 0 ? wall_held : awx == 0.0);
-        double Rw = R + Rimp;
-        double E = fe_mesh_kinetic(&me) + me.Ua + me.Ub + D;
-        if ((divergent = fe_run_guard_energy(&guard, &rec, E, E0, t * un.tscale)) != 0)
-            break;
-        prev = pt;
-        fe_mesh_point(&me, &un, t, Rw, now, &pt);
-        int confirmed;
-        if (fe_run_watch_step(&w, &rec, res, &prev, &pt, t, dt, t_round, now, &confirmed))
-            fe_mesh_energy(&me, &un, prev.tau, &w.lift_en); /* the wall node leaves */
-        if (confirmed && o->cr_only && pt.tau >= tau_min_end)
-            break;
-        if (!rec.in_contact && !w.pending && !w.contact && pt.tau >= tau_min_end &&
-            t - w.t_lift > t_round && pt.u0 - w.lift.u0 > 1.0 && pt.du0 > 0.0 && me.vx[0] > 0.0) {
-            res->tau_separation = w.lift.tau;
-            break;
-        }
-        if (fe_run_past_cap(res, pt.tau, cap, tau_min_end))
-            break;
+        fe_wall_kick(me, 0.5 * dt, r->a_end);
     }
-    if ((st = fe_run_end(&me, &un, o, &guard, divergent, dt_fixed, hmax, steps, &rec, &pt, res,
-                         err)))
-        goto fail;
-    res->damping_work = D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
-    {
-        ci_energy e0 = {0};
-        e0.T_m = 0.5 * un.ma * un.v0 * un.v0 / (eps * eps);
-        e0.T_f = E0 / (eps * eps) - e0.T_m;
-        e0.H = e0.T_m + e0.T_f;
-        res->energy_initial = e0;
-        fe_mesh_energy(&me, &un, pt.tau, &res->energy_final);
-        if (!res->cr_found)
-            res->energy_rebound = res->energy_final;
-    }
-    fe_run_watch_warn(&w, res, "of the wall node");
-    if (res->n_warnings < CI_MAX_WARNINGS && !rec.in_contact)
-        rec_warn(res, "finite elements: separation judged from the motion (mass and wall node "
-                      "moving away, off the wall longer than 2l/c), not proven by a bound");
-    free(blk);
-    return CI_OK;
-fail:
-    ci_result_free(res);
-    res->steps = steps; /* a failed run still reports its work (ci_meter) */
-    res->fe_elements = me.n;
-    free(blk);
-    return st;
+    *force = R;
+    *E = fe_mesh_kinetic(me) + me->Ua + me->Ub + r->D;
+    return me->x[0] <= 0.0 && (me->nc > 0 ? r->held : r->a_end == 0.0);
 }
+
+static void fe_wall_point(fe_run *r, double force, int now)
+{
+    fe_mesh_point(&r->me, &r->un, r->t, force, now, &r->pt);
+}
+
+/* the wall node leaves */
+static void fe_wall_lift(fe_run *r)
+{
+    fe_mesh_energy(&r->me, &r->un, r->prev.tau, &r->w.lift_en);
+}
+
+/* the mass has moved more than l eps_E since the lift-off, both move away */
+static int fe_wall_apart(const fe_run *r)
+{
+    return r->pt.u0 - r->w.lift.u0 > 1.0 && r->pt.du0 > 0.0 && r->me.vx[0] > 0.0;
+}
+
+static void fe_wall_finish(fe_run *r)
+{
+    const double eps = r->un.eps;
+    ci_result *res = r->res;
+    res->damping_work = r->D / (eps * eps); /* wall dissipation, units of E A l eps_E^2 */
+    ci_energy e0 = {0};
+    e0.T_m = 0.5 * r->un.ma * r->un.v0 * r->un.v0 / (eps * eps);
+    e0.T_f = r->E0 / (eps * eps) - e0.T_m;
+    e0.H = e0.T_m + e0.T_f;
+    res->energy_initial = e0;
+    fe_mesh_energy(&r->me, &r->un, r->pt.tau, &res->energy_final);
+    if (!res->cr_found)
+        res->energy_rebound = res->energy_final;
+}
+
+const fe_law fe_wall_law = {
+    .setup = fe_wall_setup,
+    .impact = fe_wall_impact,
+    .drift = fe_wall_drift,
+    .settle = fe_wall_settle,
+    .point = fe_wall_point,
+    .lift = fe_wall_lift,
+    .apart = fe_wall_apart,
+    .finish = fe_wall_finish,
+    .what = "of the wall node",
+    .apart_note = "finite elements: separation judged from the motion (mass and wall node "
+                  "moving away, off the wall longer than 2l/c), not proven by a bound",
+};

@@ -18,13 +18,15 @@ ci_status fe_solve(const ci_params *p, const ci_options *o, double tau_min_end, 
         return ci_fail(err, CI_EINVAL, "options.fe_elements",
                        "options.fe_elements = %d must be in [%d, %d]", n, FE_ELEMENTS_MIN,
                        FE_ELEMENTS_MAX);
+    const fe_law *law = &fe_wall_law;
     if (o->fe_scene == 1 || o->fe_scene == 2) {
         if (p->alpha != 0.0)
             return ci_fail(err, CI_ENOTIMPL, "params.alpha",
                            "the finite element drop test (options.fe_scene %d) has an axial "
                            "impact only (params.alpha = 0)",
                            o->fe_scene);
-        return fe_drop_solve(p, o, tau_min_end, res, err, n);
+        law = &fe_drop_law;
     }
-    return fe_wall_solve(p, o, tau_min_end, res, err, n);
+    fe_run r = {.p = p, .o = o, .tau_min_end = tau_min_end, .res = res, .err = err, .n = n};
+    return fe_run_solve(&r, law);
 }
