@@ -1,0 +1,146 @@
+/* regions_chain.c - marching squares over the grid's cells and the
+ * chaining of their segments into branches. */
+#include "regions_int.h"
+
+#include <stdlib.h>
+
+/* The segments of one cell for level L, oriented with C_R above L on the
+ * left: along the cell's boundary counterclockwise (corners c0 (i,j), c1
+ * (i+1,j), c2 (i+1,j+1), c3 (i,j+1)), a segment starts on an edge that goes
+ * from above to below and ends on one that goes from below to above.  In a
+ * saddle cell the mean of the corners decides: above, each start joins the
+ * next end counterclockwise (the above corners connect); below, the
+ * previous one.  Writes up to 2 (start, end) edge pairs; returns how many. */
+static int cell_segments(const rg_grid *g, int i, int j, double L, int seg[2][2])
+{
+    int c[4] = {rg_grid_node(g, i, j), rg_grid_node(g, i + 1, j), rg_grid_node(g, i + 1, j + 1),
+                rg_grid_node(g, i, j + 1)};
+    int e[4] = {rg_grid_edge_h(g, i, j), rg_grid_edge_v(g, i + 1, j), rg_grid_edge_h(g, i, j + 1),
+                rg_grid_edge_v(g, i, j)};
+    int up[4], starts[2], ends[2], ns = 0, nend = 0, is_end[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 4; k++)
+        up[k] = g->cr[c[k]] >= L;
+    for (int k = 0; k < 4; k++) {
+        if (up[k] && !up[(k + 1) % 4])
+            starts[ns++] = k;
+        else if (!up[k] && up[(k + 1) % 4]) {
+            ends[nend++] = k;
+            is_end[k] = 1;
+        }
+    }
+    if (ns == 0)
+        return 0;
+    if (ns == 1) {
+        seg[0][0] = e[starts[0]];
+        seg[0][1] = e[ends[0]];
+        return 1;
+    }
+    double mean = 0.25 * (g->cr[c[0]] + g->cr[c[1]] + g->cr[c[2]] + g->cr[c[3]]);
+    int step = mean >= L ? 1 : 3; /* next (+1) or previous (-1 = +3 mod 4) */
+    for (int s = 0; s < 2; s++) {
+        int k = (starts[s] + step) % 4;
+        while (!is_end[k])
+            k = (k + step) % 4;
+        seg[s][0] = e[starts[s]];
+        seg[s][1] = e[k];
+    }
+    return 2;
+}
+
+/* Chains of one level's tasks [t0, t1) into branches. */
+ci_status rg_chain_level(const rg_grid *g, const unsigned char *cell_ok, const int *task_of,
+                         const rg_edge_task *tasks, int t0, int t1, double L, ci_curve **out,
+                         int *n_out)
+{
+    int n = t1 - t0;
+    *out = NULL;
+    *n_out = 0;
+    if (n == 0)
+        return CI_OK;
+    int *next = malloc((size_t)n * sizeof *next), *prev = malloc((size_t)n * sizeof *prev);
+    int *order = malloc((size_t)(2 * n) * sizeof *order);
+    int *starts = malloc((size_t)(n + 1) * sizeof *starts);
+    unsigned char *seen = calloc((size_t)n, 1);
+    ci_status st = CI_OK;
+    if (!next || !prev || !order || !starts || !seen) {
+        st = CI_ENOMEM;
+        goto done;
+    }
+    for (int k = 0; k < n; k++)
+        next[k] = prev[k] = -1;
+    for (int j = 0; j + 1 < g->gv; j++)
+        for (int i = 0; i + 1 < g->gm; i++) {
+            if (!cell_ok[j * (g->gm - 1) + i])
+                continue;
+            int seg[2][2], ns = cell_segments(g, i, j, L, seg);
+            for (int s = 0; s < ns; s++) {
+                int a = task_of[seg[s][0]], b = task_of[seg[s][1]];
+                if (a < 0 || b < 0 || tasks[a].kind != RG_EDGE_POINT ||
+                    tasks[b].kind != RG_EDGE_POINT)
+                    continue; /* a jump or a failed edge ends the branch */
+                next[a - t0] = b - t0;
+                prev[b - t0] = a - t0;
+            }
+        }
+    /* Open branches first (from a point with no predecessor), then loops. */
+    int nb = 0, no = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; k < n; k++) {
+            if (seen[k] || tasks[t0 + k].kind != RG_EDGE_POINT || (pass == 0 && prev[k] >= 0))
+                continue;
+            starts[nb++] = no;
+            int q = k;
+            do {
+                seen[q] = 1;
+                order[no++] = q;
+                q = next[q];
+            } while (q >= 0 && !seen[q]);
+            if (q == k)
+                order[no++] = k; /* closed loop: repeat the first point */
+        }
+    starts[nb] = no;
+    if (nb == 0)
+        goto done;
+    ci_curve *cv = calloc((size_t)nb, sizeof *cv);
+    if (!cv) {
+        st = CI_ENOMEM;
+        goto done;
+    }
+    *out = cv;
+    *n_out = nb;
+    for (int b = 0; b < nb; b++) {
+        int len = starts[b + 1] - starts[b];
+        cv[b].pts = malloc((size_t)len * sizeof *cv[b].pts);
+        if (!cv[b].pts) {
+            st = CI_ENOMEM;
+            goto done;
+        }
+        cv[b].n = len;
+        for (int k = 0; k < len; k++) {
+            const rg_edge_task *t = &tasks[t0 + order[starts[b] + k]];
+            cv[b].pts[k].m = t->m;
+            cv[b].pts[k].v = t->v;
+        }
+    }
+done:
+    free(next);
+    free(prev);
+    free(order);
+    free(starts);
+    free(seen);
+    return st;
+}
+
+/* Branches longest first (ties: by the first point), so that the main
+ * curve leads and the order does not depend on the grid's numbering. */
+int rg_chain_order(const void *pa, const void *pb)
+{
+    const ci_curve *a = pa, *b = pb;
+    if (a->n != b->n)
+        return a->n > b->n ? -1 : 1;
+    if (a->n == 0)
+        return 0;
+    if (a->pts[0].m != b->pts[0].m)
+        return a->pts[0].m < b->pts[0].m ? -1 : 1;
+    return (a->pts[0].v > b->pts[0].v) - (a->pts[0].v < b->pts[0].v);
+}

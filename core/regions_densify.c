@@ -1,0 +1,180 @@
+/* regions_densify.c - points added between a branch's edge points where
+ * its chords stray from the curve. */
+#include "regions_int.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Segments shorter than this (ln units, times tol_m) are left alone. */
+#define DENSIFY_MIN_LEN 8.0
+
+static int seg_wanted(ci_mv p, ci_mv q, double tol_m)
+{
+    return hypot(log(q.m / p.m), log(q.v / p.v)) >= DENSIFY_MIN_LEN * tol_m;
+}
+
+/* Curvature of the circle through three points (ln m, ln v). */
+static double curvature3(ci_mv A, ci_mv B, ci_mv C)
+{
+    double ax = log(A.m), ay = log(A.v), bx = log(B.m), by = log(B.v);
+    double cx = log(C.m), cy = log(C.v);
+    double cross = fabs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax));
+    double d = hypot(bx - ax, by - ay) * hypot(cx - bx, cy - by) * hypot(cx - ax, cy - ay);
+    return d > 0.0 ? 2.0 * cross / d : INFINITY;
+}
+
+/* The task for segment i of branch c, or 0 when the chord is close enough
+ * already: its distance from the curve, kappa len^2 / 8 with kappa the
+ * larger curvature of the circles through the segment and either
+ * neighbour, is under tol_m / 2 along the search axis.  The guess is the
+ * Catmull-Rom spline's middle (the chord's at the ends of a branch, or when
+ * the spline strays), the search axis the one more normal to the chord, its
+ * direction from the orientation (C_R above the level left of P -> Q). */
+static int mid_setup(const ci_curve *c, int i, int level, double tol_m, rg_mid_task *mt)
+{
+    ci_mv P = c->pts[i], Q = c->pts[i + 1];
+    double px = log(P.m), py = log(P.v), qx = log(Q.m), qy = log(Q.v);
+    double dx = qx - px, dy = qy - py, len = hypot(dx, dy);
+    double gx = 0.5 * (px + qx), gy = 0.5 * (py + qy);
+    int fixed_v = fabs(dy) >= 0.25 * fabs(dx), nb = 0;
+    double kappa = 0.0;
+    if (i > 0) {
+        kappa = fmax(kappa, curvature3(c->pts[i - 1], P, Q));
+        nb++;
+    }
+    if (i + 2 < c->n) {
+        kappa = fmax(kappa, curvature3(P, Q, c->pts[i + 2]));
+        nb++;
+    }
+    double along = len / (fixed_v ? fabs(dy) : fabs(dx)); /* normal -> axis distance */
+    if (nb > 0 && kappa * len * len / 8.0 * along < 0.5 * tol_m)
+        return 0;
+    if (nb == 2) {
+        double ax = log(c->pts[i - 1].m), ay = log(c->pts[i - 1].v);
+        double bx = log(c->pts[i + 2].m), by = log(c->pts[i + 2].v);
+        double cx = (9.0 * (px + qx) - ax - bx) / 16.0, cy = (9.0 * (py + qy) - ay - by) / 16.0;
+        if (hypot(cx - gx, cy - gy) < 0.25 * len)
+            gx = cx, gy = cy;
+    }
+    memset(mt, 0, sizeof *mt);
+    mt->x0 = gx;
+    mt->y0 = gy;
+    mt->fixed_v = fixed_v;
+    mt->s = mt->fixed_v ? (dy < 0.0 ? 1 : -1) : (dx > 0.0 ? 1 : -1);
+    mt->reach = 0.5 * len + 4.0 * tol_m;
+    mt->level = level;
+    return 1;
+}
+
+/* Accept the added point M of segment P -> Q if it projects inside the
+ * segment and lies near it; *dev is its distance from the chord along the
+ * search axis (ln units). */
+static int mid_accept(ci_mv P, ci_mv Q, const rg_mid_task *mt, double *dev)
+{
+    if (mt->t.kind != RG_EDGE_POINT)
+        return 0;
+    double dx = log(Q.m / P.m), dy = log(Q.v / P.v), len2 = dx * dx + dy * dy;
+    double mx = log(mt->t.m / P.m), my = log(mt->t.v / P.v);
+    double t = (mx * dx + my * dy) / len2, cross = fabs(dx * my - dy * mx);
+    *dev = cross / (mt->fixed_v ? fabs(dy) : fabs(dx));
+    return t > 0.05 && t < 0.95 && cross < 0.5 * len2;
+}
+
+/* Add points to every branch of one level: into each segment one, then
+ * into the halves of a segment whose added point lay more than 2 tol_m
+ * off the chord (the halves' chords then err by about a quarter of that),
+ * up to DENSIFY_DEPTH times.  Branches are replaced in place. */
+#define DENSIFY_DEPTH 3
+ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
+                     long *solves, int *failed)
+{
+    const double tol_m = proto->tol_m;
+    ci_status st = CI_OK;
+    unsigned char **flag = calloc((size_t)(nb > 0 ? nb : 1), sizeof *flag);
+    rg_mid_task *mids = NULL;
+    if (!flag)
+        return CI_ENOMEM;
+    for (int b = 0; b < nb; b++) {
+        int ns = cv[b].n - 1;
+        if (!(flag[b] = malloc((size_t)(ns > 0 ? ns : 1)))) {
+            st = CI_ENOMEM;
+            goto done;
+        }
+        for (int i = 0; i < ns; i++)
+            flag[b][i] = (unsigned char)seg_wanted(cv[b].pts[i], cv[b].pts[i + 1], tol_m);
+    }
+    for (int depth = 0; depth < DENSIFY_DEPTH; depth++) {
+        int n = 0;
+        for (int b = 0; b < nb; b++)
+            for (int i = 0; i + 1 < cv[b].n; i++)
+                n += flag[b][i];
+        if (n == 0)
+            break;
+        if (!(mids = malloc((size_t)n * sizeof *mids))) {
+            st = CI_ENOMEM;
+            goto done;
+        }
+        for (int b = 0, k = 0; b < nb; b++)
+            for (int i = 0; i + 1 < cv[b].n; i++)
+                if (flag[b][i] && !mid_setup(&cv[b], i, level, tol_m, &mids[k++])) {
+                    flag[b][i] = 0; /* the chord is close enough: no point added */
+                    k--;
+                    n--;
+                }
+        rg_job job = *proto;
+        job.tasks = NULL;
+        job.mids = mids;
+        job.n = n;
+        rg_refine_all(&job, threads);
+        for (int b = 0, k = 0; b < nb; b++) {
+            int ns = cv[b].n - 1, added = 0;
+            for (int i = 0; i < ns; i++)
+                added += flag[b][i];
+            ci_mv *np = malloc((size_t)(cv[b].n + added) * sizeof *np);
+            unsigned char *nf = malloc((size_t)(ns + added > 0 ? ns + added : 1));
+            if (!np || !nf) {
+                free(np);
+                free(nf);
+                st = CI_ENOMEM;
+                goto done;
+            }
+            int w = 0, wf = 0;
+            for (int i = 0; i < ns; i++) {
+                ci_mv P = cv[b].pts[i], Q = cv[b].pts[i + 1];
+                np[w++] = P;
+                double dev;
+                rg_mid_task *mt = flag[b][i] ? &mids[k++] : NULL;
+                if (mt) {
+                    *solves += mt->t.solves;
+                    *failed += mt->t.kind == RG_EDGE_FAILED;
+                }
+                if (mt && mid_accept(P, Q, mt, &dev)) {
+                    ci_mv M = {mt->t.m, mt->t.v};
+                    /* more points only where the curve is resolved (an added point
+                       far off the chord means the grid missed structure there) */
+                    double len = hypot(log(Q.m / P.m), log(Q.v / P.v));
+                    int more = depth + 1 < DENSIFY_DEPTH && dev > 2.0 * tol_m && dev < 0.1 * len;
+                    np[w++] = M;
+                    nf[wf++] = (unsigned char)(more && seg_wanted(P, M, tol_m));
+                    nf[wf++] = (unsigned char)(more && seg_wanted(M, Q, tol_m));
+                } else
+                    nf[wf++] = 0;
+            }
+            np[w++] = cv[b].pts[ns];
+            free(cv[b].pts);
+            free(flag[b]);
+            cv[b].pts = np;
+            cv[b].n = w;
+            flag[b] = nf;
+        }
+        free(mids);
+        mids = NULL;
+    }
+done:
+    free(mids);
+    for (int b = 0; b < nb; b++)
+        free(flag[b]);
+    free(flag);
+    return st;
+}

@@ -1,0 +1,89 @@
+/* regions_int.h - what the files of the region map share: the grid and its
+ * edges (regions_grid.c), the refinement tasks and their workers
+ * (regions_refine.c), chaining (regions_chain.c), added points
+ * (regions_densify.c) and the Euler line (regions_euler.c).  Internal:
+ * the API is regions.h. */
+#ifndef CI_REGIONS_INT_H
+#define CI_REGIONS_INT_H
+
+#include "ci_internal.h"
+#include "regions.h"
+
+#include <stdatomic.h>
+
+#define RG_N_LEVELS 2 /* the contoured levels: 0 C_R = CI_CR_LINEAR, 1 C_R = 0 */
+
+enum { RG_EDGE_POINT = 1, RG_EDGE_JUMP, RG_EDGE_FAILED };
+
+/* The grid of raw C_R; every array is borrowed from the ci_regions. */
+typedef struct {
+    int gm, gv;
+    const double *mn, *vn; /* node values */
+    const double *lm, *lv; /* their logarithms */
+    const double *cr;      /* gv rows of gm, NaN = failed */
+    int nh, ne;            /* horizontal (fixed v) edges, all edges */
+} rg_grid;
+
+/* Level l's value of C_R. */
+double rg_grid_level(int l);
+/* Node (i, j), the edge (i,j)-(i+1,j) at fixed v, the edge (i,j)-(i,j+1) at fixed m. */
+int rg_grid_node(const rg_grid *g, int i, int j);
+int rg_grid_edge_h(const rg_grid *g, int i, int j);
+int rg_grid_edge_v(const rg_grid *g, int i, int j);
+/* The edge's two nodes (a at the smaller parameter); 1 if it is at fixed v. */
+int rg_grid_edge_nodes(const rg_grid *g, int id, int *a, int *b);
+
+/* One crossing edge of one level, and its refined point (or jump). */
+typedef struct {
+    int edge, level;
+    /* results */
+    int kind;
+    double m, v, cr_a, cr_b;
+    int solves;
+} rg_edge_task;
+
+/* A point added between two consecutive points P, Q of a branch: the
+ * crossing on the line through a guess of the curve's middle, along m at
+ * fixed v (or along v at fixed m where the chord is nearly flat). */
+typedef struct {
+    double x0, y0; /* the guess, ln m and ln v */
+    int fixed_v;   /* 1: search in ln m at v = exp(y0); 0: in ln v at m = exp(x0) */
+    int s;         /* +1 if C_R grows along the search axis (orientation), else -1 */
+    double reach;  /* how far from the guess to search, ln units */
+    int level;
+    rg_edge_task t; /* the result (t.kind RG_EDGE_POINT when found) */
+} rg_mid_task;
+
+/* A batch of refinements: edges or added points, the solves' base and options. */
+typedef struct rg_job rg_job;
+struct rg_job {
+    ci_params base;
+    ci_options opt;
+    const rg_grid *g;
+    double tol_m;
+    rg_edge_task *tasks; /* edge refinements, or */
+    rg_mid_task *mids;   /* added points */
+    int n;
+    atomic_int next;
+};
+
+/* Refine job's n tasks on up to threads threads (results in the tasks). */
+void rg_refine_all(rg_job *job, int threads);
+
+/* Chains of one level's tasks [t0, t1) into branches; *out is allocated
+   (CI_ENOMEM on failure, with what was built in *out). */
+ci_status rg_chain_level(const rg_grid *g, const unsigned char *cell_ok, const int *task_of,
+                         const rg_edge_task *tasks, int t0, int t1, double L, ci_curve **out,
+                         int *n_out);
+/* qsort order of branches: longest first, ties by the first point. */
+int rg_chain_order(const void *pa, const void *pb);
+
+/* Added points for every branch of one level (replaced in place). */
+ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
+                     long *solves, int *failed);
+
+/* The Euler line inside box {m_lo, m_hi, v_lo, v_hi}; *out allocated. */
+ci_status rg_euler_line(const ci_params *base, const ci_options *opt, const rg_grid *g,
+                        const double *box, ci_curve **out, int *n_out, int *skipped);
+
+#endif

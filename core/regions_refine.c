@@ -1,0 +1,251 @@
+/* regions_refine.c - one crossing's refinement on its edge (bracketed
+ * root finding, jump detection), an added point's search for a bracket,
+ * and the workers that run a batch of them. */
+#include "regions_int.h"
+#include "sweep.h"
+
+#include <math.h>
+#include <pthread.h>
+
+#define RF_ITMAX    100  /* iterations of one edge root find */
+#define JUMP_BISECT 4    /* bisections that confirm a jump */
+#define MID_STEPS   4    /* steps of an added point's search for a bracket */
+#define TOL_V_PER_M 1e-4 /* fixed-m searches: ln v bracket = 1e-4 tol_m */
+
+typedef struct {
+    const rg_job *job;
+    int fixed_v;  /* 1: x = ln m at v fixed; 0: x = ln v at m fixed */
+    double fixed; /* the fixed parameter */
+    double level;
+    int solves;
+} edge_fn;
+
+/* C_R - level at x; 0 on success. */
+static int edge_eval(edge_fn *f, double x, double *g)
+{
+    ci_params p = f->job->base;
+    if (f->fixed_v) {
+        p.m = exp(x);
+        p.v = f->fixed;
+    } else {
+        p.m = f->fixed;
+        p.v = exp(x);
+    }
+    ci_result r;
+    ci_error e;
+    f->solves++;
+    if (ci_solve(CI_MODEL_FIRST_ORDER, &p, &f->job->opt, &r, &e) != CI_OK)
+        return -1;
+    *g = r.cr_raw - f->level;
+    ci_result_free(&r);
+    return isfinite(*g) ? 0 : -1;
+}
+
+/* Shrink the bracket [xn, xp] (g(xn) = gn < 0 <= gp = g(xp)) by bisection,
+ * k times.  0 on success. */
+static int bisect_k(edge_fn *f, double *xn, double *gn, double *xp, double *gp, int k)
+{
+    for (; k > 0; k--) {
+        double c = 0.5 * (*xn + *xp), gc;
+        if (edge_eval(f, c, &gc))
+            return -1;
+        if (gc >= 0.0)
+            *xp = c, *gp = gc;
+        else
+            *xn = c, *gn = gc;
+    }
+    return 0;
+}
+
+static void set_result(const edge_fn *f, int kind, double x, double xn, double gn, double xp,
+                       double gp, rg_edge_task *t)
+{
+    t->kind = kind;
+    t->m = f->fixed_v ? exp(x) : f->fixed;
+    t->v = f->fixed_v ? f->fixed : exp(x);
+    t->cr_a = (xn < xp ? gn : gp) + f->level;
+    t->cr_b = (xn < xp ? gp : gn) + f->level;
+}
+
+/* Bracketed root of g = C_R - level between xa and xb (g of opposite
+ * sides, g >= 0 counting as above) by Brent's method (inverse quadratic
+ * and secant steps, bisection when they do not shrink the bracket fast
+ * enough; steps of at least tol/2), down to a bracket of tol.  A bracket
+ * of tol_jump across which C_R still differs by more than CI_REGIONS_JUMP
+ * after JUMP_BISECT more bisections is a jump. */
+static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, double tol,
+                        double tol_jump, rg_edge_task *t)
+{
+    double c = a, fc = fa, d = b - a, e = d;
+    int jump_checked = 0;
+    for (int it = 0;; it++) {
+        if ((fb >= 0.0) == (fc >= 0.0)) {
+            c = a, fc = fa;
+            d = e = b - a;
+        }
+        if (fabs(fc) < fabs(fb)) {
+            a = b, b = c, c = a;
+            fa = fb, fb = fc, fc = fa;
+        }
+        /* [b, c] brackets the root, b the best estimate. */
+        if (fabs(c - b) <= tol_jump && !jump_checked) {
+            jump_checked = 1;
+            if (fabs(fc - fb) > CI_REGIONS_JUMP) {
+                double xn = fb < 0.0 ? b : c, gn = fb < 0.0 ? fb : fc;
+                double xp = fb < 0.0 ? c : b, gp = fb < 0.0 ? fc : fb;
+                if (bisect_k(f, &xn, &gn, &xp, &gp, JUMP_BISECT)) {
+                    t->kind = RG_EDGE_FAILED;
+                    return;
+                }
+                if (gp - gn > CI_REGIONS_JUMP) {
+                    set_result(f, RG_EDGE_JUMP, 0.5 * (xn + xp), xn, gn, xp, gp, t);
+                    return;
+                }
+                /* steep but continuous: go on from the smaller bracket */
+                b = xp, fb = gp, a = c = xn, fa = fc = gn;
+                d = e = b - a;
+                continue;
+            }
+        }
+        double tol1 = 0.5 * tol, xm = 0.5 * (c - b);
+        if (fabs(xm) <= tol1)
+            break;
+        if (it >= RF_ITMAX) {
+            t->kind = RG_EDGE_FAILED;
+            return;
+        }
+        if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
+            double p, q, r, s = fb / fa;
+            if (a == c) {
+                p = 2.0 * xm * s;
+                q = 1.0 - s;
+            } else {
+                q = fa / fc;
+                r = fb / fc;
+                p = s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0));
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
+            }
+            if (p > 0.0)
+                q = -q;
+            else
+                p = -p;
+            if (2.0 * p < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(e * q))) {
+                e = d;
+                d = p / q;
+            } else {
+                d = xm;
+                e = d;
+            }
+        } else {
+            d = xm;
+            e = d;
+        }
+        a = b, fa = fb;
+        b += fabs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
+        if (edge_eval(f, b, &fb)) {
+            t->kind = RG_EDGE_FAILED;
+            return;
+        }
+    }
+    double xn = fb < 0.0 ? b : c, gn = fb < 0.0 ? fb : fc;
+    double xp = fb < 0.0 ? c : b, gp = fb < 0.0 ? fc : fb;
+    set_result(f, RG_EDGE_POINT, xn - gn * (xp - xn) / (gp - gn), xn, gn, xp, gp, t);
+}
+
+static void refine_task(const rg_job *job, rg_edge_task *t)
+{
+    const rg_grid *g = job->g;
+    int a, b;
+    edge_fn f = {job, rg_grid_edge_nodes(g, t->edge, &a, &b), 0.0, rg_grid_level(t->level), 0};
+    double xa, xb;
+    if (f.fixed_v) {
+        f.fixed = g->vn[a / g->gm];
+        xa = g->lm[a % g->gm];
+        xb = g->lm[b % g->gm];
+    } else {
+        f.fixed = g->mn[a % g->gm];
+        xa = g->lv[a / g->gm];
+        xb = g->lv[b / g->gm];
+    }
+    double ga = g->cr[a] - f.level, gb = g->cr[b] - f.level;
+    double tol = f.fixed_v ? job->tol_m : TOL_V_PER_M * job->tol_m;
+    refine_edge(&f, xa, ga, xb, gb, tol, job->tol_m, t);
+    t->solves = f.solves;
+}
+
+/* Step from the guess toward the level (secant predictions with some
+ * overshoot, else growing steps) until the sign changes, then refine the
+ * bracket like an edge. */
+static void mid_run(const rg_job *job, rg_mid_task *mt)
+{
+    const rg_grid *gr = job->g; /* the search stays inside the box */
+    double mlo = gr->lm[0], mhi = gr->lm[gr->gm - 1], vlo = gr->lv[0], vhi = gr->lv[gr->gv - 1];
+    double lo = mt->fixed_v ? mlo : vlo, hi = mt->fixed_v ? mhi : vhi;
+    double fixed = mt->fixed_v ? fmin(fmax(mt->y0, vlo), vhi) : fmin(fmax(mt->x0, mlo), mhi);
+    edge_fn f = {job, mt->fixed_v, exp(fixed), rg_grid_level(mt->level), 0};
+    double tol = mt->fixed_v ? job->tol_m : TOL_V_PER_M * job->tol_m, h = job->tol_m;
+    double x0 = fmin(fmax(mt->fixed_v ? mt->x0 : mt->y0, lo), hi), x = x0, g, xp, gp;
+    mt->t.kind = 0;
+    if (edge_eval(&f, x, &g))
+        goto failed;
+    int dir = g < 0.0 ? mt->s : -mt->s; /* toward the level */
+    double step = h;
+    for (int k = 0; k < MID_STEPS; k++) {
+        xp = x, gp = g;
+        x = xp + dir * step;
+        if (fabs(x - x0) > mt->reach || x < lo || x > hi)
+            break;
+        if (edge_eval(&f, x, &g))
+            goto failed;
+        if ((g >= 0.0) != (gp >= 0.0)) {
+            refine_edge(&f, xp, gp, x, g, tol, job->tol_m, &mt->t);
+            mt->t.solves = f.solves;
+            return;
+        }
+        double pred = g * (x - xp) / (gp - g); /* secant: the level lies pred further on */
+        step = pred * dir > 0.0 ? fmax(1.5 * fabs(pred), h) : 4.0 * step;
+    }
+    mt->t.solves = f.solves;
+    return; /* no crossing within reach: nothing added */
+failed:
+    mt->t.kind = RG_EDGE_FAILED;
+    mt->t.solves = f.solves;
+}
+
+static void *refine_worker(void *arg)
+{
+    rg_job *job = arg;
+    for (;;) {
+        int i = atomic_fetch_add(&job->next, 1);
+        if (i >= job->n)
+            return NULL;
+        if (ci_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
+            if (job->mids)
+                job->mids[i].t.kind = RG_EDGE_FAILED;
+            else
+                job->tasks[i].kind = RG_EDGE_FAILED;
+            continue;
+        }
+        if (job->mids)
+            mid_run(job, &job->mids[i]);
+        else
+            refine_task(job, &job->tasks[i]);
+    }
+}
+
+void rg_refine_all(rg_job *job, int threads)
+{
+    atomic_init(&job->next, 0);
+    if (threads > job->n)
+        threads = job->n;
+    pthread_t tid[CI_THREADS_MAX];
+    int started = 0;
+    for (int t = 1; t < threads; t++) {
+        if (pthread_create(&tid[started], NULL, refine_worker, job) != 0)
+            break; /* fewer threads: the caller's finishes the job */
+        started++;
+    }
+    refine_worker(job);
+    for (int t = 0; t < started; t++)
+        pthread_join(tid[t], NULL);
+}
