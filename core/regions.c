@@ -237,7 +237,7 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
         }
     }
     if (nt > 0) {
-        rg_job job = {base, opt, &g, out->tol_m, tasks, NULL, nt, 0};
+        rg_job job = {base, opt, &g, out->tol_m, tasks, NULL, nt};
         rg_refine_all(&job, threads);
     }
     if (ci_cancelled(&opt)) { /* its solves failed fast: the edges are not answers */
@@ -261,7 +261,7 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
     }
     ci_curve **sets[RG_N_LEVELS] = {&out->lt, &out->tc};
     int *counts[RG_N_LEVELS] = {&out->n_lt, &out->n_tc};
-    rg_job proto = {base, opt, &g, out->tol_m, NULL, NULL, 0, 0};
+    rg_job proto = {base, opt, &g, out->tol_m, NULL, NULL, 0};
     for (int l = 0; l < RG_N_LEVELS; l++)
         if ((st = rg_chain_level(&g, cell_ok, task_of + (size_t)l * g.ne, tasks, level_start[l],
                                  level_start[l + 1], rg_grid_level(l), sets[l], counts[l])) ||

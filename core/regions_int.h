@@ -9,8 +9,6 @@
 #include "ci_internal.h"
 #include "regions.h"
 
-#include <stdatomic.h>
-
 #define RG_N_LEVELS 2 /* the contoured levels: 0 C_R = CI_CR_LINEAR, 1 C_R = 0 */
 
 enum { RG_EDGE_POINT = 1, RG_EDGE_JUMP, RG_EDGE_FAILED };
@@ -64,7 +62,6 @@ struct rg_job {
     rg_edge_task *tasks; /* edge refinements, or */
     rg_mid_task *mids;   /* added points */
     int n;
-    atomic_int next;
 };
 
 /* Refine job's n tasks on up to threads threads (results in the tasks). */

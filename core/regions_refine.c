@@ -2,10 +2,9 @@
  * root finding, jump detection), an added point's search for a bracket,
  * and the workers that run a batch of them. */
 #include "regions_int.h"
-#include "sweep.h"
+#include "parallel.h"
 
 #include <math.h>
-#include <pthread.h>
 
 #define RF_ITMAX    100  /* iterations of one edge root find */
 #define JUMP_BISECT 4    /* bisections that confirm a jump */
@@ -212,40 +211,23 @@ failed:
     mt->t.solves = f.solves;
 }
 
-static void *refine_worker(void *arg)
+static void refine_item(void *ctx, int i)
 {
-    rg_job *job = arg;
-    for (;;) {
-        int i = atomic_fetch_add(&job->next, 1);
-        if (i >= job->n)
-            return NULL;
-        if (ci_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
-            if (job->mids)
-                job->mids[i].t.kind = RG_EDGE_FAILED;
-            else
-                job->tasks[i].kind = RG_EDGE_FAILED;
-            continue;
-        }
+    const rg_job *job = ctx;
+    if (ci_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
         if (job->mids)
-            mid_run(job, &job->mids[i]);
+            job->mids[i].t.kind = RG_EDGE_FAILED;
         else
-            refine_task(job, &job->tasks[i]);
+            job->tasks[i].kind = RG_EDGE_FAILED;
+        return;
     }
+    if (job->mids)
+        mid_run(job, &job->mids[i]);
+    else
+        refine_task(job, &job->tasks[i]);
 }
 
 void rg_refine_all(rg_job *job, int threads)
 {
-    atomic_init(&job->next, 0);
-    if (threads > job->n)
-        threads = job->n;
-    pthread_t tid[CI_THREADS_MAX];
-    int started = 0;
-    for (int t = 1; t < threads; t++) {
-        if (pthread_create(&tid[started], NULL, refine_worker, job) != 0)
-            break; /* fewer threads: the caller's finishes the job */
-        started++;
-    }
-    refine_worker(job);
-    for (int t = 0; t < started; t++)
-        pthread_join(tid[t], NULL);
+    par_for(job->n, threads, refine_item, job);
 }

@@ -1,12 +1,10 @@
-/* sweep.c - a sweep's points solved by a small pool of threads: each worker
- * takes the next index from a shared atomic counter (points differ a lot in
- * cost, so static blocks would leave a core idle). */
+/* sweep.c - a sweep's points solved in parallel (parallel.h: points differ
+ * a lot in cost, so each thread takes the next one). */
 #include "sweep.h"
 
 #include "ci_internal.h"
+#include "parallel.h"
 
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -18,7 +16,6 @@ typedef struct {
     const double *values;
     int n;
     ci_sweep_point *out;
-    atomic_int next;
 } sweep_job;
 
 static void sweep_one(sweep_job *job, int i)
@@ -47,20 +44,15 @@ static void sweep_one(sweep_job *job, int i)
     ci_result_free(&r);
 }
 
-static void *sweep_worker(void *arg)
+static void sweep_item(void *ctx, int i)
 {
-    sweep_job *job = arg;
-    for (;;) {
-        int i = atomic_fetch_add(&job->next, 1);
-        if (i >= job->n)
-            return NULL;
-        if (ci_cancelled(&job->opt)) { /* the rest is not solved */
-            memset(&job->out[i], 0, sizeof job->out[i]);
-            job->out[i].status = CI_ECANCELLED;
-            continue;
-        }
-        sweep_one(job, i);
+    sweep_job *job = ctx;
+    if (ci_cancelled(&job->opt)) { /* the rest is not solved */
+        memset(&job->out[i], 0, sizeof job->out[i]);
+        job->out[i].status = CI_ECANCELLED;
+        return;
     }
+    sweep_one(job, i);
 }
 
 ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
@@ -89,26 +81,10 @@ ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt,
             return st;
         }
     }
-    sweep_job job = {model, base, *opt, vary, values, n, out, 0};
+    sweep_job job = {model, base, *opt, vary, values, n, out};
     job.opt.history = 0;
     job.opt.cr_only = 1;
-    atomic_init(&job.next, 0);
-    if (threads < 1)
-        threads = 1;
-    if (threads > CI_THREADS_MAX)
-        threads = CI_THREADS_MAX;
-    if (threads > n)
-        threads = n;
-    pthread_t tid[CI_THREADS_MAX];
-    int started = 0;
-    for (int t = 1; t < threads; t++) {
-        if (pthread_create(&tid[started], NULL, sweep_worker, &job) != 0)
-            break; /* fewer threads: the caller's still finishes the job */
-        started++;
-    }
-    sweep_worker(&job);
-    for (int t = 0; t < started; t++)
-        pthread_join(tid[t], NULL);
+    par_for(n, threads, sweep_item, &job);
     if (ci_cancelled(opt))
         return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
                        "the sweep of %d points was cancelled: the deadline passed or the client "
