@@ -118,41 +118,70 @@ static ci_status regions_cancelled(ci_error *err, int gm, int gv)
                    gm, gv);
 }
 
-ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err)
-{
-    memset(out, 0, sizeof *out);
+/* One map's computation: the request, the answer being built, and the
+ * scratch arrays every stage below shares (freed at the one exit). */
+typedef struct {
+    const ci_regions_req *rq;
+    ci_regions *out;
+    ci_error *err;
     ci_options opt;
-    ci_status st = check_request(rq, &opt, err);
+    ci_params base;
+    double box[4]; /* m_lo, m_hi, v_lo, v_hi */
+    int gm, gv, threads;
+    double *lm, *lv;     /* the nodes' logarithms */
+    ci_sweep_point *row; /* one row of the grid's sweep */
+    unsigned char *cell_ok;
+    int *task_of;        /* per level and edge: its task, or -1 */
+    rg_edge_task *tasks; /* crossing edges, level by level */
+    int nt, level_start[RG_N_LEVELS + 1];
+    rg_grid g;
+} rg_map;
+
+/* The request checked; the grid's size and the answer's settings. */
+static ci_status map_setup(rg_map *M)
+{
+    const ci_regions_req *rq = M->rq;
+    ci_status st = check_request(rq, &M->opt, M->err);
     if (st)
         return st;
-    ci_params base = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
-    if ((st = ci_params_check(&base, err)))
+    M->base = (ci_params){rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
+    if ((st = ci_params_check(&M->base, M->err)))
         return st;
-    const double box[4] = {rq->m_lo, rq->m_hi, rq->v_lo, rq->v_hi};
-    int gm =
+    M->box[0] = rq->m_lo;
+    M->box[1] = rq->m_hi;
+    M->box[2] = rq->v_lo;
+    M->box[3] = rq->v_hi;
+    M->gm =
         rq->grid_m ? rq->grid_m : default_nodes(rq->m_lo, rq->m_hi, CI_REGIONS_NODES_PER_DECADE_M);
-    int gv =
+    M->gv =
         rq->grid_v ? rq->grid_v : default_nodes(rq->v_lo, rq->v_hi, CI_REGIONS_NODES_PER_DECADE_V);
-    int threads = rq->threads < 1 ? 1 : rq->threads > CI_THREADS_MAX ? CI_THREADS_MAX : rq->threads;
-    out->grid_m = gm;
-    out->grid_v = gv;
-    out->tol_m = rq->tol_m ? rq->tol_m : CI_REGIONS_TOL_M_DEFAULT;
-    out->tolerance = opt.tolerance;
-    out->integrator = opt.integrator;
+    M->threads = rq->threads < 1 ? 1 : rq->threads > CI_THREADS_MAX ? CI_THREADS_MAX : rq->threads;
+    M->out->grid_m = M->gm;
+    M->out->grid_v = M->gv;
+    M->out->tol_m = rq->tol_m ? rq->tol_m : CI_REGIONS_TOL_M_DEFAULT;
+    M->out->tolerance = M->opt.tolerance;
+    M->out->integrator = M->opt.integrator;
+    return CI_OK;
+}
 
+/* The node arrays and their logarithms (the box's corners exactly). */
+static ci_status map_nodes(rg_map *M)
+{
+    const ci_regions_req *rq = M->rq;
+    ci_regions *out = M->out;
+    int gm = M->gm, gv = M->gv;
     size_t nn = (size_t)gm * (size_t)gv;
-    double *lm = malloc((size_t)gm * sizeof *lm), *lv = malloc((size_t)gv * sizeof *lv);
-    ci_sweep_point *row = malloc((size_t)gm * sizeof *row);
+    M->lm = malloc((size_t)gm * sizeof *M->lm);
+    M->lv = malloc((size_t)gv * sizeof *M->lv);
+    M->row = malloc((size_t)gm * sizeof *M->row);
     out->m_nodes = malloc((size_t)gm * sizeof *out->m_nodes);
     out->v_nodes = malloc((size_t)gv * sizeof *out->v_nodes);
     out->cr_grid = malloc(nn * sizeof *out->cr_grid);
-    unsigned char *cell_ok = calloc((size_t)(gm - 1) * (size_t)(gv - 1), 1);
-    int *task_of = NULL;
-    rg_edge_task *tasks = NULL;
-    if (!lm || !lv || !row || !out->m_nodes || !out->v_nodes || !out->cr_grid || !cell_ok) {
-        st = ci_fail(err, CI_ENOMEM, "", "out of memory for a %d x %d grid", gm, gv);
-        goto fail;
-    }
+    M->cell_ok = calloc((size_t)(gm - 1) * (size_t)(gv - 1), 1);
+    if (!M->lm || !M->lv || !M->row || !out->m_nodes || !out->v_nodes || !out->cr_grid ||
+        !M->cell_ok)
+        return ci_fail(M->err, CI_ENOMEM, "", "out of memory for a %d x %d grid", gm, gv);
+    double *lm = M->lm, *lv = M->lv;
     for (int i = 0; i < gm; i++) {
         lm[i] = log(rq->m_lo) + (log(rq->m_hi) - log(rq->m_lo)) * i / (gm - 1);
         out->m_nodes[i] = i == 0 ? rq->m_lo : i == gm - 1 ? rq->m_hi : exp(lm[i]);
@@ -165,16 +194,24 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
     lm[gm - 1] = log(out->m_nodes[gm - 1]);
     lv[0] = log(out->v_nodes[0]);
     lv[gv - 1] = log(out->v_nodes[gv - 1]);
+    return CI_OK;
+}
 
-    /* The grid: one sweep along m per row of v. */
+/* The grid: one sweep along m per row of v; then which cells have four
+ * good corners. */
+static ci_status map_sweep(rg_map *M)
+{
+    ci_regions *out = M->out;
+    int gm = M->gm, gv = M->gv;
+    ci_status st;
     for (int j = 0; j < gv; j++) {
-        ci_params p = base;
+        ci_params p = M->base;
         p.v = out->v_nodes[j];
-        if ((st = ci_sweep(CI_MODEL_FIRST_ORDER, &p, &opt, CI_VARY_M, out->m_nodes, gm, threads,
-                           row, err)))
-            goto fail;
+        if ((st = ci_sweep(CI_MODEL_FIRST_ORDER, &p, &M->opt, CI_VARY_M, out->m_nodes, gm,
+                           M->threads, M->row, M->err)))
+            return st;
         for (int i = 0; i < gm; i++) {
-            double c = row[i].status == CI_OK ? row[i].cr_raw : NAN;
+            double c = M->row[i].status == CI_OK ? M->row[i].cr_raw : NAN;
             if (!isfinite(c)) {
                 c = NAN;
                 out->failed_nodes++;
@@ -182,121 +219,146 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
             out->cr_grid[(size_t)j * gm + i] = c;
         }
     }
-    out->solves = (long)nn;
-    rg_grid g = {gm, gv, out->m_nodes, out->v_nodes, lm, lv, out->cr_grid, (gm - 1) * gv, 0};
-    g.ne = g.nh + gm * (gv - 1);
+    out->solves = (long)((size_t)gm * (size_t)gv);
+    M->g =
+        (rg_grid){gm, gv, out->m_nodes, out->v_nodes, M->lm, M->lv, out->cr_grid, (gm - 1) * gv, 0};
+    rg_grid *g = &M->g;
+    g->ne = g->nh + gm * (gv - 1);
     for (int j = 0; j + 1 < gv; j++)
         for (int i = 0; i + 1 < gm; i++) {
             const double *c = out->cr_grid;
-            int ok = !isnan(c[rg_grid_node(&g, i, j)]) && !isnan(c[rg_grid_node(&g, i + 1, j)]) &&
-                     !isnan(c[rg_grid_node(&g, i + 1, j + 1)]) &&
-                     !isnan(c[rg_grid_node(&g, i, j + 1)]);
-            cell_ok[j * (gm - 1) + i] = (unsigned char)ok;
+            int ok = !isnan(c[rg_grid_node(g, i, j)]) && !isnan(c[rg_grid_node(g, i + 1, j)]) &&
+                     !isnan(c[rg_grid_node(g, i + 1, j + 1)]) &&
+                     !isnan(c[rg_grid_node(g, i, j + 1)]);
+            M->cell_ok[j * (gm - 1) + i] = (unsigned char)ok;
             out->skipped_cells += !ok;
         }
+    return CI_OK;
+}
 
-    /* Crossing edges of a contoured cell, per level. */
-    task_of = malloc((size_t)RG_N_LEVELS * g.ne * sizeof *task_of);
-    if (!task_of) {
-        st = ci_fail(err, CI_ENOMEM, "", "out of memory");
-        goto fail;
-    }
-    int nt = 0, level_start[RG_N_LEVELS + 1];
+/* Whether edge id (nodes a, b) borders a contoured cell. */
+static int edge_in_cell(const rg_map *M, int id, int a)
+{
+    const unsigned char *ok = M->cell_ok;
+    int gm = M->gm, gv = M->gv, i = a % gm, j = a / gm;
+    if (id < M->g.nh)
+        return (j > 0 && ok[(j - 1) * (gm - 1) + i]) || (j + 1 < gv && ok[j * (gm - 1) + i]);
+    return (i > 0 && ok[j * (gm - 1) + i - 1]) || (i + 1 < gm && ok[j * (gm - 1) + i]);
+}
+
+/* The crossing edges of contoured cells, per level: counted, then listed. */
+static ci_status map_edges(rg_map *M)
+{
+    const rg_grid *g = &M->g;
+    if (!(M->task_of = malloc((size_t)RG_N_LEVELS * g->ne * sizeof *M->task_of)))
+        return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
+    int nt = 0;
     for (int pass = 0; pass < 2; pass++) {
         nt = 0;
         for (int l = 0; l < RG_N_LEVELS; l++) {
-            level_start[l] = nt;
-            for (int id = 0; id < g.ne; id++) {
-                int a, b, fixed_v = rg_grid_edge_nodes(&g, id, &a, &b), in_cell = 0;
-                task_of[l * g.ne + id] = -1;
-                double ca = g.cr[a], cb = g.cr[b];
-                if (isnan(ca) || isnan(cb) || (ca >= rg_grid_level(l)) == (cb >= rg_grid_level(l)))
-                    continue;
-                int i = a % gm, j = a / gm;
-                if (fixed_v)
-                    in_cell = (j > 0 && cell_ok[(j - 1) * (gm - 1) + i]) ||
-                              (j + 1 < gv && cell_ok[j * (gm - 1) + i]);
-                else
-                    in_cell = (i > 0 && cell_ok[j * (gm - 1) + i - 1]) ||
-                              (i + 1 < gm && cell_ok[j * (gm - 1) + i]);
-                if (!in_cell)
+            M->level_start[l] = nt;
+            for (int id = 0; id < g->ne; id++) {
+                int a, b;
+                rg_grid_edge_nodes(g, id, &a, &b);
+                M->task_of[l * g->ne + id] = -1;
+                double ca = g->cr[a], cb = g->cr[b], L = rg_grid_level(l);
+                if (isnan(ca) || isnan(cb) || (ca >= L) == (cb >= L) || !edge_in_cell(M, id, a))
                     continue;
                 if (pass == 1) {
-                    memset(&tasks[nt], 0, sizeof tasks[nt]);
-                    tasks[nt].edge = id;
-                    tasks[nt].level = l;
-                    task_of[l * g.ne + id] = nt;
+                    memset(&M->tasks[nt], 0, sizeof M->tasks[nt]);
+                    M->tasks[nt].edge = id;
+                    M->tasks[nt].level = l;
+                    M->task_of[l * g->ne + id] = nt;
                 }
                 nt++;
             }
         }
-        level_start[RG_N_LEVELS] = nt;
-        if (pass == 0 && nt > 0 && !(tasks = malloc((size_t)nt * sizeof *tasks))) {
-            st = ci_fail(err, CI_ENOMEM, "", "out of memory");
-            goto fail;
-        }
+        M->level_start[RG_N_LEVELS] = nt;
+        if (pass == 0 && nt > 0 && !(M->tasks = malloc((size_t)nt * sizeof *M->tasks)))
+            return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
     }
+    M->nt = nt;
+    return CI_OK;
+}
+
+/* Every crossing edge refined; the counts and the jumps. */
+static ci_status map_refine(rg_map *M)
+{
+    ci_regions *out = M->out;
+    const rg_edge_task *tasks = M->tasks;
+    int nt = M->nt;
     if (nt > 0) {
-        rg_job job = {base, opt, &g, out->tol_m, tasks, NULL, nt};
-        rg_refine_all(&job, threads);
+        rg_job job = {M->base, M->opt, &M->g, out->tol_m, M->tasks, NULL, nt};
+        rg_refine_all(&job, M->threads);
     }
-    if (ci_cancelled(&opt)) { /* its solves failed fast: the edges are not answers */
-        st = regions_cancelled(err, gm, gv);
-        goto fail;
-    }
+    if (ci_cancelled(&M->opt)) /* its solves failed fast: the edges are not answers */
+        return regions_cancelled(M->err, M->gm, M->gv);
     for (int k = 0; k < nt; k++) {
         out->solves += tasks[k].solves;
         out->failed_edges += tasks[k].kind == RG_EDGE_FAILED;
         out->n_jumps += tasks[k].kind == RG_EDGE_JUMP;
     }
-    if (out->n_jumps > 0) {
-        if (!(out->jumps = malloc((size_t)out->n_jumps * sizeof *out->jumps))) {
-            st = ci_fail(err, CI_ENOMEM, "", "out of memory");
-            goto fail;
-        }
-        for (int k = 0, n = 0; k < nt; k++)
-            if (tasks[k].kind == RG_EDGE_JUMP)
-                out->jumps[n++] = (ci_jump){tasks[k].m, tasks[k].v, rg_grid_level(tasks[k].level),
-                                            tasks[k].cr_a, tasks[k].cr_b};
-    }
+    if (out->n_jumps == 0)
+        return CI_OK;
+    if (!(out->jumps = malloc((size_t)out->n_jumps * sizeof *out->jumps)))
+        return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
+    for (int k = 0, n = 0; k < nt; k++)
+        if (tasks[k].kind == RG_EDGE_JUMP)
+            out->jumps[n++] = (ci_jump){tasks[k].m, tasks[k].v, rg_grid_level(tasks[k].level),
+                                        tasks[k].cr_a, tasks[k].cr_b};
+    return CI_OK;
+}
+
+/* Each level's branches: chained, points added, longest first. */
+static ci_status map_branches(rg_map *M)
+{
+    ci_regions *out = M->out;
     ci_curve **sets[RG_N_LEVELS] = {&out->lt, &out->tc};
     int *counts[RG_N_LEVELS] = {&out->n_lt, &out->n_tc};
-    rg_job proto = {base, opt, &g, out->tol_m, NULL, NULL, 0};
-    for (int l = 0; l < RG_N_LEVELS; l++)
-        if ((st = rg_chain_level(&g, cell_ok, task_of + (size_t)l * g.ne, tasks, level_start[l],
-                                 level_start[l + 1], rg_grid_level(l), sets[l], counts[l])) ||
-            (st = rg_densify(&proto, threads, *sets[l], *counts[l], l, &out->solves,
-                             &out->failed_edges))) {
-            ci_fail(err, st, "", "out of memory");
-            goto fail;
-        } else if (*counts[l] > 1)
+    rg_job proto = {M->base, M->opt, &M->g, out->tol_m, NULL, NULL, 0};
+    ci_status st;
+    for (int l = 0; l < RG_N_LEVELS; l++) {
+        if ((st = rg_chain_level(&M->g, M->cell_ok, M->task_of + (size_t)l * M->g.ne, M->tasks,
+                                 M->level_start[l], M->level_start[l + 1], rg_grid_level(l),
+                                 sets[l], counts[l])) ||
+            (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &out->solves,
+                             &out->failed_edges)))
+            return ci_fail(M->err, st, "", "out of memory");
+        if (*counts[l] > 1)
             qsort(*sets[l], (size_t)*counts[l], sizeof **sets[l], rg_chain_order);
-    if (ci_cancelled(&opt)) {
-        st = regions_cancelled(err, gm, gv);
-        goto fail;
     }
-    if ((st = rg_euler_line(&base, &opt, &g, box, &out->euler, &out->n_euler,
-                            &out->euler_skipped))) {
-        if (st == CI_ECANCELLED)
-            regions_cancelled(err, gm, gv);
-        else
-            ci_fail(err, st, "", "out of memory");
-        goto fail;
-    }
-    free(lm);
-    free(lv);
-    free(row);
-    free(cell_ok);
-    free(task_of);
-    free(tasks);
+    if (ci_cancelled(&M->opt))
+        return regions_cancelled(M->err, M->gm, M->gv);
     return CI_OK;
-fail:
-    free(lm);
-    free(lv);
-    free(row);
-    free(cell_ok);
-    free(task_of);
-    free(tasks);
-    ci_regions_free(out);
+}
+
+static ci_status map_euler(rg_map *M)
+{
+    ci_regions *out = M->out;
+    ci_status st = rg_euler_line(&M->base, &M->opt, &M->g, M->box, &out->euler, &out->n_euler,
+                                 &out->euler_skipped);
+    if (st == CI_ECANCELLED)
+        return regions_cancelled(M->err, M->gm, M->gv);
+    if (st)
+        return ci_fail(M->err, st, "", "out of memory");
+    return CI_OK;
+}
+
+ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error *err)
+{
+    memset(out, 0, sizeof *out);
+    rg_map M = {.rq = rq, .out = out, .err = err};
+    ci_status st;
+    if (!(st = map_setup(&M)) && !(st = map_nodes(&M)) && !(st = map_sweep(&M)) &&
+        !(st = map_edges(&M)) && !(st = map_refine(&M)) && !(st = map_branches(&M)))
+        st = map_euler(&M);
+    free(M.lm);
+    free(M.lv);
+    free(M.row);
+    free(M.cell_ok);
+    free(M.task_of);
+    free(M.tasks);
+    if (st)
+        ci_regions_free(out);
     return st;
 }
