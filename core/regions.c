@@ -318,9 +318,10 @@ static ci_status map_branches(rg_map *M)
     rg_job proto = {M->base, M->opt, &M->g, out->tol_m, NULL, NULL, 0};
     ci_status st;
     for (int l = 0; l < RG_N_LEVELS; l++) {
-        if ((st = rg_chain_level(&M->g, M->cell_ok, M->task_of + (size_t)l * M->g.ne, M->tasks,
-                                 M->level_start[l], M->level_start[l + 1], rg_grid_level(l),
-                                 sets[l], counts[l])) ||
+        rg_chain_in in = {&M->g,           M->cell_ok,        M->task_of + (size_t)l * M->g.ne,
+                          M->tasks,        M->level_start[l], M->level_start[l + 1],
+                          rg_grid_level(l)};
+        if ((st = rg_chain_level(&in, sets[l], counts[l])) ||
             (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &out->solves,
                              &out->failed_edges)))
             return ci_fail(M->err, st, "", "out of memory");

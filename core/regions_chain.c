@@ -47,11 +47,15 @@ static int cell_segments(const rg_grid *g, int i, int j, double L, int seg[2][2]
     return 2;
 }
 
-/* Chains of one level's tasks [t0, t1) into branches. */
-ci_status rg_chain_level(const rg_grid *g, const unsigned char *cell_ok, const int *task_of,
-                         const rg_edge_task *tasks, int t0, int t1, double L, ci_curve **out,
-                         int *n_out)
+/* Chains of one level's tasks into branches (regions_int.h). */
+ci_status rg_chain_level(const rg_chain_in *in, ci_curve **out, int *n_out)
 {
+    const rg_grid *g = in->g;
+    const unsigned char *cell_ok = in->cell_ok;
+    const int *task_of = in->task_of;
+    const rg_edge_task *tasks = in->tasks;
+    int t0 = in->t0, t1 = in->t1;
+    double L = in->L;
     int n = t1 - t0;
     *out = NULL;
     *n_out = 0;

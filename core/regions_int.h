@@ -67,11 +67,20 @@ struct rg_job {
 /* Refine job's n tasks on up to threads threads (results in the tasks). */
 void rg_refine_all(rg_job *job, int threads);
 
-/* Chains of one level's tasks [t0, t1) into branches; *out is allocated
-   (CI_ENOMEM on failure, with what was built in *out). */
-ci_status rg_chain_level(const rg_grid *g, const unsigned char *cell_ok, const int *task_of,
-                         const rg_edge_task *tasks, int t0, int t1, double L, ci_curve **out,
-                         int *n_out);
+/* One level's crossings for chaining: its tasks [t0, t1) of tasks, found
+   through task_of (per edge: the task, or -1), at C_R = L; all borrowed. */
+typedef struct {
+    const rg_grid *g;
+    const unsigned char *cell_ok; /* per cell: four good corners */
+    const int *task_of;
+    const rg_edge_task *tasks;
+    int t0, t1;
+    double L;
+} rg_chain_in;
+
+/* The level's branches; *out is allocated, *n_out its count (CI_ENOMEM on
+   failure, with what was built in *out). */
+ci_status rg_chain_level(const rg_chain_in *in, ci_curve **out, int *n_out);
 /* qsort order of branches: longest first, ties by the first point. */
 int rg_chain_order(const void *pa, const void *pb);
 

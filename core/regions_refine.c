@@ -17,7 +17,13 @@ typedef struct {
     double fixed; /* the fixed parameter */
     double level;
     int solves;
+    double tol, tol_jump; /* the final bracket; the bracket checked for a jump */
 } edge_fn;
+
+/* A bracket: g(xn) = gn < 0 <= gp = g(xp). */
+typedef struct {
+    double xn, gn, xp, gp;
+} bracket;
 
 /* C_R - level at x; 0 on success. */
 static int edge_eval(edge_fn *f, double x, double *g)
@@ -56,14 +62,13 @@ static int bisect_k(edge_fn *f, double *xn, double *gn, double *xp, double *gp, 
     return 0;
 }
 
-static void set_result(const edge_fn *f, int kind, double x, double xn, double gn, double xp,
-                       double gp, rg_edge_task *t)
+static void set_result(const edge_fn *f, int kind, double x, bracket br, rg_edge_task *t)
 {
     t->kind = kind;
     t->m = f->fixed_v ? exp(x) : f->fixed;
     t->v = f->fixed_v ? f->fixed : exp(x);
-    t->cr_a = (xn < xp ? gn : gp) + f->level;
-    t->cr_b = (xn < xp ? gp : gn) + f->level;
+    t->cr_a = (br.xn < br.xp ? br.gn : br.gp) + f->level;
+    t->cr_b = (br.xn < br.xp ? br.gp : br.gn) + f->level;
 }
 
 /* Bracketed root of g = C_R - level between xa and xb (g of opposite
@@ -72,9 +77,9 @@ static void set_result(const edge_fn *f, int kind, double x, double xn, double g
  * enough; steps of at least tol/2), down to a bracket of tol.  A bracket
  * of tol_jump across which C_R still differs by more than CI_REGIONS_JUMP
  * after JUMP_BISECT more bisections is a jump. */
-static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, double tol,
-                        double tol_jump, rg_edge_task *t)
+static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, rg_edge_task *t)
 {
+    const double tol = f->tol, tol_jump = f->tol_jump;
     double c = a, fc = fa, d = b - a, e = d;
     int jump_checked = 0;
     for (int it = 0;; it++) {
@@ -97,7 +102,7 @@ static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, do
                     return;
                 }
                 if (gp - gn > CI_REGIONS_JUMP) {
-                    set_result(f, RG_EDGE_JUMP, 0.5 * (xn + xp), xn, gn, xp, gp, t);
+                    set_result(f, RG_EDGE_JUMP, 0.5 * (xn + xp), (bracket){xn, gn, xp, gp}, t);
                     return;
                 }
                 /* steep but continuous: go on from the smaller bracket */
@@ -148,14 +153,15 @@ static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, do
     }
     double xn = fb < 0.0 ? b : c, gn = fb < 0.0 ? fb : fc;
     double xp = fb < 0.0 ? c : b, gp = fb < 0.0 ? fc : fb;
-    set_result(f, RG_EDGE_POINT, xn - gn * (xp - xn) / (gp - gn), xn, gn, xp, gp, t);
+    set_result(f, RG_EDGE_POINT, xn - gn * (xp - xn) / (gp - gn), (bracket){xn, gn, xp, gp}, t);
 }
 
 static void refine_task(const rg_job *job, rg_edge_task *t)
 {
     const rg_grid *g = job->g;
     int a, b;
-    edge_fn f = {job, rg_grid_edge_nodes(g, t->edge, &a, &b), 0.0, rg_grid_level(t->level), 0};
+    edge_fn f = {job, rg_grid_edge_nodes(g, t->edge, &a, &b), 0.0, rg_grid_level(t->level), 0, 0.0,
+                 0.0};
     double xa, xb;
     if (f.fixed_v) {
         f.fixed = g->vn[a / g->gm];
@@ -168,7 +174,9 @@ static void refine_task(const rg_job *job, rg_edge_task *t)
     }
     double ga = g->cr[a] - f.level, gb = g->cr[b] - f.level;
     double tol = f.fixed_v ? job->tol_m : TOL_V_PER_M * job->tol_m;
-    refine_edge(&f, xa, ga, xb, gb, tol, job->tol_m, t);
+    f.tol = tol;
+    f.tol_jump = job->tol_m;
+    refine_edge(&f, xa, ga, xb, gb, t);
     t->solves = f.solves;
 }
 
@@ -181,7 +189,7 @@ static void mid_run(const rg_job *job, rg_mid_task *mt)
     double mlo = gr->lm[0], mhi = gr->lm[gr->gm - 1], vlo = gr->lv[0], vhi = gr->lv[gr->gv - 1];
     double lo = mt->fixed_v ? mlo : vlo, hi = mt->fixed_v ? mhi : vhi;
     double fixed = mt->fixed_v ? fmin(fmax(mt->y0, vlo), vhi) : fmin(fmax(mt->x0, mlo), mhi);
-    edge_fn f = {job, mt->fixed_v, exp(fixed), rg_grid_level(mt->level), 0};
+    edge_fn f = {job, mt->fixed_v, exp(fixed), rg_grid_level(mt->level), 0, 0.0, 0.0};
     double tol = mt->fixed_v ? job->tol_m : TOL_V_PER_M * job->tol_m, h = job->tol_m;
     double x0 = fmin(fmax(mt->fixed_v ? mt->x0 : mt->y0, lo), hi), x = x0, g, xp, gp;
     mt->t.kind = 0;
@@ -197,7 +205,9 @@ static void mid_run(const rg_job *job, rg_mid_task *mt)
         if (edge_eval(&f, x, &g))
             goto failed;
         if ((g >= 0.0) != (gp >= 0.0)) {
-            refine_edge(&f, xp, gp, x, g, tol, job->tol_m, &mt->t);
+            f.tol = tol;
+            f.tol_jump = job->tol_m;
+            refine_edge(&f, xp, gp, x, g, &mt->t);
             mt->t.solves = f.solves;
             return;
         }
