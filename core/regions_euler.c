@@ -26,7 +26,9 @@ static double euler_g(euler_fn *f, double x)
     return P < 0.0 ? -2.0 : P - 1.0;
 }
 
-/* Root of a monotonic g in [a, b] with ga, gb of opposite signs (Illinois). */
+/* Root of a monotonic g in [a, b] with ga, gb of opposite signs (Illinois).
+ * Not roots.c's ci_root: that one's secant form and choice of end differ
+ * in the last digits, and the Euler line's answers are these. */
 static double euler_root(euler_fn *f, double a, double b, double ga, double gb)
 {
     int side = 0;
