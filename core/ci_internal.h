@@ -152,13 +152,25 @@ static inline double fo_uR(const fo_sys *sy, double u0, double f)
 {
     return u0 + 0.25 * (f * f - sy->e * sy->e);
 }
-/* Accelerations of the contact (contact=1) or free equations.  Damping is
- * taken implicitly: q' = w + h/2 q'' (h = 0 gives q' = w).  dfv is the
- * flexural velocity used in the free-flight f'^2 term; extra2 is added to
- * the right-hand side of the f equation (the paper's lagged alpha v^2 u1'').
+/* Where fo_accel evaluates the equations: the state (positions u0, f; its
+ * velocities are the w of the damping term), the step h of the implicit
+ * damping q' = w + h/2 q'' (h = 0 gives q' = w), the flexural velocity dfv
+ * of the free-flight f'^2 term, and extra2, added to the right-hand side of
+ * the f equation (the paper's lagged alpha v^2 u1''). */
+typedef struct {
+    fo_state x;
+    double h, dfv, extra2;
+} fo_accel_at;
+/* Accelerations *au, *af of the contact (contact=1) or free equations at a.
  * Returns -1 when the mass matrix is singular. */
-int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf, double h,
-             double dfv, double extra2, double *au, double *af);
+int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af);
+/* fo_accel at a state itself: no damping step, dfv = f', no extra term. */
+static inline int fo_accel_state(const fo_sys *sy, int contact, const fo_state *x, double *au,
+                                 double *af)
+{
+    const fo_accel_at a = {*x, 0.0, x->df, 0.0};
+    return fo_accel(sy, contact, &a, au, af);
+}
 /* Largest |omega^2| of the tangent system (contact or free). */
 double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f);
 /* Energy H and the point (P, P1) of a state. */

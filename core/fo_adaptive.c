@@ -24,7 +24,8 @@ static int ad_rhs(double t, const double y[], double dy[], void *params)
     ad_sys *as = params;
     double au, af;
     as->evals++;
-    if (fo_accel(as->sy, as->contact, y[0], y[1], y[2], y[3], 0.0, y[3], 0.0, &au, &af))
+    const fo_state x = {y[0], y[1], y[2], y[3]};
+    if (fo_accel_state(as->sy, as->contact, &x, &au, &af))
         return GSL_EBADFUNC;
     dy[0] = y[2];
     dy[1] = y[3];

@@ -38,9 +38,10 @@ static int solve2(double a11, double a12, double a21, double a22, double b1, dou
     return 0;
 }
 
-int fo_accel(const fo_sys *sy, int contact, double u0, double f, double wu, double wf, double h,
-             double dfv, double extra2, double *au, double *af)
+int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af)
 {
+    const double u0 = a->x.u0, f = a->x.f, wu = a->x.du0, wf = a->x.df;
+    const double h = a->h, dfv = a->dfv, extra2 = a->extra2;
     double v2 = sy->v2, m11 = sy->m * v2, m12 = sy->s * sy->a * v2, m21, m22, r1, r2;
     if (contact) {
         double P = ci_min0(fo_uR(sy, u0, f));

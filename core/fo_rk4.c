@@ -5,8 +5,7 @@
  * interpolant of the step (fourth order, as the scheme), exact free flight
  * for alpha = 0 without damping. */
 #include "ci_internal.h"
-#include "fo_events.h"
-#include "fo_free.h"
+#include "fo_run.h"
 
 #include <math.h>
 
@@ -34,7 +33,7 @@ static inline int rk4_acc(const fo_sys *sy, int contact, const fo_state *x, doub
         *af = sy->ci12 * r1 + sy->ci22 * r2;
         return 0;
     }
-    return fo_accel(sy, contact, x->u0, x->f, x->du0, x->df, 0.0, x->df, 0.0, au, af);
+    return fo_accel_state(sy, contact, x, au, af);
 }
 
 /* One step of length h from x (accelerations au, af there) to *xn; *dW gets
@@ -111,159 +110,91 @@ static int rk4_switch(const fo_sys *sy, int contact, const fo_state *x, double a
     return 0;
 }
 
-static ci_status rk4_singular(ci_error *err, int over_limit, double tau, double h, double limit)
+static fo_step_rc rk4_singular(fo_run *r, double tau, double h)
 {
-    return over_limit ? fo_diverged(err, tau, h, limit, "2.83/omega_max")
-                      : ci_fail(err, CI_EMODEL, "params.alpha",
-                                "the free-flight mass matrix became singular at tau = %.6g "
-                                "(alpha f reaches 1: the first-order model needs |alpha f| small)",
-                                tau);
+    if (r->over_limit)
+        return fo_run_diverged(r, tau, h);
+    return fo_run_fail(r, ci_fail(r->err, CI_EMODEL, "params.alpha",
+                                  "the free-flight mass matrix became singular at tau = %.6g "
+                                  "(alpha f reaches 1: the first-order model needs |alpha f| "
+                                  "small)",
+                                  tau));
 }
+
+/* Events inside the step from (r->tau, r->x) to (tau + h, xn), accelerations
+ * aun, afn at its end; most steps hold none. */
+static void rk4_events(fo_run *r, int crossing, double h, const fo_state *xn, double aun,
+                       double afn)
+{
+    fo_segment sg = {&r->sy, &r->rec, fo_hermite_eval, NULL, r->ph.contact, r->tau, r->tau + h,
+                     r->x,   *xn};
+    if (crossing || !fo_step_quiet(&sg, r->gprev)) {
+        fo_hermite hm = {r->tau, h, r->x, *xn, r->au, r->af, aun, afn};
+        sg.ctx = &hm;
+        fo_segment_events(&sg);
+        r->refresh_g = 1;
+    }
+}
+
+/* After a step that lands on the wall switch: the new phase, its
+ * accelerations, the exact free flight where it applies. */
+static fo_step_rc rk4_switched(fo_run *r, double h)
+{
+    fo_step_rc rc = fo_run_switch(r, r->tau, &r->x, r->tau, h);
+    if (rc != FO_STEP_CONTINUE)
+        return rc;
+    /* New phase: accelerations of its equations at the switch state. */
+    if (rk4_acc(&r->sy, r->ph.contact, &r->x, &r->au, &r->af))
+        return rk4_singular(r, r->tau, h);
+    return !r->ph.contact && r->exact_free ? fo_run_fly(r) : FO_STEP_CONTINUE;
+}
+
+static fo_step_rc rk4_advance(fo_run *r)
+{
+    const fo_sys *sy = &r->sy;
+    const int contact = r->ph.contact;
+    r->w2 = fo_omega2_max(sy, contact, r->x.u0, r->x.f);
+    double h = r->fixed > 0.0 ? r->fixed : r->kappa / sqrt(fmax(r->w2, r->w2_floor));
+    fo_step_rc rc = fo_run_limit(r, h);
+    if (rc != FO_STEP_CONTINUE)
+        return rc;
+    fo_state xn;
+    double dW;
+    if (rk4_step(sy, contact, &r->x, r->au, r->af, h, &xn, &dW))
+        return rk4_singular(r, r->tau, h);
+    double uRn = fo_uR(sy, xn.u0, xn.f);
+    const int crossing = contact ? uRn > 0.0 : uRn < 0.0;
+    /* Shorten the step to land on uR = 0: the switch is exact. */
+    if (crossing &&
+        rk4_switch(sy, contact, &r->x, r->au, r->af, &h, 1e-15 * (1.0 + r->tau), &xn, &dW))
+        return rk4_singular(r, r->tau, h);
+    double aun, afn; /* end accelerations of this phase: Hermite, next stage 1 */
+    if (rk4_acc(sy, contact, &xn, &aun, &afn))
+        return rk4_singular(r, r->tau + h, h);
+    r->W += dW;
+    if (h > r->hmax)
+        r->hmax = h;
+    r->steps++;
+    rk4_events(r, crossing, h, &xn, aun, afn);
+    r->tau += h;
+    r->x = xn;
+    r->au = aun;
+    r->af = afn;
+    r->h = h;
+    return crossing ? rk4_switched(r, h) : FO_STEP_CONTINUE;
+}
+
+static int rk4_acc_fn(const fo_sys *sy, int contact, const fo_state *x, double *au, double *af)
+{
+    return rk4_acc(sy, contact, x, au, af);
+}
+
+static const fo_scheme rk4_scheme = {
+    RK4_LIMIT, "2.83/omega_max", "the rk4 solve", CI_INT_RK4, rk4_kappa, rk4_acc_fn, rk4_advance,
+};
 
 ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,
                        ci_error *err)
 {
-    fo_sys sy;
-    ci_rec rec;
-    fo_state x;
-    ci_point pt;
-    ci_status st = fo_run_begin(p, o, tau_min_end, &sy, &rec, res, &x, &pt, err);
-    if (st != CI_OK)
-        return st;
-    fo_phase ph = {1, 0, 0.0};
-    int contact = 1;
-    double tau = 0.0, au, af, W = 0.0;
-    if (rk4_acc(&sy, 1, &x, &au, &af)) {
-        ci_result_free(res);
-        return ci_fail(err, CI_EMODEL, "params.alpha", "singular mass matrix at impact");
-    }
-    double w2 = fo_omega2_max(&sy, 1, x.u0, x.f);
-    res->step_limit = RK4_LIMIT / sqrt(w2);
-    const double fixed = o->step;
-    if ((st = fo_refuse_step(res, err, fixed, o->allow_unstable, "2.83/omega_max")))
-        return st;
-    const double kappa = rk4_kappa(o->tolerance);
-    const int exact_free = p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
-    const double cap = ci_tau_cap(p, tau_min_end);
-    const double lim2 = RK4_LIMIT * RK4_LIMIT;
-    /* Near buckling (P -> -1) the flexural tangent frequency passes through
-       zero while the motion still changes on the unloaded time scale: the
-       automatic step never exceeds kappa over half the impact omega_max
-       (without it, kappa/omega_max reached 10 at m = 95, v = 6, and C_R was
-       3e-3 off). */
-    const double w2_floor = 0.25 * w2;
-    int over_limit = 0, refresh_g = 0;
-    double limit_seen = 0.0, gprev[FO_EV_COUNT], hmax = 0.0;
-    fo_event_values(&sy, 1, &x, gprev);
-    long steps = 0;
-    int cancel_countdown = 1;
-    for (;;) {
-        res->steps = steps; /* a failed run still reports its work (ci_meter) */
-        if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY)) {
-            ci_result_free(res);
-            return ci_fail_cancelled(err, "the rk4 solve", steps);
-        }
-        if (steps >= o->max_steps) {
-            ci_result_free(res);
-            return ci_fail(err, CI_ELIMIT, "options.max_steps",
-                           "the solve needs more than max_steps = %ld steps (stopped at tau = "
-                           "%.6g of at least %.6g)",
-                           o->max_steps, tau, ph.have_proof ? ph.tau_proof : cap);
-        }
-        w2 = fo_omega2_max(&sy, contact, x.u0, x.f);
-        double h = fixed > 0.0 ? fixed : kappa / sqrt(fmax(w2, w2_floor));
-        if (h * h * w2 > lim2) {
-            if (!o->allow_unstable) {
-                ci_result_free(res);
-                return ci_fail(err, CI_EUNSTABLE, "options.step",
-                               "step %g exceeds the stability limit 2.83/omega_max = %.6g "
-                               "reached at tau = %.6g",
-                               h, RK4_LIMIT / sqrt(w2), tau);
-            }
-            if (!over_limit) { /* forced past the limit: any failure is divergence */
-                over_limit = 1;
-                limit_seen = RK4_LIMIT / sqrt(w2);
-            }
-        }
-        fo_state xn;
-        double dW;
-        if (rk4_step(&sy, contact, &x, au, af, h, &xn, &dW)) {
-            ci_result_free(res);
-            return rk4_singular(err, over_limit, tau, h, limit_seen);
-        }
-        double uRn = fo_uR(&sy, xn.u0, xn.f);
-        const int crossing = contact ? uRn > 0.0 : uRn < 0.0;
-        if (crossing) {
-            /* Shorten the step to land on uR = 0: the switch is exact. */
-            if (rk4_switch(&sy, contact, &x, au, af, &h, 1e-15 * (1.0 + tau), &xn, &dW)) {
-                ci_result_free(res);
-                return rk4_singular(err, over_limit, tau, h, limit_seen);
-            }
-        }
-        double aun, afn; /* end accelerations of this phase: Hermite, next stage 1 */
-        if (rk4_acc(&sy, contact, &xn, &aun, &afn)) {
-            ci_result_free(res);
-            return rk4_singular(err, over_limit, tau + h, h, limit_seen);
-        }
-        W += dW;
-        if (h > hmax)
-            hmax = h;
-        steps++;
-        fo_segment sg = {&sy, &rec, fo_hermite_eval, NULL, contact, tau, tau + h, x, xn};
-        if (crossing || !fo_step_quiet(&sg, gprev)) { /* an event (most steps hold none) */
-            fo_hermite hm = {tau, h, x, xn, au, af, aun, afn};
-            sg.ctx = &hm;
-            fo_segment_events(&sg);
-            refresh_g = 1;
-        }
-        tau += h;
-        x = xn;
-        au = aun;
-        af = afn;
-        if (crossing) {
-            if ((st = fo_phase_switch(&sy, &rec, &ph, tau, &x, err))) {
-                ci_result_free(res);
-                return over_limit ? fo_diverged(err, tau, h, limit_seen, "2.83/omega_max") : st;
-            }
-            contact = ph.contact;
-            /* New phase: accelerations of its equations at the switch state. */
-            if (rk4_acc(&sy, contact, &x, &au, &af)) {
-                ci_result_free(res);
-                return rk4_singular(err, over_limit, tau, h, limit_seen);
-            }
-            int back = !contact && exact_free
-                           ? fo_free_fly(&sy, &rec, o, &tau, &x,
-                                         ph.have_proof ? fmax(ph.tau_proof, tau_min_end) : cap,
-                                         &steps)
-                           : 0;
-            if (back < 0) {
-                ci_result_free(res);
-                res->steps = steps;
-                return fo_fly_failed(err, back, o, tau, "the rk4 solve", steps);
-            }
-            if (back) {
-                fo_phase_switch(&sy, &rec, &ph, tau, &x, err); /* re-contact: cannot fail */
-                contact = ph.contact;
-                rk4_acc(&sy, 1, &x, &au, &af);
-            }
-        }
-        fo_point(&sy, contact, tau, &x, &pt);
-        if (refresh_g) { /* after an event step or a switch */
-            fo_event_values(&sy, contact, &x, gprev);
-            refresh_g = 0;
-        }
-        double H = rec_H(&rec, &pt);
-        rec_step_h(&rec, contact, H, W);
-        if (fo_blown(&rec, H, &x))
-            return fo_blowup(res, err, tau, fixed, RK4_LIMIT / sqrt(w2), over_limit, h, limit_seen,
-                             "2.83/omega_max");
-        if ((ph.have_proof || tau >= cap || (rec.cr_only && rec.cr_done)) &&
-            fo_phase_done(&rec, &ph, tau, tau_min_end, cap))
-            break;
-    }
-    /* Forced past the limit: energy growth is divergence. */
-    if (over_limit && (st = fo_forced_verdict(res, err, fixed, limit_seen, "2.83/omega_max")))
-        return st;
-    fo_phase_finish(&rec, &ph, tau, &pt, steps, hmax, CI_INT_RK4);
-    return CI_OK;
+    return fo_run_drive(&rk4_scheme, p, o, tau_min_end, res, err);
 }
