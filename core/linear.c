@@ -7,6 +7,7 @@
 #include "roots.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Exact solution of q'' = -A (q - qs) from (q0, dq0) at t0. */
 typedef struct {
@@ -130,128 +131,198 @@ double ci_tau_cap(const ci_params *p, double tau_min_end)
     return fmax(tau_min_end, 0.0) + fmax(200.0, 60.0 * CI_PI * p->v * sqrt(p->m));
 }
 
-/* first_only: stop at the first lift-off (all the linear peak load needs). */
-static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min_end,
-                         int first_only, ci_result *res, ci_error *err)
-{
+/* What a scan step tells lin_run. */
+typedef enum { LIN_CONTINUE, LIN_STOP, LIN_ERROR } lin_rc;
+
+/* One linear run: the inputs (borrowed), the two phases' matrices, the
+ * exact solution of the current phase and where the scan stands. */
+typedef struct {
+    const ci_params *p;
+    const ci_options *o;
+    double tau_min_end;
+    int first_only; /* stop at the first lift-off (all the linear peak load needs) */
+    ci_result *res;
     ci_rec rec;
-    ci_status st = rec_init(&rec, res, p, o, tau_min_end, err);
-    if (st != CI_OK)
-        return st;
+    double Mc[2][2], Kc[2][2]; /* contact */
+    double Mf[2][2], Kf[2][2]; /* free flight */
+    double qs[2];              /* static position */
+    lin_phase ph;
+    int contact, have_proof;
+    double t, tau_proof, cap;
+    ci_point pt; /* the point at t */
+    long steps;
+    int cancel_countdown;
+    ci_status st; /* the status of a step that returned LIN_ERROR */
+} lin_run_t;
+
+/* The phases' matrices (docs/model.md, the linear solution). */
+static void lin_run_init(lin_run_t *r)
+{
+    const ci_params *p = r->p;
     const double m = p->m, v2 = p->v * p->v, a = p->alpha;
     const double s = (p->N % 2 == 0) ? 1.0 : -1.0;
     const double Mc[2][2] = {{m * v2, s * a * v2}, {s * a * v2, 0.5 * v2}};
     const double Kc[2][2] = {{1.0, 0.0}, {0.0, 0.5}};
     const double Mf[2][2] = {{m * v2, s * a * v2}, {(s - 1.0) * a * v2, 0.5 * v2}};
     const double Kf[2][2] = {{0.0, 0.0}, {0.0, 0.5}};
-    const double qs[2] = {0.0, p->e};
-    double q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * a};
+    memcpy(r->Mc, Mc, sizeof Mc);
+    memcpy(r->Kc, Kc, sizeof Kc);
+    memcpy(r->Mf, Mf, sizeof Mf);
+    memcpy(r->Kf, Kf, sizeof Kf);
+    r->qs[0] = 0.0;
+    r->qs[1] = p->e;
+}
+
+/* Events of the scan step [r->t, tsw] from pa to pb: velocity zeros,
+ * samples, the load, the step's point. */
+static void lin_step_events(lin_run_t *r, const ci_point *pa, const ci_point *pb, double tsw)
+{
+    const int contact = r->contact;
+    if (pa->du0 < 0.0 && pb->du0 >= 0.0 && (contact || !r->res->deformation_found)) {
+        ci_point pe;
+        lin_point(&r->ph, contact, lin_root(&r->ph, 1, 1.0, r->t, tsw), &pe);
+        rec_velocity_zero(&r->rec, &pe);
+        if (contact)
+            rec_load(&r->rec, &pe);
+    }
+    double ts;
+    while (rec_want_sample(&r->rec, &ts) && ts <= tsw) {
+        ci_point psm;
+        lin_point(&r->ph, contact, ts, &psm);
+        rec_sample(&r->rec, &psm);
+    }
+    if (contact)
+        rec_load(&r->rec, pb);
+    rec_step(&r->rec, pb, 0.0);
+}
+
+/* Lift-off at pb: the free phase from there and its separation bound
+ * u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R.  Returns 1
+ * when the run stops here. */
+static int lin_lift_off(lin_run_t *r, const ci_point *pb, const double q0[2], const double dq0[2])
+{
+    const ci_params *p = r->p;
+    const double m = p->m, a = p->alpha, s = (p->N % 2 == 0) ? 1.0 : -1.0;
+    rec_p1_zero(&r->rec, pb); /* P1 = P in the linear model */
+    rec_contact_end(&r->rec, pb);
+    if (r->first_only || r->o->cr_only)
+        return 1;
+    lin_phase *ph = &r->ph;
+    lin_phase_init(ph, r->Mf, r->Kf, r->qs, r->t, q0, dq0);
+    double pm = (m * pb->du0 + s * a * pb->df) / m;
+    double R = 0.0;
+    for (int k = 0; k < 2; k++)
+        if (ph->lam[k] > 1e-300)
+            R += fabs(ph->phi[1][k]) * hypot(ph->eta0[k], ph->deta0[k] / sqrt(ph->lam[k]));
+    double lo = fmin(-(s * a / m) * (p->e - R), -(s * a / m) * (p->e + R));
+    double base = pb->u0 + (s * a / m) * pb->f + lo;
+    r->have_proof = pm > 0.0;
+    r->tau_proof = r->have_proof ? r->t + fmax(0.0, -base + 1e-12) / pm : 0.0;
+    return 0;
+}
+
+/* The wall switch at pb (r->t): lift-off or re-contact.  Returns 1 when the
+ * run stops here. */
+static int lin_switch(lin_run_t *r, const ci_point *pb)
+{
+    const double q0[2] = {pb->u0, pb->f}, dq0[2] = {pb->du0, pb->df};
+    if (r->contact) {
+        if (lin_lift_off(r, pb, q0, dq0))
+            return 1;
+    } else {
+        rec_contact_start(&r->rec, pb);
+        lin_phase_init(&r->ph, r->Mc, r->Kc, r->qs, r->t, q0, dq0);
+        r->have_proof = 0;
+    }
+    r->contact = !r->contact;
+    r->pt.contact = r->contact;
+    r->pt.P = r->pt.P1 = 0.0;
+    return 0;
+}
+
+/* One scan step: the exact phase solution at a fraction of its shortest
+ * period checked for sign changes, each refined on the exact solution. */
+static lin_rc lin_step(lin_run_t *r, ci_error *err)
+{
+    const lin_phase *ph = &r->ph;
+    const int contact = r->contact;
+    const double t = r->t;
+    r->res->steps = r->steps; /* a failed run still reports its work (ci_meter) */
+    double wmax = sqrt(fmax(fabs(ph->lam[0]), fabs(ph->lam[1])));
+    double dt = 0.05 * 2.0 * CI_PI / wmax;
+    double tb = t + dt;
+    ci_point pa = r->pt, pb;
+    lin_point(ph, contact, tb, &pb);
+    r->steps++;
+    double ua = pa.u0, ub = pb.u0;
+    int leaves =
+        contact ? (ua < 0.0 || t == ph->t0) && ub >= 0.0 && t + dt > ph->t0 : ua >= 0.0 && ub < 0.0;
+    if (contact && t == ph->t0 && ub >= 0.0)
+        leaves = 1;
+    double tsw = tb;
+    if (leaves) {
+        tsw = lin_root(ph, 0, contact ? 1.0 : -1.0, t, tb);
+        lin_point(ph, contact, tsw, &pb);
+    }
+    lin_step_events(r, &pa, &pb, tsw);
+    r->t = tsw;
+    r->pt = pb;
+    if (leaves && lin_switch(r, &pb))
+        return LIN_STOP;
+    if (!r->contact && r->have_proof && r->t >= r->tau_proof && r->t >= r->tau_min_end)
+        return LIN_STOP;
+    if (r->t >= r->cap && r->t >= r->tau_min_end) {
+        rec_warn(r->res, "separation not proven by tau = %.6g", r->t);
+        return LIN_STOP;
+    }
+    if (ci_cancel_tick(r->o, &r->cancel_countdown, CI_CANCEL_EVERY)) {
+        r->st = ci_fail_cancelled(err, "the linear solution", r->steps);
+        return LIN_ERROR;
+    }
+    if (r->steps > r->o->max_steps) {
+        r->st = ci_fail(err, CI_ELIMIT, "options.max_steps",
+                        "the linear solution needs more than %ld evaluations", r->o->max_steps);
+        return LIN_ERROR;
+    }
+    return LIN_CONTINUE;
+}
+
+static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min_end,
+                         int first_only, ci_result *res, ci_error *err)
+{
+    lin_run_t r = {.p = p,
+                   .o = o,
+                   .tau_min_end = tau_min_end,
+                   .first_only = first_only,
+                   .res = res,
+                   .contact = 1,
+                   .cancel_countdown = 1};
+    ci_status st = rec_init(&r.rec, res, p, o, tau_min_end, err);
+    if (st != CI_OK)
+        return st;
+    lin_run_init(&r);
+    const double q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * p->alpha};
     if (o->c_u != 0.0 || o->c_f != 0.0)
         rec_warn(res, "the linear model ignores damping");
-    int contact = 1, have_proof = 0;
-    double t = 0.0, tau_proof = 0.0;
-    const double cap = ci_tau_cap(p, tau_min_end);
-    long steps = 0;
-    int cancel_countdown = 1;
-    lin_phase ph;
-    lin_phase_init(&ph, Mc, Kc, qs, 0.0, q0, dq0);
-    ci_point pt;
-    lin_point(&ph, 1, 0.0, &pt);
-    rec_step(&rec, &pt, 0.0);
+    r.cap = ci_tau_cap(p, tau_min_end);
+    lin_phase_init(&r.ph, r.Mc, r.Kc, r.qs, 0.0, q0, dq0);
+    lin_point(&r.ph, 1, 0.0, &r.pt);
+    rec_step(&r.rec, &r.pt, 0.0);
     double ts;
-    if (rec_want_sample(&rec, &ts))
-        rec_sample(&rec, &pt);
-    for (;;) {
-        res->steps = steps; /* a failed run still reports its work (ci_meter) */
-        /* Scan the exact phase solution at a fraction of its shortest period
-           for sign changes, then refine each on the exact solution. */
-        double wmax = sqrt(fmax(fabs(ph.lam[0]), fabs(ph.lam[1])));
-        double dt = 0.05 * 2.0 * CI_PI / wmax;
-        double tb = t + dt;
-        ci_point pa = pt, pb;
-        lin_point(&ph, contact, tb, &pb);
-        steps++;
-        double ua = pa.u0, ub = pb.u0;
-        int leaves = contact ? (ua < 0.0 || t == ph.t0) && ub >= 0.0 && t + dt > ph.t0
-                             : ua >= 0.0 && ub < 0.0;
-        if (contact && t == ph.t0 && ub >= 0.0)
-            leaves = 1;
-        double tsw = tb;
-        if (leaves) {
-            tsw = lin_root(&ph, 0, contact ? 1.0 : -1.0, t, tb);
-            lin_point(&ph, contact, tsw, &pb);
-        }
-        if (contact && pa.du0 < 0.0 && pb.du0 >= 0.0) {
-            ci_point pe;
-            lin_point(&ph, 1, lin_root(&ph, 1, 1.0, t, tsw), &pe);
-            rec_velocity_zero(&rec, &pe);
-            rec_load(&rec, &pe);
-        } else if (!res->deformation_found && pa.du0 < 0.0 && pb.du0 >= 0.0) {
-            ci_point pe;
-            lin_point(&ph, contact, lin_root(&ph, 1, 1.0, t, tsw), &pe);
-            rec_velocity_zero(&rec, &pe);
-        }
-        while (rec_want_sample(&rec, &ts) && ts <= tsw) {
-            ci_point psm;
-            lin_point(&ph, contact, ts, &psm);
-            rec_sample(&rec, &psm);
-        }
-        if (contact)
-            rec_load(&rec, &pb);
-        rec_step(&rec, &pb, 0.0);
-        t = tsw;
-        pt = pb;
-        if (leaves) {
-            q0[0] = pb.u0;
-            q0[1] = pb.f;
-            dq0[0] = pb.du0;
-            dq0[1] = pb.df;
-            if (contact) {
-                rec_p1_zero(&rec, &pb); /* P1 = P in the linear model */
-                rec_contact_end(&rec, &pb);
-                if (first_only || o->cr_only)
-                    break;
-                lin_phase_init(&ph, Mf, Kf, qs, t, q0, dq0);
-                /* Bound: u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R. */
-                double pm = (m * pb.du0 + s * a * pb.df) / m;
-                double R = 0.0;
-                for (int k = 0; k < 2; k++)
-                    if (ph.lam[k] > 1e-300)
-                        R += fabs(ph.phi[1][k]) * hypot(ph.eta0[k], ph.deta0[k] / sqrt(ph.lam[k]));
-                double lo = fmin(-(s * a / m) * (p->e - R), -(s * a / m) * (p->e + R));
-                double base = pb.u0 + (s * a / m) * pb.f + lo;
-                have_proof = pm > 0.0;
-                tau_proof = have_proof ? t + fmax(0.0, -base + 1e-12) / pm : 0.0;
-            } else {
-                rec_contact_start(&rec, &pb);
-                lin_phase_init(&ph, Mc, Kc, qs, t, q0, dq0);
-                have_proof = 0;
-            }
-            contact = !contact;
-            pt.contact = contact;
-            pt.P = pt.P1 = 0.0;
-        }
-        if (!contact && have_proof && t >= tau_proof && t >= tau_min_end)
-            break;
-        if (t >= cap && t >= tau_min_end) {
-            rec_warn(res, "separation not proven by tau = %.6g", t);
-            break;
-        }
-        if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY)) {
-            ci_result_free(res);
-            return ci_fail_cancelled(err, "the linear solution", steps);
-        }
-        if (steps > o->max_steps) {
-            ci_result_free(res);
-            return ci_fail(err, CI_ELIMIT, "options.max_steps",
-                           "the linear solution needs more than %ld evaluations", o->max_steps);
-        }
+    if (rec_want_sample(&r.rec, &ts))
+        rec_sample(&r.rec, &r.pt);
+    lin_rc rc;
+    while ((rc = lin_step(&r, err)) == LIN_CONTINUE)
+        ;
+    if (rc == LIN_ERROR) {
+        ci_result_free(res);
+        return r.st;
     }
-    res->separated = !contact && have_proof;
-    res->tau_proof = tau_proof;
-    res->steps = steps;
+    res->separated = !r.contact && r.have_proof;
+    res->tau_proof = r.tau_proof;
+    res->steps = r.steps;
     res->model = CI_MODEL_LINEAR;
-    rec_finish(&rec, &pt);
+    rec_finish(&r.rec, &r.pt);
     res->linear_peak_load = res->peak_load_primary;
     return CI_OK;
 }
