@@ -24,10 +24,11 @@ void fo_sys_init(fo_sys *sy, const ci_params *p, const ci_options *o)
     sy->half_inv_det = 0.5 / det;
 }
 
-/* Solve [[a11 a12][a21 a22]] x = b; -1 if (nearly) singular. */
-static int solve2(double a11, double a12, double a21, double a22, double b1, double b2, double *x1,
-                  double *x2)
+/* Solve A x = b; -1 if (nearly) singular. */
+static int solve2(const double A[2][2], const double b[2], double *x1, double *x2)
 {
+    const double a11 = A[0][0], a12 = A[0][1], a21 = A[1][0], a22 = A[1][1];
+    const double b1 = b[0], b2 = b[1];
     double det = a11 * a22 - a12 * a21;
     double scale = fabs(a11 * a22) + fabs(a12 * a21);
     if (!(fabs(det) > 1e-13 * scale))
@@ -70,7 +71,8 @@ int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, do
     r1 -= sy->c_u * wu;
     r2 -= sy->c_f * wf;
     r2 += extra2;
-    return solve2(m11, m12, m21, m22, r1, r2, au, af);
+    const double A[2][2] = {{m11, m12}, {m21, m22}}, rhs[2] = {r1, r2};
+    return solve2(A, rhs, au, af);
 }
 
 double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)

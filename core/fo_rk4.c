@@ -36,11 +36,15 @@ static inline int rk4_acc(const fo_sys *sy, int contact, const fo_state *x, doub
     return fo_accel_state(sy, contact, x, au, af);
 }
 
-/* One step of length h from x (accelerations au, af there) to *xn; *dW gets
- * the damping work over it.  Returns -1 when a mass matrix is singular. */
-static int rk4_step(const fo_sys *sy, int contact, const fo_state *x, double au, double af,
-                    double h, fo_state *xn, double *dW)
+/* One step of length h from the run's state (r->x, accelerations r->au,
+ * r->af there, phase r->ph.contact) to *xn; *dW gets the damping work over
+ * it.  Returns -1 when a mass matrix is singular. */
+static int rk4_step(const fo_run *r, double h, fo_state *xn, double *dW)
 {
+    const fo_sys *sy = &r->sy;
+    const int contact = r->ph.contact;
+    const fo_state *x = &r->x;
+    const double au = r->au, af = r->af;
     const double h2 = 0.5 * h;
     fo_state s2 = {x->u0 + h2 * x->du0, x->f + h2 * x->df, x->du0 + h2 * au, x->df + h2 * af};
     double au2, af2, au3, af3, au4, af4;
@@ -67,16 +71,16 @@ static int rk4_step(const fo_sys *sy, int contact, const fo_state *x, double au,
     return 0;
 }
 
-/* The step length hh in (0, h] that lands on uR = 0 (re-stepping: the switch
+/* The step length hh in (0, h] from the run's state that lands on uR = 0 (re-stepping: the switch
  * is exact for the scheme), to tol, on the far side (sign * uR >= 0) like
  * ci_root; *h gets it, *xn the state there (on entry: the full step's).
  * Newton on hh with the end state's uR' (the scheme's derivative in hh to
  * O(h^4)), kept inside the bracket: 3-4 re-steps where Illinois takes ~12.
  * Returns -1 when a mass matrix is singular. */
-static int rk4_switch(const fo_sys *sy, int contact, const fo_state *x, double au, double af,
-                      double *h, double tol, fo_state *xn, double *dW)
+static int rk4_switch(const fo_run *r, double *h, double tol, fo_state *xn, double *dW)
 {
-    const double sign = contact ? 1.0 : -1.0;
+    const fo_sys *sy = &r->sy;
+    const double sign = r->ph.contact ? 1.0 : -1.0;
     double lo = 0.0, hi = *h, t = *h;
     fo_state xt = *xn, xhi = *xn;
     double dWt = *dW, dWhi = *dW;
@@ -101,7 +105,7 @@ static int rk4_switch(const fo_sys *sy, int contact, const fo_state *x, double a
         if (!(tn > lo && tn <= hi) || it % 8 == 7)
             tn = 0.5 * (lo + hi); /* keep a guaranteed rate */
         t = tn;
-        if (rk4_step(sy, contact, x, au, af, t, &xt, &dWt))
+        if (rk4_step(r, t, &xt, &dWt))
             return -1;
     }
     *h = hi;
@@ -160,13 +164,12 @@ static fo_step_rc rk4_advance(fo_run *r)
         return rc;
     fo_state xn;
     double dW;
-    if (rk4_step(sy, contact, &r->x, r->au, r->af, h, &xn, &dW))
+    if (rk4_step(r, h, &xn, &dW))
         return rk4_singular(r, r->tau, h);
     double uRn = fo_uR(sy, xn.u0, xn.f);
     const int crossing = contact ? uRn > 0.0 : uRn < 0.0;
     /* Shorten the step to land on uR = 0: the switch is exact. */
-    if (crossing &&
-        rk4_switch(sy, contact, &r->x, r->au, r->af, &h, 1e-15 * (1.0 + r->tau), &xn, &dW))
+    if (crossing && rk4_switch(r, &h, 1e-15 * (1.0 + r->tau), &xn, &dW))
         return rk4_singular(r, r->tau, h);
     double aun, afn; /* end accelerations of this phase: Hermite, next stage 1 */
     if (rk4_acc(sy, contact, &xn, &aun, &afn))
