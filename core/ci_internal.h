@@ -163,7 +163,21 @@ typedef struct {
 } fo_accel_at;
 /* Accelerations *au, *af of the contact (contact=1) or free equations at a.
  * Returns -1 when the mass matrix is singular. */
-int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af);
+int fo_accel_solve(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af);
+/* fo_accel_solve, with the common case (undamped contact: the constant
+ * mass matrix's inverse, no solve) inline, as the integrators call it per stage. */
+static inline int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au,
+                           double *af)
+{
+    if (contact && sy->c_u == 0.0 && sy->c_f == 0.0) {
+        double P = ci_min0(fo_uR(sy, a->x.u0, a->x.f));
+        double r1 = -P, r2 = 0.5 * sy->e - 0.5 * (1.0 + P) * a->x.f + a->extra2;
+        *au = sy->ci11 * r1 + sy->ci12 * r2;
+        *af = sy->ci12 * r1 + sy->ci22 * r2;
+        return 0;
+    }
+    return fo_accel_solve(sy, contact, a, au, af);
+}
 /* fo_accel at a state itself: no damping step, dfv = f', no extra term. */
 static inline int fo_accel_state(const fo_sys *sy, int contact, const fo_state *x, double *au,
                                  double *af)

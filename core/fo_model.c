@@ -39,7 +39,7 @@ static int solve2(const double A[2][2], const double b[2], double *x1, double *x
     return 0;
 }
 
-int fo_accel(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af)
+int fo_accel_solve(const fo_sys *sy, int contact, const fo_accel_at *a, double *au, double *af)
 {
     const double u0 = a->x.u0, f = a->x.f, wu = a->x.du0, wf = a->x.df;
     const double h = a->h, dfv = a->dfv, extra2 = a->extra2;

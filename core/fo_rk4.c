@@ -33,7 +33,8 @@ static inline int rk4_acc(const fo_sys *sy, int contact, const fo_state *x, doub
         *af = sy->ci12 * r1 + sy->ci22 * r2;
         return 0;
     }
-    return fo_accel_state(sy, contact, x, au, af);
+    const fo_accel_at at = {*x, 0.0, x->df, 0.0}; /* fo_accel_state without its inline case */
+    return fo_accel_solve(sy, contact, &at, au, af);
 }
 
 /* One step of length h from the run's state (r->x, accelerations r->au,
