@@ -10,11 +10,14 @@
  *                                      most limit_s (default 0.3 s)
  *
  * For each request: the estimate (ci_estimate_work, ci_sweep_estimate,
- * ci_regions_estimate; seconds of one core), the measured time (one run
- * when it takes over 50 ms, else the best of 5 batches of repeats), their
- * ratio, the work the core counted (ci_options.meter) priced as the
- * estimate prices it (ci_meter_seconds: deterministic) and the estimate's
- * ratio to that.  The estimate promises est/work >= 1; admission wants
+ * ci_regions_estimate; seconds of one core), the measured wall time (one
+ * run when it takes over 50 ms, else the best of 5 batches of repeats) and
+ * their ratio, the CPU time of the process over the same (what other
+ * processes take does not count: the measure on a shared machine) and the
+ * one-thread estimate's ratio to it, the work the core counted
+ * (ci_options.meter, all threads) priced as the estimate prices it
+ * (ci_meter_seconds: deterministic) and the one-thread estimate's ratio to
+ * that.  The estimate promises est/work >= 1; admission wants
  * est/measured >= 1 on an unloaded machine, and the lanes want both not
  * far above 1.  A run is stopped (cancel flag) after 20x its estimate + 1 s
  * and shown as "stopped": the estimate was low by more than that. */
@@ -128,15 +131,31 @@ static void *watch_run(void *arg)
 typedef struct {
     ci_status st;
     double est, meas, work; /* seconds: estimated, measured, the meter priced */
+    double est1, cpu;       /* the estimate on one thread, the CPU time of the process */
     int stopped;
 } outcome;
 
+/* CPU seconds of the process: all threads, and what other processes on the
+   machine take does not count (the estimate is seconds of one core). */
+static double cpu_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static outcome measure(const probe *pr, int repeat)
 {
-    outcome r = {CI_OK, 0, 0, 0, 0};
+    outcome r = {CI_OK, 0, 0, 0, 0, 0, 0};
     ci_work w;
     estimate(pr, &w);
     r.est = w.seconds;
+    probe one = *pr;
+    one.threads = 1;
+    one.rq.threads = 1;
+    ci_work w1;
+    estimate(&one, &w1);
+    r.est1 = w1.seconds;
     ci_meter mt;
     ci_meter_reset(&mt);
     watch wd;
@@ -145,9 +164,10 @@ static outcome measure(const probe *pr, int repeat)
     wd.after = 20.0 * w.seconds + 1.0;
     pthread_t th;
     pthread_create(&th, NULL, watch_run, &wd);
-    double t0 = now_s();
+    double t0 = now_s(), c0 = cpu_s();
     r.st = run_once(pr, &mt, &wd.flag);
     r.meas = now_s() - t0;
+    r.cpu = cpu_s() - c0;
     atomic_store(&wd.done, 1);
     pthread_join(th, NULL);
     r.stopped = r.st == CI_ECANCELLED;
@@ -156,14 +176,16 @@ static outcome measure(const probe *pr, int repeat)
         return r;
     /* cheap: the best of 5 batches of about 10 ms each */
     int reps = (int)fmin(1e5, fmax(1.0, 0.01 / fmax(r.meas, 1e-7)));
-    double best = HUGE_VAL;
+    double best = HUGE_VAL, best_cpu = HUGE_VAL;
     for (int b = 0; b < 5; b++) {
-        double t1 = now_s();
+        double t1 = now_s(), c1 = cpu_s();
         for (int k = 0; k < reps; k++)
             run_once(pr, NULL, NULL);
         best = fmin(best, (now_s() - t1) / reps);
+        best_cpu = fmin(best_cpu, (cpu_s() - c1) / reps);
     }
     r.meas = best;
+    r.cpu = best_cpu;
     return r;
 }
 
@@ -686,16 +708,17 @@ int main(int argc, char **argv)
         return random_mode(n, seed, limit);
     }
     probe_set(argc > 1 && strcmp(argv[1], "big") == 0);
-    printf("%-58s %10s %10s %8s %10s %8s\n", "request", "est s", "meas s", "est/meas", "work s",
-           "est/work");
+    printf("%-54s %9s %9s %8s %9s %8s %9s %8s\n", "request", "est s", "wall s", "est/wall",
+           "cpu s", "est1/cpu", "work s", "est/work");
     for (int i = 0; i < n_probes; i++) {
         outcome oc = measure(&probes[i], 1);
         if (oc.st != CI_OK && !oc.stopped) {
-            printf("%-58s %10.3g failed: %s\n", probes[i].name, oc.est, ci_status_name(oc.st));
+            printf("%-54.54s %9.3g failed: %s\n", probes[i].name, oc.est, ci_status_name(oc.st));
             continue;
         }
-        printf("%-58.58s %10.3g %10.3g %8.2f %10.3g %8.2f%s\n", probes[i].name, oc.est, oc.meas,
-               oc.est / oc.meas, oc.work, oc.est / oc.work, oc.stopped ? "  stopped" : "");
+        printf("%-54.54s %9.3g %9.3g %8.2f %9.3g %8.2f %9.3g %8.2f%s\n", probes[i].name, oc.est,
+               oc.meas, oc.est / oc.meas, oc.cpu, oc.est1 / oc.cpu, oc.work, oc.est1 / oc.work,
+               oc.stopped ? "  stopped" : "");
         fflush(stdout);
     }
     free(probes);

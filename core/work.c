@@ -143,7 +143,7 @@
 #define WK_T_TRANSITION   1.6 /* past the Euler load the contact lasts longer */
 #define WK_T_CR_V23       8.0
 #define WK_T_CR_V         0.4
-#define WK_T_RESP_P2      2.5
+#define WK_T_RESP_P2      2.2
 #define WK_COLLAPSE_M0    2.0
 /* Fixed-step integrators (fo_steps): WK_FO_C1 steps per radian of the
    impact frequency over the step fraction kappa, WK_FO_S0 more (the
@@ -200,7 +200,7 @@
    of an unstrained element x WK_FE_DT_MARGIN x (1 - WK_FE_STRAIN_K
    strain)^2, the impact strain w eps_E shortening the elements (not
    modelled past WK_FE_STRAIN_MAX: crushed at once). */
-#define WK_FE_T           1.0
+#define WK_FE_T           1.15 /* the elastic column carries the mass back: 2.26 P^2 seen (fo 2.0) */
 #define WK_FE_TAU_EXTRA   5.0
 #define WK_FE_TAU_ROUNDS  10.0
 #define WK_FE_DT_MARGIN   0.9
