@@ -40,60 +40,69 @@
  *    solves (their number depends on where the curves run) at the mean
  *    where they run; the threads as 1 + 0.7 (threads - 1).
  *
- * Measured (`build/bench_estimate random 1500 SEED 0.3`, 6 seeds, 9000
+ * Measured (`build/bench_estimate random 1500 SEED 0.3`, seeds 4-7: 6000
  * random requests over the whole box of the API, each estimated at most
- * 0.3 s; estimate / metered work): median 3.2-3.9, 1% quantile 1.1; under
- * 1 in 9 (0.1%), worst 0.28 (adaptive at tolerance 2.7e-12 with v = 3e-6),
- * and region maps of boxes spanning 10 decades of m with 5-21 nodes a side
- * (0.52-0.95: their curves run through the dearest solves).  The high end
- * is the corners estimated at max_steps (1e4-6e4 x).  Over the practical
- * box (m 0.01-1e4, v 0.01-30, |e| <= 1, alpha^2/m <= 0.01, 1000 requests,
- * test_budget.c) every estimate covers its work (lowest 1.10).
+ * 0.3 s; estimate / metered work): median 3.5-3.9, 1% quantile 1.1; under
+ * 1 in 6 of them (0.1%): adaptive at tolerance 2e-12 with v ~ 2e-6 (0.59,
+ * 0.69), a 1612-point adaptive sweep at 1.6e-12 near 2 alpha^2 = m
+ * (0.95), region maps of boxes spanning 10 decades of m on 5 x 5 and 8 x 14
+ * grids (0.88, 0.95: their curves run through the dearest solves), finite
+ * elements at v = 141 (0.97).  The high end is the corners estimated at
+ * max_steps (1e4-6e4 x).  Over the practical box (m 0.01-1e4, v 0.01-30,
+ * |e| <= 1, alpha^2/m <= 0.01, 1000 requests, test_budget.c) every
+ * estimate covers its work (lowest 1.07).
  *
- * The probe set (`build/bench_estimate`, gcc -O2, the 2-core shared build
- * machine, ci_solve timed by CLOCK_MONOTONIC, best of 5 batches for
- * requests under 50 ms) before and after this calibration, estimate /
- * measured time:
+ * The probe set (`build/bench_estimate`; `build/bench_estimate big` adds the
+ * 400 x 400 map; gcc -O2, the 2-core build machine shared with other jobs
+ * at a load of 5-9, so the measure is the process's CPU time, what other
+ * processes take not counted; best of 5 batches under 50 ms), before this
+ * calibration (the wall time, the machine less loaded) and after, estimate
+ * / measured, and after in units of work (estimate / metered):
  *
- *   request                                   before   after
- *   auto default (m 6, v 1, history 400)        3.05    4.06
- *   rk4 m 6 v 1 / m 0.01 v 0.03               3.6/5.9  4.2/3.7
- *   rk4 m 1000 v 30 (collapse, 0.03 s)          0.00    4.67
- *   rk4 m 30 v 3 (collapse)                     0.35    6.39
- *   rk4 m 6 v 0.01 e 100                        0.00    333 (max_steps)
- *   rk4 alpha 0.05 tau_end 1e4                  0.01    1.66
- *   rk4 damped tau_end 1e3                      0.06    5.24
- *   explicit m 30 v 3                           0.15    6.06
- *   adaptive m 30 v 3 tol 1e-10                 0.27    4.38
- *   adaptive m 1e4 v 1 tol 1e-10                stopped 3.06 (1.3 s)
- *   fe 8 / 16 / 32 el/bay (m 6, v 1)          1.4-1.5  3.1-3.3
- *   fe N 100 8 el/bay (2 s)                     0.93    1.82
- *   fe m 30 v 3 16 el/bay (collapse)            0.14    2.49
- *   fe m 30 v 3 N 4 16 el/bay                   0.14    2.19
- *   fe m 1000 v 1 8 el/bay (collapse)           0.06    2.14
- *   fe to tolerance 0.01 (m 6, v 1)             1.76    16.3
- *   auto eps_E 1e-3, first-order answers        778     3.73
- *   auto m 1 v 3 eps_E 5e-3 (fe)                6.24    316
- *   auto eps_E 0.5 (fuzz/slow)                  stopped refused (29.6 s)
- *   sweep 100 m rk4 / 200 explicit 1e-8       16.7/4.1  4.2/4.4
- *   sweep 2 auto v 601 (fuzz/slow)              stopped refused (80 s)
- *   map default box 61 x 25, 1 / 2 threads    14.7/9.3  5.6/6.9
- *   map widest box 20 x 20                      4.32    9.33
- *   map widest box 60 x 60, 2 threads           6.07    11.4
+ *   request                                  before   after   units
+ *   auto default (m 6, v 1, history 400)       3.05    3.15    3.84
+ *   rk4 m 6 v 1 / m 0.01 v 0.03             3.6/5.9 3.6/3.0 2.8/2.1
+ *   rk4 m 1000 v 30 (collapse, 34 ms)          0.00    4.50    3.34
+ *   rk4 m 15 v 1 / m 30 v 3 (collapse)     3.3/0.35 5.5/5.1 4.3/4.0
+ *   rk4 m 6 v 0.01 e 100 (not modelled)        0.00     292     319
+ *   rk4 alpha 0.05, tau_end 1e4                0.01    1.34    1.30
+ *   rk4 damped, tau_end 1e3                    0.06    4.14    4.24
+ *   explicit m 30 v 3                          0.15    4.54    3.44
+ *   adaptive m 6 v 1 / m 30 v 3 1e-10      4.5/0.27 5.1/3.3 4.4/2.8
+ *   adaptive m 1e4 v 1 tol 1e-10 (1.5 s)    stopped    2.58    2.18
+ *   linear m 6 v 1                             6.17    2.45    1.56
+ *   fe m 6 v 1, 8 / 16 / 32 el/bay          1.4-1.5 2.8-3.3     2.2
+ *   fe N 100, 8 el/bay (2 s)                   0.93    1.45    1.25
+ *   fe m 30 v 3, 16 el/bay (collapse)          0.14    2.02    1.79
+ *   fe m 30 v 3, N 4, 16 el/bay                0.14    1.82    1.67
+ *   fe m 1000 v 1, 8 el/bay (collapse)         0.06    1.73    1.66
+ *   fe to tolerance 0.01 (m 6, v 1)            1.76    17.9    11.6
+ *   auto eps_E 1e-3, first-order answers        778    3.15    2.80
+ *   auto m 1 v 3 eps_E 5e-3 (fe refined)       6.24     331     306
+ *   auto eps_E 0.5 (fuzz/slow)              stopped refused (29.6 s estimated)
+ *   sweep 100 m rk4 / 200 explicit 1e-8    16.7/4.1 3.3/2.7 2.6/2.6
+ *   sweep 2 auto v 601 (fuzz/slow)          stopped    73.7    47.5
+ *   map default box 61 x 25 (classify's)       14.7    3.21    3.53
+ *   map widest box 20 x 20                     4.32    1.15    1.15
+ *   map widest box 60 x 60, 2 threads          6.07    1.49    1.42
+ *   map widest box 400 x 400, 2 threads   113 s est    2.34    1.94
+ *   map m 1..100 v 0.1..10, 20 x 20           23.9    7.44    6.39
  *
- * ("stopped": the run passed 20 x its estimate + 1 s.)  In units of work
- * the after column reads 1.5-4.5 for all but the refinements (10-275) and
- * the max_steps corners; the rest of the ratio is the prices (the machine
- * ran 1.3-1.6 x faster than the calibration's worst scene).  Cheap
- * requests stay cheap: a default solve 74 us estimated (18 us measured), a
- * 16-point sweep 1.2 ms, the default map 0.45 s (0.08 s on an idle core):
- * all on the right side of a 20 ms short/long line but the map.
+ * ("stopped": the run passed 20 x its estimate + 1 s; the 400 x 400 map:
+ * 28.4 s estimated on 2 threads, 21.1 s of wall and 20.6 s of CPU time
+ * measured.)  Cheap requests stay cheap: a default solve 74 us estimated
+ * (23 us measured), a 16-point sweep 1.2 ms, the default map 0.37 s (0.11
+ * s of CPU on one thread): on their side of a 20 ms short / long line but
+ * the map, which is long anyway.
  *
  * Where it is not within 3 x and why: region maps (the refinement's count
- * is not known before: 4 x on the default map, its grid exact); finite
+ * depends on where the curves run, not known before: 4 x on the default
+ * map, 6-7 x on small boxes and grids, its grid count exact); finite
  * elements to a tolerance and auto that may refine (the doublings are not
- * known before); adaptive solves (events cost 1000-3000 evaluations and
- * vary); the max_steps corners.
+ * known before, all counted outside the measured region); first-order
+ * collapse (the chatter after the C_R moment varies by 5 x between scenes:
+ * its envelope); adaptive (events cost 1000-3000 evaluations and vary);
+ * the corners not modelled (max_steps).
  *
  * The prices are of one core of the machine they were measured on; a
  * server's budget is seconds of that core.  The deadline (ci_options.cancel)
