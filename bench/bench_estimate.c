@@ -70,12 +70,14 @@ static ci_status run_once(const probe *pr, ci_meter *mt, const atomic_int *cance
         ci_sweep_point *out = malloc((size_t)pr->points * sizeof *out);
         for (int i = 0; i < pr->points; i++) {
             double t = pr->points > 1 ? (double)i / (pr->points - 1) : 0.0;
-            v[i] = pr->log ? pr->from * pow(pr->to / pr->from, t) : pr->from + (pr->to - pr->from) * t;
+            v[i] =
+                pr->log ? pr->from * pow(pr->to / pr->from, t) : pr->from + (pr->to - pr->from) * t;
         }
         ci_options o = pr->o;
         o.meter = mt;
         o.cancel = cancel;
-        ci_status st = ci_sweep(pr->model, &pr->p, &o, pr->vary, v, pr->points, pr->threads, out, &e);
+        ci_status st =
+            ci_sweep(pr->model, &pr->p, &o, pr->vary, v, pr->points, pr->threads, out, &e);
         free(v);
         free(out);
         return st;
@@ -98,7 +100,8 @@ static void estimate(const probe *pr, ci_work *w)
         double *v = malloc((size_t)pr->points * sizeof *v);
         for (int i = 0; i < pr->points; i++) {
             double t = pr->points > 1 ? (double)i / (pr->points - 1) : 0.0;
-            v[i] = pr->log ? pr->from * pow(pr->to / pr->from, t) : pr->from + (pr->to - pr->from) * t;
+            v[i] =
+                pr->log ? pr->from * pow(pr->to / pr->from, t) : pr->from + (pr->to - pr->from) * t;
         }
         ci_sweep_estimate(pr->model, &pr->p, &pr->o, pr->vary, v, pr->points, pr->threads, w);
         free(v);
@@ -443,7 +446,8 @@ static void random_probe(probe *pr, int idx)
         pr->o.fe_scaled_inertia = urand() < 0.1;
         pr->o.fe_geometric = urand() < 0.9;
     }
-    pr->o.max_steps = urand() < 0.2 ? (long)logu(1e3, (double)CI_STEPS_HARD_MAX) : CI_STEPS_DEFAULT_MAX;
+    pr->o.max_steps =
+        urand() < 0.2 ? (long)logu(1e3, (double)CI_STEPS_HARD_MAX) : CI_STEPS_DEFAULT_MAX;
     if (pr->k == K_SWEEP) {
         pr->vary = urand() < 0.5 ? CI_VARY_M : CI_VARY_V;
         double lo = pr->vary == CI_VARY_M ? CI_M_MIN : CI_V_MIN;
@@ -708,8 +712,8 @@ int main(int argc, char **argv)
         return random_mode(n, seed, limit);
     }
     probe_set(argc > 1 && strcmp(argv[1], "big") == 0);
-    printf("%-54s %9s %9s %8s %9s %8s %9s %8s\n", "request", "est s", "wall s", "est/wall",
-           "cpu s", "est1/cpu", "work s", "est/work");
+    printf("%-54s %9s %9s %8s %9s %8s %9s %8s\n", "request", "est s", "wall s", "est/wall", "cpu s",
+           "est1/cpu", "work s", "est/work");
     for (int i = 0; i < n_probes; i++) {
         outcome oc = measure(&probes[i], 1);
         if (oc.st != CI_OK && !oc.stopped) {

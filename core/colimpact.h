@@ -144,8 +144,8 @@ typedef struct {
     double tolerance;         /* accuracy target: rk4/explicit step control, adaptive rtol */
     double tau_end;           /* integrate at least to here; 0 = stop once separation is proven */
     int history;              /* samples in the history, 0 = none, <= CI_HISTORY_MAX */
-    double c_u, c_f;          /* viscous damping coefficients (docs/model.md, the first-order model), >= 0 */
-    long max_steps;           /* refuse (CI_ELIMIT) a solve needing more steps */
+    double c_u, c_f; /* viscous damping coefficients (docs/model.md, the first-order model), >= 0 */
+    long max_steps;  /* refuse (CI_ELIMIT) a solve needing more steps */
     int allow_unstable;       /* 1: run an unstable step anyway and report divergence */
     int cr_only;              /* 1: stop at the C_R moment (sweeps, region boundaries): C_R,
                                  region and primary peak are final; the rest (deformation
@@ -234,7 +234,8 @@ typedef struct {
     int n_warnings;
 
     double error_estimate; /* estimated bound on |C_R error| against the converged finite element
-                              answer (docs/model.md, where each model holds, core/auto.h); -1 = unknown */
+                              answer (docs/model.md, where each model holds, core/auto.h); -1 =
+                              unknown */
     double f_max_primary;  /* largest |f| before the C_R moment (first-order, linear) */
     int fe_elements;       /* finite elements per bay used (fe), 0 otherwise */
 

@@ -123,15 +123,15 @@
    least-squares fit of the time of 10-36 solves per model against their
    metered units, in relative error) on the 2-core build machine, raised to
    its worst scene (time / fit 1.07-1.38, linear 2.0: its fixed part). */
-#define WK_RUN_S          2e-6   /* per model run: set-up, recorder (fit 0.8-1.5 us) */
-#define WK_RK4_NS         100e-9 /* per rk4 step (fit 87 ns, worst 1.11) */
-#define WK_EXPL_NS        65e-9  /* per explicit step (60 ns, 1.07) */
-#define WK_PAPER_NS       75e-9  /* per paper step (56 ns, 1.38) */
-#define WK_ADAPT_EVAL_NS  36e-9  /* per adaptive right-hand side evaluation (32.5 ns, 1.07) */
-#define WK_LIN_NS         100e-9 /* per linear scan step (82 ns; 1.25 us a run, worst 2.0) */
-#define WK_FE_NS_ELSTEP   105e-9 /* per element-step (92 ns, 1.15; 5.5 us a run) */
-#define WK_FE_SETUP_S     0.2e-6 /* per element of a run: mesh, allocation */
-#define WK_SAMPLE_S       50e-9  /* per history sample */
+#define WK_RUN_S         2e-6   /* per model run: set-up, recorder (fit 0.8-1.5 us) */
+#define WK_RK4_NS        100e-9 /* per rk4 step (fit 87 ns, worst 1.11) */
+#define WK_EXPL_NS       65e-9  /* per explicit step (60 ns, 1.07) */
+#define WK_PAPER_NS      75e-9  /* per paper step (56 ns, 1.38) */
+#define WK_ADAPT_EVAL_NS 36e-9  /* per adaptive right-hand side evaluation (32.5 ns, 1.07) */
+#define WK_LIN_NS        100e-9 /* per linear scan step (82 ns; 1.25 us a run, worst 2.0) */
+#define WK_FE_NS_ELSTEP  105e-9 /* per element-step (92 ns, 1.15; 5.5 us a run) */
+#define WK_FE_SETUP_S    0.2e-6 /* per element of a run: mesh, allocation */
+#define WK_SAMPLE_S      50e-9  /* per history sample */
 /* A fixed step holding events (the wall end chattering: a contact every
    few steps, each located by root finding) costs more: 220-480 ns an rk4
    or explicit step measured at e = 100 or m = 3e4, e = 15 (x 2.5-5); a
@@ -139,8 +139,9 @@
    seen: x 20). */
 #define WK_CHATTER_PRICE      3.0
 #define WK_CHATTER_UNMODELLED 20.0
-#define WK_CHATTER_E          0.3  /* |e| over it: chatter (at e = 0.01 collapse steps cost
-                                      107-115 ns: the plain price) */
+#define WK_CHATTER_E                                                                               \
+    0.3 /* |e| over it: chatter (at e = 0.01 collapse steps cost                                   \
+           107-115 ns: the plain price) */
 
 /* First-order durations (fo_scales_of), in tau: the linear contact x
    WK_T_LINEAR; the C_R moment past the Euler load 1.5 + 2.5/P + 8 v^(2/3)
@@ -148,12 +149,12 @@
    to v = 900); the whole response past it WK_T_RESP_P2 x m/(m + 2) x P^2
    (the mass stopped by a column at its Euler load after m v^2 / 2 and
    pushed back; measured 0.3 P^2 at m = 1 to 2.0 P^2 at m = 1e5). */
-#define WK_T_LINEAR       1.3
-#define WK_T_TRANSITION   1.6 /* past the Euler load the contact lasts longer */
-#define WK_T_CR_V23       8.0
-#define WK_T_CR_V         0.4
-#define WK_T_RESP_P2      2.2
-#define WK_COLLAPSE_M0    2.0
+#define WK_T_LINEAR     1.3
+#define WK_T_TRANSITION 1.6 /* past the Euler load the contact lasts longer */
+#define WK_T_CR_V23     8.0
+#define WK_T_CR_V       0.4
+#define WK_T_RESP_P2    2.2
+#define WK_COLLAPSE_M0  2.0
 /* Fixed-step integrators (fo_steps): WK_FO_C1 steps per radian of the
    impact frequency over the step fraction kappa, WK_FO_S0 more (the
    events); past the Euler load before C_R x max(1, WK_PRE_V v^WK_PRE_VP),
@@ -163,21 +164,21 @@
    the chatter of the wall end (fits of 5 scenes over tolerances 1e-10 ..
    1e-2: A 1.4-7.3, B 9-67 per impact radian), more of it at a coarse
    step; a light mass (m < WK_LIGHT_M) bounces off like a linear one. */
-#define WK_FO_C1          1.5
-#define WK_FO_S0          20.0
-#define WK_FO_FLY         1.1 /* stepped free flight: x its frequency at impact */
-#define WK_PAPER_PROOF    8.0 /* paper, alpha != 0: its flight to the proof, x T1 (6.2 seen) */
-#define WK_FO_SCAN        5.0 /* closed-form free flight: scan steps per octave of its length */
-#define WK_PRE_V          1.1
-#define WK_PRE_VP         0.4
-#define WK_POST_C         0.8
-#define WK_POST_MP        0.28
-#define WK_POST_PMAX      300.0
-#define WK_POST_RAMP      2.0
-#define WK_POST_A         0.49
-#define WK_POST_B         3.7
-#define WK_CHATTER_K      0.3
-#define WK_LIGHT_M        0.3
+#define WK_FO_C1       1.5
+#define WK_FO_S0       20.0
+#define WK_FO_FLY      1.1 /* stepped free flight: x its frequency at impact */
+#define WK_PAPER_PROOF 8.0 /* paper, alpha != 0: its flight to the proof, x T1 (6.2 seen) */
+#define WK_FO_SCAN     5.0 /* closed-form free flight: scan steps per octave of its length */
+#define WK_PRE_V       1.1
+#define WK_PRE_VP      0.4
+#define WK_POST_C      0.8
+#define WK_POST_MP     0.28
+#define WK_POST_PMAX   300.0
+#define WK_POST_RAMP   2.0
+#define WK_POST_A      0.49
+#define WK_POST_B      3.7
+#define WK_CHATTER_K   0.3
+#define WK_LIGHT_M     0.3
 /* Not modelled (max_steps is the estimate): |e| over WK_FO_E_MAX (the
    crooked column chatters from the start: up to 1e5 x the steps of a
    straight one, or as few), a stepped free flight whose mass matrix comes
@@ -187,37 +188,39 @@
    cr_only run there: as the contact x 1 / (1 - 2 alpha^2 / m)). */
 #define WK_FO_E_MAX       2.0
 #define WK_FO_FREE_MARGIN 0.3
-#define WK_FO_ALPHA2M     0.01 /* alpha^2 / m over it (the model's own validity warning): the stepped
-                                  flight to the proof may last 60 contacts (light masses) */
-#define WK_FO_CONTACT_MARGIN 0.25 /* 2 alpha^2 / m over it: the contact mass matrix near singular */
+/* alpha^2 / m over it (the model's own validity warning): the stepped
+   flight to the proof may last 60 contacts (light masses) */
+#define WK_FO_ALPHA2M 0.01
+/* 2 alpha^2 / m over it: the contact mass matrix near singular */
+#define WK_FO_CONTACT_MARGIN 0.25
 /* Adaptive (right-hand side evaluations): WK_AD_EVALS0 a run (events
    located by re-stepping), WK_AD_PER_RAD a radian (the half-radian step
    limit: 2 steps of 13 evaluations; measured 21-30 from 1e-4 to 1e-10,
    61-77 at 1e-12 .. 3e-12),
    WK_AD_CHATTER a radian of chatter past the Euler load, x WK_AD_DAMPED
    damped (up to a contact a radian); at most WK_AD_EVALS_STEP a step. */
-#define WK_AD_EVALS0      3200.0
-#define WK_AD_EVALS0_CR   1500.0 /* stopped at the C_R moment: fewer events */
-#define WK_AD_PER_RAD     30.0
-#define WK_AD_TOL         1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
-#define WK_AD_CHATTER     170.0
-#define WK_AD_DAMPED      15.0
-#define WK_AD_SAMPLE      14.0 /* evaluations per history sample (a re-step, 13) */
-#define WK_AD_EVALS_STEP  100.0
+#define WK_AD_EVALS0     3200.0
+#define WK_AD_EVALS0_CR  1500.0 /* stopped at the C_R moment: fewer events */
+#define WK_AD_PER_RAD    30.0
+#define WK_AD_TOL        1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
+#define WK_AD_CHATTER    170.0
+#define WK_AD_DAMPED     15.0
+#define WK_AD_SAMPLE     14.0 /* evaluations per history sample (a re-step, 13) */
+#define WK_AD_EVALS_STEP 100.0
 /* Finite elements (fe_steps): the first-order duration x WK_FE_T +
    WK_FE_TAU_EXTRA, at least WK_FE_TAU_ROUNDS axial round trips; the step
    of an unstrained element x WK_FE_DT_MARGIN x (1 - WK_FE_STRAIN_K
    strain)^2, the impact strain w eps_E shortening the elements (not
    modelled past WK_FE_STRAIN_MAX: crushed at once). */
-#define WK_FE_T           1.15 /* the elastic column carries the mass back: 2.26 P^2 seen (fo 2.0) */
-#define WK_FE_TAU_EXTRA   5.0
-#define WK_FE_TAU_ROUNDS  10.0
-#define WK_FE_DT_MARGIN   0.9
-#define WK_FE_STRAIN_K    1.2
-#define WK_FE_STRAIN_MAX  0.4
-#define WK_FE_EPS_MAX     0.05 /* a squat block, not a column: not modelled */
+#define WK_FE_T            1.15 /* the elastic column carries the mass back: 2.26 P^2 seen (fo 2.0) */
+#define WK_FE_TAU_EXTRA    5.0
+#define WK_FE_TAU_ROUNDS   10.0
+#define WK_FE_DT_MARGIN    0.9
+#define WK_FE_STRAIN_K     1.2
+#define WK_FE_STRAIN_MAX   0.4
+#define WK_FE_EPS_MAX      0.05 /* a squat block, not a column: not modelled */
 #define WK_FE_DROP_LIGHT_M 0.1
-#define WK_MESH_K         0.2 /* fe to a tolerance: the mesh error K / n^2 (fe_refine) */
+#define WK_MESH_K          0.2 /* fe to a tolerance: the mesh error K / n^2 (fe_refine) */
 
 static void work_set(ci_work *w, double seconds, double product, const char *field, const char *fmt,
                      ...)
@@ -268,8 +271,9 @@ static void fo_scales_of(const ci_params *p, const ci_options *o, fo_scales *s)
         double hoff = 1.5 + 2.5 / s->P + WK_T_CR_V23 * cbrt(p->v * p->v) + WK_T_CR_V * p->v;
         s->T_cr = fmin(WK_T_LINEAR * s->T1, hoff * s->Ke);
     }
-    s->T_resp = s->P <= 1.0 ? WK_T_LINEAR * s->T1
-                            : fmax(WK_T_TRANSITION * s->T1, WK_T_RESP_P2 * mf * s->P * s->P * s->Ke);
+    s->T_resp = s->P <= 1.0
+                    ? WK_T_LINEAR * s->T1
+                    : fmax(WK_T_TRANSITION * s->T1, WK_T_RESP_P2 * mf * s->P * s->P * s->Ke);
     s->T_resp = fmin(s->T_resp, s->cap);
     s->T_cr = fmin(s->T_cr, s->T_resp);
 }
@@ -288,7 +292,8 @@ static double fo_kappa(ci_integrator ig, double tol)
    load over Euler's up to WK_POST_PMAX; near the Euler load only a little. */
 static double fo_collapse_growth(const ci_params *p, const fo_scales *sc)
 {
-    double mm = fmax(1.0, WK_POST_C * pow(p->m, WK_POST_MP)) * sqrt(sqrt(fmin(sc->P, WK_POST_PMAX)));
+    double mm =
+        fmax(1.0, WK_POST_C * pow(p->m, WK_POST_MP)) * sqrt(sqrt(fmin(sc->P, WK_POST_PMAX)));
     return fmax(0.0, fmin(mm, WK_POST_RAMP * (sc->P - 1.5)));
 }
 
@@ -350,8 +355,9 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
     *chatter = 2;
     *end = sc.cap;
     const double margin = fo_free_margin(p);
-    const int fly_unknown = !cr_only && !exact_free &&
-                            (margin < WK_FO_FREE_MARGIN || p->alpha * p->alpha > WK_FO_ALPHA2M * p->m);
+    const int fly_unknown =
+        !cr_only && !exact_free &&
+        (margin < WK_FO_FREE_MARGIN || p->alpha * p->alpha > WK_FO_ALPHA2M * p->m);
     if (fabs(p->e) > WK_FO_E_MAX || fly_unknown ||
         (!cr_only && 2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m))
         return most;
@@ -598,8 +604,7 @@ static void fe_refine(const ci_params *p, const ci_options *o, double target, wk
    given) or the first-order answer run again: both counted.  *fo_part
    gets the first-order and linear runs, *n the last finite element mesh
    (0: none). */
-static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_sum *fo_part,
-                      int *n)
+static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_sum *fo_part, int *n)
 {
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
     const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
@@ -619,7 +624,7 @@ static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_su
         q.tolerance = 0.1 * target;
     passes_fo(p, &q, 1, fo_part); /* the deciding run is the answer's first pass if chosen */
     double fob = auto_fo_bound(p, q.integrator, q.tolerance, 0.0); /* f_max 0: the least */
-    if (!(p->alpha == 0.0 && fob + axk <= target)) { /* not first-order surely */
+    if (!(p->alpha == 0.0 && fob + axk <= target)) {               /* not first-order surely */
         if (ax >= 0.0) {
             fe_refine(p, o, target, wk, n);
             passes_fe(p, o, *n, wk);
@@ -699,8 +704,8 @@ ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err)
 
 /* Threads: the second and later ones add WK_SPEEDUP of one (sweeps and
    maps measured 1.65-1.8 x on 2 threads), WK_THREAD_S each to start. */
-#define WK_SPEEDUP     0.7
-#define WK_THREAD_S    50e-6
+#define WK_SPEEDUP  0.7
+#define WK_THREAD_S 50e-6
 
 static double speedup(int threads)
 {
@@ -742,13 +747,13 @@ void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *
    0 where no boundary crosses the box: their count depends on where the
    curves run, unknown before); the Euler line for alpha != 0 about
    WK_RG_EULER linear peak loads per node of m. */
-#define WK_RG_C1       33.0
-#define WK_RG_C2       660.0
-#define WK_RG_TOL_MIN  0.3
-#define WK_RG_SAMPLE   16
-#define WK_RG_BAND_HI  150.0
-#define WK_RG_EULER    60.0
-#define WK_LINPEAK_S   3e-6 /* a linear peak load at alpha != 0: a linear run */
+#define WK_RG_C1      33.0
+#define WK_RG_C2      660.0
+#define WK_RG_TOL_MIN 0.3
+#define WK_RG_SAMPLE  16
+#define WK_RG_BAND_HI 150.0
+#define WK_RG_EULER   60.0
+#define WK_LINPEAK_S  3e-6 /* a linear peak load at alpha != 0: a linear run */
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -39,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 #define FUZZ_BUDGET_SOLVE_S  0.2  /* s: x 2 calls x FUZZ_SLOWDOWN = 4 s of the 10 s -timeout */
 #define FUZZ_BUDGET_BATCH_S  0.2  /* the items share it; the stream the same again */
 #define FUZZ_BUDGET_SWEEP_S  0.4
-#define FUZZ_BUDGET_REGION_S 0.8  /* the default map (61 x 25) is estimated at ~0.3 s */
+#define FUZZ_BUDGET_REGION_S 0.8 /* the default map (61 x 25) is estimated at ~0.3 s */
 
 /* Binds the budget to the calling thread and starts its deadline. */
 void fuzz_budget_begin(double max_seconds);

@@ -15,8 +15,8 @@
 
 /* One input at a time per process: one budget, one watchdog. */
 static hd_budget fz_budget;
-static atomic_int fz_active;      /* 1 while a handler call runs under it */
-static atomic_llong fz_start_us;  /* its start (the watchdog's copy) */
+static atomic_int fz_active;     /* 1 while a handler call runs under it */
+static atomic_llong fz_start_us; /* its start (the watchdog's copy) */
 
 static long long now_us(void)
 {

@@ -730,8 +730,8 @@ static void work_random(work_req *r)
     ci_options *o = &r->o;
     o->integrator = (ci_integrator)(int)(work_u() * 4);
     if (work_u() < 0.5)
-        o->tolerance = o->integrator == CI_INT_ADAPTIVE ? work_logu(1e-11, 1e-6)
-                                                          : work_logu(1e-10, 1e-3);
+        o->tolerance =
+            o->integrator == CI_INT_ADAPTIVE ? work_logu(1e-11, 1e-6) : work_logu(1e-10, 1e-3);
     o->history = work_u() < 0.5 ? 0 : work_u() < 0.5 ? 400 : (int)work_logu(2, 5000);
     o->tau_end = work_u() < 0.75 ? 0.0 : work_logu(1.0, 1e4);
     if (work_u() < 0.1)
@@ -780,8 +780,8 @@ static void work_random(work_req *r)
              "kind %d model %s m %.4g v %.4g e %.3g alpha %.3g N %d eps_E %.3g %s tol %.3g "
              "acc %.3g hist %d tau_end %.3g c_u %.3g fe %d scene %d",
              (int)r->k, ci_model_name(r->model), p->m, p->v, p->e, p->alpha, p->N, p->eps_E,
-             ci_integrator_name(o->integrator), o->tolerance, o->accuracy, o->history,
-             o->tau_end, o->c_u, o->fe_elements, o->fe_scene);
+             ci_integrator_name(o->integrator), o->tolerance, o->accuracy, o->history, o->tau_end,
+             o->c_u, o->fe_elements, o->fe_scene);
 }
 
 static int work_valid(const work_req *r)
@@ -805,9 +805,10 @@ static int work_valid(const work_req *r)
     return 1;
 }
 
-#define WORK_REQUESTS 1000  /* random requests run */
-#define WORK_MAX_EST  0.02  /* s: only requests estimated at most this are run (a fast test; an
-                               underestimate is among them, an overestimate is what is left out) */
+#define WORK_REQUESTS 1000 /* random requests run */
+#define WORK_MAX_EST                                                                               \
+    0.02 /* s: only requests estimated at most this are run (a fast test; an                       \
+            underestimate is among them, an overestimate is what is left out) */
 
 Test(budget, estimate_covers_the_work_done, .timeout = 300)
 {
@@ -854,8 +855,8 @@ Test(budget, estimate_near_the_work_on_the_probes, .timeout = 120)
     r->p = (ci_params){M, V, 0.01, 0.0, N_, EPS};                                                  \
     ci_options_default(&r->o);                                                                     \
     r->o.history = HIST;                                                                           \
-    snprintf(r->what, sizeof r->what, "%s m %g v %g N %d eps_E %g history %d", ci_model_name(MODEL), \
-             (double)(M), (double)(V), N_, (double)(EPS), HIST)
+    snprintf(r->what, sizeof r->what, "%s m %g v %g N %d eps_E %g history %d",                     \
+             ci_model_name(MODEL), (double)(M), (double)(V), N_, (double)(EPS), HIST)
     SOLVE_PROBE(CI_MODEL_AUTO, 6, 1, 1, 0, 400); /* the default request */
     SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 6, 1, 1, 0, 0);
     SOLVE_PROBE(CI_MODEL_FIRST_ORDER, 30, 3, 1, 0, 0); /* collapse */

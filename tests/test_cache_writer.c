@@ -5,11 +5,11 @@
  * queue dropping and counting while a lock holds the writer up and the
  * queued rows landing after, a failed write counted, cw_stop committing
  * what is queued, duplicates queued once; zstd round trips, raw storage of
- * what does not compress, damaged frames refused.  The file watched: a cache off at start says why and hands out no connection, then
- * turns on when the path becomes usable; a deleted file is recreated and the
- * connections reopened; a replacing file of garbage and a reported
- * corruption are moved aside to <db>.corrupt; a stale connection's report is
- * ignored; a full disk while running turns the cache off.
+ * what does not compress, damaged frames refused.  The file watched: a cache off at start says why
+ * and hands out no connection, then turns on when the path becomes usable; a deleted file is
+ * recreated and the connections reopened; a replacing file of garbage and a reported corruption are
+ * moved aside to <db>.corrupt; a stale connection's report is ignored; a full disk while running
+ * turns the cache off.
  */
 #include <criterion/criterion.h>
 
