@@ -46,25 +46,10 @@ if [ ! -x "$bin" ]; then
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/colimpact-bench.XXXXXX")
-server_pid=""
 wrk_pid=""
-# SIGTERM and wait: the server finishes its requests and its cache writes.
-stop_server() {
-    [ -n "$server_pid" ] || return 0
-    if kill -0 "$server_pid" 2>/dev/null; then
-        kill -TERM "$server_pid" 2>/dev/null || true
-        for _ in $(seq 1 600); do
-            kill -0 "$server_pid" 2>/dev/null || break
-            sleep 0.1
-        done
-        if kill -0 "$server_pid" 2>/dev/null; then
-            echo "bench_http: server did not stop within 60 s of SIGTERM; killing it" >&2
-            kill -KILL "$server_pid" 2>/dev/null || true
-        fi
-    fi
-    wait "$server_pid" 2>/dev/null || true
-    server_pid=""
-}
+# shellcheck source=../tools/serve_lib.sh
+. "$(dirname "$0")/../tools/serve_lib.sh"
+stop_server() { serve_stop bench_http; }
 cleanup() {
     local rc=$?
     if [ -n "$wrk_pid" ]; then
@@ -80,28 +65,8 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 
 # A server on the cache file $1 with the log $2; sets server_pid and url.
-url=""
 start_server() {
-    local db=$1 log=$2
-    "$bin" serve --bind 127.0.0.1 --port 0 --db "$db" --threads "$server_threads" \
-        >>"$work/server.out" 2>"$log" &
-    server_pid=$!
-    url=""
-    for _ in $(seq 1 150); do
-        url=$(sed -n 's/.*listening on \(http:\/\/[0-9.]*:[0-9]*\).*/\1/p' "$log" | head -n 1)
-        [ -n "$url" ] && break
-        if ! kill -0 "$server_pid" 2>/dev/null; then
-            echo "bench_http: the server exited before listening:" >&2
-            cat "$log" >&2
-            exit 1
-        fi
-        sleep 0.1
-    done
-    if [ -z "$url" ]; then
-        echo "bench_http: no 'listening on' line from the server within 15 s:" >&2
-        cat "$log" >&2
-        exit 1
-    fi
+    serve_start bench_http "$bin" "$1" "$2" "$work/server.out" --threads "$server_threads"
 }
 start_server "$work/bench.db" "$work/server.log"
 

@@ -810,7 +810,10 @@ static int work_valid(const work_req *r)
     0.02 /* s: only requests estimated at most this are run (a fast test; an                       \
             underestimate is among them, an overestimate is what is left out) */
 
-Test(budget, estimate_covers_the_work_done, .timeout = 300)
+/* No Criterion .timeout on the two estimate tests: with both, Criterion
+   2.4's runner leaks a timer (LeakSanitizer fails make sanitize); each run
+   has its own watchdog at 50 x its estimate instead. */
+Test(budget, estimate_covers_the_work_done)
 {
     work_rng = 20261113;
     int run = 0, tried = 0;
@@ -842,7 +845,7 @@ Test(budget, estimate_covers_the_work_done, .timeout = 300)
 
 /* The requests the service sees most, and the long ones it must judge: the
    estimate covers their work and is not far above it (5 x in units). */
-Test(budget, estimate_near_the_work_on_the_probes, .timeout = 120)
+Test(budget, estimate_near_the_work_on_the_probes)
 {
     work_req probes[12];
     int n = 0;

@@ -52,26 +52,10 @@ if [ ! -x "$bin" ]; then
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/colimpact-soak.XXXXXX")
-server_pid=""
 wrk_pid=""
-server_exit=""
-stop_server() {
-    [ -n "$server_pid" ] || return 0
-    if kill -0 "$server_pid" 2>/dev/null; then
-        kill -TERM "$server_pid" 2>/dev/null || true
-        for _ in $(seq 1 600); do
-            kill -0 "$server_pid" 2>/dev/null || break
-            sleep 0.1
-        done
-        if kill -0 "$server_pid" 2>/dev/null; then
-            echo "soak: the server did not stop within 60 s of SIGTERM; killing it" >&2
-            kill -KILL "$server_pid" 2>/dev/null || true
-        fi
-    fi
-    server_exit=0
-    wait "$server_pid" 2>/dev/null || server_exit=$?
-    server_pid=""
-}
+# shellcheck source=../../tools/serve_lib.sh
+. "$(dirname "$0")/../../tools/serve_lib.sh"
+stop_server() { serve_stop soak; }
 cleanup() {
     local rc=$?
     if [ -n "$wrk_pid" ]; then
@@ -90,25 +74,7 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 
 # shellcheck disable=SC2086  # SOAK_SERVER_ARGS is a list of words
-"$bin" serve --bind 127.0.0.1 --port 0 --db "$work/soak.db" $server_args \
-    >"$work/server.out" 2>"$work/server.log" &
-server_pid=$!
-url=""
-for _ in $(seq 1 150); do
-    url=$(sed -n 's/.*listening on \(http:\/\/[0-9.]*:[0-9]*\).*/\1/p' "$work/server.log" | head -n 1)
-    [ -n "$url" ] && break
-    if ! kill -0 "$server_pid" 2>/dev/null; then
-        echo "soak: the server exited before listening:" >&2
-        cat "$work/server.log" >&2
-        exit 2
-    fi
-    sleep 0.1
-done
-if [ -z "$url" ]; then
-    echo "soak: no 'listening on' line from the server within 15 s:" >&2
-    cat "$work/server.log" >&2
-    exit 2
-fi
+serve_start soak "$bin" "$work/soak.db" "$work/server.log" "$work/server.out" $server_args
 
 # Warm-up: every cached body twice (the second must be a hit), the map that
 # classify reads (the second classification must be a hit).
