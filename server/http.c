@@ -355,6 +355,7 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     b->estimated = 0.0;
     if (lane_reserve(sv->long_lane) != 0) {
         rq->cs = HD_CACHE_NONE;
+        rq->extra = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
         hd_reply_error(&rq->rep, 503, "overloaded", NULL,
                        "the long lane is full (%d running, %d waiting); retry shortly",
                        lane_running(sv->long_lane), lane_waiting(sv->long_lane));
@@ -368,23 +369,21 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     return 1;
 }
 
-/* Queue the answer in rq->rep (taken over), with rq->extra, Retry-After on
-   an overloaded 503 and X-Cache when the cache was asked; log it. */
+/* Queue the answer in rq->rep (taken over), with rq->extra (Allow,
+   Retry-After, ...) and X-Cache when the cache was asked; log it. */
 static enum MHD_Result send_answer(struct MHD_Connection *conn, const char *url, const char *method,
                                    request *rq)
 {
     int status = rq->rep.http_status;
     char *body = rq->rep.body;
     const char *ctype = rq->rep.content_type;
-    header h[3] = {rq->extra, {NULL, NULL}, {NULL, NULL}};
+    header h[2] = {rq->extra, {NULL, NULL}};
     rq->rep.body = NULL;
     wd_slot_end(rq->slot, method, url, status);
     rq->slot = NULL;
-    if (status == 503 && body && strstr(body, "\"overloaded\""))
-        h[1] = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
     hd_cache_state cs = rq->cs;
     if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED)
-        h[2] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
+        h[1] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
     if (!body) { /* out of memory even for the error text */
         status = 500;
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
@@ -393,7 +392,7 @@ static enum MHD_Result send_answer(struct MHD_Connection *conn, const char *url,
     log_line(method, url, status, clock_ms() - rq->t0, cs);
     if (rq->svg && status == 200)
         ctype = "image/svg+xml";
-    return answer(conn, status, body, ctype ? ctype : "application/json", h, 3);
+    return answer(conn, status, body, ctype ? ctype : "application/json", h, 2);
 }
 
 /* An error answer decided here, not by a handler. */
@@ -427,6 +426,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     } else if (atomic_fetch_add(&sv->inflight, 1) >= sv->cfg->max_inflight) {
         atomic_fetch_sub(&sv->inflight, 1);
         refuse(rq, 503, "overloaded", "too many solves in progress; retry shortly", NULL);
+        rq->extra = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
     } else {
         int deferred = start_compute(sv, conn, rq);
         atomic_fetch_sub(&sv->inflight, 1);
