@@ -734,10 +734,13 @@ int http_serve(const http_config *cfg_in)
         cfg.long_queue = HTTP_LONG_QUEUE_DEFAULT;
     cfg.max_connections = connection_total(cfg.max_connections);
     listen_addr addr;
-    /* ITC: MHD_quiesce_daemon needs it with a thread pool; suspend and
-       resume: the long lane. */
+    /* poll, not epoll: libmicrohttpd 0.9.75's MHD_quiesce_daemon races its
+       own epoll workers over the listen socket and can abort the process
+       at shutdown ("Failed to remove listen FD from epoll set"); with poll
+       the quiesce is a flag and a wake-up through the ITC, which it needs
+       with a thread pool.  Suspend and resume: the long lane. */
     unsigned flags =
-        MHD_USE_AUTO_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC | MHD_ALLOW_SUSPEND_RESUME;
+        MHD_USE_POLL_INTERNAL_THREAD | MHD_USE_ERROR_LOG | MHD_USE_ITC | MHD_ALLOW_SUSPEND_RESUME;
     if (parse_bind(&cfg, &addr, &flags) != 0)
         return 1;
 

@@ -111,8 +111,16 @@ def test_deadline_stops_the_computation(make_server, contract):
 
 def test_request_deadline_shorter_than_the_server(make_server, contract):
     s = make_server()  # 30 s
-    # estimated at 0.74 s: admitted under its own 0.9 s
-    reply, took, after = solve_while_stalled(s, too_dear_for(0.9, bays=50))
+    # estimated at 0.74 s: admitted under its own 0.9 s.  The stall must
+    # come while it computes: a third of the way through a run of the same
+    # size (another m, so that it is not a cache hit), however fast this
+    # machine is.
+    probe = too_dear_for(30, bays=50)
+    probe["params"]["m"] = 6.01
+    t0 = time.monotonic()
+    assert s.solve(probe).status == 200
+    run_s = time.monotonic() - t0
+    reply, took, after = solve_while_stalled(s, too_dear_for(0.9, bays=50), stall_after=min(0.2, run_s / 3))
     err = expect_error(contract, reply, 503, "deadline_exceeded")
     assert "deadline of 0.9 s" in err["message"], err
     assert after < 0.1, "answered %.3f s after the server went on" % after
