@@ -71,89 +71,137 @@ static void set_result(const edge_fn *f, int kind, double x, bracket br, rg_edge
     t->cr_b = (br.xn < br.xp ? br.gp : br.gn) + f->level;
 }
 
+/* Brent's state: [b, c] brackets the root (g of opposite sides, g >= 0
+ * counting as above), b the best estimate, a the previous b; d the last
+ * step, e the one before. */
+typedef struct {
+    double a, fa, b, fb, c, fc, d, e;
+} brent;
+
+/* Keep [b, c] a bracket (c back to a when b crossed over) with b the end
+ * of smaller |g|. */
+static void brent_orient(brent *s)
+{
+    if ((s->fb >= 0.0) == (s->fc >= 0.0)) {
+        s->c = s->a, s->fc = s->fa;
+        s->d = s->e = s->b - s->a;
+    }
+    if (fabs(s->fc) < fabs(s->fb)) {
+        s->a = s->b, s->b = s->c, s->c = s->a;
+        s->fa = s->fb, s->fb = s->fc, s->fc = s->fa;
+    }
+}
+
+/* The next step d from b toward the midpoint offset xm: inverse quadratic
+ * (or secant) interpolation when it shrinks the bracket fast enough, else
+ * bisection. */
+static void brent_choose_step(brent *s, double tol1, double xm)
+{
+    if (!(fabs(s->e) >= tol1 && fabs(s->fa) > fabs(s->fb))) {
+        s->d = xm;
+        s->e = s->d;
+        return;
+    }
+    double p, q, r, sr = s->fb / s->fa;
+    if (s->a == s->c) {
+        p = 2.0 * xm * sr;
+        q = 1.0 - sr;
+    } else {
+        q = s->fa / s->fc;
+        r = s->fb / s->fc;
+        p = sr * (2.0 * xm * q * (q - r) - (s->b - s->a) * (r - 1.0));
+        q = (q - 1.0) * (r - 1.0) * (sr - 1.0);
+    }
+    if (p > 0.0)
+        q = -q;
+    else
+        p = -p;
+    if (2.0 * p < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(s->e * q))) {
+        s->e = s->d;
+        s->d = p / q;
+    } else {
+        s->d = xm;
+        s->e = s->d;
+    }
+}
+
+/* Move b by the chosen step, at least tol1; the caller evaluates g there. */
+static void brent_advance(brent *s, double tol1, double xm)
+{
+    brent_choose_step(s, tol1, xm);
+    s->a = s->b, s->fa = s->fb;
+    s->b += fabs(s->d) > tol1 ? s->d : (xm > 0.0 ? tol1 : -tol1);
+}
+
+/* The bracket [b, c] as its below and above ends. */
+static bracket brent_bracket(const brent *s)
+{
+    int b_below = s->fb < 0.0;
+    return (bracket){b_below ? s->b : s->c, b_below ? s->fb : s->fc, b_below ? s->c : s->b,
+                     b_below ? s->fc : s->fb};
+}
+
+enum { JUMP_NONE, JUMP_DONE, JUMP_RESTART };
+
+/* The jump check of a bracket [b, c] of tol_jump: JUMP_NONE if C_R differs
+ * by no more than CI_REGIONS_JUMP across it; else JUMP_BISECT bisections,
+ * then JUMP_DONE with the jump (or the failure) in t if it still does, or
+ * JUMP_RESTART with Brent's state on the smaller bracket (steep but
+ * continuous). */
+static int jump_check(edge_fn *f, brent *s, rg_edge_task *t)
+{
+    if (!(fabs(s->fc - s->fb) > CI_REGIONS_JUMP))
+        return JUMP_NONE;
+    bracket br = brent_bracket(s);
+    if (bisect_k(f, &br.xn, &br.gn, &br.xp, &br.gp, JUMP_BISECT)) {
+        t->kind = RG_EDGE_FAILED;
+        return JUMP_DONE;
+    }
+    if (br.gp - br.gn > CI_REGIONS_JUMP) {
+        set_result(f, RG_EDGE_JUMP, 0.5 * (br.xn + br.xp), br, t);
+        return JUMP_DONE;
+    }
+    s->b = br.xp, s->fb = br.gp, s->a = s->c = br.xn, s->fa = s->fc = br.gn;
+    s->d = s->e = s->b - s->a;
+    return JUMP_RESTART;
+}
+
 /* Bracketed root of g = C_R - level between xa and xb (g of opposite
  * sides, g >= 0 counting as above) by Brent's method (inverse quadratic
  * and secant steps, bisection when they do not shrink the bracket fast
  * enough; steps of at least tol/2), down to a bracket of tol.  A bracket
  * of tol_jump across which C_R still differs by more than CI_REGIONS_JUMP
- * after JUMP_BISECT more bisections is a jump. */
+ * after JUMP_BISECT more bisections is a jump (checked once). */
 static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, rg_edge_task *t)
 {
     const double tol = f->tol, tol_jump = f->tol_jump;
-    double c = a, fc = fa, d = b - a, e = d;
+    brent s = {a, fa, b, fb, a, fa, b - a, b - a};
     int jump_checked = 0;
     for (int it = 0;; it++) {
-        if ((fb >= 0.0) == (fc >= 0.0)) {
-            c = a, fc = fa;
-            d = e = b - a;
-        }
-        if (fabs(fc) < fabs(fb)) {
-            a = b, b = c, c = a;
-            fa = fb, fb = fc, fc = fa;
-        }
-        /* [b, c] brackets the root, b the best estimate. */
-        if (fabs(c - b) <= tol_jump && !jump_checked) {
+        brent_orient(&s);
+        if (fabs(s.c - s.b) <= tol_jump && !jump_checked) {
             jump_checked = 1;
-            if (fabs(fc - fb) > CI_REGIONS_JUMP) {
-                double xn = fb < 0.0 ? b : c, gn = fb < 0.0 ? fb : fc;
-                double xp = fb < 0.0 ? c : b, gp = fb < 0.0 ? fc : fb;
-                if (bisect_k(f, &xn, &gn, &xp, &gp, JUMP_BISECT)) {
-                    t->kind = RG_EDGE_FAILED;
-                    return;
-                }
-                if (gp - gn > CI_REGIONS_JUMP) {
-                    set_result(f, RG_EDGE_JUMP, 0.5 * (xn + xp), (bracket){xn, gn, xp, gp}, t);
-                    return;
-                }
-                /* steep but continuous: go on from the smaller bracket */
-                b = xp, fb = gp, a = c = xn, fa = fc = gn;
-                d = e = b - a;
+            int jc = jump_check(f, &s, t);
+            if (jc == JUMP_DONE)
+                return;
+            if (jc == JUMP_RESTART)
                 continue;
-            }
         }
-        double tol1 = 0.5 * tol, xm = 0.5 * (c - b);
+        double tol1 = 0.5 * tol, xm = 0.5 * (s.c - s.b);
         if (fabs(xm) <= tol1)
             break;
         if (it >= RF_ITMAX) {
             t->kind = RG_EDGE_FAILED;
             return;
         }
-        if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-            double p, q, r, s = fb / fa;
-            if (a == c) {
-                p = 2.0 * xm * s;
-                q = 1.0 - s;
-            } else {
-                q = fa / fc;
-                r = fb / fc;
-                p = s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0));
-                q = (q - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0.0)
-                q = -q;
-            else
-                p = -p;
-            if (2.0 * p < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b, fa = fb;
-        b += fabs(d) > tol1 ? d : (xm > 0.0 ? tol1 : -tol1);
-        if (edge_eval(f, b, &fb)) {
+        brent_advance(&s, tol1, xm);
+        if (edge_eval(f, s.b, &s.fb)) {
             t->kind = RG_EDGE_FAILED;
             return;
         }
     }
-    double xn = fb < 0.0 ? b : c, gn = fb < 0.0 ? fb : fc;
-    double xp = fb < 0.0 ? c : b, gp = fb < 0.0 ? fc : fb;
-    set_result(f, RG_EDGE_POINT, xn - gn * (xp - xn) / (gp - gn), (bracket){xn, gn, xp, gp}, t);
+    bracket br = brent_bracket(&s);
+    set_result(f, RG_EDGE_POINT, br.xn - br.gn * (br.xp - br.xn) / (br.gp - br.gn), br, t);
 }
 
 static void refine_task(const rg_job *job, rg_edge_task *t)
