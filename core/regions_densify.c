@@ -81,98 +81,154 @@ static int mid_accept(ci_mv P, ci_mv Q, const rg_mid_task *mt, double *dev)
     return t > 0.05 && t < 0.95 && cross < 0.5 * len2;
 }
 
+#define DENSIFY_DEPTH 3
+
+/* One level's densification: the branches, and per branch one flag per
+ * segment (1: the segment gets an added point this round). */
+typedef struct {
+    const rg_job *proto;
+    int threads, level;
+    double tol_m;
+    ci_curve *cv;
+    int nb;
+    unsigned char **flag;
+    long *solves;
+    int *failed;
+} densify_ctx;
+
+/* The first round's flags: every segment long enough. */
+static ci_status densify_flags_init(densify_ctx *dc)
+{
+    for (int b = 0; b < dc->nb; b++) {
+        int ns = dc->cv[b].n - 1;
+        if (!(dc->flag[b] = malloc((size_t)(ns > 0 ? ns : 1))))
+            return CI_ENOMEM;
+        for (int i = 0; i < ns; i++)
+            dc->flag[b][i] =
+                (unsigned char)seg_wanted(dc->cv[b].pts[i], dc->cv[b].pts[i + 1], dc->tol_m);
+    }
+    return CI_OK;
+}
+
+static int densify_count(const densify_ctx *dc)
+{
+    int n = 0;
+    for (int b = 0; b < dc->nb; b++)
+        for (int i = 0; i + 1 < dc->cv[b].n; i++)
+            n += dc->flag[b][i];
+    return n;
+}
+
+/* The tasks of the n flagged segments, in order; a segment whose chord is
+ * close enough already loses its flag.  Returns how many tasks remain. */
+static int densify_setup(densify_ctx *dc, rg_mid_task *mids, int n)
+{
+    for (int b = 0, k = 0; b < dc->nb; b++)
+        for (int i = 0; i + 1 < dc->cv[b].n; i++)
+            if (dc->flag[b][i] && !mid_setup(&dc->cv[b], i, dc->level, dc->tol_m, &mids[k++])) {
+                dc->flag[b][i] = 0; /* the chord is close enough: no point added */
+                k--;
+                n--;
+            }
+    return n;
+}
+
+/* The point mt found for segment P -> Q, if accepted: *M, and the next
+ * round's flags of its halves P -> M, M -> Q in more[0], more[1].  More
+ * points only where the curve is resolved (an added point far off the
+ * chord means the grid missed structure there). */
+static int densify_point(const densify_ctx *dc, ci_mv P, ci_mv Q, const rg_mid_task *mt, int depth,
+                         ci_mv *M, unsigned char more[2])
+{
+    double dev;
+    if (!mid_accept(P, Q, mt, &dev))
+        return 0;
+    *M = (ci_mv){mt->t.m, mt->t.v};
+    double len = hypot(log(Q.m / P.m), log(Q.v / P.v));
+    int deeper = depth + 1 < DENSIFY_DEPTH && dev > 2.0 * dc->tol_m && dev < 0.1 * len;
+    more[0] = (unsigned char)(deeper && seg_wanted(P, *M, dc->tol_m));
+    more[1] = (unsigned char)(deeper && seg_wanted(*M, Q, dc->tol_m));
+    return 1;
+}
+
+/* Branch b with its accepted points inserted, and its flags for the next
+ * round; *k is the next of mids (the flagged segments' tasks, in order). */
+static ci_status densify_branch(densify_ctx *dc, int b, const rg_mid_task *mids, int *k, int depth)
+{
+    ci_curve *c = &dc->cv[b];
+    const unsigned char *flag = dc->flag[b];
+    int ns = c->n - 1, added = 0;
+    for (int i = 0; i < ns; i++)
+        added += flag[i];
+    ci_mv *np = malloc((size_t)(c->n + added) * sizeof *np);
+    unsigned char *nf = malloc((size_t)(ns + added > 0 ? ns + added : 1));
+    if (!np || !nf) {
+        free(np);
+        free(nf);
+        return CI_ENOMEM;
+    }
+    int w = 0, wf = 0;
+    for (int i = 0; i < ns; i++) {
+        ci_mv P = c->pts[i], Q = c->pts[i + 1];
+        np[w++] = P;
+        const rg_mid_task *mt = flag[i] ? &mids[(*k)++] : NULL;
+        if (mt) {
+            *dc->solves += mt->t.solves;
+            *dc->failed += mt->t.kind == RG_EDGE_FAILED;
+        }
+        if (mt && densify_point(dc, P, Q, mt, depth, &np[w], &nf[wf])) {
+            w++;
+            wf += 2;
+        } else
+            nf[wf++] = 0;
+    }
+    np[w++] = c->pts[ns];
+    free(c->pts);
+    free(dc->flag[b]);
+    c->pts = np;
+    c->n = w;
+    dc->flag[b] = nf;
+    return CI_OK;
+}
+
+/* One round: a point for each of the n flagged segments, found in parallel,
+ * then inserted. */
+static ci_status densify_round(densify_ctx *dc, int depth, int n)
+{
+    rg_mid_task *mids = malloc((size_t)n * sizeof *mids);
+    if (!mids)
+        return CI_ENOMEM;
+    n = densify_setup(dc, mids, n);
+    rg_job job = *dc->proto;
+    job.tasks = NULL;
+    job.mids = mids;
+    job.n = n;
+    rg_refine_all(&job, dc->threads);
+    ci_status st = CI_OK;
+    for (int b = 0, k = 0; b < dc->nb && st == CI_OK; b++)
+        st = densify_branch(dc, b, mids, &k, depth);
+    free(mids);
+    return st;
+}
+
 /* Add points to every branch of one level: into each segment one, then
  * into the halves of a segment whose added point lay more than 2 tol_m
  * off the chord (the halves' chords then err by about a quarter of that),
  * up to DENSIFY_DEPTH times.  Branches are replaced in place. */
-#define DENSIFY_DEPTH 3
 ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
                      long *solves, int *failed)
 {
-    const double tol_m = proto->tol_m;
-    ci_status st = CI_OK;
     unsigned char **flag = calloc((size_t)(nb > 0 ? nb : 1), sizeof *flag);
-    rg_mid_task *mids = NULL;
     if (!flag)
         return CI_ENOMEM;
-    for (int b = 0; b < nb; b++) {
-        int ns = cv[b].n - 1;
-        if (!(flag[b] = malloc((size_t)(ns > 0 ? ns : 1)))) {
-            st = CI_ENOMEM;
-            goto done;
-        }
-        for (int i = 0; i < ns; i++)
-            flag[b][i] = (unsigned char)seg_wanted(cv[b].pts[i], cv[b].pts[i + 1], tol_m);
-    }
-    for (int depth = 0; depth < DENSIFY_DEPTH; depth++) {
-        int n = 0;
-        for (int b = 0; b < nb; b++)
-            for (int i = 0; i + 1 < cv[b].n; i++)
-                n += flag[b][i];
+    densify_ctx dc = {proto, threads, level, proto->tol_m, cv, nb, flag, solves, failed};
+    ci_status st = densify_flags_init(&dc);
+    for (int depth = 0; st == CI_OK && depth < DENSIFY_DEPTH; depth++) {
+        int n = densify_count(&dc);
         if (n == 0)
             break;
-        if (!(mids = malloc((size_t)n * sizeof *mids))) {
-            st = CI_ENOMEM;
-            goto done;
-        }
-        for (int b = 0, k = 0; b < nb; b++)
-            for (int i = 0; i + 1 < cv[b].n; i++)
-                if (flag[b][i] && !mid_setup(&cv[b], i, level, tol_m, &mids[k++])) {
-                    flag[b][i] = 0; /* the chord is close enough: no point added */
-                    k--;
-                    n--;
-                }
-        rg_job job = *proto;
-        job.tasks = NULL;
-        job.mids = mids;
-        job.n = n;
-        rg_refine_all(&job, threads);
-        for (int b = 0, k = 0; b < nb; b++) {
-            int ns = cv[b].n - 1, added = 0;
-            for (int i = 0; i < ns; i++)
-                added += flag[b][i];
-            ci_mv *np = malloc((size_t)(cv[b].n + added) * sizeof *np);
-            unsigned char *nf = malloc((size_t)(ns + added > 0 ? ns + added : 1));
-            if (!np || !nf) {
-                free(np);
-                free(nf);
-                st = CI_ENOMEM;
-                goto done;
-            }
-            int w = 0, wf = 0;
-            for (int i = 0; i < ns; i++) {
-                ci_mv P = cv[b].pts[i], Q = cv[b].pts[i + 1];
-                np[w++] = P;
-                double dev;
-                rg_mid_task *mt = flag[b][i] ? &mids[k++] : NULL;
-                if (mt) {
-                    *solves += mt->t.solves;
-                    *failed += mt->t.kind == RG_EDGE_FAILED;
-                }
-                if (mt && mid_accept(P, Q, mt, &dev)) {
-                    ci_mv M = {mt->t.m, mt->t.v};
-                    /* more points only where the curve is resolved (an added point
-                       far off the chord means the grid missed structure there) */
-                    double len = hypot(log(Q.m / P.m), log(Q.v / P.v));
-                    int more = depth + 1 < DENSIFY_DEPTH && dev > 2.0 * tol_m && dev < 0.1 * len;
-                    np[w++] = M;
-                    nf[wf++] = (unsigned char)(more && seg_wanted(P, M, tol_m));
-                    nf[wf++] = (unsigned char)(more && seg_wanted(M, Q, tol_m));
-                } else
-                    nf[wf++] = 0;
-            }
-            np[w++] = cv[b].pts[ns];
-            free(cv[b].pts);
-            free(flag[b]);
-            cv[b].pts = np;
-            cv[b].n = w;
-            flag[b] = nf;
-        }
-        free(mids);
-        mids = NULL;
+        st = densify_round(&dc, depth, n);
     }
-done:
-    free(mids);
     for (int b = 0; b < nb; b++)
         free(flag[b]);
     free(flag);
