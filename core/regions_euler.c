@@ -75,102 +75,139 @@ static int euler_exit(const ci_params *base, const rg_grid *g, const double *box
     return 1;
 }
 
+/* The Euler line's walk over the grid's m nodes; arrays owned by
+ * rg_euler_line. */
+typedef struct {
+    const ci_params *base;
+    const rg_grid *g;
+    const double *box;
+    double lv0, lv1;    /* ln v_lo, ln v_hi */
+    double *vr;         /* per node: v on the line, NaN if none */
+    signed char *where; /* per node: -1 below the box, 1 above, 0 inside, 2 failed */
+    ci_mv *pts;         /* the branches' points, one after the other */
+    int *len;           /* the branches' point counts */
+    int np, nb;
+} euler_ctx;
+
+/* g at v_lo (*g0) and v_hi (*g1); 1 if g rises from one to the other and
+ * does not fall at the EULER_SAMPLES points between. */
+static int euler_monotonic(euler_fn *f, double lv0, double lv1, double *g0, double *g1)
+{
+    *g0 = euler_g(f, lv0);
+    *g1 = euler_g(f, lv1);
+    double gprev = *g0;
+    int mono = *g0 > -2.0 && *g1 > -2.0 && *g1 > *g0;
+    for (int k = 1; mono && k < EULER_SAMPLES; k++) {
+        double gk = euler_g(f, lv0 + (lv1 - lv0) * k / EULER_SAMPLES);
+        mono = gk > -2.0 && gk >= gprev;
+        gprev = gk;
+    }
+    return mono;
+}
+
+/* Where node i lies relative to the line, and its v on it when inside. */
+static void euler_node(euler_ctx *ec, int i, int *skipped)
+{
+    const double *box = ec->box;
+    double m = ec->g->mn[i];
+    if (ec->base->alpha == 0.0) {
+        double v = 1.0 / sqrt(m);
+        ec->where[i] = v < box[2] ? -1 : v > box[3] ? 1 : 0;
+        if (!ec->where[i])
+            ec->vr[i] = v;
+        return;
+    }
+    euler_fn f = {*ec->base, 1};
+    f.p.m = m;
+    double g0, g1;
+    if (!euler_monotonic(&f, ec->lv0, ec->lv1, &g0, &g1)) {
+        ec->where[i] = 2;
+        (*skipped)++;
+    } else if (g0 >= 0.0)
+        ec->where[i] = -1; /* load above P_E already at v_lo: the line lies below */
+    else if (g1 < 0.0)
+        ec->where[i] = 1;
+    else {
+        ec->where[i] = 0;
+        ec->vr[i] = exp(euler_root(&f, ec->lv0, ec->lv1, g0, g1));
+    }
+}
+
+/* The branch of the run of inside nodes from node i, extended to the box
+ * edge it leaves by; returns the node after the run. */
+static int euler_run(euler_ctx *ec, int i)
+{
+    const rg_grid *g = ec->g;
+    int gm = g->gm, i1 = i, n0 = ec->np;
+    while (i1 + 1 < gm && ec->where[i1 + 1] == 0)
+        i1++;
+    ci_mv edge;
+    if (i > 0 && euler_exit(ec->base, g, ec->box, i, i - 1, ec->where[i - 1], &edge))
+        ec->pts[ec->np++] = edge;
+    for (int k = i; k <= i1; k++)
+        ec->pts[ec->np++] = (ci_mv){g->mn[k], ec->vr[k]};
+    if (i1 + 1 < gm && euler_exit(ec->base, g, ec->box, i1, i1 + 1, ec->where[i1 + 1], &edge))
+        ec->pts[ec->np++] = edge;
+    ec->len[ec->nb++] = ec->np - n0;
+    return i1 + 1;
+}
+
+/* The branches as curves: *out allocated (with what was built on failure). */
+static ci_status euler_curves(const euler_ctx *ec, ci_curve **out, int *n_out)
+{
+    int nb = ec->nb;
+    ci_curve *cv = calloc((size_t)nb, sizeof *cv);
+    if (!cv)
+        return CI_ENOMEM;
+    *out = cv;
+    *n_out = nb;
+    for (int b = 0, off = 0; b < nb; off += ec->len[b], b++) {
+        cv[b].pts = malloc((size_t)ec->len[b] * sizeof *cv[b].pts);
+        if (!cv[b].pts)
+            return CI_ENOMEM;
+        cv[b].n = ec->len[b];
+        memcpy(cv[b].pts, ec->pts + off, (size_t)ec->len[b] * sizeof *ec->pts);
+    }
+    return CI_OK;
+}
+
 /* v at each grid m with linear peak load 1 (NaN: none in the box, or the
  * bracket was not monotonic); where the line leaves the box between two
  * nodes, the crossing of the box edge is added. */
 ci_status rg_euler_line(const ci_params *base, const ci_options *opt, const rg_grid *g,
                         const double *box, ci_curve **out, int *n_out, int *skipped)
 {
-    int gm = g->gm, np = 0, nb = 0;
+    int gm = g->gm;
     *out = NULL;
     *n_out = 0;
-    ci_mv *pts = malloc((size_t)(3 * gm) * sizeof *pts);
-    int *len = calloc((size_t)gm, sizeof *len);
-    double *vr = malloc((size_t)gm * sizeof *vr);
-    signed char *where = malloc((size_t)gm); /* -1 below the box, 1 above, 0 inside, 2 failed */
+    euler_ctx ec = {base, g, box, 0.0, 0.0, NULL, NULL, NULL, NULL, 0, 0};
+    ec.pts = malloc((size_t)(3 * gm) * sizeof *ec.pts);
+    ec.len = calloc((size_t)gm, sizeof *ec.len);
+    ec.vr = malloc((size_t)gm * sizeof *ec.vr);
+    ec.where = malloc((size_t)gm);
     ci_status st = CI_OK;
-    if (!pts || !len || !vr || !where) {
+    if (!ec.pts || !ec.len || !ec.vr || !ec.where) {
         st = CI_ENOMEM;
         goto done;
     }
-    const double lv0 = log(box[2]), lv1 = log(box[3]);
+    ec.lv0 = log(box[2]);
+    ec.lv1 = log(box[3]);
     for (int i = 0; i < gm; i++) {
-        double m = g->mn[i];
-        vr[i] = NAN;
+        ec.vr[i] = NAN;
         if (ci_cancelled(opt)) { /* each node of m: tens of linear solutions for alpha != 0 */
             st = CI_ECANCELLED;
             goto done;
         }
-        if (base->alpha == 0.0) {
-            double v = 1.0 / sqrt(m);
-            where[i] = v < box[2] ? -1 : v > box[3] ? 1 : 0;
-            if (!where[i])
-                vr[i] = v;
-            continue;
-        }
-        euler_fn f = {*base, 1};
-        f.p.m = m;
-        double g0 = euler_g(&f, lv0), g1 = euler_g(&f, lv1), gprev = g0;
-        int mono = g0 > -2.0 && g1 > -2.0 && g1 > g0;
-        for (int k = 1; mono && k < EULER_SAMPLES; k++) {
-            double gk = euler_g(&f, lv0 + (lv1 - lv0) * k / EULER_SAMPLES);
-            mono = gk > -2.0 && gk >= gprev;
-            gprev = gk;
-        }
-        if (!mono) {
-            where[i] = 2;
-            (*skipped)++;
-        } else if (g0 >= 0.0)
-            where[i] = -1; /* load above P_E already at v_lo: the line lies below */
-        else if (g1 < 0.0)
-            where[i] = 1;
-        else {
-            where[i] = 0;
-            vr[i] = exp(euler_root(&f, lv0, lv1, g0, g1));
-        }
+        euler_node(&ec, i, skipped);
     }
-    /* Runs of inside nodes, each extended to the box edge it leaves by. */
-    for (int i = 0; i < gm;) {
-        if (where[i] != 0) {
-            i++;
-            continue;
-        }
-        int i1 = i;
-        while (i1 + 1 < gm && where[i1 + 1] == 0)
-            i1++;
-        int n0 = np;
-        ci_mv edge;
-        if (i > 0 && euler_exit(base, g, box, i, i - 1, where[i - 1], &edge))
-            pts[np++] = edge;
-        for (int k = i; k <= i1; k++)
-            pts[np++] = (ci_mv){g->mn[k], vr[k]};
-        if (i1 + 1 < gm && euler_exit(base, g, box, i1, i1 + 1, where[i1 + 1], &edge))
-            pts[np++] = edge;
-        len[nb++] = np - n0;
-        i = i1 + 1;
-    }
-    if (nb == 0)
-        goto done;
-    ci_curve *cv = calloc((size_t)nb, sizeof *cv);
-    if (!cv) {
-        st = CI_ENOMEM;
-        goto done;
-    }
-    *out = cv;
-    *n_out = nb;
-    for (int b = 0, off = 0; b < nb; off += len[b], b++) {
-        cv[b].pts = malloc((size_t)len[b] * sizeof *cv[b].pts);
-        if (!cv[b].pts) {
-            st = CI_ENOMEM;
-            goto done;
-        }
-        cv[b].n = len[b];
-        memcpy(cv[b].pts, pts + off, (size_t)len[b] * sizeof *pts);
-    }
+    for (int i = 0; i < gm;)
+        i = ec.where[i] != 0 ? i + 1 : euler_run(&ec, i);
+    if (ec.nb > 0)
+        st = euler_curves(&ec, out, n_out);
 done:
-    free(pts);
-    free(len);
-    free(vr);
-    free(where);
+    free(ec.pts);
+    free(ec.len);
+    free(ec.vr);
+    free(ec.where);
     return st;
 }
