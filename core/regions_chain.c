@@ -47,91 +47,123 @@ static int cell_segments(const rg_grid *g, int i, int j, double L, int seg[2][2]
     return 2;
 }
 
-/* Chains of one level's tasks into branches (regions_int.h). */
-ci_status rg_chain_level(const rg_chain_in *in, ci_curve **out, int *n_out)
+/* One level's chaining: the links between its n points (index k is task
+ * t0 + k) and the branches as runs of order; arrays owned by
+ * rg_chain_level. */
+typedef struct {
+    const rg_chain_in *in;
+    int n;
+    int *next, *prev; /* per point: the next and previous along the curve, or -1 */
+    int *order;       /* the branches' points, one branch after the other */
+    int *starts;      /* branch b is order[starts[b] .. starts[b + 1]) */
+    unsigned char *seen;
+    int nb, no; /* branches, points in order */
+} chain_ctx;
+
+/* Link the two ends of every cell segment whose edges both have points. */
+static void chain_link_cells(chain_ctx *cc)
 {
+    const rg_chain_in *in = cc->in;
     const rg_grid *g = in->g;
-    const unsigned char *cell_ok = in->cell_ok;
     const int *task_of = in->task_of;
-    const rg_edge_task *tasks = in->tasks;
-    int t0 = in->t0, t1 = in->t1;
-    double L = in->L;
-    int n = t1 - t0;
-    *out = NULL;
-    *n_out = 0;
-    if (n == 0)
-        return CI_OK;
-    int *next = malloc((size_t)n * sizeof *next), *prev = malloc((size_t)n * sizeof *prev);
-    int *order = malloc((size_t)(2 * n) * sizeof *order);
-    int *starts = malloc((size_t)(n + 1) * sizeof *starts);
-    unsigned char *seen = calloc((size_t)n, 1);
-    ci_status st = CI_OK;
-    if (!next || !prev || !order || !starts || !seen) {
-        st = CI_ENOMEM;
-        goto done;
-    }
-    for (int k = 0; k < n; k++)
-        next[k] = prev[k] = -1;
     for (int j = 0; j + 1 < g->gv; j++)
         for (int i = 0; i + 1 < g->gm; i++) {
-            if (!cell_ok[j * (g->gm - 1) + i])
+            if (!in->cell_ok[j * (g->gm - 1) + i])
                 continue;
-            int seg[2][2], ns = cell_segments(g, i, j, L, seg);
+            int seg[2][2], ns = cell_segments(g, i, j, in->L, seg);
             for (int s = 0; s < ns; s++) {
                 int a = task_of[seg[s][0]], b = task_of[seg[s][1]];
-                if (a < 0 || b < 0 || tasks[a].kind != RG_EDGE_POINT ||
-                    tasks[b].kind != RG_EDGE_POINT)
+                if (a < 0 || b < 0 || in->tasks[a].kind != RG_EDGE_POINT ||
+                    in->tasks[b].kind != RG_EDGE_POINT)
                     continue; /* a jump or a failed edge ends the branch */
-                next[a - t0] = b - t0;
-                prev[b - t0] = a - t0;
+                cc->next[a - in->t0] = b - in->t0;
+                cc->prev[b - in->t0] = a - in->t0;
             }
         }
-    /* Open branches first (from a point with no predecessor), then loops. */
-    int nb = 0, no = 0;
+}
+
+/* The branch from point k along next, until it ends or closes. */
+static void chain_walk(chain_ctx *cc, int k)
+{
+    cc->starts[cc->nb++] = cc->no;
+    int q = k;
+    do {
+        cc->seen[q] = 1;
+        cc->order[cc->no++] = q;
+        q = cc->next[q];
+    } while (q >= 0 && !cc->seen[q]);
+    if (q == k)
+        cc->order[cc->no++] = k; /* closed loop: repeat the first point */
+}
+
+/* Open branches first (from a point with no predecessor), then loops. */
+static void chain_branches(chain_ctx *cc)
+{
+    const rg_edge_task *tasks = cc->in->tasks + cc->in->t0;
     for (int pass = 0; pass < 2; pass++)
-        for (int k = 0; k < n; k++) {
-            if (seen[k] || tasks[t0 + k].kind != RG_EDGE_POINT || (pass == 0 && prev[k] >= 0))
+        for (int k = 0; k < cc->n; k++) {
+            if (cc->seen[k] || tasks[k].kind != RG_EDGE_POINT || (pass == 0 && cc->prev[k] >= 0))
                 continue;
-            starts[nb++] = no;
-            int q = k;
-            do {
-                seen[q] = 1;
-                order[no++] = q;
-                q = next[q];
-            } while (q >= 0 && !seen[q]);
-            if (q == k)
-                order[no++] = k; /* closed loop: repeat the first point */
+            chain_walk(cc, k);
         }
-    starts[nb] = no;
-    if (nb == 0)
-        goto done;
+    cc->starts[cc->nb] = cc->no;
+}
+
+/* The branches as curves: *out allocated (with what was built on failure). */
+static ci_status chain_curves(const chain_ctx *cc, ci_curve **out, int *n_out)
+{
+    const rg_edge_task *tasks = cc->in->tasks + cc->in->t0;
+    int nb = cc->nb;
     ci_curve *cv = calloc((size_t)nb, sizeof *cv);
-    if (!cv) {
-        st = CI_ENOMEM;
-        goto done;
-    }
+    if (!cv)
+        return CI_ENOMEM;
     *out = cv;
     *n_out = nb;
     for (int b = 0; b < nb; b++) {
-        int len = starts[b + 1] - starts[b];
+        int len = cc->starts[b + 1] - cc->starts[b];
         cv[b].pts = malloc((size_t)len * sizeof *cv[b].pts);
-        if (!cv[b].pts) {
-            st = CI_ENOMEM;
-            goto done;
-        }
+        if (!cv[b].pts)
+            return CI_ENOMEM;
         cv[b].n = len;
         for (int k = 0; k < len; k++) {
-            const rg_edge_task *t = &tasks[t0 + order[starts[b] + k]];
+            const rg_edge_task *t = &tasks[cc->order[cc->starts[b] + k]];
             cv[b].pts[k].m = t->m;
             cv[b].pts[k].v = t->v;
         }
     }
-done:
-    free(next);
-    free(prev);
-    free(order);
-    free(starts);
-    free(seen);
+    return CI_OK;
+}
+
+/* Chains of one level's tasks into branches (regions_int.h). */
+ci_status rg_chain_level(const rg_chain_in *in, ci_curve **out, int *n_out)
+{
+    int n = in->t1 - in->t0;
+    *out = NULL;
+    *n_out = 0;
+    if (n == 0)
+        return CI_OK;
+    chain_ctx cc = {in, n, NULL, NULL, NULL, NULL, NULL, 0, 0};
+    cc.next = malloc((size_t)n * sizeof *cc.next);
+    cc.prev = malloc((size_t)n * sizeof *cc.prev);
+    cc.order = malloc((size_t)(2 * n) * sizeof *cc.order);
+    cc.starts = malloc((size_t)(n + 1) * sizeof *cc.starts);
+    cc.seen = calloc((size_t)n, 1);
+    ci_status st = CI_OK;
+    if (!cc.next || !cc.prev || !cc.order || !cc.starts || !cc.seen)
+        st = CI_ENOMEM;
+    else {
+        for (int k = 0; k < n; k++)
+            cc.next[k] = cc.prev[k] = -1;
+        chain_link_cells(&cc);
+        chain_branches(&cc);
+        if (cc.nb > 0)
+            st = chain_curves(&cc, out, n_out);
+    }
+    free(cc.next);
+    free(cc.prev);
+    free(cc.order);
+    free(cc.starts);
+    free(cc.seen);
     return st;
 }
 
