@@ -82,52 +82,61 @@ static void decade_label(strbuf *b, double x, double y, int e, const char *ancho
               x, y, anchor, e);
 }
 
-char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
+/* Where each region's shaded sub-cells lie: their centres summed, to name
+   the region at its centre. */
+typedef struct {
+    double sum_x[3], sum_y[3];
+    long cnt[3];
+} region_centres;
+
+static void svg_head(strbuf *b, double W, double H)
 {
-    strbuf b = STRBUF_INIT;
-    if (sb_reserve(&b, 1 << 16) != 0)
-        return NULL;
-    const double W = 760, H = 560;
-    frame f = {
-        90, 40, 620, 420, log10(rq->m_lo), log10(rq->m_hi), log10(rq->v_lo), log10(rq->v_hi)};
-    sb_printf(&b,
+    sb_printf(b,
               "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
               "viewBox=\"0 0 %.0f %.0f\" font-family=\"Helvetica, Arial, sans-serif\" "
               "font-size=\"13\">\n",
               W, H, W, H);
-    sb_printf(&b,
+    sb_printf(b,
               "<title>colimpact response regions</title>\n<rect width=\"100%%\" height=\"100%%\" "
               "fill=\"white\"/>\n");
+}
 
-    /* Shading: 4 sub-cells per grid cell, C_R interpolated in log-log. */
+/* The fill of sub-cell (i, j) of an nx by ny raster, its centre counted
+   in rc when C_R is known there. */
+static const char *cell_fill(const ci_regions *r, const frame *f, int i, int j, int nx, int ny,
+                             region_centres *rc)
+{
+    double y = f->y0 + f->h - (double)(j + 1) / ny * f->h;
+    double lm = f->lm0 + (i + 0.5) / nx * (f->lm1 - f->lm0);
+    double lv = f->lv0 + (j + 0.5) / ny * (f->lv1 - f->lv0);
+    double cr = cr_at(r, lm, lv);
+    if (isfinite(cr)) {
+        int k = cr >= CI_CR_LINEAR ? 0 : cr > 0.0 ? 1 : 2;
+        rc->sum_x[k] += f->x0 + (i + 0.5) / nx * f->w;
+        rc->sum_y[k] += y + 0.5 * f->h / ny;
+        rc->cnt[k]++;
+    }
+    return fill_of(cr);
+}
+
+/* Shading: 4 sub-cells per grid cell, C_R interpolated in log-log, one
+   rect per run of equal colour along a row. */
+static void shade_regions(strbuf *b, const ci_regions *r, const frame *f, region_centres *rc)
+{
     int nx = 4 * (r->grid_m - 1), ny = 4 * (r->grid_v - 1);
-    double sum_x[3] = {0, 0, 0}, sum_y[3] = {0, 0, 0};
-    long cnt[3] = {0, 0, 0};
-    sb_printf(&b, "<g shape-rendering=\"crispEdges\">\n");
+    sb_printf(b, "<g shape-rendering=\"crispEdges\">\n");
     for (int j = 0; j < ny; j++) {
-        double y = f.y0 + f.h - (double)(j + 1) / ny * f.h;
+        double y = f->y0 + f->h - (double)(j + 1) / ny * f->h;
         const char *run = NULL;
         int run_start = 0;
         for (int i = 0; i <= nx; i++) {
-            const char *fill = NULL;
-            if (i < nx) {
-                double lm = f.lm0 + (i + 0.5) / nx * (f.lm1 - f.lm0);
-                double lv = f.lv0 + (j + 0.5) / ny * (f.lv1 - f.lv0);
-                double cr = cr_at(r, lm, lv);
-                fill = fill_of(cr);
-                if (isfinite(cr)) {
-                    int k = cr >= CI_CR_LINEAR ? 0 : cr > 0.0 ? 1 : 2;
-                    sum_x[k] += f.x0 + (i + 0.5) / nx * f.w;
-                    sum_y[k] += y + 0.5 * f.h / ny;
-                    cnt[k]++;
-                }
-            }
-            if (run && fill != run) { /* one rect per run of equal colour */
-                sb_printf(&b,
+            const char *fill = i < nx ? cell_fill(r, f, i, j, nx, ny, rc) : NULL;
+            if (run && fill != run) {
+                sb_printf(b,
                           "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
                           "fill=\"%s\"/>\n",
-                          f.x0 + (double)run_start / nx * f.w, y,
-                          (double)(i - run_start) / nx * f.w + 0.3, f.h / ny + 0.3, run);
+                          f->x0 + (double)run_start / nx * f->w, y,
+                          (double)(i - run_start) / nx * f->w + 0.3, f->h / ny + 0.3, run);
                 run = NULL;
             }
             if (!run && fill) {
@@ -136,81 +145,121 @@ char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
             }
         }
     }
-    sb_printf(&b, "</g>\n");
+    sb_printf(b, "</g>\n");
+}
 
-    /* Curves over the shading. */
+/* The interaction curves, the Euler line and the jumps over the shading. */
+static void draw_curves(strbuf *b, const ci_regions *r, const frame *f)
+{
     for (int k = 0; k < r->n_lt; k++)
-        polyline(&b, &f, &r->lt[k], "stroke=\"#1b6e1b\" stroke-width=\"2\"");
+        polyline(b, f, &r->lt[k], "stroke=\"#1b6e1b\" stroke-width=\"2\"");
     for (int k = 0; k < r->n_tc; k++)
-        polyline(&b, &f, &r->tc[k], "stroke=\"#a3231a\" stroke-width=\"2\"");
+        polyline(b, f, &r->tc[k], "stroke=\"#a3231a\" stroke-width=\"2\"");
     for (int k = 0; k < r->n_euler; k++)
-        polyline(&b, &f, &r->euler[k],
+        polyline(b, f, &r->euler[k],
                  "stroke=\"#222222\" stroke-width=\"1.5\" stroke-dasharray=\"7 5\"");
     for (int k = 0; k < r->n_jumps; k++)
-        sb_printf(&b, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"none\" stroke=\"black\"/>\n",
-                  px(&f, r->jumps[k].m), py(&f, r->jumps[k].v));
+        sb_printf(b, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"none\" stroke=\"black\"/>\n",
+                  px(f, r->jumps[k].m), py(f, r->jumps[k].v));
+}
 
-    /* Region names at the centre of each region's shaded area. */
+/* Region names at the centre of each region's shaded area. */
+static void name_regions(strbuf *b, const region_centres *rc)
+{
     static const char *const names[3] = {"linear", "transition", "collapse"};
     for (int k = 0; k < 3; k++)
-        if (cnt[k] > 0)
-            sb_printf(&b,
+        if (rc->cnt[k] > 0)
+            sb_printf(b,
                       "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" font-size=\"16\" "
                       "font-weight=\"bold\" fill=\"#333333\">%s</text>\n",
-                      sum_x[k] / cnt[k], sum_y[k] / cnt[k], names[k]);
+                      rc->sum_x[k] / rc->cnt[k], rc->sum_y[k] / rc->cnt[k], names[k]);
+}
 
-    /* Frame, decade ticks and labels. */
-    sb_printf(&b,
-              "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-              "stroke=\"black\"/>\n",
-              f.x0, f.y0, f.w, f.h);
-    for (int e = (int)ceil(f.lm0 - 1e-9); e <= (int)floor(f.lm1 + 1e-9); e++) {
-        double x = px(&f, pow(10.0, e));
-        sb_printf(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
-                  x, f.y0 + f.h, x, f.y0 + f.h + 6);
-        decade_label(&b, x, f.y0 + f.h + 22, e, "middle");
-        for (int s = 2; s < 10; s++) { /* minor ticks */
+static void tick(strbuf *b, double x1, double y1, double x2, double y2)
+{
+    sb_printf(b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n", x1,
+              y1, x2, y2);
+}
+
+/* The m axis: decade ticks with labels, minor ticks between. */
+static void m_axis(strbuf *b, const frame *f)
+{
+    for (int e = (int)ceil(f->lm0 - 1e-9); e <= (int)floor(f->lm1 + 1e-9); e++) {
+        double x = px(f, pow(10.0, e));
+        tick(b, x, f->y0 + f->h, x, f->y0 + f->h + 6);
+        decade_label(b, x, f->y0 + f->h + 22, e, "middle");
+        for (int s = 2; s < 10; s++) {
             double lm = e + log10((double)s);
-            if (lm < f.lm1)
-                sb_printf(
-                    &b,
-                    "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
-                    px(&f, pow(10.0, lm)), f.y0 + f.h, px(&f, pow(10.0, lm)), f.y0 + f.h + 3);
+            if (lm < f->lm1)
+                tick(b, px(f, pow(10.0, lm)), f->y0 + f->h, px(f, pow(10.0, lm)), f->y0 + f->h + 3);
         }
     }
-    for (int e = (int)ceil(f.lv0 - 1e-9); e <= (int)floor(f.lv1 + 1e-9); e++) {
-        double y = py(&f, pow(10.0, e));
-        sb_printf(&b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
-                  f.x0 - 6, y, f.x0, y);
-        decade_label(&b, f.x0 - 10, y + 5, e, "end");
+}
+
+/* The v axis, as the m axis. */
+static void v_axis(strbuf *b, const frame *f)
+{
+    for (int e = (int)ceil(f->lv0 - 1e-9); e <= (int)floor(f->lv1 + 1e-9); e++) {
+        double y = py(f, pow(10.0, e));
+        tick(b, f->x0 - 6, y, f->x0, y);
+        decade_label(b, f->x0 - 10, y + 5, e, "end");
         for (int s = 2; s < 10; s++) {
             double lv = e + log10((double)s);
-            if (lv < f.lv1)
-                sb_printf(
-                    &b,
-                    "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n",
-                    f.x0 - 3, py(&f, pow(10.0, lv)), f.x0, py(&f, pow(10.0, lv)));
+            if (lv < f->lv1)
+                tick(b, f->x0 - 3, py(f, pow(10.0, lv)), f->x0, py(f, pow(10.0, lv)));
         }
     }
-    sb_printf(&b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">mass parameter m</text>\n",
-              f.x0 + f.w / 2, f.y0 + f.h + 44);
-    sb_printf(&b,
+}
+
+/* Frame, both axes and their titles. */
+static void draw_axes(strbuf *b, const frame *f)
+{
+    sb_printf(b,
+              "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
+              "stroke=\"black\"/>\n",
+              f->x0, f->y0, f->w, f->h);
+    m_axis(b, f);
+    v_axis(b, f);
+    sb_printf(b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">mass parameter m</text>\n",
+              f->x0 + f->w / 2, f->y0 + f->h + 44);
+    sb_printf(b,
               "<text transform=\"translate(28 %.1f) rotate(-90)\" text-anchor=\"middle\">velocity "
               "parameter v</text>\n",
-              f.y0 + f.h / 2);
+              f->y0 + f->h / 2);
+}
 
-    /* Caption and legend. */
-    sb_printf(&b,
+/* Caption and legend. */
+static void caption_legend(strbuf *b, const ci_regions *r, const ci_regions_req *rq, const frame *f,
+                           double W, double H)
+{
+    sb_printf(b,
               "<text x=\"%.1f\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">Response regions: "
               "e = %g, alpha = %g, N = %d (first-order model)</text>\n",
               W / 2, rq->e, rq->alpha, rq->N);
-    sb_printf(&b,
+    sb_printf(b,
               "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">"
               "<tspan fill=\"#1b6e1b\">&#8212; C_R = 0.98</tspan>   "
               "<tspan fill=\"#a3231a\">&#8212; C_R = 0</tspan>   "
               "- - Euler line (linear peak load = P_E)   grid %d x %d, boundary points to %.2g "
               "in m, %ld solves</text>\n",
-              f.x0, H - 14, r->grid_m, r->grid_v, r->tol_m, r->solves);
+              f->x0, H - 14, r->grid_m, r->grid_v, r->tol_m, r->solves);
+}
+
+char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
+{
+    strbuf b = STRBUF_INIT;
+    if (sb_reserve(&b, 1 << 16) != 0)
+        return NULL;
+    const double W = 760, H = 560;
+    frame f = {
+        90, 40, 620, 420, log10(rq->m_lo), log10(rq->m_hi), log10(rq->v_lo), log10(rq->v_hi)};
+    region_centres rc = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+    svg_head(&b, W, H);
+    shade_regions(&b, r, &f, &rc);
+    draw_curves(&b, r, &f);
+    name_regions(&b, &rc);
+    draw_axes(&b, &f);
+    caption_legend(&b, r, rq, &f, W, H);
     sb_printf(&b, "</svg>\n");
     return sb_finish(&b);
 }
