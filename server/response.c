@@ -160,13 +160,16 @@ static void num_or_null(jwriter *w, const char *key, int flag, double x)
         jw_null(w, key);
 }
 
-static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, double compute_ms)
-{
-    const ci_scales *sc = req->physical ? &req->scales : NULL;
-    const hd_output *o = &req->output;
+/* The answer's stages, each writing its members in the answer's order; a
+   member is written when options.fields asks for it (output.h). */
 #define WANT(f) hd_want(o, HD_F_##f)
 
-    jw_obj(w, NULL);
+/* Which model answered and how, the parameters and, for a physical request,
+   the derived scales. */
+static void put_identity(jwriter *w, const hd_solve_req *req, const ci_result *r,
+                         const ci_scales *sc)
+{
+    const hd_output *o = &req->output;
     jw_str(w, "model", ci_model_name(r->model), 64);
     if (WANT(model_requested))
         jw_str(w, "model_requested", ci_model_name(req->model), 64);
@@ -182,7 +185,11 @@ static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, 
         put_params(w, &req->params);
     if (WANT(derived) && sc)
         put_derived(w, sc);
+}
 
+/* C_R, how it was found, and the region. */
+static void put_summary(jwriter *w, const hd_output *o, const ci_result *r)
+{
     if (WANT(cr))
         jw_num(w, "cr", r->cr);
     if (WANT(cr_raw))
@@ -197,7 +204,11 @@ static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, 
         jw_num(w, "cr_liftoff", r->cr_liftoff);
     if (WANT(tau_liftoff))
         jw_num(w, "tau_liftoff", r->tau_liftoff);
+}
 
+/* The peak loads (units of P_E) and when they occur. */
+static void put_loads(jwriter *w, const hd_output *o, const ci_result *r)
+{
     if (WANT(peak_load))
         jw_num(w, "peak_load", r->peak_load);
     if (WANT(tau_peak))
@@ -208,7 +219,12 @@ static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, 
         jw_num(w, "tau_peak_primary", r->tau_peak_primary);
     if (WANT(linear_peak_load))
         jw_num(w, "linear_peak_load", r->linear_peak_load);
+}
 
+/* The phases of the motion: deformation, contacts, rebounds, separation,
+   the end of the solve. */
+static void put_phases(jwriter *w, const hd_output *o, const ci_result *r)
+{
     if (WANT(tau_deformation))
         num_or_null(w, "tau_deformation", r->deformation_found, r->tau_deformation);
     if (WANT(contacts))
@@ -229,59 +245,95 @@ static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, 
         jw_num(w, "final_velocity", r->final_velocity);
     if (WANT(tau_end))
         jw_num(w, "tau_end", r->tau_end);
+}
 
-    if (WANT(energy)) {
-        jw_obj(w, "energy");
-        put_energy(w, "initial", &r->energy_initial);
-        put_energy(w, "rebound", &r->energy_rebound);
-        put_energy(w, "final", &r->energy_final);
-        jw_num(w, "drift", r->energy_drift);
-        jw_num(w, "damping_work", r->damping_work);
-        jw_end_obj(w);
-    }
-    put_warnings(w, r);
-
-    if (hd_has_history(r) && o->series) {
-        if (WANT(history))
-            put_history(w, r, NULL, o->series);
-        if (WANT(history_si) && sc)
-            put_history(w, r, sc, o->series);
-    }
-    if (sc) {
-        if (WANT(peak_load_N))
-            jw_num(w, "peak_load_N", r->peak_load * sc->load_N);
-        if (WANT(peak_load_primary_N))
-            jw_num(w, "peak_load_primary_N", r->peak_load_primary * sc->load_N);
-        if (WANT(t_deformation_s))
-            num_or_null(w, "t_deformation_s", r->deformation_found,
-                        r->tau_deformation * sc->time_s);
-        if (WANT(t_separation_s))
-            jw_num(w, "t_separation_s", r->tau_separation * sc->time_s);
-        if (WANT(rebound_velocity_ms))
-            jw_num(w, "rebound_velocity_ms", r->cr_raw * sc->vel_ms);
-    }
-
-    if (WANT(cost)) {
-        jw_obj(w, "cost");
-        jw_long(w, "steps", r->steps);
-        jw_num(w, "step", r->step_used);
-        jw_num(w, "step_limit", r->step_limit);
-        jw_num(w, "compute_ms", compute_ms);
-        jw_end_obj(w);
-    }
-    jw_bool(w, "cached", 0);
-    if (WANT(versions)) {
-        jw_obj(w, "versions");
-        jw_str(w, "service", CI_VERSION, 64);
-        jw_str(w, "model",
-               r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
-               : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
-                                           : CI_MODEL_VERSION_FO,
-               64);
-        jw_end_obj(w);
-    }
+static void put_energies(jwriter *w, const hd_output *o, const ci_result *r)
+{
+    if (!WANT(energy))
+        return;
+    jw_obj(w, "energy");
+    put_energy(w, "initial", &r->energy_initial);
+    put_energy(w, "rebound", &r->energy_rebound);
+    put_energy(w, "final", &r->energy_final);
+    jw_num(w, "drift", r->energy_drift);
+    jw_num(w, "damping_work", r->damping_work);
     jw_end_obj(w);
+}
+
+/* history and, for a physical request, history_si. */
+static void put_histories(jwriter *w, const hd_output *o, const ci_result *r, const ci_scales *sc)
+{
+    if (!hd_has_history(r) || !o->series)
+        return;
+    if (WANT(history))
+        put_history(w, r, NULL, o->series);
+    if (WANT(history_si) && sc)
+        put_history(w, r, sc, o->series);
+}
+
+/* A physical request's results in SI units (sc not NULL). */
+static void put_physical_si(jwriter *w, const hd_output *o, const ci_result *r, const ci_scales *sc)
+{
+    if (WANT(peak_load_N))
+        jw_num(w, "peak_load_N", r->peak_load * sc->load_N);
+    if (WANT(peak_load_primary_N))
+        jw_num(w, "peak_load_primary_N", r->peak_load_primary * sc->load_N);
+    if (WANT(t_deformation_s))
+        num_or_null(w, "t_deformation_s", r->deformation_found, r->tau_deformation * sc->time_s);
+    if (WANT(t_separation_s))
+        jw_num(w, "t_separation_s", r->tau_separation * sc->time_s);
+    if (WANT(rebound_velocity_ms))
+        jw_num(w, "rebound_velocity_ms", r->cr_raw * sc->vel_ms);
+}
+
+/* What the solve cost (compute_ms: wall time of the solve, ms). */
+static void put_cost(jwriter *w, const hd_output *o, const ci_result *r, double compute_ms)
+{
+    if (!WANT(cost))
+        return;
+    jw_obj(w, "cost");
+    jw_long(w, "steps", r->steps);
+    jw_num(w, "step", r->step_used);
+    jw_num(w, "step_limit", r->step_limit);
+    jw_num(w, "compute_ms", compute_ms);
+    jw_end_obj(w);
+}
+
+static void put_versions(jwriter *w, const hd_output *o, const ci_result *r)
+{
+    if (!WANT(versions))
+        return;
+    jw_obj(w, "versions");
+    jw_str(w, "service", CI_VERSION, 64);
+    jw_str(w, "model",
+           r->model == CI_MODEL_LINEAR ? CI_MODEL_VERSION_LINEAR
+           : r->model == CI_MODEL_FE   ? CI_MODEL_VERSION_FE
+                                       : CI_MODEL_VERSION_FO,
+           64);
+    jw_end_obj(w);
+}
+
 #undef WANT
+
+static void put_answer(jwriter *w, const hd_solve_req *req, const ci_result *r, double compute_ms)
+{
+    const ci_scales *sc = req->physical ? &req->scales : NULL;
+    const hd_output *o = &req->output;
+
+    jw_obj(w, NULL);
+    put_identity(w, req, r, sc);
+    put_summary(w, o, r);
+    put_loads(w, o, r);
+    put_phases(w, o, r);
+    put_energies(w, o, r);
+    put_warnings(w, r);
+    put_histories(w, o, r, sc);
+    if (sc)
+        put_physical_si(w, o, r, sc);
+    put_cost(w, o, r, compute_ms);
+    jw_bool(w, "cached", 0);
+    put_versions(w, o, r);
+    jw_end_obj(w);
 }
 
 char *hd_solve_response(const hd_solve_req *req, const ci_result *r, double compute_ms)
