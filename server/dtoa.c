@@ -243,6 +243,127 @@ static inline int scale(int e2, uint64_t m2, uint64_t mm_shift, uint64_t *vr, ui
     return *q + e2;
 }
 
+/* Ryu's scaled interval (scale()): x, its upper and its lower end over
+   10^e10, and whether the digits removed from vm and from vr are all zero
+   so far. */
+typedef struct {
+    uint64_t vr, vp, vm;
+    int vm_zeros, vr_zeros;
+} ryu_interval;
+
+/* The removed digits are all zero so far: known exactly only where the
+   power of five is small; needed for an end that belongs to the interval
+   (ends_in) and for exact halves.  x = mv * 2^e2, q as scale() gives it;
+   an upper end found to be exact is moved inside (it does not belong). */
+static inline void exact_ends(ryu_interval *iv, int e2, int q, uint64_t mv, uint64_t mm_shift,
+                              int ends_in)
+{
+    if (e2 >= 0) {
+        if (q <= 21) {
+            /* 5^q can divide at most one of mv - 1 - mm_shift, mv, mv + 2. */
+            if (mv % 5 == 0)
+                iv->vr_zeros = multiple_of_pow5(mv, q);
+            else if (ends_in)
+                iv->vm_zeros = multiple_of_pow5(mv - 1 - mm_shift, q);
+            else
+                iv->vp -= (uint64_t)multiple_of_pow5(mv + 2, q); /* vp itself is outside */
+        }
+    } else {
+        if (q <= 1) {
+            /* mv has two trailing zero bits, mv + 2 one, mv - 1 - mm_shift
+               one iff mm_shift. */
+            iv->vr_zeros = 1;
+            if (ends_in)
+                iv->vm_zeros = mm_shift == 1;
+            else
+                iv->vp--;
+        } else if (q < 63) {
+            /* The exact product has q trailing decimal zeros iff mv has q
+               trailing binary zeros (the fives are plenty: -e2 >= q). */
+            iv->vr_zeros = multiple_of_pow2(mv, q);
+        }
+    }
+}
+
+/* Rare exact case (iv.vm_zeros or iv.vr_zeros): follow the removed digits
+   one by one; exact halves round to even, a lower end that belongs may
+   give a shorter decimal still. */
+static inline decimal exact_digits(ryu_interval iv, int ends_in, int e10)
+{
+    uint64_t vr = iv.vr, vp = iv.vp, vm = iv.vm;
+    int vm_zeros = iv.vm_zeros, vr_zeros = iv.vr_zeros, removed = 0;
+    unsigned last = 0; /* the last digit removed from vr */
+    while (vp / 10 > vm / 10) {
+        vm_zeros &= vm % 10 == 0;
+        vr_zeros &= last == 0;
+        last = (unsigned)(vr % 10);
+        vr /= 10;
+        vp /= 10;
+        vm /= 10;
+        removed++;
+    }
+    if (vm_zeros) {
+        /* The lower end itself belongs: it may be shorter still. */
+        while (vm % 10 == 0) {
+            vr_zeros &= last == 0;
+            last = (unsigned)(vr % 10);
+            vr /= 10;
+            vp /= 10;
+            vm /= 10;
+            removed++;
+        }
+    }
+    if (vr_zeros && last == 5 && vr % 2 == 0)
+        last = 4; /* exactly half: round to even */
+    const int below = vr == vm && (!ends_in || !vm_zeros);
+    const uint64_t out = vr + (below || last >= 5);
+    return strip_zeros((decimal){out, e10 + removed, below && last < 5});
+}
+
+/* Common case: only the most significant removed digit decides the
+   rounding, so digits may go in blocks: 8 while possible, then 4, 2 and 1
+   (whether n digits can go is monotone in n).  Short decimals such as 1.29
+   lose 14 or more digits in four steps.  (Branch-free selection measured
+   slower: more work than the mispredictions.) */
+static inline decimal common_digits(ryu_interval iv, int e10)
+{
+    uint64_t vr = iv.vr, vp = iv.vp, vm = iv.vm;
+    int removed = 0, up = 0;
+    while (vp / 100000000u > vm / 100000000u) {
+        up = vr % 100000000u >= 50000000u;
+        vr /= 100000000u;
+        vp /= 100000000u;
+        vm /= 100000000u;
+        removed += 8;
+    }
+    if (vp / 10000u > vm / 10000u) {
+        up = vr % 10000u >= 5000u;
+        vr /= 10000u;
+        vp /= 10000u;
+        vm /= 10000u;
+        removed += 4;
+    }
+    if (vp / 100u > vm / 100u) {
+        up = vr % 100u >= 50u;
+        vr /= 100u;
+        vp /= 100u;
+        vm /= 100u;
+        removed += 2;
+    }
+    if (vp / 10u > vm / 10u) {
+        up = vr % 10u >= 5u;
+        vr /= 10u;
+        vp /= 10u;
+        vm /= 10u;
+        removed += 1;
+    }
+    /* vr == vm: vr lies below the (excluded) lower end, take vr + 1.  No
+       trailing zero then: out is in (vm, vp] and no multiple of 10 is (the
+       last test above failed). */
+    const uint64_t out = vr + (vr == vm || up);
+    return (decimal){out, e10 + removed, vr == vm && !up};
+}
+
 /* Ryu for a normal double (exponent field 1 .. 2046): the shortest decimal
    that reads back to x, and among several the one nearest to x (exact
    halves to even). */
@@ -258,111 +379,14 @@ static decimal shortest(uint64_t mant, int bexp)
        end is a quarter ulp away (not at the smallest normal: the
        subnormals below have the same spacing). */
     const uint64_t mm_shift = mant != 0 || bexp <= 1;
-    uint64_t vr, vp, vm;
+    ryu_interval iv = {0, 0, 0, 0, 0};
     int q;
-    const int e10 = scale(e2, mv >> 2, mm_shift, &vr, &vp, &vm, &q);
-    /* The digits removed from vm (vr) are all zero so far: known exactly
-       only where the power of five is small; needed for an end that belongs
-       to the interval and for exact halves. */
-    int vm_zeros = 0, vr_zeros = 0;
+    const int e10 = scale(e2, mv >> 2, mm_shift, &iv.vr, &iv.vp, &iv.vm, &q);
 
-    if (e2 >= 0) {
-        if (q <= 21) {
-            /* 5^q can divide at most one of mv - 1 - mm_shift, mv, mv + 2. */
-            if (mv % 5 == 0)
-                vr_zeros = multiple_of_pow5(mv, q);
-            else if (ends_in)
-                vm_zeros = multiple_of_pow5(mv - 1 - mm_shift, q);
-            else
-                vp -= (uint64_t)multiple_of_pow5(mv + 2, q); /* vp itself is outside */
-        }
-    } else {
-        if (q <= 1) {
-            /* mv has two trailing zero bits, mv + 2 one, mv - 1 - mm_shift
-               one iff mm_shift. */
-            vr_zeros = 1;
-            if (ends_in)
-                vm_zeros = mm_shift == 1;
-            else
-                vp--;
-        } else if (q < 63) {
-            /* The exact product has q trailing decimal zeros iff mv has q
-               trailing binary zeros (the fives are plenty: -e2 >= q). */
-            vr_zeros = multiple_of_pow2(mv, q);
-        }
-    }
-
-    int removed = 0;
-    uint64_t out;
-    if (vm_zeros || vr_zeros) {
-        /* Rare exact case: follow the removed digits one by one. */
-        unsigned last = 0; /* the last digit removed from vr */
-        while (vp / 10 > vm / 10) {
-            vm_zeros &= vm % 10 == 0;
-            vr_zeros &= last == 0;
-            last = (unsigned)(vr % 10);
-            vr /= 10;
-            vp /= 10;
-            vm /= 10;
-            removed++;
-        }
-        if (vm_zeros) {
-            /* The lower end itself belongs: it may be shorter still. */
-            while (vm % 10 == 0) {
-                vr_zeros &= last == 0;
-                last = (unsigned)(vr % 10);
-                vr /= 10;
-                vp /= 10;
-                vm /= 10;
-                removed++;
-            }
-        }
-        if (vr_zeros && last == 5 && vr % 2 == 0)
-            last = 4; /* exactly half: round to even */
-        const int below = vr == vm && (!ends_in || !vm_zeros);
-        out = vr + (below || last >= 5);
-        return strip_zeros((decimal){out, e10 + removed, below && last < 5});
-    } else {
-        /* Common case: only the most significant removed digit decides the
-           rounding, so digits may go in blocks: 8 while possible, then 4, 2
-           and 1 (whether n digits can go is monotone in n).  Short decimals
-           such as 1.29 lose 14 or more digits in four steps.  (Branch-free
-           selection measured slower: more work than the mispredictions.) */
-        int up = 0;
-        while (vp / 100000000u > vm / 100000000u) {
-            up = vr % 100000000u >= 50000000u;
-            vr /= 100000000u;
-            vp /= 100000000u;
-            vm /= 100000000u;
-            removed += 8;
-        }
-        if (vp / 10000u > vm / 10000u) {
-            up = vr % 10000u >= 5000u;
-            vr /= 10000u;
-            vp /= 10000u;
-            vm /= 10000u;
-            removed += 4;
-        }
-        if (vp / 100u > vm / 100u) {
-            up = vr % 100u >= 50u;
-            vr /= 100u;
-            vp /= 100u;
-            vm /= 100u;
-            removed += 2;
-        }
-        if (vp / 10u > vm / 10u) {
-            up = vr % 10u >= 5u;
-            vr /= 10u;
-            vp /= 10u;
-            vm /= 10u;
-            removed += 1;
-        }
-        /* vr == vm: vr lies below the (excluded) lower end, take vr + 1.
-           No trailing zero then: out is in (vm, vp] and no multiple of 10
-           is (the last test above failed). */
-        out = vr + (vr == vm || up);
-        return (decimal){out, e10 + removed, vr == vm && !up};
-    }
+    exact_ends(&iv, e2, q, mv, mm_shift, ends_in);
+    if (iv.vm_zeros || iv.vr_zeros)
+        return exact_digits(iv, ends_in, e10);
+    return common_digits(iv, e10);
 }
 
 /* ---- Schubfach (every normal double but the powers of two) ---------------- */
