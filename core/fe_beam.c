@@ -15,17 +15,16 @@ double fe_wrap(double a)
     return r;
 }
 
-void fe_beam_init(fe_beam *el, double x1, double y1, double x2, double y2, double EA, double EI,
-                  double rhoA, double rhoI, int geometric)
+void fe_beam_init(fe_beam *el, fe_xy a, fe_xy b, fe_section s, int geometric)
 {
-    double dx = x2 - x1, dy = y2 - y1;
+    double dx = b.x - a.x, dy = b.y - a.y;
     el->L0 = hypot(dx, dy);
     el->cb0 = dx / el->L0;
     el->sb0 = dy / el->L0;
-    el->EA = EA;
-    el->EI = EI;
-    el->rhoA = rhoA;
-    el->rhoI = rhoI;
+    el->EA = s.EA;
+    el->EI = s.EI;
+    el->rhoA = s.rhoA;
+    el->rhoI = s.rhoI;
     el->geometric = geometric ? 1 : 0;
 }
 

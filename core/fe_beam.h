@@ -34,10 +34,20 @@ typedef struct {
 /* Wrap an angle to (-pi, pi]. */
 double fe_wrap(double a);
 
-/* Element from its reference end points (x1, y1), (x2, y2) (distinct) and
-   section properties.  geometric: 0 (chord only) or 1. */
-void fe_beam_init(fe_beam *el, double x1, double y1, double x2, double y2, double EA, double EI,
-                  double rhoA, double rhoI, int geometric);
+/* A point of the reference configuration, in length units. */
+typedef struct {
+    double x, y;
+} fe_xy;
+
+/* An element's section and material: stiffnesses in force units (EA) and
+   force times length squared (EI), mass and rotary inertia per unit length. */
+typedef struct {
+    double EA, EI, rhoA, rhoI;
+} fe_section;
+
+/* Element from its reference end points a, b (distinct) and its section
+   (both copied).  geometric: 0 (chord only) or 1. */
+void fe_beam_init(fe_beam *el, fe_xy a, fe_xy b, fe_section s, int geometric);
 
 /* Lumped translational mass rho A L0/2 and rotary inertia rho I L0/2 per node. */
 double fe_beam_node_mass(const fe_beam *el);

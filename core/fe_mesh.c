@@ -155,8 +155,8 @@ void fe_mesh_elements(fe_mesh *me, double I, const ci_options *o)
         me->mx[i] = me->J[i] = 0.0;
     for (int k = 0; k < me->ne; k++) {
         fe_beam *el = &me->el[k];
-        fe_beam_init(el, me->x[k], me->y[k], me->x[k + 1], me->y[k + 1], 1.0, I, 1.0, I,
-                     o->fe_geometric);
+        fe_beam_init(el, (fe_xy){me->x[k], me->y[k]}, (fe_xy){me->x[k + 1], me->y[k + 1]},
+                     (fe_section){1.0, I, 1.0, I}, o->fe_geometric);
         if (o->fe_scaled_inertia)
             fe_beam_scale_inertia(el);
         double mk = fe_beam_node_mass(el), jk = fe_beam_node_inertia(el);

@@ -427,7 +427,8 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n, double *e
     const double ca = cos(atan(p->alpha / sqrt(eps)));
     const double L = ca / ((double)p->N * n), tscale = p->v * Npi * sqrt(eps);
     fe_beam el;
-    fe_beam_init(&el, 0.0, 0.0, L, 0.0, 1.0, r * r, 1.0, r * r, o->fe_geometric);
+    fe_beam_init(&el, (fe_xy){0.0, 0.0}, (fe_xy){L, 0.0}, (fe_section){1.0, r * r, 1.0, r * r},
+                 o->fe_geometric);
     if (o->fe_scaled_inertia)
         fe_beam_scale_inertia(&el);
     double dt = o->step > 0.0 ? o->step : FE_SAFETY * fe_beam_dt_crit(&el, L, 0.0) * tscale;

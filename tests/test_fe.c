@@ -44,7 +44,7 @@ Test(fe, element_rigid_motion_is_stress_free)
 {
     fe_beam el;
     const double x1 = 0.2, y1 = -0.1, x2 = 0.2 + 0.125 * cos(0.4), y2 = -0.1 + 0.125 * sin(0.4);
-    fe_beam_init(&el, x1, y1, x2, y2, 1.0, 1e-5, 1.0, 1e-5, 1);
+    fe_beam_init(&el, (fe_xy){x1, y1}, (fe_xy){x2, y2}, (fe_section){1.0, 1e-5, 1.0, 1e-5}, 1);
     double f[6];
     fe_beam_out out;
     double q1[3] = {x1 + 3.0, y1 - 2.0, 0.0}, q2[3] = {x2 + 3.0, y2 - 2.0, 0.0};
@@ -84,8 +84,8 @@ static int column_stable(int n, int geo, double r, double eps)
         y[i] = ph[i] = 0.0;
     }
     for (int k = 0; k < n; k++)
-        fe_beam_init(&el[k], (double)k / n, 0.0, (double)(k + 1) / n, 0.0, 1.0, r * r, 1.0, r * r,
-                     geo);
+        fe_beam_init(&el[k], (fe_xy){(double)k / n, 0.0}, (fe_xy){(double)(k + 1) / n, 0.0},
+                     (fe_section){1.0, r * r, 1.0, r * r}, geo);
     /* dofs: y_1..y_{n-1}, phi_0..phi_n */
     int nd = 2 * n;
     double K[2 * NMAX][2 * NMAX], Kd[2 * NMAX * 2 * NMAX];

@@ -36,7 +36,8 @@ static void ss_frequencies(int n, double rI, double w[2])
         y[i] = ph[i] = 0.0;
     }
     for (int k = 0; k < n; k++)
-        fe_beam_init(&el[k], x[k], 0.0, x[k + 1], 0.0, 1.0, 1.0, 1.0, rI, 1);
+        fe_beam_init(&el[k], (fe_xy){x[k], 0.0}, (fe_xy){x[k + 1], 0.0},
+                     (fe_section){1.0, 1.0, 1.0, rI}, 1);
     const int nd = 2 * n;
     gsl_matrix *K = gsl_matrix_calloc((size_t)nd, (size_t)nd);
     gsl_matrix *M = gsl_matrix_calloc((size_t)nd, (size_t)nd);
@@ -141,8 +142,8 @@ static void cant_init(cantilever *c, int n, double EA, int geo)
         c->q[i][1] = c->q[i][2] = 0.0;
     }
     for (int k = 0; k < n; k++)
-        fe_beam_init(&c->el[k], (double)k / n, 0.0, (double)(k + 1) / n, 0.0, EA, 1.0, 1.0, 1e-6,
-                     geo);
+        fe_beam_init(&c->el[k], (fe_xy){(double)k / n, 0.0}, (fe_xy){(double)(k + 1) / n, 0.0},
+                     (fe_section){EA, 1.0, 1.0, 1e-6}, geo);
 }
 
 /* internal force on the free dofs (nodes 1..n, 3 each) */

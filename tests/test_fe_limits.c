@@ -111,7 +111,7 @@ Test(fe_limits, critical_step_follows_tension)
 {
     fe_beam el;
     const double r = 0.01, L = 0.125;
-    fe_beam_init(&el, 0.0, 0.0, L, 0.0, 1.0, r * r, 1.0, r * r, 1);
+    fe_beam_init(&el, (fe_xy){0.0, 0.0}, (fe_xy){L, 0.0}, (fe_section){1.0, r * r, 1.0, r * r}, 1);
     double d0 = fe_beam_dt_crit(&el, L, 0.0);
     cr_assert_float_eq(fe_beam_dt_crit(&el, L, -0.05), d0, 1e-15);
     double d1 = fe_beam_dt_crit(&el, L, 0.05);
