@@ -68,7 +68,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     ci_rec rec;
     fo_state x;
     ci_point pt;
-    ci_status st = fo_run_begin(p, o, tau_min_end, &sy, &rec, res, &x, &pt, err);
+    ci_status st = fo_run_begin(&(fo_job){p, o, tau_min_end, res, err}, &sy, &rec, &x, &pt);
     if (st != CI_OK)
         return st;
     ad_sys as = {&sy, 1, 0};

@@ -145,11 +145,11 @@ void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point
     rec_finish(rec, last);
 }
 
-ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_end, fo_sys *sy,
-                       ci_rec *rec, ci_result *res, fo_state *x0, ci_point *pt0, ci_error *err)
+ci_status fo_run_begin(const fo_job *job, fo_sys *sy, ci_rec *rec, fo_state *x0, ci_point *pt0)
 {
-    fo_sys_init(sy, p, o);
-    ci_status st = rec_init(rec, res, p, o, tau_min_end, err);
+    const ci_params *p = job->p;
+    fo_sys_init(sy, p, job->o);
+    ci_status st = rec_init(rec, job->res, p, job->o, job->tau_min_end, job->err);
     if (st != CI_OK)
         return st;
     /* Impact (docs/model.md, the first-order model): u0 = 0, u0' = -1, f = e, f' = 2 alpha. */
@@ -185,17 +185,6 @@ ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const c
                    "the solution diverged at tau = %.6g: step %g exceeds the stability "
                    "limit %s = %.6g",
                    tau, h, name, limit);
-}
-
-ci_status fo_blowup(ci_result *res, ci_error *err, double tau, double fixed, double limit_now,
-                    int over_limit, double h, double limit_seen, const char *name)
-{
-    ci_result_free(res);
-    if (fixed > 0.0 && fixed > limit_now)
-        return fo_diverged(err, tau, fixed, limit_now, name);
-    return over_limit
-               ? fo_diverged(err, tau, h, limit_seen, name)
-               : ci_fail(err, CI_EMODEL, "params", "the solution diverged at tau = %.6g", tau);
 }
 
 ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow, const char *name)

@@ -36,12 +36,6 @@ ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const c
    options.step); otherwise CI_OK. */
 ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow, const char *name);
 
-/* A blown-up step (res freed): a fixed step over the limit there
-   (limit_now), or any step once forced past it (over_limit, limit_seen), is
-   divergence; otherwise a model error. */
-ci_status fo_blowup(ci_result *res, ci_error *err, double tau, double fixed, double limit_now,
-                    int over_limit, double h, double limit_seen, const char *name);
-
 /* The verdict on a run forced past its stability limit (allow_unstable):
  * energy growth over 1% of the impact energy is divergence (res freed,
  * CI_EUNSTABLE naming options.step, the step and the limit, `limit` its
@@ -130,10 +124,21 @@ typedef struct {
     double tau_proof;
 } fo_phase;
 
-/* Start a first-order run: the system, the recorder and the impact state
- * x0 (reported as the first point).  On failure res owns nothing. */
-ci_status fo_run_begin(const ci_params *p, const ci_options *o, double tau_min_end, fo_sys *sy,
-                       ci_rec *rec, ci_result *res, fo_state *x0, ci_point *pt0, ci_error *err);
+/* What a first-order run is asked (all borrowed): the scene, the options,
+ * the least end time (dimensionless), the result it fills (the caller's)
+ * and where a failure is told (may be NULL). */
+typedef struct {
+    const ci_params *p;
+    const ci_options *o;
+    double tau_min_end;
+    ci_result *res;
+    ci_error *err;
+} fo_job;
+
+/* Start a first-order run of job: the system, the recorder and the impact
+ * state x0 (reported as the first point, pt0).  On failure job->res owns
+ * nothing. */
+ci_status fo_run_begin(const fo_job *job, fo_sys *sy, ci_rec *rec, fo_state *x0, ci_point *pt0);
 
 /* The wall switch at tau in state x: lift-off (then the separation bound)
  * or re-contact.  CI_EMODEL (err set) when the free-flight orbit reaches

@@ -58,8 +58,8 @@ fo_step_rc fo_run_fly(fo_run *r)
 static ci_status fo_run_open(fo_run *r)
 {
     const ci_options *o = r->o;
-    ci_status st =
-        fo_run_begin(r->p, o, r->tau_min_end, &r->sy, &r->rec, r->res, &r->x, &r->pt, r->err);
+    const fo_job job = {r->p, o, r->tau_min_end, r->res, r->err};
+    ci_status st = fo_run_begin(&job, &r->sy, &r->rec, &r->x, &r->pt);
     if (st != CI_OK)
         return st;
     r->ph = (fo_phase){1, 0, 0.0};
@@ -110,6 +110,20 @@ static fo_step_rc fo_run_tick(fo_run *r)
     return FO_STEP_CONTINUE;
 }
 
+/* A step that blew up at r->tau (res freed): a fixed step over the limit
+   there, or any step once forced past it (over_limit, limit_seen), is
+   divergence; otherwise a model error. */
+static ci_status fo_run_blowup(fo_run *r)
+{
+    const double limit_now = r->sc->limit_k / sqrt(r->w2);
+    ci_result_free(r->res);
+    if (r->fixed > 0.0 && r->fixed > limit_now)
+        return fo_diverged(r->err, r->tau, r->fixed, limit_now, r->sc->limit);
+    return r->over_limit ? fo_diverged(r->err, r->tau, r->h, r->limit_seen, r->sc->limit)
+                         : ci_fail(r->err, CI_EMODEL, "params",
+                                   "the solution diverged at tau = %.6g", r->tau);
+}
+
 /* After a step: the point, the energy, blow-up, the end of the run. */
 static fo_step_rc fo_run_after(fo_run *r)
 {
@@ -122,9 +136,7 @@ static fo_step_rc fo_run_after(fo_run *r)
     double H = rec_H(&r->rec, &r->pt);
     rec_step_h(&r->rec, contact, H, r->W);
     if (fo_blown(&r->rec, H, &r->x))
-        return fo_run_fail(r,
-                           fo_blowup(r->res, r->err, r->tau, r->fixed, r->sc->limit_k / sqrt(r->w2),
-                                     r->over_limit, r->h, r->limit_seen, r->sc->limit));
+        return fo_run_fail(r, fo_run_blowup(r));
     if ((r->ph.have_proof || r->tau >= r->cap || (r->rec.cr_only && r->rec.cr_done)) &&
         fo_phase_done(&r->rec, &r->ph, r->tau, r->tau_min_end, r->cap))
         return FO_STEP_STOP;
