@@ -76,8 +76,8 @@ static ci_status run_once(const probe *pr, ci_meter *mt, const atomic_int *cance
         ci_options o = pr->o;
         o.meter = mt;
         o.cancel = cancel;
-        ci_status st =
-            ci_sweep(pr->model, &pr->p, &o, pr->vary, v, pr->points, pr->threads, out, &e);
+        ci_status st = ci_sweep(
+            &(ci_sweep_req){pr->model, &pr->p, &o, pr->vary, v, pr->points, pr->threads}, out, &e);
         free(v);
         free(out);
         return st;
@@ -103,7 +103,8 @@ static void estimate(const probe *pr, ci_work *w)
             v[i] =
                 pr->log ? pr->from * pow(pr->to / pr->from, t) : pr->from + (pr->to - pr->from) * t;
         }
-        ci_sweep_estimate(pr->model, &pr->p, &pr->o, pr->vary, v, pr->points, pr->threads, w);
+        ci_sweep_estimate(
+            &(ci_sweep_req){pr->model, &pr->p, &pr->o, pr->vary, v, pr->points, pr->threads}, w);
         free(v);
     } else {
         ci_regions_estimate(&pr->rq, w);

@@ -32,8 +32,8 @@ static double median_ms(const ci_params *base, const ci_options *o, const double
     for (int k = 0; k < RUNS; k++) {
         ci_error e;
         double t0 = now_s();
-        ci_status st =
-            ci_sweep(CI_MODEL_FIRST_ORDER, base, o, CI_VARY_M, ms, NPTS, threads, res, &e);
+        ci_status st = ci_sweep(
+            &(ci_sweep_req){CI_MODEL_FIRST_ORDER, base, o, CI_VARY_M, ms, NPTS, threads}, res, &e);
         t[k] = 1e3 * (now_s() - t0);
         if (st != CI_OK) {
             fprintf(stderr, "bench_sweep: %s (%s)\n", e.message, e.field);

@@ -207,8 +207,9 @@ static ci_status map_sweep(rg_map *M)
     for (int j = 0; j < gv; j++) {
         ci_params p = M->base;
         p.v = out->v_nodes[j];
-        if ((st = ci_sweep(CI_MODEL_FIRST_ORDER, &p, &M->opt, CI_VARY_M, out->m_nodes, gm,
-                           M->threads, M->row, M->err)))
+        const ci_sweep_req rq = {CI_MODEL_FIRST_ORDER, &p, &M->opt,   CI_VARY_M,
+                                 out->m_nodes,         gm, M->threads};
+        if ((st = ci_sweep(&rq, M->row, M->err)))
             return st;
         for (int i = 0; i < gm; i++) {
             double c = M->row[i].status == CI_OK ? M->row[i].cr_raw : NAN;

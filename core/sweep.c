@@ -55,9 +55,13 @@ static void sweep_item(void *ctx, int i)
     sweep_one(job, i);
 }
 
-ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
-                   const double *values, int n, int threads, ci_sweep_point *out, ci_error *err)
+ci_status ci_sweep(const ci_sweep_req *rq, ci_sweep_point *out, ci_error *err)
 {
+    const ci_params *base = rq->base;
+    const ci_options *opt = rq->opt;
+    const ci_vary vary = rq->vary;
+    const double *values = rq->values;
+    const int n = rq->n;
     ci_status st;
     if (n < 1 || n > CI_SWEEP_MAX)
         return ci_fail(err, CI_EINVAL, "values", "a sweep takes 1 to %d points, not %d",
@@ -81,10 +85,10 @@ ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt,
             return st;
         }
     }
-    sweep_job job = {model, base, *opt, vary, values, n, out};
+    sweep_job job = {rq->model, base, *opt, vary, values, n, out};
     job.opt.history = 0;
     job.opt.cr_only = 1;
-    par_for(n, threads, sweep_item, &job);
+    par_for(n, rq->threads, sweep_item, &job);
     if (ci_cancelled(opt))
         return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
                        "the sweep of %d points was cancelled: the deadline passed or the client "

@@ -25,22 +25,34 @@ typedef struct {
     ci_model model; /* the model that answered (auto chooses point by point) */
 } ci_sweep_point;
 
-/* Solve base with m (vary = CI_VARY_M) or v replaced by values[i], i < n,
- * on up to threads worker threads (1: the calling thread only).  Every solve
- * uses opt with history 0 and cr_only set.  A point the model cannot answer
- * carries its status (the sweep goes on); the call itself fails (CI_EINVAL,
- * err set) only for bad arguments: base, options, n outside [1,
- * CI_SWEEP_MAX], a value that makes the parameters invalid; and CI_ECANCELLED
- * when opt->cancel was set during the sweep (the points not solved carry
- * CI_ECANCELLED; the flag is read between points and inside every solve).  out has n
- * elements, owned by the caller.  Allocates nothing; thread-safe. */
-ci_status ci_sweep(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
-                   const double *values, int n, int threads, ci_sweep_point *out, ci_error *err);
+/* A sweep: base with m (vary = CI_VARY_M) or v replaced by values[i],
+ * i < n, each solved by model.  Everything is borrowed: the caller owns base,
+ * opt and values (n elements, nondimensional like ci_params' m and v) and
+ * keeps them for the call. */
+typedef struct {
+    ci_model model;
+    const ci_params *base; /* the fixed parameters; its m or v is replaced */
+    const ci_options *opt; /* options of every solve (history 0 and cr_only 1 are forced) */
+    ci_vary vary;          /* which parameter values[] gives */
+    const double *values;  /* the n values of m or v */
+    int n;                 /* points, [1, CI_SWEEP_MAX] */
+    int threads;           /* worker threads, 1: the calling thread only */
+} ci_sweep_req;
 
-/* The estimated cost of that ci_sweep (colimpact.h ci_estimate_work per
+/* Solve the sweep rq on up to rq->threads worker threads.  A point the
+ * model cannot answer carries its status (the sweep goes on); the call
+ * itself fails (CI_EINVAL, err set) only for bad arguments: base, options,
+ * n outside [1, CI_SWEEP_MAX], a value that makes the parameters invalid;
+ * and CI_ECANCELLED when opt->cancel was set during the sweep (the points
+ * not solved carry CI_ECANCELLED; the flag is read between points and
+ * inside every solve).  out has rq->n elements, owned by the caller.
+ * Allocates nothing; thread-safe. */
+ci_status ci_sweep(const ci_sweep_req *rq, ci_sweep_point *out, ci_error *err);
+
+/* The estimated cost of ci_sweep(rq) (colimpact.h ci_estimate_work per
    point, cr_only): the sum over 1 + 0.7 (threads - 1), at least the
-   slowest point, and the threads' start; field "points".  Fills *w. */
-void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
-                       const double *values, int n, int threads, ci_work *w);
+   slowest point, and the threads' start, in seconds; field "points".
+   Fills *w (the caller's). */
+void ci_sweep_estimate(const ci_sweep_req *rq, ci_work *w);
 
 #endif

@@ -713,19 +713,21 @@ static double speedup(int threads)
     return 1.0 + WK_SPEEDUP * (threads > 1 ? threads - 1 : 0);
 }
 
-void ci_sweep_estimate(ci_model model, const ci_params *base, const ci_options *opt, ci_vary vary,
-                       const double *values, int n, int threads, ci_work *w)
+void ci_sweep_estimate(const ci_sweep_req *rq, ci_work *w)
 {
-    ci_options o = *opt;
+    const ci_model model = rq->model;
+    const int n = rq->n;
+    int threads = rq->threads;
+    ci_options o = *rq->opt;
     o.history = 0;
     o.cr_only = 1;
     double s = 0.0, per_max = 0.0;
     for (int i = 0; i < n; i++) {
-        ci_params p = *base;
-        if (vary == CI_VARY_M)
-            p.m = values[i];
+        ci_params p = *rq->base;
+        if (rq->vary == CI_VARY_M)
+            p.m = rq->values[i];
         else
-            p.v = values[i];
+            p.v = rq->values[i];
         ci_work one;
         ci_estimate_work(model, &p, &o, &one);
         s += one.seconds;

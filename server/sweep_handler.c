@@ -272,8 +272,9 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     }
     if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0)
         goto done;
+    const ci_sweep_req rq = {(ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads};
     ci_work work;
-    ci_sweep_estimate((ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads, &work);
+    ci_sweep_estimate(&rq, &work);
     if (hd_budget_admit(&opt, &work, out) < 0)
         goto done;
     pts = malloc((size_t)n * sizeof *pts);
@@ -282,7 +283,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         goto done;
     }
     double t0 = clock_ms();
-    st = ci_sweep((ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads, pts, &cerr);
+    st = ci_sweep(&rq, pts, &cerr);
     double ms = clock_ms() - t0;
     if (st != CI_OK) {
         hd_reply_core_error(out, st, &cerr);

@@ -191,7 +191,9 @@ static ci_status run_sweep(const atomic_int *cancel, void *ctx)
     o.tolerance = 1e-10;
     o.cancel = cancel;
     ci_error e;
-    return ci_sweep(CI_MODEL_FIRST_ORDER, &base, &o, CI_VARY_M, sc->values, sc->n, 2, sc->out, &e);
+    return ci_sweep(
+        &(ci_sweep_req){CI_MODEL_FIRST_ORDER, &base, &o, CI_VARY_M, sc->values, sc->n, 2}, sc->out,
+        &e);
 }
 
 Test(budget, cancel_sweep)
@@ -358,7 +360,7 @@ Test(budget, refuses_the_other_runaways)
     for (int i = 0; i < CI_SWEEP_MAX; i++)
         vals[i] = 1.0 + i * 0.01;
     ci_params b = {1.0, 1.0, 0.01, 0.0, 1, 1e-3};
-    ci_sweep_estimate(CI_MODEL_AUTO, &b, &o, CI_VARY_M, vals, CI_SWEEP_MAX, 1, &w);
+    ci_sweep_estimate(&(ci_sweep_req){CI_MODEL_AUTO, &b, &o, CI_VARY_M, vals, CI_SWEEP_MAX, 1}, &w);
     cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_ELIMIT, "sweep: %.3g s", w.seconds);
     cr_expect_str_eq(e.field, "points");
     /* the widest box at 400 x 400 with tol_m 1e-6 */
@@ -421,7 +423,7 @@ Test(budget, admits_the_benchmark_scenes)
     ci_options_default(&o);
     o.integrator = CI_INT_EXPLICIT;
     o.tolerance = 1e-8;
-    ci_sweep_estimate(CI_MODEL_FIRST_ORDER, &b, &o, CI_VARY_M, vals, 200, 1, &w);
+    ci_sweep_estimate(&(ci_sweep_req){CI_MODEL_FIRST_ORDER, &b, &o, CI_VARY_M, vals, 200, 1}, &w);
     cr_expect_eq(ci_work_check(&w, BUDGET_S, &e), CI_OK, "%s", e.message);
 }
 
@@ -611,7 +613,7 @@ static void work_estimate(const work_req *r, ci_work *w)
     if (r->k == RQ_SOLVE)
         ci_estimate_work(r->model, &r->p, &r->o, w);
     else if (r->k == RQ_SWEEP)
-        ci_sweep_estimate(r->model, &r->p, &r->o, r->vary, r->values, r->n, 1, w);
+        ci_sweep_estimate(&(ci_sweep_req){r->model, &r->p, &r->o, r->vary, r->values, r->n, 1}, w);
     else
         ci_regions_estimate(&r->rq, w);
 }
@@ -636,7 +638,7 @@ static ci_status work_run(const work_req *r, ci_meter *mt, const atomic_int *can
         o.meter = mt;
         o.cancel = cancel;
         ci_sweep_point out[16];
-        return ci_sweep(r->model, &r->p, &o, r->vary, r->values, r->n, 1, out, &e);
+        return ci_sweep(&(ci_sweep_req){r->model, &r->p, &o, r->vary, r->values, r->n, 1}, out, &e);
     }
     ci_regions_req rq = r->rq;
     rq.solve.meter = mt;

@@ -28,7 +28,7 @@ static void do_sweep(ci_model model, ci_params base, ci_vary vary, const double 
 {
     ci_options o = sweep_options();
     ci_error e;
-    ci_status st = ci_sweep(model, &base, &o, vary, values, n, 2, out, &e);
+    ci_status st = ci_sweep(&(ci_sweep_req){model, &base, &o, vary, values, n, 2}, out, &e);
     cr_assert_eq(st, CI_OK, "sweep failed: %s (%s)", e.message, e.field);
     for (int i = 0; i < n; i++)
         cr_assert_eq(out[i].status, CI_OK, "point %d (%g) failed: %s", i, values[i],
@@ -100,7 +100,8 @@ static void check_matches_single(ci_model model, ci_params base, ci_vary vary, c
     for (int k = 0; k < 3; k++) {
         memset(out, 0xa5, sizeof out); /* garbage: every field must be written */
         ci_error e;
-        ci_status st = ci_sweep(model, &base, &o, vary, values, n, threads[k], out, &e);
+        ci_status st =
+            ci_sweep(&(ci_sweep_req){model, &base, &o, vary, values, n, threads[k]}, out, &e);
         cr_assert_eq(st, CI_OK, "sweep failed: %s (%s)", e.message, e.field);
         for (int i = 0; i < n; i++) {
             ci_params p = base;
@@ -161,8 +162,9 @@ Test(sweep, auto_names_the_model_of_each_point)
     static ci_sweep_point out[12];
     ci_error e;
     ci_options o = sweep_options();
-    cr_assert_eq(ci_sweep(CI_MODEL_AUTO, &(ci_params){1, 0.3, 0.01, 0.0, 1, 0}, &o, CI_VARY_M, ms,
-                          12, 2, out, &e),
+    cr_assert_eq(ci_sweep(&(ci_sweep_req){CI_MODEL_AUTO, &(ci_params){1, 0.3, 0.01, 0.0, 1, 0}, &o,
+                                          CI_VARY_M, ms, 12, 2},
+                          out, &e),
                  CI_OK);
     int lin = 0, fo = 0;
     for (int i = 0; i < 12; i++) {
@@ -190,8 +192,9 @@ Test(sweep, failed_point_keeps_its_status)
                          24, o);
     static ci_sweep_point out[24];
     ci_error e;
-    cr_assert_eq(ci_sweep(CI_MODEL_FIRST_ORDER, &(ci_params){1, 1, 0.01, 0.0, 1, 0}, &o, CI_VARY_M,
-                          ms, 24, 2, out, &e),
+    cr_assert_eq(ci_sweep(&(ci_sweep_req){CI_MODEL_FIRST_ORDER, &(ci_params){1, 1, 0.01, 0.0, 1, 0},
+                                          &o, CI_VARY_M, ms, 24, 2},
+                          out, &e),
                  CI_OK);
     cr_assert_eq(out[0].status, CI_OK);
     cr_assert_eq(out[23].status, CI_ELIMIT);
@@ -206,7 +209,8 @@ static void expect_einval(ci_vary vary, const double *values, int n, const char 
     ci_options o = sweep_options();
     ci_error e;
     memset(&e, 0, sizeof e);
-    ci_status st = ci_sweep(CI_MODEL_FIRST_ORDER, &base, &o, vary, values, n, 2, out, &e);
+    ci_status st =
+        ci_sweep(&(ci_sweep_req){CI_MODEL_FIRST_ORDER, &base, &o, vary, values, n, 2}, out, &e);
     cr_assert_eq(st, CI_EINVAL, "n=%d: status %s", n, ci_status_name(st));
     cr_assert_eq(e.status, CI_EINVAL);
     cr_assert_str_eq(e.field, field, "field %s, expected %s", e.field, field);
@@ -234,8 +238,9 @@ Test(sweep, bad_arguments)
     ci_options o = sweep_options();
     o.tolerance = -1.0;
     ci_error e;
-    cr_assert_eq(ci_sweep(CI_MODEL_FIRST_ORDER, &base, &o, CI_VARY_M, many, 2, 1, out, &e),
-                 CI_EINVAL);
+    cr_assert_eq(
+        ci_sweep(&(ci_sweep_req){CI_MODEL_FIRST_ORDER, &base, &o, CI_VARY_M, many, 2, 1}, out, &e),
+        CI_EINVAL);
     cr_assert_str_eq(e.field, "options.tolerance");
 }
 
@@ -247,8 +252,10 @@ Test(sweep, largest_sweep_accepted)
     ci_params lin = {1, 1, 0.0, 0.0, 1, 0};
     ci_options o = sweep_options();
     ci_error e;
-    cr_assert_eq(ci_sweep(CI_MODEL_LINEAR, &lin, &o, CI_VARY_M, ms, CI_SWEEP_MAX, 2, out, &e),
-                 CI_OK);
+    cr_assert_eq(
+        ci_sweep(&(ci_sweep_req){CI_MODEL_LINEAR, &lin, &o, CI_VARY_M, ms, CI_SWEEP_MAX, 2}, out,
+                 &e),
+        CI_OK);
     for (int i = 0; i < CI_SWEEP_MAX; i += 997)
         cr_assert(fabs(out[i].peak_load_primary - sqrt(ms[i])) < 1e-12 * sqrt(ms[i]));
 }
