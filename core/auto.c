@@ -28,6 +28,7 @@
 #include "auto.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -127,135 +128,191 @@ static const char *bound_text(double b, char buf[32])
     return buf;
 }
 
-ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
-                       double *estimate, char *warn, size_t warn_len, ci_error *err)
+ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, auto_choice *c,
+                       ci_error *err)
 {
     int n;
-    ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, estimate, err);
+    ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, &c->estimate, err);
     if (st)
         return st;
-    run->fe_elements = n;
-    if (*estimate > target)
-        snprintf(warn, warn_len,
+    c->run.fe_elements = n;
+    if (c->estimate > target)
+        snprintf(c->warn, sizeof c->warn,
                  "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
-                 target, *estimate, n);
+                 target, c->estimate, n);
     return CI_OK;
 }
 
-ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
-                      char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err)
+/* What the steps of auto_choose share: the inputs, the target, the axial
+   bound (ax, -1 when eps_E is unknown; axk, 0 then) and the texts of the
+   bounds found so far. */
+typedef struct {
+    const ci_params *p;
+    const ci_options *o;
+    double target, ax, axk;
+    double lin_total, fo_total; /* the bounds with axk, HUGE_VAL: none */
+    char axs[96];               /* the axial part of a reason */
+    char fos[128];              /* the first-order part of a reason */
+} auto_ctx;
+
+/* The choice's reason, cut at its length (ci_result's reason) where the
+   first-order and axial parts make it longer. */
+static void set_reason(auto_choice *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void set_reason(auto_choice *c, const char *fmt, ...)
 {
-    const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
-    const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
-    char axs[96];
-    if (ax < 0.0)
-        snprintf(axs, sizeof axs, "axial inertia assumed negligible: no eps_E given");
-    else
-        snprintf(axs, sizeof axs, "axial inertia %.2g (w = %.3g)", ax,
-                 p->N * CI_PI * p->v * sqrt(p->eps_E));
-    *run = *o;
-    warn[0] = '\0';
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->reason, sizeof c->reason, fmt, ap);
+    va_end(ap);
+}
 
-    if (o->fe_scene != 0) { /* the drop tests exist only as finite elements */
-        ci_status st = auto_fe_mesh(p, o, target, run, estimate, warn, warn_len, err);
-        if (st)
-            return st;
-        *model = CI_MODEL_FE;
-        snprintf(reason, reason_len,
-                 "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
-                 "moved %.2g from %d el/bay (tolerance %.2g)",
-                 run->fe_elements, *estimate, run->fe_elements / 2, target);
-        return CI_OK;
-    }
+/* The drop tests exist only as finite elements. */
+static ci_status choose_fe_scene(const auto_ctx *a, auto_choice *c, ci_error *err)
+{
+    ci_status st = auto_fe_mesh(a->p, a->o, a->target, c, err);
+    if (st)
+        return st;
+    c->model = CI_MODEL_FE;
+    set_reason(c,
+               "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
+               "moved %.2g from %d el/bay (tolerance %.2g)",
+               c->run.fe_elements, c->estimate, c->run.fe_elements / 2, a->target);
+    return CI_OK;
+}
 
-    double lb = auto_linear_bound(p);
-    if (lb + axk <= target) {
-        *model = CI_MODEL_LINEAR;
-        *estimate = lb + axk;
-        snprintf(reason, reason_len,
-                 "auto: linear: error bound %.2g <= tolerance %.2g (flexure %.2g at linear peak "
-                 "%.3g P_E; %s)",
-                 lb + axk, target, lb, p->v * sqrt(p->m), axs);
-        return CI_OK;
-    }
-
-    /* first-order: its bound needs its own f_max, from the run that is also
-       the answer's first pass if it is chosen */
-    if (run->integrator != CI_INT_ADAPTIVE && run->tolerance > 0.1 * target)
-        run->tolerance = 0.1 * target;
-    ci_options q = *run;
+/* The first-order run whose f_max its bound needs (a->fo_total, a->fos),
+   also the answer's first pass if it is chosen: then pass1 keeps it
+   (c->have_pass1).  A model error leaves no bound; other errors fail. */
+static ci_status fo_decide(auto_ctx *a, auto_choice *c, ci_result *pass1, ci_error *err)
+{
+    const ci_params *p = a->p;
+    ci_options q = c->run;
     q.history = 0;
     ci_error fo_err;
     double fob = HUGE_VAL;
-    char fos[128] = "";
-    *have_pass1 = 0;
-    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, o->tau_end, pass1, &fo_err);
+    c->have_pass1 = 0;
+    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, a->o->tau_end, pass1, &fo_err);
     if (st == CI_OK) {
         fob = auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
-        snprintf(fos, sizeof fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);
-        *have_pass1 = fob + axk <= target; /* chosen below */
-        if (!*have_pass1)
+        snprintf(a->fos, sizeof a->fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);
+        c->have_pass1 = fob + a->axk <= a->target; /* chosen below */
+        if (!c->have_pass1)
             ci_result_free(pass1);
     } else if (st == CI_EMODEL) {
-        snprintf(fos, sizeof fos, "first-order cannot answer: %.80s", fo_err.message);
+        snprintf(a->fos, sizeof a->fos, "first-order cannot answer: %.80s", fo_err.message);
     } else {
         if (err)
             *err = fo_err;
         return st;
     }
-    const double fo_total = fob + axk, lin_total = lb + axk; /* HUGE_VAL: no bound */
+    a->fo_total = fob + a->axk;
+    return CI_OK;
+}
+
+/* Finite elements refined to the target, chosen (*chosen = 1) when they
+   meet it or beat the first-order bound. */
+static ci_status try_fe(const auto_ctx *a, auto_choice *c, int *chosen, ci_error *err)
+{
+    auto_choice fe = {.run = c->run};
+    ci_status st = auto_fe_mesh(a->p, a->o, a->target, &fe, err);
+    *chosen = 0;
+    if (st || !(fe.estimate <= a->target || fe.estimate < a->fo_total))
+        return st;
+    int n = fe.run.fe_elements;
     char buf[32];
-    if (fo_total <= target) {
-        *model = CI_MODEL_FIRST_ORDER;
-        *estimate = fo_total;
-        snprintf(reason, reason_len,
-                 "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
-                 "%s)",
-                 fo_total, target, fos, axs, bound_text(lin_total, buf));
+    *chosen = 1;
+    c->model = CI_MODEL_FE;
+    c->run = fe.run;
+    c->estimate = fe.estimate;
+    snprintf(c->warn, sizeof c->warn, "%s", fe.warn);
+    set_reason(c,
+               "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
+               "%s > tolerance %.2g (%s; %s)",
+               n, fe.estimate, n / 2, bound_text(a->fo_total, buf), a->target, a->fos, a->axs);
+    return CI_OK;
+}
+
+/* No model meets the target: the best one, with a warning. */
+static void choose_best(const auto_ctx *a, auto_choice *c)
+{
+    if (a->fo_total < HUGE_VAL && a->fo_total <= a->lin_total) {
+        c->model = CI_MODEL_FIRST_ORDER;
+        c->estimate = a->fo_total;
+    } else if (a->lin_total < HUGE_VAL) {
+        c->model = CI_MODEL_LINEAR;
+        c->estimate = a->lin_total;
+    } else {
+        c->model = CI_MODEL_FIRST_ORDER;
+        c->estimate = -1.0;
+    }
+    set_reason(c, "auto: %s, the best available: %s; %s%s", ci_model_name(c->model), a->fos, a->axs,
+               a->ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
+    if (c->estimate >= 0.0)
+        snprintf(c->warn, sizeof c->warn,
+                 "tolerance %.2g not met by any model here: best estimate %.2g (%s)", a->target,
+                 c->estimate, ci_model_name(c->model));
+    else
+        snprintf(c->warn, sizeof c->warn,
+                 "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
+                 "first-order model's, unverified",
+                 a->target, a->fos);
+}
+
+ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, ci_result *pass1,
+                      ci_error *err)
+{
+    auto_ctx a = {.p = p, .o = o};
+    a.target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
+    a.ax = auto_axial_bound(p);
+    a.axk = a.ax < 0.0 ? 0.0 : a.ax;
+    if (a.ax < 0.0)
+        snprintf(a.axs, sizeof a.axs, "axial inertia assumed negligible: no eps_E given");
+    else
+        snprintf(a.axs, sizeof a.axs, "axial inertia %.2g (w = %.3g)", a.ax,
+                 p->N * CI_PI * p->v * sqrt(p->eps_E));
+    c->run = *o;
+    c->warn[0] = '\0';
+    c->have_pass1 = 0;
+
+    if (o->fe_scene != 0)
+        return choose_fe_scene(&a, c, err);
+
+    double lb = auto_linear_bound(p);
+    a.lin_total = lb + a.axk; /* HUGE_VAL: no bound */
+    if (a.lin_total <= a.target) {
+        c->model = CI_MODEL_LINEAR;
+        c->estimate = a.lin_total;
+        set_reason(c,
+                   "auto: linear: error bound %.2g <= tolerance %.2g (flexure %.2g at linear peak "
+                   "%.3g P_E; %s)",
+                   a.lin_total, a.target, lb, p->v * sqrt(p->m), a.axs);
         return CI_OK;
     }
 
-    if (ax >= 0.0) {
-        ci_options fe_run = *run;
-        double est;
-        char fe_warn[CI_WARNING_LEN] = "";
-        if ((st = auto_fe_mesh(p, o, target, &fe_run, &est, fe_warn, sizeof fe_warn, err)))
-            return st;
-        if (est <= target || est < fo_total) {
-            int n = fe_run.fe_elements;
-            *model = CI_MODEL_FE;
-            *run = fe_run;
-            *estimate = est;
-            snprintf(warn, warn_len, "%s", fe_warn);
-            snprintf(reason, reason_len,
-                     "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
-                     "%s > tolerance %.2g (%s; %s)",
-                     n, est, n / 2, bound_text(fo_total, buf), target, fos, axs);
-            return CI_OK;
-        }
+    /* first-order: its bound needs its own run, at a tenth of the target */
+    if (c->run.integrator != CI_INT_ADAPTIVE && c->run.tolerance > 0.1 * a.target)
+        c->run.tolerance = 0.1 * a.target;
+    ci_status st = fo_decide(&a, c, pass1, err);
+    if (st)
+        return st;
+    char buf[32];
+    if (a.fo_total <= a.target) {
+        c->model = CI_MODEL_FIRST_ORDER;
+        c->estimate = a.fo_total;
+        set_reason(c,
+                   "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
+                   "%s)",
+                   a.fo_total, a.target, a.fos, a.axs, bound_text(a.lin_total, buf));
+        return CI_OK;
     }
-    /* no model meets the target: the best one, with a warning */
-    if (fo_total < HUGE_VAL && fo_total <= lin_total) {
-        *model = CI_MODEL_FIRST_ORDER;
-        *estimate = fo_total;
-    } else if (lin_total < HUGE_VAL) {
-        *model = CI_MODEL_LINEAR;
-        *estimate = lin_total;
-    } else {
-        *model = CI_MODEL_FIRST_ORDER;
-        *estimate = -1.0;
-    }
-    snprintf(reason, reason_len, "auto: %s, the best available: %s; %s%s", ci_model_name(*model),
-             fos, axs, ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
-    if (*estimate >= 0.0)
-        snprintf(warn, warn_len,
-                 "tolerance %.2g not met by any model here: best estimate %.2g (%s)", target,
-                 *estimate, ci_model_name(*model));
-    else
-        snprintf(warn, warn_len,
-                 "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
-                 "first-order model's, unverified",
-                 target, fos);
+    int chosen = 0;
+    if (a.ax >= 0.0 && ((st = try_fe(&a, c, &chosen, err)) || chosen))
+        return st;
+    choose_best(&a, c);
     return CI_OK;
 }

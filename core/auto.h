@@ -40,22 +40,31 @@ int auto_fe_elements(double target);
 ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
                          int *n_out, double *est_out, ci_error *err);
 
-/* auto_fe_refine to target, the mesh put in run->fe_elements; warn
-   (CI_WARNING_LEN) says so when the estimate stays above target. */
-ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
-                       double *estimate, char *warn, size_t warn_len, ci_error *err);
+/* A model choice: which model, how to run it and why.  A plain value (the
+   texts are arrays), filled by auto_choose or auto_fe_mesh. */
+typedef struct {
+    ci_model model;
+    ci_options run;  /* the options to run it with (tolerance, fe_elements) */
+    double estimate; /* the error bound or estimate on C_R (absolute), -1: none */
+    char reason[sizeof((ci_result *)NULL)->reason]; /* one sentence, the deciding numbers */
+    char warn[CI_WARNING_LEN];                      /* empty, or why the target could not be met */
+    int have_pass1;                                 /* 1: the caller's pass1 holds the first pass */
+} auto_choice;
 
-/* The auto choice: the cheapest model whose bound meets target (linear,
-   then first-order, then finite elements when eps_E is known).  Fills
-   *model, the options to run it with (*run: tolerance, fe_elements),
-   reason (one sentence with the deciding numbers), *estimate, and warn
-   (empty, or why the target could not be met).  The first-order bound
-   needs that model's own run: when first_order is chosen, pass1 holds its
-   first pass (*run with history 0, to o->tau_end) and *have_pass1 = 1, so
-   that the caller does not repeat it; otherwise pass1 owns nothing.  May
-   run cr_only finite element solves. */
-ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
-                      char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err);
+/* auto_fe_refine to target, the mesh put in c->run.fe_elements and its
+   estimate in c->estimate; c->warn says so when the estimate stays above
+   target (c's other members untouched). */
+ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, auto_choice *c,
+                       ci_error *err);
+
+/* The auto choice: the cheapest model whose bound meets the target
+   (o->accuracy, or CI_ACCURACY_DEFAULT): linear, then first-order, then
+   finite elements when eps_E is known.  Fills all of *c.  The first-order
+   bound needs that model's own run: when first_order is chosen, pass1
+   holds its first pass (c->run with history 0, to o->tau_end) and
+   c->have_pass1 = 1, so that the caller does not repeat it; otherwise
+   pass1 owns nothing.  May run cr_only finite element solves. */
+ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, ci_result *pass1,
+                      ci_error *err);
 
 #endif

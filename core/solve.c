@@ -69,54 +69,54 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     res->n_hist = 0;
     if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
         return st;
-    char reason[sizeof res->reason] = "", warn[CI_WARNING_LEN] = "";
-    double est = -1.0;
-    int have_pass1 = 0;
-    ci_options o = *opt;
+    auto_choice c = {.model = model, .run = *opt, .estimate = -1.0}; /* texts empty */
+    ci_options *o = &c.run;
     if (model == CI_MODEL_AUTO) {
-        if ((st = auto_choose(p, opt, &model, &o, reason, sizeof reason, &est, warn, sizeof warn,
-                              res, &have_pass1, err)))
+        if ((st = auto_choose(p, opt, &c, res, err)))
             return st;
+        model = c.model;
     } else if (model == CI_MODEL_FE && opt->fe_elements == 0 && opt->accuracy > 0.0) {
-        if ((st = auto_fe_mesh(p, opt, opt->accuracy, &o, &est, warn, sizeof warn, err)))
+        if ((st = auto_fe_mesh(p, opt, opt->accuracy, &c, err)))
             return st;
-        snprintf(reason, sizeof reason,
+        snprintf(c.reason, sizeof c.reason,
                  "requested: fe, %d corotational beam elements per bay from the tolerance %.2g "
                  "(C_R moved %.2g from %d el/bay), geometric term %s",
-                 o.fe_elements, opt->accuracy, est, o.fe_elements / 2,
+                 o->fe_elements, opt->accuracy, c.estimate, o->fe_elements / 2,
                  opt->fe_geometric ? "on" : "off");
     } else if (model == CI_MODEL_FE) {
-        snprintf(reason, sizeof reason,
+        snprintf(c.reason, sizeof c.reason,
                  "requested: fe, %d corotational beam elements per bay, geometric term %s",
                  opt->fe_elements ? opt->fe_elements : FE_ELEMENTS_DEFAULT,
                  opt->fe_geometric ? "on" : "off");
     } else if (model == CI_MODEL_LINEAR) {
-        snprintf(reason, sizeof reason, "requested: linear");
+        snprintf(c.reason, sizeof c.reason, "requested: linear");
     } else {
-        snprintf(reason, sizeof reason, "requested: first_order, %s integrator",
+        snprintf(c.reason, sizeof c.reason, "requested: first_order, %s integrator",
                  ci_integrator_name(opt->integrator));
     }
     /* Pass 1 without history finds the end (auto may have run it already);
        pass 2 samples [0, end]. */
-    o.history = 0;
-    if (!have_pass1 && (st = ci_run_model(model, p, &o, opt->tau_end, res, err)))
+    o->history = 0;
+    if (!c.have_pass1 && (st = ci_run_model(model, p, o, opt->tau_end, res, err)))
         return st;
     if (opt->history > 0) {
         double end = res->tau_end;
         ci_result_free(res);
-        o.history = opt->history;
-        if ((st = ci_run_model(model, p, &o, end, res, err)))
+        o->history = opt->history;
+        if ((st = ci_run_model(model, p, o, end, res, err)))
             return st;
     }
     res->model = model;
-    snprintf(res->reason, sizeof res->reason, "%s", reason);
+    snprintf(res->reason, sizeof res->reason, "%s", c.reason);
     if (model == CI_MODEL_FIRST_ORDER || model == CI_MODEL_FE) {
         double lp = ci_linear_peak_load(p);
         res->linear_peak_load = lp > 0.0 ? lp : 0.0;
     }
-    if (est < 0.0) /* not chosen by a bound: the bound of the model run, where one is known */
-        est = error_estimate(model, p, &o, res);
-    res->error_estimate = est;
+    /* not chosen by a bound: the bound of the model run, where one is known */
+    if (c.estimate < 0.0)
+        c.estimate = error_estimate(model, p, o, res);
+    res->error_estimate = c.estimate;
+    const char *warn = c.warn;
     if (warn[0])
         rec_warn(res, "%s", warn);
     validity_warnings(p, res);
