@@ -118,15 +118,15 @@ paths:
           description: |
             The solution.  Results are cached in SQLite, keyed by the
             canonical validated request (fixed field order, defaults filled
-            in, numbers in their shortest exact form) and the service and
-            model versions: a repeated question is answered from the cache
-            with `X-Cache: hit` and `"cached": true`, byte for byte the
-            first answer otherwise (its `cost` included).
+            in, numbers in their shortest exact form) and the service,
+            model and answer versions: a repeated question is answered from
+            the cache with `X-Cache: hit` and `"cached": true`, byte for
+            byte the first answer otherwise (its `cost` included).
 
             Shape: `options.fields` keeps only the named top-level members
-            (`model`, `warnings` and `cached` are always written; a member
-            that does not apply, such as `derived` for nondimensional input,
-            stays out), so such an answer holds a subset of SolveResponse's
+            (`model`, `warnings` with `warning_codes`, and `cached` are
+            always written; a member that does not apply, such as `derived`
+            for nondimensional input, stays out), so such an answer holds a subset of SolveResponse's
             required members; `options.history_series` likewise keeps only
             the named series of `history` and `history_si`.  A request that
             gives neither is answered in full.
@@ -1046,9 +1046,10 @@ components:
           uniqueItems: true
           description: |
             The top-level members of the answer to write (JSON answers
-            only); `model`, `warnings` and `cached` are always written. The
-            computation is the same: to skip the history's cost, ask for
-            `history: 0` (which stops the run at the proven separation).
+            only); `model`, `warnings` with `warning_codes`, and `cached`
+            are always written (`warning_codes` is not a name to ask for).
+            The computation is the same: to skip the history's cost, ask
+            for `history: 0` (which stops the run at the proven separation).
             Output only, but part of the cache key.
           items:
             type: string
@@ -1090,7 +1091,7 @@ components:
                  tau_liftoff, peak_load, tau_peak, peak_load_primary, tau_peak_primary,
                  linear_peak_load, tau_deformation, contacts, n_contacts, contacts_truncated,
                  rebounds, tau_separation, separated, tau_proof, final_velocity, tau_end,
-                 energy, warnings, cost, cached, versions]
+                 energy, warnings, warning_codes, cost, cached, versions]
       properties:
         model:
           type: string
@@ -1187,6 +1188,29 @@ components:
           maxItems: 8
           items: {type: string}
           description: Validity checks (docs/model.md, where each model holds), with numbers.
+        warning_codes:
+          type: array
+          maxItems: 8
+          description: |
+            What each warning says, as a stable name: `warning_codes[i]` is
+            the code of `warnings[i]` (same length, same order).  Written
+            right after `warnings`, and whenever it is (options.fields
+            included).  Match these, not the English text, which may be
+            reworded; docs/model.md (Warnings) says what each means and
+            which model raises it.  The names never change; a new warning
+            gets a new one.
+          items:
+            type: string
+            enum: [linear_ignores_damping, linear_ignores_nonlinearity, alpha_not_small,
+                   alpha_f_beyond_bound, axial_wave_not_small, few_axial_transits,
+                   separation_not_proven, step_above_stability_limit, end_never_left_wall,
+                   contacts_truncated, tolerance_not_met, no_error_bound,
+                   fe_mesh_tolerance_not_met, fe_mesh_too_coarse_to_buckle,
+                   fe_no_geometric_term_buckles_late, fe_element_rotation_large,
+                   fe_stopped_element_rotation, fe_late_response_diverged, fe_energy_balance_off,
+                   fe_column_folded, separation_not_reached, cr_separation_near_threshold,
+                   short_separations_merged_near_threshold, short_separations_merged,
+                   separation_judged_from_motion]
         history:
           $ref: '#/components/schemas/History'
         history_si:

@@ -128,23 +128,25 @@ static const char *bound_text(double b, char buf[32])
 }
 
 ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
-                       double *estimate, char *warn, size_t warn_len, ci_error *err)
+                       double *estimate, auto_warning *warn, ci_error *err)
 {
     int n;
     ci_status st = auto_fe_refine(p, o, target, CI_FE_AUTO_MAX, &n, estimate, err);
     if (st)
         return st;
     run->fe_elements = n;
-    if (*estimate > target)
-        snprintf(warn, warn_len,
+    if (*estimate > target) {
+        warn->code = CI_WARN_FE_MESH_TOLERANCE_NOT_MET;
+        snprintf(warn->text, sizeof warn->text,
                  "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
                  target, *estimate, n);
+    }
     return CI_OK;
 }
 
 ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
-                      char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err)
+                      char *reason, size_t reason_len, double *estimate, auto_warning *warn,
+                      ci_result *pass1, int *have_pass1, ci_error *err)
 {
     const double target = o->accuracy > 0.0 ? o->accuracy : CI_ACCURACY_DEFAULT;
     const double ax = auto_axial_bound(p), axk = ax < 0.0 ? 0.0 : ax;
@@ -155,10 +157,10 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
         snprintf(axs, sizeof axs, "axial inertia %.2g (w = %.3g)", ax,
                  p->N * CI_PI * p->v * sqrt(p->eps_E));
     *run = *o;
-    warn[0] = '\0';
+    warn->text[0] = '\0';
 
     if (o->fe_scene != 0) { /* the drop tests exist only as finite elements */
-        ci_status st = auto_fe_mesh(p, o, target, run, estimate, warn, warn_len, err);
+        ci_status st = auto_fe_mesh(p, o, target, run, estimate, warn, err);
         if (st)
             return st;
         *model = CI_MODEL_FE;
@@ -219,15 +221,15 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
     if (ax >= 0.0) {
         ci_options fe_run = *run;
         double est;
-        char fe_warn[CI_WARNING_LEN] = "";
-        if ((st = auto_fe_mesh(p, o, target, &fe_run, &est, fe_warn, sizeof fe_warn, err)))
+        auto_warning fe_warn = {.text = ""};
+        if ((st = auto_fe_mesh(p, o, target, &fe_run, &est, &fe_warn, err)))
             return st;
         if (est <= target || est < fo_total) {
             int n = fe_run.fe_elements;
             *model = CI_MODEL_FE;
             *run = fe_run;
             *estimate = est;
-            snprintf(warn, warn_len, "%s", fe_warn);
+            *warn = fe_warn;
             snprintf(reason, reason_len,
                      "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
                      "%s > tolerance %.2g (%s; %s)",
@@ -248,12 +250,13 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, 
     }
     snprintf(reason, reason_len, "auto: %s, the best available: %s; %s%s", ci_model_name(*model),
              fos, axs, ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
+    warn->code = *estimate >= 0.0 ? CI_WARN_TOLERANCE_NOT_MET : CI_WARN_NO_ERROR_BOUND;
     if (*estimate >= 0.0)
-        snprintf(warn, warn_len,
+        snprintf(warn->text, sizeof warn->text,
                  "tolerance %.2g not met by any model here: best estimate %.2g (%s)", target,
                  *estimate, ci_model_name(*model));
     else
-        snprintf(warn, warn_len,
+        snprintf(warn->text, sizeof warn->text,
                  "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
                  "first-order model's, unverified",
                  target, fos);

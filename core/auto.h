@@ -40,10 +40,17 @@ int auto_fe_elements(double target);
 ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
                          int *n_out, double *est_out, ci_error *err);
 
-/* auto_fe_refine to target, the mesh put in run->fe_elements; warn
-   (CI_WARNING_LEN) says so when the estimate stays above target. */
+/* A warning decided before the result it goes into: its code and its
+   text (an empty text: no warning). */
+typedef struct {
+    ci_warning_code code;
+    char text[CI_WARNING_LEN];
+} auto_warning;
+
+/* auto_fe_refine to target, the mesh put in run->fe_elements; warn says
+   so when the estimate stays above target. */
 ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, ci_options *run,
-                       double *estimate, char *warn, size_t warn_len, ci_error *err);
+                       double *estimate, auto_warning *warn, ci_error *err);
 
 /* The auto choice: the cheapest model whose bound meets target (linear,
    then first-order, then finite elements when eps_E is known).  Fills
@@ -55,7 +62,7 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, c
    that the caller does not repeat it; otherwise pass1 owns nothing.  May
    run cr_only finite element solves. */
 ci_status auto_choose(const ci_params *p, const ci_options *o, ci_model *model, ci_options *run,
-                      char *reason, size_t reason_len, double *estimate, char *warn,
-                      size_t warn_len, ci_result *pass1, int *have_pass1, ci_error *err);
+                      char *reason, size_t reason_len, double *estimate, auto_warning *warn,
+                      ci_result *pass1, int *have_pass1, ci_error *err);
 
 #endif

@@ -76,9 +76,11 @@ void rec_step(ci_rec *r, const ci_point *pt, double damping_work);
 int rec_want_sample(const ci_rec *r, double *tau);
 void rec_sample(ci_rec *r, const ci_point *pt);
 void rec_finish(ci_rec *r, const ci_point *last);
-void rec_warn(ci_result *res, const char *fmt, ...)
+/* Records a warning: its code and its text (printf, cut at CI_WARNING_LEN);
+   nothing once CI_MAX_WARNINGS are recorded. */
+void rec_warn(ci_result *res, ci_warning_code code, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
+    __attribute__((format(printf, 3, 4)))
 #endif
     ;
 

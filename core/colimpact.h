@@ -199,6 +199,41 @@ typedef struct {
 
 typedef enum { CI_REGION_LINEAR = 0, CI_REGION_TRANSITION, CI_REGION_COLLAPSE } ci_region;
 
+/* What a validity warning says, beside its text (ci_result.warning_codes):
+ * stable names on the wire (ci_warning_name), one per distinct warning.
+ * Values may be renumbered between versions; the names never change.
+ * docs/model.md (Warnings) lists each with the models that raise it. */
+typedef enum {
+    CI_WARN_LINEAR_IGNORES_DAMPING = 0,  /* linear: c_u, c_f given but not modelled */
+    CI_WARN_LINEAR_IGNORES_NONLINEARITY, /* linear with e or alpha != 0: flexure linearised */
+    CI_WARN_ALPHA_NOT_SMALL,       /* alpha^2/m > 0.01: the O(alpha^2) terms neglected matter */
+    CI_WARN_ALPHA_F_BEYOND_BOUND,  /* first-order, alpha f_max > 0.1: no C_R error bound */
+    CI_WARN_AXIAL_WAVE_NOT_SMALL,  /* w = N pi v sqrt(eps_E) large: axial inertia matters */
+    CI_WARN_FEW_AXIAL_TRANSITS,    /* under 5 axial wave transits per contact */
+    CI_WARN_SEPARATION_NOT_PROVEN, /* linear, first-order: no bound excludes re-contact by
+                                      the end of the run */
+    CI_WARN_STEP_ABOVE_STABILITY_LIMIT, /* allow_unstable: the step exceeded the limit */
+    CI_WARN_END_NEVER_LEFT_WALL,        /* no lift-off: C_R is the mass velocity at the end */
+    CI_WARN_CONTACTS_TRUNCATED,         /* more than CI_MAX_CONTACTS contact intervals */
+    CI_WARN_TOLERANCE_NOT_MET,          /* auto: no model meets the tolerance; the best one */
+    CI_WARN_NO_ERROR_BOUND,             /* auto: no measured bound holds; first-order unverified */
+    CI_WARN_FE_MESH_TOLERANCE_NOT_MET,  /* fe refined to a tolerance: not met at CI_FE_AUTO_MAX */
+    CI_WARN_FE_MESH_TOO_COARSE_TO_BUCKLE, /* fe: too few elements per bay for the buckled shape */
+    CI_WARN_FE_NO_GEOMETRIC_TERM_BUCKLES_LATE, /* fe without the geometric term, < 8 el/bay */
+    CI_WARN_FE_ELEMENT_ROTATION_LARGE,   /* fe: elements turned over 0.5 rad on their chords */
+    CI_WARN_FE_STOPPED_ELEMENT_ROTATION, /* fe: the run stopped, elements turned over 1 rad */
+    CI_WARN_FE_LATE_RESPONSE_DIVERGED,   /* fe: energy balance lost after the C_R moment: stopped */
+    CI_WARN_FE_ENERGY_BALANCE_OFF,       /* fe: energy balance off by more than 1% over the run */
+    CI_WARN_FE_COLUMN_FOLDED,            /* fe: the column folded to half its length: stopped */
+    CI_WARN_SEPARATION_NOT_REACHED,      /* fe: no sustained lift-off by the cap on tau */
+    CI_WARN_CR_SEPARATION_NEAR_THRESHOLD, /* fe: the separation that gave C_R was barely 2l/c */
+    CI_WARN_SHORT_SEPARATIONS_MERGED_NEAR_THRESHOLD, /* fe: short separations counted as
+                                                        contact, one near 2l/c before C_R */
+    CI_WARN_SHORT_SEPARATIONS_MERGED,                /* fe: short separations counted as contact */
+    CI_WARN_SEPARATION_JUDGED_FROM_MOTION, /* fe: separation judged from the motion, no bound */
+    CI_WARN_COUNT                          /* the number of codes, not a code */
+} ci_warning_code;
+
 typedef struct {
     ci_model model;           /* the model that produced this result */
     ci_integrator integrator; /* for first_order */
@@ -231,6 +266,7 @@ typedef struct {
     double damping_work; /* energy removed by damping */
 
     char warnings[CI_MAX_WARNINGS][CI_WARNING_LEN];
+    ci_warning_code warning_codes[CI_MAX_WARNINGS]; /* warning_codes[i]: what warnings[i] says */
     int n_warnings;
 
     double error_estimate; /* estimated bound on |C_R error| against the converged finite element
@@ -318,6 +354,9 @@ const char *ci_region_name(ci_region r);
 const char *ci_model_name(ci_model m);
 const char *ci_integrator_name(ci_integrator i);
 const char *ci_status_name(ci_status s);
+/* The stable snake_case name of a warning code ("linear_ignores_damping"),
+   a static string; "unknown" outside [0, CI_WARN_COUNT). */
+const char *ci_warning_name(ci_warning_code c);
 
 /* Region from a C_R value: >= 0.98 linear, <= 0 collapse, else transition. */
 ci_region ci_region_of(double cr_raw);

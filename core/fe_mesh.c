@@ -48,12 +48,12 @@ void fe_mesh_forces(fe_mesh *me)
 void fe_mesh_warn(ci_result *res, int n, int geometric)
 {
     if (geometric && n < 4)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_MESH_TOO_COARSE_TO_BUCKLE,
                  "%d elements per bay are too few to follow the buckled shape: C_R came out "
                  "0.05 off at m = 6, v = 1 (measured); use at least 8",
                  n);
     else if (!geometric && n < 8)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_NO_GEOMETRIC_TERM_BUCKLES_LATE,
                  "%d elements per bay without the geometric term buckle too late: the discrete "
                  "Euler load is about %.2g%% high and C_R came out %s off at m = 6, v = 1 "
                  "(measured); use the geometric term or at least 16",

@@ -53,7 +53,7 @@ static int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double 
 static void fe_run_guard_warn(const fe_guard *g, ci_result *res)
 {
     if (g->tau_rot > 0.0)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_ELEMENT_ROTATION_LARGE,
                  "from tau = %.6g elements turn up to %.3g rad against their chords (limit "
                  "%.2g): options.fe_elements is too coarse for this deformation, so the "
                  "response from there on is not mesh-converged%s",
@@ -62,23 +62,23 @@ static void fe_run_guard_warn(const fe_guard *g, ci_result *res)
                      ? " (C_R and the primary peak come before it)"
                      : "");
     if (g->tau_stop > 0.0)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_STOPPED_ELEMENT_ROTATION,
                  "the run stopped at tau = %.6g where elements turned more than %.2g rad "
                  "against their chords (refine options.fe_elements to follow it further)",
                  g->tau_stop, FE_ROT_STOP);
     if (g->tau_div > 0.0)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_LATE_RESPONSE_DIVERGED,
                  "the late response diverged at tau = %.6g (energy balance off by more than "
                  "%.0f%%), after the C_R moment: the run stops there, what came before stands",
                  g->tau_div, 100.0 * (FE_DIVERGED - 1.0));
     if (g->drift > FE_DRIFT_WARN && g->tau_div == 0.0)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_ENERGY_BALANCE_OFF,
                  "energy balance off by %.2g%% of the impact energy over the run (%.2g%% up to "
                  "the C_R moment): the response after the primary rebound (later contacts, "
                  "final velocity) is not converged",
                  100.0 * g->drift, 100.0 * g->drift_cr);
     if (g->tau_fold > 0.0)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_FE_COLUMN_FOLDED,
                  "the column folded to %.2g of its length by tau = %.6g: the model has no "
                  "self-contact, so the response is followed no further (what came before "
                  "stands)",
@@ -234,7 +234,7 @@ static int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_mi
 {
     if (tau < cap || tau < tau_min_end)
         return 0;
-    rec_warn(res,
+    rec_warn(res, CI_WARN_SEPARATION_NOT_REACHED,
              "separation not reached by tau = %.6g (the finite element model stops at this cap)",
              tau);
     return 1;
@@ -246,7 +246,7 @@ static int fe_run_past_cap(ci_result *res, double tau, double cap, double tau_mi
 static void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *what)
 {
     if (w->cr_sep > 0.0 && w->cr_sep < 1.25)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_CR_SEPARATION_NEAR_THRESHOLD,
                  "the separation that gave C_R lasted only %.2f of the axial round trip 2l/c "
                  "before the end came back: so near the threshold that a small change of mesh "
                  "or step can merge it into the contact and take C_R at a later lift-off",
@@ -254,14 +254,14 @@ static void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *wha
     if (w->micro == 0)
         return;
     if (w->micro_max > 0.75)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_SHORT_SEPARATIONS_MERGED_NEAR_THRESHOLD,
                  "%ld short separations %s (under the axial round trip 2l/c) were counted as "
                  "part of the contact; one before the C_R moment lasted %.2f of 2l/c, so near "
                  "the threshold that a small change of mesh or step can move C_R to the next "
                  "lift-off",
                  w->micro, what, w->micro_max);
     else
-        rec_warn(res,
+        rec_warn(res, CI_WARN_SHORT_SEPARATIONS_MERGED,
                  "%ld short separations %s (under the axial round trip 2l/c) were counted as "
                  "part of the contact",
                  w->micro, what);
@@ -352,7 +352,7 @@ ci_status fe_run_solve(fe_run *r, const fe_law *law)
         law->finish(r);
         fe_run_watch_warn(&r->w, res, law->what);
         if (res->n_warnings < CI_MAX_WARNINGS && !r->rec.in_contact)
-            rec_warn(res, "%s", law->apart_note);
+            rec_warn(res, CI_WARN_SEPARATION_JUDGED_FROM_MOTION, "%s", law->apart_note);
     } else if (begun) {
         ci_result_free(res);
         res->steps = r->steps; /* a failed run still reports its work (ci_meter) */

@@ -125,7 +125,8 @@ int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_en
     if (!ph->contact && ph->have_proof && tau >= ph->tau_proof)
         return 1;
     if (tau >= cap) {
-        rec_warn(rec->res, "separation not proven by tau = %.6g (%s at the end)", tau,
+        rec_warn(rec->res, CI_WARN_SEPARATION_NOT_PROVEN,
+                 "separation not proven by tau = %.6g (%s at the end)", tau,
                  ph->contact ? "in contact" : "in free flight");
         return 1;
     }
@@ -174,7 +175,8 @@ ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double l
                        "step %g exceeds the stability limit %s = %.6g",
                        drift, step, limit, limit_seen);
     }
-    rec_warn(res, "step %g exceeded the stability limit %s = %.6g: results are not reliable", step,
+    rec_warn(res, CI_WARN_STEP_ABOVE_STABILITY_LIMIT,
+             "step %g exceeded the stability limit %s = %.6g: results are not reliable", step,
              limit, limit_seen);
     return CI_OK;
 }

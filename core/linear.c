@@ -272,7 +272,8 @@ static lin_rc lin_step(lin_run_t *r, ci_error *err)
     if (!r->contact && r->have_proof && r->t >= r->tau_proof && r->t >= r->tau_min_end)
         return LIN_STOP;
     if (r->t >= r->cap && r->t >= r->tau_min_end) {
-        rec_warn(r->res, "separation not proven by tau = %.6g", r->t);
+        rec_warn(r->res, CI_WARN_SEPARATION_NOT_PROVEN, "separation not proven by tau = %.6g",
+                 r->t);
         return LIN_STOP;
     }
     if (ci_cancel_tick(r->o, &r->cancel_countdown, CI_CANCEL_EVERY)) {
@@ -303,7 +304,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
     lin_run_init(&r);
     const double q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * p->alpha};
     if (o->c_u != 0.0 || o->c_f != 0.0)
-        rec_warn(res, "the linear model ignores damping");
+        rec_warn(res, CI_WARN_LINEAR_IGNORES_DAMPING, "the linear model ignores damping");
     r.cap = ci_tau_cap(p, tau_min_end);
     lin_phase_init(&r.ph, r.Mc, r.Kc, r.qs, 0.0, q0, dq0);
     lin_point(&r.ph, 1, 0.0, &r.pt);

@@ -72,7 +72,7 @@ void ci_result_free(ci_result *res)
     res->n_hist = 0;
 }
 
-void rec_warn(ci_result *res, const char *fmt, ...)
+void rec_warn(ci_result *res, ci_warning_code code, const char *fmt, ...)
 {
     if (res->n_warnings >= CI_MAX_WARNINGS)
         return;
@@ -80,7 +80,44 @@ void rec_warn(ci_result *res, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(res->warnings[res->n_warnings], CI_WARNING_LEN, fmt, ap);
     va_end(ap);
+    res->warning_codes[res->n_warnings] = code;
     res->n_warnings++;
+}
+
+/* Indexed by code; tests/test_warnings.c checks that every code has its own. */
+static const char *const warning_names[CI_WARN_COUNT] = {
+    [CI_WARN_LINEAR_IGNORES_DAMPING] = "linear_ignores_damping",
+    [CI_WARN_LINEAR_IGNORES_NONLINEARITY] = "linear_ignores_nonlinearity",
+    [CI_WARN_ALPHA_NOT_SMALL] = "alpha_not_small",
+    [CI_WARN_ALPHA_F_BEYOND_BOUND] = "alpha_f_beyond_bound",
+    [CI_WARN_AXIAL_WAVE_NOT_SMALL] = "axial_wave_not_small",
+    [CI_WARN_FEW_AXIAL_TRANSITS] = "few_axial_transits",
+    [CI_WARN_SEPARATION_NOT_PROVEN] = "separation_not_proven",
+    [CI_WARN_STEP_ABOVE_STABILITY_LIMIT] = "step_above_stability_limit",
+    [CI_WARN_END_NEVER_LEFT_WALL] = "end_never_left_wall",
+    [CI_WARN_CONTACTS_TRUNCATED] = "contacts_truncated",
+    [CI_WARN_TOLERANCE_NOT_MET] = "tolerance_not_met",
+    [CI_WARN_NO_ERROR_BOUND] = "no_error_bound",
+    [CI_WARN_FE_MESH_TOLERANCE_NOT_MET] = "fe_mesh_tolerance_not_met",
+    [CI_WARN_FE_MESH_TOO_COARSE_TO_BUCKLE] = "fe_mesh_too_coarse_to_buckle",
+    [CI_WARN_FE_NO_GEOMETRIC_TERM_BUCKLES_LATE] = "fe_no_geometric_term_buckles_late",
+    [CI_WARN_FE_ELEMENT_ROTATION_LARGE] = "fe_element_rotation_large",
+    [CI_WARN_FE_STOPPED_ELEMENT_ROTATION] = "fe_stopped_element_rotation",
+    [CI_WARN_FE_LATE_RESPONSE_DIVERGED] = "fe_late_response_diverged",
+    [CI_WARN_FE_ENERGY_BALANCE_OFF] = "fe_energy_balance_off",
+    [CI_WARN_FE_COLUMN_FOLDED] = "fe_column_folded",
+    [CI_WARN_SEPARATION_NOT_REACHED] = "separation_not_reached",
+    [CI_WARN_CR_SEPARATION_NEAR_THRESHOLD] = "cr_separation_near_threshold",
+    [CI_WARN_SHORT_SEPARATIONS_MERGED_NEAR_THRESHOLD] = "short_separations_merged_near_threshold",
+    [CI_WARN_SHORT_SEPARATIONS_MERGED] = "short_separations_merged",
+    [CI_WARN_SEPARATION_JUDGED_FROM_MOTION] = "separation_judged_from_motion",
+};
+
+const char *ci_warning_name(ci_warning_code c)
+{
+    if ((int)c < 0 || (int)c >= CI_WARN_COUNT)
+        return "unknown";
+    return warning_names[c] ? warning_names[c] : "unknown";
 }
 
 void rec_contact_start(ci_rec *r, const ci_point *pt)
@@ -183,7 +220,7 @@ void rec_finish(ci_rec *r, const ci_point *last)
     if (!res->cr_found) {
         res->cr_raw = last->du0;
         res->tau_cr = last->tau;
-        rec_warn(res,
+        rec_warn(res, CI_WARN_END_NEVER_LEFT_WALL,
                  "the column end never left the wall up to tau = %.6g: C_R is the mass "
                  "velocity there",
                  last->tau);
@@ -191,7 +228,8 @@ void rec_finish(ci_rec *r, const ci_point *last)
     res->cr = fmin(1.0, fmax(0.0, res->cr_raw));
     res->region = ci_region_of(res->cr_raw);
     if (res->n_contacts > CI_MAX_CONTACTS)
-        rec_warn(res, "%d contact intervals; only the first %d are itemised", res->n_contacts,
+        rec_warn(res, CI_WARN_CONTACTS_TRUNCATED,
+                 "%d contact intervals; only the first %d are itemised", res->n_contacts,
                  CI_MAX_CONTACTS);
     /* Samples lost to rounding at the very end take the last point. */
     double ts;

@@ -16,10 +16,11 @@ static void validity_warnings(const ci_params *p, ci_result *res)
         return;
     double a2m = p->alpha * p->alpha / p->m;
     if (a2m > 0.01)
-        rec_warn(res, "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
+        rec_warn(res, CI_WARN_ALPHA_NOT_SMALL,
+                 "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
     double af = p->alpha * res->f_max_primary;
     if (res->model == CI_MODEL_FIRST_ORDER && af > 0.1)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_ALPHA_F_BEYOND_BOUND,
                  "alpha f reaches %.3g before the C_R moment: beyond 0.1 the first-order C_R "
                  "was measured up to 1.5 off finite elements (m = 100, v = 0.3, alpha = "
                  "0.05; 0.8 at m = 6, v = 1, alpha = 0.1); no error bound holds",
@@ -28,20 +29,21 @@ static void validity_warnings(const ci_params *p, ci_result *res)
         double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
         double transits = sqrt(p->m) / (p->N * sqrt(p->eps_E));
         if (w > 0.1)
-            rec_warn(res,
+            rec_warn(res, CI_WARN_AXIAL_WAVE_NOT_SMALL,
                      "axial wave parameter w = N pi v sqrt(eps_E) = %.3g: the impact "
                      "stress wave is not small against the Euler strain, axial inertia "
                      "(neglected here) matters",
                      w);
         if (transits < 5.0)
-            rec_warn(res,
+            rec_warn(res, CI_WARN_FEW_AXIAL_TRANSITS,
                      "only %.3g axial wave transits per contact: axial inertia "
                      "(neglected here) matters",
                      transits);
     }
     if (res->model == CI_MODEL_LINEAR && (p->e != 0.0 || p->alpha != 0.0))
-        rec_warn(res, "the linear solution ignores the flexural nonlinearity: exact only for "
-                      "e = alpha = 0, within about 2%% on C_R in the linear region");
+        rec_warn(res, CI_WARN_LINEAR_IGNORES_NONLINEARITY,
+                 "the linear solution ignores the flexural nonlinearity: exact only for "
+                 "e = alpha = 0, within about 2%% on C_R in the linear region");
 }
 
 /* The measured bound (auto.h) of a result that auto did not choose:
@@ -69,16 +71,17 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     res->n_hist = 0;
     if ((st = ci_params_check(p, err)) || (st = ci_options_check(opt, err)))
         return st;
-    char reason[sizeof res->reason] = "", warn[CI_WARNING_LEN] = "";
+    char reason[sizeof res->reason] = "";
+    auto_warning warn = {.text = ""};
     double est = -1.0;
     int have_pass1 = 0;
     ci_options o = *opt;
     if (model == CI_MODEL_AUTO) {
-        if ((st = auto_choose(p, opt, &model, &o, reason, sizeof reason, &est, warn, sizeof warn,
-                              res, &have_pass1, err)))
+        if ((st = auto_choose(p, opt, &model, &o, reason, sizeof reason, &est, &warn, res,
+                              &have_pass1, err)))
             return st;
     } else if (model == CI_MODEL_FE && opt->fe_elements == 0 && opt->accuracy > 0.0) {
-        if ((st = auto_fe_mesh(p, opt, opt->accuracy, &o, &est, warn, sizeof warn, err)))
+        if ((st = auto_fe_mesh(p, opt, opt->accuracy, &o, &est, &warn, err)))
             return st;
         snprintf(reason, sizeof reason,
                  "requested: fe, %d corotational beam elements per bay from the tolerance %.2g "
@@ -117,8 +120,8 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     if (est < 0.0) /* not chosen by a bound: the bound of the model run, where one is known */
         est = error_estimate(model, p, &o, res);
     res->error_estimate = est;
-    if (warn[0])
-        rec_warn(res, "%s", warn);
+    if (warn.text[0])
+        rec_warn(res, warn.code, "%s", warn.text);
     validity_warnings(p, res);
     return CI_OK;
 }

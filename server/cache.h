@@ -5,8 +5,8 @@
  * process; a power cut may lose the last commits, which a cache can afford),
  * a busy timeout, and one connection per worker thread with persistent
  * prepared statements.  Keys are the canonical request texts of the handler
- * (hd_canonical_request: they carry the service and model versions, so a new
- * model version misses); values are response bodies, stored compressed
+ * (hd_canonical_request: they carry the service, model and answer versions,
+ * so a new model version or answer shape misses); values are response bodies, stored compressed
  * (cache_codec.h) and given back as produced.
  *
  * The table is bounded in rows and, optionally, in stored bytes (key plus

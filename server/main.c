@@ -59,6 +59,7 @@ static const char usage_text[] =
     "                          more are served but not cached)\n"
     "         past --cache-rows or --cache-mb the oldest rows are evicted\n"
     "       colimpact --version\n"
+    "       colimpact --warning-codes   the names of warning_codes, one a line\n"
     "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
 
 /* Print the reply body and return the exit code for its status. */
@@ -264,6 +265,11 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "--version") == 0) {
         printf("colimpact %s (models %s, %s, %s)\n", CI_VERSION, CI_MODEL_VERSION_LINEAR,
                CI_MODEL_VERSION_FO, CI_MODEL_VERSION_FE);
+        return fflush(stdout) == 0 ? 0 : 1;
+    }
+    if (strcmp(argv[1], "--warning-codes") == 0) {
+        for (int c = 0; c < CI_WARN_COUNT; c++)
+            printf("%s\n", ci_warning_name((ci_warning_code)c));
         return fflush(stdout) == 0 ? 0 : 1;
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {

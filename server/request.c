@@ -409,6 +409,7 @@ char *hd_canonical_request(const hd_solve_req *req)
     jw_str(&w, "linear", CI_MODEL_VERSION_LINEAR, 64);
     jw_str(&w, "fe", CI_MODEL_VERSION_FE, 64);
     jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 64);
+    jw_str(&w, "answer", HD_ANSWER_VERSION, 64);
     jw_end_obj(&w);
     jw_str(&w, "model", ci_model_name(req->model), 64);
     jw_obj(&w, "params");

@@ -30,9 +30,15 @@ typedef struct {
    untouched on success. */
 int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *err);
 
+/* The shape of a stored solve answer (the cache keeps answer bodies):
+   bumped whenever a member is added to or changed in every answer, so that
+   rows written before miss instead of being served without it.  "2": the
+   answer carries warning_codes. */
+#define HD_ANSWER_VERSION "2"
+
 /* Canonical text of a validated request: fixed key order, every default
-   written out, numbers in their shortest exact form, the service and model
-   versions included.  Two requests get the same text exactly when they ask
+   written out, numbers in their shortest exact form, the service, model and
+   answer versions included.  Two requests get the same text exactly when they ask
    the core the same question (key order, number spelling, omitted defaults
    and damping ratios versus coefficients do not matter).  malloc'd; NULL if
    out of memory. */

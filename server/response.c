@@ -80,6 +80,11 @@ static void put_warnings(jwriter *w, const ci_result *res)
     for (int i = 0; i < n; i++)
         jw_str(w, NULL, res->warnings[i], CI_WARNING_LEN);
     jw_end_arr(w);
+    /* warning_codes[i] names what warnings[i] says, for clients that match codes, not text */
+    jw_arr(w, "warning_codes");
+    for (int i = 0; i < n; i++)
+        jw_str(w, NULL, ci_warning_name(res->warning_codes[i]), 64);
+    jw_end_arr(w);
 }
 
 int hd_has_history(const ci_result *r)

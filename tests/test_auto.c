@@ -106,14 +106,21 @@ Test(auto_model, refuses_first_order_at_large_alpha_f)
     /* without eps_E nothing can answer within a bound: a warning says so */
     p.eps_E = 0.0;
     a = tu_run(CI_MODEL_AUTO, p, 8, 1, 0.0);
-    cr_assert(tu_has_warning(&a, "no measured error bound"), "no warning");
+    cr_assert(tu_has_code(&a, CI_WARN_NO_ERROR_BOUND), "no warning");
 }
 
 Test(auto_model, unreachable_tolerance_gives_best_model_and_warning)
 {
     ci_result a = tu_run(CI_MODEL_AUTO, (ci_params){6.0, 1.0, 0.01, 0.0, 1, 5e-3}, 8, 1, 1e-6);
-    cr_assert(tu_has_warning(&a, "not met"), "no warning; %s", a.reason);
+    /* finite elements are the best: their mesh search says it fell short */
+    cr_assert_eq(a.model, CI_MODEL_FE, "%s", a.reason);
+    cr_assert(tu_has_code(&a, CI_WARN_FE_MESH_TOLERANCE_NOT_MET), "no warning; %s", a.reason);
     cr_assert(a.error_estimate > 1e-6);
+    ci_result_free(&a);
+    /* without eps_E the best of linear and first-order, with its bound */
+    a = tu_run(CI_MODEL_AUTO, (ci_params){4.5, 0.809, 0.05, 0.05, 1, 0.0}, 8, 1, 0.0);
+    cr_assert(a.error_estimate > CI_ACCURACY_DEFAULT, "%g", a.error_estimate);
+    cr_assert(tu_has_code(&a, CI_WARN_TOLERANCE_NOT_MET), "no warning; %s", a.reason);
     ci_result_free(&a);
 }
 

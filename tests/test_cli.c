@@ -110,6 +110,11 @@ static void check_solve_response(const char *name, const cJSON *o)
     const cJSON *w = tp_get(o, "warnings");
     cr_expect(cJSON_IsArray(w), "%s: warnings is not an array", name);
     cJSON_ArrayForEach(c, w) cr_expect(cJSON_IsString(c), "%s: a warning is not a string", name);
+    const cJSON *wc = tp_get(o, "warning_codes");
+    cr_expect(cJSON_IsArray(wc) && cJSON_GetArraySize(wc) == cJSON_GetArraySize(w),
+              "%s: warning_codes is not an array beside warnings", name);
+    cJSON_ArrayForEach(c, wc) cr_expect(cJSON_IsString(c) && strcmp(c->valuestring, "unknown") != 0,
+                                        "%s: a warning code is not a known name", name);
 
     const cJSON *cost = tp_get(o, "cost");
     cr_expect(cJSON_IsObject(cost) && is_number(cost, "steps") && is_number(cost, "compute_ms"),

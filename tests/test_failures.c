@@ -27,7 +27,7 @@ Test(failures, first_order_without_axial_inertia)
     cr_log_info("w = 0.99: first-order %.4f, FE %.4f, estimate %.3g", fo.cr_liftoff, fe.cr_raw,
                 fo.error_estimate);
     cr_assert(d > 0.01, "the failure no longer shows (%g)", d);
-    cr_assert(tu_has_warning(&fo, "axial wave parameter"));
+    cr_assert(tu_has_code(&fo, CI_WARN_AXIAL_WAVE_NOT_SMALL));
     cr_assert(fo.error_estimate >= d, "estimate %g below the measured %g", fo.error_estimate, d);
     /* the same first-order solve at eps_E = 1e-4 (w = 0.31) holds */
     p.eps_E = 1e-4;
@@ -44,7 +44,7 @@ Test(failures, linear_above_euler_line)
     ci_result lin = tu_run(CI_MODEL_LINEAR, p, 8, 1, 0.0);
     ci_result fo = tu_reference(p);
     cr_assert(fabs(lin.cr_raw - fo.cr_liftoff) > 0.2, "%g vs %g", lin.cr_raw, fo.cr_liftoff);
-    cr_assert(tu_has_warning(&lin, "ignores the flexural nonlinearity"));
+    cr_assert(tu_has_code(&lin, CI_WARN_LINEAR_IGNORES_NONLINEARITY));
     cr_assert_eq(lin.error_estimate, -1.0, "claims %g", lin.error_estimate);
     /* deep below the Euler line the bound is small and holds */
     ci_params q = {0.5, 0.3, 0.01, 0.0, 1, 0.0};
@@ -63,7 +63,7 @@ Test(failures, first_order_alpha_f_not_small)
     ci_result fe = tu_run(CI_MODEL_FE, p, 16, 1, 0.0);
     cr_log_info("alpha 0.1: first-order %.4f, FE %.4f", fo.cr_liftoff, fe.cr_raw);
     cr_assert(fabs(fo.cr_liftoff - fe.cr_raw) > 0.1);
-    cr_assert(tu_has_warning(&fo, "alpha f reaches"));
+    cr_assert(tu_has_code(&fo, CI_WARN_ALPHA_F_BEYOND_BOUND));
     cr_assert_eq(fo.error_estimate, -1.0);
     ci_result_free(&fe);
 }
@@ -80,7 +80,8 @@ Test(failures, first_order_alpha2_over_m)
     cr_log_info("alpha^2/m = 0.025: first-order %.4f, FE %.4f, estimate %.3g", fo.cr_liftoff,
                 fe.cr_raw, fo.error_estimate);
     cr_assert(d > 0.01, "the failure no longer shows (%g)", d);
-    cr_assert(tu_has_warning(&fo, "alpha^2/m = 0.025"));
+    cr_assert(tu_has_code(&fo, CI_WARN_ALPHA_NOT_SMALL));
+    cr_assert(tu_has_warning(&fo, "alpha^2/m = 0.025")); /* the ratio it names */
     cr_assert(fo.error_estimate >= d, "estimate %g below the measured %g", fo.error_estimate, d);
     ci_result_free(&fe);
 }
@@ -95,12 +96,14 @@ Test(failures, fe_too_few_elements_to_buckle)
     ci_result fine = tu_run(CI_MODEL_FE, p, 32, 1, 0.0);
     cr_log_info("2 el/bay chord only: C_R %.4f, 32 el/bay %.4f", coarse.cr_raw, fine.cr_raw);
     cr_assert(fabs(coarse.cr_raw - fine.cr_raw) > 0.1);
-    cr_assert(tu_has_warning(&coarse, "buckle too late"));
+    cr_assert(tu_has_code(&coarse, CI_WARN_FE_NO_GEOMETRIC_TERM_BUCKLES_LATE));
     ci_result r = tu_run(CI_MODEL_FE, p, 2, 1, 0.0);
-    cr_assert(tu_has_warning(&r, "too few to follow the buckled shape"));
+    cr_assert(tu_has_code(&r, CI_WARN_FE_MESH_TOO_COARSE_TO_BUCKLE));
     ci_result_free(&r);
     r = tu_run(CI_MODEL_FE, p, 8, 1, 0.0);
-    cr_assert(!tu_has_warning(&r, "elements per bay"), "8 el/bay with the geometric term warns");
+    cr_assert(!tu_has_code(&r, CI_WARN_FE_MESH_TOO_COARSE_TO_BUCKLE) &&
+                  !tu_has_code(&r, CI_WARN_FE_NO_GEOMETRIC_TERM_BUCKLES_LATE),
+              "8 el/bay with the geometric term warns");
     ci_result_free(&r);
     ci_result_free(&coarse);
     ci_result_free(&fine);

@@ -36,7 +36,7 @@ Test(fe_limits, folded_column_stops_with_warning)
     cr_assert_eq(fe_full(p, 8, 1, &cr, &e), CI_OK, "%s", e.message);
     cr_log_info("folded: C_R %.5f, stopped at tau %.4g, %d warnings", full.cr_raw, full.tau_end,
                 full.n_warnings);
-    cr_assert(tu_has_warning(&full, "folded"), "no fold warning");
+    cr_assert(tu_has_code(&full, CI_WARN_FE_COLUMN_FOLDED), "no fold warning");
     cr_assert(full.cr_found && full.cr_raw < 0.0, "collapse C_R %g", full.cr_raw);
     cr_assert_eq(full.cr_raw, cr.cr_raw, "full %.17g vs cr_only %.17g", full.cr_raw, cr.cr_raw);
     cr_assert_eq(full.peak_load_primary, cr.peak_load_primary);
@@ -61,7 +61,7 @@ Test(fe_limits, late_divergence_keeps_primary_answer)
                 full.energy_drift, full.tau_end);
     /* the balance never exceeds the 25% the run stops at, so the warning is
        what says the run diverged */
-    cr_assert(tu_has_warning(&full, "the late response diverged"), "no divergence warning");
+    cr_assert(tu_has_code(&full, CI_WARN_FE_LATE_RESPONSE_DIVERGED), "no divergence warning");
     cr_assert(full.energy_drift > 0.1 && full.energy_drift <= 0.25, "energy balance %g",
               full.energy_drift);
     cr_assert(full.tau_end > full.tau_cr, "stopped before the C_R moment");
@@ -96,12 +96,12 @@ Test(fe_limits, coarse_mesh_rotation_warning)
     ci_result r;
     ci_error e;
     cr_assert_eq(fe_full(p, 4, 0, &r, &e), CI_OK, "%s", e.message);
-    cr_assert(tu_has_warning(&r, "against their chords"), "no rotation warning");
+    cr_assert(tu_has_code(&r, CI_WARN_FE_ELEMENT_ROTATION_LARGE), "no rotation warning");
     ci_result_free(&r);
     /* a gentle linear-region impact never comes near the limit */
     ci_params q = {1.0, 0.3, 0.01, 0.0, 1, 1e-3};
     cr_assert_eq(fe_full(q, 4, 0, &r, &e), CI_OK, "%s", e.message);
-    cr_assert(!tu_has_warning(&r, "against their chords"));
+    cr_assert(!tu_has_code(&r, CI_WARN_FE_ELEMENT_ROTATION_LARGE));
     ci_result_free(&r);
 }
 
@@ -215,10 +215,11 @@ Test(fe_limits, late_energy_balance_warning)
                  e.message);
     cr_log_info("energy balance %.3g over the run", r.energy_drift);
     cr_assert(r.energy_drift > 0.01, "the case no longer shows the failure (%g)", r.energy_drift);
-    cr_assert(tu_has_warning(&r, "energy balance off by"), "%g without a warning", r.energy_drift);
+    cr_assert(tu_has_code(&r, CI_WARN_FE_ENERGY_BALANCE_OFF), "%g without a warning",
+              r.energy_drift);
     ci_result_free(&r);
     cr_assert_eq(fe_full((ci_params){6.0, 1.0, 0.01, 0.0, 1, 1e-3}, 8, 0, &r, &e), CI_OK);
-    cr_assert(r.energy_drift < 0.01 && !tu_has_warning(&r, "energy balance off by"));
+    cr_assert(r.energy_drift < 0.01 && !tu_has_code(&r, CI_WARN_FE_ENERGY_BALANCE_OFF));
     ci_result_free(&r);
 }
 
@@ -242,8 +243,8 @@ Test(fe_limits, cr_near_the_lift_off_threshold)
     cr_log_info("automatic step C_R %.4f, quarter step C_R %.4f", a.cr_raw, b.cr_raw);
     cr_assert(fabs(a.cr_raw - b.cr_raw) > 0.1, "the case no longer flips (%g, %g)", a.cr_raw,
               b.cr_raw);
-    cr_assert(tu_has_warning(&a, "the separation that gave C_R lasted only"));
-    cr_assert(tu_has_warning(&b, "so near the threshold"));
+    cr_assert(tu_has_code(&a, CI_WARN_CR_SEPARATION_NEAR_THRESHOLD));
+    cr_assert(tu_has_code(&b, CI_WARN_SHORT_SEPARATIONS_MERGED_NEAR_THRESHOLD));
     ci_result_free(&a);
     ci_result_free(&b);
 }

@@ -270,10 +270,11 @@ Test(output, fields_keep_exactly_the_members_named_and_the_always_ones)
     cJSON *full = parse_ok("{" BASE ",\"options\":{\"history\":20}}");
     cJSON *part = parse_ok("{" BASE ",\"options\":{\"history\":20,\"fields\":[\"region\",\"cr\","
                            "\"energy\",\"history\"]}}");
-    const char *kept[] = {"model", "cr", "region", "energy", "warnings", "history", "cached"};
+    const char *kept[] = {"model",         "cr",      "region", "energy", "warnings",
+                          "warning_codes", "history", "cached"};
     int n = 0;
     for (const cJSON *c = part->child; c; c = c->next, n++) {
-        cr_assert(n < 7, "more members than asked for: %s", c->string);
+        cr_assert(n < 8, "more members than asked for: %s", c->string);
         cr_expect_str_eq(c->string, kept[n], "member %d in the answer's order", n);
         char *a = cJSON_PrintUnformatted(c);
         char *b = cJSON_PrintUnformatted(cJSON_GetObjectItemCaseSensitive(full, c->string));
@@ -281,7 +282,7 @@ Test(output, fields_keep_exactly_the_members_named_and_the_always_ones)
         free(a);
         free(b);
     }
-    cr_expect_eq(n, 7);
+    cr_expect_eq(n, 8);
     cJSON_Delete(full);
     cJSON_Delete(part);
 }

@@ -95,3 +95,11 @@ int tu_has_warning(const ci_result *r, const char *needle)
             return 1;
     return 0;
 }
+
+int tu_has_code(const ci_result *r, ci_warning_code c)
+{
+    for (int k = 0; k < r->n_warnings; k++)
+        if (r->warning_codes[k] == c)
+            return 1;
+    return 0;
+}

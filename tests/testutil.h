@@ -21,6 +21,8 @@ double tu_order(double err_h, double err_h2);
 ci_result tu_run(ci_model model, ci_params p, int fe_elements, int geometric, double accuracy);
 /* 1 when some warning of r contains needle. */
 int tu_has_warning(const ci_result *r, const char *needle);
+/* 1 when r holds a warning of code c. */
+int tu_has_code(const ci_result *r, ci_warning_code c);
 /* Criterion suite init: GSL must report errors, not abort. */
 void tu_setup(void);
 

@@ -5,6 +5,10 @@
     compare.py suite OLD.jsonl NEW.jsonl      exchanges recorded by the integration
                                               suite (COLIMPACT_RECORD=FILE)
     compare.py record OLD.jsonl NEW.jsonl     two recordings of record.py
+    ... --ignore KEY[,KEY...]                 (anywhere, repeatable) leave out the
+                                              members named KEY at any depth, in
+                                              both answers: for a change that adds
+                                              a member on purpose
 
 Answers are parsed and compared bit for bit (Python reads a JSON number to
 the nearest double, so equal doubles are equal floats; -0.0 and 0.0 are told
@@ -19,6 +23,7 @@ import re
 import sys
 
 SKIP_KEYS = {"compute_ms"}
+IGNORE = set()  # --ignore: members left out of both sides, present or not
 TIMING = re.compile(r'"compute_ms":[-+0-9.eE]*')
 
 
@@ -32,9 +37,11 @@ def same(a, b, path, out):
     if type(a) is not type(b):
         out.append("%s: %r != %r" % (path, a, b))
     elif isinstance(a, dict):
-        if list(a) != list(b):
-            out.append("%s: keys %s != %s" % (path, list(a), list(b)))
-        for k in a:
+        ka = [k for k in a if k not in IGNORE]
+        kb = [k for k in b if k not in IGNORE]
+        if ka != kb:
+            out.append("%s: keys %s != %s" % (path, ka, kb))
+        for k in ka:
             if k in b and k not in SKIP_KEYS:
                 same(a[k], b[k], path + "." + k, out)
     elif isinstance(a, list):
@@ -49,6 +56,10 @@ def same(a, b, path, out):
 def parse(text):
     try:
         return json.loads(text)
+    except ValueError:
+        pass
+    try:  # JSON lines (batch): a list of their values
+        return [json.loads(line) for line in text.splitlines()]
     except ValueError:
         return text  # SVG, CSV or plain text: compared as text
 
@@ -76,7 +87,15 @@ def compare(pairs):
 
 
 def main():
-    mode, old_path, new_path = sys.argv[1:4]
+    args = sys.argv[1:]
+    while "--ignore" in args:
+        i = args.index("--ignore")
+        if i + 1 >= len(args):
+            print("--ignore needs a key")
+            return 2
+        IGNORE.update(k for k in args[i + 1].split(",") if k)
+        del args[i:i + 2]
+    mode, old_path, new_path = args[0:3]
     old = open(old_path).read().splitlines()
     new = open(new_path).read().splitlines()
     if mode == "batch":
@@ -119,6 +138,8 @@ def main():
             if len(shown) > 10:
                 print("    ... and %d more" % (len(shown) - 10))
     byte, value, diffs = compare(pairs)
+    if IGNORE:
+        print("ignoring members: %s" % ", ".join(sorted(IGNORE)))
     print("%d answers: %d byte-identical, %d value-identical, %d differ" %
           (len(pairs), byte, value, len(diffs)))
     for label, out in diffs[:20]:

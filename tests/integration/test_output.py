@@ -94,7 +94,8 @@ def test_fields_answer_is_a_valid_subset(server, contract):
     b = body(fields=["cr", "region", "peak_load", "history"], history_series=["tau", "P"])
     r = post(server, b)
     doc = check_json(r)
-    assert list(doc) == ["model", "cr", "region", "peak_load", "warnings", "history", "cached"]
+    assert list(doc) == ["model", "cr", "region", "peak_load", "warnings", "warning_codes",
+                         "history", "cached"]
     assert list(doc["history"]) == ["tau", "P"]
     schema = json.loads(json.dumps(contract.schema_of("SolveResponse")))
     schema["required"] = [k for k in schema["required"] if k in doc]
