@@ -1193,9 +1193,9 @@ components:
           maxItems: 8
           description: |
             What each warning says, as a stable name: `warning_codes[i]` is
-            the code of `warnings[i]` (same length, same order).  Written
-            right after `warnings`, and whenever it is (options.fields
-            included).  Match these, not the English text, which may be
+            the code of `warnings[i]` (same length, same order), written
+            right after `warnings` and, like it, whatever options.fields
+            says.  Match these, not the English text, which may be
             reworded; docs/model.md (Warnings) says what each means and
             which model raises it.  The names never change; a new warning
             gets a new one.
