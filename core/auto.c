@@ -136,10 +136,12 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, a
     if (st)
         return st;
     c->run.fe_elements = n;
-    if (c->estimate > target)
-        snprintf(c->warn, sizeof c->warn,
+    if (c->estimate > target) {
+        c->warn.code = CI_WARN_FE_MESH_TOLERANCE_NOT_MET;
+        snprintf(c->warn.text, sizeof c->warn.text,
                  "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
                  target, c->estimate, n);
+    }
     return CI_OK;
 }
 
@@ -229,7 +231,7 @@ static ci_status try_fe(const auto_ctx *a, auto_choice *c, int *chosen, ci_error
     c->model = CI_MODEL_FE;
     c->run = fe.run;
     c->estimate = fe.estimate;
-    snprintf(c->warn, sizeof c->warn, "%s", fe.warn);
+    c->warn = fe.warn;
     set_reason(c,
                "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
                "%s > tolerance %.2g (%s; %s)",
@@ -252,12 +254,13 @@ static void choose_best(const auto_ctx *a, auto_choice *c)
     }
     set_reason(c, "auto: %s, the best available: %s; %s%s", ci_model_name(c->model), a->fos, a->axs,
                a->ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
+    c->warn.code = c->estimate >= 0.0 ? CI_WARN_TOLERANCE_NOT_MET : CI_WARN_NO_ERROR_BOUND;
     if (c->estimate >= 0.0)
-        snprintf(c->warn, sizeof c->warn,
+        snprintf(c->warn.text, sizeof c->warn.text,
                  "tolerance %.2g not met by any model here: best estimate %.2g (%s)", a->target,
                  c->estimate, ci_model_name(c->model));
     else
-        snprintf(c->warn, sizeof c->warn,
+        snprintf(c->warn.text, sizeof c->warn.text,
                  "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
                  "first-order model's, unverified",
                  a->target, a->fos);
@@ -276,7 +279,7 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, c
         snprintf(a.axs, sizeof a.axs, "axial inertia %.2g (w = %.3g)", a.ax,
                  p->N * CI_PI * p->v * sqrt(p->eps_E));
     c->run = *o;
-    c->warn[0] = '\0';
+    c->warn.text[0] = '\0';
     c->have_pass1 = 0;
 
     if (o->fe_scene != 0)

@@ -40,6 +40,13 @@ int auto_fe_elements(double target);
 ci_status auto_fe_refine(const ci_params *p, const ci_options *o, double target, int nmax,
                          int *n_out, double *est_out, ci_error *err);
 
+/* A warning decided before the result it goes into: its code and its
+   text (an empty text: no warning). */
+typedef struct {
+    ci_warning_code code;
+    char text[CI_WARNING_LEN];
+} auto_warning;
+
 /* A model choice: which model, how to run it and why.  A plain value (the
    texts are arrays), filled by auto_choose or auto_fe_mesh. */
 typedef struct {
@@ -47,7 +54,7 @@ typedef struct {
     ci_options run;  /* the options to run it with (tolerance, fe_elements) */
     double estimate; /* the error bound or estimate on C_R (absolute), -1: none */
     char reason[sizeof((ci_result *)NULL)->reason]; /* one sentence, the deciding numbers */
-    char warn[CI_WARNING_LEN];                      /* empty, or why the target could not be met */
+    auto_warning warn;                              /* empty, or why the target could not be met */
     int have_pass1;                                 /* 1: the caller's pass1 holds the first pass */
 } auto_choice;
 

@@ -16,10 +16,11 @@ static void validity_warnings(const ci_params *p, ci_result *res)
         return;
     double a2m = p->alpha * p->alpha / p->m;
     if (a2m > 0.01)
-        rec_warn(res, "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
+        rec_warn(res, CI_WARN_ALPHA_NOT_SMALL,
+                 "alpha^2/m = %.3g is not small: the model neglects O(alpha^2) terms", a2m);
     double af = p->alpha * res->f_max_primary;
     if (res->model == CI_MODEL_FIRST_ORDER && af > 0.1)
-        rec_warn(res,
+        rec_warn(res, CI_WARN_ALPHA_F_BEYOND_BOUND,
                  "alpha f reaches %.3g before the C_R moment: beyond 0.1 the first-order C_R "
                  "was measured up to 1.5 off finite elements (m = 100, v = 0.3, alpha = "
                  "0.05; 0.8 at m = 6, v = 1, alpha = 0.1); no error bound holds",
@@ -28,20 +29,21 @@ static void validity_warnings(const ci_params *p, ci_result *res)
         double w = p->N * CI_PI * p->v * sqrt(p->eps_E);
         double transits = sqrt(p->m) / (p->N * sqrt(p->eps_E));
         if (w > 0.1)
-            rec_warn(res,
+            rec_warn(res, CI_WARN_AXIAL_WAVE_NOT_SMALL,
                      "axial wave parameter w = N pi v sqrt(eps_E) = %.3g: the impact "
                      "stress wave is not small against the Euler strain, axial inertia "
                      "(neglected here) matters",
                      w);
         if (transits < 5.0)
-            rec_warn(res,
+            rec_warn(res, CI_WARN_FEW_AXIAL_TRANSITS,
                      "only %.3g axial wave transits per contact: axial inertia "
                      "(neglected here) matters",
                      transits);
     }
     if (res->model == CI_MODEL_LINEAR && (p->e != 0.0 || p->alpha != 0.0))
-        rec_warn(res, "the linear solution ignores the flexural nonlinearity: exact only for "
-                      "e = alpha = 0, within about 2%% on C_R in the linear region");
+        rec_warn(res, CI_WARN_LINEAR_IGNORES_NONLINEARITY,
+                 "the linear solution ignores the flexural nonlinearity: exact only for "
+                 "e = alpha = 0, within about 2%% on C_R in the linear region");
 }
 
 /* The measured bound (auto.h) of a result that auto did not choose:
@@ -116,9 +118,8 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     if (c.estimate < 0.0)
         c.estimate = error_estimate(model, p, o, res);
     res->error_estimate = c.estimate;
-    const char *warn = c.warn;
-    if (warn[0])
-        rec_warn(res, "%s", warn);
+    if (c.warn.text[0])
+        rec_warn(res, c.warn.code, "%s", c.warn.text);
     validity_warnings(p, res);
     return CI_OK;
 }
