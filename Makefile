@@ -19,7 +19,7 @@ CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g -fno-math-errno
 # -MMD -MP: each object's header dependencies, written beside it (.d).
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -Icore -Iserver -MMD -MP
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -Iinclude -Icore -Iserver -MMD -MP
 LDLIBS   = -lgsl -lgslcblas -lm -lpthread
 APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 
@@ -62,7 +62,9 @@ $(BUILD)/%.o: %.c
 
 -include $(wildcard $(BUILD)/*/*.d $(BUILD)/*/*/*.d)
 
+# Made anew each time: `ar r` would keep the member of a file since renamed.
 $(BUILD)/libcolimpact.a: $(CORE_OBJ)
+	rm -f $@
 	ar rcs $@ $^
 
 $(BUILD)/colimpact: $(BUILD)/server/main.o $(SERVER_OBJ) $(BUILD)/libcolimpact.a
@@ -225,7 +227,7 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 	$(BUILD)/failure_map docs
 
 # server/dtoa_tables.h is generated (tools/gen_dtoa_tables.py), aligned as a table.
-FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard core/*.[ch] server/*.[ch] tests/*.[ch] \
+FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard include/colimpact/*.h core/*.[ch] server/*.[ch] tests/*.[ch] \
                tests/bench/*.c bench/*.[ch] fuzz/*.[ch]))
 
 format:

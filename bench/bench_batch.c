@@ -10,8 +10,8 @@
  * same request with "integrator":"adaptive","tolerance":1e-12|.  A refused
  * scene (a 422) is counted, not timed.  Rows: history 0 (one pass to the
  * proven separation) and the default history (400 samples: two passes).
- * Targets: core median under 10 us (issue 6); line median at most 12 us
- * without history and 150 us with the default history (issue 10).
+ * Targets: core median under 10 us; line median at most 12 us
+ * without history and 150 us with the default history.
  * `make bench`, or build/bench_batch alone. */
 #include "batch.h"
 
@@ -202,10 +202,10 @@ int main(void)
            "request (median, max over the scenes);\nstream_mean = hd_batch_stream time / 24 lines "
            "(mean over the scenes); CRerr = |cr_raw - cr_raw(adaptive, tolerance 1e-12)|\n");
     int met = rows[0].core_med < 10.0 && rows[0].worst < 1e-4;
-    printf("\ntarget (issue 6): median under 10 us at C_R error under 1e-4: %s (history 0: "
+    printf("\ntarget: median under 10 us at C_R error under 1e-4: %s (history 0: "
            "median %.2f us, worst C_R error %.2e)\n",
            met ? "met" : "NOT met", rows[0].core_med, rows[0].worst);
-    /* Issue 10: the whole line (parse + solve + print), median over the scenes. */
+    /* The whole line (parse + solve + print), median over the scenes. */
     const double line_target[2] = {12.0, 150.0};
     for (int k = 0; k < 2; k++) {
         double med = rows[k].line_med, lim = line_target[k];
@@ -215,7 +215,7 @@ int main(void)
         else
             snprintf(verdict, sizeof verdict, "MISSED (by %.2f us, %.1fx the target)", med - lim,
                      med / lim);
-        printf("target (issue 10): line median at most %g us %s: %s (median %.2f us)\n", lim,
+        printf("target: line median at most %g us %s: %s (median %.2f us)\n", lim,
                k == 0 ? "without history" : "with the default history (400 samples)", verdict, med);
     }
     return 0;

@@ -15,7 +15,7 @@
  * PASSES passes, block by block); the target line judges the ratio
  * snprintf(%.17g) / dtoa_shortest on the numbers of real answers.
  * `make bench`, or build/bench_dtoa alone. */
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "dtoa.h"
 #include "../tests/dtoa_oracle.h"
 
@@ -32,7 +32,7 @@
 #define NREAL  100000 /* room for the numbers of the 24 answers (about 57,000) */
 #define PASSES 5
 #define BLOCK  2000
-#define TARGET 10.0 /* issue 10: at least 10x faster than snprintf("%.17g") */
+#define TARGET 10.0 /* at least 10x faster than snprintf("%.17g") */
 
 static uint64_t splitmix(uint64_t *s)
 {

@@ -23,9 +23,9 @@
  * and shown as "stopped": the estimate was low by more than that. */
 #include "bench_util.h"
 
-#include "colimpact.h"
-#include "regions.h"
-#include "sweep.h"
+#include "colimpact/colimpact.h"
+#include "colimpact/regions.h"
+#include "colimpact/sweep.h"
 
 #include <gsl/gsl_errno.h>
 #include <math.h>

@@ -1,10 +1,10 @@
 /* bench_fe.c - the finite element model at m = 6, v = 1, e = 0.01,
  * alpha = 0, eps_E = 1e-3: time per solve (no history, median of 5) at 8,
- * 16, 32 elements per bay and C_R against the finest mesh (64).  Issue 5's
+ * 16, 32 elements per bay and C_R against the finest mesh (64).  The
  * target: C_R within 1% of converged in under 5 ms.  `make bench`. */
 #include "bench_util.h"
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -50,6 +50,6 @@ int main(void)
                100 * fabs(cr - cr_ref) / fabs(cr_ref));
     }
     printf("%-10d %10s %12.6f\n", 64, "(ref)", cr_ref);
-    printf("target (issue 5): C_R within 1%% of converged in under 5 ms\n");
+    printf("target: C_R within 1%% of converged in under 5 ms\n");
     return 0;
 }

@@ -15,7 +15,7 @@
 # and the ratio peer / colimpact of each pair (its median, min and max).
 # Pairs, because the machine may be busy with other work: two runs side by
 # side see about the same load, so their ratio is steadier than either time.
-# Target (issue 10): colimpact at least 3 times faster than the peer
+# Target: colimpact at least 3 times faster than the peer
 # (ratio >= 3) in both cases.  Sanity check: the worst |C_R difference|
 # between the two over the 24 scenes (expected about 1e-3 or less; a scene
 # refused by either side is named, not hidden).

@@ -1,8 +1,8 @@
-/* bench_regions.c - the region map of issue 4's done-when (e = 0.01,
+/* bench_regions.c - the region map of the speed target (e = 0.01,
  * alpha = 0, m in [0.01, 1000], v in [0.03, 30], default grid and
  * tolerances): median of 5 runs on 1 and on 2 threads, the speed-up, and
  * the same for alpha = 0.05.  `make bench`. */
-#include "regions.h"
+#include "colimpact/regions.h"
 
 #include "bench_util.h"
 
@@ -46,7 +46,7 @@ int main(void)
         double a = median_ms(alphas[i], 1, &s1), b = median_ms(alphas[i], 2, &s2);
         printf("%-8g %10.1f %10.1f %10.2f %8ld\n", alphas[i], a, b, a / b, s1);
     }
-    printf("target (issue 4): under 200 ms on one core for alpha = 0, and a speed-up from the "
+    printf("target: under 200 ms on one core for alpha = 0, and a speed-up from the "
            "second core\n");
     return 0;
 }

@@ -2,10 +2,10 @@
  * fixed set of scenes spread over the three regions and alpha in {0, 0.05}:
  * median and maximum microseconds per full solve (no history), and the C_R
  * error against the adaptive reference at tolerance 1e-12; the first line
- * is the default options' solve, checked against issue 6's target.
+ * is the default options' solve, checked against its target.
  * `make bench`.
  * A scene a method refuses (a model limit) is reported and counted as 0 us. */
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #include "bench_util.h"
 
@@ -126,7 +126,7 @@ int main(void)
         if (k == 0)
             worst0 = worst;
     }
-    printf("\ntarget (issue 6): default median under 10 us at C_R error under 1e-4: %s\n",
+    printf("\ntarget: default median under 10 us at C_R error under 1e-4: %s\n",
            med[0] < 10.0 && worst0 < 1e-4 && refused_ok ? "met" : "NOT met");
     return 0;
 }

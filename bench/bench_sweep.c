@@ -6,8 +6,8 @@
  * with the explicit integrator at 1e-8 (points 150x dearer), which shows the
  * speed-up once thread start-up (50-180 us on this VM) no longer matters.
  * `make bench`. */
-#include "colimpact.h"
-#include "sweep.h"
+#include "colimpact/colimpact.h"
+#include "colimpact/sweep.h"
 
 #include "bench_util.h"
 

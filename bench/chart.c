@@ -35,7 +35,7 @@
  *
  * To add a method (say a new first-order integrator), add a row to the
  * family table in main(). */
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #include "bench_util.h"
 #include "chart_svg.h"

@@ -20,7 +20,7 @@
  *  (e) finite elements with 2, 3, 4 el/bay, with and without the local
  *      geometric term, against the converged FE (REF_EL el/bay): does the
  *      column buckle at all? */
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #include "bench_util.h"
 #include "machine_info.h"

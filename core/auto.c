@@ -89,7 +89,7 @@ static ci_status fe_cr(const ci_params *p, const ci_options *o, int n, double *c
     q.accuracy = 0.0;
     q.fe_elements = n;
     ci_result r;
-    ci_status st = ci_run_model(CI_MODEL_FE, p, &q, q.tau_end, &r, err);
+    ci_status st = dispatch_run(CI_MODEL_FE, p, &q, q.tau_end, &r, err);
     if (st == CI_OK)
         *cr = r.cr_raw;
     ci_result_free(&r);
@@ -198,7 +198,7 @@ static ci_status fo_decide(auto_ctx *a, auto_choice *c, ci_result *pass1, ci_err
     ci_error fo_err;
     double fob = HUGE_VAL;
     c->have_pass1 = 0;
-    ci_status st = ci_run_model(CI_MODEL_FIRST_ORDER, p, &q, a->o->tau_end, pass1, &fo_err);
+    ci_status st = dispatch_run(CI_MODEL_FIRST_ORDER, p, &q, a->o->tau_end, pass1, &fo_err);
     if (st == CI_OK) {
         fob = auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
         snprintf(a->fos, sizeof a->fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);

@@ -1,15 +1,15 @@
 /* auto.h - measured error bounds of the cheap models and the `auto` model
- * choice (docs/model.md, where each model holds; issue 6).  Internal to core/.
+ * choice (docs/model.md, where each model holds).  Internal to core/.
  *
  * Every bound is on |C_R - C_R_FE|, C_R_FE the converged finite element
- * answer (for the first-order model its cr_liftoff, spec Section 5), in the
+ * answer (for the first-order model its cr_liftoff, docs/model.md, what a solve reports), in the
  * C_R's own units (absolute).  The constants come from measurements listed
  * in auto.c; tests/test_auto.c checks the bounds against finite elements on
  * a sample of scenes.  Pure functions, no state. */
 #ifndef AUTO_H
 #define AUTO_H
 
-#include "ci_internal.h"
+#include "core_int.h"
 
 /* Axial inertia (which both cheap models neglect) and the O(eps_E) terms:
    a w^2 + b / transits^2 + c eps_E, w = N pi v sqrt(eps_E), transits =

@@ -1,9 +1,9 @@
-/* dispatch.c - one run of one model (ci_run_model, ci_internal.h): the
+/* dispatch.c - one run of one model (dispatch_run, core_int.h): the
  * linear solution, finite elements, or the first-order model by its
  * integrator; the work it did added to the caller's meter.  Its own file so
  * that ci_solve (solve.c) and auto (auto.c), which both run models, depend
  * on it and not on each other. */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fe_solve.h"
 
 /* The work of one successful run, into the caller's meter. */
@@ -25,7 +25,7 @@ static void meter_add(ci_meter *mt, ci_model model, const ci_params *p, const ci
     }
 }
 
-ci_status ci_run_model(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
+ci_status dispatch_run(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
                        ci_result *res, ci_error *err)
 {
     ci_status st;

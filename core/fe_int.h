@@ -5,7 +5,7 @@
 #ifndef FE_INT_H
 #define FE_INT_H
 
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fe_beam.h"
 #include "fe_solve.h"
 
@@ -61,7 +61,7 @@ typedef struct {
     double micro_max; /* longest merged separation before the C_R moment, in 2l/c */
     double t_cr_lift; /* start of the separation that gave C_R (-1 before it) */
     double cr_sep;    /* how long that one lasted before the end came back, in 2l/c (0: never) */
-    ci_point lift;    /* state at the pending (or last confirmed) lift-off */
+    rec_point lift;   /* state at the pending (or last confirmed) lift-off */
     double t_lift;
     ci_energy lift_en; /* energies there: the scene's lift fills them when a lift-off starts */
 } fe_watch;
@@ -75,9 +75,9 @@ void fe_mesh_warn(ci_result *res, int n, int geometric);
 /* Kinetic energy of the nodes (lumped masses mx, inertias J). */
 double fe_mesh_kinetic(const fe_mesh *me);
 /* The reported point at time t with contact force R (compression
-   positive), in the spec's nondimensional units. */
+   positive), in the nondimensional units of docs/model.md. */
 void fe_mesh_point(const fe_mesh *me, const fe_units *un, double t, double R, int contact,
-                   ci_point *pt);
+                   rec_point *pt);
 /* The energies at tau in units of E A l eps_E^2 (T_m the mass node's). */
 void fe_mesh_energy(const fe_mesh *me, const fe_units *un, double tau, ci_energy *en);
 /* One block for the mesh's arrays (the caller frees it), or NULL. */
@@ -110,12 +110,12 @@ typedef struct fe_run {
     char *blk; /* the mesh's one allocation (fe_mesh_alloc) */
     double E0; /* impact energy */
     /* the run */
-    ci_rec rec;
+    rec_state rec;
     fe_guard guard;
     fe_watch w;
-    ci_point pt, prev; /* the point just reported and the one before */
-    double dt_fixed;   /* the fixed step in time, 0 for the automatic one */
-    double hmax;       /* largest step taken */
+    rec_point pt, prev; /* the point just reported and the one before */
+    double dt_fixed;    /* the fixed step in time, 0 for the automatic one */
+    double hmax;        /* largest step taken */
     double t, cap, t_round;
     double D; /* dissipated at the contact (wall or mass) */
     long steps;

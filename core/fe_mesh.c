@@ -70,7 +70,7 @@ double fe_mesh_kinetic(const fe_mesh *me)
 }
 
 void fe_mesh_point(const fe_mesh *me, const fe_units *un, double t, double R, int contact,
-                   ci_point *pt)
+                   rec_point *pt)
 {
     const int n = me->n, L = me->nn - 1;
     double xm, ym, vxm, vym;

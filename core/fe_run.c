@@ -33,7 +33,7 @@ static int fe_run_guard_step(fe_guard *g, const fe_mesh *me, double tau, double 
    g->drift, and g->drift_cr before the C_R moment, kept); 1 diverged after
    the C_R moment (stop, keep what came before, warn); 2 diverged before it
    (an error: nothing of the answer is known). */
-static int fe_run_guard_energy(fe_guard *g, const ci_rec *rec, double E, double E0, double tau)
+static int fe_run_guard_energy(fe_guard *g, const rec_state *rec, double E, double E0, double tau)
 {
     if (isfinite(E) && E <= FE_DIVERGED * E0) {
         double dr = fabs(E - E0) / E0;
@@ -85,9 +85,9 @@ static void fe_run_guard_warn(const fe_guard *g, ci_result *res)
                  FE_FOLD_LIMIT, g->tau_fold);
 }
 
-static ci_point fe_run_lerp(const ci_point *a, const ci_point *b, double ts)
+static rec_point fe_run_lerp(const rec_point *a, const rec_point *b, double ts)
 {
-    ci_point q = *b;
+    rec_point q = *b;
     double w = b->tau > a->tau ? (ts - a->tau) / (b->tau - a->tau) : 1.0;
     q.tau = ts;
     q.u0 = a->u0 + w * (b->u0 - a->u0);
@@ -106,8 +106,8 @@ static ci_point fe_run_lerp(const ci_point *a, const ci_point *b, double ts)
 static int fe_run_watch_step(fe_run *r, double dt, int now, int *confirmed)
 {
     fe_watch *w = &r->w;
-    ci_rec *rec = &r->rec;
-    const ci_point *prev = &r->prev, *pt = &r->pt;
+    rec_state *rec = &r->rec;
+    const rec_point *prev = &r->prev, *pt = &r->pt;
     const double t = r->t, t_round = r->t_round;
     int started = 0;
     double ts;
@@ -148,7 +148,7 @@ static int fe_run_watch_step(fe_run *r, double dt, int now, int *confirmed)
         }
     }
     while (rec_want_sample(rec, &ts) && ts <= pt->tau) {
-        ci_point q = fe_run_lerp(prev, pt, ts);
+        rec_point q = fe_run_lerp(prev, pt, ts);
         rec_sample(rec, &q);
     }
     return started;
@@ -164,10 +164,10 @@ static ci_status fe_run_begin(fe_run *r)
     const ci_options *o = r->o;
     r->dt_fixed = o->step > 0.0 ? o->step / un->tscale : 0.0;
     if (r->dt_fixed > me->dtc && !o->allow_unstable)
-        return ci_fail(r->err, CI_EUNSTABLE, "options.step",
-                       "options.step = %g exceeds the critical step %.6g (tau units) of this "
-                       "mesh at impact",
-                       o->step, me->dtc * un->tscale);
+        return err_fail(r->err, CI_EUNSTABLE, "options.step",
+                        "options.step = %g exceeds the critical step %.6g (tau units) of this "
+                        "mesh at impact",
+                        o->step, me->dtc * un->tscale);
     ci_status st = rec_init(&r->rec, r->res, r->p, o, r->tau_min_end, r->err);
     if (st == CI_OK)
         r->res->step_limit = me->dtc * un->tscale;
@@ -183,20 +183,20 @@ static ci_status fe_run_step_size(fe_run *r, double *dt)
     const fe_mesh *me = &r->me;
     const ci_options *o = r->o;
     const double tau = r->pt.tau;
-    if (ci_cancelled(o))
-        return ci_fail_cancelled(r->err, "the finite element solve", r->steps);
+    if (core_cancelled(o))
+        return err_cancelled(r->err, "the finite element solve", r->steps);
     if (r->steps >= o->max_steps)
-        return ci_fail(r->err, CI_ELIMIT, "options.max_steps",
-                       "the finite element solve needs more than max_steps = %ld steps "
-                       "(stopped at tau = %.6g)",
-                       o->max_steps, tau);
+        return err_fail(r->err, CI_ELIMIT, "options.max_steps",
+                        "the finite element solve needs more than max_steps = %ld steps "
+                        "(stopped at tau = %.6g)",
+                        o->max_steps, tau);
     *dt = FE_SAFETY * me->dtc;
     if (r->dt_fixed > 0.0) {
         if (r->dt_fixed > me->dtc && !o->allow_unstable)
-            return ci_fail(r->err, CI_EUNSTABLE, "options.step",
-                           "options.step = %g exceeds the critical step %.6g (tau units) "
-                           "reached at tau = %.6g as the elements shortened",
-                           o->step, me->dtc * r->un.tscale, tau);
+            return err_fail(r->err, CI_EUNSTABLE, "options.step",
+                            "options.step = %g exceeds the critical step %.6g (tau units) "
+                            "reached at tau = %.6g as the elements shortened",
+                            o->step, me->dtc * r->un.tscale, tau);
         *dt = r->dt_fixed;
     }
     if (*dt > r->hmax)
@@ -213,10 +213,10 @@ static ci_status fe_run_end(fe_run *r)
     const double tscale = r->un.tscale;
     ci_result *res = r->res;
     if (r->divergent == 2)
-        return ci_fail(r->err, CI_EUNSTABLE, r->dt_fixed > 0.0 ? "options.step" : "model",
-                       "the finite element solution diverged at tau = %.6g (step %.6g against "
-                       "the critical step %.6g, tau units)",
-                       r->pt.tau, r->hmax * tscale, me->dtc * tscale);
+        return err_fail(r->err, CI_EUNSTABLE, r->dt_fixed > 0.0 ? "options.step" : "model",
+                        "the finite element solution diverged at tau = %.6g (step %.6g against "
+                        "the critical step %.6g, tau units)",
+                        r->pt.tau, r->hmax * tscale, me->dtc * tscale);
     res->steps = r->steps;
     res->fe_elements = me->n;
     res->step_used = r->hmax * tscale;
@@ -271,7 +271,7 @@ static void fe_run_watch_warn(const fe_watch *w, ci_result *res, const char *wha
  * bookkeeping from zero, the first sample. */
 static void fe_run_start(fe_run *r, const fe_law *law)
 {
-    r->cap = ci_tau_cap(r->p, r->tau_min_end);
+    r->cap = lin_tau_cap(r->p, r->tau_min_end);
     r->t_round = 2.0; /* 2 l / c */
     r->t = 0.0;
     r->hmax = 0.0;

@@ -44,7 +44,8 @@ static ci_status fe_drop_setup(fe_run *r)
     fe_mesh *me = &r->me;
     r->blk = fe_mesh_alloc(me, p->N, n, 0);
     if (!r->blk)
-        return ci_fail(r->err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
+        return err_fail(r->err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements",
+                        ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne;
         me->x[i] = s;

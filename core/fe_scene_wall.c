@@ -8,7 +8,7 @@
  * Supports: the mass node carries m_a in x and has y fixed; every bay joint
  * (interior and ends) has y fixed, i.e. it stays on the end-to-end chord,
  * which for alpha = 0 is the x axis at all times (both ends move along x only,
- * spec Section 1).  The wall node therefore sticks in y on the wall and also
+ * docs/model.md, the scene).  The wall node therefore sticks in y on the wall and also
  * keeps y = 0 off it; it lifts off freely in x.  Rotations are free (pinned).
  * Oblique impact (alpha != 0): the column is tilted by alpha (reference
  * x = s cos a - w sin a, y = s sin a + w cos a, w the imperfection); both
@@ -67,7 +67,8 @@ static ci_status fe_wall_setup(fe_run *r)
     const int nc = p->alpha != 0.0 ? p->N - 1 : 0;
     r->blk = fe_mesh_alloc(me, p->N, n, nc);
     if (!r->blk)
-        return ci_fail(r->err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements", ne);
+        return err_fail(r->err, CI_ENOMEM, "options.fe_elements", "cannot allocate %d elements",
+                        ne);
     for (int i = 0; i < nn; i++) {
         double s = (double)i / ne, w = (i % n == 0) ? 0.0 : ey * sin(Npi * s);
         me->x[i] = s * un->ca - w * un->sa;
@@ -106,8 +107,8 @@ static double fe_wall_arrive(fe_run *r, double dt)
     /* What the node brings to the wall: its kinetic energy at the start of
        the step plus the work of the internal force over the path it actually
        travelled (to x = 0), not the half-kicked velocity's energy, which
-       counts work over a path it never took (4.5% balance error at m = 6,
-       v = 3, eps_E = 5e-3 with that, 1.4% with this). */
+       counts work over a path it never took (docs/model.md, the finite
+       element model, has the measured difference). */
     double vs = vpred - 0.5 * dt * r->a_end;
     r->D += 0.5 * me->mx[0] * (vs * vs - vn * vn) + me->fx[0] * xo;
     me->vx[0] = vn;

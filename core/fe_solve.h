@@ -1,10 +1,10 @@
 /* fe_solve.h - the nonlinear finite element model of the scene (docs/model.md
- * Section 7): explicit central differences on a corotational beam mesh.
+ * the finite element model): explicit central differences on a corotational beam mesh.
  * Internal to core/. */
 #ifndef FE_SOLVE_H
 #define FE_SOLVE_H
 
-#include "ci_internal.h"
+#include "core_int.h"
 
 #define FE_ELEMENTS_DEFAULT 8 /* elements per bay */
 #define FE_ELEMENTS_MIN     2
@@ -22,7 +22,7 @@
  * wall normal is x, both ends move along x only (for alpha != 0 and N > 1
  * the joints are held on the turning end-to-end chord by an ideal
  * constraint, RATTLE); every result is reported through the
- * recorder in the spec's nondimensional units (tau, u_bar of the mass node,
+ * recorder in the nondimensional units of docs/model.md (tau, u_bar of the mass node,
  * f = mid-bay deflection of the first bay (at the wall) from its chord over
  * r, P = mean element axial force / P_E, P1 = -(wall normal force) / P_E).
  * res->energy_drift is the energy balance error (kinetic + axial and bending

@@ -2,7 +2,7 @@
  * embedded Runge-Kutta-Prince-Dormand 8(9) with step control, every event
  * located by re-stepping from the start of the accepted step (a one-step
  * method needs no history: ode.h). */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fo_events.h"
 #include "ode.h"
 #include "roots.h"
@@ -37,7 +37,7 @@ static int ad_rhs(double t, const double y[], double dy[], void *params)
 
 /* The last accepted step, for the event evaluators. */
 typedef struct {
-    ci_ode *ode;
+    ode_solver *ode;
     const fo_sys *sy;
     double sign; /* for the switch function */
 } ad_seg;
@@ -46,7 +46,7 @@ static void ad_eval(void *ctx, double tau, fo_state *x)
 {
     const ad_seg *sg = ctx;
     double y[5];
-    ci_ode_at(sg->ode, tau, y);
+    ode_at(sg->ode, tau, y);
     x->u0 = y[0];
     x->f = y[1];
     x->du0 = y[2];
@@ -57,7 +57,7 @@ static double ad_switch_g(double tau, void *ctx)
 {
     const ad_seg *sg = ctx;
     double y[5];
-    ci_ode_at(sg->ode, tau, y);
+    ode_at(sg->ode, tau, y);
     return sg->sign * fo_uR(sg->sy, y[0], y[1]);
 }
 
@@ -65,17 +65,17 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
                             ci_result *res, ci_error *err)
 {
     fo_sys sy;
-    ci_rec rec;
+    rec_state rec;
     fo_state x;
-    ci_point pt;
-    ci_status st = fo_run_begin(&(fo_job){p, o, tau_min_end, res, err}, &sy, &rec, &x, &pt);
+    rec_point pt;
+    ci_status st = fo_phase_begin(&(fo_job){p, o, tau_min_end, res, err}, &sy, &rec, &x, &pt);
     if (st != CI_OK)
         return st;
     ad_sys as = {&sy, 1, 0};
     gsl_odeiv2_system sys = {ad_rhs, NULL, 5, &as};
-    ci_ode ode;
-    st = ci_ode_open(&ode, sys, gsl_odeiv2_control_y_new(o->tolerance, o->tolerance),
-                     "options.integrator", err);
+    ode_solver ode;
+    st = ode_open(&ode, sys, gsl_odeiv2_control_y_new(o->tolerance, o->tolerance),
+                  "options.integrator", err);
     if (st != CI_OK) {
         ci_result_free(res);
         return st;
@@ -85,21 +85,21 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     double w2 = fo_omega2_max(&sy, 1, y[0], y[1]);
     res->step_limit = 2.0 / sqrt(w2);
     double h = 0.01 / sqrt(w2);
-    const double cap = ci_tau_cap(p, tau_min_end);
+    const double cap = lin_tau_cap(p, tau_min_end);
     fo_phase ph = {1, 0, 0.0};
     long steps = 0;
     int cancel_countdown = 1;
     double hmax = 0.0;
     for (;;) {
         res->steps = steps; /* a failed run still reports its work (ci_meter) */
-        if (ci_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY_SLOW)) {
-            st = ci_fail_cancelled(err, "the adaptive solve", steps);
+        if (core_cancel_tick(o, &cancel_countdown, CI_CANCEL_EVERY_SLOW)) {
+            st = err_cancelled(err, "the adaptive solve", steps);
             goto out;
         }
         if (steps >= o->max_steps) {
-            st = ci_fail(err, CI_ELIMIT, "options.max_steps",
-                         "the solve needs more than max_steps = %ld steps (at tau = %.6g)",
-                         o->max_steps, t);
+            st = err_fail(err, CI_ELIMIT, "options.max_steps",
+                          "the solve needs more than max_steps = %ld steps (at tau = %.6g)",
+                          o->max_steps, t);
             goto out;
         }
         ad_seg sg = {&ode, &sy, ph.contact ? 1.0 : -1.0};
@@ -107,7 +107,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
            event function changes sign twice inside it. */
         w2 = fo_omega2_max(&sy, ph.contact, y[0], y[1]);
         double t1 = t;
-        if ((st = ci_ode_advance(&ode, &t1, 0.5 / sqrt(w2), &h, y, err)))
+        if ((st = ode_advance(&ode, &t1, 0.5 / sqrt(w2), &h, y, err)))
             goto out;
         steps++;
         if (t1 - t > hmax)
@@ -117,8 +117,8 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         double tb = t1;
         if (crossing) {
             double g0 = fmin(ad_switch_g(t, &sg), -1e-300);
-            tb = ci_root(ad_switch_g, &sg, t, t1, g0, sg.sign * uR, 1e-14 * (1.0 + t1));
-            ci_ode_at(&ode, tb, y);
+            tb = roots_find(ad_switch_g, &sg, t, t1, g0, sg.sign * uR, 1e-14 * (1.0 + t1));
+            ode_at(&ode, tb, y);
         }
         fo_state xa = {ode.y0[0], ode.y0[1], ode.y0[2], ode.y0[3]};
         fo_state xb = {y[0], y[1], y[2], y[3]};
@@ -129,7 +129,7 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
             if ((st = fo_phase_switch(&sy, &rec, &ph, t, &xb, err)))
                 goto out;
             as.contact = ph.contact;
-            ci_ode_reset(&ode);
+            ode_reset(&ode);
         }
         x = xb;
         fo_point(&sy, ph.contact, t, &x, &pt);
@@ -144,6 +144,6 @@ out:
         atomic_fetch_add_explicit(&o->meter->ad_evals, as.evals, memory_order_relaxed);
     if (st != CI_OK)
         ci_result_free(res);
-    ci_ode_close(&ode);
+    ode_close(&ode);
     return st;
 }

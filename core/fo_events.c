@@ -2,7 +2,9 @@
  * model: P1 back to zero (C_R), mass velocity zero (deformation phase),
  * load extrema (peaks), and history samples.  The step is seen through an
  * evaluator, so the stepper (Hermite interpolant) and the adaptive path
- * (re-stepping the ODE) share the logic. */
+ * (re-stepping the ODE) share the logic.  Also the phases of a run that
+ * every first-order integrator shares: the impact state, the wall switch,
+ * the finish, and the verdicts on a step past its stability limit. */
 #include "fo_events.h"
 #include "roots.h"
 
@@ -29,7 +31,7 @@ static double ev_at(double tau, void *vctx)
 
 void fo_segment_events(const fo_segment *sg)
 {
-    ci_rec *rec = sg->rec;
+    rec_state *rec = sg->rec;
     double when[FO_EV_COUNT];
     int kind_of[FO_EV_COUNT], n = 0;
     for (int k = 0; k < FO_EV_COUNT; k++) {
@@ -38,7 +40,7 @@ void fo_segment_events(const fo_segment *sg)
         double ga = ev_value(sg, k, sg->ta, &sg->xa), gb = ev_value(sg, k, sg->tb, &sg->xb);
         if (ga < 0.0 && gb >= 0.0) {
             ev_ctx c = {sg, k};
-            when[n] = ci_root(ev_at, &c, sg->ta, sg->tb, ga, gb, 1e-14 * (1.0 + fabs(sg->tb)));
+            when[n] = roots_find(ev_at, &c, sg->ta, sg->tb, ga, gb, 1e-14 * (1.0 + fabs(sg->tb)));
             kind_of[n] = k;
             n++;
         }
@@ -55,7 +57,7 @@ void fo_segment_events(const fo_segment *sg)
         }
     for (int i = 0; i < n; i++) {
         fo_state x;
-        ci_point pt;
+        rec_point pt;
         sg->eval(sg->ctx, when[i], &x);
         fo_point(sg->sy, sg->contact, when[i], &x, &pt);
         if (kind_of[i] == FO_EV_P1)
@@ -68,7 +70,7 @@ void fo_segment_events(const fo_segment *sg)
     double ts;
     while (rec_want_sample(rec, &ts) && ts <= sg->tb) {
         fo_state x;
-        ci_point pt;
+        rec_point pt;
         if (ts <= sg->ta)
             x = sg->xa;
         else
@@ -76,7 +78,7 @@ void fo_segment_events(const fo_segment *sg)
         fo_point(sg->sy, sg->contact, ts, &x, &pt);
         rec_sample(rec, &pt);
     }
-    ci_point pb;
+    rec_point pb;
     fo_point(sg->sy, sg->contact, sg->tb, &sg->xb, &pb);
     if (sg->contact)
         rec_load(rec, &pb);
@@ -94,19 +96,19 @@ void fo_hermite_eval(void *ctx, double tau, fo_state *x)
     x->df = h00 * hm->xa.df + h10 * h * hm->afa + h01 * hm->xb.df + h11 * h * hm->afb;
 }
 
-ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double tau,
+ci_status fo_phase_switch(const fo_sys *sy, rec_state *rec, fo_phase *ph, double tau,
                           const fo_state *x, ci_error *err)
 {
-    ci_point pt;
+    rec_point pt;
     fo_point(sy, ph->contact, tau, x, &pt);
     if (ph->contact) {
         rec_contact_end(rec, &pt);
         int b = fo_separation_bound(sy, tau, x, &ph->tau_proof);
         if (b < 0)
-            return ci_fail(err, CI_EMODEL, "params.alpha",
-                           "after lift-off at tau = %.6g the flexural orbit reaches alpha f = 1, "
-                           "where the first-order model breaks down",
-                           tau);
+            return err_fail(err, CI_EMODEL, "params.alpha",
+                            "after lift-off at tau = %.6g the flexural orbit reaches alpha f = 1, "
+                            "where the first-order model breaks down",
+                            tau);
         ph->have_proof = b;
     } else {
         rec_contact_start(rec, &pt);
@@ -116,7 +118,7 @@ ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double ta
     return CI_OK;
 }
 
-int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_end, double cap)
+int fo_phase_done(rec_state *rec, const fo_phase *ph, double tau, double tau_min_end, double cap)
 {
     if (tau < tau_min_end)
         return 0;
@@ -133,8 +135,8 @@ int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_en
     return 0;
 }
 
-void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last, long steps,
-                     double hmax, ci_integrator integ)
+void fo_phase_finish(rec_state *rec, const fo_phase *ph, double tau, const rec_point *last,
+                     long steps, double hmax, ci_integrator integ)
 {
     ci_result *res = rec->res;
     res->separated = !ph->contact && ph->have_proof && tau >= ph->tau_proof;
@@ -146,7 +148,8 @@ void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point
     rec_finish(rec, last);
 }
 
-ci_status fo_run_begin(const fo_job *job, fo_sys *sy, ci_rec *rec, fo_state *x0, ci_point *pt0)
+ci_status fo_phase_begin(const fo_job *job, fo_sys *sy, rec_state *rec, fo_state *x0,
+                         rec_point *pt0)
 {
     const ci_params *p = job->p;
     fo_sys_init(sy, p, job->o);
@@ -170,10 +173,10 @@ ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double l
     if (res->energy_drift > 0.01) {
         double drift = res->energy_drift;
         ci_result_free(res);
-        return ci_fail(err, CI_EUNSTABLE, "options.step",
-                       "the solution diverged (energy grew by %.3g of the impact energy): "
-                       "step %g exceeds the stability limit %s = %.6g",
-                       drift, step, limit, limit_seen);
+        return err_fail(err, CI_EUNSTABLE, "options.step",
+                        "the solution diverged (energy grew by %.3g of the impact energy): "
+                        "step %g exceeds the stability limit %s = %.6g",
+                        drift, step, limit, limit_seen);
     }
     rec_warn(res, CI_WARN_STEP_ABOVE_STABILITY_LIMIT,
              "step %g exceeded the stability limit %s = %.6g: results are not reliable", step,
@@ -183,10 +186,10 @@ ci_status fo_forced_verdict(ci_result *res, ci_error *err, double step, double l
 
 ci_status fo_diverged(ci_error *err, double tau, double h, double limit, const char *name)
 {
-    return ci_fail(err, CI_EUNSTABLE, "options.step",
-                   "the solution diverged at tau = %.6g: step %g exceeds the stability "
-                   "limit %s = %.6g",
-                   tau, h, name, limit);
+    return err_fail(err, CI_EUNSTABLE, "options.step",
+                    "the solution diverged at tau = %.6g: step %g exceeds the stability "
+                    "limit %s = %.6g",
+                    tau, h, name, limit);
 }
 
 ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow, const char *name)
@@ -195,6 +198,6 @@ ci_status fo_refuse_step(ci_result *res, ci_error *err, double fixed, int allow,
     if (!(fixed > limit) || allow)
         return CI_OK;
     ci_result_free(res);
-    return ci_fail(err, CI_EUNSTABLE, "options.step",
-                   "step %g exceeds the stability limit %s = %.6g at impact", fixed, name, limit);
+    return err_fail(err, CI_EUNSTABLE, "options.step",
+                    "step %g exceeds the stability limit %s = %.6g at impact", fixed, name, limit);
 }

@@ -1,15 +1,17 @@
-/* fo_events.h - events inside one accepted step of the first-order model. */
+/* fo_events.h - events inside one accepted step of the first-order model,
+ * and the phases every first-order integrator goes through (begin at the
+ * impact, switch at the wall, finish with the verdicts). */
 #ifndef FO_EVENTS_H
 #define FO_EVENTS_H
 
-#include "ci_internal.h"
+#include "core_int.h"
 
 /* State at time tau inside the segment [ta, tb]. */
 typedef void (*fo_eval_fn)(void *ctx, double tau, fo_state *x);
 
 typedef struct {
     const fo_sys *sy;
-    ci_rec *rec;
+    rec_state *rec;
     fo_eval_fn eval;
     void *ctx;
     int contact; /* phase of the whole segment */
@@ -22,7 +24,7 @@ typedef struct {
 void fo_segment_events(const fo_segment *sg);
 
 /* A step ending here blew up (non-finite, or H a million times the impact's). */
-static inline int fo_blown(const ci_rec *r, double H, const fo_state *x)
+static inline int fo_blown(const rec_state *r, double H, const fo_state *x)
 {
     return !isfinite(H) || !isfinite(x->u0) || H > 1e6 * (r->H0 + 1.0);
 }
@@ -64,7 +66,7 @@ static inline double fo_event_value(const fo_sys *sy, int contact, int kind, con
 }
 
 /* Is event kind watched in this segment? */
-static inline int fo_event_armed(const ci_rec *rec, int contact, int kind)
+static inline int fo_event_armed(const rec_state *rec, int contact, int kind)
 {
     if (kind == FO_EV_P1)
         return contact && !rec->cr_done;
@@ -102,7 +104,7 @@ static inline int fo_step_quiet(const fo_segment *sg, double g[FO_EV_COUNT])
     for (int k = 0; k < FO_EV_COUNT; k++)
         g[k] = gb[k];
     if (sg->contact) {
-        ci_point pq = {sg->tb, sg->xb.u0, sg->xb.du0, sg->xb.f, sg->xb.df, 0.0, 0.0, 1};
+        rec_point pq = {sg->tb, sg->xb.u0, sg->xb.du0, sg->xb.f, sg->xb.df, 0.0, 0.0, 1};
         pq.P = ci_min0(fo_uR(sg->sy, sg->xb.u0, sg->xb.f));
         rec_load(sg->rec, &pq);
     }
@@ -138,19 +140,20 @@ typedef struct {
 /* Start a first-order run of job: the system, the recorder and the impact
  * state x0 (reported as the first point, pt0).  On failure job->res owns
  * nothing. */
-ci_status fo_run_begin(const fo_job *job, fo_sys *sy, ci_rec *rec, fo_state *x0, ci_point *pt0);
+ci_status fo_phase_begin(const fo_job *job, fo_sys *sy, rec_state *rec, fo_state *x0,
+                         rec_point *pt0);
 
 /* The wall switch at tau in state x: lift-off (then the separation bound)
  * or re-contact.  CI_EMODEL (err set) when the free-flight orbit reaches
  * alpha f = 1, where the model breaks down. */
-ci_status fo_phase_switch(const fo_sys *sy, ci_rec *rec, fo_phase *ph, double tau,
+ci_status fo_phase_switch(const fo_sys *sy, rec_state *rec, fo_phase *ph, double tau,
                           const fo_state *x, ci_error *err);
 /* 1 when the run ends at tau: separation proven and tau >= tau_min_end, or
  * tau past the cap (with a warning). */
-int fo_phase_done(ci_rec *rec, const fo_phase *ph, double tau, double tau_min_end, double cap);
+int fo_phase_done(rec_state *rec, const fo_phase *ph, double tau, double tau_min_end, double cap);
 /* Close the result: separation, steps, model fields, then rec_finish. */
-void fo_phase_finish(ci_rec *rec, const fo_phase *ph, double tau, const ci_point *last, long steps,
-                     double hmax, ci_integrator integ);
+void fo_phase_finish(rec_state *rec, const fo_phase *ph, double tau, const rec_point *last,
+                     long steps, double hmax, ci_integrator integ);
 
 /* Cubic Hermite interpolation of a stepper's step: positions from positions
  * and velocities, velocities from velocities and accelerations. */

@@ -35,16 +35,16 @@ ci_status fo_fly_failed(ci_error *err, int back, const ci_options *o, double tau
                         long steps)
 {
     if (back == FO_FLY_CANCELLED)
-        return ci_fail_cancelled(err, what, steps);
-    return ci_fail(err, CI_ELIMIT, "options.max_steps",
-                   "the solve needs more than max_steps = %ld steps (stopped at tau = %.6g in a "
-                   "free flight)",
-                   o->max_steps, tau);
+        return err_cancelled(err, what, steps);
+    return err_fail(err, CI_ELIMIT, "options.max_steps",
+                    "the solve needs more than max_steps = %ld steps (stopped at tau = %.6g in a "
+                    "free flight)",
+                    o->max_steps, tau);
 }
 
 /* The scan advances by uR/D, where D bounds |uR'|, so no contact longer
  * than 0.01 v is stepped over. */
-int fo_free_fly(const fo_sys *sy, ci_rec *rec, const ci_options *o, double *tau, fo_state *x,
+int fo_free_fly(const fo_sys *sy, rec_state *rec, const ci_options *o, double *tau, fo_state *x,
                 double stop, long *steps)
 {
     ff_exact ff = {sy, *tau, x->u0, x->du0, x->f - sy->e, x->df * sy->v, 1.0 / sy->v};
@@ -53,8 +53,8 @@ int fo_free_fly(const fo_sys *sy, ci_rec *rec, const ci_options *o, double *tau,
     double dmin = 0.01 * sy->v, t = *tau, g = ff_g(t, &ff), te = stop;
     int back = 0, countdown = 1;
     while (t < stop) {
-        if (ci_cancel_tick(o, &countdown, CI_CANCEL_EVERY) || *steps >= o->max_steps) {
-            back = ci_cancelled(o) ? FO_FLY_CANCELLED : FO_FLY_MAX_STEPS;
+        if (core_cancel_tick(o, &countdown, CI_CANCEL_EVERY) || *steps >= o->max_steps) {
+            back = core_cancelled(o) ? FO_FLY_CANCELLED : FO_FLY_MAX_STEPS;
             te = t;
             break;
         }
@@ -64,7 +64,7 @@ int fo_free_fly(const fo_sys *sy, ci_rec *rec, const ci_options *o, double *tau,
         double gn = ff_g(tn, &ff);
         (*steps)++;
         if (gn > 0.0) {
-            te = ci_root(ff_g, &ff, t, tn, fmin(g, -1e-300), gn, 1e-15 * (1.0 + tn));
+            te = roots_find(ff_g, &ff, t, tn, fmin(g, -1e-300), gn, 1e-15 * (1.0 + tn));
             back = 1;
             break;
         }

@@ -2,7 +2,7 @@
 #ifndef FO_FREE_H
 #define FO_FREE_H
 
-#include "ci_internal.h"
+#include "core_int.h"
 
 /* Fly from (*tau, *x) (just after a lift-off) to the next contact (returns 1,
  * *tau and *x at the re-contact) or to stop (returns 0), reporting the
@@ -14,7 +14,7 @@
  * to it). */
 #define FO_FLY_CANCELLED (-1)
 #define FO_FLY_MAX_STEPS (-2)
-int fo_free_fly(const fo_sys *sy, ci_rec *rec, const ci_options *o, double *tau, fo_state *x,
+int fo_free_fly(const fo_sys *sy, rec_state *rec, const ci_options *o, double *tau, fo_state *x,
                 double stop, long *steps);
 
 /* The error of a flight that returned FO_FLY_CANCELLED or FO_FLY_MAX_STEPS

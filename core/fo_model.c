@@ -1,7 +1,7 @@
 /* fo_model.c - the first-order 2-DOF equations (docs/model.md, the first-order model):
  * accelerations in contact and in free flight, tangent frequencies for the
  * stability limit, loads, and the bound that proves permanent separation. */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "roots.h"
 
 #include <math.h>
@@ -103,7 +103,7 @@ double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)
     return sqrt(fabs(2.0 * C * half_inv)); /* complex pair: its modulus */
 }
 
-void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_point *pt)
+void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, rec_point *pt)
 {
     pt->tau = tau;
     pt->u0 = x->u0;
@@ -145,8 +145,8 @@ static double fo_V_root(double A0, double A1, double e, double Phi, double insid
 {
     fo_V_ctx c = {A0, A1, e, Phi};
     double tol = 1e-15 * (1.0 + fabs(inside) + fabs(outside));
-    return ci_root(fo_V_g, &c, inside, outside, fmin(fo_V_g(inside, &c), -1e-300),
-                   fo_V_g(outside, &c), tol);
+    return roots_find(fo_V_g, &c, inside, outside, fmin(fo_V_g(inside, &c), -1e-300),
+                      fo_V_g(outside, &c), tol);
 }
 
 int fo_separation_bound(const fo_sys *sy, double tau, const fo_state *x, double *tau_proof)

@@ -4,7 +4,7 @@
  * that crosses it to the root of uR, events located on the cubic Hermite
  * interpolant of the step (fourth order, as the scheme), exact free flight
  * for alpha = 0 without damping. */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fo_run.h"
 
 #include <math.h>
@@ -74,7 +74,7 @@ static int rk4_step(const fo_run *r, double h, fo_state *xn, double *dW)
 
 /* The step length hh in (0, h] from the run's state that lands on uR = 0 (re-stepping: the switch
  * is exact for the scheme), to tol, on the far side (sign * uR >= 0) like
- * ci_root; *h gets it, *xn the state there (on entry: the full step's).
+ * roots_find; *h gets it, *xn the state there (on entry: the full step's).
  * Newton on hh with the end state's uR' (the scheme's derivative in hh to
  * O(h^4)), kept inside the bracket: 3-4 re-steps where Illinois takes ~12.
  * Returns -1 when a mass matrix is singular. */
@@ -119,11 +119,11 @@ static fo_step_rc rk4_singular(fo_run *r, double tau, double h)
 {
     if (r->over_limit)
         return fo_run_diverged(r, tau, h);
-    return fo_run_fail(r, ci_fail(r->err, CI_EMODEL, "params.alpha",
-                                  "the free-flight mass matrix became singular at tau = %.6g "
-                                  "(alpha f reaches 1: the first-order model needs |alpha f| "
-                                  "small)",
-                                  tau));
+    return fo_run_fail(r, err_fail(r->err, CI_EMODEL, "params.alpha",
+                                   "the free-flight mass matrix became singular at tau = %.6g "
+                                   "(alpha f reaches 1: the first-order model needs |alpha f| "
+                                   "small)",
+                                   tau));
 }
 
 /* Events inside the step from (r->tau, r->x) to (tau + h, xn), accelerations

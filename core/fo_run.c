@@ -18,10 +18,10 @@ fo_step_rc fo_run_limit(fo_run *r, double h)
     if (!(h * h * r->w2 > k * k))
         return FO_STEP_CONTINUE;
     if (!r->o->allow_unstable)
-        return fo_run_fail(r, ci_fail(r->err, CI_EUNSTABLE, "options.step",
-                                      "step %g exceeds the stability limit %s = %.6g reached at "
-                                      "tau = %.6g",
-                                      h, r->sc->limit, k / sqrt(r->w2), r->tau));
+        return fo_run_fail(r, err_fail(r->err, CI_EUNSTABLE, "options.step",
+                                       "step %g exceeds the stability limit %s = %.6g reached at "
+                                       "tau = %.6g",
+                                       h, r->sc->limit, k / sqrt(r->w2), r->tau));
     if (!r->over_limit) { /* forced past the limit: any failure is divergence */
         r->over_limit = 1;
         r->limit_seen = k / sqrt(r->w2);
@@ -59,14 +59,14 @@ static ci_status fo_run_open(fo_run *r)
 {
     const ci_options *o = r->o;
     const fo_job job = {r->p, o, r->tau_min_end, r->res, r->err};
-    ci_status st = fo_run_begin(&job, &r->sy, &r->rec, &r->x, &r->pt);
+    ci_status st = fo_phase_begin(&job, &r->sy, &r->rec, &r->x, &r->pt);
     if (st != CI_OK)
         return st;
     r->ph = (fo_phase){1, 0, 0.0};
     r->tau = 0.0;
     r->W = 0.0;
     if (r->sc->acc(&r->sy, 1, &r->x, &r->au, &r->af))
-        return ci_fail(r->err, CI_EMODEL, "params.alpha", "singular mass matrix at impact");
+        return err_fail(r->err, CI_EMODEL, "params.alpha", "singular mass matrix at impact");
     r->w2 = fo_omega2_max(&r->sy, 1, r->x.u0, r->x.f);
     r->res->step_limit = r->sc->limit_k / sqrt(r->w2);
     r->fixed = o->step;
@@ -74,7 +74,7 @@ static ci_status fo_run_open(fo_run *r)
         return st;
     r->kappa = r->sc->kappa(o->tolerance);
     r->exact_free = r->p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
-    r->cap = ci_tau_cap(r->p, r->tau_min_end);
+    r->cap = lin_tau_cap(r->p, r->tau_min_end);
     /* The paper's scheme runs at one step, from the impact frequency when not given. */
     r->h_paper = r->fixed > 0.0 ? r->fixed : r->kappa / sqrt(r->w2);
     /* Near buckling (P -> -1) the flexural tangent frequency passes through
@@ -99,14 +99,14 @@ static fo_step_rc fo_run_tick(fo_run *r)
 {
     const ci_options *o = r->o;
     r->res->steps = r->steps; /* a failed run still reports its work (ci_meter) */
-    if (ci_cancel_tick(o, &r->cancel_countdown, CI_CANCEL_EVERY))
-        return fo_run_fail(r, ci_fail_cancelled(r->err, r->sc->what, r->steps));
+    if (core_cancel_tick(o, &r->cancel_countdown, CI_CANCEL_EVERY))
+        return fo_run_fail(r, err_cancelled(r->err, r->sc->what, r->steps));
     if (r->steps >= o->max_steps)
-        return fo_run_fail(r, ci_fail(r->err, CI_ELIMIT, "options.max_steps",
-                                      "the solve needs more than max_steps = %ld steps (stopped "
-                                      "at tau = %.6g of at least %.6g)",
-                                      o->max_steps, r->tau,
-                                      r->ph.have_proof ? r->ph.tau_proof : r->cap));
+        return fo_run_fail(r, err_fail(r->err, CI_ELIMIT, "options.max_steps",
+                                       "the solve needs more than max_steps = %ld steps (stopped "
+                                       "at tau = %.6g of at least %.6g)",
+                                       o->max_steps, r->tau,
+                                       r->ph.have_proof ? r->ph.tau_proof : r->cap));
     return FO_STEP_CONTINUE;
 }
 
@@ -120,8 +120,8 @@ static ci_status fo_run_blowup(fo_run *r)
     if (r->fixed > 0.0 && r->fixed > limit_now)
         return fo_diverged(r->err, r->tau, r->fixed, limit_now, r->sc->limit);
     return r->over_limit ? fo_diverged(r->err, r->tau, r->h, r->limit_seen, r->sc->limit)
-                         : ci_fail(r->err, CI_EMODEL, "params",
-                                   "the solution diverged at tau = %.6g", r->tau);
+                         : err_fail(r->err, CI_EMODEL, "params",
+                                    "the solution diverged at tau = %.6g", r->tau);
 }
 
 /* After a step: the point, the energy, blow-up, the end of the run. */

@@ -37,12 +37,12 @@ struct fo_run {
     ci_status st; /* the status of a step that returned FO_STEP_ERROR */
 
     fo_sys sy;
-    ci_rec rec;
+    rec_state rec;
     fo_phase ph; /* ph.contact: the phase of the state */
     double tau;
     fo_state x;
     double au, af; /* accelerations at x in its phase */
-    ci_point pt;   /* the point of x, the last one reported */
+    rec_point pt;  /* the point of x, the last one reported */
 
     double fixed;   /* options.step, 0 for automatic */
     double kappa;   /* automatic step times omega_max */

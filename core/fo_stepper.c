@@ -6,7 +6,7 @@
  *             stability limit and the accuracy target, and the contact switch
  *             hit exactly by shortening the step that crosses it.
  * Both locate C_R, velocity zeros and load peaks inside the step (Hermite). */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fo_run.h"
 #include "roots.h"
 
@@ -84,8 +84,8 @@ static fo_step_rc st_events(fo_run *r, double h, const fo_state *xn, const doubl
     if (find_switch && new_contact != contact) {
         herm_switch_ctx hc = {&r->sy, hm, contact ? 1.0 : -1.0};
         double g0 = fmin(herm_switch_g(tau, &hc), -1e-300);
-        tau_switch = ci_root(herm_switch_g, &hc, tau, tau + h, g0,
-                             fmax(herm_switch_g(tau + h, &hc), 0.0), 1e-14 * (1.0 + tau));
+        tau_switch = roots_find(herm_switch_g, &hc, tau, tau + h, g0,
+                                fmax(herm_switch_g(tau + h, &hc), 0.0), 1e-14 * (1.0 + tau));
     }
     /* Events of the old phase up to the switch, then of the new one. */
     fo_state xs = *xn;
@@ -121,11 +121,11 @@ static fo_step_rc st_singular(fo_run *r, double h, double f)
 {
     if (r->over_limit)
         return fo_run_diverged(r, r->tau, h);
-    return fo_run_fail(r, ci_fail(r->err, CI_EMODEL, "params.alpha",
-                                  "the free-flight mass matrix became singular at tau = %.6g "
-                                  "(alpha f = %.3g reaches 1: the first-order model needs "
-                                  "|alpha f| small)",
-                                  r->tau, r->sy.a * f));
+    return fo_run_fail(r, err_fail(r->err, CI_EMODEL, "params.alpha",
+                                   "the free-flight mass matrix became singular at tau = %.6g "
+                                   "(alpha f = %.3g reaches 1: the first-order model needs "
+                                   "|alpha f| small)",
+                                   r->tau, r->sy.a * f));
 }
 
 /* paper: one step of Eqs. 29-31 at the one step length, contact by the sign
@@ -186,8 +186,8 @@ static fo_step_rc ex_switched(fo_run *r)
     if (fo_accel_state(&r->sy, r->ph.contact, &r->x, &r->au, &r->af)) {
         if (r->over_limit)
             return fo_run_diverged(r, r->tau, r->h);
-        return fo_run_fail(r, ci_fail(r->err, CI_EMODEL, "params.alpha",
-                                      "singular mass matrix at tau = %.6g", r->tau));
+        return fo_run_fail(r, err_fail(r->err, CI_EMODEL, "params.alpha",
+                                       "singular mass matrix at tau = %.6g", r->tau));
     }
     return !r->ph.contact && r->exact_free ? fo_run_fly(r) : FO_STEP_CONTINUE;
 }
@@ -212,7 +212,7 @@ static fo_step_rc explicit_step(fo_run *r)
         /* Shorten the step to land on uR = 0: the switch is exact. */
         switch_ctx sc = {sy, x, au, af, contact ? 1.0 : -1.0};
         double g0 = fmin(switch_g(0.0, &sc), -1e-300);
-        h = ci_root(switch_g, &sc, 0.0, h, g0, switch_g(h, &sc), 1e-15 * (1.0 + r->tau));
+        h = roots_find(switch_g, &sc, 0.0, h, g0, switch_g(h, &sc), 1e-15 * (1.0 + r->tau));
         u0n = x.u0 + h * x.du0 + 0.5 * h * h * au;
         fn = x.f + h * x.df + 0.5 * h * h * af;
     }

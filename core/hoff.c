@@ -5,9 +5,9 @@
  * step (a one-step method needs no history, so one step of any length
  * inside the accepted one is as accurate as the step itself), as in
  * fo_adaptive.c. */
-#include "hoff.h"
+#include "colimpact/hoff.h"
 
-#include "ci_internal.h"
+#include "core_int.h"
 #include "ode.h"
 #include "roots.h"
 
@@ -52,7 +52,7 @@ static double hoff_omega(const hoff_sys *hs, double tau, const double y[2])
 static double hoff_event_at(double tau, void *ctx)
 {
     double y[2];
-    ci_ode_at(ctx, tau, y);
+    ode_at(ctx, tau, y);
     return hoff_dP(y);
 }
 
@@ -64,16 +64,16 @@ static ci_status hoff_check(const ci_params *p, double tol, ci_error *err)
     if (st != CI_OK)
         return st;
     if (!isfinite(tol) || tol < 1e-13 || tol > 1e-3)
-        return ci_fail(err, CI_EINVAL, "tol", "tol = %g must be in [1e-13, 1e-3]", tol);
+        return err_fail(err, CI_EINVAL, "tol", "tol = %g must be in [1e-13, 1e-3]", tol);
     if (p->e == 0.0 && p->alpha == 0.0)
-        return ci_fail(err, CI_EMODEL, "params.e",
-                       "with e = alpha = 0 the column stays straight (f = 0) and the load "
-                       "-P = tau grows without bound: no ultimate load; give e != 0 or alpha > 0");
+        return err_fail(err, CI_EMODEL, "params.e",
+                        "with e = alpha = 0 the column stays straight (f = 0) and the load "
+                        "-P = tau grows without bound: no ultimate load; give e != 0 or alpha > 0");
     if (p->e * p->alpha >= 1.0)
-        return ci_fail(err, CI_EMODEL, "params.alpha",
-                       "e alpha = %g >= 1: the flexural motion shortens the column faster than "
-                       "the end advances, so it is never compressed",
-                       p->e * p->alpha);
+        return err_fail(err, CI_EMODEL, "params.alpha",
+                        "e alpha = %g >= 1: the flexural motion shortens the column faster than "
+                        "the end advances, so it is never compressed",
+                        p->e * p->alpha);
     return CI_OK;
 }
 
@@ -87,9 +87,9 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
     /* Absolute error scaled by the size of f (and of f', about f/v). */
     double fs = fabs(p->e) + 2.0 * p->alpha * p->v;
     const double scale[2] = {fs, fs / p->v};
-    ci_ode ode;
-    st = ci_ode_open(&ode, sys, gsl_odeiv2_control_scaled_new(tol, tol, 1.0, 0.0, scale, 2), "tol",
-                     err);
+    ode_solver ode;
+    st = ode_open(&ode, sys, gsl_odeiv2_control_scaled_new(tol, tol, 1.0, 0.0, scale, 2), "tol",
+                  err);
     if (st != CI_OK)
         return st;
     /* Impact: f = e, f' = 2 alpha; the time scale of the passage through
@@ -100,17 +100,17 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
     long steps = 0;
     for (;;) {
         if (steps >= CI_HOFF_STEPS_MAX) {
-            st = ci_fail(err, CI_ELIMIT, "params.v",
-                         "Hoff's problem needs more than %ld steps (at tau = %.6g)",
-                         CI_HOFF_STEPS_MAX, t);
+            st = err_fail(err, CI_ELIMIT, "params.v",
+                          "Hoff's problem needs more than %ld steps (at tau = %.6g)",
+                          CI_HOFF_STEPS_MAX, t);
             goto out;
         }
         if (t >= CI_HOFF_TAU_MAX) {
-            st = ci_fail(err, CI_EMODEL, "params.e",
-                         "no maximum of compression by tau = %g (load %.6g P_E): the "
-                         "imperfection e = %g (and alpha = %g) is too small to end the "
-                         "linear load growth in time",
-                         CI_HOFF_TAU_MAX, -hoff_P(&hs, t, y[0]), p->e, p->alpha);
+            st = err_fail(err, CI_EMODEL, "params.e",
+                          "no maximum of compression by tau = %g (load %.6g P_E): the "
+                          "imperfection e = %g (and alpha = %g) is too small to end the "
+                          "linear load growth in time",
+                          CI_HOFF_TAU_MAX, -hoff_P(&hs, t, y[0]), p->e, p->alpha);
             goto out;
         }
         /* A step spans at most half a radian of the flexural mode, so dP/dtau
@@ -118,15 +118,15 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
         double hlim = fmin(h_airy, 0.5 / fmax(hoff_omega(&hs, t, y), 1e-300));
         hlim = fmin(hlim, CI_HOFF_TAU_MAX - t);
         double t1 = t;
-        if ((st = ci_ode_advance(&ode, &t1, hlim, &h, y, err)))
+        if ((st = ode_advance(&ode, &t1, hlim, &h, y, err)))
             goto out;
         steps++;
         double g1 = hoff_dP(y);
         if (g1 >= 0.0) {
             double g0 = fmin(hoff_dP(ode.y0), -1e-300);
-            double tp = ci_root(hoff_event_at, &ode, t, t1, g0, g1, 1e-14 * (1.0 + t1));
+            double tp = roots_find(hoff_event_at, &ode, t, t1, g0, g1, 1e-14 * (1.0 + t1));
             double yp[2];
-            ci_ode_at(&ode, tp, yp);
+            ode_at(&ode, tp, yp);
             out->peak_load = -hoff_P(&hs, tp, yp[0]);
             out->tau_peak = tp;
             out->f_peak = yp[0];
@@ -137,6 +137,6 @@ ci_status ci_hoff_ultimate(const ci_params *p, double tol, ci_hoff *out, ci_erro
         t = t1;
     }
 out:
-    ci_ode_close(&ode);
+    ode_close(&ode);
     return st;
 }

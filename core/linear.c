@@ -3,7 +3,7 @@
  * superposition (for alpha = 0 it is the closed form
  * u0 = -v sqrt(m) sin(tau / (v sqrt(m)))); contact ends when P = u0 returns
  * to zero and resumes when the end (u1 = u0) comes back to the wall. */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "roots.h"
 
 #include <math.h>
@@ -91,7 +91,7 @@ static void lin_phase_eval(const lin_phase *ph, double t, double q[2], double dq
     }
 }
 
-static void lin_point(const lin_phase *ph, int contact, double t, ci_point *pt)
+static void lin_point(const lin_phase *ph, int contact, double t, rec_point *pt)
 {
     double q[2], dq[2];
     lin_phase_eval(ph, t, q, dq);
@@ -122,11 +122,11 @@ static double lin_g(double t, void *vctx)
 static double lin_root(const lin_phase *ph, int which, double sign, double a, double b)
 {
     lin_g_ctx c = {ph, which, sign};
-    return ci_root(lin_g, &c, a, b, fmin(lin_g(a, &c), -1e-300), lin_g(b, &c),
-                   1e-14 * (1.0 + fabs(b)));
+    return roots_find(lin_g, &c, a, b, fmin(lin_g(a, &c), -1e-300), lin_g(b, &c),
+                      1e-14 * (1.0 + fabs(b)));
 }
 
-double ci_tau_cap(const ci_params *p, double tau_min_end)
+double lin_tau_cap(const ci_params *p, double tau_min_end)
 {
     return fmax(tau_min_end, 0.0) + fmax(200.0, 60.0 * CI_PI * p->v * sqrt(p->m));
 }
@@ -142,14 +142,14 @@ typedef struct {
     double tau_min_end;
     int first_only; /* stop at the first lift-off (all the linear peak load needs) */
     ci_result *res;
-    ci_rec rec;
+    rec_state rec;
     double Mc[2][2], Kc[2][2]; /* contact */
     double Mf[2][2], Kf[2][2]; /* free flight */
     double qs[2];              /* static position */
     lin_phase ph;
     int contact, have_proof;
     double t, tau_proof, cap;
-    ci_point pt; /* the point at t */
+    rec_point pt; /* the point at t */
     long steps;
     int cancel_countdown;
     ci_status st; /* the status of a step that returned LIN_ERROR */
@@ -175,11 +175,11 @@ static void lin_run_init(lin_run_t *r)
 
 /* Events of the scan step [r->t, tsw] from pa to pb: velocity zeros,
  * samples, the load, the step's point. */
-static void lin_step_events(lin_run_t *r, const ci_point *pa, const ci_point *pb, double tsw)
+static void lin_step_events(lin_run_t *r, const rec_point *pa, const rec_point *pb, double tsw)
 {
     const int contact = r->contact;
     if (pa->du0 < 0.0 && pb->du0 >= 0.0 && (contact || !r->res->deformation_found)) {
-        ci_point pe;
+        rec_point pe;
         lin_point(&r->ph, contact, lin_root(&r->ph, 1, 1.0, r->t, tsw), &pe);
         rec_velocity_zero(&r->rec, &pe);
         if (contact)
@@ -187,7 +187,7 @@ static void lin_step_events(lin_run_t *r, const ci_point *pa, const ci_point *pb
     }
     double ts;
     while (rec_want_sample(&r->rec, &ts) && ts <= tsw) {
-        ci_point psm;
+        rec_point psm;
         lin_point(&r->ph, contact, ts, &psm);
         rec_sample(&r->rec, &psm);
     }
@@ -199,7 +199,7 @@ static void lin_step_events(lin_run_t *r, const ci_point *pa, const ci_point *pb
 /* Lift-off at pb: the free phase from there and its separation bound
  * u0 = u0s + (p/m)(t - ts) - (s a/m)(f - fs), f within e +- R.  Returns 1
  * when the run stops here. */
-static int lin_lift_off(lin_run_t *r, const ci_point *pb, const double q0[2], const double dq0[2])
+static int lin_lift_off(lin_run_t *r, const rec_point *pb, const double q0[2], const double dq0[2])
 {
     const ci_params *p = r->p;
     const double m = p->m, a = p->alpha, s = (p->N % 2 == 0) ? 1.0 : -1.0;
@@ -223,7 +223,7 @@ static int lin_lift_off(lin_run_t *r, const ci_point *pb, const double q0[2], co
 
 /* The wall switch at pb (r->t): lift-off or re-contact.  Returns 1 when the
  * run stops here. */
-static int lin_switch(lin_run_t *r, const ci_point *pb)
+static int lin_switch(lin_run_t *r, const rec_point *pb)
 {
     const double q0[2] = {pb->u0, pb->f}, dq0[2] = {pb->du0, pb->df};
     if (r->contact) {
@@ -251,7 +251,7 @@ static lin_rc lin_step(lin_run_t *r, ci_error *err)
     double wmax = sqrt(fmax(fabs(ph->lam[0]), fabs(ph->lam[1])));
     double dt = 0.05 * 2.0 * CI_PI / wmax;
     double tb = t + dt;
-    ci_point pa = r->pt, pb;
+    rec_point pa = r->pt, pb;
     lin_point(ph, contact, tb, &pb);
     r->steps++;
     double ua = pa.u0, ub = pb.u0;
@@ -276,13 +276,13 @@ static lin_rc lin_step(lin_run_t *r, ci_error *err)
                  r->t);
         return LIN_STOP;
     }
-    if (ci_cancel_tick(r->o, &r->cancel_countdown, CI_CANCEL_EVERY)) {
-        r->st = ci_fail_cancelled(err, "the linear solution", r->steps);
+    if (core_cancel_tick(r->o, &r->cancel_countdown, CI_CANCEL_EVERY)) {
+        r->st = err_cancelled(err, "the linear solution", r->steps);
         return LIN_ERROR;
     }
     if (r->steps > r->o->max_steps) {
-        r->st = ci_fail(err, CI_ELIMIT, "options.max_steps",
-                        "the linear solution needs more than %ld evaluations", r->o->max_steps);
+        r->st = err_fail(err, CI_ELIMIT, "options.max_steps",
+                         "the linear solution needs more than %ld evaluations", r->o->max_steps);
         return LIN_ERROR;
     }
     return LIN_CONTINUE;
@@ -305,7 +305,7 @@ static ci_status lin_run(const ci_params *p, const ci_options *o, double tau_min
     const double q0[2] = {0.0, p->e}, dq0[2] = {-1.0, 2.0 * p->alpha};
     if (o->c_u != 0.0 || o->c_f != 0.0)
         rec_warn(res, CI_WARN_LINEAR_IGNORES_DAMPING, "the linear model ignores damping");
-    r.cap = ci_tau_cap(p, tau_min_end);
+    r.cap = lin_tau_cap(p, tau_min_end);
     lin_phase_init(&r.ph, r.Mc, r.Kc, r.qs, 0.0, q0, dq0);
     lin_point(&r.ph, 1, 0.0, &r.pt);
     rec_step(&r.rec, &r.pt, 0.0);

@@ -5,25 +5,25 @@
 #include <math.h>
 #include <string.h>
 
-ci_status ci_ode_open(ci_ode *o, gsl_odeiv2_system sys, gsl_odeiv2_control *ctl, const char *field,
-                      ci_error *err)
+ci_status ode_open(ode_solver *o, gsl_odeiv2_system sys, gsl_odeiv2_control *ctl, const char *field,
+                   ci_error *err)
 {
     memset(o, 0, sizeof *o);
     o->sys = sys;
     o->ctl = ctl;
-    if (sys.dimension <= CI_ODE_DIM_MAX) {
+    if (sys.dimension <= ODE_DIM_MAX) {
         o->step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, sys.dimension);
         o->restep = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, sys.dimension);
         o->ev = gsl_odeiv2_evolve_alloc(sys.dimension);
     }
     if (!o->step || !o->restep || !o->ctl || !o->ev) {
-        ci_ode_close(o);
-        return ci_fail(err, CI_ENOMEM, field, "cannot allocate the ODE solver");
+        ode_close(o);
+        return err_fail(err, CI_ENOMEM, field, "cannot allocate the ODE solver");
     }
     return CI_OK;
 }
 
-void ci_ode_close(ci_ode *o)
+void ode_close(ode_solver *o)
 {
     if (o->ev)
         gsl_odeiv2_evolve_free(o->ev);
@@ -36,7 +36,7 @@ void ci_ode_close(ci_ode *o)
     memset(o, 0, sizeof *o);
 }
 
-ci_status ci_ode_advance(ci_ode *o, double *t, double hlim, double *h, double *y, ci_error *err)
+ci_status ode_advance(ode_solver *o, double *t, double hlim, double *h, double *y, ci_error *err)
 {
     size_t n = o->sys.dimension;
     o->t0 = *t;
@@ -49,16 +49,16 @@ ci_status ci_ode_advance(ci_ode *o, double *t, double hlim, double *h, double *y
     for (size_t i = 0; i < n; i++)
         finite &= isfinite(y[i]) != 0;
     if (gs != GSL_SUCCESS || !finite)
-        return ci_fail(err, CI_EMODEL, "params", "the ODE solver failed at tau = %.6g (%s)", *t,
-                       gs != GSL_SUCCESS ? gsl_strerror(gs) : "non-finite state");
+        return err_fail(err, CI_EMODEL, "params", "the ODE solver failed at tau = %.6g (%s)", *t,
+                        gs != GSL_SUCCESS ? gsl_strerror(gs) : "non-finite state");
     *t = t1;
     return CI_OK;
 }
 
-void ci_ode_at(ci_ode *o, double tau, double *y)
+void ode_at(ode_solver *o, double tau, double *y)
 {
     size_t n = o->sys.dimension;
-    double yerr[CI_ODE_DIM_MAX];
+    double yerr[ODE_DIM_MAX];
     memcpy(y, o->y0, n * sizeof *y);
     if (tau == o->t0)
         return;
@@ -66,7 +66,7 @@ void ci_ode_at(ci_ode *o, double tau, double *y)
     gsl_odeiv2_step_apply(o->restep, o->t0, tau - o->t0, y, yerr, NULL, NULL, &o->sys);
 }
 
-void ci_ode_reset(ci_ode *o)
+void ode_reset(ode_solver *o)
 {
     gsl_odeiv2_evolve_reset(o->ev);
     gsl_odeiv2_step_reset(o->step);

@@ -3,7 +3,7 @@
  * counter. */
 #include "parallel.h"
 
-#include "sweep.h"
+#include "colimpact/sweep.h"
 
 #include <pthread.h>
 #include <stdatomic.h>

@@ -1,6 +1,6 @@
 /* params.c - defaults, validation with a reason per field, physical SI
  * input -> nondimensional parameters (docs/model.md), names. */
-#include "ci_internal.h"
+#include "core_int.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -19,37 +19,17 @@ void ci_options_default(ci_options *opt)
     opt->fe_geometric = 1;
 }
 
-ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
-{
-    if (err) {
-        va_list ap;
-        err->status = st;
-        snprintf(err->field, sizeof err->field, "%s", field ? field : "");
-        va_start(ap, fmt);
-        vsnprintf(err->message, sizeof err->message, fmt, ap);
-        va_end(ap);
-    }
-    return st;
-}
-
-ci_status ci_fail_cancelled(ci_error *err, const char *what, long steps)
-{
-    return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
-                   "%s cancelled after %ld steps: the deadline passed or the client went away",
-                   what, steps);
-}
-
 /* A number that must be finite and within [lo, hi]. */
 static ci_status check_range(ci_error *err, const char *field, double x, double lo, double hi,
                              int lo_open)
 {
     if (!isfinite(x))
-        return ci_fail(err, CI_EINVAL, field, "%s must be a finite number", field);
+        return err_fail(err, CI_EINVAL, field, "%s must be a finite number", field);
     if ((lo_open && x <= lo) || (!lo_open && x < lo))
-        return ci_fail(err, CI_EINVAL, field, "%s = %g must be %s %g", field, x,
-                       lo_open ? ">" : ">=", lo);
+        return err_fail(err, CI_EINVAL, field, "%s = %g must be %s %g", field, x,
+                        lo_open ? ">" : ">=", lo);
     if (x > hi)
-        return ci_fail(err, CI_EINVAL, field, "%s = %g exceeds the limit %g", field, x, hi);
+        return err_fail(err, CI_EINVAL, field, "%s = %g exceeds the limit %g", field, x, hi);
     return CI_OK;
 }
 
@@ -59,29 +39,29 @@ ci_status ci_params_check(const ci_params *p, ci_error *err)
     if ((st = check_range(err, "params.m", p->m, 0.0, CI_M_MAX, 1)))
         return st;
     if (p->m < CI_M_MIN)
-        return ci_fail(err, CI_EINVAL, "params.m", "params.m = %g is below the limit %g", p->m,
-                       CI_M_MIN);
+        return err_fail(err, CI_EINVAL, "params.m", "params.m = %g is below the limit %g", p->m,
+                        CI_M_MIN);
     if ((st = check_range(err, "params.v", p->v, 0.0, CI_V_MAX, 1)))
         return st;
     if (p->v < CI_V_MIN)
-        return ci_fail(err, CI_EINVAL, "params.v", "params.v = %g is below the limit %g", p->v,
-                       CI_V_MIN);
+        return err_fail(err, CI_EINVAL, "params.v", "params.v = %g is below the limit %g", p->v,
+                        CI_V_MIN);
     if ((st = check_range(err, "params.e", p->e, -CI_E_MAX, CI_E_MAX, 0)))
         return st;
     if ((st = check_range(err, "params.alpha", p->alpha, 0.0, CI_ALPHA_MAX, 0)))
         return st;
     if (p->N < 1 || p->N > CI_N_MAX)
-        return ci_fail(err, CI_EINVAL, "params.N", "params.N = %d must be an integer in [1, %d]",
-                       p->N, CI_N_MAX);
+        return err_fail(err, CI_EINVAL, "params.N", "params.N = %d must be an integer in [1, %d]",
+                        p->N, CI_N_MAX);
     if (!isfinite(p->eps_E) || p->eps_E < 0.0 || p->eps_E >= 1.0)
-        return ci_fail(err, CI_EINVAL, "params.eps_E",
-                       "params.eps_E = %g must be in (0, 1), or 0 when unknown", p->eps_E);
+        return err_fail(err, CI_EINVAL, "params.eps_E",
+                        "params.eps_E = %g must be in (0, 1), or 0 when unknown", p->eps_E);
     /* The 2x2 mass matrix [[m, s a],[s a, 1/2]] v^2 must stay positive definite. */
     if (2.0 * p->alpha * p->alpha >= p->m)
-        return ci_fail(err, CI_EINVAL, "params.alpha",
-                       "alpha^2 = %g is not small against m = %g (needs 2 alpha^2 < m; "
-                       "the first-order model assumes alpha^2 << m)",
-                       p->alpha * p->alpha, p->m);
+        return err_fail(err, CI_EINVAL, "params.alpha",
+                        "alpha^2 = %g is not small against m = %g (needs 2 alpha^2 < m; "
+                        "the first-order model assumes alpha^2 << m)",
+                        p->alpha * p->alpha, p->m);
     return CI_OK;
 }
 
@@ -90,7 +70,7 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     ci_status st;
     if (o->integrator != CI_INT_EXPLICIT && o->integrator != CI_INT_PAPER &&
         o->integrator != CI_INT_ADAPTIVE && o->integrator != CI_INT_RK4)
-        return ci_fail(err, CI_EINVAL, "options.integrator", "unknown integrator");
+        return err_fail(err, CI_EINVAL, "options.integrator", "unknown integrator");
     if (o->step != 0.0 && (st = check_range(err, "options.step", o->step, 0.0, 1e3, 1)))
         return st;
     if ((st = check_range(err, "options.tolerance", o->tolerance, 1e-13, 0.1, 0)))
@@ -98,39 +78,39 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
     if ((st = check_range(err, "options.tau_end", o->tau_end, 0.0, CI_TAU_END_MAX, 0)))
         return st;
     if (o->history < 0 || o->history > CI_HISTORY_MAX)
-        return ci_fail(err, CI_EINVAL, "options.history", "options.history = %d must be in [0, %d]",
-                       o->history, CI_HISTORY_MAX);
+        return err_fail(err, CI_EINVAL, "options.history",
+                        "options.history = %d must be in [0, %d]", o->history, CI_HISTORY_MAX);
     if (o->history == 1)
-        return ci_fail(err, CI_EINVAL, "options.history",
-                       "options.history must be 0 (none) or at least 2 samples");
+        return err_fail(err, CI_EINVAL, "options.history",
+                        "options.history must be 0 (none) or at least 2 samples");
     if ((st = check_range(err, "options.damping.c_u", o->c_u, 0.0, 1e6, 0)))
         return st;
     if ((st = check_range(err, "options.damping.c_f", o->c_f, 0.0, 1e6, 0)))
         return st;
     if (o->max_steps < 1 || o->max_steps > CI_STEPS_HARD_MAX)
-        return ci_fail(err, CI_EINVAL, "options.max_steps",
-                       "options.max_steps = %ld must be in [1, %ld]", o->max_steps,
-                       CI_STEPS_HARD_MAX);
+        return err_fail(err, CI_EINVAL, "options.max_steps",
+                        "options.max_steps = %ld must be in [1, %ld]", o->max_steps,
+                        CI_STEPS_HARD_MAX);
     if (o->fe_elements != 0 && (o->fe_elements < 2 || o->fe_elements > 256))
-        return ci_fail(err, CI_EINVAL, "options.fe_elements",
-                       "options.fe_elements = %d must be in [2, 256] (0 = default 8)",
-                       o->fe_elements);
+        return err_fail(err, CI_EINVAL, "options.fe_elements",
+                        "options.fe_elements = %d must be in [2, 256] (0 = default 8)",
+                        o->fe_elements);
     if (o->fe_geometric != 0 && o->fe_geometric != 1)
-        return ci_fail(err, CI_EINVAL, "options.fe_geometric",
-                       "options.fe_geometric = %d must be 0 or 1", o->fe_geometric);
+        return err_fail(err, CI_EINVAL, "options.fe_geometric",
+                        "options.fe_geometric = %d must be 0 or 1", o->fe_geometric);
     if (o->fe_scaled_inertia != 0 && o->fe_scaled_inertia != 1)
-        return ci_fail(err, CI_EINVAL, "options.fe_scaled_inertia",
-                       "options.fe_scaled_inertia = %d must be 0 or 1", o->fe_scaled_inertia);
+        return err_fail(err, CI_EINVAL, "options.fe_scaled_inertia",
+                        "options.fe_scaled_inertia = %d must be 0 or 1", o->fe_scaled_inertia);
     if (o->accuracy != 0.0 &&
         (st = check_range(err, "options.tolerance", o->accuracy, 1e-8, 0.5, 0)))
         return st;
     if ((st = check_range(err, "options.max_seconds", o->max_seconds, 0.0, CI_MAX_SECONDS_MAX, 0)))
         return st;
     if (o->fe_scene < 0 || o->fe_scene > 2)
-        return ci_fail(err, CI_EINVAL, "options.fe_scene",
-                       "options.fe_scene = %d must be 0 (the paper's scene), 1 (drop test, "
-                       "pinned base) or 2 (drop test, clamped base)",
-                       o->fe_scene);
+        return err_fail(err, CI_EINVAL, "options.fe_scene",
+                        "options.fe_scene = %d must be 0 (the paper's scene), 1 (drop test, "
+                        "pinned base) or 2 (drop test, clamped base)",
+                        o->fe_scene);
     return CI_OK;
 }
 
@@ -147,15 +127,15 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
         (st = check_range(err, "physical.imperfection", ph->imperfection, -BIG, BIG, 0)))
         return st;
     if (!isfinite(ph->angle_deg) || ph->angle_deg < 0.0 || ph->angle_deg >= 90.0)
-        return ci_fail(err, CI_EINVAL, "physical.angle_deg",
-                       "physical.angle_deg = %g must be in [0, 90)", ph->angle_deg);
+        return err_fail(err, CI_EINVAL, "physical.angle_deg",
+                        "physical.angle_deg = %g must be in [0, 90)", ph->angle_deg);
     if (ph->N < 1 || ph->N > CI_N_MAX)
-        return ci_fail(err, CI_EINVAL, "physical.N",
-                       "physical.N = %d must be an integer in [1, %d]", ph->N, CI_N_MAX);
+        return err_fail(err, CI_EINVAL, "physical.N",
+                        "physical.N = %d must be an integer in [1, %d]", ph->N, CI_N_MAX);
     int have_I = ph->I != 0.0, have_r = ph->r != 0.0;
     if (have_I == have_r)
-        return ci_fail(err, CI_EINVAL, "physical.I",
-                       "give exactly one of physical.I and physical.r");
+        return err_fail(err, CI_EINVAL, "physical.I",
+                        "give exactly one of physical.I and physical.r");
     double r;
     if (have_I) {
         if ((st = check_range(err, "physical.I", ph->I, 0.0, BIG, 1)))
@@ -173,10 +153,10 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
     double npr = ph->N * CI_PI * r / ph->L;
     double eps_E = npr * npr;
     if (!(eps_E > 0.0) || eps_E >= 1.0)
-        return ci_fail(err, CI_EINVAL, "physical.L",
-                       "Euler strain (N pi r / L)^2 = %g must be below 1: the column is too "
-                       "short for its radius of gyration",
-                       eps_E);
+        return err_fail(err, CI_EINVAL, "physical.L",
+                        "Euler strain (N pi r / L)^2 = %g must be below 1: the column is too "
+                        "short for its radius of gyration",
+                        eps_E);
     double Npi = ph->N * CI_PI;
     p->v = ph->v0 * ca / (Npi * c * pow(eps_E, 1.5));
     p->m = Npi * Npi * eps_E * (ph->mass / m_c) / (ca * ca);
@@ -205,7 +185,7 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
                         : strcmp(sub.field, "params.e") == 0     ? "physical.imperfection"
                         : strcmp(sub.field, "params.alpha") == 0 ? "physical.angle_deg"
                                                                  : sub.field;
-        return ci_fail(err, CI_EINVAL, f, "derived %s", sub.message);
+        return err_fail(err, CI_EINVAL, f, "derived %s", sub.message);
     }
     return CI_OK;
 }

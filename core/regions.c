@@ -3,7 +3,7 @@
  * and its release.  The stages live in regions_*.c around regions_int.h;
  * see regions.h for the method. */
 #include "regions_int.h"
-#include "sweep.h"
+#include "colimpact/sweep.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -15,14 +15,14 @@ static ci_status check_range_pair(ci_error *err, const char *field, double lo, d
                                   double min, double max)
 {
     if (!isfinite(lo) || !isfinite(hi))
-        return ci_fail(err, CI_EINVAL, field, "%s must be two finite numbers", field);
+        return err_fail(err, CI_EINVAL, field, "%s must be two finite numbers", field);
     if (!(lo > 0.0) || !(hi > 0.0))
-        return ci_fail(err, CI_EINVAL, field, "%s = [%g, %g] must be positive", field, lo, hi);
+        return err_fail(err, CI_EINVAL, field, "%s = [%g, %g] must be positive", field, lo, hi);
     if (!(lo < hi))
-        return ci_fail(err, CI_EINVAL, field, "%s = [%g, %g] needs lo < hi", field, lo, hi);
+        return err_fail(err, CI_EINVAL, field, "%s = [%g, %g] needs lo < hi", field, lo, hi);
     if (lo < min || hi > max)
-        return ci_fail(err, CI_EINVAL, field, "%s = [%g, %g] must lie within [%g, %g]", field, lo,
-                       hi, min, max);
+        return err_fail(err, CI_EINVAL, field, "%s = [%g, %g] must lie within [%g, %g]", field, lo,
+                        hi, min, max);
     return CI_OK;
 }
 
@@ -30,31 +30,31 @@ static ci_status check_request(const ci_regions_req *rq, ci_options *opt, ci_err
 {
     ci_status st;
     if (!isfinite(rq->e) || fabs(rq->e) > CI_E_MAX)
-        return ci_fail(err, CI_EINVAL, "e", "e = %g must be finite, |e| <= %g", rq->e, CI_E_MAX);
+        return err_fail(err, CI_EINVAL, "e", "e = %g must be finite, |e| <= %g", rq->e, CI_E_MAX);
     if (!isfinite(rq->alpha) || rq->alpha < 0.0 || rq->alpha > CI_ALPHA_MAX)
-        return ci_fail(err, CI_EINVAL, "alpha", "alpha = %g must be in [0, %g]", rq->alpha,
-                       CI_ALPHA_MAX);
+        return err_fail(err, CI_EINVAL, "alpha", "alpha = %g must be in [0, %g]", rq->alpha,
+                        CI_ALPHA_MAX);
     if (rq->N < 1 || rq->N > CI_N_MAX)
-        return ci_fail(err, CI_EINVAL, "N", "N = %d must be in [1, %d]", rq->N, CI_N_MAX);
+        return err_fail(err, CI_EINVAL, "N", "N = %d must be in [1, %d]", rq->N, CI_N_MAX);
     if ((st = check_range_pair(err, "m_range", rq->m_lo, rq->m_hi, CI_M_MIN, CI_M_MAX)) ||
         (st = check_range_pair(err, "v_range", rq->v_lo, rq->v_hi, CI_V_MIN, CI_V_MAX)))
         return st;
     if (2.0 * rq->alpha * rq->alpha >= rq->m_lo)
-        return ci_fail(err, CI_EINVAL, "alpha",
-                       "alpha^2 = %g is not small against m_lo = %g (needs 2 alpha^2 < m_lo)",
-                       rq->alpha * rq->alpha, rq->m_lo);
+        return err_fail(err, CI_EINVAL, "alpha",
+                        "alpha^2 = %g is not small against m_lo = %g (needs 2 alpha^2 < m_lo)",
+                        rq->alpha * rq->alpha, rq->m_lo);
     int gs[2] = {rq->grid_m, rq->grid_v};
     for (int k = 0; k < 2; k++)
         if (gs[k] != 0 && (gs[k] < CI_REGIONS_GRID_MIN || gs[k] > CI_REGIONS_GRID_MAX))
-            return ci_fail(err, CI_EINVAL, "grid",
-                           "grid_%c = %d must be 0 (default) or in [%d, %d] nodes", "mv"[k], gs[k],
-                           CI_REGIONS_GRID_MIN, CI_REGIONS_GRID_MAX);
+            return err_fail(err, CI_EINVAL, "grid",
+                            "grid_%c = %d must be 0 (default) or in [%d, %d] nodes", "mv"[k], gs[k],
+                            CI_REGIONS_GRID_MIN, CI_REGIONS_GRID_MAX);
     if (rq->tol_m != 0.0 &&
         !(rq->tol_m >= CI_REGIONS_TOL_M_MIN && rq->tol_m <= CI_REGIONS_TOL_M_MAX))
-        return ci_fail(err, CI_EINVAL, "tol_m", "tol_m = %g must be 0 (default) or in [%g, %g]",
-                       rq->tol_m, CI_REGIONS_TOL_M_MIN, CI_REGIONS_TOL_M_MAX);
+        return err_fail(err, CI_EINVAL, "tol_m", "tol_m = %g must be 0 (default) or in [%g, %g]",
+                        rq->tol_m, CI_REGIONS_TOL_M_MIN, CI_REGIONS_TOL_M_MAX);
     if (rq->threads < 0)
-        return ci_fail(err, CI_EINVAL, "threads", "threads = %d must be >= 0", rq->threads);
+        return err_fail(err, CI_EINVAL, "threads", "threads = %d must be >= 0", rq->threads);
     *opt = rq->solve;
     if (opt->tolerance == 0.0)
         opt->tolerance = opt->integrator == CI_INT_ADAPTIVE ? CI_REGIONS_TOLERANCE_DEFAULT
@@ -112,10 +112,10 @@ void ci_regions_free(ci_regions *r)
 
 static ci_status regions_cancelled(ci_error *err, int gm, int gv)
 {
-    return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
-                   "the %d x %d region map was cancelled: the deadline passed or the client "
-                   "went away",
-                   gm, gv);
+    return err_fail(err, CI_ECANCELLED, "options.max_seconds",
+                    "the %d x %d region map was cancelled: the deadline passed or the client "
+                    "went away",
+                    gm, gv);
 }
 
 /* One map's computation: the request, the answer being built, and the
@@ -180,7 +180,7 @@ static ci_status map_nodes(rg_map *M)
     M->cell_ok = calloc((size_t)(gm - 1) * (size_t)(gv - 1), 1);
     if (!M->lm || !M->lv || !M->row || !out->m_nodes || !out->v_nodes || !out->cr_grid ||
         !M->cell_ok)
-        return ci_fail(M->err, CI_ENOMEM, "", "out of memory for a %d x %d grid", gm, gv);
+        return err_fail(M->err, CI_ENOMEM, "", "out of memory for a %d x %d grid", gm, gv);
     double *lm = M->lm, *lv = M->lv;
     for (int i = 0; i < gm; i++) {
         lm[i] = log(rq->m_lo) + (log(rq->m_hi) - log(rq->m_lo)) * i / (gm - 1);
@@ -252,7 +252,7 @@ static ci_status map_edges(rg_map *M)
 {
     const rg_grid *g = &M->g;
     if (!(M->task_of = malloc((size_t)RG_N_LEVELS * g->ne * sizeof *M->task_of)))
-        return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
+        return err_fail(M->err, CI_ENOMEM, "", "out of memory");
     int nt = 0;
     for (int pass = 0; pass < 2; pass++) {
         nt = 0;
@@ -276,7 +276,7 @@ static ci_status map_edges(rg_map *M)
         }
         M->level_start[RG_N_LEVELS] = nt;
         if (pass == 0 && nt > 0 && !(M->tasks = malloc((size_t)nt * sizeof *M->tasks)))
-            return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
+            return err_fail(M->err, CI_ENOMEM, "", "out of memory");
     }
     M->nt = nt;
     return CI_OK;
@@ -292,7 +292,7 @@ static ci_status map_refine(rg_map *M)
         rg_job job = {M->base, M->opt, &M->g, out->tol_m, M->tasks, NULL, nt};
         rg_refine_all(&job, M->threads);
     }
-    if (ci_cancelled(&M->opt)) /* its solves failed fast: the edges are not answers */
+    if (core_cancelled(&M->opt)) /* its solves failed fast: the edges are not answers */
         return regions_cancelled(M->err, M->gm, M->gv);
     for (int k = 0; k < nt; k++) {
         out->solves += tasks[k].solves;
@@ -302,7 +302,7 @@ static ci_status map_refine(rg_map *M)
     if (out->n_jumps == 0)
         return CI_OK;
     if (!(out->jumps = malloc((size_t)out->n_jumps * sizeof *out->jumps)))
-        return ci_fail(M->err, CI_ENOMEM, "", "out of memory");
+        return err_fail(M->err, CI_ENOMEM, "", "out of memory");
     for (int k = 0, n = 0; k < nt; k++)
         if (tasks[k].kind == RG_EDGE_JUMP)
             out->jumps[n++] = (ci_jump){tasks[k].m, tasks[k].v, rg_grid_level(tasks[k].level),
@@ -325,11 +325,11 @@ static ci_status map_branches(rg_map *M)
         if ((st = rg_chain_level(&in, sets[l], counts[l])) ||
             (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &out->solves,
                              &out->failed_edges)))
-            return ci_fail(M->err, st, "", "out of memory");
+            return err_fail(M->err, st, "", "out of memory");
         if (*counts[l] > 1)
             qsort(*sets[l], (size_t)*counts[l], sizeof **sets[l], rg_chain_order);
     }
-    if (ci_cancelled(&M->opt))
+    if (core_cancelled(&M->opt))
         return regions_cancelled(M->err, M->gm, M->gv);
     return CI_OK;
 }
@@ -342,7 +342,7 @@ static ci_status map_euler(rg_map *M)
     if (st == CI_ECANCELLED)
         return regions_cancelled(M->err, M->gm, M->gv);
     if (st)
-        return ci_fail(M->err, st, "", "out of memory");
+        return err_fail(M->err, st, "", "out of memory");
     return CI_OK;
 }
 

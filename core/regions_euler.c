@@ -27,7 +27,7 @@ static double euler_g(euler_fn *f, double x)
 }
 
 /* Root of a monotonic g in [a, b] with ga, gb of opposite signs (Illinois).
- * Not roots.c's ci_root: that one's secant form and choice of end differ
+ * Not roots.c's roots_find: that one's secant form and choice of end differ
  * in the last digits, and the Euler line's answers are these. */
 static double euler_root(euler_fn *f, double a, double b, double ga, double gb)
 {
@@ -194,7 +194,7 @@ ci_status rg_euler_line(const ci_params *base, const ci_options *opt, const rg_g
     ec.lv1 = log(box[3]);
     for (int i = 0; i < gm; i++) {
         ec.vr[i] = NAN;
-        if (ci_cancelled(opt)) { /* each node of m: tens of linear solutions for alpha != 0 */
+        if (core_cancelled(opt)) { /* each node of m: tens of linear solutions for alpha != 0 */
             st = CI_ECANCELLED;
             goto done;
         }

@@ -6,8 +6,8 @@
 #ifndef CI_REGIONS_INT_H
 #define CI_REGIONS_INT_H
 
-#include "ci_internal.h"
-#include "regions.h"
+#include "core_int.h"
+#include "colimpact/regions.h"
 
 #define RG_N_LEVELS 2 /* the contoured levels: 0 C_R = CI_CR_LINEAR, 1 C_R = 0 */
 

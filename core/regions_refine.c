@@ -272,7 +272,7 @@ failed:
 static void refine_item(void *ctx, int i)
 {
     const rg_job *job = ctx;
-    if (ci_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
+    if (core_cancelled(&job->opt)) { /* the rest is not refined (the caller stops) */
         if (job->mids)
             job->mids[i].t.kind = RG_EDGE_FAILED;
         else

@@ -4,7 +4,7 @@
 
 #include <math.h>
 
-double ci_root(ci_root_fn g, void *ctx, double a, double b, double ga, double gb, double tol)
+double roots_find(roots_fn g, void *ctx, double a, double b, double ga, double gb, double tol)
 {
     /* Requires ga < 0 <= gb; returns the left-most point found with g >= 0. */
     int side = 0;

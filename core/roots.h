@@ -2,10 +2,10 @@
 #ifndef CI_ROOTS_H
 #define CI_ROOTS_H
 
-typedef double (*ci_root_fn)(double x, void *ctx);
+typedef double (*roots_fn)(double x, void *ctx);
 
 /* A root of g in the bracket [a, b] (a may exceed b) with g(a) = ga < 0 <= gb = g(b),
  * to |interval| <= tol.  Returns the end of the final bracket where g >= 0. */
-double ci_root(ci_root_fn g, void *ctx, double a, double b, double ga, double gb, double tol);
+double roots_find(roots_fn g, void *ctx, double a, double b, double ga, double gb, double tol);
 
 #endif

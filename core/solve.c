@@ -2,7 +2,7 @@
  * where the response ends, the second samples the history over it), the
  * linear prediction beside every answer, validity warnings (docs/model.md, where each model holds).
  */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "auto.h"
 #include "fe_solve.h"
 
@@ -99,13 +99,13 @@ ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci
     /* Pass 1 without history finds the end (auto may have run it already);
        pass 2 samples [0, end]. */
     o->history = 0;
-    if (!c.have_pass1 && (st = ci_run_model(model, p, o, opt->tau_end, res, err)))
+    if (!c.have_pass1 && (st = dispatch_run(model, p, o, opt->tau_end, res, err)))
         return st;
     if (opt->history > 0) {
         double end = res->tau_end;
         ci_result_free(res);
         o->history = opt->history;
-        if ((st = ci_run_model(model, p, o, end, res, err)))
+        if ((st = dispatch_run(model, p, o, end, res, err)))
             return st;
     }
     res->model = model;

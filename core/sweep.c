@@ -1,8 +1,8 @@
 /* sweep.c - a sweep's points solved in parallel (parallel.h: points differ
  * a lot in cost, so each thread takes the next one). */
-#include "sweep.h"
+#include "colimpact/sweep.h"
 
-#include "ci_internal.h"
+#include "core_int.h"
 #include "parallel.h"
 
 #include <stdio.h>
@@ -47,7 +47,7 @@ static void sweep_one(sweep_job *job, int i)
 static void sweep_item(void *ctx, int i)
 {
     sweep_job *job = ctx;
-    if (ci_cancelled(&job->opt)) { /* the rest is not solved */
+    if (core_cancelled(&job->opt)) { /* the rest is not solved */
         memset(&job->out[i], 0, sizeof job->out[i]);
         job->out[i].status = CI_ECANCELLED;
         return;
@@ -64,10 +64,10 @@ ci_status ci_sweep(const ci_sweep_req *rq, ci_sweep_point *out, ci_error *err)
     const int n = rq->n;
     ci_status st;
     if (n < 1 || n > CI_SWEEP_MAX)
-        return ci_fail(err, CI_EINVAL, "values", "a sweep takes 1 to %d points, not %d",
-                       CI_SWEEP_MAX, n);
+        return err_fail(err, CI_EINVAL, "values", "a sweep takes 1 to %d points, not %d",
+                        CI_SWEEP_MAX, n);
     if (vary != CI_VARY_M && vary != CI_VARY_V)
-        return ci_fail(err, CI_EINVAL, "vary", "vary must be m or v");
+        return err_fail(err, CI_EINVAL, "vary", "vary must be m or v");
     if ((st = ci_options_check(opt, err)))
         return st;
     for (int i = 0; i < n; i++) {
@@ -89,10 +89,10 @@ ci_status ci_sweep(const ci_sweep_req *rq, ci_sweep_point *out, ci_error *err)
     job.opt.history = 0;
     job.opt.cr_only = 1;
     par_for(n, rq->threads, sweep_item, &job);
-    if (ci_cancelled(opt))
-        return ci_fail(err, CI_ECANCELLED, "options.max_seconds",
-                       "the sweep of %d points was cancelled: the deadline passed or the client "
-                       "went away",
-                       n);
+    if (core_cancelled(opt))
+        return err_fail(err, CI_ECANCELLED, "options.max_seconds",
+                        "the sweep of %d points was cancelled: the deadline passed or the client "
+                        "went away",
+                        n);
     return CI_OK;
 }

@@ -107,12 +107,12 @@
  * The prices are of one core of the machine they were measured on; a
  * server's budget is seconds of that core.  The deadline (ci_options.cancel)
  * stops what the estimate misjudges, and a loaded machine's slowness. */
-#include "ci_internal.h"
+#include "core_int.h"
 #include "auto.h"
 #include "fe_beam.h"
 #include "fe_solve.h"
-#include "regions.h"
-#include "sweep.h"
+#include "colimpact/regions.h"
+#include "colimpact/sweep.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -251,7 +251,7 @@ typedef struct {
     double T1;     /* the first contact: pi P Ke */
     double T_cr;   /* to the C_R moment */
     double T_resp; /* to the end of the response (separation proven, or the cap) */
-    double cap;    /* ci_tau_cap */
+    double cap;    /* lin_tau_cap */
 } fo_scales;
 
 static void fo_scales_of(const ci_params *p, const ci_options *o, fo_scales *s)
@@ -263,7 +263,7 @@ static void fo_scales_of(const ci_params *p, const ci_options *o, fo_scales *s)
     s->w_hi = sqrt(fo_omega2_max(&sy, 1, 0.0, p->e));
     s->w_free = sqrt(fo_omega2_max(&sy, 0, 0.0, p->e));
     s->T1 = CI_PI * s->P * s->Ke;
-    s->cap = ci_tau_cap(p, o->tau_end);
+    s->cap = lin_tau_cap(p, o->tau_end);
     double mf = p->m / (p->m + WK_COLLAPSE_M0);
     if (s->P < 2.0) {
         s->T_cr = WK_T_LINEAR * s->T1;
@@ -437,7 +437,7 @@ static double fe_steps(const ci_params *p, const ci_options *o, int n, double *e
        square); past WK_FE_STRAIN_MAX the column is crushed at once and
        the steps have no bound but max_steps. */
     double strain = p->N * CI_PI * p->v * eps * sqrt(eps);
-    *end = ci_tau_cap(p, o->tau_end);
+    *end = lin_tau_cap(p, o->tau_end);
     if (strain > WK_FE_STRAIN_MAX || eps > WK_FE_EPS_MAX || fabs(p->e) > WK_FO_E_MAX)
         return (double)o->max_steps;
     if (o->step == 0.0) /* and the contact shortens them a little more */
@@ -479,11 +479,11 @@ static double lin_steps(const ci_params *p, const ci_options *o, double *end)
     fo_sys_init(&sy, &q, o);
     double wc = sqrt(fo_omega2_max(&sy, 1, 0.0, 0.0)), wf = sqrt(fo_omega2_max(&sy, 0, 0.0, 0.0));
     double T1 = WK_T_LINEAR * CI_PI * p->v * sqrt(p->m);
-    double T_end = o->cr_only ? T1 : fmin(fmax(T1, o->tau_end), ci_tau_cap(p, o->tau_end));
+    double T_end = o->cr_only ? T1 : fmin(fmax(T1, o->tau_end), lin_tau_cap(p, o->tau_end));
     *end = T_end;
     /* near singular the free flight's frequency rises with f */
     double margin = fo_free_margin(p);
-    *end = ci_tau_cap(p, o->tau_end);
+    *end = lin_tau_cap(p, o->tau_end);
     if ((!o->cr_only && margin < WK_FO_FREE_MARGIN) ||
         2.0 * p->alpha * p->alpha > WK_FO_CONTACT_MARGIN * p->m)
         return (double)o->max_steps;
@@ -697,10 +697,10 @@ ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err)
 {
     if (!(max_seconds > 0.0) || w->seconds <= max_seconds)
         return CI_OK;
-    return ci_fail(err, CI_ELIMIT, w->field,
-                   "estimated %.3g s of work exceeds the limit of %g s (options.max_seconds, at "
-                   "most the server's --max-request-seconds): %s; %s drives it",
-                   w->seconds, max_seconds, w->what, w->field);
+    return err_fail(err, CI_ELIMIT, w->field,
+                    "estimated %.3g s of work exceeds the limit of %g s (options.max_seconds, at "
+                    "most the server's --max-request-seconds): %s; %s drives it",
+                    w->seconds, max_seconds, w->what, w->field);
 }
 
 /* Threads: the second and later ones add WK_SPEEDUP of one (sweeps and

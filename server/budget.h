@@ -7,7 +7,7 @@
 
 #include <stdatomic.h>
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "reply.h"
 
 /* Fill *out with the reply for a failed core call: CI_EINVAL -> 400

@@ -7,7 +7,7 @@
 
 #include "fields.h"
 #include "jsonw.h"
-#include "regions.h"
+#include "colimpact/regions.h"
 #include "regions_handler.h"
 
 #include <cjson/cJSON.h>

@@ -26,7 +26,7 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include "budget.h"
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "output.h"
 #include "reply.h"
 #include "request.h"

@@ -9,9 +9,9 @@
 #include "clock.h"
 #include "fields.h"
 #include "jsonw.h"
-#include "regions.h"
+#include "colimpact/regions.h"
 #include "svg.h"
-#include "sweep.h"
+#include "colimpact/sweep.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

@@ -7,7 +7,7 @@
 
 #include <stddef.h>
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "output.h"
 #include "reply.h"
 

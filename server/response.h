@@ -5,7 +5,7 @@
 #ifndef COLIMPACT_RESPONSE_H
 #define COLIMPACT_RESPONSE_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "output.h"
 #include "request.h"
 

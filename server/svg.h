@@ -5,7 +5,7 @@
 #ifndef COLIMPACT_SVG_H
 #define COLIMPACT_SVG_H
 
-#include "regions.h"
+#include "colimpact/regions.h"
 
 /* The map of r (computed for rq) as a standalone SVG document: malloc'd
    NUL-terminated text (caller frees), NULL if out of memory. */

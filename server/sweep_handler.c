@@ -7,7 +7,7 @@
 #include "clock.h"
 #include "fields.h"
 #include "jsonw.h"
-#include "sweep.h"
+#include "colimpact/sweep.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>

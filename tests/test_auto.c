@@ -14,7 +14,7 @@
 
 TestSuite(auto_model, .init = tu_setup);
 
-/* The like-for-like C_R against finite elements (spec Section 5). */
+/* The like-for-like C_R against finite elements (docs/model.md, what a solve reports). */
 static double cr_vs_fe(const ci_result *r)
 {
     return r->model == CI_MODEL_FE ? r->cr_raw : r->cr_liftoff;

@@ -22,11 +22,11 @@
 
 #include "analysis.h"
 #include "batch.h"
-#include "ci_internal.h"
+#include "core_int.h"
 #include "fo_free.h"
 #include "handler.h"
-#include "regions.h"
-#include "sweep.h"
+#include "colimpact/regions.h"
+#include "colimpact/sweep.h"
 #include "test_proc.h"
 #include "testutil.h"
 
@@ -256,7 +256,7 @@ static ci_status run_fly(const atomic_int *cancel, void *ctx)
     fo_sys sy;
     fo_sys_init(&sy, &fc->p, &fc->o);
     ci_result res;
-    ci_rec rec;
+    rec_state rec;
     ci_error e;
     cr_assert_eq(rec_init(&rec, &res, &fc->p, &fc->o, 0.0, &e), CI_OK);
     double tau = 0.0;

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "handler.h"
 #include "test_proc.h"
 

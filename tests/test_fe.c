@@ -218,8 +218,8 @@ Test(fe, agrees_with_first_order)
 /* Oblique impact (N = 1, alpha_bar = 0.05, eps_E = 1e-3: 57.7 degrees)
    against the first-order model.  Measured at 16 elements: C_R 0.0949
    against cr_liftoff 0.1024 (0.0935 at eps_E = 1e-4; 0.0943 at 32
-   elements), primary peak 2.2181 against 2.2179.  The spec's Section 2
-   mass parameter with cos^2(alpha) in the denominator is the one that
+   elements), primary peak 2.2181 against 2.2179.  The mass parameter of
+   docs/model.md (nondimensional form) with cos^2(alpha) in the denominator is the one that
    agrees: the numerator form (m -> m / cos^4 alpha here) gives C_R -0.89. */
 Test(fe, oblique_against_first_order)
 {
@@ -319,7 +319,7 @@ Test(fe, refusals)
  * the finite element contact ends where the exact one does, within 1% at
  * 128 elements.  Where the exact end re-touches the wall within an axial
  * round trip 2l/c (ratios 10 and 20), the finite element model counts one
- * contact (the C_R rule of the spec), so the exact contacts are merged the
+ * contact (the C_R rule of docs/model.md), so the exact contacts are merged the
  * same way before comparing. */
 Test(fe, rod_impact_against_saint_venant)
 {

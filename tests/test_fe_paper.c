@@ -1,8 +1,8 @@
 /* test_fe_paper.c - the finite element model (docs/model.md, the finite element model) against
- * the paper's first-order pictures (Section 8): the Fig. 13 histories in the
- * transition region, the Fig. 15 collapse, and the convergence of the finite
- * element C_R with the time step and the mesh.  Every tolerance below is a
- * few times a measured value, quoted beside it. */
+ * the paper's first-order pictures (docs/model.md, the paper's results): the Fig. 13 histories in
+ * the transition region, the Fig. 15 collapse, and the convergence of the finite element C_R with
+ * the time step and the mesh.  Every tolerance below is a few times a measured value, quoted beside
+ * it. */
 #include "testutil.h"
 
 #include <criterion/criterion.h>

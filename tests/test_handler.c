@@ -106,7 +106,7 @@ Test(handler, physical_matches_nondimensional)
     free(phys_req);
 }
 
-/* Section 2 of docs/model.md, recomputed here from the request. */
+/* docs/model.md, nondimensional form, recomputed here from the request. */
 Test(handler, physical_derived_values)
 {
     char *text = read_example("solve_physical.json");

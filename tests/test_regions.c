@@ -3,7 +3,7 @@
  * reference, the paper's statements about the curves, grid independence,
  * bad requests.  Measured numbers are logged (cr_log_info) and the bounds
  * asserted carry a margin over them, stated beside each. */
-#include "regions.h"
+#include "colimpact/regions.h"
 #include "testutil.h"
 
 #include <criterion/criterion.h>

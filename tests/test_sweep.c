@@ -3,8 +3,8 @@
  * the source paper; docs/model.md, the paper's results), and Hoff's constant-rate problem
  * (ci_hoff_ultimate), the m -> infinity limit of the primary peak load.
  * The measured numbers are logged (run with --verbose to see them). */
-#include "hoff.h"
-#include "sweep.h"
+#include "colimpact/hoff.h"
+#include "colimpact/sweep.h"
 #include "testutil.h"
 
 #include <criterion/criterion.h>
@@ -537,7 +537,7 @@ Test(sweep, hoff_errors)
 }
 
 /* Fig. 14 as m grows: the first-order primary peak approaches the ultimate
- * load (v = 1, e = 0.01); the spec: checked independently to 3 digits at
+ * load (v = 1, e = 0.01), known independently to 3 digits at
  * m = 1e4.  Default explicit integrator (cr_only sweep) at m = 1e2, 1e3,
  * 1e4, and the adaptive one (tolerance 1e-12), whose error is O(1/m). */
 Test(sweep, peak_approaches_hoff_ultimate_load)

@@ -2,7 +2,7 @@
 #ifndef TESTUTIL_H
 #define TESTUTIL_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 #include "fe_beam.h"
 
 #include <gsl/gsl_errno.h>

@@ -32,7 +32,7 @@ def scan():
                    for f in os.listdir(os.path.join(TOP, d)) if f.endswith(".c"))
     cmd = ["clang-tidy", "-quiet", "--checks=-*,readability-function-cognitive-complexity,"
            "readability-function-size", "--config=" + CONFIG] + files + \
-          ["--", "-std=c11", "-D_POSIX_C_SOURCE=200809L", "-Icore", "-Iserver"]
+          ["--", "-std=c11", "-D_POSIX_C_SOURCE=200809L", "-Iinclude", "-Icore", "-Iserver"]
     out = subprocess.run(cmd, cwd=TOP, capture_output=True, text=True).stdout
     found = {}
     last = None

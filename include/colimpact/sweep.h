@@ -6,7 +6,7 @@
 #ifndef CI_SWEEP_H
 #define CI_SWEEP_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #define CI_SWEEP_MAX   10000 /* points of one sweep */
 #define CI_THREADS_MAX 64

@@ -2,10 +2,14 @@
  * colimpact.h - public API of the colimpact core.
  *
  * An elastic column of N bays with a mass at one end strikes a rigid wall.
- * The core solves the scene with the linear solution (closed form / exact
- * modal) or the first-order approximate nonlinear 2-DOF model, and reports
- * C_R, the response region, loads, phases, contacts, energies and warnings.
- * Physics: docs/model.md.  Names: api/openapi.yaml.
+ * The core solves the scene with one of three models: the linear solution
+ * (closed form / exact modal), the first-order approximate nonlinear 2-DOF
+ * model, or corotational beam finite elements; `auto` picks the cheapest
+ * whose error bound meets the requested accuracy.  It reports C_R, the
+ * response region, loads, phases, contacts, energies and warnings (each
+ * with a stable code).  Sweeps are in sweep.h, region maps in regions.h,
+ * Hoff's ultimate load in hoff.h.  Physics: docs/model.md.  Names:
+ * api/openapi.yaml.
  *
  * Units.  Everything here is nondimensional as in docs/model.md unless a
  * name says otherwise: time tau, axial displacement u_bar, flexural
@@ -15,8 +19,14 @@
  *
  * Ownership.  The caller owns every struct it passes.  ci_solve() fills a
  * ci_result, which may own history arrays; release them with
- * ci_result_free().  The core keeps no global mutable state and does no I/O;
- * its only allocation is the history, bounded by CI_HISTORY_MAX samples.
+ * ci_result_free().  The core keeps no global mutable state and does no I/O.
+ * What a solve allocates is bounded: the history (CI_HISTORY_MAX samples),
+ * and inside the call the finite element mesh and the adaptive solver's
+ * work space, freed before it returns (region maps own more: regions.h).
+ *
+ * GSL.  The adaptive integrator and Hoff's load call GSL, whose default error handler aborts the
+ * process.  An embedder calls gsl_set_error_handler_off() once at start (it is process-wide, so the
+ * library cannot do it): the core then reports GSL's failures as ci_status codes.
  */
 #ifndef COLIMPACT_H
 #define COLIMPACT_H

@@ -18,7 +18,7 @@
 #ifndef CI_HOFF_H
 #define CI_HOFF_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 /* The search for the maximum gives up (CI_EMODEL, field "params.e") past
    this tau, and (CI_ELIMIT) after this many ODE steps. */

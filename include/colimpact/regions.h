@@ -51,7 +51,7 @@
 #ifndef CI_REGIONS_H
 #define CI_REGIONS_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #define CI_REGIONS_GRID_MIN          4    /* nodes per axis, at least */
 #define CI_REGIONS_GRID_MAX          400  /* nodes per axis, at most */

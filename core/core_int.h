@@ -1,9 +1,9 @@
-/* ci_internal.h - shared inside core/: the first-order system, the result
+/* core_int.h - shared inside core/: the first-order system, the result
  * recorder every model drives, error helper.  Not part of the public API. */
-#ifndef CI_INTERNAL_H
-#define CI_INTERNAL_H
+#ifndef CORE_INT_H
+#define CORE_INT_H
 
-#include "colimpact.h"
+#include "colimpact/colimpact.h"
 
 #include <stdarg.h>
 
@@ -15,37 +15,37 @@ static inline double ci_min0(double x)
     return x < 0.0 ? x : 0.0;
 }
 
-ci_status ci_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
+ci_status err_fail(ci_error *err, ci_status st, const char *field, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
     ;
 
 /* 1 when the caller has asked the run to stop (colimpact.h, ci_options.cancel). */
-static inline int ci_cancelled(const ci_options *o)
+static inline int core_cancelled(const ci_options *o)
 {
     return o->cancel && atomic_load_explicit(o->cancel, memory_order_relaxed) != 0;
 }
 
 /* The check of a loop, called once per step: reads the flag at the first
  * call and then every `every` calls.  *countdown starts at 1. */
-static inline int ci_cancel_tick(const ci_options *o, int *countdown, int every)
+static inline int core_cancel_tick(const ci_options *o, int *countdown, int every)
 {
     if (--*countdown > 0)
         return 0;
     *countdown = every;
-    return ci_cancelled(o);
+    return core_cancelled(o);
 }
 
 /* The error of a stopped run. */
-ci_status ci_fail_cancelled(ci_error *err, const char *what, long steps);
+ci_status err_cancelled(ci_error *err, const char *what, long steps);
 
 /* ---- one point of a response, any model ------------------------------ */
 typedef struct {
     double tau, u0, du0, f, df; /* state */
     double P, P1;               /* average and wall-end load (P1 = 0 off the wall) */
     int contact;
-} ci_point;
+} rec_point;
 
 /* ---- the result recorder (results.c) ---------------------------------- *
  * Integrators report events and accepted steps; the recorder turns them
@@ -60,22 +60,22 @@ typedef struct {
     int cr_done, liftoff_done;
     int drift_reset_on_contact; /* 1 when H is conserved only in contact */
     int cr_only;                /* the run ends at the C_R moment */
-} ci_rec;
+} rec_state;
 
 /* Allocates the history for o->history samples over [0, tau_hist_end]. */
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_options *o,
+ci_status rec_init(rec_state *r, ci_result *res, const ci_params *p, const ci_options *o,
                    double tau_hist_end, ci_error *err);
-void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *out);
-void rec_contact_start(ci_rec *r, const ci_point *pt);
-void rec_contact_end(ci_rec *r, const ci_point *pt);   /* lift-off: P reaches 0 */
-void rec_p1_zero(ci_rec *r, const ci_point *pt);       /* P1 back to 0 from compression */
-void rec_velocity_zero(ci_rec *r, const ci_point *pt); /* u0' reaches 0 */
-void rec_step(ci_rec *r, const ci_point *pt, double damping_work);
+void rec_energy_at(const rec_state *r, const rec_point *pt, ci_energy *out);
+void rec_contact_start(rec_state *r, const rec_point *pt);
+void rec_contact_end(rec_state *r, const rec_point *pt);   /* lift-off: P reaches 0 */
+void rec_p1_zero(rec_state *r, const rec_point *pt);       /* P1 back to 0 from compression */
+void rec_velocity_zero(rec_state *r, const rec_point *pt); /* u0' reaches 0 */
+void rec_step(rec_state *r, const rec_point *pt, double damping_work);
 
 /* Next sample time wanted (returns 0 when the history is complete). */
-int rec_want_sample(const ci_rec *r, double *tau);
-void rec_sample(ci_rec *r, const ci_point *pt);
-void rec_finish(ci_rec *r, const ci_point *last);
+int rec_want_sample(const rec_state *r, double *tau);
+void rec_sample(rec_state *r, const rec_point *pt);
+void rec_finish(rec_state *r, const rec_point *last);
 /* Records a warning: its code and its text (printf, cut at CI_WARNING_LEN);
    nothing once CI_MAX_WARNINGS are recorded. */
 void rec_warn(ci_result *res, ci_warning_code code, const char *fmt, ...)
@@ -88,21 +88,21 @@ void rec_warn(ci_result *res, ci_warning_code code, const char *fmt, ...)
 #include <math.h>
 
 /* H of a point (docs/model.md, the first-order model). */
-static inline double rec_H(const ci_rec *r, const ci_point *pt)
+static inline double rec_H(const rec_state *r, const rec_point *pt)
 {
     double v2 = r->v * r->v, fe = pt->f - r->e;
     return v2 * (pt->du0 * (0.5 * r->m * pt->du0 + r->s * r->a * pt->df) + 0.25 * pt->df * pt->df) +
            0.25 * fe * fe + 0.5 * pt->P * pt->P;
 }
 
-static inline ci_contact *current_contact(ci_rec *r)
+static inline ci_contact *current_contact(rec_state *r)
 {
     int i = r->res->n_contacts - 1;
     return (i >= 0 && i < CI_MAX_CONTACTS) ? &r->res->contacts[i] : NULL;
 }
 
 /* A load value to track the peaks of the contact, the response, the primary phase. */
-static inline void rec_load(ci_rec *r, const ci_point *pt)
+static inline void rec_load(rec_state *r, const rec_point *pt)
 {
     ci_result *res = r->res;
     double c = -pt->P;
@@ -124,7 +124,7 @@ static inline void rec_load(ci_rec *r, const ci_point *pt)
 }
 
 /* Energy drift with H of the point already computed. */
-static inline void rec_step_h(ci_rec *r, int contact, double H, double damping_work)
+static inline void rec_step_h(rec_state *r, int contact, double H, double damping_work)
 {
     ci_result *res = r->res;
     res->damping_work = damping_work;
@@ -190,7 +190,7 @@ static inline int fo_accel_state(const fo_sys *sy, int contact, const fo_state *
 /* Largest |omega^2| of the tangent system (contact or free). */
 double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f);
 /* Energy H and the point (P, P1) of a state. */
-void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, ci_point *pt);
+void fo_point(const fo_sys *sy, int contact, double tau, const fo_state *x, rec_point *pt);
 /* Permanent-separation bound at a lift-off: returns 1 and sets *tau_proof
  * when, from state x at tau on, the wall end provably never returns; 0 when
  * no proof (mass moving toward the wall, or model not covered); -1 when the
@@ -209,10 +209,10 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
 
 /* One run of one model (the first-order one by o->integrator) to at least
    tau_min_end, parameters and options already checked (dispatch.c). */
-ci_status ci_run_model(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
+ci_status dispatch_run(ci_model model, const ci_params *p, const ci_options *o, double tau_min_end,
                        ci_result *res, ci_error *err);
 
 /* Upper end of integration when separation cannot be proven. */
-double ci_tau_cap(const ci_params *p, double tau_min_end);
+double lin_tau_cap(const ci_params *p, double tau_min_end);
 
 #endif

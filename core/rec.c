@@ -1,14 +1,14 @@
 /* results.c - the results every solve reports (docs/model.md, what a solve reports), built
  * from the events and steps any model reports: C_R, region, peaks, phases,
  * contacts, rebounds, energies, drift, warnings and the sampled history. */
-#include "ci_internal.h"
+#include "core_int.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
+void rec_energy_at(const rec_state *r, const rec_point *pt, ci_energy *en)
 {
     double v2 = r->v * r->v;
     en->tau = pt->tau;
@@ -20,7 +20,7 @@ void rec_energy_at(const ci_rec *r, const ci_point *pt, ci_energy *en)
     en->H = en->T_m + en->T_f + en->T_c + en->U_f + en->U_a;
 }
 
-ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_options *o,
+ci_status rec_init(rec_state *r, ci_result *res, const ci_params *p, const ci_options *o,
                    double tau_hist_end, ci_error *err)
 {
     const int n_hist = o->history;
@@ -34,7 +34,7 @@ ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_optio
     r->s = (p->N % 2 == 0) ? 1.0 : -1.0;
     r->drift_reset_on_contact = p->alpha != 0.0;
     r->cr_only = o->cr_only;
-    ci_point p0 = {0.0, 0.0, -1.0, p->e, 2.0 * p->alpha, 0.0, 0.0, 1};
+    rec_point p0 = {0.0, 0.0, -1.0, p->e, 2.0 * p->alpha, 0.0, 0.0, 1};
     rec_energy_at(r, &p0, &res->energy_initial);
     r->H0 = res->energy_initial.H;
     r->H_ref = r->H0;
@@ -43,12 +43,13 @@ ci_status rec_init(ci_rec *r, ci_result *res, const ci_params *p, const ci_optio
     res->contacts[0].start = 0.0;
     if (n_hist > 0) {
         if (n_hist < 2 || n_hist > CI_HISTORY_MAX)
-            return ci_fail(err, CI_EINVAL, "options.history", "history must be 0 or in [2, %d]",
-                           CI_HISTORY_MAX);
+            return err_fail(err, CI_EINVAL, "options.history", "history must be 0 or in [2, %d]",
+                            CI_HISTORY_MAX);
         size_t n = (size_t)n_hist;
         double *blk = malloc(n * (6 * sizeof(double) + 1));
         if (!blk)
-            return ci_fail(err, CI_ENOMEM, "options.history", "cannot allocate %d samples", n_hist);
+            return err_fail(err, CI_ENOMEM, "options.history", "cannot allocate %d samples",
+                            n_hist);
         res->h_tau = blk;
         res->h_u0 = blk + n;
         res->h_du0 = blk + 2 * n;
@@ -120,7 +121,7 @@ const char *ci_warning_name(ci_warning_code c)
     return warning_names[c] ? warning_names[c] : "unknown";
 }
 
-void rec_contact_start(ci_rec *r, const ci_point *pt)
+void rec_contact_start(rec_state *r, const rec_point *pt)
 {
     ci_result *res = r->res;
     r->in_contact = 1;
@@ -136,7 +137,7 @@ void rec_contact_start(ci_rec *r, const ci_point *pt)
         r->H_ref = rec_H(r, pt) + res->damping_work;
 }
 
-void rec_contact_end(ci_rec *r, const ci_point *pt)
+void rec_contact_end(rec_state *r, const rec_point *pt)
 {
     ci_result *res = r->res;
     ci_contact *c = current_contact(r);
@@ -160,7 +161,7 @@ void rec_contact_end(ci_rec *r, const ci_point *pt)
     }
 }
 
-void rec_p1_zero(ci_rec *r, const ci_point *pt)
+void rec_p1_zero(rec_state *r, const rec_point *pt)
 {
     if (r->cr_done)
         return;
@@ -171,7 +172,7 @@ void rec_p1_zero(ci_rec *r, const ci_point *pt)
     r->res->tau_cr = pt->tau;
 }
 
-void rec_velocity_zero(ci_rec *r, const ci_point *pt)
+void rec_velocity_zero(rec_state *r, const rec_point *pt)
 {
     if (r->res->deformation_found)
         return;
@@ -179,12 +180,12 @@ void rec_velocity_zero(ci_rec *r, const ci_point *pt)
     r->res->tau_deformation = pt->tau;
 }
 
-void rec_step(ci_rec *r, const ci_point *pt, double damping_work)
+void rec_step(rec_state *r, const rec_point *pt, double damping_work)
 {
     rec_step_h(r, pt->contact, rec_H(r, pt), damping_work);
 }
 
-int rec_want_sample(const ci_rec *r, double *tau)
+int rec_want_sample(const rec_state *r, double *tau)
 {
     if (r->hist_next >= r->res->n_hist)
         return 0;
@@ -193,7 +194,7 @@ int rec_want_sample(const ci_rec *r, double *tau)
     return 1;
 }
 
-void rec_sample(ci_rec *r, const ci_point *pt)
+void rec_sample(rec_state *r, const rec_point *pt)
 {
     ci_result *res = r->res;
     int i = r->hist_next++;
@@ -206,7 +207,7 @@ void rec_sample(ci_rec *r, const ci_point *pt)
     res->h_contact[i] = (unsigned char)(pt->contact != 0);
 }
 
-void rec_finish(ci_rec *r, const ci_point *last)
+void rec_finish(rec_state *r, const rec_point *last)
 {
     ci_result *res = r->res;
     res->final_velocity = last->du0;
@@ -234,7 +235,7 @@ void rec_finish(ci_rec *r, const ci_point *last)
     /* Samples lost to rounding at the very end take the last point. */
     double ts;
     while (rec_want_sample(r, &ts) && ts - last->tau <= 1e-9 * (1.0 + last->tau)) {
-        ci_point p = *last;
+        rec_point p = *last;
         p.tau = ts;
         rec_sample(r, &p);
     }
