@@ -1,6 +1,7 @@
 /* regions_euler.c - the Euler line (linear peak load = P_E) across the
  * grid's m nodes, clipped to the box. */
 #include "regions_int.h"
+#include "roots.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -26,30 +27,14 @@ static double euler_g(euler_fn *f, double x)
     return P < 0.0 ? -2.0 : P - 1.0;
 }
 
-/* Root of a monotonic g in [a, b] with ga, gb of opposite signs (Illinois).
- * Not roots.c's roots_find: that one's secant form and choice of end differ
- * in the last digits, and the Euler line's answers are these. */
+static double euler_root_g(double x, void *ctx)
+{
+    return euler_g(ctx, x);
+}
+
 static double euler_root(euler_fn *f, double a, double b, double ga, double gb)
 {
-    int side = 0;
-    for (int it = 0; it < 200 && fabs(b - a) > EULER_TOL; it++) {
-        double c = b - gb * (b - a) / (gb - ga);
-        if (!(c > fmin(a, b) && c < fmax(a, b)) || it % 8 == 7)
-            c = 0.5 * (a + b);
-        double gc = euler_g(f, c);
-        if ((gc < 0.0) == (gb < 0.0)) {
-            b = c, gb = gc;
-            if (side == 1)
-                ga *= 0.5;
-            side = 1;
-        } else {
-            a = c, ga = gc;
-            if (side == -1)
-                gb *= 0.5;
-            side = -1;
-        }
-    }
-    return fabs(gb) < fabs(ga) ? b : a;
+    return roots_nearer(euler_root_g, f, a, b, ga, gb, EULER_TOL);
 }
 
 /* Where the line leaves the box between node in (inside) and node out

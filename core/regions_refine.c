@@ -3,6 +3,7 @@
  * and the workers that run a batch of them. */
 #include "regions_int.h"
 #include "parallel.h"
+#include "roots.h"
 
 #include <math.h>
 
@@ -71,70 +72,8 @@ static void set_result(const edge_fn *f, int kind, double x, bracket br, rg_edge
     t->cr_b = (br.xn < br.xp ? br.gp : br.gn) + f->level;
 }
 
-/* Brent's state: [b, c] brackets the root (g of opposite sides, g >= 0
- * counting as above), b the best estimate, a the previous b; d the last
- * step, e the one before. */
-typedef struct {
-    double a, fa, b, fb, c, fc, d, e;
-} brent;
-
-/* Keep [b, c] a bracket (c back to a when b crossed over) with b the end
- * of smaller |g|. */
-static void brent_orient(brent *s)
-{
-    if ((s->fb >= 0.0) == (s->fc >= 0.0)) {
-        s->c = s->a, s->fc = s->fa;
-        s->d = s->e = s->b - s->a;
-    }
-    if (fabs(s->fc) < fabs(s->fb)) {
-        s->a = s->b, s->b = s->c, s->c = s->a;
-        s->fa = s->fb, s->fb = s->fc, s->fc = s->fa;
-    }
-}
-
-/* The next step d from b toward the midpoint offset xm: inverse quadratic
- * (or secant) interpolation when it shrinks the bracket fast enough, else
- * bisection. */
-static void brent_choose_step(brent *s, double tol1, double xm)
-{
-    if (!(fabs(s->e) >= tol1 && fabs(s->fa) > fabs(s->fb))) {
-        s->d = xm;
-        s->e = s->d;
-        return;
-    }
-    double p, q, r, sr = s->fb / s->fa;
-    if (s->a == s->c) {
-        p = 2.0 * xm * sr;
-        q = 1.0 - sr;
-    } else {
-        q = s->fa / s->fc;
-        r = s->fb / s->fc;
-        p = sr * (2.0 * xm * q * (q - r) - (s->b - s->a) * (r - 1.0));
-        q = (q - 1.0) * (r - 1.0) * (sr - 1.0);
-    }
-    if (p > 0.0)
-        q = -q;
-    else
-        p = -p;
-    if (2.0 * p < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(s->e * q))) {
-        s->e = s->d;
-        s->d = p / q;
-    } else {
-        s->d = xm;
-        s->e = s->d;
-    }
-}
-
-/* Move b by the chosen step, at least tol1; the caller evaluates g there. */
-static void brent_advance(brent *s, double tol1, double xm)
-{
-    brent_choose_step(s, tol1, xm);
-    s->a = s->b, s->fa = s->fb;
-    s->b += fabs(s->d) > tol1 ? s->d : (xm > 0.0 ? tol1 : -tol1);
-}
-
 /* The bracket [b, c] as its below and above ends. */
-static bracket brent_bracket(const brent *s)
+static bracket brent_bracket(const roots_brent *s)
 {
     int b_below = s->fb < 0.0;
     return (bracket){b_below ? s->b : s->c, b_below ? s->fb : s->fc, b_below ? s->c : s->b,
@@ -148,7 +87,7 @@ enum { JUMP_NONE, JUMP_DONE, JUMP_RESTART };
  * then JUMP_DONE with the jump (or the failure) in t if it still does, or
  * JUMP_RESTART with Brent's state on the smaller bracket (steep but
  * continuous). */
-static int jump_check(edge_fn *f, brent *s, rg_edge_task *t)
+static int jump_check(edge_fn *f, roots_brent *s, rg_edge_task *t)
 {
     if (!(fabs(s->fc - s->fb) > CI_REGIONS_JUMP))
         return JUMP_NONE;
@@ -175,10 +114,10 @@ static int jump_check(edge_fn *f, brent *s, rg_edge_task *t)
 static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, rg_edge_task *t)
 {
     const double tol = f->tol, tol_jump = f->tol_jump;
-    brent s = {a, fa, b, fb, a, fa, b - a, b - a};
+    roots_brent s = {a, fa, b, fb, a, fa, b - a, b - a};
     int jump_checked = 0;
     for (int it = 0;; it++) {
-        brent_orient(&s);
+        roots_brent_orient(&s);
         if (fabs(s.c - s.b) <= tol_jump && !jump_checked) {
             jump_checked = 1;
             int jc = jump_check(f, &s, t);
@@ -194,7 +133,7 @@ static void refine_edge(edge_fn *f, double a, double fa, double b, double fb, rg
             t->kind = RG_EDGE_FAILED;
             return;
         }
-        brent_advance(&s, tol1, xm);
+        roots_brent_advance(&s, tol1, xm);
         if (edge_eval(f, s.b, &s.fb)) {
             t->kind = RG_EDGE_FAILED;
             return;
