@@ -30,10 +30,10 @@ static void sweep_one(sweep_job *job, int i)
     pt->m = p.m;
     pt->v = p.v;
     ci_result r;
-    ci_error e;
-    pt->status = ci_solve(job->model, &p, &job->opt, &r, &e);
+    pt->status = ci_solve(job->model, &p, &job->opt, &r, &pt->error);
     if (pt->status != CI_OK)
         return;
+    memset(&pt->error, 0, sizeof pt->error);
     pt->cr = r.cr;
     pt->cr_raw = r.cr_raw;
     pt->model = r.model;
@@ -48,8 +48,11 @@ static void sweep_item(void *ctx, int i)
 {
     sweep_job *job = ctx;
     if (core_cancelled(&job->opt)) { /* the rest is not solved */
-        memset(&job->out[i], 0, sizeof job->out[i]);
-        job->out[i].status = CI_ECANCELLED;
+        ci_sweep_point *pt = &job->out[i];
+        memset(pt, 0, sizeof *pt);
+        pt->status = err_fail(&pt->error, CI_ECANCELLED, "options.max_seconds",
+                              "this point was not solved: the deadline passed or the client "
+                              "went away");
         return;
     }
     sweep_one(job, i);

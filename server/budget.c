@@ -5,6 +5,7 @@
 #include "budget.h"
 
 #include <stdio.h>
+#include <string.h>
 
 /* The budget of the request this thread handles (handler.h). */
 static _Thread_local hd_budget *tl_budget;
@@ -58,7 +59,7 @@ int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
     return 0;
 }
 
-void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
+void hd_core_error_of(ci_status status, const ci_error *err, hd_core_error *out)
 {
     static const struct {
         ci_status status;
@@ -70,27 +71,47 @@ void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
         {CI_ENOTIMPL, 422, "not_implemented"},     {CI_ENOMEM, 500, "out_of_memory"},
         {CI_ECANCELLED, 503, "deadline_exceeded"},
     };
-    char field[sizeof err->field + 1], message[sizeof err->message + 1];
-    int http = 500;
-    const char *code = "internal";
+    char message[sizeof err->message + 1];
 
+    out->http = 500;
+    out->code = "internal";
     for (size_t i = 0; i < sizeof map / sizeof map[0]; i++) {
         if (map[i].status == status) {
-            http = map[i].http;
-            code = map[i].code;
+            out->http = map[i].http;
+            out->code = map[i].code;
         }
     }
     /* The core's strings need not be NUL-terminated at full length. */
-    snprintf(field, sizeof field, "%.*s", (int)sizeof err->field, err->field);
+    snprintf(out->field, sizeof out->field, "%.*s", (int)sizeof err->field, err->field);
     snprintf(message, sizeof message, "%.*s", (int)sizeof err->message, err->message);
     if (!message[0])
         snprintf(message, sizeof message, "the core failed (%s)", ci_status_name(status));
     if (status == CI_ECANCELLED && tl_budget && atomic_load(&tl_budget->cancel) == 1) {
-        hd_reply_error(out, http, code, field,
-                       "the computation ran past its deadline of %g s (options.max_seconds, at "
-                       "most the server's --max-request-seconds %g) and was stopped: %s",
-                       tl_budget->limit_s, tl_budget->max_seconds, message);
+        snprintf(out->message, sizeof out->message,
+                 "the computation ran past its deadline of %g s (options.max_seconds, at "
+                 "most the server's --max-request-seconds %g) and was stopped: %s",
+                 tl_budget->limit_s, tl_budget->max_seconds, message);
         return;
     }
-    hd_reply_error(out, http, code, field, "%s", message);
+    snprintf(out->message, sizeof out->message, "%s", message);
+}
+
+void hd_core_error_rename(ci_error *err, const char *from, const char *field, const char *shown)
+{
+    size_t n = strlen(from);
+    if (strncmp(err->field, from, sizeof err->field) != 0)
+        return;
+    snprintf(err->field, sizeof err->field, "%s", field);
+    if (strncmp(err->message, from, n) == 0) {
+        char rest[sizeof err->message];
+        snprintf(rest, sizeof rest, "%.*s", (int)(sizeof err->message - n), err->message + n);
+        snprintf(err->message, sizeof err->message, "%s%s", shown, rest);
+    }
+}
+
+void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err)
+{
+    hd_core_error e;
+    hd_core_error_of(status, err, &e);
+    hd_reply_error(out, e.http, e.code, e.field, "%s", e.message);
 }

@@ -18,6 +18,22 @@
    limit that applied); the field and message are the core's. */
 void hd_reply_core_error(hd_reply *out, ci_status status, const ci_error *err);
 
+/* A core error that names a field the request spells otherwise (a map's
+   m_range for the params.m of its corner): when err names from, it names
+   field instead, and a message that starts with from starts with shown. */
+void hd_core_error_rename(ci_error *err, const char *from, const char *field, const char *shown);
+
+/* The parts of that reply, for an error object inside a larger answer (a
+   sweep point): the same HTTP status, code, field ("" for null) and
+   message. */
+typedef struct {
+    int http;
+    const char *code; /* static */
+    char field[65];   /* ci_error's 64 bytes and a NUL */
+    char message[1024];
+} hd_core_error;
+void hd_core_error_of(ci_status status, const ci_error *err, hd_core_error *out);
+
 /*
  * A transport with a deadline (the HTTP server) binds an hd_budget to the
  * thread that handles a request; every handler then estimates the work

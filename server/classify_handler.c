@@ -6,6 +6,7 @@
 #include "classify_handler.h"
 
 #include "fields.h"
+#include "jsonutil.h"
 #include "jsonw.h"
 #include "colimpact/regions.h"
 #include "regions_handler.h"
@@ -23,19 +24,55 @@ static double tp_num(const cJSON *o, const char *key)
     return cJSON_IsNumber(x) ? x->valuedouble : NAN;
 }
 
-/* A whole query value as a finite number. */
+/* s[0..n) for a message: bytes outside printable ASCII percent-encoded
+   (a decoded parameter may hold any byte), cut at KEY_SHOWN with "...". */
+static const char *shown(const char *s, size_t n, char out[4 * KEY_SHOWN])
+{
+    size_t o = 0;
+    for (size_t i = 0; i < n; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (i == KEY_SHOWN) {
+            memcpy(out + o, "...", 3);
+            o += 3;
+            break;
+        }
+        if (c > 0x20 && c < 0x7f)
+            out[o++] = (char)c;
+        else
+            o += (size_t)snprintf(out + o, 4, "%%%02X", c);
+    }
+    out[o] = '\0';
+    return out;
+}
+
+/* A query value as a finite number: the JSON number syntax, nothing more
+   (strtod alone would take " 6", "0x10", "inf" and "nan"). */
 static int query_number(const char *s, const char *name, int required, double *out, hd_reply *err)
 {
-    if (!s || !*s) {
+    char text[4 * KEY_SHOWN];
+    size_t n = s ? strlen(s) : 0;
+    size_t off;
+    const char *why;
+    if (!s) {
         if (required)
             return fd_bad(err, "missing_field", name, "query parameter %s is required", name);
         return 0;
     }
-    char *end;
-    double x = strtod(s, &end);
-    if (end == s || *end || !isfinite(x))
-        return fd_bad(err, "invalid_value", name, "%s must be a finite number", name);
-    *out = x;
+    if (n == 0)
+        return fd_bad(err, "invalid_value", name,
+                      "query parameter %s is empty: give a number, or leave %s out%s", name, name,
+                      required ? "" : " for its default");
+    int digit_end = s[n - 1] >= '0' && s[n - 1] <= '9';
+    int sign_start = s[0] == '-' || (s[0] >= '0' && s[0] <= '9');
+    if (!sign_start || !digit_end || ju_check_syntax(s, n, &off, &why) != 0)
+        return fd_bad(err, "invalid_value", name, "%s = \"%s\" is not a number", name,
+                      shown(s, n, text));
+    double x = strtod(s, NULL);
+    if (!isfinite(x))
+        return fd_bad(err, "invalid_value", name,
+                      "%s = %s must be a finite number (this one overflows a double)", name,
+                      shown(s, n, text));
+    *out = x == 0 ? 0.0 : x;
     return 1;
 }
 
@@ -87,15 +124,20 @@ static int read_point(const char *const query[5], verdict *vd, hd_reply *out)
     for (int k = 0; k < 5; k++)
         if (query_number(query[k], names[k], k < 2, &x[k], out) < 0)
             return -1;
-    if (x[4] != floor(x[4]) || x[4] < 1 || x[4] > CI_N_MAX)
-        return fd_bad(out, "invalid_value", "N", "N must be an integer in [1, %d]", CI_N_MAX);
+    if (x[4] != floor(x[4]) || x[4] < 1 || x[4] > CI_N_MAX) {
+        char b[FD_NUM_BUF];
+        return fd_bad(out, "invalid_value", "N", "N = %s must be an integer in [1, %d]",
+                      fd_num(x[4], b), CI_N_MAX);
+    }
     vd->p = (ci_params){x[0], x[1], x[2], x[3], (int)x[4], 0.0};
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
     ci_status st = ci_params_check(&vd->p, &cerr);
     if (st != CI_OK) {
-        if (strncmp(cerr.field, "params.", 7) == 0)
-            memmove(cerr.field, cerr.field + 7, strlen(cerr.field + 7) + 1);
+        static const char *const core_names[5] = {"params.m", "params.v", "params.e",
+                                                  "params.alpha", "params.N"};
+        for (int k = 0; k < 5; k++)
+            hd_core_error_rename(&cerr, core_names[k], names[k], names[k]);
         hd_reply_core_error(out, st, &cerr);
         return -1;
     }
@@ -252,4 +294,96 @@ void hd_classify(const char *const query[5], int threads, struct cache_db *db, h
     if (vd.solved && solve_point(&vd, out) < 0)
         return;
     write_verdict(&vd, out);
+}
+
+void hd_query_add(hd_query *q, const char *key, size_t key_len, const char *value, size_t value_len)
+{
+    if (q->oom)
+        return;
+    if (q->n == q->cap) {
+        int cap = q->cap ? 2 * q->cap : 8;
+        hd_query_arg *a = realloc(q->args, (size_t)cap * sizeof *a);
+        if (!a) {
+            q->oom = 1;
+            return;
+        }
+        q->args = a;
+        q->cap = cap;
+    }
+    hd_query_arg *a = &q->args[q->n];
+    a->key = malloc(key_len + 1);
+    a->value = value ? malloc(value_len + 1) : NULL;
+    if (!a->key || (value && !a->value)) {
+        free(a->key);
+        free(a->value);
+        q->oom = 1;
+        return;
+    }
+    memcpy(a->key, key, key_len);
+    a->key[key_len] = '\0';
+    a->key_len = key_len;
+    if (value) {
+        memcpy(a->value, value, value_len);
+        a->value[value_len] = '\0';
+    }
+    q->n++;
+}
+
+void hd_query_free(hd_query *q)
+{
+    for (int i = 0; i < q->n; i++) {
+        free(q->args[i].key);
+        free(q->args[i].value);
+    }
+    free(q->args);
+    memset(q, 0, sizeof *q);
+}
+
+/* Which of the five parameters a decoded key is (the whole key, so that
+   "m\0x" is not m), or -1. */
+static int param_index(const hd_query_arg *a)
+{
+    static const char *const names[5] = {"m", "v", "e", "alpha", "N"};
+    for (int k = 0; k < 5; k++)
+        if (a->key_len == strlen(names[k]) && memcmp(a->key, names[k], a->key_len) == 0)
+            return k;
+    return -1;
+}
+
+void hd_classify_query(const hd_query *q, int threads, struct cache_db *db, hd_reply *out,
+                       hd_cache_state *state)
+{
+    const char *query[5] = {NULL, NULL, NULL, NULL, NULL};
+    int seen[5] = {0, 0, 0, 0, 0};
+    char text[4 * KEY_SHOWN];
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (q->oom) {
+        hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory for the query");
+        return;
+    }
+    for (int i = 0; i < q->n; i++) {
+        const hd_query_arg *a = &q->args[i];
+        int k = param_index(a);
+        if (a->key_len == 0 && !a->value) /* "&&" or a leading '&', as a trailing one */
+            continue;
+        if (a->key_len == 0) {
+            fd_bad(out, "unknown_field", "query", "a query parameter without a name (\"=%s\")",
+                   shown(a->value, strlen(a->value), text));
+            return;
+        }
+        if (k < 0) {
+            const char *key = shown(a->key, a->key_len, text);
+            fd_bad(out, "unknown_field", key,
+                   "unknown query parameter \"%s\"; /v1/classify accepts: m, v, e, alpha, N", key);
+            return;
+        }
+        if (seen[k]++) {
+            fd_bad(out, "duplicate_field", a->key, "query parameter %s is given twice", a->key);
+            return;
+        }
+        /* Given without '=': a value that is not there (not a default). */
+        query[k] = a->value ? a->value : "";
+    }
+    hd_classify(query, threads, db, out, state);
 }

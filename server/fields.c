@@ -5,10 +5,12 @@
  */
 #include "fields.h"
 
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #if defined(__GNUC__)
@@ -23,6 +25,20 @@ int fd_bad(hd_reply *err, const char *code, const char *field, const char *fmt, 
     va_end(ap);
     hd_reply_error(err, 400, code, field, "%s", msg);
     return -1;
+}
+
+const char *fd_num(double x, char buf[FD_NUM_BUF])
+{
+    int p = 1;
+    for (; p < 17; p++) {
+        snprintf(buf, FD_NUM_BUF, "%.*g", p, x);
+        if (strtod(buf, NULL) == x)
+            break;
+    }
+    if (isfinite(x) && fabs(x) >= DBL_MIN && p < 6)
+        p = 6; /* the same digits: %g writes no trailing zeros */
+    snprintf(buf, FD_NUM_BUF, "%.*g", p, x);
+    return buf;
 }
 
 /* out = path.key ("key" at the top level); a long key is cut at a UTF-8
@@ -89,6 +105,19 @@ int fd_check_keys(const cJSON *obj, const char *path, const char *const known[],
                 fd_join(field, path, key);
                 return fd_bad(err, "duplicate_field", field, "field \"%s\" is given twice", field);
             }
+        }
+    }
+    return 0;
+}
+
+int fd_refuse_unused(const cJSON *obj, const char *path, const fd_unused unused[], int n,
+                     hd_reply *err)
+{
+    for (int i = 0; obj && i < n; i++) {
+        if (cJSON_GetObjectItemCaseSensitive(obj, unused[i].key)) {
+            char field[FIELD_LEN];
+            fd_join(field, path, unused[i].key);
+            return fd_bad(err, "invalid_value", field, "%s %s", field, unused[i].why);
         }
     }
     return 0;

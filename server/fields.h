@@ -14,6 +14,12 @@
 #define FIELD_LEN 160 /* a dotted field path */
 #define KEY_SHOWN 64  /* bytes of an unknown key echoed back */
 
+#define FD_NUM_BUF 32
+/* x for a message: the fewest significant digits that read back to exactly
+   x (at least 6 for normal numbers, the layout of %g), as core/params.c
+   quotes values: a value past a limit never reads as the limit.  Returns
+   buf (FD_NUM_BUF bytes). */
+const char *fd_num(double x, char buf[FD_NUM_BUF]);
 /* Fill err with a 400 (code, field, printf-style message); returns -1. */
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))
@@ -25,6 +31,16 @@ void fd_join(char *out, const char *path, const char *key);
 const char *fd_type_name(const cJSON *v);
 /* Refuse keys of obj not in the NULL-terminated known, and repeated keys. */
 int fd_check_keys(const cJSON *obj, const char *path, const char *const known[], hd_reply *err);
+/* A member a request cannot use, and why: "is not used by ..." */
+typedef struct {
+    const char *key;
+    const char *why;
+} fd_unused;
+/* Refuse the first of the n members unused[] that obj has: a 400
+   "invalid_value" naming path.key, its message the field and the why.  obj
+   may be NULL (nothing to refuse). */
+int fd_refuse_unused(const cJSON *obj, const char *path, const fd_unused unused[], int n,
+                     hd_reply *err);
 int fd_get_object(const cJSON *obj, const char *path, const char *key, const cJSON **out,
                   hd_reply *err);
 /* A finite number (-0 read as 0); required: absent is an error. */

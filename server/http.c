@@ -85,7 +85,7 @@ struct request {
     /* What a computation needs, copied off the connection so that a
        long-lane worker can run it (compute()). */
     hd_accept accept;
-    char *query[5]; /* classify's m, v, e, alpha, N (NULL: absent) */
+    hd_query query; /* classify's query parameters, decoded, in order */
     hd_reply rep;
     hd_cache_state cs;
     int svg;
@@ -265,7 +265,7 @@ static void run_regions(server *sv, request *rq)
 
 static void run_classify(server *sv, request *rq)
 {
-    hd_classify((const char *const *)rq->query, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
+    hd_classify_query(&rq->query, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
 }
 
 /* One worker, items in order, each through the cache. */
@@ -325,19 +325,24 @@ static void run_long(void *arg)
     MHD_resume_connection(rq->conn);
 }
 
+/* One decoded query parameter, copied into the request's list. */
+static enum MHD_Result on_query_arg(void *cls, enum MHD_ValueKind kind, const char *key,
+                                    size_t key_size, const char *value, size_t value_size)
+{
+    (void)kind;
+    hd_query_add(cls, key ? key : "", key ? key_size : 0, value, value_size);
+    return MHD_YES;
+}
+
 /* The answer of a computing route, sent or (long work) handed to the long
    lane with the connection suspended: then 1 and nothing is queued yet. */
 static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
 {
-    static const char *const qkeys[5] = {"m", "v", "e", "alpha", "N"};
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
     rq->accept = accept_of(conn);
-    if (rq->route->run == run_classify)
-        for (int k = 0; k < 5; k++) {
-            const char *v = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, qkeys[k]);
-            rq->query[k] = v ? dup_str(v) : NULL;
-        }
+    if (rq->route->run == run_classify) /* every parameter, repeats too: the handler checks */
+        MHD_get_connection_values_n(conn, MHD_GET_ARGUMENT_KIND, on_query_arg, &rq->query);
     rq->slot = wd_slot_begin(sv->wd, ci ? ci->connect_fd : -1, sv->cfg->max_request_s);
     hd_budget *b = wd_slot_budget(rq->slot);
     if (b)
@@ -569,8 +574,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
     if (rq) {
         /* no answer was sent */
         wd_slot_end(rq->slot, "(closed)", rq->route ? rq->route->path : "-", 0);
-        for (int k = 0; k < 5; k++)
-            free(rq->query[k]);
+        hd_query_free(&rq->query);
         free(rq->rep.body);
         sb_free(&rq->body);
         free(rq);

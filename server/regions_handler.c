@@ -68,6 +68,70 @@ static int get_grid(const cJSON *root, int *gm, int *gv, hd_reply *err)
     return 1;
 }
 
+#define N_OF(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* The solve options no solve of a map reads (first-order model only, each
+   solve to its C_R moment, history 0), refused rather than ignored. */
+static int refuse_unused(const cJSON *options, ci_integrator integ, hd_reply *err)
+{
+    static const fd_unused always[] = {
+        {"history", "is not used by region maps: their solves have no history (each stops at "
+                    "its C_R moment)"},
+        {"tau_end", "is not used by region maps: each solve stops at its C_R moment (a later end "
+                    "would add work, not answers)"},
+        {"fe_elements", "is not used by region maps: they solve the first-order model only"},
+        {"fe_geometric", "is not used by region maps: they solve the first-order model only"},
+        {"fe_scene", "is not used by region maps: they solve the first-order model only"},
+        {"fe_scaled_inertia", "is not used by region maps: they solve the first-order model only"},
+    };
+    static const fd_unused adaptive[] = {
+        {"step", "is not used by the adaptive integrator (the region maps' default; it chooses "
+                 "its steps from options.tolerance): give integrator rk4, explicit or paper for "
+                 "a fixed step"},
+        {"allow_unstable", "is not used by the adaptive integrator (the region maps' default): "
+                           "it has no fixed step to force past a stability limit"},
+    };
+    if (fd_refuse_unused(options, "options", always, N_OF(always), err) < 0)
+        return -1;
+    if (integ == CI_INT_ADAPTIVE)
+        return fd_refuse_unused(options, "options", adaptive, N_OF(adaptive), err);
+    return 0;
+}
+
+/* The map's parameters against a solve's limits (ci_params_check) at both
+   corners of the box, so that a refusal quotes the value as a solve's does
+   (exactly), named as the request names it; and tol_m.  The core checks the
+   same limits again (ci_regions_compute), for callers of the C API. */
+static int check_values(const ci_regions_req *rq, hd_reply *out)
+{
+    static const char *const ranges[2][2] = {{"m_range[0]", "v_range[0]"},
+                                             {"m_range[1]", "v_range[1]"}};
+    const double corner[2][2] = {{rq->m_lo, rq->v_lo}, {rq->m_hi, rq->v_hi}};
+    for (int k = 0; k < 2; k++) {
+        ci_params p = {corner[k][0], corner[k][1], rq->e, rq->alpha, rq->N, 0.0};
+        ci_error cerr;
+        memset(&cerr, 0, sizeof cerr);
+        ci_status st = ci_params_check(&p, &cerr);
+        if (st == CI_OK)
+            continue;
+        hd_core_error_rename(&cerr, "params.m", "m_range", ranges[k][0]);
+        hd_core_error_rename(&cerr, "params.v", "v_range", ranges[k][1]);
+        hd_core_error_rename(&cerr, "params.e", "e", "e");
+        hd_core_error_rename(&cerr, "params.alpha", "alpha", "alpha");
+        hd_core_error_rename(&cerr, "params.N", "N", "N");
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
+    }
+    if (rq->tol_m != 0.0 &&
+        !(rq->tol_m >= CI_REGIONS_TOL_M_MIN && rq->tol_m <= CI_REGIONS_TOL_M_MAX)) {
+        char b[FD_NUM_BUF];
+        return fd_bad(out, "invalid_request", "tol_m",
+                      "tol_m = %s must be 0 (default) or in [%g, %g]", fd_num(rq->tol_m, b),
+                      CI_REGIONS_TOL_M_MIN, CI_REGIONS_TOL_M_MAX);
+    }
+    return 0;
+}
+
 /* The canonical text of a validated regions request (the cache key). */
 static char *regions_key(const ci_regions_req *rq, int svg)
 {
@@ -100,6 +164,8 @@ static char *regions_key(const ci_regions_req *rq, int svg)
     jw_num(&w, "c_u", s->c_u);
     jw_num(&w, "c_f", s->c_f);
     jw_long(&w, "max_steps", s->max_steps);
+    if (s->allow_unstable) /* only when set: the keys of other maps stay as they were */
+        jw_bool(&w, "allow_unstable", 1);
     jw_end_obj(&w);
     jw_end_obj(&w);
     return sb_finish(&b);
@@ -206,6 +272,8 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         rq->solve.integrator = own.integrator;
     if (!options || !cJSON_GetObjectItemCaseSensitive(options, "tolerance"))
         rq->solve.tolerance = own.tolerance; /* 0: the integrator's region default */
+    if (refuse_unused(options, rq->solve.integrator, out) < 0 || check_values(rq, out) < 0)
+        goto done;
     *svg = fmt == 1;
     rc = 0;
 done:

@@ -89,6 +89,54 @@ static int parse_values(const cJSON *root, double **vals, int *n, hd_reply *err)
     return 0;
 }
 
+/* The options no point of this sweep reads (each is solved to its C_R
+   moment, history 0; auto chooses its own mesh), refused rather than
+   ignored: a 400 naming the option. */
+static int refuse_unused(const cJSON *options, ci_model model, ci_integrator integ, hd_reply *err)
+{
+    static const fd_unused always[] = {
+        {"history", "is not used by sweeps: a point has no history (each is solved to its C_R "
+                    "moment only)"},
+        {"tau_end", "is not used by sweeps: each point is solved to its C_R moment only (a later "
+                    "end would add work, not answers)"},
+        {"fe_elements", "is not used by sweeps: auto chooses its own mesh from "
+                        "options.tolerance, and the other sweep models have no elements"},
+    };
+    static const fd_unused fe_only[] = {
+        {"fe_geometric", "is not used by this sweep: only finite elements read it, and only "
+                         "model auto may choose them"},
+        {"fe_scene", "is not used by this sweep: only finite elements read it, and only model "
+                     "auto may choose them"},
+        {"fe_scaled_inertia", "is not used by this sweep: only finite elements read it, and "
+                              "only model auto may choose them"},
+    };
+    static const fd_unused linear[] = {
+        {"integrator", "is not used by the linear model (a closed-form or modal solution)"},
+        {"step", "is not used by the linear model (a closed-form or modal solution)"},
+        {"tolerance", "is not used by the linear model (a closed-form or modal solution)"},
+        {"allow_unstable", "is not used by the linear model (a closed-form or modal solution)"},
+        {"damping", "is not used by the linear model (it has no damping)"},
+    };
+    static const fd_unused adaptive[] = {
+        {"step", "is not used by the adaptive integrator (it chooses its steps from "
+                 "options.tolerance); give integrator rk4, explicit or paper for a fixed step"},
+        {"allow_unstable", "is not used by the adaptive integrator (it has no fixed step to "
+                           "force past a stability limit)"},
+    };
+#define N_OF(a) ((int)(sizeof(a) / sizeof((a)[0])))
+    if (fd_refuse_unused(options, "options", always, N_OF(always), err) < 0)
+        return -1;
+    if (model != CI_MODEL_AUTO &&
+        fd_refuse_unused(options, "options", fe_only, N_OF(fe_only), err) < 0)
+        return -1;
+    if (model == CI_MODEL_LINEAR)
+        return fd_refuse_unused(options, "options", linear, N_OF(linear), err);
+    if (model == CI_MODEL_FIRST_ORDER && integ == CI_INT_ADAPTIVE)
+        return fd_refuse_unused(options, "options", adaptive, N_OF(adaptive), err);
+#undef N_OF
+    return 0;
+}
+
 /* A computed sweep, for its writers. */
 typedef struct {
     ci_model model;
@@ -126,9 +174,13 @@ static void sweep_json(jwriter *w, const sweep_answer *a)
         jw_num(w, "v", pts[i].v);
         solves++;
         if (pts[i].status != CI_OK) {
+            /* the error object a solve of this point answers */
+            hd_core_error e;
+            hd_core_error_of(pts[i].status, &pts[i].error, &e);
             jw_obj(w, "error");
-            jw_str(w, "code", ci_status_name(pts[i].status), 32);
-            jw_str(w, "message", "the model cannot answer this point", 64);
+            jw_str(w, "code", e.code, 64);
+            jw_str(w, "message", e.message, sizeof e.message);
+            jw_str_or_null(w, "field", e.field, sizeof e.field);
             jw_end_obj(w);
             jw_end_obj(w);
             continue;
@@ -170,8 +222,10 @@ static void sweep_csv(strbuf *b, const ci_sweep_point *pts, int n)
         sb_putc(b, ',');
         sb_number(b, p->v);
         if (p->status != CI_OK) {
+            hd_core_error e;
+            hd_core_error_of(p->status, &p->error, &e);
             sb_puts(b, ",,,,,,,");
-            sb_puts(b, ci_status_name(p->status));
+            sb_puts(b, e.code);
             sb_putc(b, '\n');
             continue;
         }
@@ -270,7 +324,8 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0)
+    if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0 ||
+        refuse_unused(options, (ci_model)model, opt.integrator, out) < 0)
         goto done;
     const ci_sweep_req rq = {(ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads};
     ci_work work;

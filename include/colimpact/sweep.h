@@ -17,6 +17,8 @@ typedef enum { CI_VARY_M = 0, CI_VARY_V } ci_vary;
 typedef struct {
     double m, v;       /* the point's parameters */
     ci_status status;  /* CI_OK, or why this point has no answer */
+    ci_error error;    /* status not CI_OK: the point's solve's error (field, message as
+                          ci_solve gave them); zeroed otherwise */
     double cr, cr_raw; /* primary C_R, clipped and raw */
     ci_region region;
     double peak_load_primary; /* largest compression before the C_R moment, units of P_E */
@@ -40,8 +42,8 @@ typedef struct {
 } ci_sweep_req;
 
 /* Solve the sweep rq on up to rq->threads worker threads.  A point the
- * model cannot answer carries its status (the sweep goes on); the call
- * itself fails (CI_EINVAL, err set) only for bad arguments: base, options,
+ * model cannot answer carries its status and its solve's error (the sweep
+ * goes on); the call itself fails (CI_EINVAL, err set) only for bad arguments: base, options,
  * n outside [1, CI_SWEEP_MAX], a value that makes the parameters invalid;
  * and CI_ECANCELLED when opt->cancel was set during the sweep (the points
  * not solved carry CI_ECANCELLED; the flag is read between points and
