@@ -162,8 +162,11 @@ paths:
             `duplicate_field`, `missing_field`, `invalid_value` (not finite,
             not an integer, not one of the allowed names, both or neither of
             two exclusive fields), `invalid_request` (a value outside the
-            model's limits, as the core checks them), `io_error` (command
-            line only: the file cannot be read; field `file`).
+            model's limits, as the core checks them; the limits are the
+            schema's `minimum` / `maximum`), `io_error` (command line only:
+            the file cannot be read; field `file`), `bad_request` (the HTTP
+            framing or target, see Strict HTTP: the header's name or `path`
+            as `field`).
           content:
             application/json:
               schema:
@@ -218,11 +221,7 @@ paths:
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
-          description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/Error'
+          $ref: '#/components/responses/Internal'
         '503':
           description: |
             The lane the request needs is full; code `overloaded`.  Short
@@ -243,11 +242,19 @@ paths:
             (the server's log says so).
           headers:
             Retry-After:
-              schema: {type: integer}
+              description: "Seconds to wait before retrying; sent with `overloaded` only."
+              schema: {type: integer, minimum: 1}
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+              examples:
+                overloaded:
+                  value: {"error": {"code": "overloaded", "field": null,
+                                    "message": "too many solves in progress; retry shortly"}}
+                deadline_exceeded:
+                  value: {"error": {"code": "deadline_exceeded", "field": "options.max_seconds",
+                                    "message": "the computation passed its deadline of 30 s and was stopped"}}
   /healthz:
     get:
       summary: Liveness, and whether the result cache is in use
@@ -290,8 +297,14 @@ paths:
                       anyOf:
                         - required: [cache]
                         - required: [cache_reason]
+        '400':
+          $ref: '#/components/responses/BadHttp'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
     head:
       summary: Liveness, headers only
       operationId: healthzHead
@@ -303,6 +316,10 @@ paths:
           description: As GET (a refused request target or header), without the body.
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          description: As GET, without the body.
+        '501':
+          description: As GET (a transfer coding other than chunked), without the body.
   /v1/version:
     get:
       summary: Versions of the service and of each model (part of every cache key)
@@ -323,8 +340,14 @@ paths:
                     type: object
                     required: [linear, first_order]
                     additionalProperties: {type: string}
+        '400':
+          $ref: '#/components/responses/BadHttp'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
     head:
       summary: Versions, headers only
       operationId: versionHead
@@ -336,6 +359,10 @@ paths:
           description: As GET (a refused request target or header), without the body.
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          description: As GET, without the body.
+        '501':
+          description: As GET (a transfer coding other than chunked), without the body.
   /v1/regions:
     post:
       summary: Region boundaries (the paper's interaction curves, Figs. 10-11)
@@ -373,7 +400,13 @@ paths:
             image/svg+xml:
               schema: {type: string}
         '400':
-          description: Invalid request (field named).
+          description: |
+            Invalid request (field named): a value outside its limits, an
+            unknown or repeated key, an option of `options` that a region map
+            cannot use (only integrator, tolerance, max_steps, damping and
+            max_seconds steer its solves; anything else, such as
+            `options.step` or `options.history`, is refused naming it), or a
+            strict-HTTP `bad_request`.
           content:
             application/json:
               schema:
@@ -396,15 +429,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
         '503':
-          description: |
-            Too many computations in flight (`overloaded`, `Retry-After`), or
-            the computation passed its deadline (`deadline_exceeded`, see
-            /v1/solve).
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/Error'
+          $ref: '#/components/responses/Unavailable'
   /v1/sweep:
     post:
       summary: C_R and primary peak load along m or v (the paper's Figs. 8, 9, 12, 14)
@@ -444,7 +472,14 @@ paths:
               schema:
                 type: string
         '400':
-          description: Malformed or invalid request (field named; `values[i]` for a bad value).
+          description: |
+            Malformed or invalid request (field named; `values[i]` for a bad
+            value; the first value is checked against the limits of
+            `params`, a later one out of range is a point error), an option
+            of `options` that a sweep cannot use (only integrator, step,
+            tolerance, max_steps, allow_unstable, damping and max_seconds
+            steer its solves; `options.history`, `options.fields` and the
+            others are refused naming them), or a strict-HTTP `bad_request`.
           content:
             application/json:
               schema:
@@ -469,15 +504,10 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
         '503':
-          description: |
-            Too many computations in flight (`overloaded`, `Retry-After`), or
-            the computation passed its deadline (`deadline_exceeded`, see
-            /v1/solve).
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/Error'
+          $ref: '#/components/responses/Unavailable'
   /v1/batch:
     post:
       summary: Many solves in one request (design tools, benchmarks)
@@ -519,7 +549,8 @@ paths:
             Malformed body: not JSON (field `body`), not an object (a bare
             array: field `requests`), an unknown or repeated key, `requests`
             missing, not an array or longer than 1000 items (field
-            `requests`).
+            `requests`), or a strict-HTTP `bad_request`.  A bad item is not
+            a 400: it is answered by its own item error inside the 200.
           content:
             application/json:
               schema:
@@ -536,13 +567,21 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
         '503':
           description: |
             Too many computations in flight (`overloaded`, `Retry-After`); a
-            batch counts as one.  The items share one work budget and one
-            deadline: an item estimated past what is left is answered 422
-            `limit_exceeded` (field `items`), items cut by the deadline 503
-            `deadline_exceeded`, each in its place.
+            batch counts as one.  Or `deadline_exceeded` for the whole batch
+            when it waited in the long lane's queue past its deadline.  The
+            items share one work budget and one deadline: an item estimated
+            past what is left is answered 422 `limit_exceeded` (field
+            `items`), items cut by the deadline 503 `deadline_exceeded`, each
+            in its place inside a 200.
+          headers:
+            Retry-After:
+              description: "Seconds to wait before retrying; sent with `overloaded` only."
+              schema: {type: integer, minimum: 1}
           content:
             application/json:
               schema:
@@ -557,16 +596,21 @@ paths:
         a miss, `X-Cache`).  A point within the refinement tolerance of a
         boundary, outside the box, or on a line of constant v that one of the
         curves does not cross is solved directly (`method: solved`, with its
-        `cr_raw`).
+        `cr_raw`).  The query takes exactly the parameters listed, each at
+        most once: an unknown or repeated one is a 400 naming it.
       parameters:
-        - {name: m, in: query, required: true, schema: {type: number}}
-        - {name: v, in: query, required: true, schema: {type: number}}
-        - {name: e, in: query, schema: {type: number, default: 0}}
-        - {name: alpha, in: query, schema: {type: number, default: 0}}
-        - {name: N, in: query, schema: {type: integer, default: 1}}
+        - $ref: '#/components/parameters/ClassifyM'
+        - $ref: '#/components/parameters/ClassifyV'
+        - $ref: '#/components/parameters/ClassifyE'
+        - $ref: '#/components/parameters/ClassifyAlpha'
+        - $ref: '#/components/parameters/ClassifyN'
       responses:
         '200':
           description: The region.
+          headers:
+            X-Cache:
+              description: "`hit` or `miss`: the region map of (e, alpha, N) was in the cache or computed now.  Absent while the cache is off."
+              schema: {type: string, enum: [hit, miss]}
           content:
             application/json:
               schema:
@@ -586,32 +630,140 @@ paths:
                   boundary_distance_m: {type: number, description: "relative distance in m to the nearest boundary crossing at this v"}
                   tol_m: {type: number}
         '400':
-          description: A missing or invalid query parameter (named in `field`).
+          description: |
+            A missing, invalid, out-of-range, unknown or repeated query
+            parameter (named in `field`: `m`, `v`, `e`, `alpha`, `N`, or the
+            unknown name; the limits of `params`, and 2 alpha^2 < m), or a
+            strict-HTTP `bad_request`.
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+              examples:
+                missing:
+                  value: {"error": {"code": "missing_field", "field": "v",
+                                    "message": "query parameter v is required"}}
+                out_of_range:
+                  value: {"error": {"code": "invalid_request", "field": "m",
+                                    "message": "params.m = 0 must be > 0"}}
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '422':
+          description: |
+            A point solved directly that the model cannot answer (for
+            instance `limit_exceeded` when its estimated cost exceeds the
+            work budget, see /v1/solve), or a region map that cannot be
+            computed.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
+        '503':
+          $ref: '#/components/responses/Unavailable'
     head:
       summary: Region of a point, headers only
       operationId: classifyHead
       description: The GET's status and headers (`Content-Type`, `Content-Length`, `X-Cache`; the map is computed on a miss as for GET), no body.
       parameters:
-        - {name: m, in: query, required: true, schema: {type: number}}
-        - {name: v, in: query, required: true, schema: {type: number}}
-        - {name: e, in: query, schema: {type: number, default: 0}}
-        - {name: alpha, in: query, schema: {type: number, default: 0}}
-        - {name: N, in: query, schema: {type: integer, default: 1}}
+        - $ref: '#/components/parameters/ClassifyM'
+        - $ref: '#/components/parameters/ClassifyV'
+        - $ref: '#/components/parameters/ClassifyE'
+        - $ref: '#/components/parameters/ClassifyAlpha'
+        - $ref: '#/components/parameters/ClassifyN'
       responses:
         '200':
           description: As GET, without the body.
         '400':
-          description: As GET (a refused request target or header), without the body.
+          description: As GET (a bad query parameter, a refused request target or header), without the body.
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        '422':
+          description: As GET, without the body.
+        '500':
+          description: As GET, without the body.
+        '501':
+          description: As GET (a transfer coding other than chunked), without the body.
+        '503':
+          description: As GET (`Retry-After` with `overloaded`), without the body.
+          headers:
+            Retry-After:
+              schema: {type: integer, minimum: 1}
 components:
+  parameters:
+    ClassifyM:
+      name: m
+      in: query
+      required: true
+      description: Mass parameter, as `params.m` of a solve.
+      schema: {type: number, minimum: 1.0e-6, maximum: 1.0e+6}
+      example: 6
+    ClassifyV:
+      name: v
+      in: query
+      required: true
+      description: Velocity parameter, as `params.v` of a solve.
+      schema: {type: number, minimum: 1.0e-6, maximum: 1000}
+      example: 1
+    ClassifyE:
+      name: e
+      in: query
+      description: Imperfection parameter, as `params.e` of a solve.
+      schema: {type: number, default: 0, minimum: -100, maximum: 100}
+      example: 0.01
+    ClassifyAlpha:
+      name: alpha
+      in: query
+      description: Impact-angle parameter, as `params.alpha` of a solve (2 alpha^2 < m).  A point with 2 alpha^2 >= 0.01 (the box's smallest m) is solved directly.
+      schema: {type: number, default: 0, minimum: 0, maximum: 10}
+      example: 0
+    ClassifyN:
+      name: N
+      in: query
+      description: Number of bays, as `params.N` of a solve.
+      schema: {type: integer, default: 1, minimum: 1, maximum: 1000}
+      example: 1
   responses:
+    BadHttp:
+      description: |
+        A request refused before any route is looked at (see Strict HTTP):
+        code `bad_request`, the header's name or `path` as `field`; the
+        connection closes.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            {"error": {"code": "bad_request", "field": "Host", "message": "more than one Host header"}}
+    Internal:
+      description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+    Unavailable:
+      description: |
+        Too many computations in flight (`overloaded`, with `Retry-After`),
+        or the computation passed its deadline (`deadline_exceeded`, field
+        `options.max_seconds`, no `Retry-After`; see /v1/solve).
+      headers:
+        Retry-After:
+          description: "Seconds to wait before retrying; sent with `overloaded` only."
+          schema: {type: integer, minimum: 1}
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          examples:
+            overloaded:
+              value: {"error": {"code": "overloaded", "field": null,
+                                "message": "the long lane is full (1 running, 16 waiting); retry shortly"}}
+            deadline_exceeded:
+              value: {"error": {"code": "deadline_exceeded", "field": "options.max_seconds",
+                                "message": "the computation passed its deadline of 30 s and was stopped"}}
     UnsupportedMediaType:
       description: |
         The body is not declared JSON: `Content-Type` missing, repeated or
@@ -666,21 +818,67 @@ components:
       type: object
       additionalProperties: false
       properties:
-        e: {type: number, default: 0}
-        alpha: {type: number, default: 0, description: "alpha_bar; 2 alpha^2 < m_range[0]"}
-        N: {type: integer, default: 1}
-        m_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.01, 1000]}
-        v_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.03, 30]}
-        grid:
+        e: {type: number, default: 0, minimum: -100, maximum: 100, example: 0.01, description: "Imperfection parameter, as params.e."}
+        alpha: {type: number, default: 0, minimum: 0, maximum: 10, example: 0, description: "alpha_bar, as params.alpha; 2 alpha^2 < m_range[0] (else a 400 naming alpha)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
+        m_range:
           type: array
-          description: Grid nodes in m and in v (log-spaced), each in [4, 400]; default 8 per decade of m, 6 per decade of v (at least 9).
-          items: {type: integer}
+          description: "[lo, hi] in m, 0 < lo < hi, both within the limits of params.m."
+          items: {type: number, minimum: 1.0e-6, maximum: 1.0e+6}
           minItems: 2
           maxItems: 2
-        tol_m: {type: number, default: 0.001, description: "relative accuracy in m of a boundary point, [1e-6, 0.05]"}
-        format: {type: string, enum: [json, svg], default: json}
+          default: [0.01, 1000]
+          example: [0.01, 1000]
+        v_range:
+          type: array
+          description: "[lo, hi] in v, 0 < lo < hi, both within the limits of params.v."
+          items: {type: number, minimum: 1.0e-6, maximum: 1000}
+          minItems: 2
+          maxItems: 2
+          default: [0.03, 30]
+          example: [0.03, 30]
+        grid:
+          type: array
+          description: Grid nodes in m and in v (log-spaced), each in [4, 400]; default 12 per decade of m, 8 per decade of v (at least 9).
+          items: {type: integer, minimum: 4, maximum: 400}
+          minItems: 2
+          maxItems: 2
+          example: [41, 25]
+        tol_m:
+          type: number
+          default: 0.001
+          minimum: 0
+          maximum: 0.05
+          not: {type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 1.0e-6}
+          example: 0.001
+          description: "Relative accuracy in m of a boundary point, [1e-6, 0.05]; 0 = the default."
+        format: {type: string, enum: [json, svg], default: json, example: json}
         options:
-          $ref: '#/components/schemas/Options'
+          $ref: '#/components/schemas/RegionsOptions'
+    RegionsOptions:
+      type: object
+      additionalProperties: false
+      description: |
+        The options of a region map's solves (first-order model, C_R only,
+        no history).  Only these steer them; any other option of a solve is
+        a 400 naming it.
+      properties:
+        integrator:
+          type: string
+          enum: [rk4, explicit, paper, adaptive]
+          default: adaptive
+          example: adaptive
+          description: The grid's integrator (default adaptive, the converged reference).
+        tolerance:
+          type: number
+          minimum: 1.0e-13
+          maximum: 0.1
+          example: 1.0e-10
+          description: The integrator's accuracy target (default 1e-10 for adaptive, 1e-6 for the others).
+        max_steps: {type: integer, minimum: 1, maximum: 20000000, default: 2000000, example: 2000000}
+        max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30, description: "Work budget in seconds, as for /v1/solve; 0 = the server's."}
+        damping:
+          $ref: '#/components/schemas/Damping'
     RegionsResponse:
       type: object
       required: [linear_transition, transition_collapse, euler, jumps, tol_m, grid, cost, cached]
@@ -731,38 +929,75 @@ components:
       type: object
       required: [vary, values, fixed]
       additionalProperties: false
+      description: |
+        `options.tolerance` is the target error on C_R for model `auto`
+        (in [1e-8, 0.5]) and the integrator's accuracy target for `linear`
+        and `first_order` (in [1e-13, 0.1]).
+      anyOf:
+        - required: [model]
+          properties:
+            model: {enum: [linear, first_order]}
+            options:
+              properties:
+                tolerance: {maximum: 0.1}
+        - properties:
+            model: {enum: [auto]}
+            options:
+              properties:
+                tolerance: {minimum: 1.0e-8}
       properties:
-        vary: {type: string, enum: [m, v]}
-        format: {type: string, enum: [json, csv], default: json, description: "csv: the points as a table."}
+        vary: {type: string, enum: [m, v], example: m}
+        format: {type: string, enum: [json, csv], default: json, example: json, description: "csv: the points as a table."}
         values:
-          description: The values of the varied parameter (1 to 10000), or a range.
+          description: |
+            The values of the varied parameter (1 to 10000), or a range.  The
+            first is checked against the limits of `params` (a 400 naming
+            `values[0]`); a later one the model cannot take is answered by
+            that point's `error`.
           oneOf:
             - type: array
               minItems: 1
               maxItems: 10000
               items: {type: number}
+              example: [1, 3, 6, 15]
             - type: object
               required: [from, to, points]
               additionalProperties: false
               properties:
-                from: {type: number}
-                to: {type: number}
-                points: {type: integer, minimum: 2, maximum: 10000}
-                log: {type: boolean, default: true, description: "log spacing (from, to > 0)"}
+                from: {type: number, example: 1, description: "> 0 for a log sweep (else a 400 naming values.from)."}
+                to: {type: number, example: 30, description: "> 0 for a log sweep."}
+                points: {type: integer, minimum: 2, maximum: 10000, example: 12}
+                log: {type: boolean, default: true, example: true, description: "log spacing (from, to > 0)"}
         fixed:
-          description: The other parameters (as `params` of a solve; the varied one may be omitted).
+          description: The other parameters (as `params` of a solve, with its limits; the varied one may be omitted).
           type: object
           additionalProperties: false
           properties:
-            m: {type: number}
-            v: {type: number}
-            e: {type: number}
-            alpha: {type: number}
-            N: {type: integer}
-            eps_E: {type: number}
-        model: {type: string, enum: [auto, linear, first_order], default: auto}
+            m: {type: number, minimum: 1.0e-6, maximum: 1.0e+6, example: 6}
+            v: {type: number, minimum: 1.0e-6, maximum: 1000, example: 1}
+            e: {type: number, minimum: -100, maximum: 100, default: 0, example: 0.01}
+            alpha: {type: number, minimum: 0, maximum: 10, default: 0, example: 0}
+            N: {type: integer, minimum: 1, maximum: 1000, default: 1, example: 1}
+            eps_E: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 1, default: 0, example: 0.001}
+        model: {type: string, enum: [auto, linear, first_order], default: auto, example: first_order}
         options:
-          $ref: '#/components/schemas/Options'
+          $ref: '#/components/schemas/SweepOptions'
+    SweepOptions:
+      type: object
+      additionalProperties: false
+      description: |
+        The options of a sweep's solves (stopped at the C_R moment, no
+        history).  Only these steer them; any other option of a solve is a
+        400 naming it.
+      properties:
+        integrator: {type: string, enum: [rk4, explicit, paper, adaptive], default: rk4, example: rk4}
+        step: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1000, example: 0.01, description: "Fixed step dtau, as for /v1/solve."}
+        tolerance: {type: number, minimum: 1.0e-13, maximum: 0.5, example: 0.01, description: "See SweepRequest: the range depends on the model."}
+        max_steps: {type: integer, minimum: 1, maximum: 20000000, default: 2000000, example: 2000000}
+        allow_unstable: {type: boolean, default: false, example: false}
+        max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30}
+        damping:
+          $ref: '#/components/schemas/Damping'
     SweepResponse:
       type: object
       required: [vary, model, fixed, points, cost, cached, versions]
@@ -790,10 +1025,7 @@ components:
                 enum: [linear, first_order, fe]
                 description: The model that answered this point (with model auto, chosen point by point).
               error:
-                type: object
-                properties:
-                  code: {type: string}
-                  message: {type: string}
+                $ref: '#/components/schemas/ErrorObject'
         cost:
           type: object
           properties:
@@ -811,8 +1043,17 @@ components:
         requests:
           type: array
           maxItems: 1000
-          description: Solve requests; an invalid one gets its own error item, not a 400 for the batch.
-          items: {$ref: '#/components/schemas/SolveRequest'}
+          description: |
+            Solve requests (each as `SolveRequest`).  An item is not checked
+            as part of the batch: any JSON value is taken, and one that is
+            not a valid solve request is answered by its own item error
+            (`BatchItemError`, status 400) inside the 200, the other items
+            answered all the same.
+          items:
+            description: A solve request (SolveRequest); anything else is an item error, not a 400.
+          example:
+            - {"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01}, "options": {"history": 0}}
+            - {"model": "linear", "params": {"m": 6, "v": 1}, "options": {"history": 0}}
     BatchResponse:
       type: object
       required: [results]
@@ -834,18 +1075,39 @@ components:
       additionalProperties: false
       properties:
         error:
-          $ref: '#/components/schemas/Error/properties/error'
-        status: {type: integer, enum: [400, 413, 422, 500]}
+          $ref: '#/components/schemas/ErrorObject'
+        status: {type: integer, enum: [400, 413, 422, 500, 503]}
         line: {type: integer, minimum: 1, description: "`colimpact batch` only: the input line (blank lines counted)."}
     SolveRequest:
       type: object
       additionalProperties: false
-      description: Exactly one of `params` and `physical` (both or neither is a 400 with field `params`).
+      description: |
+        Exactly one of `params` and `physical` (both or neither is a 400
+        with field `params`).  `options.tolerance` is the target error on
+        C_R for models `auto` and `fe` (in [1e-8, 0.5]) and the
+        integrator's accuracy target for `linear` and `first_order` (in
+        [1e-13, 0.1]).
+      oneOf:
+        - required: [params]
+        - required: [physical]
+      anyOf:
+        - required: [model]
+          properties:
+            model: {enum: [linear, first_order]}
+            options:
+              properties:
+                tolerance: {maximum: 0.1}
+        - properties:
+            model: {enum: [auto, fe]}
+            options:
+              properties:
+                tolerance: {minimum: 1.0e-8}
       properties:
         format:
           type: string
           enum: [json, csv]
           default: json
+          example: json
           description: |
             `csv`: the history as a table (see the 200 answer); without
             `format`, `Accept: text/csv` asks for the same.
@@ -853,6 +1115,7 @@ components:
           type: string
           enum: [auto, linear, first_order, fe]
           default: auto
+          example: first_order
           description: |
             `auto` takes the cheapest model whose measured error bound on C_R
             (against the converged finite element answer) meets
@@ -883,38 +1146,59 @@ components:
       properties:
         m:
           type: number
+          minimum: 1.0e-6
+          maximum: 1.0e+6
+          example: 6
           description: Mass parameter (N pi)^2 eps_E (m_a / m_c) / cos^2(alpha); 1e-6 <= m <= 1e6.
         v:
           type: number
+          minimum: 1.0e-6
+          maximum: 1000
+          example: 1
           description: Velocity parameter v0 cos(alpha) / (N pi c eps_E^1.5); 1e-6 <= v <= 1e3.
         e:
           type: number
           default: 0
+          minimum: -100
+          maximum: 100
+          example: 0.01
           description: Imperfection parameter e_bar = e / r; |e| <= 100.
         alpha:
           type: number
           default: 0
+          minimum: 0
+          maximum: 10
+          example: 0
           description: |
             Impact-angle parameter alpha_bar = sqrt(eps_E) tan(alpha);
-            0 <= alpha <= 10 and 2 alpha^2 < m (the first-order model
-            assumes alpha^2 << m; a warning above alpha^2/m = 0.01).
+            0 <= alpha <= 10 and 2 alpha^2 < m (a 400 naming `params.alpha`
+            otherwise; the first-order model assumes alpha^2 << m; a warning
+            above alpha^2/m = 0.01).
         N:
           type: integer
           default: 1
           minimum: 1
           maximum: 1000
+          example: 1
           description: Number of bays; enters only through s = (-1)^N.
         eps_E:
           type: number
           default: 0
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 1
+          example: 0.001
           description: |
             Euler strain (N pi r / l)^2, 0 < eps_E < 1, or 0 when unknown.
             Only used for the validity warnings (axial-wave parameter w and
-            axial transits per contact).
+            axial transits per contact), and needed by model `fe`.
     Physical:
       type: object
       additionalProperties: false
       required: [E, rho, A, L, mass, v0]
+      oneOf:
+        - required: [I]
+        - required: [r]
       description: |
         Physical input in SI units (docs/model.md, the scene). Exactly one of `I`
         and `r` (both, or neither, is a 400 with field `physical.I`). Every
@@ -925,25 +1209,29 @@ components:
         alpha: `physical.angle_deg`). The Euler strain (N pi r / L)^2 must be
         below 1 (else field `physical.L`).
       properties:
-        E: {type: number, description: "Young's modulus, Pa (> 0)."}
-        rho: {type: number, description: "Density, kg/m^3 (> 0)."}
-        A: {type: number, description: "Cross-section area, m^2 (> 0)."}
-        I: {type: number, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
-        r: {type: number, description: "Radius of gyration, m (> 0)."}
-        L: {type: number, description: "Column length l, m (> 0)."}
-        N: {type: integer, default: 1, minimum: 1, maximum: 1000, description: "Number of bays."}
-        mass: {type: number, description: "Attached mass m_a, kg (> 0)."}
-        v0: {type: number, description: "Impact speed, m/s (> 0)."}
+        E: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 7.0e+10, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 2700, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-4, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-8, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 0.01, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
+        mass: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 10, description: "Attached mass m_a, kg (> 0)."}
+        v0: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 5, description: "Impact speed, m/s (> 0)."}
         angle_deg:
           type: number
           default: 0
           minimum: 0
           exclusiveMaximum: true
           maximum: 90
+          example: 10
           description: Angle between the column axis and the wall normal, degrees, in [0, 90).
         imperfection:
           type: number
           default: 0
+          minimum: -1.0e+30
+          maximum: 1.0e+30
+          example: 1.0e-4
           description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
     Options:
       type: object
@@ -954,6 +1242,8 @@ components:
           default: 400
           minimum: 0
           maximum: 100000
+          not: {enum: [1]}
+          example: 50
           description: |
             Samples in the returned histories, uniformly spaced in tau over
             [0, tau_end]; 0 = no history. 1 is refused (0 or at least 2).
@@ -961,6 +1251,7 @@ components:
           type: string
           enum: [rk4, explicit, paper, adaptive]
           default: rk4
+          example: rk4
           description: |
             First-order model only. `rk4` (default): classical fourth-order
             Runge-Kutta with automatic step control, the contact switch hit
@@ -975,6 +1266,7 @@ components:
           exclusiveMinimum: true
           minimum: 0
           maximum: 1000
+          example: 0.001
           description: |
             Fixed step dtau (rk4, explicit, paper), 0 < step <= 1000; omit it for
             the automatic step. A step above the stability limit 2/omega_max
@@ -983,7 +1275,9 @@ components:
           type: number
           minimum: 1.0e-13
           maximum: 0.5
+          example: 1.0e-9
           description: |
+            The range depends on the model (SolveRequest says which).
             For model `auto` and `fe`: the target |C_R error| (absolute, in
             [1e-8, 0.5]; auto's default 0.01); for `fe` without
             `fe_elements` it sets the mesh (elements per bay doubled until
@@ -996,18 +1290,21 @@ components:
           default: 0
           minimum: 0
           maximum: 1000000
+          example: 0
           description: Integrate at least to this tau; 0 = stop once separation is proven.
         max_steps:
           type: integer
           default: 2000000
           minimum: 1
           maximum: 20000000
+          example: 2000000
           description: Refuse (422 `limit_exceeded`) a solve needing more time steps.
         max_seconds:
           type: number
           default: 0
           minimum: 0
           maximum: 86400
+          example: 30
           description: |
             The work budget of this request in seconds, 0 = the server's.
             Over HTTP the limit is the smaller of this and the server's
@@ -1020,23 +1317,31 @@ components:
         allow_unstable:
           type: boolean
           default: false
+          example: false
           description: Run a step above the stability limit anyway (for stability studies).
         fe_elements:
           type: integer
           default: 8
-          description: "Finite elements per bay (model fe), [2, 256]; 8 gives C_R within 0.4% of the converged value at m = 6, v = 1, e = 0.01, eps_E = 1e-3."
+          minimum: 0
+          maximum: 256
+          not: {enum: [1]}
+          example: 16
+          description: "Finite elements per bay (model fe), [2, 256], or 0 for the default; 8 gives C_R within 0.4% of the converged value at m = 6, v = 1, e = 0.01, eps_E = 1e-3."
         fe_geometric:
           type: boolean
           default: true
+          example: true
           description: "Model fe: the local geometric term N L/30 [[4,-1],[-1,4]] on the element end moments (Euler load +0.05% at 4 elements instead of +5%)."
         fe_scaled_inertia:
           type: boolean
           default: false
+          example: false
           description: "Model fe: raise the rotary inertia so that the axial limit governs the step (3/(1 - 12 r^2/l0^2) times the physical rho I l0/2 at least). Fewer steps, but C_R shifts and the mass matrix changes with the mesh (measured in tests/test_fe_limits.c); the default keeps the physical inertia."
         fe_scene:
           type: integer
           enum: [0, 1, 2]
           default: 0
+          example: 0
           description: "Model fe: 0 the paper's scene (the column with the mass strikes the wall); 1 a drop test (a free mass strikes the top of a column whose base is fixed, pinned); 2 the same with the base clamped. In the drop test u0 and du0 are the mass's, C_R its velocity at the first separation lasting 2l/c, P1 the contact force at the top."
         damping:
           $ref: '#/components/schemas/Damping'
@@ -1044,6 +1349,7 @@ components:
           type: array
           minItems: 1
           uniqueItems: true
+          example: [cr, region, peak_load]
           description: |
             The top-level members of the answer to write (JSON answers
             only); `model`, `warnings` with `warning_codes`, and `cached`
@@ -1064,6 +1370,7 @@ components:
           type: array
           minItems: 1
           uniqueItems: true
+          example: [tau, P]
           description: |
             The series of `history`, `history_si` and the csv columns to
             write (default all, in the order listed here). Output only, but
@@ -1072,19 +1379,32 @@ components:
             type: string
             enum: [tau, u0, du0, f, P, P1, contact]
     Damping:
-      type: object
-      additionalProperties: false
       description: |
         Viscous damping C = diag(c_u, c_f) (docs/model.md, the first-order model), given
-        either as coefficients {c_u, c_f} or as ratios {zeta_u, zeta_f}, with
-        c_u = 2 zeta_u v sqrt(m) and c_f = zeta_f v; an omitted member is 0.
-        Mixing the two forms is a 400 with field `options.damping`. The
-        resulting coefficients must lie in [0, 1e6]. Default: no damping.
+        either as coefficients {c_u, c_f} (`DampingCoefficients`) or as
+        ratios {zeta_u, zeta_f} (`DampingRatios`), with c_u = 2 zeta_u v
+        sqrt(m) and c_f = zeta_f v; an omitted member is 0 (`{}` is no
+        damping).  Mixing the two forms is a 400 with field
+        `options.damping`. The resulting coefficients must lie in [0, 1e6]
+        (for ratios, a 400 naming the ratio). Default: no damping.
+      oneOf:
+        - $ref: '#/components/schemas/DampingCoefficients'
+        - $ref: '#/components/schemas/DampingRatios'
+      example: {"zeta_u": 0.05, "zeta_f": 0.05}
+    DampingCoefficients:
+      type: object
+      additionalProperties: false
       properties:
-        c_u: {type: number, minimum: 0, maximum: 1000000}
-        c_f: {type: number, minimum: 0, maximum: 1000000}
-        zeta_u: {type: number, minimum: 0}
-        zeta_f: {type: number, minimum: 0}
+        c_u: {type: number, minimum: 0, maximum: 1000000, example: 10, description: "Mass-end damping coefficient, nondimensional."}
+        c_f: {type: number, minimum: 0, maximum: 1000000, example: 10, description: "Flexural damping coefficient, nondimensional."}
+    DampingRatios:
+      type: object
+      additionalProperties: false
+      minProperties: 1
+      description: The coefficients they give (c_u = 2 zeta_u v sqrt(m), c_f = zeta_f v) must lie in [0, 1e6].
+      properties:
+        zeta_u: {type: number, minimum: 0, example: 0.05, description: "Damping ratio of the mass mode."}
+        zeta_f: {type: number, minimum: 0, example: 0.05, description: "Damping ratio of the flexural mode."}
     SolveResponse:
       type: object
       required: [model, reason, params, cr, cr_raw, cr_by, tau_cr, region, cr_liftoff,
@@ -1186,7 +1506,7 @@ components:
         warnings:
           type: array
           maxItems: 8
-          items: {type: string}
+          items: {type: string, maxLength: 239}
           description: Validity checks (docs/model.md, where each model holds), with numbers.
         warning_codes:
           type: array
@@ -1292,22 +1612,25 @@ components:
       additionalProperties: false
       properties:
         error:
-          type: object
-          required: [code, message, field]
-          additionalProperties: false
-          properties:
-            code:
-              type: string
-              enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
-                     invalid_value, invalid_request, io_error, too_large, unstable_step,
-                     limit_exceeded, model_error, not_implemented, out_of_memory, internal,
-                     not_found, method_not_allowed, overloaded, bad_request,
-                     unsupported_media_type, deadline_exceeded]
-            message: {type: string, description: "What is wrong, for a person."}
-            field:
-              type: string
-              nullable: true
-              description: |
-                The offending field as a dotted path (`params.m`,
-                `options.damping.zeta_u`, `modle` for an unknown top-level
-                key), `body` for the body as a whole, or null.
+          $ref: '#/components/schemas/ErrorObject'
+    ErrorObject:
+      type: object
+      description: What went wrong; the same object in a failed batch item and a failed sweep point.
+      required: [code, message, field]
+      additionalProperties: false
+      properties:
+        code:
+          type: string
+          enum: [bad_json, invalid_type, unknown_field, duplicate_field, missing_field,
+                 invalid_value, invalid_request, io_error, too_large, unstable_step,
+                 limit_exceeded, model_error, not_implemented, out_of_memory, internal,
+                 not_found, method_not_allowed, overloaded, bad_request,
+                 unsupported_media_type, deadline_exceeded]
+        message: {type: string, description: "What is wrong, for a person."}
+        field:
+          type: string
+          nullable: true
+          description: |
+            The offending field as a dotted path (`params.m`,
+            `options.damping.zeta_u`, `modle` for an unknown top-level
+            key), `body` for the body as a whole, or null.
