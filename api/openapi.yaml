@@ -473,9 +473,8 @@ paths:
                 type: string
         '400':
           description: |
-            Malformed or invalid request (field named; `values[i]` for a bad
-            value; the first value is checked against the limits of
-            `params`, a later one out of range is a point error), an option
+            Malformed or invalid request (field named; `values[i]` for a
+            value outside the limits of `params`), an option
             of `options` that a sweep cannot use (only integrator, step,
             tolerance, max_steps, allow_unstable, damping and max_seconds
             steer its solves; `options.history`, `options.fields` and the
@@ -950,10 +949,10 @@ components:
         format: {type: string, enum: [json, csv], default: json, example: json, description: "csv: the points as a table."}
         values:
           description: |
-            The values of the varied parameter (1 to 10000), or a range.  The
-            first is checked against the limits of `params` (a 400 naming
-            `values[0]`); a later one the model cannot take is answered by
-            that point's `error`.
+            The values of the varied parameter (1 to 10000), or a range.
+            Each is checked against the limits of `params` (a 400 naming
+            `values[i]`); a point the model cannot answer (an unstable
+            fixed step, a step limit) is answered by that point's `error`.
           oneOf:
             - type: array
               minItems: 1
@@ -1584,8 +1583,11 @@ components:
         H: {type: number, description: "Sum."}
     History:
       type: object
-      description: Present when options.history > 0. Arrays of equal length, uniformly spaced in tau.
-      required: [tau, u0, du0, f, P, P1, contact]
+      description: |
+        Present when options.history > 0. Arrays of equal length, uniformly
+        spaced in tau.  Every series, or only those `options.history_series`
+        names (so none is required by itself).
+      minProperties: 1
       properties:
         tau: {type: array, items: {type: number}}
         u0: {type: array, items: {type: number}, description: "Mass-end axial displacement u_bar."}
@@ -1596,8 +1598,11 @@ components:
         contact: {type: array, items: {type: integer, enum: [0, 1]}}
     HistorySI:
       type: object
-      description: Physical input with options.history > 0. The history times the factors in `derived`.
-      required: [t_s, u0_m, du0_ms, f_m, P_N, P1_N, contact]
+      description: |
+        Physical input with options.history > 0. The history times the
+        factors in `derived`: every series, or those `options.history_series`
+        names (tau as t_s, u0 as u0_m, ...).
+      minProperties: 1
       properties:
         t_s: {type: array, items: {type: number}, description: "tau * time_s."}
         u0_m: {type: array, items: {type: number}, description: "u0 * disp_m."}
