@@ -6,6 +6,8 @@
 #   make fuzz      the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan), each FUZZ_SECONDS (60)
 #   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
 #   make soak      SOAK_SECONDS (300) of mixed load under wrk, p99 < 50 ms and 0 errors (not in make test)
+#   make contract-deps  Node.js/npm where missing, then the locked test tools of tests/contract (npm ci)
+#   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -40,7 +42,7 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart
+        format docs chart contract contract-deps
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -208,6 +210,24 @@ soak:
 	$(MAKE) deps EXTRA_PKGS="$(BENCH_PKGS)"
 	$(MAKE) $(BUILD)/colimpact
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact SOAK_SECONDS=$(SOAK_SECONDS) bash tests/soak/soak.sh
+
+# The contract checked by tools nobody here wrote (README "Contract tests").
+# Node.js is a test dependency only: Debian's nodejs and npm where npm is
+# missing, then tests/contract/package-lock.json's Prism, Portman and newman
+# (npm ci, into tests/contract/node_modules).  `make contract` runs the
+# integration suite's Prism part (tests/integration/test_prism.py, which
+# fails instead of skipping here) and the Portman contract and fuzz tests,
+# run by newman against a server it starts (tests/contract/run_contract.py).
+CONTRACT_NODE_PKGS = nodejs npm
+contract-deps:
+	@command -v npm >/dev/null 2>&1 || $(MAKE) deps EXTRA_PKGS="$(CONTRACT_NODE_PKGS)"
+	cd tests/contract && SCARF_ANALYTICS=false npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
+
+contract: deps contract-deps
+	$(MAKE) $(BUILD)/colimpact
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) COLIMPACT_REQUIRE_CONTRACT_TOOLS=1 \
+	  PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration/test_prism.py
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact $(PYTHON) tests/contract/run_contract.py
 
 # Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps

@@ -487,6 +487,30 @@ def test_regions_limits(contract, server):
     assert v.is_valid({"tol_m": 0})
 
 
+REGIONS_ESTIMATE_FIRST = pytest.mark.xfail(
+    reason="server: a map's cost is estimated before core/regions.c checks e and alpha, so a value "
+           "out of range is a 422 limit_exceeded (field grid), not a 400 naming it", strict=False)
+
+
+@pytest.mark.parametrize("key,value", [
+    pytest.param("e", math.nextafter(100.0, math.inf), marks=REGIONS_ESTIMATE_FIRST),
+    pytest.param("e", math.nextafter(-100.0, -math.inf), marks=REGIONS_ESTIMATE_FIRST),
+    ("alpha", math.nextafter(0.0, -1.0)),
+    pytest.param("alpha", -1.0, marks=REGIONS_ESTIMATE_FIRST),
+    ("alpha", math.nextafter(10.0, math.inf)),
+    ("N", 0),
+    ("N", 1001),
+])
+def test_regions_point_limits(contract, server, key, value):
+    """e, alpha and N of a map carry the limits of params: the schema
+    refuses a value past them, and so must the server (400 naming it)."""
+    body = {key: value, "m_range": [1, 10], "v_range": [0.5, 2], "grid": [4, 4]}
+    assert not contract.validator(contract.schema_of("RegionsRequest")).is_valid(body)
+    r = server.request("POST", "/v1/regions", json.dumps(body).encode(), JSON_HEADERS)
+    doc = check_json(r)
+    assert r.status == 400 and doc["error"]["field"] == key, (r.status, doc)
+
+
 def test_classify_limits(contract, server):
     """The query parameters carry the limits of params (the handler checks
     them with ci_params_check); a value beyond is a 400 naming it."""
