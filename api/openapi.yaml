@@ -63,6 +63,11 @@ info:
     (414, 431; a chunk line over it: 500) and an HTTP version other than
     1.x (505); the library offers no hook there.
 
+    A path not listed here is a 404 `not_found` (field `path`); a listed
+    path with another method a 405 `method_not_allowed` (field `method`,
+    `Allow` lists the methods).  Every error answer is the `Error` object;
+    the statuses each operation can give are listed with it.
+
     Numbers in responses read back to exactly the double the service
     computed (shortest of 15, 16 or 17 significant digits); a value that is
     not finite is written as null.

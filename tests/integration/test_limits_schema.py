@@ -30,7 +30,7 @@ import urllib.parse
 import jsonschema
 import pytest
 
-from conftest import check_json, top_path
+from conftest import _resolve, check_json, top_path
 
 HEADERS = [
     "include/colimpact/colimpact.h",
@@ -626,3 +626,59 @@ def test_every_macro_is_in_the_schema(contract):
             missing.append("%s = %r (%s)" % (name, value, header))
     assert not missing, "macros with no place in api/openapi.yaml (map them here): %s" % missing
     assert text  # the sources were read
+
+
+def request_properties(contract, name, path=""):
+    """(dotted path, raw property schema) of every member a request of
+    component name can carry, through $ref, oneOf branches and items."""
+    comps = contract.doc["components"]["schemas"]
+
+    def walk(node, where, seen):
+        if "$ref" in node:
+            ref = node["$ref"].split("/")[-1]
+            if ref in seen:
+                return
+            yield from walk(comps[ref], where, seen + (ref,))
+            return
+        for branch in node.get("oneOf", []):
+            yield from walk(branch, where, seen)
+        for key, prop in node.get("properties", {}).items():
+            p = "%s.%s" % (where, key) if where else key
+            yield p, prop, seen
+            yield from walk(prop, p, seen)
+
+    yield from walk(comps[name], path, (name,))
+
+
+@pytest.mark.parametrize("name", ["SolveRequest", "RegionsRequest", "SweepRequest", "BatchRequest"])
+def test_every_request_member_has_a_valid_example(contract, name):
+    """Generated tests and clients take the examples as their values: each
+    member has one (a $ref's component, or the member itself), and it is
+    valid under the member's own schema."""
+    comps = contract.doc["components"]["schemas"]
+    missing, invalid = [], []
+    for path, prop, _ in request_properties(contract, name):
+        target = comps[prop["$ref"].split("/")[-1]] if "$ref" in prop else prop
+        if "example" in target:
+            schema = contract.schema_of(prop["$ref"].split("/")[-1]) if "$ref" in prop else \
+                _resolve(prop, contract.doc)
+            if not contract.validator(schema).is_valid(target["example"]):
+                invalid.append("%s = %r" % (path, target["example"]))
+        elif "oneOf" in target and all("example" in b for b in target["oneOf"]):
+            continue
+        elif "$ref" in prop or "properties" in target or "oneOf" in target:
+            continue  # an object: its members are checked one by one
+        else:
+            missing.append(path)
+    assert not missing, "%s members without an example: %s" % (name, missing)
+    assert not invalid, "%s examples their own schema refuses: %s" % (name, invalid)
+
+
+def test_every_parameter_has_a_valid_example(contract):
+    for name, p in contract.doc["components"]["parameters"].items():
+        assert "example" in p, name
+        assert contract.validator(p["schema"]).is_valid(p["example"]), (name, p["example"])
+    for path, item in contract.doc["paths"].items():
+        for method, op in item.items():
+            for p in op.get("parameters", []):
+                assert "$ref" in p or "example" in p, (method, path, p)
