@@ -7,7 +7,7 @@ Two proxies run in front of the same server:
 
 - `prism proxy api/openapi.yaml URL --errors`: every request here is valid
   under the schema (every example of api/examples/, good requests, and bad
-  ones that only the server can judge: 400, 413, 415, 422, 503).  A
+  ones that only the server can judge: 400, 415, 422, 503).  A
   violation would turn the answer into Prism's own 500 (or 422 for the
   request) `application/problem+json` with an `sl-violations` header; the
   test asserts the server's own status and body came through, with no
@@ -26,9 +26,13 @@ Prism's limits, not the contract's (so not sent through it):
 - 404 and 405: a path or method not in the contract has no operation whose
   answers Prism could check (it says "Selected route not found"); the
   bodies are checked here against the contract's Error schema instead.
-- A body padded past 1 MiB: Prism parses and re-serialises JSON bodies, so
-  whitespace never reaches the server; the 413 is reached with a body
-  whose content is over 1 MiB.
+- 413: the server answers a body over 1 MiB on its headers and closes;
+  Prism's upstream client then fails writing the body ("FetchError ...
+  write EPIPE") instead of reading the answer, on some runs and not on
+  others.  The same request is sent directly and its answer checked
+  against the contract here (test_413_against_the_contract).  (Prism also
+  re-serialises JSON bodies, so a body padded with whitespace would arrive
+  under 1 MiB.)
 - Strict HTTP (two Host headers, Transfer-Encoding: gzip, a NUL in the
   target): Prism's Node.js HTTP parser refuses or rewrites them before
   forwarding; test_http_strict.py sends them directly.
@@ -49,6 +53,7 @@ import time
 import pytest
 
 from conftest import Server, check_json, send, top_path
+from test_http import _Raw, raw_exchange
 
 PRISM = top_path("tests", "contract", "node_modules", ".bin", "prism")
 SPEC = top_path("api", "openapi.yaml")
@@ -233,9 +238,25 @@ def test_good_requests_through_prism(proxies, method, path, body):
 
 
 def batch_over_1mib():
-    """1000 items (the most a batch takes) of 1100 characters: the content,
-    not whitespace, is over 1 MiB (Prism re-serialises the JSON)."""
+    """1000 items (the most a batch takes) of 1100 characters: valid under
+    the schema, and over 1 MiB by its content, not by whitespace."""
     return {"requests": ["x" * 1100] * 1000}
+
+
+def test_413_against_the_contract(proxies, contract):
+    """The 413 Prism cannot relay (see above), sent directly: a request the
+    schema accepts, answered with the documented Error."""
+    s, _, _ = proxies
+    body = batch_over_1mib()
+    assert contract.validator(contract.schema_of("BatchRequest")).is_valid(body)
+    data = body_of(body)
+    head = ("POST /v1/batch HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+            "Content-Length: %d\r\n\r\n" % len(data)).encode()
+    status, headers, answer, _ = raw_exchange(s, head, data)  # the server may close before the body is in
+    r = _Raw(status, headers, answer)
+    doc = check_json(r)
+    assert r.status == 413 and doc["error"]["code"] == "too_large" and doc["error"]["field"] == "body", doc
+    assert contract.errors(contract.response_schema("/v1/batch", "post", 413), doc) == []
 
 
 # Valid under the schema; refused by the server for what only it can judge.
@@ -255,7 +276,6 @@ SERVER_REFUSES = [
     (400, "values.from", "POST", "/v1/sweep", {"vary": "m", "values": {"from": -1, "to": 2, "points": 3},
                                               "fixed": {"v": 1}}),
     (400, "m_range", "POST", "/v1/regions", {"m_range": [10, 1]}),
-    (413, "body", "POST", "/v1/batch", batch_over_1mib()),
     (415, "Content-Type", "POST", "/v1/solve", None),  # a charset other than utf-8, below
     (422, "options.step", "POST", "/v1/solve", {"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01},
                                                "options": {"integrator": "explicit", "step": 5}}),
