@@ -223,7 +223,9 @@ contract-deps:
 	@command -v npm >/dev/null 2>&1 || $(MAKE) deps EXTRA_PKGS="$(CONTRACT_NODE_PKGS)"
 	cd tests/contract && SCARF_ANALYTICS=false npm ci --ignore-scripts --no-audit --no-fund --loglevel=error
 
-contract: deps contract-deps
+# contract-deps after deps, not beside it (-j): both may run apt-get.
+contract: deps
+	$(MAKE) contract-deps
 	$(MAKE) $(BUILD)/colimpact
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) COLIMPACT_REQUIRE_CONTRACT_TOOLS=1 \
 	  PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration/test_prism.py
