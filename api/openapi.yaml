@@ -879,6 +879,8 @@ components:
           maximum: 0.1
           example: 1.0e-10
           description: The integrator's accuracy target (default 1e-10 for adaptive, 1e-6 for the others).
+        step: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1000, example: 0.01, description: "Fixed step dtau, as for /v1/solve; only with integrator rk4, explicit or paper (400 with adaptive, which chooses its own steps)."}
+        allow_unstable: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with integrator rk4, explicit or paper (400 with adaptive)."}
         max_steps: {type: integer, minimum: 1, maximum: 20000000, default: 2000000, example: 2000000}
         max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30, description: "Work budget in seconds, as for /v1/solve; 0 = the server's."}
         damping:
@@ -936,7 +938,15 @@ components:
       description: |
         `options.tolerance` is the target error on C_R for model `auto`
         (in [1e-8, 0.5]) and the integrator's accuracy target for `linear`
-        and `first_order` (in [1e-13, 0.1]).
+        and `first_order` (in [1e-13, 0.1]).  `fixed` must not hold the
+        varied parameter (`values` give it): that is a 400 naming it.
+      oneOf:
+        - properties:
+            vary: {enum: [m], example: m}
+            fixed: {not: {required: [m]}, example: {v: 1, e: 0.01}}
+        - properties:
+            vary: {enum: [v], example: v}
+            fixed: {not: {required: [v]}, example: {m: 6, e: 0.01}}
       anyOf:
         - required: [model]
           properties:
@@ -973,7 +983,7 @@ components:
                 points: {type: integer, minimum: 2, maximum: 10000, example: 12}
                 log: {type: boolean, default: true, example: true, description: "log spacing (from, to > 0)"}
         fixed:
-          description: The other parameters (as `params` of a solve, with its limits; the varied one may be omitted).
+          description: The other parameters (as `params` of a solve, with its limits), without the varied one.
           type: object
           additionalProperties: false
           properties:
@@ -1002,6 +1012,9 @@ components:
         max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30}
         damping:
           $ref: '#/components/schemas/Damping'
+        fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model auto (the finite element points it may choose); 400 with the other models."}
+        fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model auto; 400 with the other models."}
+        fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model auto; 400 with the other models."}
     SweepResponse:
       type: object
       required: [vary, model, fixed, points, cost, cached, versions]

@@ -304,6 +304,14 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
             fd_bad(out, "missing_field", "fixed", "fixed (the other parameters) is required");
         goto done;
     }
+    if (cJSON_GetObjectItemCaseSensitive(fixed, vary_name(vary))) {
+        char field[16], msg[96];
+        snprintf(field, sizeof field, "fixed.%s", vary_name(vary));
+        snprintf(msg, sizeof msg, "%s is not used by a sweep along %s: values give %s", field,
+                 vary_name(vary), vary_name(vary));
+        fd_bad(out, "invalid_value", field, msg);
+        goto done;
+    }
     if (hd_parse_params(fixed, "fixed", vary_name(vary), &base, out) < 0 ||
         parse_values(root, &vals, &n, out) < 0)
         goto done;

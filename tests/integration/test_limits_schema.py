@@ -487,16 +487,11 @@ def test_regions_limits(contract, server):
     assert v.is_valid({"tol_m": 0})
 
 
-REGIONS_ESTIMATE_FIRST = pytest.mark.xfail(
-    reason="server: a map's cost is estimated before core/regions.c checks e and alpha, so a value "
-           "out of range is a 422 limit_exceeded (field grid), not a 400 naming it", strict=False)
-
-
 @pytest.mark.parametrize("key,value", [
-    pytest.param("e", math.nextafter(100.0, math.inf), marks=REGIONS_ESTIMATE_FIRST),
-    pytest.param("e", math.nextafter(-100.0, -math.inf), marks=REGIONS_ESTIMATE_FIRST),
+    ("e", math.nextafter(100.0, math.inf)),
+    ("e", math.nextafter(-100.0, -math.inf)),
     ("alpha", math.nextafter(0.0, -1.0)),
-    pytest.param("alpha", -1.0, marks=REGIONS_ESTIMATE_FIRST),
+    ("alpha", -1.0),
     ("alpha", math.nextafter(10.0, math.inf)),
     ("N", 0),
     ("N", 1001),

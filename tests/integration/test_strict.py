@@ -112,6 +112,17 @@ def test_sweep_refuses_unusable_options(server, contract, model, options, field)
     assert not contract.errors(schema, check_json(r)), err
 
 
+@pytest.mark.parametrize("vary, fixed", [("m", {"m": 3, "v": 1}), ("v", {"m": 6, "v": 1e7})])
+def test_sweep_refuses_the_varied_parameter_in_fixed(server, contract, vary, fixed):
+    """The values give the varied parameter: one in fixed as well (even out
+    of range) would be ignored, so it is a 400 naming it, and the schema
+    refuses the request too."""
+    doc = {"vary": vary, "values": [4, 8], "fixed": dict(fixed, e=0.01)}
+    err = error_of(post(server, "/v1/sweep", doc), 400, "invalid_value", "fixed." + vary)
+    assert "is not used by a sweep along " + vary in err["message"], err
+    assert contract.errors(contract.schema_of("SweepRequest"), doc), "the schema takes it"
+
+
 @pytest.mark.parametrize(
     "options, field",
     [
