@@ -171,6 +171,17 @@ static void sides_of(const cJSON *doc, verdict *vd, int above[2])
 /* The region from the cached boundaries of the default box for (e, alpha,
    N) (the map computed and cached on a miss), or vd->solved with the
    reason when the map cannot tell.  -1 with out set on a failure. */
+/* 1 when an error answer says the work was over the budget (limit_exceeded). */
+static int over_budget(const char *body)
+{
+    cJSON *doc = body ? cJSON_Parse(body) : NULL;
+    const cJSON *code = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(doc, "error"), "code");
+    int over = cJSON_IsString(code) && strcmp(code->valuestring, "limit_exceeded") == 0;
+    cJSON_Delete(doc);
+    return over;
+}
+
 static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out,
                     hd_cache_state *state)
 {
@@ -180,6 +191,15 @@ static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out
     hd_reply map;
     int svg = 0;
     hd_regions(req, strlen(req), threads, db, &map, state, &svg);
+    if (map.http_status == 422 && over_budget(map.body)) {
+        /* the map would cost more than a request may: the point alone is
+           cheap, and its region is what was asked */
+        free(map.body);
+        vd->solved = 1;
+        snprintf(vd->why, sizeof vd->why,
+                 "the region map for these e, alpha, N is over the work budget");
+        return 0;
+    }
     if (map.http_status != 200) {
         *out = map;
         return -1;

@@ -200,3 +200,16 @@ def test_failed_batch_item_has_the_solves_error(server):
         solve = post(server, "/v1/solve", item)
         assert solve.status in (400, 422), solve
         assert got == {"error": check_json(solve)["error"], "status": solve.status}, (got, solve)
+
+
+def test_classify_solves_the_point_when_its_map_is_over_budget(server, contract):
+    """The map this point needs (alpha = 0.0707) costs more than a request
+    may: the point alone is cheap, so it is solved directly, not refused
+    with the map's 422 naming a grid the query never had."""
+    r = server.request("GET", CLASSIFY + "?m=0.5&v=20&alpha=0.0707")
+    assert r.status == 200, r
+    doc = check_json(r)
+    assert doc["method"] == "solved" and "over the work budget" in doc["reason"], doc
+    assert (doc["region"] == "collapse") == (doc["cr_raw"] < 0), doc
+    schema = contract.response_schema(CLASSIFY, "get", 200)
+    assert not contract.errors(schema, doc), doc
