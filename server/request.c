@@ -92,6 +92,12 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
         return fd_bad(err, "missing_field", "physical.I",
                       "one of physical.I (second moment of area, m^4) and physical.r "
                       "(radius of gyration, m) is required");
+    /* the core reads 0 as "not given": the one given must be positive */
+    const char *field = has_I ? "physical.I" : "physical.r";
+    double x = has_I ? ph->I : ph->r;
+    char buf[FD_NUM_BUF];
+    if (!(x > 0.0))
+        return fd_bad(err, "invalid_value", field, "%s = %s must be > 0", field, fd_num(x, buf));
     return 0;
 }
 
