@@ -697,10 +697,20 @@ ci_status ci_work_check(const ci_work *w, double max_seconds, ci_error *err)
 {
     if (!(max_seconds > 0.0) || w->seconds <= max_seconds)
         return CI_OK;
-    return err_fail(err, CI_ELIMIT, w->field,
-                    "estimated %.3g s of work exceeds the limit of %g s (options.max_seconds, at "
-                    "most the server's --max-request-seconds): %s; %s drives it",
-                    w->seconds, max_seconds, w->what, w->field);
+    /* The product in words is cut, not the end that names the field. */
+    char head[160], tail[96];
+    snprintf(head, sizeof head,
+             "estimated %.3g s of work exceeds the limit of %g s (options.max_seconds, at most "
+             "the server's --max-request-seconds): ",
+             w->seconds, max_seconds);
+    snprintf(tail, sizeof tail, "; %s drives it", w->field);
+    int room = (int)sizeof err->message - 1 - (int)strlen(head) - (int)strlen(tail);
+    int len = (int)strlen(w->what);
+    int cut = len > room;
+    if (cut)
+        len = room > 3 ? room - 3 : 0;
+    return err_fail(err, CI_ELIMIT, w->field, "%s%.*s%s%s", head, len, w->what, cut ? "..." : "",
+                    tail);
 }
 
 /* Threads: the second and later ones add WK_SPEEDUP of one (sweeps and

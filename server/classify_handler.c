@@ -175,8 +175,8 @@ static void sides_of(const cJSON *doc, verdict *vd, int above[2])
 static int over_budget(const char *body)
 {
     cJSON *doc = body ? cJSON_Parse(body) : NULL;
-    const cJSON *code = cJSON_GetObjectItemCaseSensitive(
-        cJSON_GetObjectItemCaseSensitive(doc, "error"), "code");
+    const cJSON *code =
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(doc, "error"), "code");
     int over = cJSON_IsString(code) && strcmp(code->valuestring, "limit_exceeded") == 0;
     cJSON_Delete(doc);
     return over;

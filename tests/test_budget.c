@@ -911,3 +911,22 @@ Test(budget, estimate_near_the_work_on_the_probes)
         cr_log_info("%s: estimate / work %.2f", probes[i].what, ratio);
     }
 }
+
+/* A refusal whose product in words is long keeps its end, the field that
+   drives the cost: the words are cut ("..."), the message fits. */
+Test(budget, refusal_keeps_the_field_when_the_words_are_long)
+{
+    ci_work w;
+    memset(&w, 0, sizeof w);
+    w.seconds = 100.0;
+    memset(w.what, 'x', sizeof w.what - 1);
+    snprintf(w.field, sizeof w.field, "options.fe_elements");
+    ci_error e;
+    cr_assert_eq(ci_work_check(&w, 30.0, &e), CI_ELIMIT);
+    const char *end = "...; options.fe_elements drives it";
+    size_t n = strlen(e.message);
+    cr_assert_lt(n, sizeof e.message);
+    cr_assert_geq(n, strlen(end));
+    cr_expect_str_eq(e.message + n - strlen(end), end, "%s", e.message);
+    cr_expect_str_eq(e.field, "options.fe_elements");
+}
