@@ -884,7 +884,13 @@ components:
         max_steps: {type: integer, minimum: 1, maximum: 20000000, default: 2000000, example: 2000000}
         max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30, description: "Work budget in seconds, as for /v1/solve; 0 = the server's."}
         damping:
-          $ref: '#/components/schemas/Damping'
+          description: |
+            Coefficients only: a ratio stands for a coefficient that changes
+            over the map (c_u = 2 zeta_u v sqrt(m), c_f = zeta_f v), so
+            zeta_u and zeta_f are a 400 naming them.
+          example: {c_u: 1, c_f: 1}
+          allOf:
+            - $ref: '#/components/schemas/DampingCoefficients'
     RegionsResponse:
       type: object
       required: [linear_transition, transition_collapse, euler, jumps, tol_m, grid, cost, cached]
@@ -1011,7 +1017,18 @@ components:
         allow_unstable: {type: boolean, default: false, example: false}
         max_seconds: {type: number, minimum: 0, maximum: 86400, default: 0, example: 30}
         damping:
-          $ref: '#/components/schemas/Damping'
+          description: |
+            Coefficients, or along m the ratio zeta_f alone (c_f = zeta_f v
+            is then the same at every point).  zeta_u (c_u = 2 zeta_u v
+            sqrt(m)), and zeta_f along v, stand for a coefficient that
+            changes from point to point: a 400 naming them.
+          oneOf:
+            - $ref: '#/components/schemas/DampingCoefficients'
+            - type: object
+              additionalProperties: false
+              required: [zeta_f]
+              properties:
+                zeta_f: {type: number, minimum: 0, example: 0.05, description: "Flexural damping ratio; only in a sweep along m."}
         fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model auto (the finite element points it may choose); 400 with the other models."}
         fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model auto; 400 with the other models."}
         fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model auto; 400 with the other models."}

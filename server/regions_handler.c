@@ -266,7 +266,15 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         goto done;
     ci_params p0 = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};
     ci_options own = rq->solve; /* the regions' defaults (adaptive, its tolerance) */
-    if (hd_parse_options(options, &p0, CI_MODEL_FIRST_ORDER, &rq->solve, out) < 0)
+    static const fd_unused ratios[] = {
+        {"zeta_u", "is not used by region maps: a damping ratio stands for c_u = 2 zeta_u v "
+                   "sqrt(m), which changes over the map; give the coefficients c_u, c_f"},
+        {"zeta_f", "is not used by region maps: a damping ratio stands for c_f = zeta_f v, "
+                   "which changes over the map; give the coefficients c_u, c_f"},
+    };
+    if (fd_refuse_unused(options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL,
+                         "options.damping", ratios, 2, out) < 0 ||
+        hd_parse_options(options, &p0, CI_MODEL_FIRST_ORDER, &rq->solve, out) < 0)
         goto done;
     if (!options || !cJSON_GetObjectItemCaseSensitive(options, "integrator"))
         rq->solve.integrator = own.integrator;

@@ -332,7 +332,16 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    if (hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0 ||
+    static const fd_unused ratios[] = {
+        {"zeta_u", "is not used by sweeps: a damping ratio stands for c_u = 2 zeta_u v sqrt(m), "
+                   "which changes from point to point; give the coefficients c_u, c_f"},
+        {"zeta_f", "is not used by sweeps along v: a damping ratio stands for c_f = zeta_f v, "
+                   "which changes from point to point; give the coefficients c_u, c_f"},
+    };
+    /* along m, c_f = zeta_f v stays what it was: only zeta_u must go */
+    if (fd_refuse_unused(options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL,
+                         "options.damping", ratios, vary == CI_VARY_M ? 1 : 2, out) < 0 ||
+        hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0 ||
         refuse_unused(options, (ci_model)model, opt.integrator, out) < 0)
         goto done;
     const ci_sweep_req rq = {(ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads};

@@ -294,6 +294,12 @@ Test(strict, sweep_refuses_options_it_cannot_use)
     expect_sweep_unused(SWEEP_OF("linear", "{\"fe_scene\":1}"), "options.fe_scene");
     expect_sweep_unused(SWEEP_OF("linear", "{\"integrator\":\"rk4\"}"), "options.integrator");
     expect_sweep_unused(SWEEP_OF("linear", "{\"damping\":{\"c_u\":1}}"), "options.damping");
+    /* a ratio stands for a coefficient that changes from point to point */
+    expect_sweep_unused(SWEEP_OF("first_order", "{\"damping\":{\"zeta_u\":0.1}}"),
+                        "options.damping.zeta_u");
+    expect_sweep_unused("{\"vary\":\"v\",\"values\":[0.5,1],\"fixed\":{\"m\":6},"
+                        "\"options\":{\"damping\":{\"zeta_f\":0.1}}}",
+                        "options.damping.zeta_f");
     expect_sweep_unused(SWEEP_OF("first_order", "{\"integrator\":\"adaptive\",\"step\":0.01}"),
                         "options.step");
     expect_sweep_unused(
@@ -306,7 +312,7 @@ Test(strict, sweep_keeps_options_it_uses)
     static const char *const ok[] = {
         SWEEP_OF("first_order", "{\"integrator\":\"explicit\",\"step\":0.01}"),
         SWEEP_OF("first_order", "{\"integrator\":\"adaptive\",\"tolerance\":1e-8}"),
-        SWEEP_OF("first_order", "{\"damping\":{\"zeta_u\":0.1},\"max_steps\":100000}"),
+        SWEEP_OF("first_order", "{\"damping\":{\"zeta_f\":0.1},\"max_steps\":100000}"),
         SWEEP_OF("auto", "{\"tolerance\":0.01,\"fe_geometric\":true}"),
         SWEEP_OF("linear", "{\"max_steps\":100000,\"max_seconds\":10}"),
     };
@@ -327,6 +333,8 @@ Test(strict, regions_refuse_options_they_cannot_use)
     expect_regions_unused("{\"options\":{\"tau_end\":10}}", "options.tau_end");
     expect_regions_unused("{\"options\":{\"fe_elements\":8}}", "options.fe_elements");
     expect_regions_unused("{\"options\":{\"fe_scene\":1}}", "options.fe_scene");
+    expect_regions_unused("{\"options\":{\"damping\":{\"zeta_u\":0.1}}}", "options.damping.zeta_u");
+    expect_regions_unused("{\"options\":{\"damping\":{\"zeta_f\":0.1}}}", "options.damping.zeta_f");
     /* a fixed step is the stepping integrators' */
     const char *ok = "{\"m_range\":[1,10],\"v_range\":[0.3,3],\"grid\":[4,4],\"tol_m\":0.01,"
                      "\"options\":{\"integrator\":\"rk4\",\"step\":0.05,\"allow_unstable\":false}}";
