@@ -2,6 +2,7 @@
  * accelerations in contact and in free flight, tangent frequencies for the
  * stability limit, loads, and the bound that proves permanent separation. */
 #include "core_int.h"
+#include "fo_limit.h"
 #include "roots.h"
 
 #include <math.h>
@@ -77,21 +78,10 @@ int fo_accel_solve(const fo_sys *sy, int contact, const fo_accel_at *a, double *
 
 double fo_omega2_max(const fo_sys *sy, int contact, double u0, double f)
 {
-    double v2 = sy->v2, M11 = sy->m * v2, M12 = sy->s * sy->a * v2, M21, M22;
-    double K11, K12, K21, K22;
-    if (contact) {
-        double P = ci_min0(fo_uR(sy, u0, f));
-        M21 = M12;
-        M22 = 0.5 * v2;
-        K11 = 1.0;
-        K12 = K21 = 0.5 * f;
-        K22 = 0.5 * (1.0 + P) + 0.25 * f * f;
-    } else {
-        M21 = (sy->s - 1.0) * sy->a * v2;
-        M22 = 0.5 * v2 * (1.0 - sy->a * f);
-        K11 = K12 = K21 = 0.0;
-        K22 = 0.5;
-    }
+    double M[2][2], K[2][2];
+    fo_tangent(sy, contact, u0, f, M, K);
+    const double M11 = M[0][0], M12 = M[0][1], M21 = M[1][0], M22 = M[1][1];
+    const double K11 = K[0][0], K12 = K[0][1], K21 = K[1][0], K22 = K[1][1];
     /* det(K - lambda M) = 0: A lambda^2 - B lambda + C = 0. */
     double A = M11 * M22 - M12 * M21;
     double B = K11 * M22 + K22 * M11 - K12 * M21 - K21 * M12;

@@ -5,12 +5,10 @@
  * interpolant of the step (fourth order, as the scheme), exact free flight
  * for alpha = 0 without damping. */
 #include "core_int.h"
+#include "fo_limit.h"
 #include "fo_run.h"
 
 #include <math.h>
-
-/* RK4 is stable on the imaginary axis up to |h omega| = 2 sqrt 2. */
-#define RK4_LIMIT 2.8284271247461903
 
 /* Accuracy target -> step as a fraction of 1/omega_max: the phase error per
  * radian of the fastest mode is (h omega)^4/120, so kappa ~ tol^(1/4); the
@@ -154,12 +152,37 @@ static fo_step_rc rk4_switched(fo_run *r, double h)
     return !r->ph.contact && r->exact_free ? fo_run_fly(r) : FO_STEP_CONTINUE;
 }
 
+/* The damped limit and rho at the run's state.  The eigenvalues (a
+   quartic's roots) cost tens of steps: they are found again when the
+   phase changes, omega_max^2 or f moves by 1%, or a fixed step nears the
+   limit, where the limit must be the state's own (the automatic step stays
+   below a fifth of it). */
+static void rk4_damped(fo_run *r)
+{
+    const double f = r->x.f;
+    if (r->contact_d == r->ph.contact && fabs(r->w2 - r->w2_d) <= 0.01 * r->w2_d &&
+        fabs(f - r->f_d) <= 0.01 * (1.0 + fabs(r->f_d)) && r->fixed < 0.9 * r->hlim_d)
+        return;
+    r->hlim_d = fo_rk4_damped_limit(&r->sy, r->ph.contact, r->x.u0, f, r->w2, &r->rho_d);
+    r->contact_d = r->ph.contact;
+    r->w2_d = r->w2;
+    r->f_d = f;
+}
+
 static fo_step_rc rk4_advance(fo_run *r)
 {
     const fo_sys *sy = &r->sy;
     const int contact = r->ph.contact;
     r->w2 = fo_omega2_max(sy, contact, r->x.u0, r->x.f);
     double h = r->fixed > 0.0 ? r->fixed : r->kappa / sqrt(fmax(r->w2, r->w2_floor));
+    if (r->damped_limit) {
+        rk4_damped(r);
+        /* A fast damped mode (|lambda| up to c/M) is resolved as omega_max
+           is: kappa over the largest |lambda|, which also keeps the step
+           inside the region (kappa <= 0.5). */
+        if (r->fixed == 0.0)
+            h = fmin(h, r->kappa / r->rho_d);
+    }
     fo_step_rc rc = fo_run_limit(r, h);
     if (rc != FO_STEP_CONTINUE)
         return rc;
@@ -194,7 +217,15 @@ static int rk4_acc_fn(const fo_sys *sy, int contact, const fo_state *x, double *
 }
 
 static const fo_scheme rk4_scheme = {
-    RK4_LIMIT, "2.83/omega_max", "the rk4 solve", CI_INT_RK4, rk4_kappa, rk4_acc_fn, rk4_advance,
+    .limit_k = FO_RK4_LIMIT,
+    .limit = "2.83/omega_max",
+    .what = "the rk4 solve",
+    .integ = CI_INT_RK4,
+    .kappa = rk4_kappa,
+    .acc = rk4_acc_fn,
+    .step = rk4_advance,
+    .damped = fo_rk4_damped_limit,
+    .limit_damped = "min |R(h lambda)| = 1 over the damped modes",
 };
 
 ci_status fo_solve_rk4(const ci_params *p, const ci_options *o, double tau_min_end, ci_result *res,

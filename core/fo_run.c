@@ -7,24 +7,35 @@
 
 #include <math.h>
 
+/* The limit's name in messages. */
+static const char *fo_run_limit_name(const fo_run *r)
+{
+    return r->damped_limit ? r->sc->limit_damped : r->sc->limit;
+}
+
 fo_step_rc fo_run_diverged(fo_run *r, double tau, double h)
 {
-    return fo_run_fail(r, fo_diverged(r->err, tau, h, r->limit_seen, r->sc->limit));
+    return fo_run_fail(r, fo_diverged(r->err, tau, h, r->limit_seen, fo_run_limit_name(r)));
+}
+
+double fo_run_hlim(const fo_run *r)
+{
+    return r->damped_limit ? r->hlim_d : r->sc->limit_k / sqrt(r->w2);
 }
 
 fo_step_rc fo_run_limit(fo_run *r, double h)
 {
     const double k = r->sc->limit_k;
-    if (!(h * h * r->w2 > k * k))
+    if (r->damped_limit ? !(h > r->hlim_d) : !(h * h * r->w2 > k * k))
         return FO_STEP_CONTINUE;
     if (!r->o->allow_unstable)
         return fo_run_fail(r, err_fail(r->err, CI_EUNSTABLE, "options.step",
                                        "step %g exceeds the stability limit %s = %.6g reached at "
                                        "tau = %.6g",
-                                       h, r->sc->limit, k / sqrt(r->w2), r->tau));
+                                       h, fo_run_limit_name(r), fo_run_hlim(r), r->tau));
     if (!r->over_limit) { /* forced past the limit: any failure is divergence */
         r->over_limit = 1;
-        r->limit_seen = k / sqrt(r->w2);
+        r->limit_seen = fo_run_hlim(r);
     }
     return FO_STEP_CONTINUE;
 }
@@ -68,9 +79,13 @@ static ci_status fo_run_open(fo_run *r)
     if (r->sc->acc(&r->sy, 1, &r->x, &r->au, &r->af))
         return err_fail(r->err, CI_EMODEL, "params.alpha", "singular mass matrix at impact");
     r->w2 = fo_omega2_max(&r->sy, 1, r->x.u0, r->x.f);
-    r->res->step_limit = r->sc->limit_k / sqrt(r->w2);
+    r->damped_limit = r->sc->damped && (o->c_u != 0.0 || o->c_f != 0.0);
+    r->contact_d = -1; /* nothing cached */
+    if (r->damped_limit)
+        r->hlim_d = r->sc->damped(&r->sy, 1, r->x.u0, r->x.f, r->w2, NULL);
+    r->res->step_limit = fo_run_hlim(r);
     r->fixed = o->step;
-    if ((st = fo_refuse_step(r->res, r->err, r->fixed, o->allow_unstable, r->sc->limit)))
+    if ((st = fo_refuse_step(r->res, r->err, r->fixed, o->allow_unstable, fo_run_limit_name(r))))
         return st;
     r->kappa = r->sc->kappa(o->tolerance);
     r->exact_free = r->p->alpha == 0.0 && o->c_u == 0.0 && o->c_f == 0.0;
@@ -115,11 +130,12 @@ static fo_step_rc fo_run_tick(fo_run *r)
    divergence; otherwise a model error. */
 static ci_status fo_run_blowup(fo_run *r)
 {
-    const double limit_now = r->sc->limit_k / sqrt(r->w2);
+    const double limit_now = fo_run_hlim(r);
+    const char *name = fo_run_limit_name(r);
     ci_result_free(r->res);
     if (r->fixed > 0.0 && r->fixed > limit_now)
-        return fo_diverged(r->err, r->tau, r->fixed, limit_now, r->sc->limit);
-    return r->over_limit ? fo_diverged(r->err, r->tau, r->h, r->limit_seen, r->sc->limit)
+        return fo_diverged(r->err, r->tau, r->fixed, limit_now, name);
+    return r->over_limit ? fo_diverged(r->err, r->tau, r->h, r->limit_seen, name)
                          : err_fail(r->err, CI_EMODEL, "params",
                                     "the solution diverged at tau = %.6g", r->tau);
 }
@@ -148,7 +164,8 @@ static ci_status fo_run_close(fo_run *r)
 {
     /* Forced past the limit: energy growth is divergence. */
     if (r->over_limit) {
-        ci_status st = fo_forced_verdict(r->res, r->err, r->fixed, r->limit_seen, r->sc->limit);
+        ci_status st =
+            fo_forced_verdict(r->res, r->err, r->fixed, r->limit_seen, fo_run_limit_name(r));
         if (st != CI_OK)
             return st;
     }

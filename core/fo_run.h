@@ -22,6 +22,11 @@ typedef struct {
     int (*acc)(const fo_sys *sy, int contact, const fo_state *x, double *au, double *af);
     /* One step from (r->tau, r->x) to the next accepted state. */
     fo_step_rc (*step)(fo_run *r);
+    /* The limit at a state once damping is given (w2: omega_max^2 there), or
+       NULL where damping does not lower limit_k / omega_max (docs/model.md,
+       stability with damping); limit_damped names it in messages. */
+    double (*damped)(const fo_sys *sy, int contact, double u0, double f, double w2, double *rho);
+    const char *limit_damped;
 } fo_scheme;
 
 /* The run: inputs (borrowed), the model, the recorder, the state at tau
@@ -44,15 +49,17 @@ struct fo_run {
     double au, af; /* accelerations at x in its phase */
     rec_point pt;  /* the point of x, the last one reported */
 
-    double fixed;   /* options.step, 0 for automatic */
-    double kappa;   /* automatic step times omega_max */
-    double cap;     /* end of integration without a separation proof */
-    int exact_free; /* free flight solved exactly (alpha = 0, undamped) */
-    double w2;      /* omega_max^2 the last step was checked against */
-    double h;       /* the last step's length */
-    double W;       /* damping work so far */
-    double hmax;    /* longest step */
-    long steps;     /* steps taken (the run's work) */
+    double fixed;     /* options.step, 0 for automatic */
+    double kappa;     /* automatic step times omega_max */
+    double cap;       /* end of integration without a separation proof */
+    int exact_free;   /* free flight solved exactly (alpha = 0, undamped) */
+    double w2;        /* omega_max^2 the last step was checked against */
+    int damped_limit; /* the limit is the scheme's damped one (sc->damped, damping given) */
+    double hlim_d;    /* that limit at the state of w2 (damped_limit only) */
+    double h;         /* the last step's length */
+    double W;         /* damping work so far */
+    double hmax;      /* longest step */
+    long steps;       /* steps taken (the run's work) */
     int cancel_countdown;
     int over_limit;            /* forced past the stability limit (allow_unstable) */
     double limit_seen;         /* the limit when it was first passed */
@@ -64,6 +71,11 @@ struct fo_run {
     double h_paper;  /* paper: its one step */
     double u1dd;     /* paper: the lagged wall-end acceleration */
     double w2_floor; /* rk4: the automatic step's omega_max^2 floor */
+    /* rk4 with damping: the damped modes' largest |lambda| (rho_d, with
+       hlim_d), found at a state of phase contact_d, omega_max^2 w2_d and
+       amplitude f_d, kept while the state's are close (fo_rk4.c) */
+    double rho_d, w2_d, f_d;
+    int contact_d;
 };
 
 /* Run scheme sc on (p, o) to at least tau_min_end into res; on failure res
@@ -81,8 +93,13 @@ static inline fo_step_rc fo_run_fail(fo_run *r, ci_status st)
 /* Divergence of a run forced past its limit, at tau with step h. */
 fo_step_rc fo_run_diverged(fo_run *r, double tau, double h);
 
-/* Check step h against the limit at r->w2: refused unless allow_unstable,
- * where the first pass is remembered (over_limit, limit_seen). */
+/* The stability limit at the state the last step was checked against:
+ * limit_k / omega_max, or the damped limit (r->hlim_d). */
+double fo_run_hlim(const fo_run *r);
+
+/* Check step h against the limit at r->w2 (with damping r->hlim_d, set by
+ * the step at the same state): refused unless allow_unstable, where the
+ * first pass is remembered (over_limit, limit_seen). */
 fo_step_rc fo_run_limit(fo_run *r, double h);
 
 /* The wall switch at tau in state x (the step from r->tau of length h);

@@ -233,13 +233,32 @@ static fo_step_rc explicit_step(fo_run *r)
     return crossing ? ex_switched(r) : FO_STEP_CONTINUE;
 }
 
+/* Damping does not lower either limit: both take the damping at the new
+   velocity, and a mode's recursion (1 + eta) z^2 - (2 - W^2) z + (1 - eta)
+   = 0 (W = h omega, eta = h c/2) keeps |z| <= 1 exactly for W <= 2 at every
+   eta >= 0 (docs/model.md, stability with damping): no damped limit. */
 static const fo_scheme paper_scheme = {
-    2.0, "2/omega_max", "the first-order solve", CI_INT_PAPER, kappa_of, fo_accel_state, paper_step,
+    .limit_k = 2.0,
+    .limit = "2/omega_max",
+    .what = "the first-order solve",
+    .integ = CI_INT_PAPER,
+    .kappa = kappa_of,
+    .acc = fo_accel_state,
+    .step = paper_step,
+    .damped = NULL,
+    .limit_damped = NULL,
 };
 
 static const fo_scheme explicit_scheme = {
-    2.0,      "2/omega_max",  "the first-order solve", CI_INT_EXPLICIT,
-    kappa_of, fo_accel_state, explicit_step,
+    .limit_k = 2.0,
+    .limit = "2/omega_max",
+    .what = "the first-order solve",
+    .integ = CI_INT_EXPLICIT,
+    .kappa = kappa_of,
+    .acc = fo_accel_state,
+    .step = explicit_step,
+    .damped = NULL,
+    .limit_damped = NULL,
 };
 
 ci_status fo_solve_stepper(const ci_params *p, const ci_options *o, double tau_min_end,
