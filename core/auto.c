@@ -32,15 +32,21 @@
 #include <stdio.h>
 #include <string.h>
 
-#define AX_W2     0.04
-#define AX_TRANS  1.0
-#define AX_EPS    0.7
-#define LIN_K     1.0
-#define FO_NUM    2.0 /* explicit/paper: measured worst 1.75 x tolerance (23 scenes) */
-#define FO_ALPHA2 2.0
-#define FO_AF     0.15
-#define FO_AF_MAX 0.1
-#define FE_MESH_K 0.25
+#define AX_W2    0.04
+#define AX_TRANS 1.0
+#define AX_EPS   0.7
+#define LIN_K    1.0
+#define FO_NUM   2.0 /* explicit/paper: measured worst 1.75 x tolerance (23 scenes) */
+/* rk4 with damping, its integration error alone against adaptive at 1e-11
+   (1e-13 to confirm): measured worst 11.8 x tolerance over 2700 damped
+   scenes (m 0.1-1000, v 0.03-30, |e| 0.001-0.5, alpha up to 0.1, zeta up
+   to 3, tolerance 1e-8-1e-3; the same scene undamped: 12 x), leaving out
+   C_R taken at another moment (a grazing return of P1 to zero). */
+#define FO_NUM_RK4_DAMPED 15.0
+#define FO_ALPHA2         2.0
+#define FO_AF             0.15
+#define FO_AF_MAX         0.1
+#define FE_MESH_K         0.25
 
 double auto_axial_bound(const ci_params *p)
 {
@@ -70,6 +76,18 @@ double auto_fo_bound(const ci_params *p, ci_integrator integ, double tol, double
     if (af > FO_AF_MAX)
         return HUGE_VAL;
     return b + FO_ALPHA2 * p->alpha * p->alpha / p->m + FO_AF * af;
+}
+
+int auto_damped(const ci_options *o)
+{
+    return o->c_u != 0.0 || o->c_f != 0.0;
+}
+
+double auto_fo_damped_bound(ci_integrator integ, double tol)
+{
+    if (integ == CI_INT_ADAPTIVE)
+        return tol;
+    return integ == CI_INT_RK4 ? FO_NUM_RK4_DAMPED * tol : HUGE_VAL;
 }
 
 int auto_fe_elements(double target)
@@ -154,7 +172,7 @@ typedef struct {
     double target, ax, axk;
     double lin_total, fo_total; /* the bounds with axk, HUGE_VAL: none */
     char axs[96];               /* the axial part of a reason */
-    char fos[128];              /* the first-order part of a reason */
+    char fos[200];              /* the first-order part of a reason */
 } auto_ctx;
 
 /* The choice's reason, cut at its length (ci_result's reason) where the
@@ -200,8 +218,11 @@ static ci_status fo_decide(auto_ctx *a, auto_choice *c, ci_result *pass1, ci_err
     c->have_pass1 = 0;
     ci_status st = dispatch_run(CI_MODEL_FIRST_ORDER, p, &q, a->o->tau_end, pass1, &fo_err);
     if (st == CI_OK) {
-        fob = auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
-        snprintf(a->fos, sizeof a->fos, "alpha f_max %.2g", p->alpha * pass1->f_max_primary);
+        /* a fixed step is not steered by the tolerance: no integration bound */
+        fob = q.step > 0.0 ? HUGE_VAL
+                           : auto_fo_bound(p, q.integrator, q.tolerance, pass1->f_max_primary);
+        snprintf(a->fos, sizeof a->fos, "alpha f_max %.2g%s", p->alpha * pass1->f_max_primary,
+                 q.step > 0.0 ? ", fixed step: no integration bound" : "");
         c->have_pass1 = fob + a->axk <= a->target; /* chosen below */
         if (!c->have_pass1)
             ci_result_free(pass1);
@@ -217,12 +238,23 @@ static ci_status fo_decide(auto_ctx *a, auto_choice *c, ci_result *pass1, ci_err
 }
 
 /* Finite elements refined to the target, chosen (*chosen = 1) when they
-   meet it or beat the first-order bound. */
-static ci_status try_fe(const auto_ctx *a, auto_choice *c, int *chosen, ci_error *err)
+   meet it or beat the first-order bound.  Where they cannot answer (a
+   model error, a mesh that diverges) the first-order answer stands: the
+   reason says why (a->fos). */
+static ci_status try_fe(auto_ctx *a, auto_choice *c, int *chosen, ci_error *err)
 {
     auto_choice fe = {.run = c->run};
-    ci_status st = auto_fe_mesh(a->p, a->o, a->target, &fe, err);
+    ci_error fe_err;
+    ci_status st = auto_fe_mesh(a->p, a->o, a->target, &fe, &fe_err);
     *chosen = 0;
+    if (st == CI_EMODEL || st == CI_EUNSTABLE) {
+        size_t k = strlen(a->fos);
+        snprintf(a->fos + k, sizeof a->fos - k, "; fe cannot answer (%s: %.40s)",
+                 ci_status_name(st), fe_err.message);
+        return CI_OK;
+    }
+    if (st && err)
+        *err = fe_err;
     if (st || !(fe.estimate <= a->target || fe.estimate < a->fo_total))
         return st;
     int n = fe.run.fe_elements;
@@ -236,6 +268,78 @@ static ci_status try_fe(const auto_ctx *a, auto_choice *c, int *chosen, ci_error
                "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
                "%s > tolerance %.2g (%s; %s)",
                n, fe.estimate, n / 2, bound_text(a->fo_total, buf), a->target, a->fos, a->axs);
+    return CI_OK;
+}
+
+/* Damping given: the linear solution and the finite element model have
+   none, so the first-order model answers; its estimate bounds the
+   integration error against the converged first-order answer (no model
+   error against finite elements is measured with damping). */
+static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pass1, ci_error *err)
+{
+    ci_options q = c->run;
+    q.history = 0;
+    ci_error e1;
+    ci_status st = dispatch_run(CI_MODEL_FIRST_ORDER, a->p, &q, a->o->tau_end, pass1, &e1);
+    const char *how = "";
+    if (st == CI_ELIMIT && q.step == 0.0 && q.integrator != CI_INT_ADAPTIVE &&
+        strcmp(e1.field, "options.max_steps") == 0) {
+        /* Heavy damping makes the system stiff: the fixed-ratio step
+           resolves the fastest damped mode throughout, the error-controlled
+           one steps past it once it has decayed. */
+        q.integrator = CI_INT_ADAPTIVE;
+        q.tolerance = AUTO_STIFF_TOL;
+        c->run.integrator = q.integrator;
+        c->run.tolerance = q.tolerance;
+        how = "; stiff: adaptive, the fixed-ratio step needed over max_steps";
+        st = dispatch_run(CI_MODEL_FIRST_ORDER, a->p, &q, a->o->tau_end, pass1, &e1);
+    }
+    if (st) {
+        if (err)
+            *err = e1;
+        return st;
+    }
+    c->have_pass1 = 1;
+    c->model = CI_MODEL_FIRST_ORDER;
+    if (q.step > 0.0) { /* not steered by the tolerance: no integration bound */
+        c->estimate = -1.0;
+        set_reason(c,
+                   "auto: first_order, the only model with damping: fixed step %g, no "
+                   "integration error bound (tolerance %.2g)",
+                   q.step, a->target);
+        c->warn.code = CI_WARN_NO_ERROR_BOUND;
+        snprintf(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g: no error bound holds for the fixed step %g; the answer is the "
+                 "first-order model's, unverified",
+                 a->target, q.step);
+        return CI_OK;
+    }
+    c->estimate = auto_fo_damped_bound(q.integrator, q.tolerance);
+    if (!(c->estimate < HUGE_VAL)) { /* explicit, paper: no bound measured with damping */
+        c->estimate = -1.0;
+        set_reason(c,
+                   "auto: first_order, the only model with damping: no integration error bound "
+                   "for %s with damping (tolerance %.2g)",
+                   ci_integrator_name(q.integrator), a->target);
+        c->warn.code = CI_WARN_NO_ERROR_BOUND;
+        snprintf(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g: no error bound holds for %s with damping; the answer is the "
+                 "first-order model's, unverified",
+                 a->target, ci_integrator_name(q.integrator));
+        return CI_OK;
+    }
+    set_reason(c,
+               "auto: first_order, the only model with damping: integration error bound %.2g "
+               "(tolerance %.2g) against the converged first-order answer, no model error "
+               "measured with damping%s",
+               c->estimate, a->target, how);
+    if (c->estimate > a->target) {
+        c->warn.code = CI_WARN_TOLERANCE_NOT_MET;
+        snprintf(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g not met: the integration error bound is %.2g (%s at tolerance "
+                 "%.2g)",
+                 a->target, c->estimate, ci_integrator_name(q.integrator), q.tolerance);
+    }
     return CI_OK;
 }
 
@@ -285,6 +389,12 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, c
     if (o->fe_scene != 0)
         return choose_fe_scene(&a, c, err);
 
+    /* first-order: its bound needs its own run, at a tenth of the target */
+    if (c->run.integrator != CI_INT_ADAPTIVE && c->run.tolerance > 0.1 * a.target)
+        c->run.tolerance = 0.1 * a.target;
+    if (auto_damped(o))
+        return choose_damped(&a, c, pass1, err);
+
     double lb = auto_linear_bound(p);
     a.lin_total = lb + a.axk; /* HUGE_VAL: no bound */
     if (a.lin_total <= a.target) {
@@ -297,9 +407,6 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, c
         return CI_OK;
     }
 
-    /* first-order: its bound needs its own run, at a tenth of the target */
-    if (c->run.integrator != CI_INT_ADAPTIVE && c->run.tolerance > 0.1 * a.target)
-        c->run.tolerance = 0.1 * a.target;
     ci_status st = fo_decide(&a, c, pass1, err);
     if (st)
         return st;

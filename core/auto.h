@@ -28,6 +28,23 @@ double auto_linear_bound(const ci_params *p);
    Axial part excluded. */
 double auto_fo_bound(const ci_params *p, ci_integrator integ, double tol, double f_max);
 
+/* 1 when the options ask for damping (c_u or c_f nonzero): only the
+   first-order model has it. */
+int auto_damped(const ci_options *o);
+
+/* The first-order model's integration error on C_R with damping, against
+   the converged first-order answer (the finite element model has no
+   damping, so no model error against it is claimed): 15 tol for rk4 at
+   tolerance tol (measured, auto.c), tol for adaptive; HUGE_VAL (none) for
+   explicit and paper, whose step does not resolve a fast damped mode
+   (measured up to 150 tol). */
+double auto_fo_damped_bound(ci_integrator integ, double tol);
+
+/* auto with damping: the adaptive integrator's tolerance where the
+   fixed-ratio one needs more than max_steps (heavy damping, a stiff
+   system); its bound is auto_fo_damped_bound of it. */
+#define AUTO_STIFF_TOL 1e-8
+
 /* Elements per bay a target C_R error suggests (measured mesh error about
    K / n^2), even, in [4, CI_FE_AUTO_MAX]. */
 int auto_fe_elements(double target);
@@ -66,7 +83,10 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, a
 
 /* The auto choice: the cheapest model whose bound meets the target
    (o->accuracy, or CI_ACCURACY_DEFAULT): linear, then first-order, then
-   finite elements when eps_E is known.  Fills all of *c.  The first-order
+   finite elements when eps_E is known; with damping the first-order model
+   (the only one with damping) and its integration bound, run by the
+   adaptive integrator at AUTO_STIFF_TOL where the request's needs more
+   than max_steps.  Fills all of *c.  The first-order
    bound needs that model's own run: when first_order is chosen, pass1
    holds its first pass (c->run with history 0, to o->tau_end) and
    c->have_pass1 = 1, so that the caller does not repeat it; otherwise

@@ -47,11 +47,20 @@ static void validity_warnings(const ci_params *p, ci_result *res)
 }
 
 /* The measured bound (auto.h) of a result that auto did not choose:
-   -1 where none is known (finite elements at a given mesh). */
+   -1 where none is known (finite elements at a given mesh, the linear
+   model asked for damping). */
 static double error_estimate(ci_model model, const ci_params *p, const ci_options *o,
                              const ci_result *res)
 {
     double ax = auto_axial_bound(p), b;
+    /* With damping only the first-order model has it: its integration error
+       is bounded, the linear model's error (it ignores damping) is not. */
+    if (auto_damped(o)) {
+        b = model == CI_MODEL_FIRST_ORDER && o->step == 0.0
+                ? auto_fo_damped_bound(o->integrator, o->tolerance)
+                : HUGE_VAL;
+        return b < HUGE_VAL ? b : -1.0;
+    }
     if (model == CI_MODEL_LINEAR)
         b = auto_linear_bound(p);
     else if (model == CI_MODEL_FIRST_ORDER && o->step == 0.0)

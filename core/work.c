@@ -111,6 +111,7 @@
 #include "auto.h"
 #include "fe_beam.h"
 #include "fe_solve.h"
+#include "fo_limit.h"
 #include "colimpact/regions.h"
 #include "colimpact/sweep.h"
 
@@ -205,8 +206,12 @@
 #define WK_AD_TOL        1e-10 /* below it the accuracy takes more steps: x (tol / 1e-10)^(-1/4) */
 #define WK_AD_CHATTER    170.0
 #define WK_AD_DAMPED     15.0
-#define WK_AD_SAMPLE     14.0 /* evaluations per history sample (a re-step, 13) */
-#define WK_AD_EVALS_STEP 100.0
+#define WK_AD_SAMPLE     14.0  /* evaluations per history sample (a re-step, 13) */
+#define WK_AD_EVALS_STEP 100.0 /* fo_adaptive.c stops a run past as many a step of max_steps */
+/* Evaluations per unit of tau times the fastest damped |lambda| (a stiff
+   run, its steps rejected until stable): 34 measured at c_f = 21000, v =
+   0.354, m = 0.126 (1.4e9 evaluations to tau = 122). */
+#define WK_AD_STIFF 40.0
 /* Finite elements (fe_steps): the first-order duration x WK_FE_T +
    WK_FE_TAU_EXTRA, at least WK_FE_TAU_ROUNDS axial round trips; the step
    of an unstrained element x WK_FE_DT_MARGIN x (1 - WK_FE_STRAIN_K
@@ -331,6 +336,38 @@ static double fo_free_margin(const ci_params *p)
     return d;
 }
 
+/* The damped modes' largest |lambda| at impact, in contact and off the
+   wall (fo_limit.h): what a fast damped mode asks of a step; 0 when
+   undamped or not defined. */
+static double fo_damped_rho(const ci_params *p, const ci_options *o)
+{
+    if ((o->c_u == 0.0 && o->c_f == 0.0) || !(2.0 * p->alpha * p->alpha < p->m) ||
+        !(p->m > 0.0 && p->v > 0.0))
+        return 0.0;
+    fo_sys sy;
+    fo_sys_init(&sy, p, o);
+    double rho_max = 0.0;
+    for (int contact = 0; contact <= 1; contact++) {
+        double rho, w2 = fo_omega2_max(&sy, contact, 0.0, p->e);
+        fo_rk4_damped_limit(&sy, contact, 0.0, p->e, w2, &rho);
+        if (rho > rho_max)
+            rho_max = rho;
+    }
+    return isfinite(rho_max) ? rho_max : 0.0;
+}
+
+/* What a fast damped mode asks of a run to T_end (0 where nothing): rk4
+   holds its step to kappa / |lambda|; adaptive has its steps rejected
+   until they are stable, WK_AD_STIFF evaluations a unit of tau |lambda|. */
+static double fo_stiff_steps(const ci_params *p, const ci_options *o, double T_end, double kappa)
+{
+    if (o->integrator == CI_INT_ADAPTIVE)
+        return WK_AD_STIFF * T_end * fo_damped_rho(p, o);
+    if (o->integrator == CI_INT_RK4 && kappa > 0.0)
+        return T_end * fo_damped_rho(p, o) / kappa + WK_FO_S0;
+    return 0.0;
+}
+
 /* Steps of one first-order run (adaptive: evaluations); *chatter gets 1
    where a crooked column's wall end chatters (a step holds events then:
    up to 5 x its time measured), 2 where the run is not modelled
@@ -392,6 +429,7 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
         s = (cr_only ? WK_AD_EVALS0_CR : WK_AD_EVALS0) +
             (1.0 + fabs(p->e)) * contact_x * T * sc.w_hi * per * grow +
             WK_FO_FLY * fly_x * (T_end - T) * sc.w_free * per;
+        s = fmax(s, fo_stiff_steps(p, o, T_end, 0.0));
         /* max_steps bounds the steps, 13 evaluations and more each */
         return fmin(s, most);
     } else if (o->integrator == CI_INT_PAPER) {
@@ -411,6 +449,7 @@ static double fo_steps(const ci_params *p, const ci_options *o, int *chatter, do
         s = WK_FO_C1 * (1.0 + fabs(p->e)) * contact_x * T * sc.w_hi *
                 fo_per_radian(p, &sc, k, cr_only) +
             fly + scan + WK_FO_S0;
+        s = fmax(s, fo_stiff_steps(p, o, T_end, k));
     }
     return fmin(s, (double)o->max_steps);
 }
@@ -598,7 +637,8 @@ static void fe_refine(const ci_params *p, const ci_options *o, double target, wk
 }
 
 /* What ci_solve runs for auto (auto.c auto_choose), as far as it can be
-   known before: linear when its bound meets the target; else the
+   known before: with damping the first-order answer; linear when its
+   bound meets the target; else the
    first-order run whose bound decides (exact for alpha = 0; for alpha > 0
    the bound needs the run's f_max, so finite elements are counted when
    they may follow); else finite elements refined to the target (eps_E
@@ -615,7 +655,7 @@ static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_su
         passes_fe(p, o, *n, wk);
         return;
     }
-    if (auto_linear_bound(p) + axk <= target) {
+    if (!auto_damped(o) && auto_linear_bound(p) + axk <= target) {
         passes_lin(p, o, fo_part);
         wk->seconds += fo_part->seconds;
         return;
@@ -624,8 +664,20 @@ static void auto_plan(const ci_params *p, const ci_options *o, wk_sum *wk, wk_su
     if (q.integrator != CI_INT_ADAPTIVE && q.tolerance > 0.1 * target)
         q.tolerance = 0.1 * target;
     passes_fo(p, &q, 1, fo_part); /* the deciding run is the answer's first pass if chosen */
-    double fob = auto_fo_bound(p, q.integrator, q.tolerance, 0.0); /* f_max 0: the least */
-    if (!(p->alpha == 0.0 && fob + axk <= target)) {               /* not first-order surely */
+    if (auto_damped(o)) {         /* first-order, the only model with damping: its first pass */
+        ci_work one;
+        ci_estimate_work(CI_MODEL_FIRST_ORDER, p, &q, &one);
+        if (q.integrator != CI_INT_ADAPTIVE && q.step == 0.0 && one.product >= q.max_steps) {
+            q.integrator = CI_INT_ADAPTIVE; /* stiff: over max_steps, adaptive then */
+            q.tolerance = AUTO_STIFF_TOL;
+            passes_fo(p, &q, 1, fo_part);
+        }
+        wk->seconds += fo_part->seconds;
+        return;
+    }
+    double fob = q.step > 0.0 ? HUGE_VAL /* a fixed step: no bound (auto.c fo_decide) */
+                              : auto_fo_bound(p, q.integrator, q.tolerance, 0.0); /* f_max 0 */
+    if (!(p->alpha == 0.0 && fob + axk <= target)) { /* not first-order surely */
         if (ax >= 0.0) {
             fe_refine(p, o, target, wk, n);
             passes_fe(p, o, *n, wk);
