@@ -17,6 +17,10 @@ typedef struct {
     long evals; /* right-hand side evaluations: the run's work (ci_meter) */
 } ad_sys;
 
+/* Right-hand side evaluations a run may spend per step of max_steps,
+   rejected steps included (core/work.c bounds a run's work by as many). */
+#define AD_EVALS_PER_STEP 100.0
+
 /* y = (u0, f, u0', f', damping work) */
 static int ad_rhs(double t, const double y[], double dy[], void *params)
 {
@@ -100,6 +104,15 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
             st = err_fail(err, CI_ELIMIT, "options.max_steps",
                           "the solve needs more than max_steps = %ld steps (at tau = %.6g)",
                           o->max_steps, t);
+            goto out;
+        }
+        /* A stiff system (heavy damping) has its steps rejected over and
+           over: the work stays bounded by max_steps all the same. */
+        if ((double)as.evals > AD_EVALS_PER_STEP * (double)o->max_steps) {
+            st = err_fail(err, CI_ELIMIT, "options.max_steps",
+                          "the solve needs more than %g x max_steps = %ld right-hand side "
+                          "evaluations (at tau = %.6g, %ld steps: rejected steps, a stiff system)",
+                          AD_EVALS_PER_STEP, o->max_steps, t, steps);
             goto out;
         }
         ad_seg sg = {&ode, &sy, ph.contact ? 1.0 : -1.0};
