@@ -6,6 +6,7 @@
 #   make fuzz      the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan), each FUZZ_SECONDS (60)
 #   make bench     benchmarks: solve speed and accuracy, the peer program, HTTP throughput (wrk)
 #   make soak      SOAK_SECONDS (300) of mixed load under wrk, p99 < 50 ms and 0 errors (not in make test)
+#   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -40,7 +41,7 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart
+        format docs chart property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -110,6 +111,16 @@ check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench
 test: deps
 	$(MAKE) all
 	$(MAKE) check
+
+# The property test of tests/test_property.c (in make test with its own
+# defaults) over more random requests, each estimated up to PROPERTY_BUDGET
+# seconds of work; deterministic for PROPERTY_SEED.
+PROPERTY_COUNT  ?= 20000
+PROPERTY_SEED   ?= 13
+PROPERTY_BUDGET ?= 2
+property: $(BUILD)/test_all
+	PROPERTY_COUNT=$(PROPERTY_COUNT) PROPERTY_SEED=$(PROPERTY_SEED) PROPERTY_BUDGET=$(PROPERTY_BUDGET) \
+	  $(BUILD)/test_all --filter 'property/*'
 
 sanitize: deps
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
