@@ -104,8 +104,6 @@ ci_status fo_phase_switch(const fo_sys *sy, rec_state *rec, fo_phase *ph, double
     if (ph->contact) {
         rec_contact_end(rec, &pt);
         int b = fo_separation_bound(sy, tau, x, &ph->tau_proof);
-        if (b < 0 && rec->cr_only && rec->cr_done)
-            b = 0; /* asked for C_R alone, which is final: the run ends here (fo_phase_done) */
         if (b < 0)
             return err_fail(err, CI_EMODEL, "params.alpha",
                             "after lift-off at tau = %.6g the flexural orbit reaches alpha f = 1, "

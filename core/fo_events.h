@@ -145,8 +145,7 @@ ci_status fo_phase_begin(const fo_job *job, fo_sys *sy, rec_state *rec, fo_state
 
 /* The wall switch at tau in state x: lift-off (then the separation bound)
  * or re-contact.  CI_EMODEL (err set) when the free-flight orbit reaches
- * alpha f = 1, where the model breaks down (unless the run asks for C_R
- * alone and has it: then it ends there). */
+ * alpha f = 1, where the model breaks down. */
 ci_status fo_phase_switch(const fo_sys *sy, rec_state *rec, fo_phase *ph, double tau,
                           const fo_state *x, ci_error *err);
 /* 1 when the run ends at tau: separation proven and tau >= tau_min_end, or

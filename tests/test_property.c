@@ -48,12 +48,19 @@
    and rk4 give -1.566e-4 at 43.02).  Such requests are counted and
    printed. */
 #define PR_REF_TOL2 1e-12
-/* A late breakdown, named and counted, not failed: where the reference
-   does not prove the separation (the run goes on to its cap, a chattering
-   or damped oblique response), the late response is not converged, and
-   whether it reaches alpha f = 1 (CI_EMODEL naming params.alpha) depends
-   on the integrator (seed 13, request 838: rk4 at tau 1153 of the history
-   pass, adaptive not by 1884); C_R, taken before, agrees. */
+/* A late breakdown, named and counted, not failed (CI_EMODEL naming
+   params.alpha: the orbit reaches alpha f = 1, where the first-order model
+   breaks down):
+   - where the reference does not prove the separation (the run goes on to
+     its cap, a chattering or damped oblique response), the late response
+     is not converged, and whether it reaches alpha f = 1 depends on the
+     integrator (seed 13, request 838: rk4 at tau 1153 of the history pass,
+     adaptive not by 1884); C_R, taken before, agrees;
+   - a run for C_R alone (the core option cr_only, as sweeps and maps run)
+     stops at the C_R moment, unless the lift-off that breaks down falls in
+     the same step: then it fails, depending on the integrator's steps
+     (seed 13, request 1220); region maps count those as failed nodes
+     (tests/test_regions.c), so it is left as it is. */
 
 /* A grazing C_R moment, named and counted, not failed: where P1 touches
    zero (nearly) tangentially before the C_R moment, any integration error
@@ -355,7 +362,8 @@ static int pr_judge(const pr_req *q, const char *who, ci_model model, const ci_o
                  e.field, e.message);
         return 1;
     }
-    if (st != CI_OK && st == CI_EMODEL && !ref->separated && strcmp(e.field, "params.alpha") == 0) {
+    if (st == CI_EMODEL && (!ref->separated || o->cr_only) &&
+        strcmp(e.field, "params.alpha") == 0) {
         s->late_breakdown++;
         fprintf(stderr, "property: late breakdown (%s), the reference unproven: %s\n", who,
                 e.message);
