@@ -26,6 +26,7 @@
  *    sustained lift-off jumps with the mesh: K = 0.25 only sets the first
  *    mesh, the refinement below measures rather than trusts it. */
 #include "auto.h"
+#include "fo_limit.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -88,6 +89,37 @@ double auto_fo_damped_bound(ci_integrator integ, double tol)
     if (integ == CI_INT_ADAPTIVE)
         return tol;
     return integ == CI_INT_RK4 ? FO_NUM_RK4_DAMPED * tol : HUGE_VAL;
+}
+
+int auto_damped_stiff(const ci_params *p, const ci_options *o)
+{
+    if (!auto_damped(o))
+        return 0;
+    fo_sys sy;
+    fo_sys_init(&sy, p, o);
+    for (int contact = 0; contact <= 1; contact++) {
+        double rho, w2 = fo_omega2_max(&sy, contact, 0.0, p->e);
+        fo_rk4_damped_limit(&sy, contact, 0.0, p->e, w2, &rho);
+        if (rho >= AUTO_STIFF_RATIO * sqrt(w2))
+            return 1;
+    }
+    return 0;
+}
+
+double auto_fo_damped_posterior(const ci_params *p, const ci_options *run, double cr, double bound)
+{
+    ci_options q = *run;
+    q.history = 0;
+    q.meter = run->meter;
+    q.tolerance = fmax(1e-13, run->tolerance / (run->integrator == CI_INT_ADAPTIVE ? 100.0 : 16.0));
+    if (!(q.tolerance < run->tolerance))
+        return -1.0; /* no tighter run is allowed (options.tolerance >= 1e-13) */
+    ci_result r;
+    if (dispatch_run(CI_MODEL_FIRST_ORDER, p, &q, q.tau_end, &r, NULL) != CI_OK)
+        return -1.0;
+    double d = fabs(r.cr_raw - cr);
+    ci_result_free(&r);
+    return fmax(bound, 2.0 * d);
 }
 
 int auto_fe_elements(double target)
@@ -315,12 +347,15 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
         return CI_OK;
     }
     c->estimate = auto_fo_damped_bound(q.integrator, q.tolerance);
-    if (!(c->estimate < HUGE_VAL)) { /* explicit, paper: no bound measured with damping */
+    if (c->estimate < HUGE_VAL && auto_damped_stiff(a->p, &q))
+        c->estimate = auto_fo_damped_posterior(a->p, &q, pass1->cr_raw, c->estimate);
+    if (!(c->estimate >= 0.0 &&
+          c->estimate < HUGE_VAL)) { /* explicit, paper: no bound measured with damping */
         c->estimate = -1.0;
         set_reason(c,
                    "auto: first_order, the only model with damping: no integration error bound "
-                   "for %s with damping (tolerance %.2g)",
-                   ci_integrator_name(q.integrator), a->target);
+                   "for %s with damping here (tolerance %.2g)%s",
+                   ci_integrator_name(q.integrator), a->target, how);
         c->warn.code = CI_WARN_NO_ERROR_BOUND;
         snprintf(c->warn.text, sizeof c->warn.text,
                  "tolerance %.2g: no error bound holds for %s with damping; the answer is the "

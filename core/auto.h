@@ -40,6 +40,22 @@ int auto_damped(const ci_options *o);
    (measured up to 150 tol). */
 double auto_fo_damped_bound(ci_integrator integ, double tol);
 
+/* Damping this many times faster than omega_max at impact (the largest
+   damped |lambda|, in contact or off the wall) lies beyond where the
+   damped bound was measured: auto_damped_stiff. */
+#define AUTO_STIFF_RATIO 10.0
+
+/* 1 when damping makes the system stiff beyond the measured range
+   (AUTO_STIFF_RATIO). */
+int auto_damped_stiff(const ci_params *p, const ci_options *o);
+
+/* The integration error of a damped first-order C_R (cr, from a run with
+   options run) measured after the fact where the bound was not: C_R again
+   at tolerance tol/16 (rk4: the first run's error about 16/15 of the
+   difference) or tol/100 (adaptive), no lower than 1e-13, and twice the
+   difference, at least bound.  -1 when the second run cannot be made (CI_ELIMIT, ...). */
+double auto_fo_damped_posterior(const ci_params *p, const ci_options *run, double cr, double bound);
+
 /* auto with damping: the adaptive integrator's tolerance where the
    fixed-ratio one needs more than max_steps (heavy damping, a stiff
    system); its bound is auto_fo_damped_bound of it. */

@@ -59,7 +59,9 @@ static double error_estimate(ci_model model, const ci_params *p, const ci_option
         b = model == CI_MODEL_FIRST_ORDER && o->step == 0.0
                 ? auto_fo_damped_bound(o->integrator, o->tolerance)
                 : HUGE_VAL;
-        return b < HUGE_VAL ? b : -1.0;
+        if (!(b < HUGE_VAL))
+            return -1.0;
+        return auto_damped_stiff(p, o) ? auto_fo_damped_posterior(p, o, res->cr_raw, b) : b;
     }
     if (model == CI_MODEL_LINEAR)
         b = auto_linear_bound(p);
