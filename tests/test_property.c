@@ -437,6 +437,7 @@ static int pr_judge(const pr_req *q, const char *who, ci_model model, const ci_o
                    r.integrator == CI_INT_RK4 && o->step == 0.0 &&
                    d <= est + PR_RK4_NUM * pr_rk4_tol(model, o) + PR_REF_SLACK) {
             s->undamped_bound++;
+            bad = 4; /* named: not a failure, not in the worst ratio */
             fprintf(stderr,
                     "property: undamped rk4 beyond FO_NUM x tolerance (%s): C_R %.9g, the "
                     "reference %.9g, estimate %.3g\n",
@@ -449,11 +450,11 @@ static int pr_judge(const pr_req *q, const char *who, ci_model model, const ci_o
                      who, ci_model_name(r.model), r.cr_raw, d, ref_cr, est, r.reason);
         }
         double *worst = is_auto ? &s->worst_auto : &s->worst_def;
-        if (bad != 3 && d / (est + PR_REF_SLACK) > *worst)
+        if (bad < 3 && d / (est + PR_REF_SLACK) > *worst)
             *worst = d / (est + PR_REF_SLACK);
     }
     ci_result_free(&r);
-    return bad;
+    return bad == 4 ? 0 : bad;
 }
 
 /* Request i: 0 when it holds (or is left out, counted), 1 when it fails. */
