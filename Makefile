@@ -8,6 +8,7 @@
 #   make soak      SOAK_SECONDS (300) of mixed load under wrk, p99 < 50 ms and 0 errors (not in make test)
 #   make contract-deps  Node.js/npm where missing, then the locked test tools of tests/contract (npm ci)
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
+#   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -42,7 +43,7 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart contract contract-deps
+        format docs chart contract contract-deps property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -112,6 +113,16 @@ check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench
 test: deps
 	$(MAKE) all
 	$(MAKE) check
+
+# The property test of tests/test_property.c (in make test with its own
+# defaults) over more random requests, each estimated up to PROPERTY_BUDGET
+# seconds of work; deterministic for PROPERTY_SEED.
+PROPERTY_COUNT  ?= 20000
+PROPERTY_SEED   ?= 13
+PROPERTY_BUDGET ?= 2
+property: $(BUILD)/test_all
+	PROPERTY_COUNT=$(PROPERTY_COUNT) PROPERTY_SEED=$(PROPERTY_SEED) PROPERTY_BUDGET=$(PROPERTY_BUDGET) \
+	  $(BUILD)/test_all --filter 'property/*'
 
 sanitize: deps
 	$(MAKE) BUILD=build-san OPT="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
