@@ -2,31 +2,10 @@
  * input -> nondimensional parameters (docs/model.md), names. */
 #include "core_int.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* x for an error message: the fewest significant digits that read back to
-   exactly x (at least 6 for normal numbers, the layout of %g), so that a
-   value past a limit never reads as the limit (%g wrote 1000001 as 1e+06).
-   Subnormal numbers keep only their shortest digits: 1e-320, not
-   9.99989e-321.  Returns buf (NUM_BUF bytes). */
-#define NUM_BUF 32
-static const char *num(double x, char buf[NUM_BUF])
-{
-    int p = 1;
-    for (; p < 17; p++) {
-        snprintf(buf, NUM_BUF, "%.*g", p, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    if (isfinite(x) && fabs(x) >= DBL_MIN && p < 6)
-        p = 6; /* the same digits: trailing zeros are not written */
-    snprintf(buf, NUM_BUF, "%.*g", p, x);
-    return buf;
-}
 
 void ci_options_default(ci_options *opt)
 {
@@ -45,32 +24,32 @@ void ci_options_default(ci_options *opt)
 static ci_status check_range(ci_error *err, const char *field, double x, double lo, double hi,
                              int lo_open)
 {
-    char b[NUM_BUF];
+    char b[CI_NUM_TEXT_LEN];
     if (!isfinite(x))
         return err_fail(err, CI_EINVAL, field, "%s must be a finite number", field);
     if ((lo_open && x <= lo) || (!lo_open && x < lo))
-        return err_fail(err, CI_EINVAL, field, "%s = %s must be %s %g", field, num(x, b),
+        return err_fail(err, CI_EINVAL, field, "%s = %s must be %s %g", field, ci_num_text(x, b),
                         lo_open ? ">" : ">=", lo);
     if (x > hi)
-        return err_fail(err, CI_EINVAL, field, "%s = %s exceeds the limit %g", field, num(x, b),
-                        hi);
+        return err_fail(err, CI_EINVAL, field, "%s = %s exceeds the limit %g", field,
+                        ci_num_text(x, b), hi);
     return CI_OK;
 }
 
 ci_status ci_params_check(const ci_params *p, ci_error *err)
 {
     ci_status st;
-    char b[NUM_BUF], b2[NUM_BUF];
+    char b[CI_NUM_TEXT_LEN], b2[CI_NUM_TEXT_LEN];
     if ((st = check_range(err, "params.m", p->m, 0.0, CI_M_MAX, 1)))
         return st;
     if (p->m < CI_M_MIN)
         return err_fail(err, CI_EINVAL, "params.m", "params.m = %s is below the limit %g",
-                        num(p->m, b), CI_M_MIN);
+                        ci_num_text(p->m, b), CI_M_MIN);
     if ((st = check_range(err, "params.v", p->v, 0.0, CI_V_MAX, 1)))
         return st;
     if (p->v < CI_V_MIN)
         return err_fail(err, CI_EINVAL, "params.v", "params.v = %s is below the limit %g",
-                        num(p->v, b), CI_V_MIN);
+                        ci_num_text(p->v, b), CI_V_MIN);
     if ((st = check_range(err, "params.e", p->e, -CI_E_MAX, CI_E_MAX, 0)))
         return st;
     if ((st = check_range(err, "params.alpha", p->alpha, 0.0, CI_ALPHA_MAX, 0)))
@@ -80,13 +59,14 @@ ci_status ci_params_check(const ci_params *p, ci_error *err)
                         p->N, CI_N_MAX);
     if (!isfinite(p->eps_E) || p->eps_E < 0.0 || p->eps_E >= 1.0)
         return err_fail(err, CI_EINVAL, "params.eps_E",
-                        "params.eps_E = %s must be in (0, 1), or 0 when unknown", num(p->eps_E, b));
+                        "params.eps_E = %s must be in (0, 1), or 0 when unknown",
+                        ci_num_text(p->eps_E, b));
     /* The 2x2 mass matrix [[m, s a],[s a, 1/2]] v^2 must stay positive definite. */
     if (2.0 * p->alpha * p->alpha >= p->m)
         return err_fail(err, CI_EINVAL, "params.alpha",
                         "alpha^2 = %s is not small against m = %s (needs 2 alpha^2 < m; "
                         "the first-order model assumes alpha^2 << m)",
-                        num(p->alpha * p->alpha, b), num(p->m, b2));
+                        ci_num_text(p->alpha * p->alpha, b), ci_num_text(p->m, b2));
     return CI_OK;
 }
 
@@ -142,7 +122,7 @@ ci_status ci_options_check(const ci_options *o, ci_error *err)
 ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *sc, ci_error *err)
 {
     ci_status st;
-    char b[NUM_BUF];
+    char b[CI_NUM_TEXT_LEN];
     const double BIG = 1e30;
     if ((st = check_range(err, "physical.E", ph->E, 0.0, BIG, 1)) ||
         (st = check_range(err, "physical.rho", ph->rho, 0.0, BIG, 1)) ||
@@ -154,7 +134,8 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
         return st;
     if (!isfinite(ph->angle_deg) || ph->angle_deg < 0.0 || ph->angle_deg >= 90.0)
         return err_fail(err, CI_EINVAL, "physical.angle_deg",
-                        "physical.angle_deg = %s must be in [0, 90)", num(ph->angle_deg, b));
+                        "physical.angle_deg = %s must be in [0, 90)",
+                        ci_num_text(ph->angle_deg, b));
     if (ph->N < 1 || ph->N > CI_N_MAX)
         return err_fail(err, CI_EINVAL, "physical.N",
                         "physical.N = %d must be an integer in [1, %d]", ph->N, CI_N_MAX);
@@ -182,7 +163,7 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
         return err_fail(err, CI_EINVAL, "physical.L",
                         "Euler strain (N pi r / L)^2 = %s must be below 1: the column is too "
                         "short for its radius of gyration",
-                        num(eps_E, b));
+                        ci_num_text(eps_E, b));
     double Npi = ph->N * CI_PI;
     p->v = ph->v0 * ca / (Npi * c * pow(eps_E, 1.5));
     p->m = Npi * Npi * eps_E * (ph->mass / m_c) / (ca * ca);

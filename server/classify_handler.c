@@ -125,9 +125,9 @@ static int read_point(const char *const query[5], verdict *vd, hd_reply *out)
         if (query_number(query[k], names[k], k < 2, &x[k], out) < 0)
             return -1;
     if (x[4] != floor(x[4]) || x[4] < 1 || x[4] > CI_N_MAX) {
-        char b[FD_NUM_BUF];
+        char b[CI_NUM_TEXT_LEN];
         return fd_bad(out, "invalid_value", "N", "N = %s must be an integer in [1, %d]",
-                      fd_num(x[4], b), CI_N_MAX);
+                      ci_num_text(x[4], b), CI_N_MAX);
     }
     vd->p = (ci_params){x[0], x[1], x[2], x[3], (int)x[4], 0.0};
     ci_error cerr;

@@ -5,7 +5,6 @@
  */
 #include "fields.h"
 
-#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -25,20 +24,6 @@ int fd_bad(hd_reply *err, const char *code, const char *field, const char *fmt, 
     va_end(ap);
     hd_reply_error(err, 400, code, field, "%s", msg);
     return -1;
-}
-
-const char *fd_num(double x, char buf[FD_NUM_BUF])
-{
-    int p = 1;
-    for (; p < 17; p++) {
-        snprintf(buf, FD_NUM_BUF, "%.*g", p, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-    if (isfinite(x) && fabs(x) >= DBL_MIN && p < 6)
-        p = 6; /* the same digits: %g writes no trailing zeros */
-    snprintf(buf, FD_NUM_BUF, "%.*g", p, x);
-    return buf;
 }
 
 /* out = path.key ("key" at the top level); a long key is cut at a UTF-8

@@ -14,12 +14,6 @@
 #define FIELD_LEN 160 /* a dotted field path */
 #define KEY_SHOWN 64  /* bytes of an unknown key echoed back */
 
-#define FD_NUM_BUF 32
-/* x for a message: the fewest significant digits that read back to exactly
-   x (at least 6 for normal numbers, the layout of %g), as core/params.c
-   quotes values: a value past a limit never reads as the limit.  Returns
-   buf (FD_NUM_BUF bytes). */
-const char *fd_num(double x, char buf[FD_NUM_BUF]);
 /* Fill err with a 400 (code, field, printf-style message); returns -1. */
 #if defined(__GNUC__)
 __attribute__((format(printf, 4, 5)))

@@ -124,9 +124,9 @@ static int check_values(const ci_regions_req *rq, hd_reply *out)
     }
     if (rq->tol_m != 0.0 &&
         !(rq->tol_m >= CI_REGIONS_TOL_M_MIN && rq->tol_m <= CI_REGIONS_TOL_M_MAX)) {
-        char b[FD_NUM_BUF];
+        char b[CI_NUM_TEXT_LEN];
         return fd_bad(out, "invalid_request", "tol_m",
-                      "tol_m = %s must be 0 (default) or in [%g, %g]", fd_num(rq->tol_m, b),
+                      "tol_m = %s must be 0 (default) or in [%g, %g]", ci_num_text(rq->tol_m, b),
                       CI_REGIONS_TOL_M_MIN, CI_REGIONS_TOL_M_MAX);
     }
     return 0;

@@ -95,9 +95,10 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
     /* the core reads 0 as "not given": the one given must be positive */
     const char *field = has_I ? "physical.I" : "physical.r";
     double x = has_I ? ph->I : ph->r;
-    char buf[FD_NUM_BUF];
+    char buf[CI_NUM_TEXT_LEN];
     if (!(x > 0.0))
-        return fd_bad(err, "invalid_value", field, "%s = %s must be > 0", field, fd_num(x, buf));
+        return fd_bad(err, "invalid_value", field, "%s = %s must be > 0", field,
+                      ci_num_text(x, buf));
     return 0;
 }
 

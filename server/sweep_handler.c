@@ -264,10 +264,74 @@ static const char *table_format_name(int i)
     return i == HD_FORMAT_CSV ? "csv" : "json";
 }
 
+/* fixed and values: the base point (the first value in place of the varied
+   parameter), checked; *vals is the caller's to free.  -1 with out set. */
+static int read_points(const cJSON *root, int vary, ci_params *base, double **vals, int *n,
+                       hd_reply *out)
+{
+    const cJSON *fixed = NULL;
+    if (fd_get_object(root, "", "fixed", &fixed, out) <= 0) {
+        if (!out->body)
+            fd_bad(out, "missing_field", "fixed", "fixed (the other parameters) is required");
+        return -1;
+    }
+    if (cJSON_GetObjectItemCaseSensitive(fixed, vary_name(vary))) {
+        char field[16], msg[96];
+        snprintf(field, sizeof field, "fixed.%s", vary_name(vary));
+        snprintf(msg, sizeof msg, "%s is not used by a sweep along %s: values give %s", field,
+                 vary_name(vary), vary_name(vary));
+        fd_bad(out, "invalid_value", field, msg);
+        return -1;
+    }
+    if (hd_parse_params(fixed, "fixed", vary_name(vary), base, out) < 0 ||
+        parse_values(root, vals, n, out) < 0)
+        return -1;
+    if (vary == CI_VARY_M)
+        base->m = (*vals)[0];
+    else
+        base->v = (*vals)[0];
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_params_check(base, &cerr);
+    if (st != CI_OK) {
+        /* name the fixed member, not params.* */
+        char f[sizeof cerr.field];
+        snprintf(f, sizeof f, "%s", cerr.field);
+        if (strncmp(f, "params.", 7) == 0)
+            snprintf(cerr.field, sizeof cerr.field, "%s.%s",
+                     strcmp(f + 7, vary_name(vary)) == 0 ? "values" : "fixed", f + 7);
+        if (strncmp(cerr.field, "values.", 7) == 0)
+            snprintf(cerr.field, sizeof cerr.field, "values[0]");
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
+    }
+    return 0;
+}
+
+/* The sweep's solve options: what its model can use, parsed.  -1 with out
+   set. */
+static int read_options(const cJSON *options, int vary, int model, const ci_params *base,
+                        ci_options *opt, hd_reply *out)
+{
+    static const fd_unused ratios[] = {
+        {"zeta_u", "is not used by sweeps: a damping ratio stands for c_u = 2 zeta_u v sqrt(m), "
+                   "which changes from point to point; give the coefficients c_u, c_f"},
+        {"zeta_f", "is not used by sweeps along v: a damping ratio stands for c_f = zeta_f v, "
+                   "which changes from point to point; give the coefficients c_u, c_f"},
+    };
+    /* along m, c_f = zeta_f v stays what it was: only zeta_u must go */
+    const cJSON *damping = options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL;
+    if (fd_refuse_unused(damping, "options.damping", ratios, vary == CI_VARY_M ? 1 : 2, out) < 0 ||
+        hd_parse_options(options, base, (ci_model)model, opt, out) < 0 ||
+        refuse_unused(options, (ci_model)model, opt->integrator, out) < 0)
+        return -1;
+    return 0;
+}
+
 void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd_reply *out)
 {
     cJSON *root = NULL;
-    const cJSON *fixed = NULL, *options = NULL;
+    const cJSON *options = NULL;
     double *vals = NULL;
     int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
     ci_params base;
@@ -299,50 +363,8 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         fd_bad(out, "missing_field", "vary", "vary (\"m\" or \"v\") is required");
         goto done;
     }
-    if (fd_get_object(root, "", "fixed", &fixed, out) <= 0) {
-        if (!out->body)
-            fd_bad(out, "missing_field", "fixed", "fixed (the other parameters) is required");
-        goto done;
-    }
-    if (cJSON_GetObjectItemCaseSensitive(fixed, vary_name(vary))) {
-        char field[16], msg[96];
-        snprintf(field, sizeof field, "fixed.%s", vary_name(vary));
-        snprintf(msg, sizeof msg, "%s is not used by a sweep along %s: values give %s", field,
-                 vary_name(vary), vary_name(vary));
-        fd_bad(out, "invalid_value", field, msg);
-        goto done;
-    }
-    if (hd_parse_params(fixed, "fixed", vary_name(vary), &base, out) < 0 ||
-        parse_values(root, &vals, &n, out) < 0)
-        goto done;
-    if (vary == CI_VARY_M)
-        base.m = vals[0];
-    else
-        base.v = vals[0];
-    ci_status st = ci_params_check(&base, &cerr);
-    if (st != CI_OK) {
-        /* name the fixed member, not params.* */
-        char f[sizeof cerr.field];
-        snprintf(f, sizeof f, "%s", cerr.field);
-        if (strncmp(f, "params.", 7) == 0)
-            snprintf(cerr.field, sizeof cerr.field, "%s.%s",
-                     strcmp(f + 7, vary_name(vary)) == 0 ? "values" : "fixed", f + 7);
-        if (strncmp(cerr.field, "values.", 7) == 0)
-            snprintf(cerr.field, sizeof cerr.field, "values[0]");
-        hd_reply_core_error(out, st, &cerr);
-        goto done;
-    }
-    static const fd_unused ratios[] = {
-        {"zeta_u", "is not used by sweeps: a damping ratio stands for c_u = 2 zeta_u v sqrt(m), "
-                   "which changes from point to point; give the coefficients c_u, c_f"},
-        {"zeta_f", "is not used by sweeps along v: a damping ratio stands for c_f = zeta_f v, "
-                   "which changes from point to point; give the coefficients c_u, c_f"},
-    };
-    /* along m, c_f = zeta_f v stays what it was: only zeta_u must go */
-    if (fd_refuse_unused(options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL,
-                         "options.damping", ratios, vary == CI_VARY_M ? 1 : 2, out) < 0 ||
-        hd_parse_options(options, &base, (ci_model)model, &opt, out) < 0 ||
-        refuse_unused(options, (ci_model)model, opt.integrator, out) < 0)
+    if (read_points(root, vary, &base, &vals, &n, out) < 0 ||
+        read_options(options, vary, model, &base, &opt, out) < 0)
         goto done;
     const ci_sweep_req rq = {(ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads};
     ci_work work;
@@ -355,7 +377,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         goto done;
     }
     double t0 = clock_ms();
-    st = ci_sweep(&rq, pts, &cerr);
+    ci_status st = ci_sweep(&rq, pts, &cerr);
     double ms = clock_ms() - t0;
     if (st != CI_OK) {
         hd_reply_core_error(out, st, &cerr);

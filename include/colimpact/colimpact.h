@@ -317,6 +317,14 @@ ci_status ci_physical_to_params(const ci_physical *ph, ci_params *p, ci_scales *
 ci_status ci_solve(ci_model model, const ci_params *p, const ci_options *opt, ci_result *res,
                    ci_error *err);
 
+/* x as error messages quote it: the fewest significant digits that read
+   back to exactly x (at least 6 for normal numbers, the layout of %g), so
+   that a value past a limit never reads as the limit (%g writes 1000001 as
+   1e+06); subnormal numbers keep only their shortest digits (1e-320).
+   Writes into the caller's buf and returns it. */
+#define CI_NUM_TEXT_LEN 32
+const char *ci_num_text(double x, char buf[CI_NUM_TEXT_LEN]);
+
 /* The estimated cost of a request (core/work.c says how it was measured). */
 typedef struct {
     double seconds; /* estimated compute time, seconds of one core of the machine the
