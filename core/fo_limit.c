@@ -1,7 +1,7 @@
 /* fo_limit.c - rk4's step limit with damping (fo_limit.h): the eigenvalues
  * of the linearised damped system (the roots of a quartic, by GSL's
  * balanced companion matrix) against the stability region of the scheme
- * along the ray of each (bisection on |R|).  The undamped limit does not
+ * along the ray of each (Newton on |R| = 1).  The undamped limit does not
  * come here: it stays 2 sqrt 2 / omega_max. */
 #include "fo_limit.h"
 

@@ -24,9 +24,11 @@
  * and inside the call the finite element mesh and the adaptive solver's
  * work space, freed before it returns (region maps own more: regions.h).
  *
- * GSL.  The adaptive integrator and Hoff's load call GSL, whose default error handler aborts the
- * process.  An embedder calls gsl_set_error_handler_off() once at start (it is process-wide, so the
- * library cannot do it): the core then reports GSL's failures as ci_status codes.
+ * GSL.  The adaptive integrator, Hoff's load and rk4's damped step limit
+ * call GSL, whose default error handler aborts the process.  An embedder
+ * calls gsl_set_error_handler_off() once at start (it is process-wide, so
+ * the library cannot do it): the core then reports GSL's failures as
+ * ci_status codes.
  */
 #ifndef COLIMPACT_H
 #define COLIMPACT_H
