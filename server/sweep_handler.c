@@ -276,11 +276,10 @@ static int read_points(const cJSON *root, int vary, ci_params *base, double **va
         return -1;
     }
     if (cJSON_GetObjectItemCaseSensitive(fixed, vary_name(vary))) {
-        char field[16], msg[96];
+        char field[16];
         snprintf(field, sizeof field, "fixed.%s", vary_name(vary));
-        snprintf(msg, sizeof msg, "%s is not used by a sweep along %s: values give %s", field,
-                 vary_name(vary), vary_name(vary));
-        fd_bad(out, "invalid_value", field, msg);
+        fd_bad(out, "invalid_value", field, "%s is not used by a sweep along %s: values give %s",
+               field, vary_name(vary), vary_name(vary));
         return -1;
     }
     if (hd_parse_params(fixed, "fixed", vary_name(vary), base, out) < 0 ||

@@ -409,8 +409,8 @@ Test(strict, failed_sweep_point_carries_its_solves_error)
 Test(strict, failed_batch_item_carries_its_solves_error)
 {
     static const char *const items[] = {
-        "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1},\"options\":{\"integrator\":"
-        "\"explicit\",\"step\":5}}",
+        ("{\"model\":\"first_order\",\"params\":{\"m\":6,\"v\":1},\"options\":{\"integrator\":"
+         "\"explicit\",\"step\":5}}"),
         "{\"params\":{\"m\":6,\"v\":1},\"options\":{\"tau_end\":1000001}}",
         "{\"params\":{\"m\":6,\"v\":1,\"bogus\":1}}",
     };
