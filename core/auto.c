@@ -178,6 +178,22 @@ static const char *bound_text(double b, char buf[32])
     return buf;
 }
 
+/* The choice's warning text (vsnprintf: a long text is cut, as a warning
+   may be). */
+static void set_warn_text(auto_choice *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+static void set_warn_text(auto_choice *c, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->warn.text, sizeof c->warn.text, fmt, ap);
+    va_end(ap);
+}
+
 ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, auto_choice *c,
                        ci_error *err)
 {
@@ -188,9 +204,9 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, a
     c->run.fe_elements = n;
     if (c->estimate > target) {
         c->warn.code = CI_WARN_FE_MESH_TOLERANCE_NOT_MET;
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
-                 target, c->estimate, n);
+        set_warn_text(c,
+                      "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
+                      target, c->estimate, n);
     }
     return CI_OK;
 }
@@ -340,10 +356,11 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
                    "integration error bound (tolerance %.2g)",
                    q.step, a->target);
         c->warn.code = CI_WARN_NO_ERROR_BOUND;
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g: no error bound holds for the fixed step %g; the answer is the "
-                 "first-order model's, unverified",
-                 a->target, q.step);
+        set_warn_text(
+            c,
+            "tolerance %.2g: no error bound holds for the fixed step %g; the answer is the "
+            "first-order model's, unverified",
+            a->target, q.step);
         return CI_OK;
     }
     c->estimate = auto_fo_damped_bound(q.integrator, q.tolerance);
@@ -357,10 +374,10 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
                    "for %s with damping here (tolerance %.2g)%s",
                    ci_integrator_name(q.integrator), a->target, how);
         c->warn.code = CI_WARN_NO_ERROR_BOUND;
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g: no error bound holds for %s with damping; the answer is the "
-                 "first-order model's, unverified",
-                 a->target, ci_integrator_name(q.integrator));
+        set_warn_text(c,
+                      "tolerance %.2g: no error bound holds for %s with damping; the answer is the "
+                      "first-order model's, unverified",
+                      a->target, ci_integrator_name(q.integrator));
         return CI_OK;
     }
     set_reason(c,
@@ -370,10 +387,11 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
                c->estimate, a->target, how);
     if (c->estimate > a->target) {
         c->warn.code = CI_WARN_TOLERANCE_NOT_MET;
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g not met: the integration error bound is %.2g (%s at tolerance "
-                 "%.2g)",
-                 a->target, c->estimate, ci_integrator_name(q.integrator), q.tolerance);
+        set_warn_text(
+            c,
+            "tolerance %.2g not met: the integration error bound is %.2g (%s at tolerance "
+            "%.2g)",
+            a->target, c->estimate, ci_integrator_name(q.integrator), q.tolerance);
     }
     return CI_OK;
 }
@@ -395,14 +413,13 @@ static void choose_best(const auto_ctx *a, auto_choice *c)
                a->ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
     c->warn.code = c->estimate >= 0.0 ? CI_WARN_TOLERANCE_NOT_MET : CI_WARN_NO_ERROR_BOUND;
     if (c->estimate >= 0.0)
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g not met by any model here: best estimate %.2g (%s)", a->target,
-                 c->estimate, ci_model_name(c->model));
+        set_warn_text(c, "tolerance %.2g not met by any model here: best estimate %.2g (%s)",
+                      a->target, c->estimate, ci_model_name(c->model));
     else
-        snprintf(c->warn.text, sizeof c->warn.text,
-                 "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
-                 "first-order model's, unverified",
-                 a->target, a->fos);
+        set_warn_text(c,
+                      "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
+                      "first-order model's, unverified",
+                      a->target, a->fos);
 }
 
 ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, ci_result *pass1,
