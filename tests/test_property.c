@@ -592,7 +592,10 @@ static void pr_shard(int shard)
                  s.tested, (unsigned long long)seed);
 }
 
-TestSuite(property, .init = tu_setup, .timeout = 7200);
+/* No Criterion .timeout here: with it, Criterion 2.4's runner leaks a timer
+   under LeakSanitizer (make sanitize); each request's work is bounded by
+   PROPERTY_BUDGET instead. */
+TestSuite(property, .init = tu_setup);
 
 Test(property, shard0)
 {
