@@ -929,6 +929,25 @@ Test(cache, prepare_garbage_file)
     cr_assert(!file_exists(cwal), "an old .corrupt-wal pairs with the new .corrupt");
 }
 
+/* A SQLite header whose schema format number (offset 44) is past what
+   SQLite reads: "unsupported file format", moved aside and rebuilt like a
+   corrupt file (found by fuzz_cache). */
+Test(cache, prepare_unsupported_format_file)
+{
+    char path[PATH_LEN];
+    tpath(path, "format.db");
+    cache_db *c = prepared(path, 1000);
+    fill(c, "row", 10);
+    cache_close(c);
+    size_t n;
+    char *bytes = read_whole(path, &n);
+    cr_assert(n >= 100 && memcmp(bytes, "SQLite format 3", 16) == 0);
+    bytes[44] = 0x02, bytes[45] = 0x0b, bytes[46] = 0x0b, bytes[47] = 0x0b;
+    write_file(path, bytes, n);
+    expect_rebuilt(path, bytes, n);
+    free(bytes);
+}
+
 /* A database with rows, closed (checkpointed, no -wal left); returns its size. */
 static off_t make_db_with_rows(const char *path, int rows)
 {
