@@ -207,8 +207,8 @@ static check_result check_failure(sqlite3 *db, int rc, const char *what, char *w
     /* A header claiming a schema format this SQLite cannot read comes back
        as a plain SQLITE_ERROR with this text (no code of its own): the file
        is as unusable as a corrupt one, and is moved aside the same way. */
-    int unreadable = (rc & 0xff) == SQLITE_ERROR &&
-                     strcmp(sqlite3_errmsg(db), "unsupported file format") == 0;
+    int unreadable =
+        (rc & 0xff) == SQLITE_ERROR && strcmp(sqlite3_errmsg(db), "unsupported file format") == 0;
     return is_corrupt_code(rc) || unreadable ? CHECK_BAD : CHECK_FAILED;
 }
 
