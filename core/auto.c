@@ -178,19 +178,19 @@ static const char *bound_text(double b, char buf[32])
     return buf;
 }
 
-/* The choice's warning text (vsnprintf: a long text is cut, as a warning
-   may be). */
-static void set_warn_text(auto_choice *c, const char *fmt, ...)
+/* A text of the choice (its reason or its warning), cut to its buffer:
+   through vsnprintf, so that a long one is cut as the texts may be. */
+static void put_text(char *dst, size_t len, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
+    __attribute__((format(printf, 3, 4)))
 #endif
     ;
 
-static void set_warn_text(auto_choice *c, const char *fmt, ...)
+static void put_text(char *dst, size_t len, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(c->warn.text, sizeof c->warn.text, fmt, ap);
+    vsnprintf(dst, len, fmt, ap);
     va_end(ap);
 }
 
@@ -204,9 +204,9 @@ ci_status auto_fe_mesh(const ci_params *p, const ci_options *o, double target, a
     c->run.fe_elements = n;
     if (c->estimate > target) {
         c->warn.code = CI_WARN_FE_MESH_TOLERANCE_NOT_MET;
-        set_warn_text(c,
-                      "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
-                      target, c->estimate, n);
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g not met: C_R still moves %.2g at %d el/bay (the most tried)",
+                 target, c->estimate, n);
     }
     return CI_OK;
 }
@@ -223,22 +223,6 @@ typedef struct {
     char fos[200];              /* the first-order part of a reason */
 } auto_ctx;
 
-/* The choice's reason, cut at its length (ci_result's reason) where the
-   first-order and axial parts make it longer. */
-static void set_reason(auto_choice *c, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-
-static void set_reason(auto_choice *c, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(c->reason, sizeof c->reason, fmt, ap);
-    va_end(ap);
-}
-
 /* The drop tests exist only as finite elements. */
 static ci_status choose_fe_scene(const auto_ctx *a, auto_choice *c, ci_error *err)
 {
@@ -246,10 +230,10 @@ static ci_status choose_fe_scene(const auto_ctx *a, auto_choice *c, ci_error *er
     if (st)
         return st;
     c->model = CI_MODEL_FE;
-    set_reason(c,
-               "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
-               "moved %.2g from %d el/bay (tolerance %.2g)",
-               c->run.fe_elements, c->estimate, c->run.fe_elements / 2, a->target);
+    put_text(c->reason, sizeof c->reason,
+             "auto: fe (the drop test exists only as finite elements), %d el/bay: C_R "
+             "moved %.2g from %d el/bay (tolerance %.2g)",
+             c->run.fe_elements, c->estimate, c->run.fe_elements / 2, a->target);
     return CI_OK;
 }
 
@@ -312,10 +296,10 @@ static ci_status try_fe(auto_ctx *a, auto_choice *c, int *chosen, ci_error *err)
     c->run = fe.run;
     c->estimate = fe.estimate;
     c->warn = fe.warn;
-    set_reason(c,
-               "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
-               "%s > tolerance %.2g (%s; %s)",
-               n, fe.estimate, n / 2, bound_text(a->fo_total, buf), a->target, a->fos, a->axs);
+    put_text(c->reason, sizeof c->reason,
+             "auto: fe, %d el/bay: C_R moved %.2g from %d el/bay; first-order bound "
+             "%s > tolerance %.2g (%s; %s)",
+             n, fe.estimate, n / 2, bound_text(a->fo_total, buf), a->target, a->fos, a->axs);
     return CI_OK;
 }
 
@@ -351,16 +335,15 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
     c->model = CI_MODEL_FIRST_ORDER;
     if (q.step > 0.0) { /* not steered by the tolerance: no integration bound */
         c->estimate = -1.0;
-        set_reason(c,
-                   "auto: first_order, the only model with damping: fixed step %g, no "
-                   "integration error bound (tolerance %.2g)",
-                   q.step, a->target);
+        put_text(c->reason, sizeof c->reason,
+                 "auto: first_order, the only model with damping: fixed step %g, no "
+                 "integration error bound (tolerance %.2g)",
+                 q.step, a->target);
         c->warn.code = CI_WARN_NO_ERROR_BOUND;
-        set_warn_text(
-            c,
-            "tolerance %.2g: no error bound holds for the fixed step %g; the answer is the "
-            "first-order model's, unverified",
-            a->target, q.step);
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g: no error bound holds for the fixed step %g; the answer is the "
+                 "first-order model's, unverified",
+                 a->target, q.step);
         return CI_OK;
     }
     c->estimate = auto_fo_damped_bound(q.integrator, q.tolerance);
@@ -369,29 +352,28 @@ static ci_status choose_damped(const auto_ctx *a, auto_choice *c, ci_result *pas
     if (!(c->estimate >= 0.0 &&
           c->estimate < HUGE_VAL)) { /* explicit, paper: no bound measured with damping */
         c->estimate = -1.0;
-        set_reason(c,
-                   "auto: first_order, the only model with damping: no integration error bound "
-                   "for %s with damping here (tolerance %.2g)%s",
-                   ci_integrator_name(q.integrator), a->target, how);
+        put_text(c->reason, sizeof c->reason,
+                 "auto: first_order, the only model with damping: no integration error bound "
+                 "for %s with damping here (tolerance %.2g)%s",
+                 ci_integrator_name(q.integrator), a->target, how);
         c->warn.code = CI_WARN_NO_ERROR_BOUND;
-        set_warn_text(c,
-                      "tolerance %.2g: no error bound holds for %s with damping; the answer is the "
-                      "first-order model's, unverified",
-                      a->target, ci_integrator_name(q.integrator));
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g: no error bound holds for %s with damping; the answer is the "
+                 "first-order model's, unverified",
+                 a->target, ci_integrator_name(q.integrator));
         return CI_OK;
     }
-    set_reason(c,
-               "auto: first_order, the only model with damping: integration error bound %.2g "
-               "(tolerance %.2g) against the converged first-order answer, no model error "
-               "measured with damping%s",
-               c->estimate, a->target, how);
+    put_text(c->reason, sizeof c->reason,
+             "auto: first_order, the only model with damping: integration error bound %.2g "
+             "(tolerance %.2g) against the converged first-order answer, no model error "
+             "measured with damping%s",
+             c->estimate, a->target, how);
     if (c->estimate > a->target) {
         c->warn.code = CI_WARN_TOLERANCE_NOT_MET;
-        set_warn_text(
-            c,
-            "tolerance %.2g not met: the integration error bound is %.2g (%s at tolerance "
-            "%.2g)",
-            a->target, c->estimate, ci_integrator_name(q.integrator), q.tolerance);
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g not met: the integration error bound is %.2g (%s at tolerance "
+                 "%.2g)",
+                 a->target, c->estimate, ci_integrator_name(q.integrator), q.tolerance);
     }
     return CI_OK;
 }
@@ -409,17 +391,19 @@ static void choose_best(const auto_ctx *a, auto_choice *c)
         c->model = CI_MODEL_FIRST_ORDER;
         c->estimate = -1.0;
     }
-    set_reason(c, "auto: %s, the best available: %s; %s%s", ci_model_name(c->model), a->fos, a->axs,
-               a->ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
+    put_text(c->reason, sizeof c->reason, "auto: %s, the best available: %s; %s%s",
+             ci_model_name(c->model), a->fos, a->axs,
+             a->ax < 0.0 ? " (give params.eps_E to let finite elements decide)" : "");
     c->warn.code = c->estimate >= 0.0 ? CI_WARN_TOLERANCE_NOT_MET : CI_WARN_NO_ERROR_BOUND;
     if (c->estimate >= 0.0)
-        set_warn_text(c, "tolerance %.2g not met by any model here: best estimate %.2g (%s)",
-                      a->target, c->estimate, ci_model_name(c->model));
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g not met by any model here: best estimate %.2g (%s)", a->target,
+                 c->estimate, ci_model_name(c->model));
     else
-        set_warn_text(c,
-                      "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
-                      "first-order model's, unverified",
-                      a->target, a->fos);
+        put_text(c->warn.text, sizeof c->warn.text,
+                 "tolerance %.2g: no measured error bound holds here (%s); the answer is the "
+                 "first-order model's, unverified",
+                 a->target, a->fos);
 }
 
 ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, ci_result *pass1,
@@ -452,10 +436,10 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, c
     if (a.lin_total <= a.target) {
         c->model = CI_MODEL_LINEAR;
         c->estimate = a.lin_total;
-        set_reason(c,
-                   "auto: linear: error bound %.2g <= tolerance %.2g (flexure %.2g at linear peak "
-                   "%.3g P_E; %s)",
-                   a.lin_total, a.target, lb, p->v * sqrt(p->m), a.axs);
+        put_text(c->reason, sizeof c->reason,
+                 "auto: linear: error bound %.2g <= tolerance %.2g (flexure %.2g at linear peak "
+                 "%.3g P_E; %s)",
+                 a.lin_total, a.target, lb, p->v * sqrt(p->m), a.axs);
         return CI_OK;
     }
 
@@ -466,10 +450,10 @@ ci_status auto_choose(const ci_params *p, const ci_options *o, auto_choice *c, c
     if (a.fo_total <= a.target) {
         c->model = CI_MODEL_FIRST_ORDER;
         c->estimate = a.fo_total;
-        set_reason(c,
-                   "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
-                   "%s)",
-                   a.fo_total, a.target, a.fos, a.axs, bound_text(a.lin_total, buf));
+        put_text(c->reason, sizeof c->reason,
+                 "auto: first_order: error bound %.2g <= tolerance %.2g (%s; %s; linear bound "
+                 "%s)",
+                 a.fo_total, a.target, a.fos, a.axs, bound_text(a.lin_total, buf));
         return CI_OK;
     }
     int chosen = 0;

@@ -272,8 +272,8 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         {"zeta_f", "is not used by region maps: a damping ratio stands for c_f = zeta_f v, "
                    "which changes over the map; give the coefficients c_u, c_f"},
     };
-    if (fd_refuse_unused(options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL,
-                         "options.damping", ratios, 2, out) < 0 ||
+    if (fd_refuse_unused(cJSON_GetObjectItemCaseSensitive(options, "damping"), "options.damping",
+                         ratios, 2, out) < 0 ||
         hd_parse_options(options, &p0, CI_MODEL_FIRST_ORDER, &rq->solve, out) < 0)
         goto done;
     if (!options || !cJSON_GetObjectItemCaseSensitive(options, "integrator"))

@@ -319,7 +319,7 @@ static int read_options(const cJSON *options, int vary, int model, const ci_para
                    "which changes from point to point; give the coefficients c_u, c_f"},
     };
     /* along m, c_f = zeta_f v stays what it was: only zeta_u must go */
-    const cJSON *damping = options ? cJSON_GetObjectItemCaseSensitive(options, "damping") : NULL;
+    const cJSON *damping = cJSON_GetObjectItemCaseSensitive(options, "damping");
     if (fd_refuse_unused(damping, "options.damping", ratios, vary == CI_VARY_M ? 1 : 2, out) < 0 ||
         hd_parse_options(options, base, (ci_model)model, opt, out) < 0 ||
         refuse_unused(options, (ci_model)model, opt->integrator, out) < 0)
