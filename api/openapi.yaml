@@ -1523,7 +1523,14 @@ components:
         contacts_truncated: {type: boolean, description: "n_contacts > 64."}
         rebounds: {type: integer, description: "Lift-offs (one per contact interval that ended)."}
         tau_separation: {type: number, description: "Start of the last free flight."}
-        separated: {type: boolean, description: "Separation proven permanent by a bound."}
+        separated:
+          type: boolean
+          nullable: true
+          description: >
+            true: separation proven permanent by a bound; false: not proven;
+            null: unknown, the first-order model broke down after the C_R
+            moment (warning code breakdown_after_cr) and the answer stops
+            there.
         tau_proof: {type: number, description: "From here on the bound excludes re-contact."}
         final_velocity: {type: number, description: "u0' at the end."}
         tau_end: {type: number, description: "Where the integration stopped."}
@@ -1564,7 +1571,7 @@ components:
                    fe_stopped_element_rotation, fe_late_response_diverged, fe_energy_balance_off,
                    fe_column_folded, separation_not_reached, cr_separation_near_threshold,
                    short_separations_merged_near_threshold, short_separations_merged,
-                   separation_judged_from_motion]
+                   separation_judged_from_motion, breakdown_after_cr]
         history:
           $ref: '#/components/schemas/History'
         history_si:

@@ -139,8 +139,10 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
         fo_segment_events(&seg);
         t = tb;
         if (crossing) {
-            if ((st = fo_phase_switch(&sy, &rec, &ph, t, &xb, err)))
+            if ((st = fo_phase_switch(&sy, &rec, &ph, t, &xb, err))) {
+                fo_point(&sy, !ph.contact, t, &xb, &pt); /* the last state reached: off the wall */
                 goto out;
+            }
             as.contact = ph.contact;
             ode_reset(&ode);
         }
@@ -153,6 +155,9 @@ ci_status fo_solve_adaptive(const ci_params *p, const ci_options *o, double tau_
     fo_phase_finish(&rec, &ph, t, &pt, steps, hmax, CI_INT_ADAPTIVE);
     st = CI_OK;
 out:
+    /* a model breakdown after the C_R moment keeps what was found */
+    if (st != CI_OK)
+        st = fo_phase_broke(&rec, st, &pt, steps, hmax, CI_INT_ADAPTIVE, err);
     if (o->meter) /* a failed run too */
         atomic_fetch_add_explicit(&o->meter->ad_evals, as.evals, memory_order_relaxed);
     if (st != CI_OK)

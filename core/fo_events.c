@@ -148,6 +148,22 @@ void fo_phase_finish(rec_state *rec, const fo_phase *ph, double tau, const rec_p
     rec_finish(rec, last);
 }
 
+ci_status fo_phase_broke(rec_state *rec, ci_status st, const rec_point *last, long steps,
+                         double hmax, ci_integrator integ, const ci_error *err)
+{
+    if (st != CI_EMODEL || !rec->cr_done)
+        return st;
+    ci_result *res = rec->res;
+    const fo_phase ph = {last->contact, 0, 0.0};
+    fo_phase_finish(rec, &ph, last->tau, last, steps, hmax, integ);
+    res->separated = -1;
+    rec_warn(res, CI_WARN_BREAKDOWN_AFTER_CR,
+             "first-order model broke down at tau = %.6g (after the C_R moment): %.125s; "
+             "whether the mass comes back is unknown",
+             last->tau, err ? err->message : "");
+    return CI_OK;
+}
+
 ci_status fo_phase_begin(const fo_job *job, fo_sys *sy, rec_state *rec, fo_state *x0,
                          rec_point *pt0)
 {

@@ -154,6 +154,15 @@ int fo_phase_done(rec_state *rec, const fo_phase *ph, double tau, double tau_min
 /* Close the result: separation, steps, model fields, then rec_finish. */
 void fo_phase_finish(rec_state *rec, const fo_phase *ph, double tau, const rec_point *last,
                      long steps, double hmax, ci_integrator integ);
+/* A run that failed with st at last, the last state it reached.  A
+ * breakdown of the model (CI_EMODEL: alpha f reaching 1, a singular mass
+ * matrix, a diverged solution) after the C_R moment keeps what was found
+ * up to there: the result is closed at last with a warning naming the tau
+ * and the cause (err's message), separation unknown (res->separated = -1),
+ * and CI_OK is returned.  Any other failure, or one before the C_R moment,
+ * returns st with the result untouched.  err may be NULL. */
+ci_status fo_phase_broke(rec_state *rec, ci_status st, const rec_point *last, long steps,
+                         double hmax, ci_integrator integ, const ci_error *err);
 
 /* Cubic Hermite interpolation of a stepper's step: positions from positions
  * and velocities, velocities from velocities and accelerations. */

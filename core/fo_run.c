@@ -45,6 +45,7 @@ fo_step_rc fo_run_switch(fo_run *r, double tau, const fo_state *x, double tau_er
     ci_status st = fo_phase_switch(&r->sy, &r->rec, &r->ph, tau, x, r->err);
     if (st == CI_OK)
         return FO_STEP_CONTINUE;
+    fo_point(&r->sy, !r->ph.contact, tau, x, &r->pt); /* the last state reached: off the wall */
     return r->over_limit ? fo_run_diverged(r, tau_err, h) : fo_run_fail(r, st);
 }
 
@@ -99,6 +100,7 @@ static ci_status fo_run_open(fo_run *r)
     r->h_auto = 0.0;
     r->u1dd = 0.0;
     r->over_limit = 0;
+    r->blown = 0;
     r->limit_seen = 0.0;
     r->refresh_g = 0;
     r->hmax = 0.0;
@@ -125,14 +127,13 @@ static fo_step_rc fo_run_tick(fo_run *r)
     return FO_STEP_CONTINUE;
 }
 
-/* A step that blew up at r->tau (res freed): a fixed step over the limit
+/* A step that blew up at r->tau: a fixed step over the limit
    there, or any step once forced past it (over_limit, limit_seen), is
    divergence; otherwise a model error. */
 static ci_status fo_run_blowup(fo_run *r)
 {
     const double limit_now = fo_run_hlim(r);
     const char *name = fo_run_limit_name(r);
-    ci_result_free(r->res);
     if (r->fixed > 0.0 && r->fixed > limit_now)
         return fo_diverged(r->err, r->tau, r->fixed, limit_now, name);
     return r->over_limit ? fo_diverged(r->err, r->tau, r->h, r->limit_seen, name)
@@ -151,8 +152,10 @@ static fo_step_rc fo_run_after(fo_run *r)
     }
     double H = rec_H(&r->rec, &r->pt);
     rec_step_h(&r->rec, contact, H, r->W);
-    if (fo_blown(&r->rec, H, &r->x))
+    if (fo_blown(&r->rec, H, &r->x)) {
+        r->blown = 1;
         return fo_run_fail(r, fo_run_blowup(r));
+    }
     if ((r->ph.have_proof || r->tau >= r->cap || (r->rec.cr_only && r->rec.cr_done)) &&
         fo_phase_done(&r->rec, &r->ph, r->tau, r->tau_min_end, r->cap))
         return FO_STEP_STOP;
@@ -188,6 +191,11 @@ ci_status fo_run_drive(const fo_scheme *sc, const ci_params *p, const ci_options
                 rc = fo_run_after(&r);
         } while (rc == FO_STEP_CONTINUE);
         st = rc == FO_STEP_ERROR ? r.st : fo_run_close(&r);
+        /* a model breakdown after the C_R moment keeps what was found (r.pt
+           is the last state reached; not after a blow-up, whose last state
+           and samples are not the model's) */
+        if (rc == FO_STEP_ERROR && !r.over_limit && !r.blown)
+            st = fo_phase_broke(&r.rec, st, &r.pt, r.steps, r.hmax, sc->integ, err);
     }
     /* rec_init cleared res first, so a failure at any point frees it safely */
     if (st != CI_OK)

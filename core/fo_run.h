@@ -63,6 +63,7 @@ struct fo_run {
     int cancel_countdown;
     int over_limit;            /* forced past the stability limit (allow_unstable) */
     double limit_seen;         /* the limit when it was first passed */
+    int blown;                 /* the run stopped on a blown-up state */
     double gprev[FO_EV_COUNT]; /* event values at x (fo_step_quiet) */
     int refresh_g;             /* gprev to recompute after this step */
 

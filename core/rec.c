@@ -112,6 +112,7 @@ static const char *const warning_names[CI_WARN_COUNT] = {
     [CI_WARN_SHORT_SEPARATIONS_MERGED_NEAR_THRESHOLD] = "short_separations_merged_near_threshold",
     [CI_WARN_SHORT_SEPARATIONS_MERGED] = "short_separations_merged",
     [CI_WARN_SEPARATION_JUDGED_FROM_MOTION] = "separation_judged_from_motion",
+    [CI_WARN_BREAKDOWN_AFTER_CR] = "breakdown_after_cr",
 };
 
 const char *ci_warning_name(ci_warning_code c)

@@ -242,7 +242,9 @@ static void put_phases(jwriter *w, const hd_output *o, const ci_result *r)
         jw_long(w, "rebounds", r->rebounds);
     if (WANT(tau_separation))
         jw_num(w, "tau_separation", r->tau_separation);
-    if (WANT(separated))
+    if (WANT(separated) && r->separated < 0)
+        jw_null(w, "separated"); /* the model broke down first: unknown */
+    else if (WANT(separated))
         jw_bool(w, "separated", r->separated);
     if (WANT(tau_proof))
         jw_num(w, "tau_proof", r->tau_proof);

@@ -164,9 +164,10 @@ static const char good_a[] = "{\"model\":\"first_order\",\"params\":{\"m\":6,\"v
                              "\"options\":{\"history\":0}}";
 static const char good_b[] = "{\"model\":\"linear\",\"params\":{\"m\":3,\"v\":1},\"options\":"
                              "{\"history\":10}}";
-/* The flexural orbit reaches alpha f = 1 after lift-off: 422 model_error. */
-static const char refused[] = "{\"model\":\"first_order\",\"params\":{\"m\":30,\"v\":3,\"e\":0.01,"
-                              "\"alpha\":0.05},\"options\":{\"history\":0}}";
+/* More steps than the request allows: 422 limit_exceeded. */
+static const char refused[] =
+    "{\"model\":\"first_order\",\"params\":{\"m\":6.5,\"v\":1,\"e\":0.01},"
+    "\"options\":{\"history\":0,\"max_steps\":10}}";
 static const char bad_json[] = "{\"params\":{\"m\":6,\"v\":1}";
 static const char bad_field[] = "{\"params\":{\"m\":6,\"v\":1},\"modle\":\"linear\"}";
 static const char bad_value[] = "{\"params\":{\"m\":-1,\"v\":1}}";

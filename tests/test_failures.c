@@ -4,7 +4,8 @@
  * Elsewhere: the explicit and paper steppers' stability limit
  * (test_first_order.c: a step over 2/omega_max is refused naming it, and
  * with allow_unstable reported as divergence), the first-order breakdown at
- * alpha f = 1 (test_first_order.c, a 422 naming params.alpha), the finite
+ * alpha f = 1 after the C_R moment (test_first_order.c: answered up to
+ * there, with a warning naming the tau), the finite
  * element run's own limits (test_fe_limits.c: folding, late divergence,
  * element rotations, the critical step). */
 #include "testutil.h"

@@ -2,6 +2,7 @@
  * solution, convergence order of the paper and explicit integrators against
  * the adaptive reference, energy drift, stability limit, separation proof. */
 #include "testutil.h"
+#include "fo_events.h"
 
 #include <criterion/criterion.h>
 #include <math.h>
@@ -203,22 +204,71 @@ Test(first_order, default_tolerance_accuracy)
             }
 }
 
-/* Where the flexural orbit reaches alpha f ~ 1 the model is invalid: an
- * error naming alpha, never numbers. */
-Test(first_order, singular_free_flight_is_an_error)
+/* Where the flexural orbit reaches alpha f ~ 1 the model breaks down.  It
+ * can only happen in free flight, which starts at the first lift-off, at or
+ * after the C_R moment (the contact mass matrix is constant and regular for
+ * 2 alpha^2 < m): what was found up to there stands, with a warning naming
+ * the tau, separation unknown, and the C_R of the run that stops at the C_R
+ * moment.  Never numbers past the breakdown. */
+Test(first_order, breakdown_after_cr_keeps_the_answer)
 {
     ci_params p = {30, 3, 0.01, 0.05, 1, 0};
     for (int k = 0; k < N_ALL; k++) {
+        const char *name = ci_integrator_name(ALL[k]);
         ci_options o;
         ci_options_default(&o);
-        o.history = 0;
+        o.history = 50;
         o.integrator = ALL[k];
-        ci_result r;
+        ci_result r, c;
         ci_error e;
         ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, &e);
-        cr_assert_eq(st, CI_EMODEL, "%s gave %d", ci_integrator_name(ALL[k]), st);
-        cr_assert_str_eq(e.field, "params.alpha");
+        cr_assert_eq(st, CI_OK, "%s gave %d: %s", name, st, e.message);
+        cr_assert(tu_has_code(&r, CI_WARN_BREAKDOWN_AFTER_CR), "%s: no warning", name);
+        cr_assert_eq(r.separated, -1, "%s", name);
+        cr_assert(r.cr_found && r.tau_cr <= r.tau_end, "%s", name);
+        cr_assert(r.n_contacts >= 1 && r.rebounds >= 1, "%s", name);
+        char at[64];
+        snprintf(at, sizeof at, "tau = %.6g", r.tau_end);
+        int named = 0;
+        for (int i = 0; i < r.n_warnings; i++)
+            named |= r.warning_codes[i] == CI_WARN_BREAKDOWN_AFTER_CR &&
+                     strstr(r.warnings[i], at) != NULL;
+        cr_assert(named, "%s: the warning does not name %s", name, at);
+        cr_assert(r.n_hist >= 2 && r.n_hist <= 50, "%s: %d samples", name, r.n_hist);
+        cr_assert(r.h_tau[r.n_hist - 1] <= r.tau_end * (1 + 1e-12), "%s", name);
+        o.history = 0;
+        o.cr_only = 1;
+        cr_assert_eq(ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &c, &e), CI_OK);
+        cr_assert_eq(r.cr_raw, c.cr_raw, "%s: %.17g vs the C_R-only run's %.17g", name, r.cr_raw,
+                     c.cr_raw);
+        cr_assert_eq(r.region, c.region);
+        cr_assert_eq(r.peak_load_primary, c.peak_load_primary);
+        ci_result_free(&r);
     }
+}
+
+/* The rule's other side, on the recorder itself (no first-order run fails
+ * that way before lift-off): a breakdown before the C_R moment, or a
+ * failure that is not the model's, stays the failure. */
+Test(first_order, breakdown_before_cr_is_an_error)
+{
+    ci_params p = {30, 3, 0.01, 0.05, 1, 0};
+    ci_options o;
+    ci_options_default(&o);
+    o.history = 0;
+    ci_result res;
+    rec_state rec;
+    ci_error e = {.message = "a breakdown"};
+    cr_assert_eq(rec_init(&rec, &res, &p, &o, 10.0, &e), CI_OK);
+    rec_point pt = {.tau = 1.0, .du0 = -0.5, .contact = 1};
+    cr_assert_eq(fo_phase_broke(&rec, CI_EMODEL, &pt, 10, 0.1, CI_INT_RK4, &e), CI_EMODEL);
+    rec.cr_done = 1;
+    cr_assert_eq(fo_phase_broke(&rec, CI_ELIMIT, &pt, 10, 0.1, CI_INT_RK4, &e), CI_ELIMIT);
+    cr_assert_eq(fo_phase_broke(&rec, CI_ECANCELLED, &pt, 10, 0.1, CI_INT_RK4, &e), CI_ECANCELLED);
+    cr_assert_eq(res.n_warnings, 0);
+    cr_assert_eq(fo_phase_broke(&rec, CI_EMODEL, &pt, 10, 0.1, CI_INT_RK4, &e), CI_OK);
+    cr_assert_eq(res.separated, -1);
+    ci_result_free(&res);
 }
 
 Test(first_order, histories_are_consistent)

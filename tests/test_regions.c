@@ -375,14 +375,15 @@ Test(regions, alpha005_linear_region_shrinks_and_e_matters_little, .timeout = 60
                 r5.euler[0].pts[0].m, r5.euler[0].pts[0].v, r5.euler[0].pts[r5.euler[0].n - 1].m,
                 r5.euler[0].pts[r5.euler[0].n - 1].v, eu_min, eu_max);
     cr_assert(eu_min < CI_CR_LINEAR); /* partly in the transition region: measured 0.933 */
-    /* the failed solves of e = 0 */
+    /* e = 0: the free flights that reach alpha f = 1 do so after the C_R
+       moment, so every node has its C_R */
     int nan = 0;
     for (int k = 0; k < r5e.grid_m * r5e.grid_v; k++)
         nan += isnan(r5e.cr_grid[k]);
     cr_log_info("e 0, alpha 0.05: %d failed nodes, %d skipped cells", r5e.failed_nodes,
                 r5e.skipped_cells);
-    cr_assert(r5e.failed_nodes > 0 && nan == r5e.failed_nodes);
-    cr_assert(r5e.skipped_cells >= r5e.failed_nodes);
+    cr_assert(r5e.failed_nodes == 0 && nan == 0 && r5e.skipped_cells == 0, "%d failed nodes",
+              r5e.failed_nodes);
     ci_regions_free(&r0);
     ci_regions_free(&r5);
     ci_regions_free(&r5e);

@@ -39,7 +39,7 @@
 #define CI_VERSION "0.1.0"
 /* Bumped whenever a model's numbers may change: part of every cache key. */
 #define CI_MODEL_VERSION_LINEAR "lin-1"
-#define CI_MODEL_VERSION_FO     "fo-2"
+#define CI_MODEL_VERSION_FO     "fo-3"
 #define CI_MODEL_VERSION_FE     "fe-3"
 
 /* Hard limits (documented in api/openapi.yaml and the README). */
@@ -243,7 +243,9 @@ typedef enum {
                                                         contact, one near 2l/c before C_R */
     CI_WARN_SHORT_SEPARATIONS_MERGED,                /* fe: short separations counted as contact */
     CI_WARN_SEPARATION_JUDGED_FROM_MOTION, /* fe: separation judged from the motion, no bound */
-    CI_WARN_COUNT                          /* the number of codes, not a code */
+    CI_WARN_BREAKDOWN_AFTER_CR, /* first-order: the model broke down after the C_R moment; the
+                                   answer stops there */
+    CI_WARN_COUNT               /* the number of codes, not a code */
 } ci_warning_code;
 
 typedef struct {
@@ -268,7 +270,8 @@ typedef struct {
     int n_contacts;        /* all intervals, may exceed CI_MAX_CONTACTS */
     int rebounds;          /* lift-offs (one per contact interval that ended) */
     double tau_separation; /* start of the last free flight */
-    int separated;         /* 1: separation proven permanent by a bound */
+    int separated;         /* 1: separation proven permanent by a bound; 0: not proven;
+                              -1: unknown, the model broke down first (breakdown_after_cr) */
     double tau_proof;      /* from here on the bound excludes re-contact */
     double final_velocity; /* u0' at the end */
     double tau_end;        /* where the integration stopped */

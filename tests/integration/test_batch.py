@@ -28,9 +28,9 @@ with open(top_path("api", "examples", "batch.json"), "rb") as _f:
     EXAMPLE = _f.read()
 
 GOOD = {"model": "first_order", "params": {"m": 6.5, "v": 1, "e": 0.01}, "options": {"history": 0}}
-# The flexural orbit reaches alpha f = 1 after lift-off: a 422 model_error.
-REFUSED = {"model": "first_order", "params": {"m": 30, "v": 3, "e": 0.01, "alpha": 0.05},
-           "options": {"history": 0}}
+# More steps than the request allows: a 422 limit_exceeded.
+REFUSED = {"model": "first_order", "params": {"m": 6.5, "v": 1, "e": 0.01},
+           "options": {"history": 0, "max_steps": 10}}
 
 
 def post_batch(server, body):
@@ -101,7 +101,7 @@ def test_bad_items_get_their_own_error(server, contract):
             assert res[i] == dict(want, status=single.status), (i, res[i])
     assert [r.get("status") for r in res] == [None, 400, 422, 400, 400, None]
     assert res[1]["error"]["field"] == "params.m"
-    assert res[2]["error"]["code"] == "model_error"
+    assert res[2]["error"]["code"] == "limit_exceeded"
     assert res[3]["error"]["field"] == "modle"
 
 

@@ -500,17 +500,18 @@ def test_model_version_change_misses(make_server, tmp_path):
     rows = db_rows(db)
     assert len(rows) == 1, rows
     key = rows[0][0]
-    assert "fo-2" in key, "the key does not carry the model version: %s" % key
+    fo = miss.json()["versions"]["model"]
+    assert fo.startswith("fo-") and fo in key, "the key does not carry the model version: %s" % key
 
     # Without a version change the restarted server hits.
     s = make_server(db=db)
     assert_hit_of(miss, s.solve(body))
     s.stop_and_check()
 
-    # "New model version": the stored keys name fo-1; the request misses.
+    # "New model version": the stored keys name fo-0; the request misses.
     con = sqlite3.connect(db)
     with con:
-        n = con.execute("UPDATE results SET key = replace(key, 'fo-2', 'fo-1')").rowcount
+        n = con.execute("UPDATE results SET key = replace(key, ?, 'fo-0')", (fo,)).rowcount
     con.close()
     assert n == 1
     s = make_server(db=db)

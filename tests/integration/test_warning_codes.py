@@ -77,6 +77,7 @@ SCENES = [
     ("first_order", {"m": 0.05, "v": 0.2, "e": 0.01},
      {"integrator": "rk4", "step": 0.1265036, "allow_unstable": True},
      ["step_above_stability_limit"]),
+    ("first_order", {"m": 30, "v": 3, "e": 0.01, "alpha": 0.05}, {}, ["breakdown_after_cr"]),
     ("auto", {"m": 4.5, "v": 0.809, "e": 0.05, "alpha": 0.05}, {}, ["tolerance_not_met"]),
     ("auto", {"m": 5.066, "v": 1.858901808, "e": 0.01, "alpha": 0.05}, {}, ["no_error_bound"]),
     ("fe", {"m": 1.173, "v": 3, "e": 0.05, "eps_E": 1e-3}, {"fe_elements": 2},
@@ -102,6 +103,28 @@ def test_each_warning_answers_with_its_code(model, params, options, codes):
     doc = solve(params, model, **options)
     for c in codes:
         assert c in doc["warning_codes"], (c, doc["warnings"])
+
+
+def test_breakdown_after_cr_answers_what_it_found(contract):
+    """The flexural orbit reaches alpha f = 1 in the free flight after the
+    C_R moment: C_R, region and primary peak are answered, separation is
+    unknown (null), the history stops at the breakdown; the same scene in a
+    sweep is a point, not an error."""
+    params = {"m": 30, "v": 3, "e": 0.01, "alpha": 0.05}
+    doc = solve(params, "first_order", history=20)
+    errs = contract.errors(contract.response_schema("/v1/solve", "post", 200), doc)
+    assert not errs, errs
+    assert doc["separated"] is None
+    assert doc["tau_cr"] <= doc["tau_end"]
+    assert max(doc["history"]["tau"]) <= doc["tau_end"]
+    i = doc["warning_codes"].index("breakdown_after_cr")
+    assert "tau = %.6g" % doc["tau_end"] in doc["warnings"][i], doc["warnings"][i]
+    out = subprocess.run([BIN, "sweep", "-"], input=json.dumps(
+        {"vary": "m", "values": [30], "fixed": {k: params[k] for k in ("v", "e", "alpha")},
+         "model": "first_order"}), capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stdout
+    (point,) = json.loads(out.stdout)["points"]
+    assert "error" not in point and point["cr_raw"] == doc["cr_raw"], point
 
 
 def test_fields_keep_the_codes_beside_the_warnings():
