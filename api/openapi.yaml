@@ -590,6 +590,154 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+  /v1/boundary:
+    post:
+      summary: Every boundary point on one line of the (m, v) plane
+      operationId: boundary
+      description: |
+        For fixed e, alpha, N and a fixed `v` (m varies) or `m` (v varies):
+        every value of the varied parameter in `range` where the raw C_R of
+        the first-order model crosses or jumps across one of `levels`
+        (default 0.98 and 0: linear / transition, transition / collapse),
+        ordered, each located to `tolerance` (relative).  Method: C_R on
+        `scan` log-spaced nodes per decade (C_R-only adaptive solves at
+        1e-10, as the region maps), then the region maps' bracketed root
+        find in every scan interval where C_R - level changes sign; a
+        bracket of `tolerance` across which C_R still differs by more than
+        0.02 is a jump (`kind: jump`: the end grazing the wall, C_R
+        discontinuous), with C_R on both sides.  Two crossings of one level
+        closer than one scan interval can be missed.  Where the flexural
+        orbit reaches alpha f = 1 after the C_R moment the C_R stands
+        (the solve rule).  Cached like solves (`X-Cache`).  Command line:
+        `colimpact boundary`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BoundaryRequest'
+            examples:
+              grazing:
+                summary: Along m at v = 0.1 (api/examples/boundary_v01.json)
+                value: {"e": 0.01, "alpha": 0, "v": 0.1}
+      responses:
+        '200':
+          description: The boundary points.
+          headers:
+            X-Cache:
+              schema: {type: string, enum: [hit, miss]}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BoundaryResponse'
+        '400':
+          description: |
+            Invalid request (field named): an unknown or repeated key, both
+            or neither of `v` and `m`, a value outside its limits (`range`
+            within the limits of params.m or params.v, and 2 alpha^2 below
+            every m of the line), more than 8 levels or one outside [-1, 1],
+            `tolerance` outside [1e-9, 0.05], `scan` outside [4, 400]; or a
+            strict-HTTP `bad_request`.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '413':
+          description: Body larger than 1 MiB.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '422':
+          description: "`limit_exceeded` before any work when the scan and its refinements are estimated over the work budget (field `range`; see /v1/solve)."
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+  /v1/design:
+    post:
+      summary: Allowable impact speed or mass of a physical column, in SI
+      operationId: design
+      description: |
+        For a column given in SI without its impact speed `v0` (or without
+        its attached mass), the speeds (or masses) at which it stays in the
+        target region: `linear` (C_R >= 0.98, rebound without loss) or
+        `no_collapse` (C_R > 0).  m is proportional to the mass and v to the
+        speed, so the free quantity runs along one line of the (m, v) plane;
+        its boundary points (/v1/boundary, first-order model) give the
+        intervals, in SI and nondimensional.  An interval end at a boundary
+        carries the first-order model's C_R error bound there against finite
+        elements (`cr_error`; eps_E is known from the column, so axial
+        inertia is counted), what that bound moves a crossing by
+        (`position_error`, relative), and the margin to the next boundary of
+        the other level (`margin`: for `linear`, where collapse starts).  An
+        end at the search range's edge says `range`: the target may hold
+        beyond it.  A closed linear lobe (alpha != 0) gives more than one
+        interval.  Cached like solves.  Command line: `colimpact design`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/DesignRequest'
+            examples:
+              tube:
+                summary: The README's aluminium tube (api/examples/design_tube.json)
+                value: {"physical": {"E": 7.0e+10, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1, "mass": 50, "imperfection": 1.0e-3}, "target": "no_collapse"}
+      responses:
+        '200':
+          description: The allowable intervals.
+          headers:
+            X-Cache:
+              schema: {type: string, enum: [hit, miss]}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/DesignResponse'
+        '400':
+          description: |
+            Invalid request (field named): an unknown or repeated key, a
+            missing `physical` or `target`, both or neither of `physical.v0`
+            and `physical.mass`, a physical value outside its limits (as for
+            /v1/solve), a `range` whose nondimensional image leaves the
+            limits of params.m or params.v (field `range`), `tolerance` or
+            `scan` as for /v1/boundary; or a strict-HTTP `bad_request`.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '413':
+          description: Body larger than 1 MiB.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '422':
+          description: "`limit_exceeded` before any work (field `range`; see /v1/boundary)."
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
+        '503':
+          $ref: '#/components/responses/Unavailable'
   /v1/classify:
     get:
       summary: Region of a point from the cached boundaries
@@ -935,6 +1083,240 @@ components:
             solves: {type: integer}
             threads: {type: integer}
             compute_ms: {type: number}
+        cached: {type: boolean}
+        versions: {type: object}
+    BoundaryRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of `v` and `m`.
+      properties:
+        e: {type: number, default: 0, minimum: -100, maximum: 100, example: 0.01, description: "Imperfection parameter, as params.e."}
+        alpha: {type: number, default: 0, minimum: 0, maximum: 10, example: 0, description: "alpha_bar, as params.alpha; 2 alpha^2 below every m of the line."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1}
+        v: {type: number, minimum: 1.0e-6, maximum: 1000, example: 0.1, description: "The fixed v: m varies along the line."}
+        m: {type: number, minimum: 1.0e-6, maximum: 1.0e+6, example: 6, description: "The fixed m: v varies along the line."}
+        range:
+          type: array
+          description: |
+            [lo, hi] of the varied parameter, 0 < lo < hi within its limits.
+            Default: m in [max(0.01, 4 alpha^2), 1000], v in [0.03, 30].
+          items: {type: number, minimum: 1.0e-6, maximum: 1.0e+6}
+          minItems: 2
+          maxItems: 2
+          example: [0.01, 1000]
+        levels:
+          type: array
+          description: The C_R levels (default [0.98, 0]).
+          items: {type: number, minimum: -1, maximum: 1}
+          minItems: 1
+          maxItems: 8
+          example: [0.98, 0]
+        tolerance:
+          type: number
+          default: 1.0e-4
+          minimum: 0
+          maximum: 0.05
+          not: {type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 1.0e-9}
+          example: 1.0e-4
+          description: "Relative accuracy of each point in the varied parameter, [1e-9, 0.05]; 0 = the default."
+        scan: {type: integer, default: 40, minimum: 0, maximum: 400, not: {type: integer, minimum: 1, maximum: 3}, example: 40, description: "Scan nodes per decade of the range, [4, 400]; 0 = the default.  At most 4001 nodes in all."}
+      oneOf:
+        - required: [v]
+          not: {required: [m]}
+        - required: [m]
+          not: {required: [v]}
+    BoundaryPoint:
+      type: object
+      required: [level, kind, bracket, cr_below, cr_above, region_below, region_above]
+      additionalProperties: false
+      properties:
+        m: {type: number, description: "The boundary's m (when m varies)."}
+        v: {type: number, description: "The boundary's v (when v varies)."}
+        level: {type: number, description: "The C_R level crossed."}
+        kind: {type: string, enum: [crossing, jump], description: "crossing: C_R passes the level continuously (the secant root of the final bracket); jump: C_R jumps across it (the middle of the bracket)."}
+        bracket: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "The final bracket of the root find (at most `tolerance` wide, relative): the point lies in it."}
+        cr_below: {type: number, description: "Raw C_R just below the point (the final bracket's lower end)."}
+        cr_above: {type: number, description: "Raw C_R just above it."}
+        region_below: {type: string, enum: [linear, transition, collapse]}
+        region_above: {type: string, enum: [linear, transition, collapse]}
+    BoundaryResponse:
+      type: object
+      required: [e, alpha, N, vary, range, levels, tolerance, scan, points, diagnostics, cost, cached, versions]
+      additionalProperties: false
+      properties:
+        e: {type: number}
+        alpha: {type: number}
+        N: {type: integer}
+        v: {type: number, description: "The fixed v (when m varies)."}
+        m: {type: number, description: "The fixed m (when v varies)."}
+        vary: {type: string, enum: [m, v]}
+        range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        levels: {type: array, items: {type: number}}
+        tolerance: {type: number}
+        scan: {type: integer}
+        points:
+          type: array
+          description: Ordered by the varied parameter (each point names it, `m` or `v`).
+          items:
+            $ref: '#/components/schemas/BoundaryPoint'
+        diagnostics:
+          type: object
+          additionalProperties: false
+          properties:
+            scan_nodes: {type: integer}
+            failed_nodes: {type: integer, description: "Scan solves that failed: their intervals were not searched."}
+            failed_points: {type: integer, description: "Crossings whose refinement hit a failed solve: dropped."}
+            solve_tolerance: {type: number}
+            integrator: {type: string}
+        cost:
+          type: object
+          properties:
+            solves: {type: integer}
+            threads: {type: integer}
+            compute_ms: {type: number}
+        cached: {type: boolean}
+        versions: {type: object}
+    DesignRequest:
+      type: object
+      required: [physical, target]
+      additionalProperties: false
+      properties:
+        physical:
+          $ref: '#/components/schemas/DesignPhysical'
+        target: {type: string, enum: [linear, no_collapse], example: linear, description: "linear: C_R >= 0.98; no_collapse: C_R > 0."}
+        range:
+          type: array
+          description: |
+            [lo, hi] of the free quantity in SI (m/s or kg), 0 < lo < hi;
+            default: the nondimensional line's default range (v in [0.03,
+            30], m in [max(0.01, 4 alpha^2), 1000]) in SI.
+          items: {type: number, exclusiveMinimum: true, minimum: 0}
+          minItems: 2
+          maxItems: 2
+          example: [0.01, 10]
+        tolerance: {type: number, default: 1.0e-4, minimum: 0, maximum: 0.05, example: 1.0e-4, description: "As for /v1/boundary."}
+        scan: {type: integer, default: 40, minimum: 0, maximum: 400, example: 40, description: "As for /v1/boundary."}
+    DesignPhysical:
+      type: object
+      additionalProperties: false
+      required: [E, rho, A, L]
+      allOf:
+        - oneOf:
+            - required: [I]
+            - required: [r]
+        - oneOf:
+            - required: [mass]
+              not: {required: [v0]}
+            - required: [v0]
+              not: {required: [mass]}
+      description: |
+        The column as in `Physical` (SI), with exactly one of `v0` and
+        `mass` left out: that is the quantity asked for (both given is a
+        400 naming `physical.v0`, neither a 400 naming `physical.mass`).
+      properties:
+        E: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 7.0e+10, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 2700, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-4, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-8, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 0.01, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
+        mass: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 10, description: "Attached mass m_a, kg (> 0)."}
+        v0: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 5, description: "Impact speed, m/s (> 0)."}
+        angle_deg:
+          type: number
+          default: 0
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 90
+          example: 10
+          description: Angle between the column axis and the wall normal, degrees, in [0, 90).
+        imperfection:
+          type: number
+          default: 0
+          minimum: -1.0e+30
+          maximum: 1.0e+30
+          example: 1.0e-4
+          description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
+    DesignEnd:
+      type: object
+      nullable: true
+      description: An interval end at a boundary point (null at the search range's edge).
+      required: [kind, level, region_below, region_above, cr_error, position_error, margin]
+      additionalProperties: false
+      properties:
+        kind: {type: string, enum: [crossing, jump]}
+        level: {type: number}
+        region_below: {type: string, enum: [linear, transition, collapse]}
+        region_above: {type: string, enum: [linear, transition, collapse]}
+        cr_error: {type: number, nullable: true, description: "The first-order C_R error bound at the point against finite elements (null: no bound holds)."}
+        position_error: {type: number, nullable: true, description: "What cr_error moves a crossing by, relative (null for a jump or without a bound)."}
+        margin:
+          type: object
+          nullable: true
+          description: The next boundary of the other level beyond this end (null if none in the range).
+          additionalProperties: false
+          properties:
+            level: {type: number}
+            v0_ms: {type: number}
+            mass_kg: {type: number}
+            v: {type: number}
+            m: {type: number}
+            ratio: {type: number, description: "Its value over this end's."}
+    DesignResponse:
+      type: object
+      required: [target, free, unit, allowable, range, region_at_range_start, params, model, boundaries, cost, cached, versions]
+      additionalProperties: false
+      properties:
+        target: {type: string, enum: [linear, no_collapse]}
+        free: {type: string, enum: [v0, mass]}
+        unit: {type: string, enum: ["m/s", kg]}
+        allowable:
+          type: array
+          description: Intervals of the free quantity where the target holds, increasing.
+          items:
+            type: object
+            required: [lo_end, hi_end, lo_boundary, hi_boundary]
+            additionalProperties: false
+            properties:
+              v0_ms: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              mass_kg: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              v: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              m: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              lo_end: {type: string, enum: [range, boundary]}
+              hi_end: {type: string, enum: [range, boundary]}
+              lo_boundary:
+                $ref: '#/components/schemas/DesignEnd'
+              hi_boundary:
+                $ref: '#/components/schemas/DesignEnd'
+        range:
+          type: object
+          description: The search range, in SI and nondimensional.
+          additionalProperties: {type: array, items: {type: number}}
+        region_at_range_start: {type: string, enum: [linear, transition, collapse]}
+        params:
+          type: object
+          description: The fixed nondimensional parameters, and the free one's factor per SI unit (v_per_ms or m_per_kg).
+          additionalProperties: {type: number}
+        model: {type: string, enum: [first_order]}
+        decided_by: {type: string}
+        boundaries:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              v0_ms: {type: number}
+              mass_kg: {type: number}
+              v: {type: number}
+              m: {type: number}
+              level: {type: number}
+              kind: {type: string, enum: [crossing, jump]}
+              region_below: {type: string, enum: [linear, transition, collapse]}
+              region_above: {type: string, enum: [linear, transition, collapse]}
+        tolerance: {type: number}
+        scan: {type: integer}
+        cost: {type: object}
         cached: {type: boolean}
         versions: {type: object}
     SweepRequest:

@@ -3,7 +3,8 @@
 #
 # Starts the server on loopback (--threads 2, --port 0, a temporary --db),
 # then runs wrk against it, DURATION seconds at CONNECTIONS connections for:
-#   1. a cached solve   (one first-order request, warmed first: every answer a hit)
+#   1. a cached solve   (one first-order request, warmed first: every answer a hit),
+#      then a cached boundary lookup and a cached design query (likewise)
 #   2. uncached solves  (m = 1 + k*1e-7, every request distinct: solve + store),
 #                       "history":0
 #   3. GET /healthz     (the server's own overhead)
@@ -15,7 +16,7 @@
 #      and its -wal over the rows of the table `results` (python3's sqlite3).
 # The server and wrk share this machine's cores (wrk -t$WRK_THREADS, default
 # 1), so the numbers are for both on the same 2 cores.  Targets:
-#   cached solve               >= 20,000 req/s, p99 < 5 ms, 0 errors
+#   cached solve, boundary, design  >= 20,000 req/s, p99 < 5 ms, 0 errors
 #   uncached, history 0        >= 0.3 x this run's /healthz req/s, p99 < 50 ms, 0 errors
 #   uncached, default history  >= 0.05 x this run's /healthz req/s, p99 < 50 ms, 0 errors
 #   cache growth               at most 25 KB (25,000 bytes) per default-history answer
@@ -71,19 +72,26 @@ start_server() {
 start_server "$work/bench.db" "$work/server.log"
 
 cached_body='{"model":"first_order","params":{"m":6,"v":1,"e":0.01,"alpha":0},"options":{"history":0}}'
+boundary_body='{"e":0.01,"alpha":0,"v":0.1}'
+design_body='{"physical":{"E":70e9,"rho":2700,"A":7.54e-5,"r":8.49e-3,"L":1.0,"mass":50,"imperfection":1e-3},"target":"no_collapse"}'
 # Warm the cache: the second answer must be a hit.
-for _ in 1 2; do
-    code=$(curl -sS -o "$work/warm.json" -D "$work/warm.head" -w '%{http_code}' \
-        -H 'Content-Type: application/json' --data-binary "$cached_body" "$url/v1/solve")
-    if [ "$code" != 200 ]; then
-        echo "bench_http: warm-up solve answered $code:" >&2
-        cat "$work/warm.json" >&2
-        exit 1
+warm() { # path body
+    for _ in 1 2; do
+        code=$(curl -sS -o "$work/warm.json" -D "$work/warm.head" -w '%{http_code}' \
+            -H 'Content-Type: application/json' --data-binary "$2" "$url$1")
+        if [ "$code" != 200 ]; then
+            echo "bench_http: warm-up of $1 answered $code:" >&2
+            cat "$work/warm.json" >&2
+            exit 1
+        fi
+    done
+    if ! grep -qi '^x-cache: *hit' "$work/warm.head"; then
+        echo "bench_http: warning: the repeated warm-up of $1 was not a cache hit" >&2
     fi
-done
-if ! grep -qi '^x-cache: *hit' "$work/warm.head"; then
-    echo "bench_http: warning: the repeated warm-up solve was not a cache hit" >&2
-fi
+}
+warm /v1/solve "$cached_body"
+warm /v1/boundary "$boundary_body"
+warm /v1/design "$design_body"
 
 cores=$(nproc 2>/dev/null || echo '?')
 echo "== HTTP bench: $url, server --threads $server_threads, wrk -t$wrk_threads -c$conns -d${duration}s --latency"
@@ -126,6 +134,8 @@ run() { # name script path
 }
 
 run cached_solve solve_cached.lua /v1/solve
+run cached_boundary boundary_cached.lua /v1/boundary
+run cached_design design_cached.lua /v1/design
 run uncached_solve solve_uncached.lua /v1/solve
 run healthz healthz.lua /healthz
 stop_server
@@ -177,10 +187,10 @@ echo "== Summary (wrk -t$wrk_threads -c$conns -d${duration}s, server --threads $
 printf '%-16s %12s %10s %10s %12s %8s %8s  %s\n' workload 'req/s' 'p50 ms' 'p99 ms' '2xx' 'non-2xx' 'sock err' 'target'
 missed=0
 h_rps=${rps[healthz]}
-for name in cached_solve uncached_solve uncached_hist healthz; do
+for name in cached_solve cached_boundary cached_design uncached_solve uncached_hist healthz; do
     ok2xx=$((reqs[$name] - non2xx[$name]))
     case $name in
-    cached_solve)
+    cached_solve | cached_boundary | cached_design)
         target=$(verdict "$name" 20000 5 '>= 20000 req/s, p99 < 5 ms, 0 errors') ;;
     uncached_solve)
         min=$(awk -v h="$h_rps" 'BEGIN { printf "%.0f", 0.3 * h }')

@@ -37,6 +37,7 @@ typedef struct {
     /* results */
     int kind;
     double m, v, cr_a, cr_b;
+    double x_a, x_b; /* the final bracket (the searched parameter, x_a < x_b) */
     int solves;
 } rg_edge_task;
 
@@ -63,6 +64,21 @@ struct rg_job {
     rg_mid_task *mids;   /* added points */
     int n;
 };
+
+/* A crossing of C_R = level on one line: x = ln m at v = fixed (fixed_v),
+   else x = ln v at m = fixed; C_R - level is ga at xa and gb at xb, of
+   opposite sides (>= 0 counting as above). */
+typedef struct {
+    int fixed_v;
+    double fixed, level;
+    double xa, ga, xb, gb;
+} rg_line;
+
+/* The crossing of ln refined like an edge to a bracket of tol in x, a jump
+   when C_R still differs by more than CI_REGIONS_JUMP across a bracket of
+   tol (solves of job->base, job->opt; the result, its kind and its solves
+   in *t). */
+void rg_refine_line(const rg_job *job, const rg_line *ln, double tol, rg_edge_task *t);
 
 /* Refine job's n tasks on up to threads threads (results in the tasks). */
 void rg_refine_all(rg_job *job, int threads);

@@ -70,6 +70,8 @@ static void set_result(const edge_fn *f, int kind, double x, bracket br, rg_edge
     t->v = f->fixed_v ? f->fixed : exp(x);
     t->cr_a = (br.xn < br.xp ? br.gn : br.gp) + f->level;
     t->cr_b = (br.xn < br.xp ? br.gp : br.gn) + f->level;
+    t->x_a = exp(fmin(br.xn, br.xp));
+    t->x_b = exp(fmax(br.xn, br.xp));
 }
 
 /* The bracket [b, c] as its below and above ends. */
@@ -164,6 +166,14 @@ static void refine_task(const rg_job *job, rg_edge_task *t)
     f.tol = tol;
     f.tol_jump = job->tol_m;
     refine_edge(&f, xa, ga, xb, gb, t);
+    t->solves = f.solves;
+}
+
+void rg_refine_line(const rg_job *job, const rg_line *ln, double tol, rg_edge_task *t)
+{
+    edge_fn f = {job, ln->fixed_v, ln->fixed, ln->level, 0, tol, tol};
+    t->kind = 0;
+    refine_edge(&f, ln->xa, ln->ga, ln->xb, ln->gb, t);
     t->solves = f.solves;
 }
 

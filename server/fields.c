@@ -212,3 +212,18 @@ int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count
                       list, fd_type_name(v));
     return fd_bad(err, "invalid_value", field, "%s must be one of %s", field, list);
 }
+
+int fd_get_range(const cJSON *obj, const char *key, double *lo, double *hi, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!v)
+        return 0;
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", key, "%s must be an array of two numbers [lo, hi]", key);
+    *lo = v->child->valuedouble;
+    *hi = v->child->next->valuedouble;
+    if (!(*lo > 0 && *hi > *lo && isfinite(*hi)))
+        return fd_bad(err, "invalid_value", key, "%s must be [lo, hi] with 0 < lo < hi", key);
+    return 1;
+}

@@ -43,6 +43,9 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
 /* An integer within int (6, 6.0 and 6e0 are all 6). */
 int fd_get_int(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err);
 int fd_get_bool(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err);
+/* key: [lo, hi] with 0 < lo < hi, both finite (obj's member at the top
+   level). */
+int fd_get_range(const cJSON *obj, const char *key, double *lo, double *hi, hd_reply *err);
 /* One of the names name(0..count-1). */
 int fd_get_choice(const cJSON *obj, const char *path, const char *key, int count,
                   const char *(*name)(int), int *out, hd_reply *err);

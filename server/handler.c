@@ -29,6 +29,30 @@ char *hd_mark_cached(char *body)
     return body;
 }
 
+int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cache_state *state)
+{
+    char *hit = NULL;
+    size_t hit_len = 0;
+    if (!db || !key)
+        return 0;
+    if (cache_get(db, key, &hit, &hit_len) != CACHE_OK) {
+        if (state)
+            *state = HD_CACHE_MISS;
+        return 0;
+    }
+    out->body = hd_mark_cached(hit);
+    out->http_status = 200;
+    if (state)
+        *state = HD_CACHE_HIT;
+    return 1;
+}
+
+void hd_cache_keep(struct cache_db *db, const char *key, const hd_reply *out, hd_cache_state *state)
+{
+    if (db && key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
+        *state = HD_CACHE_WRITE_FAILED;
+}
+
 /* The format of the answer: the request's, else the transport's. */
 static int choose_format(hd_solve_req *req, hd_accept accept, hd_reply *out)
 {

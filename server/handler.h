@@ -72,4 +72,14 @@ void hd_solve_as(const char *json, size_t len, struct cache_db *db, hd_accept ac
    place; returns body. */
 char *hd_mark_cached(char *body);
 
+/* The cached JSON answer of key (db and key may be NULL: none): 1 with
+   out a 200 of the stored body marked cached and *state HD_CACHE_HIT; 0
+   otherwise, *state HD_CACHE_MISS when a lookup was made. */
+int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cache_state *state);
+
+/* Store out's body under key (db and key may be NULL: nothing); a failed
+   store sets *state HD_CACHE_WRITE_FAILED. */
+void hd_cache_keep(struct cache_db *db, const char *key, const hd_reply *out,
+                   hd_cache_state *state);
+
 #endif

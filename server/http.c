@@ -263,6 +263,17 @@ static void run_regions(server *sv, request *rq)
                &rq->svg);
 }
 
+/* Every core for the scan; then cached. */
+static void run_boundary(server *sv, request *rq)
+{
+    hd_boundary(body_of(rq), rq->body.len, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
+}
+
+static void run_design(server *sv, request *rq)
+{
+    hd_design(body_of(rq), rq->body.len, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
+}
+
 static void run_classify(server *sv, request *rq)
 {
     hd_classify_query(&rq->query, hd_threads(), thread_cache(sv), &rq->rep, &rq->cs);
@@ -278,7 +289,8 @@ static const route routes[] = {
     {"/healthz", "GET, HEAD", 0, 0, run_health}, {"/v1/version", "GET, HEAD", 0, 0, run_version},
     {"/v1/solve", "POST", 1, 1, run_solve},      {"/v1/sweep", "POST", 1, 1, run_sweep},
     {"/v1/regions", "POST", 1, 1, run_regions},  {"/v1/classify", "GET, HEAD", 0, 1, run_classify},
-    {"/v1/batch", "POST", 1, 1, run_batch},
+    {"/v1/batch", "POST", 1, 1, run_batch},      {"/v1/boundary", "POST", 1, 1, run_boundary},
+    {"/v1/design", "POST", 1, 1, run_design},
 };
 
 static const route *route_of(const char *url)

@@ -5,6 +5,8 @@
  *   colimpact batch   [FILE|-]   JSON lines of solve requests (batch.h)
  *   colimpact sweep   [FILE|-]   sweep request (sweep_handler.h)
  *   colimpact regions [FILE|-]   region map request (regions_handler.h)
+ *   colimpact boundary [FILE|-]  boundary points on a line (boundary_handler.h)
+ *   colimpact design   [FILE|-]  allowable speed or mass in SI (design_handler.h)
  *   colimpact serve   [flags]    the HTTP server (http.h)
  *   colimpact --version
  *
@@ -30,6 +32,8 @@ static const char usage_text[] =
     "                                    (at most 100000 request lines)\n"
     "       colimpact regions [FILE|-]   regions request -> interaction curves (JSON or SVG)\n"
     "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
+    "       colimpact boundary [FILE|-]  boundary request -> the boundary points on a line\n"
+    "       colimpact design   [FILE|-]  design request -> allowable impact speed or mass (SI)\n"
     "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
     "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
     "                         [--cache-mb N] [--cache-queue N] [--max-request-seconds N]\n"
@@ -118,7 +122,7 @@ static int read_request(const char *path, char **buf, size_t *len, hd_reply *err
     return 0;
 }
 
-enum { CMD_SOLVE, CMD_SWEEP, CMD_REGIONS };
+enum { CMD_SOLVE, CMD_SWEEP, CMD_REGIONS, CMD_BOUNDARY, CMD_DESIGN };
 
 /* Read the request (file or stdin), run its handler, print the answer. */
 static int cmd_request(int argc, char **argv, int which)
@@ -138,6 +142,10 @@ static int cmd_request(int argc, char **argv, int which)
             hd_sweep(buf, len, hd_threads(), &reply);
         else if (which == CMD_REGIONS)
             hd_regions(buf, len, hd_threads(), NULL, &reply, NULL, &svg);
+        else if (which == CMD_BOUNDARY)
+            hd_boundary(buf, len, hd_threads(), NULL, &reply, NULL);
+        else if (which == CMD_DESIGN)
+            hd_design(buf, len, hd_threads(), NULL, &reply, NULL);
         else
             hd_solve(buf, len, &reply);
         free(buf);
@@ -284,6 +292,10 @@ int main(int argc, char **argv)
         return cmd_request(argc, argv, CMD_SWEEP);
     if (strcmp(argv[1], "regions") == 0)
         return cmd_request(argc, argv, CMD_REGIONS);
+    if (strcmp(argv[1], "boundary") == 0)
+        return cmd_request(argc, argv, CMD_BOUNDARY);
+    if (strcmp(argv[1], "design") == 0)
+        return cmd_request(argc, argv, CMD_DESIGN);
     if (strcmp(argv[1], "serve") == 0)
         return cmd_serve(argc, argv);
     fprintf(stderr, "colimpact: unknown command '%s'\n", argv[1]);

@@ -34,22 +34,6 @@ static const char *format_name(int i)
     return i == 0 ? "json" : "svg";
 }
 
-/* key: [lo, hi] with lo < hi, both finite and > 0. */
-static int get_range(const cJSON *root, const char *key, double *lo, double *hi, hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, key);
-    if (!v)
-        return 0;
-    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
-        !cJSON_IsNumber(v->child->next))
-        return fd_bad(err, "invalid_type", key, "%s must be an array of two numbers [lo, hi]", key);
-    *lo = v->child->valuedouble;
-    *hi = v->child->next->valuedouble;
-    if (!(*lo > 0 && *hi > *lo && isfinite(*hi)))
-        return fd_bad(err, "invalid_value", key, "%s must be [lo, hi] with 0 < lo < hi", key);
-    return 1;
-}
-
 static int get_grid(const cJSON *root, int *gm, int *gv, hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "grid");
@@ -257,8 +241,8 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
         fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
         fd_get_int(root, "", "N", &rq->N, out) < 0 ||
-        get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
-        get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0 ||
+        fd_get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
+        fd_get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0 ||
         get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
         fd_get_number(root, "", "tol_m", 0, &rq->tol_m, out) < 0 ||
         fd_get_choice(root, "", "format", 2, format_name, &fmt, out) < 0 ||

@@ -66,10 +66,10 @@ int hd_parse_params(const cJSON *o, const char *path, const char *optional, ci_p
     return 0;
 }
 
-static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
+int hd_parse_physical(const cJSON *o, int one_free, ci_physical *ph, ci_vary *free, hd_reply *err)
 {
     static const char *const path = "physical";
-    int has_I = 0, has_r = 0;
+    int has_I = 0, has_r = 0, has_mass = 0, has_v0 = 0;
     memset(ph, 0, sizeof *ph);
     ph->N = 1;
     if (fd_check_keys(o, path, physical_keys, err) < 0 ||
@@ -80,11 +80,18 @@ static int parse_physical(const cJSON *o, ci_physical *ph, hd_reply *err)
         (has_r = fd_get_number(o, path, "r", 0, &ph->r, err)) < 0 ||
         fd_get_number(o, path, "L", 1, &ph->L, err) < 0 ||
         fd_get_int(o, path, "N", &ph->N, err) < 0 ||
-        fd_get_number(o, path, "mass", 1, &ph->mass, err) < 0 ||
-        fd_get_number(o, path, "v0", 1, &ph->v0, err) < 0 ||
+        (has_mass = fd_get_number(o, path, "mass", !one_free, &ph->mass, err)) < 0 ||
+        (has_v0 = fd_get_number(o, path, "v0", !one_free, &ph->v0, err)) < 0 ||
         fd_get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
         fd_get_number(o, path, "imperfection", 0, &ph->imperfection, err) < 0)
         return -1;
+    if (one_free && has_mass == has_v0)
+        return fd_bad(err, has_mass ? "invalid_value" : "missing_field",
+                      has_mass ? "physical.v0" : "physical.mass",
+                      "leave out exactly one of physical.v0 (then the allowable impact speed is "
+                      "asked) and physical.mass (then the allowable mass)");
+    if (free)
+        *free = !has_v0 ? CI_VARY_V : CI_VARY_M;
     if (has_I && has_r)
         return fd_bad(err, "invalid_value", "physical.I",
                       "give exactly one of physical.I (m^4) and physical.r (m), not both");
@@ -329,7 +336,7 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
         }
     } else {
         req->physical = 1;
-        if (parse_physical(physical, &req->phys, err) < 0)
+        if (hd_parse_physical(physical, 0, &req->phys, NULL, err) < 0)
             return -1;
         /* Checks the inputs and the derived parameters, naming the inputs. */
         st = ci_physical_to_params(&req->phys, &req->params, &req->scales, &cerr);

@@ -460,6 +460,10 @@ Test(budget, admits_every_example)
             hd_regions(t, strlen(t), 2, NULL, &rep, NULL, &svg);
         else if (strncmp(name, "batch", 5) == 0)
             hd_batch(t, strlen(t), NULL, &rep, NULL, NULL);
+        else if (strncmp(name, "boundary", 8) == 0)
+            hd_boundary(t, strlen(t), 2, NULL, &rep, NULL);
+        else if (strncmp(name, "design", 6) == 0)
+            hd_design(t, strlen(t), 2, NULL, &rep, NULL);
         else
             hd_solve_as(t, strlen(t), NULL, HD_ACCEPT_JSON, &rep, NULL);
         hd_budget_bind(NULL);

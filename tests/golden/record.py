@@ -73,7 +73,8 @@ def main():
     rows = []
     ex = os.path.join(TOP, "api", "examples")
     for name in sorted(os.listdir(ex)):
-        cmd = next((c for c in ("sweep", "regions", "batch") if name.startswith(c)), "solve")
+        cmd = next((c for c in ("sweep", "regions", "batch", "boundary", "design") if name.startswith(c)),
+                   "solve")
         text = open(os.path.join(ex, name)).read()
         if name.endswith(".jsonl") or (cmd == "batch" and not name.endswith(".jsonl")):
             if name.endswith(".json"):

@@ -171,7 +171,7 @@ def through_strict(strict, method, path, body=None, headers=None):
 
 def examples():
     """(path, body) of every example of api/examples/: solve_*, regions_*,
-    sweep_* and batch.json as they are; batch.jsonl (the command line's
+    sweep_*, boundary_* and batch.json as they are; batch.jsonl (the command line's
     input, one request a line) as the items of one /v1/batch."""
     out = []
     d = top_path("api", "examples")
@@ -183,7 +183,8 @@ def examples():
             out.append((name, "/v1/batch", {"requests": items}))
             continue
         endpoint = {"solve": "/v1/solve", "regions": "/v1/regions", "sweep": "/v1/sweep",
-                    "batch": "/v1/batch"}[name.split("_")[0].split(".")[0]]
+                    "batch": "/v1/batch", "boundary": "/v1/boundary",
+                    "design": "/v1/design"}[name.split("_")[0].split(".")[0]]
         out.append((name, endpoint, json.loads(text)))
     return out
 

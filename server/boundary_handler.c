@@ -1,0 +1,221 @@
+/*
+ * boundary_handler.c - POST /v1/boundary and `colimpact boundary`: the
+ * request parsed, looked up in the cache, computed by the core
+ * (colimpact/boundary.h) and written as JSON.
+ */
+#include "boundary_handler.h"
+
+#include "budget.h"
+#include "clock.h"
+#include "fields.h"
+#include "jsonw.h"
+#include "colimpact/boundary.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const boundary_keys[] = {"e",     "alpha",  "N",         "v",    "m",
+                                            "range", "levels", "tolerance", "scan", NULL};
+
+/* levels: an array of 1 to CI_BOUNDARY_LEVELS_MAX numbers. */
+static int get_levels(const cJSON *root, ci_boundary_req *rq, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "levels");
+    if (!v)
+        return 0;
+    int n = cJSON_IsArray(v) ? cJSON_GetArraySize(v) : -1;
+    if (n < 1 || n > CI_BOUNDARY_LEVELS_MAX)
+        return fd_bad(err, "invalid_type", "levels",
+                      "levels must be an array of 1 to %d C_R values, each in [-1, 1]",
+                      CI_BOUNDARY_LEVELS_MAX);
+    int k = 0;
+    for (const cJSON *x = v->child; x; x = x->next, k++) {
+        char field[32];
+        snprintf(field, sizeof field, "levels[%d]", k);
+        if (!cJSON_IsNumber(x) || !isfinite(x->valuedouble))
+            return fd_bad(err, "invalid_type", field, "%s must be a number, not %s", field,
+                          fd_type_name(x));
+        rq->levels[k] = x->valuedouble == 0 ? 0.0 : x->valuedouble;
+    }
+    rq->n_levels = n;
+    return 1;
+}
+
+/* Exactly one of v (m varies) and m (v varies). */
+static int get_line(const cJSON *root, ci_boundary_req *rq, hd_reply *err)
+{
+    double v = 0, m = 0;
+    int hv = fd_get_number(root, "", "v", 0, &v, err), hm;
+    if (hv < 0 || (hm = fd_get_number(root, "", "m", 0, &m, err)) < 0)
+        return -1;
+    if (hv && hm)
+        return fd_bad(err, "invalid_value", "m",
+                      "give v (then m varies along the line) or m (then v varies), not both");
+    if (!hv && !hm)
+        return fd_bad(err, "missing_field", "v",
+                      "give v (then m varies along the line) or m (then v varies)");
+    rq->vary = hv ? CI_VARY_M : CI_VARY_V;
+    rq->fixed = hv ? v : m;
+    return 0;
+}
+
+static int parse_boundary(const char *json, size_t len, ci_boundary_req *rq, hd_reply *out)
+{
+    cJSON *root = NULL;
+    int rc = -1;
+    ci_boundary_req_default(rq);
+    if (hd_parse_json(json, len, &root, out) < 0)
+        return -1;
+    if (!cJSON_IsObject(root)) {
+        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
+               fd_type_name(root));
+        goto done;
+    }
+    if (fd_check_keys(root, "", boundary_keys, out) < 0 ||
+        fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
+        fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
+        fd_get_int(root, "", "N", &rq->N, out) < 0 || get_line(root, rq, out) < 0 ||
+        fd_get_range(root, "range", &rq->lo, &rq->hi, out) < 0 || get_levels(root, rq, out) < 0 ||
+        fd_get_number(root, "", "tolerance", 0, &rq->tol, out) < 0 ||
+        fd_get_int(root, "", "scan", &rq->scan, out) < 0)
+        goto done;
+    rc = 0;
+done:
+    cJSON_Delete(root);
+    return rc;
+}
+
+/* The canonical request with the versions: the cache key. */
+static char *boundary_key(const ci_boundary_req *rq)
+{
+    strbuf b = STRBUF_INIT;
+    jwriter w;
+    jw_init(&w, &b);
+    jw_obj(&w, NULL);
+    jw_obj(&w, "boundary");
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num(&w, rq->vary == CI_VARY_M ? "v" : "m", rq->fixed);
+    jw_num(&w, "lo", rq->lo);
+    jw_num(&w, "hi", rq->hi);
+    jw_num_array(&w, "levels", rq->levels, rq->n_levels, 1.0);
+    jw_num(&w, "tolerance", rq->tol);
+    jw_long(&w, "scan", rq->scan);
+    jw_end_obj(&w);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 32);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&b);
+}
+
+static void put_point(jwriter *w, const char *x, const ci_boundary_point *p)
+{
+    double br[2] = {p->x_lo, p->x_hi};
+    jw_obj(w, NULL);
+    jw_num(w, x, p->x);
+    jw_num(w, "level", p->level);
+    jw_str(w, "kind", p->kind == CI_BOUNDARY_JUMP ? "jump" : "crossing", 16);
+    jw_num_array(w, "bracket", br, 2, 1.0);
+    jw_num(w, "cr_below", p->cr_lo);
+    jw_num(w, "cr_above", p->cr_hi);
+    jw_str(w, "region_below", ci_region_name(p->region_lo), 16);
+    jw_str(w, "region_above", ci_region_name(p->region_hi), 16);
+    jw_end_obj(w);
+}
+
+static char *boundary_json(const ci_boundary_req *rq, const ci_boundary *b, int threads, double ms)
+{
+    strbuf sb = STRBUF_INIT;
+    jwriter w;
+    const char *x = rq->vary == CI_VARY_M ? "m" : "v";
+    double range[2] = {b->lo, b->hi};
+    jw_init(&w, &sb);
+    jw_obj(&w, NULL);
+    jw_num(&w, "e", rq->e);
+    jw_num(&w, "alpha", rq->alpha);
+    jw_long(&w, "N", rq->N);
+    jw_num(&w, rq->vary == CI_VARY_M ? "v" : "m", rq->fixed);
+    jw_str(&w, "vary", x, 2);
+    jw_num_array(&w, "range", range, 2, 1.0);
+    jw_num_array(&w, "levels", b->levels, b->n_levels, 1.0);
+    jw_num(&w, "tolerance", b->tol);
+    jw_long(&w, "scan", b->scan);
+    jw_arr(&w, "points");
+    for (int i = 0; i < b->n; i++)
+        put_point(&w, x, &b->pts[i]);
+    jw_end_arr(&w);
+    jw_obj(&w, "diagnostics");
+    jw_long(&w, "scan_nodes", b->n_scan);
+    jw_long(&w, "failed_nodes", b->failed_nodes);
+    jw_long(&w, "failed_points", b->failed);
+    jw_num(&w, "solve_tolerance", b->tolerance);
+    jw_str(&w, "integrator", ci_integrator_name(b->integrator), 16);
+    jw_end_obj(&w);
+    jw_obj(&w, "cost");
+    jw_long(&w, "solves", b->solves);
+    jw_long(&w, "threads", threads);
+    jw_num(&w, "compute_ms", ms);
+    jw_end_obj(&w);
+    jw_bool(&w, "cached", 0);
+    jw_obj(&w, "versions");
+    jw_str(&w, "service", CI_VERSION, 32);
+    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(&w);
+    jw_end_obj(&w);
+    return sb_finish(&sb);
+}
+
+void hd_boundary(const char *json, size_t len, int threads, struct cache_db *db, hd_reply *out,
+                 hd_cache_state *state)
+{
+    ci_boundary_req rq;
+    out->http_status = 500;
+    out->body = NULL;
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (parse_boundary(json, len, &rq, out) < 0)
+        return;
+    rq.threads = threads;
+    char *key = db ? boundary_key(&rq) : NULL;
+    if (hd_cache_answer(db, key, out, state)) {
+        free(key);
+        return;
+    }
+    ci_work work;
+    ci_boundary_estimate(&rq, &work);
+    if (hd_budget_admit(&rq.solve, &work, out) < 0) {
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        return;
+    }
+    ci_boundary b;
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    double t0 = clock_ms();
+    ci_status st = ci_boundary_find(&rq, &b, &cerr);
+    double ms = clock_ms() - t0;
+    if (st != CI_OK) {
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        hd_reply_core_error(out, st, &cerr);
+        return;
+    }
+    out->body = boundary_json(&rq, &b, threads, ms);
+    ci_boundary_free(&b);
+    if (!out->body) {
+        free(key);
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+        return;
+    }
+    out->http_status = 200;
+    hd_cache_keep(db, key, out, state);
+    free(key);
+}

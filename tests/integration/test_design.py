@@ -1,0 +1,118 @@
+"""POST /v1/design and `colimpact design`: allowable impact speed and mass
+in SI for the README's aluminium tube, valid against the contract, cached,
+each boundary end checked by solving the physical column at 0.99x and
+1.01x, and bad requests named."""
+import copy
+import json
+import subprocess
+
+import pytest
+
+from conftest import BIN, TOP, check_json, top_path
+
+DESIGN = "/v1/design"
+JSON_HEADERS = {"Content-Type": "application/json"}
+
+with open(top_path("api", "examples", "design_tube.json")) as _f:
+    TUBE = json.load(_f)
+
+
+def cli(cmd, doc):
+    out = subprocess.run([BIN, cmd, "-"], input=json.dumps(doc), capture_output=True, text=True,
+                         timeout=120, cwd=TOP)
+    return out.returncode, json.loads(out.stdout)
+
+
+def region_si(physical):
+    status, doc = cli("solve", {"model": "first_order", "physical": physical,
+                                "options": {"history": 0, "integrator": "adaptive",
+                                            "tolerance": 1e-10}})
+    assert status == 0, doc
+    return doc["region"]
+
+
+def holds(target, region):
+    return region == "linear" if target == "linear" else region != "collapse"
+
+
+def test_example_http_cli_cache(make_server, contract):
+    s = make_server()
+    body = json.dumps(TUBE).encode()
+    r = s.request("POST", DESIGN, body, JSON_HEADERS)
+    assert r.status == 200, r.body[:300]
+    assert r.header("X-Cache") == "miss"
+    doc = check_json(r)
+    errs = contract.errors(contract.response_schema(DESIGN, "post", 200), doc)
+    assert not errs, errs[:10]
+    hit = s.request("POST", DESIGN, body, JSON_HEADERS)
+    assert hit.header("X-Cache") == "hit" and check_json(hit)["cached"] is True
+    assert hit.body.replace(b'"cached":true', b'"cached":false') == r.body
+    status, ref = cli("design", TUBE)
+    assert status == 0
+    for d in (doc, ref):
+        d.pop("cached")
+        d["cost"].pop("compute_ms")
+    assert doc == ref
+
+
+@pytest.mark.parametrize("free", ["v0", "mass"])
+@pytest.mark.parametrize("target", ["linear", "no_collapse"])
+def test_ends_against_solves_at_one_percent(free, target, contract):
+    """Each end at a boundary: the column solved at 0.99x and 1.01x of it
+    (in SI, the first-order model) is inside on one side and outside on the
+    other; the answer's regions say the same."""
+    req = copy.deepcopy(TUBE)
+    req["target"] = target
+    if free == "v0":
+        req["physical"].pop("v0", None)
+    else:
+        req["physical"].pop("mass")
+        req["physical"]["v0"] = 1.0
+    status, doc = cli("design", req)
+    assert status == 0, doc
+    assert not contract.errors(contract.response_schema(DESIGN, "post", 200), doc)
+    key = "v0_ms" if free == "v0" else "mass_kg"
+    assert doc["free"] == free and doc["allowable"], doc
+    checked = 0
+    for iv in doc["allowable"]:
+        for k, end in ((0, "lo_boundary"), (1, "hi_boundary")):
+            if iv[end] is None:
+                assert iv["lo_end" if k == 0 else "hi_end"] == "range"
+                continue
+            x = iv[key][k]
+            inside, outside = (0.99, 1.01) if k else (1.01, 0.99)
+            regions = []
+            for f in (inside, outside):
+                ph = dict(req["physical"])
+                ph["v0" if free == "v0" else "mass"] = x * f
+                regions.append(region_si(ph))
+            assert holds(target, regions[0]) and not holds(target, regions[1]), (x, regions)
+            assert iv[end]["region_below" if k else "region_above"] == regions[0]
+            checked += 1
+    assert checked >= 1
+
+
+@pytest.mark.parametrize(
+    "edit,field",
+    [
+        (lambda d: d.pop("target"), "target"),
+        (lambda d: d.update(target="safe"), "target"),
+        (lambda d: d.pop("physical"), "physical"),
+        (lambda d: d["physical"].update(v0=1.0), "physical.v0"),
+        (lambda d: d["physical"].pop("mass"), "physical.mass"),
+        (lambda d: d["physical"].update(E=-1), "physical.E"),
+        (lambda d: d["physical"].update(bogus=1), "physical.bogus"),
+        (lambda d: d.update(range=[10, 1]), "range"),
+        (lambda d: d.update(range=[1e-12, 1]), "range"),
+        (lambda d: d.update(scan=1), "scan"),
+        (lambda d: d.update(extra=1), "extra"),
+    ],
+)
+def test_bad_request_names_the_field(server, contract, edit, field):
+    doc = copy.deepcopy(TUBE)
+    edit(doc)
+    r = server.request("POST", DESIGN, json.dumps(doc).encode(), JSON_HEADERS)
+    assert r.status == 400, (doc, r.status, r.body[:200])
+    err = check_json(r)
+    assert not contract.errors(contract.response_schema(DESIGN, "post", 400), err)
+    assert err["error"]["field"] == field, (doc, err)
