@@ -744,8 +744,11 @@ paths:
       operationId: classify
       description: |
         The region of (m, v) read off the cached region map of the box
-        m [0.01, 1000] x v [0.03, 30] for (e, alpha, N) (computed and cached on
-        a miss, `X-Cache`).  A point within the refinement tolerance of a
+        m [max(0.01, 4 alpha^2), 1000] x v [0.03, 30] for (e, alpha, N)
+        (computed and cached on a miss, `X-Cache`; the box starts above
+        2 alpha^2, where the first-order model holds).  e, alpha and N
+        default to 0, 0 and 1, and the answer lists those it took by default
+        (`defaults`).  A point within the refinement tolerance of a
         boundary, outside the box, or on a line of constant v that one of the
         curves does not cross is solved directly (`method: solved`, with its
         `cr_raw`).  The query takes exactly the parameters listed, each at
@@ -767,7 +770,7 @@ paths:
             application/json:
               schema:
                 type: object
-                required: [m, v, e, alpha, N, region, method, reason, tol_m]
+                required: [m, v, e, alpha, N, region, method, reason, tol_m, defaults]
                 additionalProperties: false
                 properties:
                   m: {type: number}
@@ -781,6 +784,10 @@ paths:
                   cr_raw: {type: number, description: "when solved directly"}
                   boundary_distance_m: {type: number, description: "relative distance in m to the nearest boundary crossing at this v"}
                   tol_m: {type: number}
+                  defaults:
+                    type: array
+                    items: {type: string, enum: [e, alpha, N]}
+                    description: "The parameters the query left out, at their defaults (e = 0, alpha = 0, N = 1): `?m=6&v=1` is a perfect column (e = 0), which never bends."
         '400':
           description: |
             A missing, invalid, out-of-range, unknown or repeated query

@@ -8,6 +8,7 @@
 #include "fields.h"
 #include "jsonutil.h"
 #include "jsonw.h"
+#include "colimpact/boundary.h"
 #include "colimpact/regions.h"
 #include "regions_handler.h"
 
@@ -76,34 +77,33 @@ static int query_number(const char *s, const char *name, int required, double *o
     return 1;
 }
 
-/* Where the horizontal line at v crosses the branches of one level: for
-   each crossing its ln m, and whether C_R is above the level at smaller m
-   (the curves keep the side above the level on their left). */
-typedef struct {
-    double lnm;
-    int above_left;
-} crossing;
-
-static int line_crossings(const cJSON *branches, double v, crossing *out, int max)
+/* The branches of one level of a map's JSON answer as curves (*out
+   allocated, *n its count; 0, or -1 when out of memory). */
+static int curves_of(const cJSON *branches, ci_curve **out, int *n)
 {
-    int n = 0;
-    double lv = log(v);
-    for (const cJSON *br = branches ? branches->child : NULL; br; br = br->next) {
-        const cJSON *a = br->child;
-        for (const cJSON *b = a ? a->next : NULL; b; a = b, b = b->next) {
-            double va = log(tp_num(a, "v")), vb = log(tp_num(b, "v"));
-            if ((va <= lv && lv < vb) || (vb <= lv && lv < va)) {
-                double t = (lv - va) / (vb - va);
-                double lm = log(tp_num(a, "m")) + t * (log(tp_num(b, "m")) - log(tp_num(a, "m")));
-                if (n < max) {
-                    out[n].lnm = lm;
-                    out[n].above_left = vb > va; /* walking up: left is smaller m */
-                    n++;
-                }
-            }
-        }
+    int nb = cJSON_IsArray(branches) ? cJSON_GetArraySize(branches) : 0, k = 0;
+    *n = 0;
+    *out = nb ? calloc((size_t)nb, sizeof **out) : NULL;
+    if (nb && !*out)
+        return -1;
+    for (const cJSON *br = nb ? branches->child : NULL; br; br = br->next, k++) {
+        int np = cJSON_GetArraySize(br), i = 0;
+        ci_mv *pts = np ? malloc((size_t)np * sizeof *pts) : NULL;
+        if (np && !pts)
+            return -1;
+        for (const cJSON *pt = br->child; pt; pt = pt->next, i++)
+            pts[i] = (ci_mv){tp_num(pt, "m"), tp_num(pt, "v")};
+        (*out)[k] = (ci_curve){np, pts};
+        *n = k + 1;
     }
-    return n;
+    return 0;
+}
+
+static void curves_free(ci_curve *c, int n)
+{
+    for (int k = 0; k < n; k++)
+        free(c[k].pts);
+    free(c);
 }
 
 /* What a classification found: the region, how, and why. */
@@ -114,6 +114,7 @@ typedef struct {
     char why[256];      /* "" : from the cached boundaries */
     double cr, tol_m, nearest;
     int solved;
+    int defaulted[5]; /* m, v, e, alpha, N: 1 where the query left it to its default */
 } verdict;
 
 /* The five query values: 0 with vd->p checked, or -1 with out set. */
@@ -121,9 +122,11 @@ static int read_point(const char *const query[5], verdict *vd, hd_reply *out)
 {
     static const char *const names[5] = {"m", "v", "e", "alpha", "N"};
     double x[5] = {0, 0, 0, 0, 1};
-    for (int k = 0; k < 5; k++)
+    for (int k = 0; k < 5; k++) {
         if (query_number(query[k], names[k], k < 2, &x[k], out) < 0)
             return -1;
+        vd->defaulted[k] = query[k] == NULL;
+    }
     if (x[4] != floor(x[4]) || x[4] < 1 || x[4] > CI_N_MAX) {
         char b[CI_NUM_TEXT_LEN];
         return fd_bad(out, "invalid_value", "N", "N = %s must be an integer in [1, %d]",
@@ -144,33 +147,31 @@ static int read_point(const char *const query[5], verdict *vd, hd_reply *out)
     return 0;
 }
 
-/* For each level, the crossing of line v nearest to m decides the side:
-   above[k] 1 (m below the boundary: the lower region), 0, or -1 when level
-   k's curve does not cross v.  vd->nearest is the nearest distance in ln m. */
-static void sides_of(const cJSON *doc, verdict *vd, int above[2])
+/* The region of vd->p from the map's curves (doc, its JSON answer) on the
+   line at v, through the core (ci_regions_on_line, ci_regions_classify):
+   0 with vd->region and vd->nearest, 1 when a level's curve does not cross
+   v, -1 when out of memory. */
+static int sides_of(const cJSON *doc, verdict *vd)
 {
-    static const char *const levels[2] = {"linear_transition", "transition_collapse"};
-    double lm = log(vd->p.m);
-    for (int k = 0; k < 2; k++) {
-        crossing cx[512];
-        int n = line_crossings(cJSON_GetObjectItemCaseSensitive(doc, levels[k]), vd->p.v, cx, 512);
-        double best = INFINITY;
-        above[k] = -1;
-        for (int i = 0; i < n; i++) {
-            double d = fabs(lm - cx[i].lnm);
-            if (d < best) {
-                best = d;
-                above[k] = (lm < cx[i].lnm) == cx[i].above_left;
-            }
-        }
-        if (best < vd->nearest)
-            vd->nearest = best;
+    ci_regions map;
+    memset(&map, 0, sizeof map);
+    ci_boundary_point *pts = NULL;
+    int n = 0, rc = -1;
+    if (curves_of(cJSON_GetObjectItemCaseSensitive(doc, "linear_transition"), &map.lt, &map.n_lt) ==
+            0 &&
+        curves_of(cJSON_GetObjectItemCaseSensitive(doc, "transition_collapse"), &map.tc,
+                  &map.n_tc) == 0 &&
+        ci_regions_on_line(&map, CI_VARY_M, vd->p.v, &pts, &n) == CI_OK) {
+        double d = INFINITY;
+        rc = ci_regions_classify(pts, n, vd->p.m, &vd->region, &d) == 0 ? 0 : 1;
+        vd->nearest = d;
     }
+    free(pts);
+    curves_free(map.lt, map.n_lt);
+    curves_free(map.tc, map.n_tc);
+    return rc;
 }
 
-/* The region from the cached boundaries of the default box for (e, alpha,
-   N) (the map computed and cached on a miss), or vd->solved with the
-   reason when the map cannot tell.  -1 with out set on a failure. */
 /* 1 when an error answer says the work was over the budget (limit_exceeded). */
 static int over_budget(const char *body)
 {
@@ -182,12 +183,21 @@ static int over_budget(const char *body)
     return over;
 }
 
-static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out,
+/* The region from the cached boundaries of the default box for (e, alpha,
+   N) (the map computed and cached on a miss; its m range starts at m_lo),
+   or vd->solved with the reason when the map cannot tell.  -1 with out set
+   on a failure. */
+static int from_map(verdict *vd, double m_lo, int threads, struct cache_db *db, hd_reply *out,
                     hd_cache_state *state)
 {
     char req[256];
-    snprintf(req, sizeof req, "{\"e\":%.17g,\"alpha\":%.17g,\"N\":%d}", vd->p.e, vd->p.alpha,
-             vd->p.N);
+    if (m_lo == CI_BOUNDARY_M_LO) /* the default box: the key of the plain request */
+        snprintf(req, sizeof req, "{\"e\":%.17g,\"alpha\":%.17g,\"N\":%d}", vd->p.e, vd->p.alpha,
+                 vd->p.N);
+    else
+        snprintf(req, sizeof req,
+                 "{\"e\":%.17g,\"alpha\":%.17g,\"N\":%d,\"m_range\":[%.17g,%.17g]}", vd->p.e,
+                 vd->p.alpha, vd->p.N, m_lo, CI_BOUNDARY_M_HI);
     hd_reply map;
     int svg = 0;
     hd_regions(req, strlen(req), threads, db, &map, state, &svg);
@@ -211,10 +221,13 @@ static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out
         return -1;
     }
     vd->tol_m = tp_num(doc, "tol_m");
-    int above[2];
-    sides_of(doc, vd, above);
+    int rc = sides_of(doc, vd);
     cJSON_Delete(doc);
-    if (above[0] < 0 || above[1] < 0) {
+    if (rc < 0) {
+        hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory for the region map");
+        return -1;
+    }
+    if (rc == 1) {
         vd->solved = 1;
         snprintf(vd->why, sizeof vd->why, "a level's curve does not cross this v inside the box");
     } else if (vd->nearest < 2.0 * log1p(vd->tol_m)) {
@@ -222,10 +235,6 @@ static int from_map(verdict *vd, int threads, struct cache_db *db, hd_reply *out
         snprintf(vd->why, sizeof vd->why,
                  "within %.3g%% in m of a boundary (the refinement tolerance is %.3g%%)",
                  100 * expm1(vd->nearest), 100 * vd->tol_m);
-    } else {
-        vd->region = above[0]   ? CI_REGION_LINEAR
-                     : above[1] ? CI_REGION_TRANSITION
-                                : CI_REGION_COLLAPSE;
     }
     return 0;
 }
@@ -279,6 +288,12 @@ static void write_verdict(const verdict *vd, hd_reply *out)
     if (isfinite(vd->nearest))
         jw_num(&w, "boundary_distance_m", expm1(vd->nearest));
     jw_num(&w, "tol_m", vd->tol_m);
+    static const char *const names[5] = {"m", "v", "e", "alpha", "N"};
+    jw_arr(&w, "defaults"); /* the parameters the query left out, at their defaults */
+    for (int k = 2; k < 5; k++)
+        if (vd->defaulted[k])
+            jw_str(&w, NULL, names[k], 8);
+    jw_end_arr(&w);
     jw_end_obj(&w);
     out->body = sb_finish(&b);
     out->http_status = out->body ? 200 : 500;
@@ -303,13 +318,18 @@ void hd_classify(const char *const query[5], int threads, struct cache_db *db, h
     if (read_point(query, &vd, out) < 0)
         return;
     const ci_params *p = &vd.p;
-    int in_box = p->m >= rq.m_lo && p->m <= rq.m_hi && p->v >= rq.v_lo && p->v <= rq.v_hi;
-    if (in_box && 2 * p->alpha * p->alpha < rq.m_lo) {
-        if (from_map(&vd, threads, db, out, state) < 0)
+    /* the map's box starts above 2 alpha^2, where the model holds (as a
+       boundary line's default range) */
+    double m_lo = fmax(rq.m_lo, 4.0 * p->alpha * p->alpha);
+    int in_box = p->m >= m_lo && p->m <= rq.m_hi && p->v >= rq.v_lo && p->v <= rq.v_hi;
+    if (in_box) {
+        if (from_map(&vd, m_lo, threads, db, out, state) < 0)
             return;
     } else {
+        char t[CI_NUM_TEXT_LEN];
         vd.solved = 1;
-        snprintf(vd.why, sizeof vd.why, "outside the mapped box m [0.01, 1000] x v [0.03, 30]");
+        snprintf(vd.why, sizeof vd.why, "outside the mapped box m [%s, 1000] x v [0.03, 30]",
+                 ci_num_text(m_lo, t));
     }
     if (vd.solved && solve_point(&vd, out) < 0)
         return;

@@ -127,7 +127,13 @@ Test(strict, classify_valid_queries_still_answer)
         hd_reply r;
         classify(good[i], &r);
         cr_assert_eq(r.http_status, 200, "%s: %s", good[i], r.body);
-        cr_expect_str_eq(r.body, first.body, "%s answers otherwise", good[i]);
+        /* the same answer but for defaults, the parameters left out */
+        const char *da = strstr(r.body, ",\"defaults\":"),
+                   *db = strstr(first.body, ",\"defaults\":");
+        cr_assert(da && db);
+        cr_expect(da - r.body == db - first.body &&
+                      memcmp(r.body, first.body, (size_t)(da - r.body)) == 0,
+                  "%s answers otherwise", good[i]);
         free(r.body);
     }
     free(first.body);

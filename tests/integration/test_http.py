@@ -1044,14 +1044,19 @@ def test_classify_agrees_with_direct_solves(make_server, contract):
     s = make_server()
     rnd = random.Random(20261213)
     first = None
-    for alpha in (0.0, 0.05):
+    for alpha in (0.0, 0.05, 0.1):
         for i in range(30):
-            m = 10 ** rnd.uniform(-2, 3)
+            m = 10 ** rnd.uniform(math.log10(max(0.01, 4 * alpha * alpha)), 3)
             v = 10 ** rnd.uniform(math.log10(0.03), math.log10(30))
             q = "/v1/classify?m=%.17g&v=%.17g&e=0.01&alpha=%g&N=1" % (m, v, alpha)
             r = s.request("GET", q)
             assert r.status == 200, r.body[:300]
             doc = check_json(r)
+            errs = contract.errors(documented(contract, "/v1/classify", "get", 200), doc)
+            assert not errs, errs
+            # inside the box (its m starts at max(0.01, 4 alpha^2)): read off the map
+            assert not doc["reason"].startswith("outside"), (m, v, alpha, doc)
+            assert doc["defaults"] == [], doc
             if first is None:
                 first = r.header("X-Cache")
             solve = s.solve({"model": "first_order", "params": {"m": m, "v": v, "e": 0.01,
@@ -1065,6 +1070,15 @@ def test_classify_agrees_with_direct_solves(make_server, contract):
     # the map is cached now: a later classify is a hit
     r = s.request("GET", "/v1/classify?m=6&v=1&e=0.01")
     assert r.header("X-Cache") == "hit" and check_json(r)["region"] == "transition"
+
+
+def test_classify_says_which_defaults_it_used(server, contract):
+    """e, alpha and N left out are 0, 0 and 1, and the answer lists them:
+    ?m=6&v=1 is a perfect column (e = 0), which never bends."""
+    doc = check_json(server.request("GET", "/v1/classify?m=6&v=1"))
+    assert doc["defaults"] == ["e", "alpha", "N"] and doc["e"] == 0 and doc["region"] == "linear"
+    doc = check_json(server.request("GET", "/v1/classify?m=6&v=1&e=0.01"))
+    assert doc["defaults"] == ["alpha", "N"] and doc["region"] == "transition"
 
 
 def test_classify_bad_query(server, contract):

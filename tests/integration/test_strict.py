@@ -73,14 +73,18 @@ def test_classify_query_is_strict(server, contract, query, code, field):
 
 def test_classify_decoded_names_and_spellings_answer_alike(server):
     """Percent-encoded names and other spellings of the same numbers are the
-    same query: the same answer."""
+    same query: the same answer (but for `defaults`, which lists the
+    parameters left out)."""
     first = server.request("GET", CLASSIFY + "?" + OUTSIDE)
     assert first.status == 200, first
     for q in ("%6D=2000&v=1", "v=1&m=2000", "m=2e3&v=1.0&e=0&alpha=0&N=1", "m=2000&v=1&e=-0",
               "m=2000&v=1&", "&m=2000&v=1", "m=2000&&v=1"):
         r = server.request("GET", CLASSIFY + "?" + q)
         assert r.status == 200, (q, r)
-        assert r.body == first.body, q
+        got, want = json.loads(r.body), json.loads(first.body)
+        given = [k for k in ("e", "alpha", "N") if k + "=" in q]
+        assert got.pop("defaults") == [k for k in want.pop("defaults") if k not in given], q
+        assert got == want, q
 
 
 def test_classify_head_is_strict_too(server):
@@ -203,10 +207,11 @@ def test_failed_batch_item_has_the_solves_error(server):
 
 
 def test_classify_solves_the_point_when_its_map_is_over_budget(server, contract):
-    """The map this point needs (alpha = 0.0707) costs more than a request
-    may: the point alone is cheap, so it is solved directly, not refused
-    with the map's 422 naming a grid the query never had."""
-    r = server.request("GET", CLASSIFY + "?m=0.5&v=20&alpha=0.0707")
+    """The map this point needs (e = 50: a column bent far out of straight,
+    whose map is estimated at hours) costs more than a request may: the
+    point alone is cheap, so it is solved directly, not refused with the
+    map's 422 naming a grid the query never had."""
+    r = server.request("GET", CLASSIFY + "?m=0.5&v=20&e=50&alpha=0.1")
     assert r.status == 200, r
     doc = check_json(r)
     assert doc["method"] == "solved" and "over the work budget" in doc["reason"], doc
