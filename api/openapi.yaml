@@ -378,8 +378,12 @@ paths:
         line (linear peak load = P_E), over the box, in log-log coordinates.
         Found by contouring raw C_R on a log grid and refining every crossing
         on its cell edge by root finding to `tol_m` (relative, in m); every
-        branch is followed; a jump of C_R across a level is reported under
-        `jumps`, not as a boundary point.  Cached like solves (`X-Cache`).
+        branch is followed.  Where C_R jumps across a level (the end
+        grazing the wall) the boundary runs on through the jump: its points
+        there are flagged `kind: jump`, with C_R on both sides, located by
+        the same refinement to `tol_m`, and listed under `jumps` too.  The
+        picture draws the jump stretches dotted.  Cached like solves
+        (`X-Cache`).
         With `"format": "svg"` the answer is the map as an SVG picture
         (Content-Type image/svg+xml).  Command line: `colimpact regions`.
       requestBody:
@@ -966,9 +970,30 @@ components:
       properties:
         m: {type: number}
         v: {type: number}
+    CurvePoint:
+      type: object
+      required: [m, v, kind]
+      additionalProperties: false
+      properties:
+        m: {type: number}
+        v: {type: number}
+        kind: {type: string, enum: [crossing, jump], description: "crossing: C_R passes the level here; jump: C_R jumps across it (the end grazing the wall), the boundary runs on through it."}
+        cr_a: {type: number, description: "Jumps only: raw C_R at the lower end of the final bracket (smaller m on an edge at fixed v, smaller v at fixed m)."}
+        cr_b: {type: number, description: "Jumps only: raw C_R at the upper end."}
     Branches:
       type: array
-      description: Branches of a curve; each an ordered list of points (a closed loop repeats its first point).
+      description: |
+        Branches of a level's curve; each an ordered list of points (a
+        closed loop repeats its first point), every point flagged `crossing`
+        or `jump`: the region boundary runs through the jumps, so that for
+        every v in the box the curves give every m where the region changes.
+      items:
+        type: array
+        items:
+          $ref: '#/components/schemas/CurvePoint'
+    EulerBranches:
+      type: array
+      description: Branches of the Euler line; each an ordered list of points.
       items:
         type: array
         items:
@@ -1048,7 +1073,7 @@ components:
             - $ref: '#/components/schemas/DampingCoefficients'
     RegionsResponse:
       type: object
-      required: [linear_transition, transition_collapse, euler, jumps, tol_m, grid, cost, cached]
+      required: [linear_transition, transition_collapse, euler, jumps, unresolved, tol_m, grid, cost, cached]
       additionalProperties: false
       properties:
         e: {type: number}
@@ -1061,7 +1086,7 @@ components:
         transition_collapse:
           $ref: '#/components/schemas/Branches'
         euler:
-          $ref: '#/components/schemas/Branches'
+          $ref: '#/components/schemas/EulerBranches'
         jumps:
           type: array
           items:
@@ -1073,6 +1098,24 @@ components:
               level: {type: number}
               cr_a: {type: number, description: "raw C_R at the lower end of the final bracket"}
               cr_b: {type: number, description: "raw C_R at the upper end"}
+        unresolved:
+          type: array
+          description: |
+            Boxes where a level's curve is not resolved by the grid: about
+            every jump (two grid cells on each side, both levels: where the
+            end grazes the wall C_R has structure finer than a cell, lobes
+            and oscillations about a level, and a jump's place moves with
+            the solve error) and about every segment whose added point lay
+            far off its chord (one cell).  Outside them a grid twice as
+            fine moves no crossing by more than `tol_m` (measured at e =
+            0.01, alpha 0 and 0.05, on 200 lines of constant v).
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              level: {type: number}
+              m_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+              v_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         tol_m: {type: number}
         tolerance: {type: number, description: "solve tolerance used"}
         grid:

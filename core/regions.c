@@ -102,6 +102,7 @@ void ci_regions_free(ci_regions *r)
         free(sets[k]);
     }
     free(r->jumps);
+    free(r->unresolved);
     free(r->m_nodes);
     free(r->v_nodes);
     free(r->cr_grid);
@@ -297,16 +298,37 @@ static ci_status map_refine(rg_map *M)
     for (int k = 0; k < nt; k++) {
         out->solves += tasks[k].solves;
         out->failed_edges += tasks[k].kind == RG_EDGE_FAILED;
-        out->n_jumps += tasks[k].kind == RG_EDGE_JUMP;
     }
-    if (out->n_jumps == 0)
-        return CI_OK;
-    if (!(out->jumps = malloc((size_t)out->n_jumps * sizeof *out->jumps)))
-        return err_fail(M->err, CI_ENOMEM, "", "out of memory");
-    for (int k = 0, n = 0; k < nt; k++)
-        if (tasks[k].kind == RG_EDGE_JUMP)
-            out->jumps[n++] = (ci_jump){tasks[k].m, tasks[k].v, rg_grid_level(tasks[k].level),
-                                        tasks[k].cr_a, tasks[k].cr_b};
+    return CI_OK;
+}
+
+/* The jumps: every jump point of the curves (edges' and added ones), a
+   closed loop's repeated first point once. */
+static ci_status map_jumps(rg_map *M)
+{
+    ci_regions *out = M->out;
+    const ci_curve *sets[RG_N_LEVELS] = {out->lt, out->tc};
+    const int counts[RG_N_LEVELS] = {out->n_lt, out->n_tc};
+    for (int pass = 0; pass < 2; pass++) {
+        int n = 0;
+        for (int l = 0; l < RG_N_LEVELS; l++)
+            for (int b = 0; b < counts[l]; b++) {
+                const ci_curve *c = &sets[l][b];
+                int closed = c->n > 1 && c->pts[0].m == c->pts[c->n - 1].m &&
+                             c->pts[0].v == c->pts[c->n - 1].v;
+                for (int i = 0; i < c->n - closed; i++) {
+                    const ci_mv *p = &c->pts[i];
+                    if (p->jump && pass == 1)
+                        out->jumps[n] = (ci_jump){p->m, p->v, rg_grid_level(l), p->cr_a, p->cr_b};
+                    n += p->jump;
+                }
+            }
+        if (pass == 0 && n > 0 && !(out->jumps = malloc((size_t)n * sizeof *out->jumps)))
+            return err_fail(M->err, CI_ENOMEM, "", "out of memory");
+        out->n_jumps = n;
+        if (n == 0)
+            break;
+    }
     return CI_OK;
 }
 
@@ -317,6 +339,7 @@ static ci_status map_branches(rg_map *M)
     ci_curve **sets[RG_N_LEVELS] = {&out->lt, &out->tc};
     int *counts[RG_N_LEVELS] = {&out->n_lt, &out->n_tc};
     rg_job proto = {M->base, M->opt, &M->g, out->tol_m, NULL, NULL, 0};
+    rg_boxes unres = {NULL, 0, 0};
     ci_status st;
     for (int l = 0; l < RG_N_LEVELS; l++) {
         rg_chain_in in = {&M->g,           M->cell_ok,        M->task_of + (size_t)l * M->g.ne,
@@ -324,11 +347,30 @@ static ci_status map_branches(rg_map *M)
                           rg_grid_level(l)};
         if ((st = rg_chain_level(&in, sets[l], counts[l])) ||
             (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &out->solves,
-                             &out->failed_edges)))
+                             &out->failed_edges, &unres))) {
+            free(unres.boxes);
             return err_fail(M->err, st, "", "out of memory");
+        }
         if (*counts[l] > 1)
             qsort(*sets[l], (size_t)*counts[l], sizeof **sets[l], rg_chain_order);
     }
+    /* About a jump the end grazes the wall: C_R has structure there (lobes
+       of the other side, oscillations about a level) finer than a grid
+       cell, and the jump's own place moves with the solve error.  Both
+       levels are flagged two cells around every jump point. */
+    for (int l = 0; l < RG_N_LEVELS; l++)
+        for (int b = 0; b < *counts[l]; b++)
+            for (int i = 0; i < (*sets[l])[b].n; i++) {
+                const ci_mv P = (*sets[l])[b].pts[i];
+                for (int k = 0; P.jump && k < RG_N_LEVELS; k++)
+                    if (rg_boxes_add(&unres, &M->g, k, P, P, 2) != CI_OK) {
+                        free(unres.boxes);
+                        return err_fail(M->err, CI_ENOMEM, "", "out of memory");
+                    }
+            }
+    rg_boxes_merge(&unres);
+    out->unresolved = unres.boxes;
+    out->n_unresolved = unres.n;
     if (core_cancelled(&M->opt))
         return regions_cancelled(M->err, M->gm, M->gv);
     return CI_OK;
@@ -352,7 +394,8 @@ ci_status ci_regions_compute(const ci_regions_req *rq, ci_regions *out, ci_error
     rg_map M = {.rq = rq, .out = out, .err = err};
     ci_status st;
     if (!(st = map_setup(&M)) && !(st = map_nodes(&M)) && !(st = map_sweep(&M)) &&
-        !(st = map_edges(&M)) && !(st = map_refine(&M)) && !(st = map_branches(&M)))
+        !(st = map_edges(&M)) && !(st = map_refine(&M)) && !(st = map_branches(&M)) &&
+        !(st = map_jumps(&M)))
         st = map_euler(&M);
     free(M.lm);
     free(M.lv);

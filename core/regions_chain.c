@@ -73,9 +73,8 @@ static void chain_link_cells(chain_ctx *cc)
             int seg[2][2], ns = cell_segments(g, i, j, in->L, seg);
             for (int s = 0; s < ns; s++) {
                 int a = task_of[seg[s][0]], b = task_of[seg[s][1]];
-                if (a < 0 || b < 0 || in->tasks[a].kind != RG_EDGE_POINT ||
-                    in->tasks[b].kind != RG_EDGE_POINT)
-                    continue; /* a jump or a failed edge ends the branch */
+                if (a < 0 || b < 0 || !rg_on_curve(&in->tasks[a]) || !rg_on_curve(&in->tasks[b]))
+                    continue; /* a failed edge ends the branch; a jump is on it */
                 cc->next[a - in->t0] = b - in->t0;
                 cc->prev[b - in->t0] = a - in->t0;
             }
@@ -102,7 +101,7 @@ static void chain_branches(chain_ctx *cc)
     const rg_edge_task *tasks = cc->in->tasks + cc->in->t0;
     for (int pass = 0; pass < 2; pass++)
         for (int k = 0; k < cc->n; k++) {
-            if (cc->seen[k] || tasks[k].kind != RG_EDGE_POINT || (pass == 0 && cc->prev[k] >= 0))
+            if (cc->seen[k] || !rg_on_curve(&tasks[k]) || (pass == 0 && cc->prev[k] >= 0))
                 continue;
             chain_walk(cc, k);
         }
@@ -127,8 +126,7 @@ static ci_status chain_curves(const chain_ctx *cc, ci_curve **out, int *n_out)
         cv[b].n = len;
         for (int k = 0; k < len; k++) {
             const rg_edge_task *t = &tasks[cc->order[cc->starts[b] + k]];
-            cv[b].pts[k].m = t->m;
-            cv[b].pts[k].v = t->v;
+            cv[b].pts[k] = rg_task_point(t);
         }
     }
     return CI_OK;

@@ -72,7 +72,7 @@ static int mid_setup(const ci_curve *c, int i, int level, double tol_m, rg_mid_t
  * search axis (ln units). */
 static int mid_accept(ci_mv P, ci_mv Q, const rg_mid_task *mt, double *dev)
 {
-    if (mt->t.kind != RG_EDGE_POINT)
+    if (!rg_on_curve(&mt->t))
         return 0;
     double dx = log(Q.m / P.m), dy = log(Q.v / P.v), len2 = dx * dx + dy * dy;
     double mx = log(mt->t.m / P.m), my = log(mt->t.v / P.v);
@@ -94,7 +94,32 @@ typedef struct {
     unsigned char **flag;
     long *solves;
     int *failed;
+    rg_boxes *unres;
+    ci_status st; /* CI_ENOMEM once an unresolved box could not be kept */
 } densify_ctx;
+
+ci_status rg_boxes_add(rg_boxes *bx, const rg_grid *g, int level, ci_mv P, ci_mv Q, int cells)
+{
+    double pm = exp(cells * (g->lm[1] - g->lm[0])), pv = exp(cells * (g->lv[1] - g->lv[0]));
+    if (bx->n == bx->cap) {
+        int cap = bx->cap ? 2 * bx->cap : 16;
+        ci_box *nb = realloc(bx->boxes, (size_t)cap * sizeof *nb);
+        if (!nb)
+            return CI_ENOMEM;
+        bx->boxes = nb;
+        bx->cap = cap;
+    }
+    bx->boxes[bx->n++] = (ci_box){rg_grid_level(level), fmin(P.m, Q.m) / pm, fmax(P.m, Q.m) * pm,
+                                  fmin(P.v, Q.v) / pv, fmax(P.v, Q.v) * pv};
+    return CI_OK;
+}
+
+/* Segment P -> Q is not resolved by the grid: its box, padded by a cell. */
+static void densify_unresolved(densify_ctx *dc, ci_mv P, ci_mv Q)
+{
+    if (rg_boxes_add(dc->unres, dc->proto->g, dc->level, P, Q, 1) != CI_OK)
+        dc->st = CI_ENOMEM;
+}
 
 /* The first round's flags: every segment long enough. */
 static ci_status densify_flags_init(densify_ctx *dc)
@@ -137,14 +162,19 @@ static int densify_setup(densify_ctx *dc, rg_mid_task *mids, int n)
  * round's flags of its halves P -> M, M -> Q in more[0], more[1].  More
  * points only where the curve is resolved (an added point far off the
  * chord means the grid missed structure there). */
-static int densify_point(const densify_ctx *dc, ci_mv P, ci_mv Q, const rg_mid_task *mt, int depth,
+static int densify_point(densify_ctx *dc, ci_mv P, ci_mv Q, const rg_mid_task *mt, int depth,
                          ci_mv *M, unsigned char more[2])
 {
     double dev;
-    if (!mid_accept(P, Q, mt, &dev))
+    if (!mid_accept(P, Q, mt, &dev)) {
+        if (mt->t.kind != RG_EDGE_FAILED) /* no crossing near the chord's middle */
+            densify_unresolved(dc, P, Q);
         return 0;
-    *M = (ci_mv){mt->t.m, mt->t.v};
+    }
+    *M = rg_task_point(&mt->t);
     double len = hypot(log(Q.m / P.m), log(Q.v / P.v));
+    if (dev >= 0.1 * len)
+        densify_unresolved(dc, P, Q);
     int deeper = depth + 1 < DENSIFY_DEPTH && dev > 2.0 * dc->tol_m && dev < 0.1 * len;
     more[0] = (unsigned char)(deeper && seg_wanted(P, *M, dc->tol_m));
     more[1] = (unsigned char)(deeper && seg_wanted(*M, Q, dc->tol_m));
@@ -216,12 +246,13 @@ static ci_status densify_round(densify_ctx *dc, int depth, int n)
  * off the chord (the halves' chords then err by about a quarter of that),
  * up to DENSIFY_DEPTH times.  Branches are replaced in place. */
 ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
-                     long *solves, int *failed)
+                     long *solves, int *failed, rg_boxes *unres)
 {
     unsigned char **flag = calloc((size_t)(nb > 0 ? nb : 1), sizeof *flag);
     if (!flag)
         return CI_ENOMEM;
-    densify_ctx dc = {proto, threads, level, proto->tol_m, cv, nb, flag, solves, failed};
+    densify_ctx dc = {proto, threads, level,  proto->tol_m, cv,   nb,
+                      flag,  solves,  failed, unres,        CI_OK};
     ci_status st = densify_flags_init(&dc);
     for (int depth = 0; st == CI_OK && depth < DENSIFY_DEPTH; depth++) {
         int n = densify_count(&dc);
@@ -232,5 +263,31 @@ ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int
     for (int b = 0; b < nb; b++)
         free(flag[b]);
     free(flag);
-    return st;
+    return st != CI_OK ? st : dc.st;
+}
+
+static int boxes_overlap(const ci_box *a, const ci_box *b)
+{
+    return a->level == b->level && a->m_lo <= b->m_hi && b->m_lo <= a->m_hi && a->v_lo <= b->v_hi &&
+           b->v_lo <= a->v_hi;
+}
+
+void rg_boxes_merge(rg_boxes *bx)
+{
+    int merged = 1;
+    while (merged) {
+        merged = 0;
+        for (int i = 0; i < bx->n; i++)
+            for (int j = i + 1; j < bx->n; j++)
+                if (boxes_overlap(&bx->boxes[i], &bx->boxes[j])) {
+                    ci_box *a = &bx->boxes[i];
+                    const ci_box *b = &bx->boxes[j];
+                    a->m_lo = fmin(a->m_lo, b->m_lo);
+                    a->m_hi = fmax(a->m_hi, b->m_hi);
+                    a->v_lo = fmin(a->v_lo, b->v_lo);
+                    a->v_hi = fmax(a->v_hi, b->v_hi);
+                    bx->boxes[j--] = bx->boxes[--bx->n];
+                    merged = 1;
+                }
+    }
 }

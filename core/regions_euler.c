@@ -47,7 +47,7 @@ static int euler_exit(const ci_params *base, const rg_grid *g, const double *box
         return 0;
     double ve = where_out == -1 ? box[2] : box[3];
     if (base->alpha == 0.0) {
-        *pt = (ci_mv){1.0 / (ve * ve), ve};
+        *pt = (ci_mv){.m = 1.0 / (ve * ve), .v = ve};
         return 1;
     }
     euler_fn f = {*base, 0};
@@ -56,7 +56,7 @@ static int euler_exit(const ci_params *base, const rg_grid *g, const double *box
     double ga = euler_g(&f, xa), gb = euler_g(&f, xb);
     if (ga <= -2.0 || gb <= -2.0 || (ga < 0.0) == (gb < 0.0))
         return 0;
-    *pt = (ci_mv){exp(euler_root(&f, xa, xb, ga, gb)), ve};
+    *pt = (ci_mv){.m = exp(euler_root(&f, xa, xb, ga, gb)), .v = ve};
     return 1;
 }
 
@@ -130,7 +130,7 @@ static int euler_run(euler_ctx *ec, int i)
     if (i > 0 && euler_exit(ec->base, g, ec->box, i, i - 1, ec->where[i - 1], &edge))
         ec->pts[ec->np++] = edge;
     for (int k = i; k <= i1; k++)
-        ec->pts[ec->np++] = (ci_mv){g->mn[k], ec->vr[k]};
+        ec->pts[ec->np++] = (ci_mv){.m = g->mn[k], .v = ec->vr[k]};
     if (i1 + 1 < gm && euler_exit(ec->base, g, ec->box, i1, i1 + 1, ec->where[i1 + 1], &edge))
         ec->pts[ec->np++] = edge;
     ec->len[ec->nb++] = ec->np - n0;

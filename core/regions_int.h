@@ -41,6 +41,18 @@ typedef struct {
     int solves;
 } rg_edge_task;
 
+/* 1 when a refined edge lies on its level's curve: a crossing or a jump. */
+static inline int rg_on_curve(const rg_edge_task *t)
+{
+    return t->kind == RG_EDGE_POINT || t->kind == RG_EDGE_JUMP;
+}
+
+/* The curve's point of a refined edge. */
+static inline ci_mv rg_task_point(const rg_edge_task *t)
+{
+    return (ci_mv){t->m, t->v, t->kind == RG_EDGE_JUMP, t->cr_a, t->cr_b};
+}
+
 /* A point added between two consecutive points P, Q of a branch: the
  * crossing on the line through a guess of the curve's middle, along m at
  * fixed v (or along v at fixed m where the chord is nearly flat). */
@@ -100,9 +112,21 @@ ci_status rg_chain_level(const rg_chain_in *in, ci_curve **out, int *n_out);
 /* qsort order of branches: longest first, ties by the first point. */
 int rg_chain_order(const void *pa, const void *pb);
 
-/* Added points for every branch of one level (replaced in place). */
+/* A growing list of boxes (owned by the caller: free(boxes)). */
+typedef struct {
+    ci_box *boxes;
+    int n, cap;
+} rg_boxes;
+
+/* Added points for every branch of one level (replaced in place); the
+   segments the grid does not resolve appended to *unres as boxes. */
 ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
-                     long *solves, int *failed);
+                     long *solves, int *failed, rg_boxes *unres);
+/* Append the box of P and Q padded by cells grid cells on every side, for
+   level index level.  CI_ENOMEM when it cannot grow. */
+ci_status rg_boxes_add(rg_boxes *bx, const rg_grid *g, int level, ci_mv P, ci_mv Q, int cells);
+/* Merge overlapping boxes of the same level in place. */
+void rg_boxes_merge(rg_boxes *bx);
 
 /* The Euler line inside box {m_lo, m_hi, v_lo, v_hi}; *out allocated. */
 ci_status rg_euler_line(const ci_params *base, const ci_options *opt, const rg_grid *g,

@@ -92,7 +92,7 @@ static int curves_of(const cJSON *branches, ci_curve **out, int *n)
         if (np && !pts)
             return -1;
         for (const cJSON *pt = br->child; pt; pt = pt->next, i++)
-            pts[i] = (ci_mv){tp_num(pt, "m"), tp_num(pt, "v")};
+            pts[i] = (ci_mv){.m = tp_num(pt, "m"), .v = tp_num(pt, "v")};
         (*out)[k] = (ci_curve){np, pts};
         *n = k + 1;
     }

@@ -155,15 +155,24 @@ static char *regions_key(const ci_regions_req *rq, int svg)
     return sb_finish(&b);
 }
 
-static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n)
+/* A level's curves (kinds 1: each point flagged crossing or jump, a jump
+   with C_R on both sides) or the Euler line's (kinds 0). */
+static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n, int kinds)
 {
     jw_arr(w, name);
     for (int k = 0; k < n; k++) {
         jw_arr(w, NULL);
         for (int i = 0; i < c[k].n; i++) {
+            const ci_mv *p = &c[k].pts[i];
             jw_obj(w, NULL);
-            jw_num(w, "m", c[k].pts[i].m);
-            jw_num(w, "v", c[k].pts[i].v);
+            jw_num(w, "m", p->m);
+            jw_num(w, "v", p->v);
+            if (kinds)
+                jw_str(w, "kind", p->jump ? "jump" : "crossing", 16);
+            if (kinds && p->jump) {
+                jw_num(w, "cr_a", p->cr_a);
+                jw_num(w, "cr_b", p->cr_b);
+            }
             jw_end_obj(w);
         }
         jw_end_arr(w);
@@ -183,9 +192,9 @@ static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int thr
     jw_long(&w, "N", rq->N);
     jw_num_array(&w, "m_range", mr, 2, 1.0);
     jw_num_array(&w, "v_range", vr, 2, 1.0);
-    put_curves(&w, "linear_transition", r->lt, r->n_lt);
-    put_curves(&w, "transition_collapse", r->tc, r->n_tc);
-    put_curves(&w, "euler", r->euler, r->n_euler);
+    put_curves(&w, "linear_transition", r->lt, r->n_lt, 1);
+    put_curves(&w, "transition_collapse", r->tc, r->n_tc, 1);
+    put_curves(&w, "euler", r->euler, r->n_euler, 0);
     jw_arr(&w, "jumps");
     for (int k = 0; k < r->n_jumps; k++) {
         jw_obj(&w, NULL);
@@ -194,6 +203,17 @@ static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int thr
         jw_num(&w, "level", r->jumps[k].level);
         jw_num(&w, "cr_a", r->jumps[k].cr_a);
         jw_num(&w, "cr_b", r->jumps[k].cr_b);
+        jw_end_obj(&w);
+    }
+    jw_end_arr(&w);
+    jw_arr(&w, "unresolved");
+    for (int k = 0; k < r->n_unresolved; k++) {
+        const ci_box *x = &r->unresolved[k];
+        double bm[2] = {x->m_lo, x->m_hi}, bv[2] = {x->v_lo, x->v_hi};
+        jw_obj(&w, NULL);
+        jw_num(&w, "level", x->level);
+        jw_num_array(&w, "m_range", bm, 2, 1.0);
+        jw_num_array(&w, "v_range", bv, 2, 1.0);
         jw_end_obj(&w);
     }
     jw_end_arr(&w);

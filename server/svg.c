@@ -148,19 +148,48 @@ static void shade_regions(strbuf *b, const ci_regions *r, const frame *f, region
     sb_printf(b, "</g>\n");
 }
 
-/* The interaction curves, the Euler line and the jumps over the shading. */
+/* A level's branch in runs of one style: solid where C_R crosses the
+   level, dotted where the boundary is a line of jumps (a segment between
+   two jump points). */
+static void level_curve(strbuf *b, const frame *f, const ci_curve *c, const char *colour)
+{
+    int i = 0;
+    while (i + 1 < c->n) {
+        int jump = c->pts[i].jump && c->pts[i + 1].jump, j = i + 1;
+        while (j + 1 < c->n && (c->pts[j].jump && c->pts[j + 1].jump) == jump)
+            j++;
+        char style[160];
+        snprintf(style, sizeof style, "stroke=\"%s\" stroke-width=\"%s\"%s", colour,
+                 jump ? "3" : "2",
+                 jump ? " stroke-dasharray=\"1.5 3\" stroke-linecap=\"round\"" : "");
+        const ci_curve run = {j - i + 1, c->pts + i};
+        polyline(b, f, &run, style);
+        i = j;
+    }
+}
+
+/* The interaction curves and the Euler line over the shading. */
 static void draw_curves(strbuf *b, const ci_regions *r, const frame *f)
 {
     for (int k = 0; k < r->n_lt; k++)
-        polyline(b, f, &r->lt[k], "stroke=\"#1b6e1b\" stroke-width=\"2\"");
+        level_curve(b, f, &r->lt[k], "#1b6e1b");
     for (int k = 0; k < r->n_tc; k++)
-        polyline(b, f, &r->tc[k], "stroke=\"#a3231a\" stroke-width=\"2\"");
+        level_curve(b, f, &r->tc[k], "#a3231a");
     for (int k = 0; k < r->n_euler; k++)
         polyline(b, f, &r->euler[k],
                  "stroke=\"#222222\" stroke-width=\"1.5\" stroke-dasharray=\"7 5\"");
-    for (int k = 0; k < r->n_jumps; k++)
-        sb_printf(b, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" fill=\"none\" stroke=\"black\"/>\n",
-                  px(f, r->jumps[k].m), py(f, r->jumps[k].v));
+    /* where the grid does not resolve a curve (both levels' boxes alike) */
+    for (int k = 0; k < r->n_unresolved; k++) {
+        const ci_box *x = &r->unresolved[k];
+        double x0 = px(f, fmax(x->m_lo, pow(10, f->lm0))),
+               x1 = px(f, fmin(x->m_hi, pow(10, f->lm1)));
+        double y0 = py(f, fmin(x->v_hi, pow(10, f->lv1))),
+               y1 = py(f, fmax(x->v_lo, pow(10, f->lv0)));
+        sb_printf(b,
+                  "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\" "
+                  "stroke=\"#555555\" stroke-width=\"1\" stroke-dasharray=\"3 3\"/>\n",
+                  x0, y0, x1 - x0, y1 - y0);
+    }
 }
 
 /* Region names at the centre of each region's shaded area. */
@@ -240,9 +269,11 @@ static void caption_legend(strbuf *b, const ci_regions *r, const ci_regions_req 
               "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">"
               "<tspan fill=\"#1b6e1b\">&#8212; C_R = 0.98</tspan>   "
               "<tspan fill=\"#a3231a\">&#8212; C_R = 0</tspan>   "
-              "- - Euler line (linear peak load = P_E)   grid %d x %d, boundary points to %.2g "
-              "in m, %ld solves</text>\n",
-              f->x0, H - 14, r->grid_m, r->grid_v, r->tol_m, r->solves);
+              "&#183;&#183;&#183; C_R jumps across the level (the end grazing the wall)   "
+              "- - Euler line (linear peak load = P_E)</text>\n"
+              "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">grid %d x %d, boundary points to "
+              "%.2g in m, %ld solves; dashed boxes: not resolved by the grid</text>\n",
+              f->x0, H - 26, f->x0, H - 12, r->grid_m, r->grid_v, r->tol_m, r->solves);
 }
 
 char *svg_regions(const ci_regions *r, const ci_regions_req *rq)

@@ -102,9 +102,10 @@ static double m_one(const ci_curve *c, int n, double v, const char *what)
  * tol_m = 1e-3 (relative) of the true crossing found by bisection in m at
  * the point's v (asked: 0.5%; measured worst 1.9e-6).  Walking along a
  * branch, C_R above the level lies on the left (checked 0.02 decades either
- * side of 110 segments for v >= 0.15).  Every jump (13) is one for the
- * reference too: C_R differs by more than 0.02 at 0.2% either side
- * (measured: by 0.216 at least). */
+ * side of 110 segments for v >= 0.15).  Every jump (33, all points of the
+ * curves, which run through them) is one for the reference too: C_R
+ * differs by more than 0.02 at 0.2% either side (measured: by 0.134 at
+ * least). */
 Test(regions, alpha0_points_on_the_true_boundary, .timeout = 60)
 {
     ci_regions_req rq = request(0.01, 0.0);
@@ -119,11 +120,15 @@ Test(regions, alpha0_points_on_the_true_boundary, .timeout = 60)
     const int ns[2] = {r.n_lt, r.n_tc};
     const double levels[2] = {CI_CR_LINEAR, 0.0};
     double worst_cr = 0.0, worst_m = 0.0, worst_side = 1.0, worst_explicit = 0.0;
-    int points = 0, sampled = 0, sides = 0;
+    int points = 0, sampled = 0, sides = 0, jump_points = 0;
     for (int l = 0; l < 2; l++)
         for (int b = 0; b < ns[l]; b++)
             for (int i = 0; i < sets[l][b].n; i++) {
                 ci_mv p = sets[l][b].pts[i];
+                if (p.jump) { /* the boundary runs through the jump: checked below */
+                    jump_points++;
+                    continue;
+                }
                 double g = cr_ref(p.m, p.v, 0.01, 0.0) - levels[l];
                 worst_cr = fmax(worst_cr, fabs(g));
                 cr_assert(fabs(g) < 1e-4, "level %g point m %g v %g: C_R off by %g", levels[l], p.m,
@@ -135,7 +140,8 @@ Test(regions, alpha0_points_on_the_true_boundary, .timeout = 60)
                     cr_assert(fabs(ge) < 1e-4, "explicit at m %g v %g: C_R off by %g", p.m, p.v,
                               ge);
                 }
-                if (i + 1 < sets[l][b].n && p.v >= 0.15 && sets[l][b].pts[i + 1].v >= 0.15) {
+                if (i + 1 < sets[l][b].n && p.v >= 0.15 && sets[l][b].pts[i + 1].v >= 0.15 &&
+                    !sets[l][b].pts[i + 1].jump) {
                     /* 0.02 decades either side of the segment's middle, normal to it */
                     ci_mv q = sets[l][b].pts[i + 1];
                     double x = 0.5 * log10(p.m * q.m), y = 0.5 * log10(p.v * q.v);
@@ -194,8 +200,11 @@ Test(regions, alpha0_points_on_the_true_boundary, .timeout = 60)
                   j.v, ca, cb);
         smallest_step = fmin(smallest_step, fabs(ca - cb));
     }
-    cr_log_info("%d jumps, the smallest step of the reference across one %.3g", r.n_jumps,
-                smallest_step);
+    cr_log_info("%d jumps (%d of them points of the curves), the smallest step of the "
+                "reference across one %.3g",
+                r.n_jumps, jump_points, smallest_step);
+    cr_assert(jump_points >= r.n_jumps && r.n_jumps >= 1, "%d jump points, %d jumps", jump_points,
+              r.n_jumps);
     ci_regions_free(&r);
 }
 
@@ -456,6 +465,82 @@ Test(regions, grid_refinement_moves_the_curves_within_the_tolerance, .timeout = 
     ci_regions_free(&c);
     ci_regions_free(&f);
     ci_regions_free(&h);
+}
+
+/* 1 when (m, v) lies in a box the map flags as unresolved for level. */
+static int flagged(const ci_regions *r, double level, double m, double v)
+{
+    for (int k = 0; k < r->n_unresolved; k++) {
+        const ci_box *b = &r->unresolved[k];
+        if (b->level == level && m >= b->m_lo && m <= b->m_hi && v >= b->v_lo && v <= b->v_hi)
+            return 1;
+    }
+    return 0;
+}
+
+/* The crossings at v of one curve that the other has no crossing within
+   tol of, outside the flagged boxes of r; counts the crossings looked at. */
+static int unmatched(const ci_regions *r, double level, const double *a, int na, const double *b,
+                     int nb, double v, double tol, int *looked)
+{
+    int bad = 0;
+    for (int i = 0; i < na; i++) {
+        double near = INFINITY;
+        for (int j = 0; j < nb; j++)
+            near = fmin(near, fabs(a[i] / b[j] - 1.0));
+        (*looked)++;
+        if (near > tol && !flagged(r, level, a[i], v)) {
+            cr_log_error("level %g, v %g: m %g has no partner within %g (nearest %.3g)", level, v,
+                         a[i], tol, near);
+            bad++;
+        }
+    }
+    return bad;
+}
+
+/* The whole box, the grazing corner too: the curves run through the jumps
+   (every v has its crossings: at v = 0.1 C_R = 0 near m = 200.7, a jump),
+   and on 200 lines of constant v every crossing of the default grid or of
+   a 2x finer one has a partner within tol_m on the other, except inside
+   the boxes the default map flags as unresolved (about the jumps, where
+   the end grazes the wall, and where a segment strays), for alpha 0 and
+   0.05. */
+Test(regions, outside_the_flagged_boxes_a_finer_grid_agrees)
+{
+    static const double alphas[] = {0.0, 0.05};
+    for (int a = 0; a < 2; a++) {
+        ci_regions_req rq = request(0.01, alphas[a]);
+        ci_regions c = compute(&rq);
+        rq.grid_m = 2 * c.grid_m - 1;
+        rq.grid_v = 2 * c.grid_v - 1;
+        ci_regions f = compute(&rq);
+        const ci_curve *cs[2] = {c.lt, c.tc}, *fs[2] = {f.lt, f.tc};
+        const int ncs[2] = {c.n_lt, c.n_tc}, nfs[2] = {f.n_lt, f.n_tc};
+        const double levels[2] = {CI_CR_LINEAR, 0.0};
+        int bad = 0, looked = 0;
+        for (int k = 0; k < 200; k++) {
+            double v = 0.03 * pow(1000.0, (k + 0.5) / 200.0), mc[64], mf[64];
+            for (int l = 0; l < 2; l++) {
+                int kc = m_at_v(cs[l], ncs[l], v, mc, 64), kf = m_at_v(fs[l], nfs[l], v, mf, 64);
+                cr_assert(kc <= 64 && kf <= 64);
+                bad += unmatched(&c, levels[l], mc, kc, mf, kf, v, c.tol_m, &looked);
+                bad += unmatched(&c, levels[l], mf, kf, mc, kc, v, c.tol_m, &looked);
+            }
+        }
+        cr_log_info("alpha %g: %d crossings on 200 lines, %d unresolved boxes, %d off", alphas[a],
+                    looked, c.n_unresolved, bad);
+        cr_assert_eq(bad, 0, "alpha %g: %d crossings move by more than tol_m outside the boxes",
+                     alphas[a], bad);
+        if (alphas[a] == 0.0) {
+            double ms[64];
+            int n = m_at_v(c.tc, c.n_tc, 0.1, ms, 64);
+            cr_assert(n >= 1 && fabs(ms[n - 1] / 200.7 - 1.0) < 0.01, "%d crossings, last %g", n,
+                      n ? ms[n - 1] : 0.0);
+            cr_assert(c.n_unresolved >= 1);
+        }
+        ci_regions_free(&c);
+        ci_regions_free(&f);
+    }
 }
 
 /* Bad requests: CI_EINVAL with the field, and the result owns nothing. */

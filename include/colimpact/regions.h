@@ -9,9 +9,10 @@
  *   tc     C_R = 0: transition / collapse
  *   euler  linear peak load = P_E (v sqrt(m) = 1 for alpha = 0)
  * C_R is the raw primary C_R of the first-order model.  It is not assumed
- * monotonic in m or v: a curve may have several branches, closed loops,
- * and where C_R jumps across a level (the end just grazing the wall) the
- * jump is reported as a ci_jump, not as a boundary point.
+ * monotonic in m or v: a curve may have several branches and closed loops.
+ * Where C_R jumps across a level (the end just grazing the wall) the
+ * region boundary runs on through the jump: the curve's point there is
+ * flagged (ci_mv.jump, with C_R on both sides) and listed as a ci_jump too.
  *
  * Method.  Raw C_R on a log-spaced grid of nodes (ci_sweep, cr_only solves),
  * marching squares on the cells (saddle cells resolved by the mean of the
@@ -23,7 +24,7 @@
  * than 1e-4 in log-log.  The point is the secant of the final bracket.  A
  * bracket that has shrunk to tol_m (relative) while C_R on its two sides
  * still differs by more than CI_REGIONS_JUMP, and still does after four
- * more bisections, is a jump; a jump or a failed solve ends a branch.
+ * more bisections, is a jump; a failed solve ends a branch.
  * Segments are chained into polylines through shared edges.  Then each
  * segment whose chord may miss the curve by more than tol_m / 2 in m
  * (kappa len^2 / 8, kappa from the circles through it and a neighbour)
@@ -68,9 +69,15 @@
 #define CI_REGIONS_NODES_PER_DECADE_V 8.0
 #define CI_REGIONS_GRID_DEFAULT_MIN   9
 
-/* A point of the (m, v) plane. */
+/* A point of the (m, v) plane.  On a level's curve: jump 1 where C_R jumps
+   across the level there (the boundary runs on through the jump; cr_a, cr_b
+   are the raw C_R at the lower and upper end of the final bracket, along m
+   at fixed v or along v at fixed m), 0 for a crossing (cr_a, cr_b then
+   bracket the level just as closely).  Elsewhere (Euler line) 0 and 0. */
 typedef struct {
     double m, v;
+    int jump;
+    double cr_a, cr_b;
 } ci_mv;
 
 /* One branch of a curve: n points ordered along it.  For lt and tc,
@@ -89,6 +96,17 @@ typedef struct {
 typedef struct {
     double m, v, level, cr_a, cr_b;
 } ci_jump;
+
+/* A box of the (m, v) plane where a level's curve is not resolved by the
+   grid: a segment whose added point lay far off its chord (more than a
+   tenth of the segment) or was not found near it, padded by a grid cell
+   on every side; overlapping boxes of a level merged.  There the curve may
+   miss structure (closed lobes, oscillations of C_R about the level) that
+   a finer grid finds. */
+typedef struct {
+    double level;
+    double m_lo, m_hi, v_lo, v_hi;
+} ci_box;
 
 /* The request.  Zero means "default" for grid_m, grid_v, tol_m, threads,
    solve.tolerance (then CI_REGIONS_TOLERANCE_DEFAULT for the adaptive
@@ -120,6 +138,8 @@ typedef struct {
     int n_euler;
     ci_jump *jumps; /* jumps across either level */
     int n_jumps;
+    ci_box *unresolved; /* where a curve is not resolved by the grid */
+    int n_unresolved;
 
     long solves;       /* first-order solves: grid, edge refinements, added points */
     int failed_nodes;  /* grid solves that failed (cr_grid NaN there) */

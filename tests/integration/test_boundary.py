@@ -129,8 +129,8 @@ def regions_crossings(doc, key, v):
 def test_regions_curves_agree_at_the_same_v():
     """The default map's curves interpolated at v agree with the boundary
     points within 1% where the map sees the same crossings (v = 0.2 to
-    10: one each); at alpha = 0.05, v = 0.1 the map's C_R = 0.98 curve
-    holds the lobe's left end."""
+    10: one each; v = 0.1: the C_R = 0 jump); at alpha = 0.05, v = 0.1 the
+    map's C_R = 0.98 curve holds the lobe's left end."""
     out = subprocess.run([BIN, "regions", "-"], input='{"e": 0.01}', capture_output=True,
                          text=True, timeout=300, cwd=TOP)
     assert out.returncode == 0
@@ -143,6 +143,15 @@ def test_regions_curves_agree_at_the_same_v():
             assert len(got) == len(want), (v, key, got, want)
             for g, w in zip(got, want):
                 assert abs(g / w - 1) < 0.01, (v, key, g, w)
+    # v = 0.1, the grazing corner: the C_R = 0 curve runs through its jumps
+    # and meets the boundary's jump near m = 200.7 (the C_R = 0.98 curve
+    # there lies in the map's unresolved box, which says so)
+    _, doc = cli_boundary({"e": 0.01, "v": 0.1})
+    (want,) = [p["m"] for p in doc["points"] if p["level"] == 0]
+    got = regions_crossings(rmap, "transition_collapse", 0.1)
+    assert len(got) == 1 and abs(got[0] / want - 1) < 0.01, (got, want)
+    assert any(u["level"] == 0.98 and u["m_range"][0] <= 150 <= u["m_range"][1] and
+               u["v_range"][0] <= 0.1 <= u["v_range"][1] for u in rmap["unresolved"]), rmap["unresolved"]
     out = subprocess.run([BIN, "regions", "-"], input='{"e": 0.01, "alpha": 0.05}',
                          capture_output=True, text=True, timeout=300, cwd=TOP)
     assert out.returncode == 0
