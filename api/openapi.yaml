@@ -1371,20 +1371,37 @@ components:
         versions: {type: object}
     SweepRequest:
       type: object
-      required: [vary, values, fixed]
+      required: [vary, values]
       additionalProperties: false
       description: |
         `options.tolerance` is the target error on C_R for model `auto`
         (in [1e-8, 0.5]) and the integrator's accuracy target for `linear`
-        and `first_order` (in [1e-13, 0.1]).  `fixed` must not hold the
-        varied parameter (`values` give it): that is a 400 naming it.
+        and `first_order` (in [1e-13, 0.1]).  Nondimensional: vary `m` or
+        `v` with `fixed`, which must not hold the varied parameter
+        (`values` give it): that is a 400 naming it.  In SI: vary `mass`
+        (kg) or `v0` (m/s) with `physical`, the column without the varied
+        quantity; each point then also carries it (`mass_kg`, `v0_ms`).
       oneOf:
-        - properties:
+        - required: [fixed]
+          not: {required: [physical]}
+          properties:
             vary: {enum: [m], example: m}
             fixed: {not: {required: [m]}, example: {v: 1, e: 0.01}}
-        - properties:
+        - required: [fixed]
+          not: {required: [physical]}
+          properties:
             vary: {enum: [v], example: v}
             fixed: {not: {required: [v]}, example: {m: 6, e: 0.01}}
+        - required: [physical]
+          not: {required: [fixed]}
+          properties:
+            vary: {enum: [mass], example: mass}
+            physical: {not: {required: [mass]}, example: {E: 7.0e+10, rho: 2700, A: 7.54e-5, r: 8.49e-3, L: 1, v0: 1}}
+        - required: [physical]
+          not: {required: [fixed]}
+          properties:
+            vary: {enum: [v0], example: v0}
+            physical: {not: {required: [v0]}, example: {E: 7.0e+10, rho: 2700, A: 7.54e-5, r: 8.49e-3, L: 1, mass: 50}}
       anyOf:
         - required: [model]
           properties:
@@ -1398,7 +1415,9 @@ components:
               properties:
                 tolerance: {minimum: 1.0e-8}
       properties:
-        vary: {type: string, enum: [m, v], example: m}
+        vary: {type: string, enum: [m, v, mass, v0], example: m}
+        physical:
+          $ref: '#/components/schemas/DesignPhysical'
         format: {type: string, enum: [json, csv], default: json, example: json, description: "csv: the points as a table."}
         values:
           description: |
@@ -1469,9 +1488,11 @@ components:
       required: [vary, model, fixed, points, cost, cached, versions]
       additionalProperties: false
       properties:
-        vary: {type: string, enum: [m, v]}
+        vary: {type: string, enum: [m, v, mass, v0]}
         model: {type: string}
-        fixed: {type: object}
+        fixed:
+          type: object
+          description: Every fixed nondimensional parameter (eps_E 0 when unknown), derived from `physical` for SI input.
         points:
           type: array
           items:
@@ -1479,6 +1500,8 @@ components:
             required: [m, v]
             additionalProperties: false
             properties:
+              mass_kg: {type: number, description: "SI input along mass: the point's mass."}
+              v0_ms: {type: number, description: "SI input along v0: the point's impact speed."}
               m: {type: number}
               v: {type: number}
               cr: {type: number}

@@ -236,6 +236,15 @@ static ci_status collect(ci_boundary *b, const bd_task *tasks, int n, int fixed_
     return CI_OK;
 }
 
+ci_status ci_boundary_check(const ci_boundary_req *rq, ci_error *err)
+{
+    ci_boundary b;
+    ci_params base;
+    ci_options opt;
+    memset(&b, 0, sizeof b);
+    return check_request(rq, &b, &base, &opt, err);
+}
+
 ci_status ci_boundary_find(const ci_boundary_req *rq, ci_boundary *out, ci_error *err)
 {
     ci_boundary b;

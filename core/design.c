@@ -150,31 +150,53 @@ static void end_accuracy(const ci_design *d, const ci_boundary_req *b, ci_target
         }
 }
 
+/* The request checked, and the line's boundary request (d's line fields
+   set: unit, scales, per_si). */
+static ci_status design_line(const ci_design_req *rq, ci_design *d, ci_boundary_req *b,
+                             ci_error *err)
+{
+    if (rq->target != CI_TARGET_LINEAR && rq->target != CI_TARGET_NO_COLLAPSE)
+        return err_fail(err, CI_EINVAL, "target", "target must be linear or no_collapse");
+    if (rq->free != CI_VARY_V && rq->free != CI_VARY_M)
+        return err_fail(err, CI_EINVAL, "physical", "leave out physical.v0 or physical.mass");
+    ci_status st = ci_physical_line(&rq->ph, rq->free, &d->unit, &d->scales, &d->per_si, err);
+    if (st)
+        return st;
+    ci_boundary_req_default(b);
+    b->e = d->unit.e;
+    b->alpha = d->unit.alpha;
+    b->N = d->unit.N;
+    b->vary = rq->free;
+    b->fixed = rq->free == CI_VARY_V ? d->unit.m : d->unit.v;
+    b->lo = rq->lo * d->per_si;
+    b->hi = rq->hi * d->per_si;
+    b->tol = rq->tol;
+    b->scan = rq->scan;
+    b->threads = rq->threads;
+    b->solve = rq->solve;
+    return CI_OK;
+}
+
+ci_status ci_design_check(const ci_design_req *rq, ci_error *err)
+{
+    ci_design d;
+    ci_boundary_req b;
+    memset(&d, 0, sizeof d);
+    ci_status st = design_line(rq, &d, &b, err);
+    if (st == CI_OK && (st = ci_boundary_check(&b, err)))
+        rename_field(err);
+    return st;
+}
+
 ci_status ci_design_find(const ci_design_req *rq, ci_design *out, ci_error *err)
 {
     ci_design d;
     memset(&d, 0, sizeof d);
     memset(out, 0, sizeof *out);
-    if (rq->target != CI_TARGET_LINEAR && rq->target != CI_TARGET_NO_COLLAPSE)
-        return err_fail(err, CI_EINVAL, "target", "target must be linear or no_collapse");
-    if (rq->free != CI_VARY_V && rq->free != CI_VARY_M)
-        return err_fail(err, CI_EINVAL, "physical", "leave out physical.v0 or physical.mass");
-    ci_status st = ci_physical_line(&rq->ph, rq->free, &d.unit, &d.scales, &d.per_si, err);
+    ci_boundary_req b;
+    ci_status st = design_line(rq, &d, &b, err);
     if (st)
         return st;
-    ci_boundary_req b;
-    ci_boundary_req_default(&b);
-    b.e = d.unit.e;
-    b.alpha = d.unit.alpha;
-    b.N = d.unit.N;
-    b.vary = rq->free;
-    b.fixed = rq->free == CI_VARY_V ? d.unit.m : d.unit.v;
-    b.lo = rq->lo * d.per_si;
-    b.hi = rq->hi * d.per_si;
-    b.tol = rq->tol;
-    b.scan = rq->scan;
-    b.threads = rq->threads;
-    b.solve = rq->solve;
     if ((st = ci_boundary_find(&b, &d.line, err))) {
         rename_field(err);
         return st;

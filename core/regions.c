@@ -340,14 +340,14 @@ static ci_status map_branches(rg_map *M)
     int *counts[RG_N_LEVELS] = {&out->n_lt, &out->n_tc};
     rg_job proto = {M->base, M->opt, &M->g, out->tol_m, NULL, NULL, 0};
     rg_boxes unres = {NULL, 0, 0};
+    const rg_tally tally = {&out->solves, &out->failed_edges, &unres};
     ci_status st;
     for (int l = 0; l < RG_N_LEVELS; l++) {
         rg_chain_in in = {&M->g,           M->cell_ok,        M->task_of + (size_t)l * M->g.ne,
                           M->tasks,        M->level_start[l], M->level_start[l + 1],
                           rg_grid_level(l)};
         if ((st = rg_chain_level(&in, sets[l], counts[l])) ||
-            (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &out->solves,
-                             &out->failed_edges, &unres))) {
+            (st = rg_densify(&proto, M->threads, *sets[l], *counts[l], l, &tally))) {
             free(unres.boxes);
             return err_fail(M->err, st, "", "out of memory");
         }

@@ -246,8 +246,11 @@ static ci_status densify_round(densify_ctx *dc, int depth, int n)
  * off the chord (the halves' chords then err by about a quarter of that),
  * up to DENSIFY_DEPTH times.  Branches are replaced in place. */
 ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
-                     long *solves, int *failed, rg_boxes *unres)
+                     const rg_tally *tally)
 {
+    long *solves = tally->solves;
+    int *failed = tally->failed;
+    rg_boxes *unres = tally->unres;
     unsigned char **flag = calloc((size_t)(nb > 0 ? nb : 1), sizeof *flag);
     if (!flag)
         return CI_ENOMEM;

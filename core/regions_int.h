@@ -118,10 +118,18 @@ typedef struct {
     int n, cap;
 } rg_boxes;
 
-/* Added points for every branch of one level (replaced in place); the
-   segments the grid does not resolve appended to *unres as boxes. */
+/* What densification adds to the map's counts: solves, failed searches,
+   and the boxes of the segments the grid does not resolve. */
+typedef struct {
+    long *solves;
+    int *failed;
+    rg_boxes *unres;
+} rg_tally;
+
+/* Added points for every branch of one level (replaced in place), counted
+   into *tally. */
 ci_status rg_densify(const rg_job *proto, int threads, ci_curve *cv, int nb, int level,
-                     long *solves, int *failed, rg_boxes *unres);
+                     const rg_tally *tally);
 /* Append the box of P and Q padded by cells grid cells on every side, for
    level index level.  CI_ENOMEM when it cannot grow. */
 ci_status rg_boxes_add(rg_boxes *bx, const rg_grid *g, int level, ci_mv P, ci_mv Q, int cells);

@@ -187,6 +187,17 @@ void hd_boundary(const char *json, size_t len, int threads, struct cache_db *db,
         free(key);
         return;
     }
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_boundary_check(&rq, &cerr);
+    if (st !=
+        CI_OK) { /* the checks before the estimate: a bad request is a 400, whatever it costs */
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        hd_reply_core_error(out, st, &cerr);
+        return;
+    }
     ci_work work;
     ci_boundary_estimate(&rq, &work);
     if (hd_budget_admit(&rq.solve, &work, out) < 0) {
@@ -196,10 +207,8 @@ void hd_boundary(const char *json, size_t len, int threads, struct cache_db *db,
         return;
     }
     ci_boundary b;
-    ci_error cerr;
-    memset(&cerr, 0, sizeof cerr);
     double t0 = clock_ms();
-    ci_status st = ci_boundary_find(&rq, &b, &cerr);
+    st = ci_boundary_find(&rq, &b, &cerr);
     double ms = clock_ms() - t0;
     if (st != CI_OK) {
         free(key);

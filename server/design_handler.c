@@ -263,6 +263,17 @@ void hd_design(const char *json, size_t len, int threads, struct cache_db *db, h
         free(key);
         return;
     }
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_design_check(&rq, &cerr);
+    if (st !=
+        CI_OK) { /* the checks before the estimate: a bad request is a 400, whatever it costs */
+        free(key);
+        if (state)
+            *state = HD_CACHE_NONE;
+        hd_reply_core_error(out, st, &cerr);
+        return;
+    }
     ci_work work;
     ci_design_estimate(&rq, &work);
     if (hd_budget_admit(&rq.solve, &work, out) < 0) {
@@ -272,10 +283,8 @@ void hd_design(const char *json, size_t len, int threads, struct cache_db *db, h
         return;
     }
     ci_design d;
-    ci_error cerr;
-    memset(&cerr, 0, sizeof cerr);
     double t0 = clock_ms();
-    ci_status st = ci_design_find(&rq, &d, &cerr);
+    st = ci_design_find(&rq, &d, &cerr);
     double ms = clock_ms() - t0;
     if (st != CI_OK) {
         free(key);

@@ -7,6 +7,7 @@
 #include "clock.h"
 #include "fields.h"
 #include "jsonw.h"
+#include "colimpact/design.h"
 #include "colimpact/sweep.h"
 
 #include <cjson/cJSON.h>
@@ -15,13 +16,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const sweep_keys[] = {"vary",    "values", "fixed", "model",
-                                         "options", "format", NULL};
+static const char *const sweep_keys[] = {"vary",    "values", "fixed",    "model",
+                                         "options", "format", "physical", NULL};
 static const char *const range_keys[] = {"from", "to", "points", "log", NULL};
 
+/* The varied quantity: m, v (nondimensional, with fixed) or mass, v0 (SI,
+   with physical). */
+enum { VARY_M, VARY_V, VARY_MASS, VARY_V0 };
 static const char *vary_name(int i)
 {
-    return i == 0 ? "m" : "v";
+    static const char *const names[] = {"m", "v", "mass", "v0"};
+    return names[i];
 }
 static const char *model_name(int i)
 {
@@ -144,7 +149,9 @@ typedef struct {
     const ci_params *base;
     const ci_sweep_point *pts;
     int n, threads;
-    double ms; /* compute time */
+    double ms;          /* compute time */
+    const double *si;   /* physical input: the varied quantity in SI per point, else NULL */
+    const char *si_key; /* its member: "mass_kg" or "v0_ms" */
 } sweep_answer;
 
 static void sweep_json(jwriter *w, const sweep_answer *a)
@@ -156,7 +163,8 @@ static void sweep_json(jwriter *w, const sweep_answer *a)
     int n = a->n;
     long solves = 0, steps = 0;
     jw_obj(w, NULL);
-    jw_str(w, "vary", vary == CI_VARY_M ? "m" : "v", 8);
+    jw_str(w, "vary", a->si ? (vary == CI_VARY_M ? "mass" : "v0") : (vary == CI_VARY_M ? "m" : "v"),
+           8);
     jw_str(w, "model", ci_model_name(model), 32);
     jw_obj(w, "fixed");
     if (vary != CI_VARY_M)
@@ -166,10 +174,13 @@ static void sweep_json(jwriter *w, const sweep_answer *a)
     jw_num(w, "e", base->e);
     jw_num(w, "alpha", base->alpha);
     jw_long(w, "N", base->N);
+    jw_num(w, "eps_E", base->eps_E);
     jw_end_obj(w);
     jw_arr(w, "points");
     for (int i = 0; i < n; i++) {
         jw_obj(w, NULL);
+        if (a->si)
+            jw_num(w, a->si_key, a->si[i]);
         jw_num(w, "m", pts[i].m);
         jw_num(w, "v", pts[i].v);
         solves++;
@@ -264,6 +275,68 @@ static const char *table_format_name(int i)
     return i == HD_FORMAT_CSV ? "csv" : "json";
 }
 
+/* physical (SI, without the varied quantity) and values in SI: the base
+   point and the values nondimensional, *si the SI values (both the
+   caller's to free).  -1 with out set. */
+static int read_points_si(const cJSON *root, int vary, ci_params *base, double **vals, double **si,
+                          int *n, hd_reply *out)
+{
+    const cJSON *physical = NULL;
+    ci_physical ph;
+    ci_vary free;
+    ci_scales sc;
+    double per = 1.0;
+    const char *other = vary == VARY_V0 ? "mass" : "v0";
+    if (cJSON_GetObjectItemCaseSensitive(root, "fixed"))
+        return fd_bad(out, "invalid_value", "fixed",
+                      "a sweep along %s takes physical (SI), not fixed: give the column in "
+                      "physical without %s",
+                      vary_name(vary), vary_name(vary));
+    if (fd_get_object(root, "", "physical", &physical, out) <= 0) {
+        if (!out->body)
+            fd_bad(out, "missing_field", "physical",
+                   "physical (the column in SI, without %s) is required", vary_name(vary));
+        return -1;
+    }
+    if (hd_parse_physical(physical, 1, &ph, &free, out) < 0)
+        return -1;
+    if ((free == CI_VARY_V) != (vary == VARY_V0)) {
+        char field[32];
+        snprintf(field, sizeof field, "physical.%s", vary_name(vary));
+        return fd_bad(out, "invalid_value", field,
+                      "%s is given by values in a sweep along %s; give physical.%s instead", field,
+                      vary_name(vary), other);
+    }
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_physical_line(&ph, free, base, &sc, &per, &cerr);
+    if (st != CI_OK) {
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
+    }
+    if (parse_values(root, si, n, out) < 0)
+        return -1;
+    if (!(*vals = malloc((size_t)*n * sizeof **vals))) {
+        hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
+        return -1;
+    }
+    for (int i = 0; i < *n; i++)
+        (*vals)[i] = (*si)[i] * per;
+    if (vary == VARY_MASS)
+        base->m = (*vals)[0];
+    else
+        base->v = (*vals)[0];
+    memset(&cerr, 0, sizeof cerr);
+    if ((st = ci_params_check(base, &cerr)) != CI_OK) {
+        /* the nondimensional limit of a value, named as the request gives it */
+        if (strcmp(cerr.field, vary == VARY_MASS ? "params.m" : "params.v") == 0)
+            snprintf(cerr.field, sizeof cerr.field, "values");
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
+    }
+    return 0;
+}
+
 /* fixed and values: the base point (the first value in place of the varied
    parameter), checked; *vals is the caller's to free.  -1 with out set. */
 static int read_points(const cJSON *root, int vary, ci_params *base, double **vals, int *n,
@@ -275,6 +348,11 @@ static int read_points(const cJSON *root, int vary, ci_params *base, double **va
             fd_bad(out, "missing_field", "fixed", "fixed (the other parameters) is required");
         return -1;
     }
+    if (cJSON_GetObjectItemCaseSensitive(root, "physical"))
+        return fd_bad(out, "invalid_value", "physical",
+                      "a sweep along %s takes fixed (nondimensional); for physical input vary "
+                      "mass or v0",
+                      vary_name(vary));
     if (cJSON_GetObjectItemCaseSensitive(fixed, vary_name(vary))) {
         char field[16];
         snprintf(field, sizeof field, "fixed.%s", vary_name(vary));
@@ -331,7 +409,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
 {
     cJSON *root = NULL;
     const cJSON *options = NULL;
-    double *vals = NULL;
+    double *vals = NULL, *si = NULL;
     int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
     ci_params base;
     ci_options opt;
@@ -350,7 +428,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         goto done;
     }
     if (fd_check_keys(root, "", sweep_keys, out) < 0 ||
-        fd_get_choice(root, "", "vary", 2, vary_name, &vary, out) < 0 ||
+        fd_get_choice(root, "", "vary", 4, vary_name, &vary, out) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0 ||
         (has_format = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, table_format_name,
@@ -359,13 +437,16 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     if (!has_format && accept == HD_ACCEPT_CSV)
         format = HD_FORMAT_CSV;
     if (!cJSON_GetObjectItemCaseSensitive(root, "vary")) {
-        fd_bad(out, "missing_field", "vary", "vary (\"m\" or \"v\") is required");
+        fd_bad(out, "missing_field", "vary",
+               "vary (\"m\" or \"v\"; \"mass\" or \"v0\" with physical) is required");
         goto done;
     }
-    if (read_points(root, vary, &base, &vals, &n, out) < 0 ||
-        read_options(options, vary, model, &base, &opt, out) < 0)
+    const ci_vary along = vary == VARY_M || vary == VARY_MASS ? CI_VARY_M : CI_VARY_V;
+    if ((vary >= VARY_MASS ? read_points_si(root, vary, &base, &vals, &si, &n, out)
+                           : read_points(root, vary, &base, &vals, &n, out)) < 0 ||
+        read_options(options, along, model, &base, &opt, out) < 0)
         goto done;
-    const ci_sweep_req rq = {(ci_model)model, &base, &opt, (ci_vary)vary, vals, n, threads};
+    const ci_sweep_req rq = {(ci_model)model, &base, &opt, along, vals, n, threads};
     ci_work work;
     ci_sweep_estimate(&rq, &work);
     if (hd_budget_admit(&opt, &work, out) < 0)
@@ -382,7 +463,15 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    sweep_answer a = {(ci_model)model, (ci_vary)vary, &base, pts, n, threads, ms};
+    sweep_answer a = {(ci_model)model,
+                      along,
+                      &base,
+                      pts,
+                      n,
+                      threads,
+                      ms,
+                      si,
+                      vary == VARY_MASS ? "mass_kg" : "v0_ms"};
     out->body = sweep_response(&a, format == HD_FORMAT_CSV);
     if (out->body) {
         out->http_status = 200;
@@ -392,6 +481,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
 done:
     free(pts);
     free(vals);
+    free(si);
     cJSON_Delete(root);
 }
 

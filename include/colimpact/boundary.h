@@ -106,6 +106,10 @@ void ci_boundary_req_default(ci_boundary_req *rq);
    10-100 us each).  err may be NULL. */
 ci_status ci_boundary_find(const ci_boundary_req *rq, ci_boundary *out, ci_error *err);
 
+/* Validate rq as ci_boundary_find does (the same errors), without any
+   work: for a caller that estimates the cost after the checks. */
+ci_status ci_boundary_check(const ci_boundary_req *rq, ci_error *err);
+
 /* The estimated cost of ci_boundary_find(rq), before any work: the scan
    (ci_sweep_estimate) plus 40 refining solves per level and per two decades
    of the range; field "range".  rq need not be checked.  Fills *w. */

@@ -88,6 +88,9 @@ ci_status ci_physical_line(const ci_physical *ph, ci_vary free, ci_params *unit,
    the boundary search plus a solve per interval end.  err may be NULL. */
 ci_status ci_design_find(const ci_design_req *rq, ci_design *out, ci_error *err);
 
+/* Validate rq as ci_design_find does (the same errors), without any work. */
+ci_status ci_design_check(const ci_design_req *rq, ci_error *err);
+
 /* The estimated cost (ci_boundary_estimate of the line). */
 void ci_design_estimate(const ci_design_req *rq, ci_work *w);
 

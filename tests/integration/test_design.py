@@ -116,3 +116,45 @@ def test_bad_request_names_the_field(server, contract, edit, field):
     err = check_json(r)
     assert not contract.errors(contract.response_schema(DESIGN, "post", 400), err)
     assert err["error"]["field"] == field, (doc, err)
+
+
+def test_sweep_in_si_is_the_nondimensional_sweep(contract):
+    """A sweep along v0 (or mass) of a physical column: each point carries
+    its SI value and is the nondimensional sweep's point at v = v0 x
+    v_per_ms (m = mass x m_per_kg); the answer echoes every fixed
+    parameter, eps_E too."""
+    with open(top_path("api", "examples", "sweep_v0_tube.json")) as f:
+        req = json.load(f)
+    status, doc = cli("sweep", req)
+    assert status == 0, doc
+    assert not contract.errors(contract.response_schema("/v1/sweep", "post", 200), doc)
+    fixed = doc["fixed"]
+    assert doc["vary"] == "v0" and fixed["eps_E"] > 0, fixed
+    nd = {"vary": "v", "values": [p["v"] for p in doc["points"]], "model": "first_order",
+          "fixed": {k: fixed[k] for k in ("m", "e", "alpha", "N", "eps_E")}}
+    status, ref = cli("sweep", nd)
+    assert status == 0, ref
+    for p, q in zip(doc["points"], ref["points"]):
+        assert p["cr_raw"] == q["cr_raw"] and p["region"] == q["region"], (p, q)
+    vs = [p["v0_ms"] for p in doc["points"]]
+    assert abs(vs[0] - 0.02) < 1e-15 and abs(vs[-1] - 5) < 1e-12
+    ratios = [p["v"] / p["v0_ms"] for p in doc["points"]]
+    assert max(ratios) / min(ratios) - 1 < 1e-12
+
+
+@pytest.mark.parametrize(
+    "edit,field",
+    [
+        (lambda d: d.update(fixed={"m": 1}), "fixed"),
+        (lambda d: d.pop("physical"), "physical"),
+        (lambda d: d["physical"].update(v0=1.0), "physical.v0"),
+        (lambda d: d.update(vary="mass"), "physical.mass"),
+        (lambda d: d.update(vary="v", fixed={"m": 1}), "physical"),
+    ],
+)
+def test_sweep_in_si_bad_requests(edit, field):
+    with open(top_path("api", "examples", "sweep_v0_tube.json")) as f:
+        req = json.load(f)
+    edit(req)
+    status, doc = cli("sweep", req)
+    assert status == 2 and doc["error"]["field"] == field, doc

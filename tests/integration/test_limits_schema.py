@@ -646,7 +646,7 @@ def request_properties(contract, name, path=""):
 
 
 @pytest.mark.parametrize("name", ["SolveRequest", "RegionsRequest", "SweepRequest", "BatchRequest",
-                                  "BoundaryRequest"])
+                                  "BoundaryRequest", "DesignRequest"])
 def test_every_request_member_has_a_valid_example(contract, name):
     """Generated tests and clients take the examples as their values: each
     member has one (a $ref's component, or the member itself), and it is
