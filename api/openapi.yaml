@@ -1138,8 +1138,15 @@ components:
     BoundaryRequest:
       type: object
       additionalProperties: false
-      description: Exactly one of `v` and `m`.
+      description: |
+        Exactly one of `v`, `m` (nondimensional, with e, alpha, N) and
+        `physical` (SI: the column without `v0`, then the speed varies, or
+        without `mass`, then the mass does; `range` is then in m/s or kg,
+        and every point carries `v0_ms` or `mass_kg` too).
       properties:
+        physical:
+          $ref: '#/components/schemas/DesignPhysical'
+
         e: {type: number, default: 0, minimum: -100, maximum: 100, example: 0.01, description: "Imperfection parameter, as params.e."}
         alpha: {type: number, default: 0, minimum: 0, maximum: 10, example: 0, description: "alpha_bar, as params.alpha; 2 alpha^2 below every m of the line."}
         N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1}
@@ -1172,14 +1179,18 @@ components:
         scan: {type: integer, default: 40, minimum: 0, maximum: 400, not: {type: integer, minimum: 1, maximum: 3}, example: 40, description: "Scan nodes per decade of the range, [4, 400]; 0 = the default.  At most 4001 nodes in all."}
       oneOf:
         - required: [v]
-          not: {required: [m]}
+          not: {anyOf: [{required: [m]}, {required: [physical]}]}
         - required: [m]
-          not: {required: [v]}
+          not: {anyOf: [{required: [v]}, {required: [physical]}]}
+        - required: [physical]
+          not: {anyOf: [{required: [v]}, {required: [m]}, {required: [e]}, {required: [alpha]}, {required: [N]}]}
     BoundaryPoint:
       type: object
       required: [level, kind, bracket, cr_below, cr_above, region_below, region_above]
       additionalProperties: false
       properties:
+        mass_kg: {type: number, description: "SI input, the mass varying: the boundary's mass."}
+        v0_ms: {type: number, description: "SI input, the speed varying: the boundary's impact speed."}
         m: {type: number, description: "The boundary's m (when m varies)."}
         v: {type: number, description: "The boundary's v (when v varies)."}
         level: {type: number, description: "The C_R level crossed."}
@@ -1201,6 +1212,17 @@ components:
         m: {type: number, description: "The fixed m (when v varies)."}
         vary: {type: string, enum: [m, v]}
         range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        physical_line:
+          type: object
+          description: SI input only.
+          additionalProperties: false
+          properties:
+            free: {type: string, enum: [v0, mass]}
+            v_per_ms: {type: number}
+            m_per_kg: {type: number}
+            eps_E: {type: number}
+            range_ms: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            range_kg: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         levels: {type: array, items: {type: number}}
         tolerance: {type: number}
         scan: {type: integer}

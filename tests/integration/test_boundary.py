@@ -186,3 +186,42 @@ def test_bad_request_names_the_field(server, contract, body, field):
     doc = check_json(r)
     assert not contract.errors(documented(contract, BOUNDARY, "post", 400), doc)
     assert doc["error"]["field"] == field, (body, doc)
+
+
+TUBE = {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1.0, "mass": 50,
+        "imperfection": 1e-3}
+
+
+def test_physical_line_is_the_nondimensional_line(contract):
+    """The tube without v0: the speed's line, every point the
+    nondimensional line's (same request derived) with v0_ms = v / v_per_ms."""
+    status, doc = cli_boundary({"physical": TUBE})
+    assert status == 0, doc
+    assert not contract.errors(contract.response_schema(BOUNDARY, "post", 200), doc)
+    line = doc["physical_line"]
+    assert doc["vary"] == "v" and line["free"] == "v0" and doc["points"], doc
+    status, ref = cli_boundary({"e": doc["e"], "alpha": doc["alpha"], "N": doc["N"],
+                                "m": doc["m"]})
+    assert status == 0, ref
+    assert [p["v"] for p in doc["points"]] == [p["v"] for p in ref["points"]]
+    for p in doc["points"]:
+        assert abs(p["v0_ms"] * line["v_per_ms"] / p["v"] - 1) < 1e-12, p
+    mass_free = dict(TUBE, v0=1.0)
+    mass_free.pop("mass")
+    status, doc = cli_boundary({"physical": mass_free, "range": [1, 200]})
+    assert status == 0 and doc["vary"] == "m" and doc["physical_line"]["range_kg"] == [1, 200], doc
+    assert all("mass_kg" in p for p in doc["points"]) and doc["points"], doc
+
+
+@pytest.mark.parametrize(
+    "body,field",
+    [
+        ({"physical": TUBE, "e": 0.01}, "e"),
+        ({"physical": TUBE, "v": 1}, "v"),
+        ({"physical": dict(TUBE, v0=1)}, "physical.v0"),
+        ({"physical": dict(TUBE, E=-1)}, "physical.E"),
+    ],
+)
+def test_physical_line_bad_requests(body, field):
+    status, doc = cli_boundary(body)
+    assert status == 2 and doc["error"]["field"] == field, doc
