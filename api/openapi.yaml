@@ -1254,8 +1254,9 @@ components:
       additionalProperties: false
       properties:
         physical:
-          $ref: '#/components/schemas/DesignPhysical'
+          $ref: '#/components/schemas/DesignRangedPhysical'
         target: {type: string, enum: [linear, no_collapse], example: linear, description: "linear: C_R >= 0.98; no_collapse: C_R > 0."}
+        samples: {type: integer, minimum: 2, maximum: 33, default: 9, example: 9, description: "With a range of imperfection or angle: samples per ranged quantity, evenly spaced, ends included (a 400 without a range)."}
         range:
           type: array
           description: |
@@ -1310,6 +1311,51 @@ components:
           maximum: 1.0e+30
           example: 1.0e-4
           description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
+    DesignRangedPhysical:
+      type: object
+      additionalProperties: false
+      required: [E, rho, A, L]
+      allOf:
+        - oneOf:
+            - required: [I]
+            - required: [r]
+        - oneOf:
+            - required: [mass]
+              not: {required: [v0]}
+            - required: [v0]
+              not: {required: [mass]}
+      description: |
+        The column as in `DesignPhysical`, and `imperfection` and
+        `angle_deg` each either a number or a range `[min, max]`: then the
+        answer is the worst case over the ranges (`worst_case`).
+      properties:
+        E: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 7.0e+10, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 2700, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-4, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-8, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 0.01, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
+        mass: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 10, description: "Attached mass m_a, kg (> 0)."}
+        v0: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 5, description: "Impact speed, m/s (> 0)."}
+        angle_deg:
+          description: Angle between the column axis and the wall normal, degrees, in [0, 90); or a range [min, max].
+          example: [0, 2]
+          oneOf:
+            - {type: number, default: 0, minimum: 0, exclusiveMaximum: true, maximum: 90}
+            - type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 90}
+        imperfection:
+          description: Imperfection amplitude e, m; or a range [min, max].
+          example: [2.0e-4, 2.0e-3]
+          oneOf:
+            - {type: number, default: 0, minimum: -1.0e+30, maximum: 1.0e+30}
+            - type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: number, minimum: -1.0e+30, maximum: 1.0e+30}
     DesignEnd:
       type: object
       nullable: true
@@ -1386,6 +1432,43 @@ components:
               kind: {type: string, enum: [crossing, jump]}
               region_below: {type: string, enum: [linear, transition, collapse]}
               region_above: {type: string, enum: [linear, transition, collapse]}
+        worst_case:
+          type: object
+          description: |
+            With imperfection or angle as a range: the design of the sample
+            whose first allowable interval ends lowest is the answer above;
+            here where it is (`at`), the intervals where the target holds at
+            every sample, and C_R over all samples at the worst end (how
+            much it moves across the ranges).
+          additionalProperties: false
+          properties:
+            imperfection: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            angle_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            samples: {type: integer}
+            at:
+              type: object
+              properties:
+                imperfection: {type: number}
+                angle_deg: {type: number}
+            allowable_everywhere:
+              type: array
+              items:
+                type: object
+                additionalProperties: false
+                properties:
+                  v0_ms: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+                  mass_kg: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+                  lo_end: {type: string, enum: [range, boundary]}
+                  hi_end: {type: string, enum: [range, boundary]}
+            cr_across:
+              type: object
+              nullable: true
+              additionalProperties: false
+              properties:
+                v0_ms: {type: number}
+                mass_kg: {type: number}
+                cr_min: {type: number}
+                cr_max: {type: number}
         tolerance: {type: number}
         scan: {type: integer}
         cost: {type: object}

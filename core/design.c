@@ -246,3 +246,158 @@ void ci_design_free(ci_design *d)
     free(d->ends);
     memset(d, 0, sizeof *d);
 }
+
+/* ---- worst case over ranges of imperfection and angle -------------------- */
+
+#define DESIGN_SAMPLES_DEFAULT 9
+#define DESIGN_SAMPLES_MAX     33
+
+static ci_status check_ranges(const ci_design_ranges *rg, int *per, ci_error *err)
+{
+    if (!isfinite(rg->imp_lo) || !isfinite(rg->imp_hi) || rg->imp_lo > rg->imp_hi)
+        return err_fail(err, CI_EINVAL, "physical.imperfection",
+                        "physical.imperfection = [lo, hi] needs finite lo <= hi");
+    if (!(rg->ang_lo >= 0.0) || !(rg->ang_hi < 90.0) || rg->ang_lo > rg->ang_hi)
+        return err_fail(err, CI_EINVAL, "physical.angle_deg",
+                        "physical.angle_deg = [lo, hi] needs 0 <= lo <= hi < 90");
+    *per = rg->samples ? rg->samples : DESIGN_SAMPLES_DEFAULT;
+    if (*per < 2 || *per > DESIGN_SAMPLES_MAX)
+        return err_fail(err, CI_EINVAL, "samples", "samples = %d must be 0 (default) or in [2, %d]",
+                        rg->samples, DESIGN_SAMPLES_MAX);
+    return CI_OK;
+}
+
+/* a intersected with b (both increasing, SI) into out (room for na + nb). */
+static int intersect(const ci_design_interval *a, int na, const ci_design_interval *b, int nb,
+                     ci_design_interval *out)
+{
+    int n = 0;
+    for (int i = 0; i < na; i++)
+        for (int j = 0; j < nb; j++) {
+            double lo = fmax(a[i].lo, b[j].lo), hi = fmin(a[i].hi, b[j].hi);
+            if (lo < hi) {
+                ci_design_interval x = a[i].lo >= b[j].lo ? a[i] : b[j];
+                const ci_design_interval *h = a[i].hi <= b[j].hi ? &a[i] : &b[j];
+                x.hi = h->hi;
+                x.hi_nd = h->hi_nd;
+                x.hi_end = h->hi_end;
+                out[n++] = x;
+            }
+        }
+    return n;
+}
+
+/* Raw C_R of sample q at the free quantity x (SI): a C_R-only solve as the
+   scan's. */
+static double cr_at_si(const ci_design_req *q, double x)
+{
+    ci_physical ph = q->ph;
+    if (q->free == CI_VARY_V)
+        ph.v0 = x;
+    else
+        ph.mass = x;
+    ci_params p;
+    ci_scales sc;
+    ci_options o = q->solve;
+    o.history = 0;
+    o.cr_only = 1;
+    if (o.tolerance == 0.0)
+        o.tolerance = CI_REGIONS_TOLERANCE_DEFAULT;
+    ci_result r;
+    double cr = NAN;
+    if (ci_physical_to_params(&ph, &p, &sc, NULL) == CI_OK &&
+        ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &r, NULL) == CI_OK) {
+        cr = r.cr_raw;
+        ci_result_free(&r);
+    }
+    return cr;
+}
+
+/* The sample k of the per x per grid (per along each ranged quantity). */
+static ci_design_req sample(const ci_design_req *rq, const ci_design_ranges *rg, int per, int k)
+{
+    ci_design_req q = *rq;
+    int ne = rg->imp_hi > rg->imp_lo ? per : 1;
+    int i = k % ne, j = k / ne;
+    q.ph.imperfection =
+        ne > 1 ? rg->imp_lo + (rg->imp_hi - rg->imp_lo) * i / (per - 1.0) : rg->imp_lo;
+    q.ph.angle_deg = rg->ang_hi > rg->ang_lo
+                         ? rg->ang_lo + (rg->ang_hi - rg->ang_lo) * j / (per - 1.0)
+                         : rg->ang_lo;
+    return q;
+}
+
+/* Every sample's design: the worst kept in out, the intersection of the
+   allowable intervals narrowed. */
+static ci_status worst_samples(const ci_design_req *rq, const ci_design_ranges *rg, int per,
+                               ci_design_worst *out, ci_error *err)
+{
+    for (int k = 0; k < out->n_samples; k++) {
+        ci_design_req q = sample(rq, rg, per, k);
+        ci_design d;
+        ci_status st = ci_design_find(&q, &d, err);
+        if (st)
+            return st;
+        out->solves += d.line.solves + 2L * d.n_ok;
+        double end = d.n_ok ? d.ok[0].hi : -INFINITY; /* no allowable value: the worst */
+        double cur = out->worst.n_ok ? out->worst.ok[0].hi : -INFINITY;
+        int keep = k == 0 || end < cur;
+        ci_design_interval *both = malloc((size_t)(out->n_ok + d.n_ok + 1) * sizeof *both);
+        if (!both) {
+            ci_design_free(&d);
+            return err_fail(err, CI_ENOMEM, "", "out of memory for the samples");
+        }
+        if (k == 0) {
+            memcpy(both, d.ok, (size_t)d.n_ok * sizeof *d.ok);
+            out->n_ok = d.n_ok;
+        } else {
+            out->n_ok = intersect(out->ok, out->n_ok, d.ok, d.n_ok, both);
+        }
+        free(out->ok);
+        out->ok = both;
+        if (keep) {
+            ci_design_free(&out->worst);
+            out->worst = d;
+            out->imp = q.ph.imperfection;
+            out->ang = q.ph.angle_deg;
+        } else
+            ci_design_free(&d);
+    }
+    return CI_OK;
+}
+
+ci_status ci_design_worst_case(const ci_design_req *rq, const ci_design_ranges *rg,
+                               ci_design_worst *out, ci_error *err)
+{
+    int per = 0;
+    memset(out, 0, sizeof *out);
+    ci_status st = check_ranges(rg, &per, err);
+    if (st)
+        return st;
+    out->n_samples = (rg->imp_hi > rg->imp_lo ? per : 1) * (rg->ang_hi > rg->ang_lo ? per : 1);
+    if ((st = worst_samples(rq, rg, per, out, err))) {
+        ci_design_worst_free(out);
+        return st;
+    }
+    /* C_R across the ranges at the worst end */
+    out->at = out->worst.n_ok && !out->worst.ok[0].hi_end ? out->worst.ok[0].hi : NAN;
+    out->cr_min = INFINITY;
+    out->cr_max = -INFINITY;
+    for (int k = 0; isfinite(out->at) && k < out->n_samples; k++) {
+        ci_design_req q = sample(rq, rg, per, k);
+        double cr = cr_at_si(&q, out->at);
+        out->solves++;
+        out->cr_min = fmin(out->cr_min, cr);
+        out->cr_max = fmax(out->cr_max, cr);
+    }
+    if (!isfinite(out->at))
+        out->cr_min = out->cr_max = NAN;
+    return CI_OK;
+}
+
+void ci_design_worst_free(ci_design_worst *w)
+{
+    ci_design_free(&w->worst);
+    free(w->ok);
+    memset(w, 0, sizeof *w);
+}

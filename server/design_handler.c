@@ -18,19 +18,52 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const design_keys[] = {"physical", "target", "range", "tolerance", "scan", NULL};
+static const char *const design_keys[] = {"physical", "target",  "range", "tolerance",
+                                          "scan",     "samples", NULL};
+
+/* A design request: the request of one design, and the ranges of the
+   imperfection and the angle when physical gives them as [min, max]. */
+typedef struct {
+    ci_design_req rq;
+    ci_design_ranges rg;
+    int ranged;
+} design_in;
+
+/* physical.<key> as [min, max] (removed from physical, so that the
+   physical reader sees the column without it): 1 with *lo, *hi, 0 when it
+   is not an array, -1 with err set. */
+static int take_range(cJSON *physical, const char *key, double *lo, double *hi, hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(physical, key);
+    if (!cJSON_IsArray(v))
+        return 0;
+    char field[48];
+    snprintf(field, sizeof field, "physical.%s", key);
+    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next) || !isfinite(v->child->valuedouble) ||
+        !isfinite(v->child->next->valuedouble) ||
+        v->child->valuedouble > v->child->next->valuedouble)
+        return fd_bad(err, "invalid_value", field,
+                      "%s is a number or a range [min, max] of two numbers, min <= max", field);
+    *lo = v->child->valuedouble;
+    *hi = v->child->next->valuedouble;
+    cJSON_Delete(cJSON_DetachItemFromObjectCaseSensitive(physical, key));
+    return 1;
+}
 
 static const char *target_name(int i)
 {
     return i == CI_TARGET_LINEAR ? "linear" : "no_collapse";
 }
 
-static int parse_design(const char *json, size_t len, ci_design_req *rq, hd_reply *out)
+static int parse_design(const char *json, size_t len, design_in *in, hd_reply *out)
 {
     cJSON *root = NULL;
     const cJSON *physical = NULL;
-    int rc = -1, target = 0, has_target, has_physical;
+    ci_design_req *rq = &in->rq;
+    int rc = -1, target = 0, has_target, has_physical, ri = 0, ra = 0;
     ci_design_req_default(rq);
+    memset(&in->rg, 0, sizeof in->rg);
     if (hd_parse_json(json, len, &root, out) < 0)
         return -1;
     if (!cJSON_IsObject(root)) {
@@ -43,7 +76,8 @@ static int parse_design(const char *json, size_t len, ci_design_req *rq, hd_repl
         (has_target = fd_get_choice(root, "", "target", 2, target_name, &target, out)) < 0 ||
         fd_get_range(root, "range", &rq->lo, &rq->hi, out) < 0 ||
         fd_get_number(root, "", "tolerance", 0, &rq->tol, out) < 0 ||
-        fd_get_int(root, "", "scan", &rq->scan, out) < 0)
+        fd_get_int(root, "", "scan", &rq->scan, out) < 0 ||
+        fd_get_int(root, "", "samples", &in->rg.samples, out) < 0)
         goto done;
     if (!has_physical) {
         fd_bad(out, "missing_field", "physical",
@@ -56,8 +90,22 @@ static int parse_design(const char *json, size_t len, ci_design_req *rq, hd_repl
                "(C_R > 0)");
         goto done;
     }
-    if (hd_parse_physical(physical, 1, &rq->ph, &rq->free, out) < 0)
+    cJSON *ph = cJSON_GetObjectItemCaseSensitive(root, "physical"); /* ours to edit */
+    if ((ri = take_range(ph, "imperfection", &in->rg.imp_lo, &in->rg.imp_hi, out)) < 0 ||
+        (ra = take_range(ph, "angle_deg", &in->rg.ang_lo, &in->rg.ang_hi, out)) < 0 ||
+        hd_parse_physical(physical, 1, &rq->ph, &rq->free, out) < 0)
         goto done;
+    in->ranged = ri || ra;
+    if (!ri)
+        in->rg.imp_lo = in->rg.imp_hi = rq->ph.imperfection;
+    if (!ra)
+        in->rg.ang_lo = in->rg.ang_hi = rq->ph.angle_deg;
+    if (!in->ranged && cJSON_GetObjectItemCaseSensitive(root, "samples")) {
+        fd_bad(out, "invalid_value", "samples",
+               "samples is used only with physical.imperfection or physical.angle_deg as a "
+               "range [min, max]");
+        goto done;
+    }
     rq->target = (ci_target)target;
     rc = 0;
 done:
@@ -81,10 +129,11 @@ static const char *nd_name(ci_vary free)
 }
 
 /* The canonical request with the versions: the cache key. */
-static char *design_key(const ci_design_req *rq)
+static char *design_key(const design_in *in)
 {
     strbuf b = STRBUF_INIT;
     jwriter w;
+    const ci_design_req *rq = &in->rq;
     const ci_physical *x = &rq->ph;
     jw_init(&w, &b);
     jw_obj(&w, NULL);
@@ -108,6 +157,12 @@ static char *design_key(const ci_design_req *rq)
     jw_num(&w, "hi", rq->hi);
     jw_num(&w, "tolerance", rq->tol);
     jw_long(&w, "scan", rq->scan);
+    if (in->ranged) {
+        double ir[2] = {in->rg.imp_lo, in->rg.imp_hi}, ar[2] = {in->rg.ang_lo, in->rg.ang_hi};
+        jw_num_array(&w, "imperfection_range", ir, 2, 1.0);
+        jw_num_array(&w, "angle_range", ar, 2, 1.0);
+        jw_long(&w, "samples", in->rg.samples);
+    }
     jw_end_obj(&w);
     jw_obj(&w, "versions");
     jw_str(&w, "service", CI_VERSION, 32);
@@ -206,8 +261,46 @@ static void put_params(jwriter *w, const ci_design *d, ci_vary free)
     jw_end_obj(w);
 }
 
-static char *design_json(const ci_design_req *rq, const ci_design *d, int threads, double ms)
+/* The worst case over the ranges: where, the intervals that hold at every
+   sample, and C_R across the samples at the worst end. */
+static void put_worst(jwriter *w, const design_in *in, const ci_design_worst *wc)
 {
+    const ci_vary free = in->rq.free;
+    double ir[2] = {in->rg.imp_lo, in->rg.imp_hi}, ar[2] = {in->rg.ang_lo, in->rg.ang_hi};
+    jw_obj(w, "worst_case");
+    jw_num_array(w, "imperfection", ir, 2, 1.0);
+    jw_num_array(w, "angle_deg", ar, 2, 1.0);
+    jw_long(w, "samples", wc->n_samples);
+    jw_obj(w, "at");
+    jw_num(w, "imperfection", wc->imp);
+    jw_num(w, "angle_deg", wc->ang);
+    jw_end_obj(w);
+    jw_arr(w, "allowable_everywhere");
+    for (int i = 0; i < wc->n_ok; i++) {
+        double si[2] = {wc->ok[i].lo, wc->ok[i].hi};
+        jw_obj(w, NULL);
+        jw_num_array(w, si_name(free), si, 2, 1.0);
+        jw_str(w, "lo_end", wc->ok[i].lo_end ? "range" : "boundary", 16);
+        jw_str(w, "hi_end", wc->ok[i].hi_end ? "range" : "boundary", 16);
+        jw_end_obj(w);
+    }
+    jw_end_arr(w);
+    if (isfinite(wc->at)) {
+        jw_obj(w, "cr_across");
+        jw_num(w, si_name(free), wc->at);
+        jw_num(w, "cr_min", wc->cr_min);
+        jw_num(w, "cr_max", wc->cr_max);
+        jw_end_obj(w);
+    } else {
+        jw_null(w, "cr_across");
+    }
+    jw_end_obj(w);
+}
+
+static char *design_json(const design_in *in, const ci_design *d, const ci_design_worst *wc,
+                         int threads, double ms)
+{
+    const ci_design_req *rq = &in->rq;
     strbuf sb = STRBUF_INIT;
     jwriter w;
     const ci_vary free = rq->free;
@@ -231,10 +324,12 @@ static char *design_json(const ci_design_req *rq, const ci_design *d, int thread
            "bound against finite elements at each boundary (eps_E known: axial inertia counted)",
            256);
     put_points(&w, d, free);
+    if (wc)
+        put_worst(&w, in, wc);
     jw_num(&w, "tolerance", d->line.tol);
     jw_long(&w, "scan", d->line.scan);
     jw_obj(&w, "cost");
-    jw_long(&w, "solves", d->line.solves + 2L * d->n_ok);
+    jw_long(&w, "solves", wc ? wc->solves : d->line.solves + 2L * d->n_ok);
     jw_long(&w, "threads", threads);
     jw_num(&w, "compute_ms", ms);
     jw_end_obj(&w);
@@ -247,59 +342,84 @@ static char *design_json(const ci_design_req *rq, const ci_design *d, int thread
     return sb_finish(&sb);
 }
 
+/* The checks before the estimate: a bad request is a 400, whatever it
+   would cost (a range's ends both checked). */
+static ci_status design_check(const design_in *in, ci_error *err)
+{
+    ci_design_req q = in->rq;
+    for (int k = 0; k < 2; k++) {
+        q.ph.imperfection = k ? in->rg.imp_hi : in->rg.imp_lo;
+        q.ph.angle_deg = k ? in->rg.ang_hi : in->rg.ang_lo;
+        ci_status st = ci_design_check(&q, err);
+        if (st)
+            return st;
+    }
+    return CI_OK;
+}
+
+/* The answer of a checked request (out filled on failure). */
+static char *design_compute(const design_in *in, int threads, hd_reply *out)
+{
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_design d;
+    ci_design_worst wc;
+    double t0 = clock_ms();
+    ci_status st = in->ranged ? ci_design_worst_case(&in->rq, &in->rg, &wc, &cerr)
+                              : ci_design_find(&in->rq, &d, &cerr);
+    double ms = clock_ms() - t0;
+    if (st != CI_OK) {
+        hd_reply_core_error(out, st, &cerr);
+        return NULL;
+    }
+    char *body = in->ranged ? design_json(in, &wc.worst, &wc, threads, ms)
+                            : design_json(in, &d, NULL, threads, ms);
+    if (in->ranged)
+        ci_design_worst_free(&wc);
+    else
+        ci_design_free(&d);
+    if (!body)
+        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+    return body;
+}
+
 void hd_design(const char *json, size_t len, int threads, struct cache_db *db, hd_reply *out,
                hd_cache_state *state)
 {
-    ci_design_req rq;
+    design_in in;
     out->http_status = 500;
     out->body = NULL;
     if (state)
         *state = HD_CACHE_NONE;
-    if (parse_design(json, len, &rq, out) < 0)
+    if (parse_design(json, len, &in, out) < 0)
         return;
-    rq.threads = threads;
-    char *key = db ? design_key(&rq) : NULL;
+    in.rq.threads = threads;
+    char *key = db ? design_key(&in) : NULL;
     if (hd_cache_answer(db, key, out, state)) {
         free(key);
         return;
     }
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
-    ci_status st = ci_design_check(&rq, &cerr);
-    if (st !=
-        CI_OK) { /* the checks before the estimate: a bad request is a 400, whatever it costs */
-        free(key);
-        if (state)
-            *state = HD_CACHE_NONE;
-        hd_reply_core_error(out, st, &cerr);
-        return;
-    }
+    ci_status st = design_check(&in, &cerr);
     ci_work work;
-    ci_design_estimate(&rq, &work);
-    if (hd_budget_admit(&rq.solve, &work, out) < 0) {
-        free(key);
-        if (state)
-            *state = HD_CACHE_NONE;
-        return;
-    }
-    ci_design d;
-    double t0 = clock_ms();
-    st = ci_design_find(&rq, &d, &cerr);
-    double ms = clock_ms() - t0;
-    if (st != CI_OK) {
-        free(key);
-        if (state)
-            *state = HD_CACHE_NONE;
+    ci_design_estimate(&in.rq, &work);
+    /* the samples of a range: each a design */
+    int per = in.rg.samples ? in.rg.samples : 9;
+    work.seconds *=
+        (in.rg.imp_hi > in.rg.imp_lo ? per : 1) * (in.rg.ang_hi > in.rg.ang_lo ? per : 1);
+    char *body = NULL;
+    if (st != CI_OK)
         hd_reply_core_error(out, st, &cerr);
-        return;
-    }
-    out->body = design_json(&rq, &d, threads, ms);
-    ci_design_free(&d);
-    if (!out->body) {
+    else if (hd_budget_admit(&in.rq.solve, &work, out) == 0)
+        body = design_compute(&in, threads, out);
+    if (!body) {
         free(key);
-        hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
+        if (state)
+            *state = HD_CACHE_NONE;
         return;
     }
+    out->body = body;
     out->http_status = 200;
     hd_cache_keep(db, key, out, state);
     free(key);

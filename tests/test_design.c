@@ -161,3 +161,54 @@ Test(design, checks_name_the_field)
     cr_assert_eq(ci_design_find(&rq, &d, &err), CI_EINVAL);
     cr_assert_str_eq(err.field, "range");
 }
+
+/* Imperfection 0.2-2 mm and angle 0-2 degrees: the worst sample's first
+   interval ends at or below every sample's own end (the corners checked
+   one by one), the intervals that hold everywhere end there, C_R across
+   the samples at the worst end spans the target's edge; a range of one
+   value is the plain design. */
+Test(design, worst_case_over_imperfection_and_angle)
+{
+    ci_design_req rq;
+    ci_design_req_default(&rq);
+    rq.ph = tube();
+    rq.free = CI_VARY_V;
+    rq.target = CI_TARGET_NO_COLLAPSE;
+    rq.threads = 2;
+    ci_design_ranges rg = {0.2e-3, 2e-3, 0.0, 2.0, 3};
+    ci_design_worst w;
+    ci_error err;
+    cr_assert_eq(ci_design_worst_case(&rq, &rg, &w, &err), CI_OK, "%s", err.message);
+    cr_assert_eq(w.n_samples, 9);
+    cr_assert(w.worst.n_ok >= 1 && w.n_ok >= 1);
+    double worst_end = w.worst.ok[0].hi;
+    cr_assert_eq(w.ok[0].hi, worst_end, "everywhere %g, worst %g", w.ok[0].hi, worst_end);
+    const double imps[2] = {0.2e-3, 2e-3}, angs[2] = {0.0, 2.0};
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            ci_design_req q = rq;
+            q.ph.imperfection = imps[i];
+            q.ph.angle_deg = angs[j];
+            ci_design d;
+            cr_assert_eq(ci_design_find(&q, &d, &err), CI_OK, "%s", err.message);
+            cr_assert(d.n_ok >= 1 && d.ok[0].hi >= worst_end, "corner (%g, %g): %g below %g",
+                      imps[i], angs[j], d.ok[0].hi, worst_end);
+            ci_design_free(&d);
+        }
+    cr_assert(w.cr_min <= 1e-6 && w.cr_max > w.cr_min, "C_R across: %g .. %g", w.cr_min, w.cr_max);
+    cr_log_info("worst at imperfection %g m, angle %g deg: v0 <= %g m/s; C_R there %g .. %g", w.imp,
+                w.ang, worst_end, w.cr_min, w.cr_max);
+    ci_design_worst_free(&w);
+    /* a range of one value: the plain design */
+    ci_design_ranges one = {1e-3, 1e-3, 0.0, 0.0, 0};
+    cr_assert_eq(ci_design_worst_case(&rq, &one, &w, &err), CI_OK);
+    ci_design plain;
+    cr_assert_eq(ci_design_find(&rq, &plain, &err), CI_OK);
+    cr_assert_eq(w.n_samples, 1);
+    cr_assert_eq(w.ok[0].hi, plain.ok[0].hi);
+    ci_design_free(&plain);
+    ci_design_worst_free(&w);
+    ci_design_ranges bad = {2e-3, 1e-3, 0.0, 0.0, 0};
+    cr_assert_eq(ci_design_worst_case(&rq, &bad, &w, &err), CI_EINVAL);
+    cr_assert_str_eq(err.field, "physical.imperfection");
+}

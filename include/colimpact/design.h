@@ -96,4 +96,41 @@ void ci_design_estimate(const ci_design_req *rq, ci_work *w);
 
 void ci_design_free(ci_design *d);
 
+/* The imperfection and the angle as ranges (the paper stresses how much
+   the response moves with e and alpha even when both are tiny): the
+   design at samples x samples points of [imp_lo, imp_hi] x [ang_lo,
+   ang_hi] (a range with lo == hi is one value; samples 0 = 9, at most 33),
+   evenly spaced, ends included. */
+typedef struct {
+    double imp_lo, imp_hi; /* imperfection amplitude, m */
+    double ang_lo, ang_hi; /* angle, degrees, [0, 90) */
+    int samples;
+} ci_design_ranges;
+
+/* The worst case over the ranges: the design of the sample whose first
+   allowable interval ends lowest (the smallest allowable speed or mass),
+   where it is, the intervals where the target holds at every sample, and
+   C_R over all samples at the worst end (how much it moves across the
+   ranges).  Owned: free with ci_design_worst_free(). */
+typedef struct {
+    ci_design worst;        /* the worst sample's design */
+    double imp, ang;        /* where: its imperfection (m) and angle (degrees) */
+    ci_design_interval *ok; /* where the target holds at every sample (SI and nondimensional
+                               of the worst sample's line), increasing */
+    int n_ok;
+    double at;             /* the worst end, SI (NaN when no sample has an end) */
+    double cr_min, cr_max; /* raw C_R over the samples at it */
+    int n_samples;
+    long solves; /* every sample's, and those at the worst end */
+} ci_design_worst;
+
+/* The worst case of rq over rg (rq->ph's imperfection and angle replaced by
+   the samples').  CI_EINVAL naming "physical.imperfection",
+   "physical.angle_deg" or a field of ci_design_find; costs n_samples
+   designs.  err may be NULL. */
+ci_status ci_design_worst_case(const ci_design_req *rq, const ci_design_ranges *rg,
+                               ci_design_worst *out, ci_error *err);
+
+void ci_design_worst_free(ci_design_worst *w);
+
 #endif

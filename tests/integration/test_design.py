@@ -158,3 +158,38 @@ def test_sweep_in_si_bad_requests(edit, field):
     edit(req)
     status, doc = cli("sweep", req)
     assert status == 2 and doc["error"]["field"] == field, doc
+
+
+def test_worst_case_over_ranges(contract):
+    """Imperfection and angle as ranges: the worst case, where it is, and
+    how much C_R moves across them; valid against the contract; the
+    worst sample's end no higher than the plain design's."""
+    req = copy.deepcopy(TUBE)
+    req["physical"]["imperfection"] = [0.2e-3, 2e-3]
+    req["physical"]["angle_deg"] = [0, 2]
+    req["samples"] = 3
+    status, doc = cli("design", req)
+    assert status == 0, doc
+    assert not contract.errors(contract.response_schema(DESIGN, "post", 200), doc)
+    wc = doc["worst_case"]
+    assert wc["samples"] == 9 and wc["imperfection"] == [0.2e-3, 2e-3], wc
+    status, plain = cli("design", TUBE)
+    assert doc["allowable"][0]["v0_ms"][1] <= plain["allowable"][0]["v0_ms"][1]
+    assert wc["allowable_everywhere"][0]["v0_ms"][1] == doc["allowable"][0]["v0_ms"][1]
+    assert wc["cr_across"]["cr_min"] <= wc["cr_across"]["cr_max"]
+
+
+@pytest.mark.parametrize(
+    "edit,field",
+    [
+        (lambda d: d["physical"].update(imperfection=[2e-3, 1e-3]), "physical.imperfection"),
+        (lambda d: d["physical"].update(angle_deg=[0, 95]), "physical.angle_deg"),
+        (lambda d: d["physical"].update(imperfection=[1e-3]), "physical.imperfection"),
+        (lambda d: d.update(samples=5), "samples"),
+    ],
+)
+def test_ranges_bad_requests(edit, field):
+    doc = copy.deepcopy(TUBE)
+    edit(doc)
+    status, err = cli("design", doc)
+    assert status == 2 and err["error"]["field"] == field, err
