@@ -1727,9 +1727,13 @@ components:
             `params.eps_E` (400 without it); for alpha != 0 and N > 1 the
             joints are held on the turning chord.
         params:
-          $ref: '#/components/schemas/Params'
+          oneOf:
+            - $ref: '#/components/schemas/Params'
+            - $ref: '#/components/schemas/RangedParams'
         physical:
-          $ref: '#/components/schemas/Physical'
+          oneOf:
+            - $ref: '#/components/schemas/Physical'
+            - $ref: '#/components/schemas/RangedPhysical'
         options:
           $ref: '#/components/schemas/Options'
     Params:
@@ -1768,6 +1772,65 @@ components:
             0 <= alpha <= 10 and 2 alpha^2 < m (a 400 naming `params.alpha`
             otherwise; the first-order model assumes alpha^2 << m; a warning
             above alpha^2/m = 0.01).
+        N:
+          type: integer
+          default: 1
+          minimum: 1
+          maximum: 1000
+          example: 1
+          description: Number of bays; enters only through s = (-1)^N.
+        eps_E:
+          type: number
+          default: 0
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 1
+          example: 0.001
+          description: |
+            Euler strain (N pi r / l)^2, 0 < eps_E < 1, or 0 when unknown.
+            Only used for the validity warnings (axial-wave parameter w and
+            axial transits per contact), and needed by model `fe`.
+    RangedParams:
+      type: object
+      additionalProperties: false
+      required: [m, v]
+      description: |
+        As `Params`, with e or alpha (or both) a range [min, max]: the
+        answer is the solve at the sample of lowest C_R (9 evenly spaced
+        samples per range, ends included), with `worst_case` saying where
+        it is and C_R's spread over the samples.
+      anyOf:
+        - required: [e]
+          properties:
+            e: {type: array}
+        - required: [alpha]
+          properties:
+            alpha: {type: array}
+      properties:
+        m:
+          type: number
+          minimum: 1.0e-6
+          maximum: 1.0e+6
+          example: 6
+          description: Mass parameter (N pi)^2 eps_E (m_a / m_c) / cos^2(alpha); 1e-6 <= m <= 1e6.
+        v:
+          type: number
+          minimum: 1.0e-6
+          maximum: 1000
+          example: 1
+          description: Velocity parameter v0 cos(alpha) / (N pi c eps_E^1.5); 1e-6 <= v <= 1e3.
+        e:
+          description: Imperfection parameter e_bar, or a range [min, max] of it; |e| <= 100.
+          example: [0.005, 0.02]
+          oneOf:
+            - {type: number, minimum: -100, maximum: 100}
+            - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: -100, maximum: 100}}
+        alpha:
+          description: alpha_bar, or a range [min, max] of it; each value in [0, 10], 2 alpha^2 < m.
+          example: [0, 0.05]
+          oneOf:
+            - {type: number, minimum: 0, maximum: 10}
+            - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0, maximum: 10}}
         N:
           type: integer
           default: 1
@@ -1827,6 +1890,46 @@ components:
           maximum: 1.0e+30
           example: 1.0e-4
           description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
+    RangedPhysical:
+      type: object
+      additionalProperties: false
+      required: [E, rho, A, L, mass, v0]
+      allOf:
+        - oneOf:
+            - required: [I]
+            - required: [r]
+        - anyOf:
+            - required: [imperfection]
+              properties:
+                imperfection: {type: array}
+            - required: [angle_deg]
+              properties:
+                angle_deg: {type: array}
+      description: |
+        As `Physical`, with imperfection or angle_deg (or both) a range
+        [min, max]: the worst case, as for `RangedParams`.
+      properties:
+        E: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 7.0e+10, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 2700, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-4, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-8, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 0.01, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
+        mass: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 10, description: "Attached mass m_a, kg (> 0)."}
+        v0: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 5, description: "Impact speed, m/s (> 0)."}
+        angle_deg:
+          description: Degrees in [0, 90), or a range [min, max].
+          example: [0, 2]
+          oneOf:
+            - {type: number, minimum: 0, exclusiveMaximum: true, maximum: 90}
+            - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 90}}
+        imperfection:
+          description: Imperfection amplitude e, m, or a range [min, max].
+          example: [2.0e-4, 2.0e-3]
+          oneOf:
+            - {type: number, minimum: -1.0e+30, maximum: 1.0e+30}
+            - {type: array, minItems: 2, maxItems: 2, items: {type: number, minimum: -1.0e+30, maximum: 1.0e+30}}
     Options:
       type: object
       additionalProperties: false
@@ -2149,6 +2252,23 @@ components:
             step: {type: number, description: "The largest dtau used."}
             step_limit: {type: number, description: "Stability limit at impact: 2/omega_max (rk4: 2 sqrt(2)/omega_max)."}
             compute_ms: {type: number, description: "Wall time of the core solve (ci_solve alone, CLOCK_MONOTONIC, written exactly: sub-microsecond resolution), ms. A cached answer keeps the time of its computation."}
+        worst_case:
+          type: object
+          description: |
+            Only when the request gave e and alpha (or imperfection and
+            angle_deg) as ranges: this answer is the solve at the sample of
+            lowest C_R; here the ranges, the number of samples, where the
+            worst is, and raw C_R's spread over all samples.
+          additionalProperties: false
+          properties:
+            e: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            alpha: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            imperfection: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            angle_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            samples: {type: integer}
+            at: {type: object, additionalProperties: {type: number}}
+            cr_min: {type: number}
+            cr_max: {type: number}
         cached: {type: boolean, description: "true when the answer came from the cache (HTTP header X-Cache: hit)."}
         versions:
           type: object

@@ -7,6 +7,7 @@
 #include "cache.h"
 #include "clock.h"
 #include "response.h"
+#include "solve_ranges.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,6 +110,14 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
             *state = HD_CACHE_MISS;
     }
 
+    hd_worst worst;
+    int ranged = req.ranges.on[0] || req.ranges.on[1];
+    if (ranged && hd_solve_worst(&req, out, &worst) != 0) { /* req is now the worst sample */
+        free(key);
+        if (state && *state == HD_CACHE_MISS)
+            *state = HD_CACHE_NONE;
+        return;
+    }
     ci_work work;
     ci_estimate_work(req.model, &req.params, &req.options, &work);
     if (hd_budget_admit(&req.options, &work, out) != 0) {
@@ -129,6 +138,8 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     }
     out->body = csv ? hd_solve_csv(&req, &res) : hd_solve_response(&req, &res, ms);
     ci_result_free(&res);
+    if (ranged && out->body)
+        out->body = hd_worst_insert(out->body, &req, &worst);
     if (out->body) {
         out->http_status = 200;
         out->content_type = csv ? HD_CSV_TYPE : NULL;

@@ -353,6 +353,49 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
     return 0;
 }
 
+/* obj.key as a range [min, max] (min <= max, finite): replaced by min in
+   obj, so that the parsers read the request at its low end; 1 when it was
+   a range, 0 when not, -1 with err set. */
+static int take_one_range(cJSON *obj, const char *path, const char *key, double *lo, double *hi,
+                          hd_reply *err)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!cJSON_IsArray(v))
+        return 0;
+    char field[48];
+    snprintf(field, sizeof field, "%s.%s", path, key);
+    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
+        !cJSON_IsNumber(v->child->next) || !isfinite(v->child->valuedouble) ||
+        !isfinite(v->child->next->valuedouble) ||
+        v->child->valuedouble > v->child->next->valuedouble)
+        return fd_bad(err, "invalid_value", field,
+                      "%s is a number or a range [min, max] of two numbers, min <= max", field);
+    *lo = v->child->valuedouble;
+    *hi = v->child->next->valuedouble;
+    if (!cJSON_ReplaceItemInObjectCaseSensitive(obj, key, cJSON_CreateNumber(*lo)))
+        return fd_bad(err, "internal", field, "out of memory");
+    return 1;
+}
+
+/* Ranges of e and alpha (params) or imperfection and angle_deg (physical). */
+static int take_ranges(cJSON *root, hd_ranges *r, hd_reply *err)
+{
+    cJSON *params = cJSON_GetObjectItemCaseSensitive(root, "params");
+    cJSON *physical = cJSON_GetObjectItemCaseSensitive(root, "physical");
+    cJSON *o = cJSON_IsObject(params) ? params : cJSON_IsObject(physical) ? physical : NULL;
+    if (!o || (cJSON_IsObject(params) && cJSON_IsObject(physical)))
+        return 0; /* parse_root names what is wrong */
+    const char *path = o == params ? "params" : "physical";
+    const char *keys[2] = {o == params ? "e" : "imperfection", o == params ? "alpha" : "angle_deg"};
+    for (int k = 0; k < 2; k++) {
+        int rc = take_one_range(o, path, keys[k], &r->lo[k], &r->hi[k], err);
+        if (rc < 0)
+            return -1;
+        r->on[k] = rc;
+    }
+    return 0;
+}
+
 int hd_parse_json(const char *json, size_t len, cJSON **root, hd_reply *err)
 {
     const char *why = NULL, *end = NULL;
@@ -381,7 +424,9 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
     if (hd_parse_json(json, len, &root, err) < 0)
         return -1;
     memset(req, 0, sizeof *req);
-    int rc = parse_root(root, req, err);
+    int rc = take_ranges(root, &req->ranges, err);
+    if (rc == 0)
+        rc = parse_root(root, req, err);
     cJSON_Delete(root);
     return rc;
 }
@@ -467,6 +512,11 @@ char *hd_canonical_request(const hd_solve_req *req)
         jw_end_obj(&w);
     } else {
         jw_null(&w, "physical");
+    }
+    if (req->ranges.on[0] || req->ranges.on[1]) { /* only then: other keys stay as they were */
+        double r[4] = {req->ranges.lo[0], req->ranges.hi[0], req->ranges.lo[1], req->ranges.hi[1]};
+        jw_num_array(&w, "ranges", r, 4, 1.0);
+        jw_long(&w, "range_samples", HD_RANGE_SAMPLES);
     }
     put_output(&w, &req->output);
     jw_end_obj(&w);

@@ -14,8 +14,18 @@
 
 #define HD_MAX_BODY (1024u * 1024u) /* bytes of a request body (413 above) */
 
+/* The imperfection and the angle of a solve given as ranges [min, max]:
+   e and alpha (params), or imperfection (m) and angle_deg (physical); the
+   request's own values are the lows.  The answer is the worst case. */
+#define HD_RANGE_SAMPLES 9 /* per ranged quantity, evenly spaced, ends included */
+typedef struct {
+    int on[2]; /* [0] e or imperfection, [1] alpha or angle_deg */
+    double lo[2], hi[2];
+} hd_ranges;
+
 /* A validated solve request: everything ci_solve() needs, defaults filled. */
 typedef struct {
+    hd_ranges ranges;   /* given as ranges: the worst case is answered */
     ci_model model;     /* as requested; CI_MODEL_AUTO lets the core choose */
     ci_params params;   /* validated; derived from phys when physical != 0 */
     ci_options options; /* validated; damping resolved to c_u, c_f */

@@ -193,3 +193,48 @@ def test_ranges_bad_requests(edit, field):
     edit(doc)
     status, err = cli("design", doc)
     assert status == 2 and err["error"]["field"] == field, err
+
+
+def test_solve_over_ranges_answers_the_worst_case(make_server, contract):
+    """e and alpha as ranges: the answer is the solve at the lowest-C_R
+    sample (its C_R the samples' minimum, no higher than the corners'),
+    with worst_case; valid against the contract; cached; the same in SI."""
+    s = make_server()
+    body = {"model": "first_order", "params": {"m": 6, "v": 1, "e": [0.005, 0.02],
+                                               "alpha": [0, 0.05]},
+            "options": {"history": 0}}
+    r = s.solve(body)
+    assert r.status == 200 and r.header("X-Cache") == "miss", r.body[:300]
+    doc = check_json(r)
+    assert not contract.errors(contract.response_schema("/v1/solve", "post", 200), doc)
+    wc = doc["worst_case"]
+    assert wc["samples"] == 81 and wc["cr_min"] == doc["cr_raw"] <= wc["cr_max"], wc
+    assert doc["params"]["e"] == wc["at"]["e"] and doc["params"]["alpha"] == wc["at"]["alpha"]
+    for e in (0.005, 0.02):
+        for a in (0, 0.05):
+            status, one = cli("solve", {"model": "first_order",
+                                         "params": {"m": 6, "v": 1, "e": e, "alpha": a},
+                                         "options": {"history": 0}})
+            assert status == 0 and one["cr_raw"] >= doc["cr_raw"], (e, a, one["cr_raw"])
+    hit = s.solve(body)
+    assert hit.header("X-Cache") == "hit" and check_json(hit)["worst_case"] == wc
+    ph = {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1.0, "mass": 50, "v0": 1,
+          "imperfection": [2e-4, 2e-3], "angle_deg": [0, 2]}
+    status, doc = cli("solve", {"physical": ph, "options": {"history": 0}})
+    assert status == 0, doc
+    assert 2e-4 <= doc["worst_case"]["at"]["imperfection"] <= 2e-3, doc["worst_case"]
+    assert not contract.errors(contract.response_schema("/v1/solve", "post", 200), doc)
+
+
+@pytest.mark.parametrize(
+    "params,field",
+    [
+        ({"m": 6, "v": 1, "e": [0.02, 0.01]}, "params.e"),
+        ({"m": 6, "v": 1, "e": [0.01]}, "params.e"),
+        ({"m": 6, "v": 1, "alpha": [0, 20]}, "params.alpha"),
+        ({"m": 6, "v": 1, "alpha": [0, "x"]}, "params.alpha"),
+    ],
+)
+def test_solve_ranges_bad_requests(params, field):
+    status, doc = cli("solve", {"params": params})
+    assert status == 2 and doc["error"]["field"] == field, doc

@@ -36,6 +36,7 @@ HEADERS = [
     "include/colimpact/colimpact.h",
     "include/colimpact/regions.h",
     "include/colimpact/sweep.h",
+    "include/colimpact/boundary.h",
     "server/batch.h",
     "server/request.h",
 ]
@@ -591,6 +592,19 @@ ANSWER_AND_PROSE = {
     "HD_BATCH_MAX_LINES": lambda c, v: "at most %d request lines" % v in c.doc["info"]["description"],
     "HD_BATCH_MAX_REPLY": lambda c, v: "bounded to %d MiB" % (v >> 20) in _text(c).replace("\n", " ").replace("  ", " "),
     "HD_MAX_BODY": lambda c, v: "(%d bytes)" % v in c.doc["info"]["description"],
+    "HD_RANGE_SAMPLES": lambda c, v: "%d evenly spaced" % v in c.schema_of("RangedParams")["description"],
+    "CI_BOUNDARY_LEVELS_MAX": lambda c, v: _prop(c, "BoundaryRequest", "levels")["maxItems"] == v,
+    "CI_BOUNDARY_SCAN_DEFAULT": lambda c, v: _prop(c, "BoundaryRequest", "scan")["default"] == v,
+    "CI_BOUNDARY_SCAN_MIN": lambda c, v: _prop(c, "BoundaryRequest", "scan")["not"]["maximum"] + 1 == v,
+    "CI_BOUNDARY_SCAN_MAX": lambda c, v: _prop(c, "BoundaryRequest", "scan")["maximum"] == v,
+    "CI_BOUNDARY_NODES_MAX": lambda c, v: "At most %d nodes" % v in _prop(c, "BoundaryRequest", "scan")["description"],
+    "CI_BOUNDARY_TOL_DEFAULT": lambda c, v: _prop(c, "BoundaryRequest", "tolerance")["default"] == v,
+    "CI_BOUNDARY_TOL_MIN": lambda c, v: _prop(c, "BoundaryRequest", "tolerance")["not"]["maximum"] == v,
+    "CI_BOUNDARY_TOL_MAX": lambda c, v: _prop(c, "BoundaryRequest", "tolerance")["maximum"] == v,
+    "CI_BOUNDARY_M_LO": lambda c, v: says(_prop(c, "BoundaryRequest", "range")["description"], "m in [max(%s, 4 alpha^2)", v),
+    "CI_BOUNDARY_M_HI": lambda c, v: says(_prop(c, "BoundaryRequest", "range")["description"], "4 alpha^2), %s]", v),
+    "CI_BOUNDARY_V_LO": lambda c, v: says(_prop(c, "BoundaryRequest", "range")["description"], "v in [%s,", v),
+    "CI_BOUNDARY_V_HI": lambda c, v: says(_prop(c, "BoundaryRequest", "range")["description"], ", %s].", v),
 }
 
 # Macros that are neither a limit of a request nor in an answer.
