@@ -39,12 +39,13 @@ static int take_range(cJSON *physical, const char *key, double *lo, double *hi, 
         return 0;
     char field[48];
     snprintf(field, sizeof field, "physical.%s", key);
-    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
-        !cJSON_IsNumber(v->child->next) || !isfinite(v->child->valuedouble) ||
-        !isfinite(v->child->next->valuedouble) ||
+    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) || !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", field,
+                      "%s is a number or a range [min, max] of two numbers", field);
+    if (!isfinite(v->child->valuedouble) || !isfinite(v->child->next->valuedouble) ||
         v->child->valuedouble > v->child->next->valuedouble)
-        return fd_bad(err, "invalid_value", field,
-                      "%s is a number or a range [min, max] of two numbers, min <= max", field);
+        return fd_bad(err, "invalid_value", field, "%s = [min, max] needs finite min <= max",
+                      field);
     *lo = v->child->valuedouble;
     *hi = v->child->next->valuedouble;
     cJSON_Delete(cJSON_DetachItemFromObjectCaseSensitive(physical, key));

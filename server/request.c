@@ -364,12 +364,13 @@ static int take_one_range(cJSON *obj, const char *path, const char *key, double 
         return 0;
     char field[48];
     snprintf(field, sizeof field, "%s.%s", path, key);
-    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) ||
-        !cJSON_IsNumber(v->child->next) || !isfinite(v->child->valuedouble) ||
-        !isfinite(v->child->next->valuedouble) ||
+    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) || !cJSON_IsNumber(v->child->next))
+        return fd_bad(err, "invalid_type", field,
+                      "%s is a number or a range [min, max] of two numbers", field);
+    if (!isfinite(v->child->valuedouble) || !isfinite(v->child->next->valuedouble) ||
         v->child->valuedouble > v->child->next->valuedouble)
-        return fd_bad(err, "invalid_value", field,
-                      "%s is a number or a range [min, max] of two numbers, min <= max", field);
+        return fd_bad(err, "invalid_value", field, "%s = [min, max] needs finite min <= max",
+                      field);
     *lo = v->child->valuedouble;
     *hi = v->child->next->valuedouble;
     if (!cJSON_ReplaceItemInObjectCaseSensitive(obj, key, cJSON_CreateNumber(*lo)))
