@@ -978,6 +978,8 @@ components:
         m: {type: number}
         v: {type: number}
         kind: {type: string, enum: [crossing, jump], description: "crossing: C_R passes the level here; jump: C_R jumps across it (the end grazing the wall), the boundary runs on through it."}
+        mass_kg: {type: number, description: "SI maps: the point's mass."}
+        v0_ms: {type: number, description: "SI maps: the point's impact speed."}
         cr_a: {type: number, description: "Jumps only: raw C_R at the lower end of the final bracket (smaller m on an edge at fixed v, smaller v at fixed m)."}
         cr_b: {type: number, description: "Jumps only: raw C_R at the upper end."}
     Branches:
@@ -993,14 +995,26 @@ components:
           $ref: '#/components/schemas/CurvePoint'
     EulerBranches:
       type: array
-      description: Branches of the Euler line; each an ordered list of points.
+      description: Branches of the Euler line; each an ordered list of points (SI maps add mass_kg and v0_ms).
       items:
         type: array
         items:
-          $ref: '#/components/schemas/MV'
+          type: object
+          required: [m, v]
+          additionalProperties: false
+          properties:
+            m: {type: number}
+            v: {type: number}
+            mass_kg: {type: number}
+            v0_ms: {type: number}
     RegionsRequest:
       type: object
       additionalProperties: false
+      description: |
+        Nondimensional (e, alpha, N, m_range, v_range) or in SI (physical,
+        the column without mass and v0, with mass_range and v0_range): then
+        every curve point also carries `mass_kg` and `v0_ms`, and the answer
+        the factors (`physical_plane`).  The picture stays nondimensional.
       properties:
         e: {type: number, default: 0, minimum: -100, maximum: 100, example: 0.01, description: "Imperfection parameter, as params.e."}
         alpha: {type: number, default: 0, minimum: 0, maximum: 10, example: 0, description: "alpha_bar, as params.alpha; 2 alpha^2 < m_range[0] (else a 400 naming alpha)."}
@@ -1037,6 +1051,22 @@ components:
           example: 0.001
           description: "Relative accuracy in m of a boundary point, [1e-6, 0.05]; 0 = the default."
         format: {type: string, enum: [json, svg], default: json, example: json}
+        physical:
+          $ref: '#/components/schemas/PlanePhysical'
+        mass_range:
+          type: array
+          description: "With physical: [lo, hi] of the attached mass, kg (default: m_range's default in kg)."
+          items: {type: number, exclusiveMinimum: true, minimum: 0}
+          minItems: 2
+          maxItems: 2
+          example: [1, 1000]
+        v0_range:
+          type: array
+          description: "With physical: [lo, hi] of the impact speed, m/s (default: v_range's default in m/s)."
+          items: {type: number, exclusiveMinimum: true, minimum: 0}
+          minItems: 2
+          maxItems: 2
+          example: [0.01, 10]
         options:
           $ref: '#/components/schemas/RegionsOptions'
     RegionsOptions:
@@ -1085,6 +1115,16 @@ components:
           $ref: '#/components/schemas/Branches'
         transition_collapse:
           $ref: '#/components/schemas/Branches'
+        physical_plane:
+          type: object
+          description: SI maps only.
+          additionalProperties: false
+          properties:
+            m_per_kg: {type: number}
+            v_per_ms: {type: number}
+            eps_E: {type: number}
+            mass_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            v0_range: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
         euler:
           $ref: '#/components/schemas/EulerBranches'
         jumps:
@@ -1875,6 +1915,39 @@ components:
         N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
         mass: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 10, description: "Attached mass m_a, kg (> 0)."}
         v0: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 5, description: "Impact speed, m/s (> 0)."}
+        angle_deg:
+          type: number
+          default: 0
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 90
+          example: 10
+          description: Angle between the column axis and the wall normal, degrees, in [0, 90).
+        imperfection:
+          type: number
+          default: 0
+          minimum: -1.0e+30
+          maximum: 1.0e+30
+          example: 1.0e-4
+          description: Imperfection amplitude e, m (the half sine e sin(N pi s / l) in every bay).
+    PlanePhysical:
+      type: object
+      additionalProperties: false
+      required: [E, rho, A, L]
+      oneOf:
+        - required: [I]
+        - required: [r]
+      description: |
+        The column as in `Physical` (SI) without `mass` and `v0`: a region
+        map of it spans mass and impact speed (`mass_range`, `v0_range`).
+      properties:
+        E: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 7.0e+10, description: "Young's modulus, Pa (> 0)."}
+        rho: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 2700, description: "Density, kg/m^3 (> 0)."}
+        A: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-4, description: "Cross-section area, m^2 (> 0)."}
+        I: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1.0e-8, description: "Second moment of area, m^4 (> 0); r = sqrt(I/A)."}
+        r: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 0.01, description: "Radius of gyration, m (> 0)."}
+        L: {type: number, exclusiveMinimum: true, minimum: 0, maximum: 1.0e+30, example: 1, description: "Column length l, m (> 0)."}
+        N: {type: integer, default: 1, minimum: 1, maximum: 1000, example: 1, description: "Number of bays."}
         angle_deg:
           type: number
           default: 0

@@ -8,6 +8,7 @@
 #include "cache.h"
 #include "clock.h"
 #include "fields.h"
+#include "request.h"
 #include "jsonw.h"
 #include "colimpact/regions.h"
 #include "svg.h"
@@ -26,8 +27,58 @@ int hd_threads(void)
     return n < 1 ? 1 : n > CI_THREADS_MAX ? CI_THREADS_MAX : (int)n;
 }
 
-static const char *const regions_keys[] = {"e",    "alpha", "N",      "m_range", "v_range",
-                                           "grid", "tol_m", "format", "options", NULL};
+static const char *const regions_keys[] = {
+    "e",      "alpha",   "N",        "m_range",    "v_range",  "grid", "tol_m",
+    "format", "options", "physical", "mass_range", "v0_range", NULL};
+
+/* A map given in SI: m per kg of mass and v per m/s of impact speed. */
+typedef struct {
+    int on;
+    double m_per_kg, v_per_ms, eps_E;
+} si_plane;
+
+/* physical (without mass and v0) instead of e, alpha, N, m_range,
+   v_range: the column's plane, its box from mass_range and v0_range (SI;
+   default the nondimensional default box).  0, or -1 with err set. */
+static int get_physical_plane(const cJSON *root, const cJSON *physical, ci_regions_req *rq,
+                              si_plane *si, hd_reply *err)
+{
+    static const char *const nd[] = {"e", "alpha", "N", "m_range", "v_range"};
+    for (int k = 0; k < 5; k++)
+        if (cJSON_GetObjectItemCaseSensitive(root, nd[k]))
+            return fd_bad(err, "invalid_value", nd[k],
+                          "give the map nondimensional (e, alpha, N, m_range, v_range) or in SI "
+                          "(physical, mass_range, v0_range), not both");
+    ci_physical ph;
+    if (hd_parse_physical(physical, HD_PHYSICAL_PLANE, &ph, NULL, err) < 0)
+        return -1;
+    ph.mass = 1.0; /* m and v are proportional to them */
+    ph.v0 = 1.0;
+    ci_params unit;
+    ci_scales sc;
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_physical_to_params(&ph, &unit, &sc, &cerr);
+    if (st != CI_OK) {
+        hd_reply_core_error(err, st, &cerr);
+        return -1;
+    }
+    *si = (si_plane){1, unit.m, unit.v, unit.eps_E};
+    rq->e = unit.e;
+    rq->alpha = unit.alpha;
+    rq->N = unit.N;
+    double lo, hi;
+    int got = fd_get_range(root, "mass_range", &lo, &hi, err);
+    if (got < 0)
+        return -1;
+    if (got)
+        rq->m_lo = lo * si->m_per_kg, rq->m_hi = hi * si->m_per_kg;
+    if ((got = fd_get_range(root, "v0_range", &lo, &hi, err)) < 0)
+        return -1;
+    if (got)
+        rq->v_lo = lo * si->v_per_ms, rq->v_hi = hi * si->v_per_ms;
+    return 0;
+}
 
 static const char *format_name(int i)
 {
@@ -117,7 +168,7 @@ static int check_values(const ci_regions_req *rq, hd_reply *out)
 }
 
 /* The canonical text of a validated regions request (the cache key). */
-static char *regions_key(const ci_regions_req *rq, int svg)
+static char *regions_key(const ci_regions_req *rq, const si_plane *si, int svg)
 {
     const ci_options *s = &rq->solve;
     strbuf b = STRBUF_INIT;
@@ -141,6 +192,11 @@ static char *regions_key(const ci_regions_req *rq, int svg)
     jw_long(&w, "grid_v", rq->grid_v);
     jw_num(&w, "tol_m", rq->tol_m);
     jw_str(&w, "format", svg ? "svg" : "json", 8);
+    if (si->on) { /* only then: the keys of other maps stay as they were */
+        jw_num(&w, "m_per_kg", si->m_per_kg);
+        jw_num(&w, "v_per_ms", si->v_per_ms);
+        jw_num(&w, "eps_E", si->eps_E);
+    }
     jw_obj(&w, "options");
     jw_str(&w, "integrator", ci_integrator_name(s->integrator), 32);
     jw_num(&w, "step", s->step);
@@ -157,7 +213,8 @@ static char *regions_key(const ci_regions_req *rq, int svg)
 
 /* A level's curves (kinds 1: each point flagged crossing or jump, a jump
    with C_R on both sides) or the Euler line's (kinds 0). */
-static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n, int kinds)
+static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n, int kinds,
+                       const si_plane *si)
 {
     jw_arr(w, name);
     for (int k = 0; k < n; k++) {
@@ -167,6 +224,10 @@ static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n, i
             jw_obj(w, NULL);
             jw_num(w, "m", p->m);
             jw_num(w, "v", p->v);
+            if (si->on) {
+                jw_num(w, "mass_kg", p->m / si->m_per_kg);
+                jw_num(w, "v0_ms", p->v / si->v_per_ms);
+            }
             if (kinds)
                 jw_str(w, "kind", p->jump ? "jump" : "crossing", 16);
             if (kinds && p->jump) {
@@ -180,7 +241,8 @@ static void put_curves(jwriter *w, const char *name, const ci_curve *c, int n, i
     jw_end_arr(w);
 }
 
-static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int threads, double ms)
+static char *regions_json(const ci_regions_req *rq, const si_plane *si, const ci_regions *r,
+                          int threads, double ms)
 {
     strbuf b = STRBUF_INIT;
     jwriter w;
@@ -192,9 +254,20 @@ static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int thr
     jw_long(&w, "N", rq->N);
     jw_num_array(&w, "m_range", mr, 2, 1.0);
     jw_num_array(&w, "v_range", vr, 2, 1.0);
-    put_curves(&w, "linear_transition", r->lt, r->n_lt, 1);
-    put_curves(&w, "transition_collapse", r->tc, r->n_tc, 1);
-    put_curves(&w, "euler", r->euler, r->n_euler, 0);
+    if (si->on) {
+        double kg[2] = {rq->m_lo / si->m_per_kg, rq->m_hi / si->m_per_kg};
+        double ms_[2] = {rq->v_lo / si->v_per_ms, rq->v_hi / si->v_per_ms};
+        jw_obj(&w, "physical_plane");
+        jw_num(&w, "m_per_kg", si->m_per_kg);
+        jw_num(&w, "v_per_ms", si->v_per_ms);
+        jw_num(&w, "eps_E", si->eps_E);
+        jw_num_array(&w, "mass_range", kg, 2, 1.0);
+        jw_num_array(&w, "v0_range", ms_, 2, 1.0);
+        jw_end_obj(&w);
+    }
+    put_curves(&w, "linear_transition", r->lt, r->n_lt, 1, si);
+    put_curves(&w, "transition_collapse", r->tc, r->n_tc, 1, si);
+    put_curves(&w, "euler", r->euler, r->n_euler, 0, si);
     jw_arr(&w, "jumps");
     for (int k = 0; k < r->n_jumps; k++) {
         jw_obj(&w, NULL);
@@ -244,12 +317,14 @@ static char *regions_json(const ci_regions_req *rq, const ci_regions *r, int thr
 }
 
 /* Parse and validate a regions request into rq (and *svg). */
-static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *svg, hd_reply *out)
+static int parse_regions(const char *json, size_t len, ci_regions_req *rq, si_plane *si, int *svg,
+                         hd_reply *out)
 {
     cJSON *root = NULL;
-    const cJSON *options = NULL;
-    int fmt = 0, rc = -1;
+    const cJSON *options = NULL, *physical = NULL;
+    int fmt = 0, rc = -1, has_physical = 0;
     ci_regions_req_default(rq);
+    memset(si, 0, sizeof *si);
     if (hd_parse_json(json, len, &root, out) < 0)
         return -1;
     if (!cJSON_IsObject(root)) {
@@ -258,12 +333,27 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, int *
         goto done;
     }
     if (fd_check_keys(root, "", regions_keys, out) < 0 ||
-        fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
-        fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
-        fd_get_int(root, "", "N", &rq->N, out) < 0 ||
-        fd_get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
-        fd_get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0 ||
-        get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
+        (has_physical = fd_get_object(root, "", "physical", &physical, out)) < 0)
+        goto done;
+    if (has_physical) {
+        if (get_physical_plane(root, physical, rq, si, out) < 0)
+            goto done;
+    } else if (cJSON_GetObjectItemCaseSensitive(root, "mass_range") ||
+               cJSON_GetObjectItemCaseSensitive(root, "v0_range")) {
+        const char *f =
+            cJSON_GetObjectItemCaseSensitive(root, "mass_range") ? "mass_range" : "v0_range";
+        fd_bad(out, "invalid_value", f,
+               "%s is the SI box of a map of a physical column: give physical too (or m_range "
+               "and v_range, nondimensional)",
+               f);
+        goto done;
+    } else if (fd_get_number(root, "", "e", 0, &rq->e, out) < 0 ||
+               fd_get_number(root, "", "alpha", 0, &rq->alpha, out) < 0 ||
+               fd_get_int(root, "", "N", &rq->N, out) < 0 ||
+               fd_get_range(root, "m_range", &rq->m_lo, &rq->m_hi, out) < 0 ||
+               fd_get_range(root, "v_range", &rq->v_lo, &rq->v_hi, out) < 0)
+        goto done;
+    if (get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
         fd_get_number(root, "", "tol_m", 0, &rq->tol_m, out) < 0 ||
         fd_get_choice(root, "", "format", 2, format_name, &fmt, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0)
@@ -297,6 +387,7 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
                 hd_cache_state *state, int *svg)
 {
     ci_regions_req rq;
+    si_plane si;
     ci_regions r;
     ci_error cerr;
     char *key = NULL;
@@ -306,10 +397,10 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
     *svg = 0;
     if (state)
         *state = HD_CACHE_NONE;
-    if (parse_regions(json, len, &rq, svg, out) < 0)
+    if (parse_regions(json, len, &rq, &si, svg, out) < 0)
         return;
     rq.threads = threads;
-    if (db && (key = regions_key(&rq, *svg)) != NULL) {
+    if (db && (key = regions_key(&rq, &si, *svg)) != NULL) {
         char *hit = NULL;
         size_t hit_len = 0;
         if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
@@ -340,7 +431,7 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
         hd_reply_core_error(out, st, &cerr);
         return;
     }
-    out->body = *svg ? svg_regions(&r, &rq) : regions_json(&rq, &r, threads, ms);
+    out->body = *svg ? svg_regions(&r, &rq) : regions_json(&rq, &si, &r, threads, ms);
     ci_regions_free(&r);
     if (!out->body) {
         free(key);

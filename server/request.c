@@ -85,12 +85,17 @@ int hd_parse_physical(const cJSON *o, int one_free, ci_physical *ph, ci_vary *fr
         fd_get_number(o, path, "angle_deg", 0, &ph->angle_deg, err) < 0 ||
         fd_get_number(o, path, "imperfection", 0, &ph->imperfection, err) < 0)
         return -1;
-    if (one_free && has_mass == has_v0)
+    if (one_free == HD_PHYSICAL_PLANE && (has_mass || has_v0))
+        return fd_bad(err, "invalid_value", has_mass ? "physical.mass" : "physical.v0",
+                      "a region map in SI spans mass and v0: give mass_range and v0_range, not "
+                      "physical.%s",
+                      has_mass ? "mass" : "v0");
+    if (one_free == 1 && has_mass == has_v0)
         return fd_bad(err, has_mass ? "invalid_value" : "missing_field",
                       has_mass ? "physical.v0" : "physical.mass",
                       "leave out exactly one of physical.v0 (then the allowable impact speed is "
                       "asked) and physical.mass (then the allowable mass)");
-    if (free)
+    if (free && one_free == 1)
         *free = !has_v0 ? CI_VARY_V : CI_VARY_M;
     if (has_I && has_r)
         return fd_bad(err, "invalid_value", "physical.I",

@@ -63,9 +63,11 @@ int hd_parse_json(const char *json, size_t len, struct cJSON **root, hd_reply *e
 /* A params object at path (keys m, v, e, alpha, N, eps_E; m and v required
    except the one named optional, may be NULL).  No range checks. */
 /* A request's physical object (SI) into *ph, checked for its members and
-   their types (the core checks the values).  one_free: exactly one of mass
-   and v0 must be absent (*free: CI_VARY_V when v0 is, CI_VARY_M when mass
-   is); else both are required.  -1 with err set on a failure. */
+   their types (the core checks the values).  one_free 1: exactly one of
+   mass and v0 must be absent (*free: CI_VARY_V when v0 is, CI_VARY_M when
+   mass is); HD_PHYSICAL_PLANE: both (a map over mass and v0); 0: both are
+   required.  -1 with err set on a failure. */
+enum { HD_PHYSICAL_PLANE = 2 };
 int hd_parse_physical(const struct cJSON *o, int one_free, ci_physical *ph, ci_vary *free,
                       hd_reply *err);
 int hd_parse_params(const struct cJSON *o, const char *path, const char *optional, ci_params *p,

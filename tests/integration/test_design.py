@@ -238,3 +238,40 @@ def test_solve_over_ranges_answers_the_worst_case(make_server, contract):
 def test_solve_ranges_bad_requests(params, field):
     status, doc = cli("solve", {"params": params})
     assert status == 2 and doc["error"]["field"] == field, doc
+
+
+def test_region_map_in_si_is_the_nondimensional_map(contract):
+    """A map of the tube over mass and speed: the nondimensional map of the
+    same box, every point with mass_kg = m / m_per_kg and v0_ms = v /
+    v_per_ms; valid against the contract."""
+    ph = {k: v for k, v in TUBE["physical"].items() if k != "mass"}
+    status, doc = cli("regions", {"physical": ph, "mass_range": [1, 1000], "v0_range": [0.01, 10]})
+    assert status == 0, doc
+    assert not contract.errors(contract.response_schema("/v1/regions", "post", 200), doc)
+    plane = doc["physical_plane"]
+    status, ref = cli("regions", {"e": doc["e"], "alpha": doc["alpha"], "N": doc["N"],
+                                  "m_range": doc["m_range"], "v_range": doc["v_range"]})
+    assert status == 0, ref
+    for key in ("linear_transition", "transition_collapse"):
+        a = [(p["m"], p["v"]) for br in doc[key] for p in br]
+        b = [(p["m"], p["v"]) for br in ref[key] for p in br]
+        assert a == b, key
+        for br in doc[key]:
+            for p in br:
+                assert abs(p["mass_kg"] * plane["m_per_kg"] / p["m"] - 1) < 1e-12
+                assert abs(p["v0_ms"] * plane["v_per_ms"] / p["v"] - 1) < 1e-12
+
+
+@pytest.mark.parametrize(
+    "body,field",
+    [
+        ({"physical": {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1.0}, "e": 0.01},
+         "e"),
+        ({"physical": {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1.0,
+                       "mass": 5}}, "physical.mass"),
+        ({"mass_range": [1, 10]}, "mass_range"),
+    ],
+)
+def test_region_map_in_si_bad_requests(body, field):
+    status, doc = cli("regions", body)
+    assert status == 2 and doc["error"]["field"] == field, doc
