@@ -756,13 +756,27 @@ paths:
         boundary, outside the box, or on a line of constant v that one of the
         curves does not cross is solved directly (`method: solved`, with its
         `cr_raw`).  The query takes exactly the parameters listed, each at
-        most once: an unknown or repeated one is a 400 naming it.
+        most once: an unknown or repeated one is a 400 naming it.  In SI:
+        the column and the point as a solve's `physical` members (E, rho,
+        A, I or r, L, N, mass, v0, angle_deg, imperfection) instead of m,
+        v, e, alpha: converted as a solve converts them (mixing both is a
+        400 naming the nondimensional one).
       parameters:
         - $ref: '#/components/parameters/ClassifyM'
         - $ref: '#/components/parameters/ClassifyV'
         - $ref: '#/components/parameters/ClassifyE'
         - $ref: '#/components/parameters/ClassifyAlpha'
         - $ref: '#/components/parameters/ClassifyN'
+        - $ref: '#/components/parameters/ClassifySIE'
+        - $ref: '#/components/parameters/ClassifySIRho'
+        - $ref: '#/components/parameters/ClassifySIA'
+        - $ref: '#/components/parameters/ClassifySII'
+        - $ref: '#/components/parameters/ClassifySIR'
+        - $ref: '#/components/parameters/ClassifySIL'
+        - $ref: '#/components/parameters/ClassifySIMass'
+        - $ref: '#/components/parameters/ClassifySIV0'
+        - $ref: '#/components/parameters/ClassifySIAngleDeg'
+        - $ref: '#/components/parameters/ClassifySIImperfection'
       responses:
         '200':
           description: The region.
@@ -837,6 +851,16 @@ paths:
         - $ref: '#/components/parameters/ClassifyE'
         - $ref: '#/components/parameters/ClassifyAlpha'
         - $ref: '#/components/parameters/ClassifyN'
+        - $ref: '#/components/parameters/ClassifySIE'
+        - $ref: '#/components/parameters/ClassifySIRho'
+        - $ref: '#/components/parameters/ClassifySIA'
+        - $ref: '#/components/parameters/ClassifySII'
+        - $ref: '#/components/parameters/ClassifySIR'
+        - $ref: '#/components/parameters/ClassifySIL'
+        - $ref: '#/components/parameters/ClassifySIMass'
+        - $ref: '#/components/parameters/ClassifySIV0'
+        - $ref: '#/components/parameters/ClassifySIAngleDeg'
+        - $ref: '#/components/parameters/ClassifySIImperfection'
       responses:
         '200':
           description: As GET, without the body.
@@ -860,15 +884,15 @@ components:
     ClassifyM:
       name: m
       in: query
-      required: true
-      description: Mass parameter, as `params.m` of a solve.
+      required: false
+      description: Mass parameter, as `params.m` of a solve.  Required unless the point is given in SI (E, rho, A, I or r, L, mass, v0, ...).
       schema: {type: number, minimum: 1.0e-6, maximum: 1.0e+6}
       example: 6
     ClassifyV:
       name: v
       in: query
-      required: true
-      description: Velocity parameter, as `params.v` of a solve.
+      required: false
+      description: Velocity parameter, as `params.v` of a solve.  Required unless the point is given in SI.
       schema: {type: number, minimum: 1.0e-6, maximum: 1000}
       example: 1
     ClassifyE:
@@ -880,7 +904,7 @@ components:
     ClassifyAlpha:
       name: alpha
       in: query
-      description: Impact-angle parameter, as `params.alpha` of a solve (2 alpha^2 < m).  A point with 2 alpha^2 >= 0.01 (the box's smallest m) is solved directly.
+      description: Impact-angle parameter, as `params.alpha` of a solve (2 alpha^2 < m).  The map's box starts at m = max(0.01, 4 alpha^2); a point below it is solved directly.
       schema: {type: number, default: 0, minimum: 0, maximum: 10}
       example: 0
     ClassifyN:
@@ -889,6 +913,66 @@ components:
       description: Number of bays, as `params.N` of a solve.
       schema: {type: integer, default: 1, minimum: 1, maximum: 1000}
       example: 1
+    ClassifySIE:
+      name: E
+      in: query
+      description: "Young's modulus, Pa (SI point: as physical.E of a solve)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 7.0e+10
+    ClassifySIRho:
+      name: rho
+      in: query
+      description: "Density, kg/m^3 (SI point)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 2700
+    ClassifySIA:
+      name: A
+      in: query
+      description: "Cross-section area, m^2 (SI point)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 7.54e-5
+    ClassifySII:
+      name: I
+      in: query
+      description: "Second moment of area, m^4 (SI point; or r)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 1.0e-8
+    ClassifySIR:
+      name: r
+      in: query
+      description: "Radius of gyration, m (SI point; or I)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 8.49e-3
+    ClassifySIL:
+      name: L
+      in: query
+      description: "Column length, m (SI point)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 1
+    ClassifySIMass:
+      name: mass
+      in: query
+      description: "Attached mass, kg (SI point)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 50
+    ClassifySIV0:
+      name: v0
+      in: query
+      description: "Impact speed, m/s (SI point)."
+      schema: {type: number, exclusiveMinimum: true, minimum: 0}
+      example: 1
+    ClassifySIAngleDeg:
+      name: angle_deg
+      in: query
+      description: "Angle to the wall normal, degrees, [0, 90) (SI point; default 0)."
+      schema: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 90}
+      example: 0
+    ClassifySIImperfection:
+      name: imperfection
+      in: query
+      description: "Imperfection amplitude, m (SI point; default 0)."
+      schema: {type: number, minimum: -1.0e+30, maximum: 1.0e+30}
+      example: 1.0e-3
   responses:
     BadHttp:
       description: |

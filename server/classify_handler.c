@@ -301,22 +301,14 @@ static void write_verdict(const verdict *vd, hd_reply *out)
         hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
 }
 
-void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
-                 hd_cache_state *state)
+/* The region of the checked point vd->p. */
+static void classify_point(verdict *vd0, int threads, struct cache_db *db, hd_reply *out,
+                           hd_cache_state *state)
 {
     ci_regions_req rq;
     ci_regions_req_default(&rq);
-    verdict vd = {.region = CI_REGION_LINEAR,
-                  .method = "boundaries",
-                  .cr = NAN,
-                  .tol_m = rq.tol_m,
-                  .nearest = INFINITY};
-    out->http_status = 500;
-    out->body = NULL;
-    if (state)
-        *state = HD_CACHE_NONE;
-    if (read_point(query, &vd, out) < 0)
-        return;
+    verdict vd = *vd0;
+    vd.tol_m = rq.tol_m;
     const ci_params *p = &vd.p;
     /* the map's box starts above 2 alpha^2, where the model holds (as a
        boundary line's default range) */
@@ -334,6 +326,63 @@ void hd_classify(const char *const query[5], int threads, struct cache_db *db, h
     if (vd.solved && solve_point(&vd, out) < 0)
         return;
     write_verdict(&vd, out);
+}
+
+static verdict verdict_start(void)
+{
+    return (verdict){
+        .region = CI_REGION_LINEAR, .method = "boundaries", .cr = NAN, .nearest = INFINITY};
+}
+
+void hd_classify(const char *const query[5], int threads, struct cache_db *db, hd_reply *out,
+                 hd_cache_state *state)
+{
+    verdict vd = verdict_start();
+    out->http_status = 500;
+    out->body = NULL;
+    if (state)
+        *state = HD_CACHE_NONE;
+    if (read_point(query, &vd, out) < 0)
+        return;
+    classify_point(&vd, threads, db, out, state);
+}
+
+/* The SI query: the column and the point (E, rho, A, I or r, L, N, mass,
+   v0, angle_deg, imperfection; query[k] for k = 4 (N) and 5.. as
+   SI_NAMES), converted as a solve's physical input.  0 with vd->p, or -1
+   with out set (fields named as the query names them). */
+static const char *const SI_NAMES[] = {"E", "rho",  "A",  "I",         "r",
+                                       "L", "mass", "v0", "angle_deg", "imperfection"};
+static int read_point_si(const char *const query[15], verdict *vd, hd_reply *out)
+{
+    double x[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, n = 1;
+    static const int required[10] = {1, 1, 1, 0, 0, 1, 1, 1, 0, 0};
+    for (int k = 0; k < 10; k++)
+        if (query_number(query[5 + k], SI_NAMES[k], required[k], &x[k], out) < 0)
+            return -1;
+    if (query_number(query[4], "N", 0, &n, out) < 0)
+        return -1;
+    if ((query[8] != NULL) == (query[9] != NULL))
+        return fd_bad(out, query[8] ? "invalid_value" : "missing_field", "I",
+                      "give exactly one of I (m^4) and r (m)");
+    if (n != floor(n) || n < 1 || n > CI_N_MAX)
+        return fd_bad(out, "invalid_value", "N", "N must be an integer in [1, %d]", CI_N_MAX);
+    const ci_physical ph = {x[0], x[1], x[2], x[3], x[4], x[5], (int)n, x[6], x[7], x[8], x[9]};
+    ci_scales sc;
+    ci_error cerr;
+    memset(&cerr, 0, sizeof cerr);
+    ci_status st = ci_physical_to_params(&ph, &vd->p, &sc, &cerr);
+    if (st != CI_OK) {
+        if (strncmp(cerr.field, "physical.", 9) == 0) /* the query's own name */
+            memmove(cerr.field, cerr.field + 9, strlen(cerr.field + 9) + 1);
+        hd_reply_core_error(out, st, &cerr);
+        return -1;
+    }
+    vd->p.eps_E = 0.0; /* the map and the direct solve are the first-order model's */
+    vd->defaulted[2] = query[14] == NULL; /* imperfection: e */
+    vd->defaulted[3] = query[13] == NULL; /* angle_deg: alpha */
+    vd->defaulted[4] = query[4] == NULL;
+    return 0;
 }
 
 void hd_query_add(hd_query *q, const char *key, size_t key_len, const char *value, size_t value_len)
@@ -384,17 +433,19 @@ void hd_query_free(hd_query *q)
 static int param_index(const hd_query_arg *a)
 {
     static const char *const names[5] = {"m", "v", "e", "alpha", "N"};
-    for (int k = 0; k < 5; k++)
-        if (a->key_len == strlen(names[k]) && memcmp(a->key, names[k], a->key_len) == 0)
+    for (int k = 0; k < 15; k++) {
+        const char *name = k < 5 ? names[k] : SI_NAMES[k - 5];
+        if (a->key_len == strlen(name) && memcmp(a->key, name, a->key_len) == 0)
             return k;
+    }
     return -1;
 }
 
 void hd_classify_query(const hd_query *q, int threads, struct cache_db *db, hd_reply *out,
                        hd_cache_state *state)
 {
-    const char *query[5] = {NULL, NULL, NULL, NULL, NULL};
-    int seen[5] = {0, 0, 0, 0, 0};
+    const char *query[15] = {NULL};
+    int seen[15] = {0};
     char text[4 * KEY_SHOWN];
     if (state)
         *state = HD_CACHE_NONE;
@@ -415,7 +466,10 @@ void hd_classify_query(const hd_query *q, int threads, struct cache_db *db, hd_r
         if (k < 0) {
             const char *key = shown(a->key, a->key_len, text);
             fd_bad(out, "unknown_field", key,
-                   "unknown query parameter \"%s\"; /v1/classify accepts: m, v, e, alpha, N", key);
+                   "unknown query parameter \"%s\"; /v1/classify accepts: m, v, e, alpha, N "
+                   "(nondimensional) or E, rho, A, I or r, L, N, mass, v0, angle_deg, "
+                   "imperfection (SI)",
+                   key);
             return;
         }
         if (seen[k]++) {
@@ -425,5 +479,27 @@ void hd_classify_query(const hd_query *q, int threads, struct cache_db *db, hd_r
         /* Given without '=': a value that is not there (not a default). */
         query[k] = a->value ? a->value : "";
     }
-    hd_classify(query, threads, db, out, state);
+    int si = 0, nd = -1;
+    for (int k = 5; k < 15; k++)
+        si |= query[k] != NULL;
+    for (int k = 0; k < 4; k++)
+        if (query[k] && nd < 0)
+            nd = k;
+    if (!si) {
+        hd_classify(query, threads, db, out, state);
+        return;
+    }
+    if (nd >= 0) {
+        static const char *const names[4] = {"m", "v", "e", "alpha"};
+        fd_bad(out, "invalid_value", names[nd],
+               "give the point nondimensional (m, v, e, alpha, N) or in SI (E, rho, A, I or r, "
+               "L, N, mass, v0, angle_deg, imperfection), not both");
+        return;
+    }
+    verdict vd = verdict_start();
+    out->http_status = 500;
+    out->body = NULL;
+    if (read_point_si(query, &vd, out) < 0)
+        return;
+    classify_point(&vd, threads, db, out, state);
 }

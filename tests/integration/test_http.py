@@ -1072,6 +1072,31 @@ def test_classify_agrees_with_direct_solves(make_server, contract):
     assert r.header("X-Cache") == "hit" and check_json(r)["region"] == "transition"
 
 
+def test_classify_in_si(server, contract):
+    """The README's tube at 50 kg: the point in SI is the nondimensional
+    point a solve derives (same m, v, e), classified alike; the regions on
+    either side of the design's boundaries (0.0922 and 1.946 m/s)."""
+    tube = "E=70e9&rho=2700&A=7.54e-5&r=8.49e-3&L=1&mass=50&imperfection=1e-3"
+    regions = []
+    for v0 in (0.05, 1, 3):
+        r = server.request("GET", "/v1/classify?%s&v0=%g" % (tube, v0))
+        doc = check_json(r)
+        assert r.status == 200, doc
+        assert not contract.errors(documented(contract, "/v1/classify", "get", 200), doc)
+        solve = server.solve({"physical": {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3,
+                                           "L": 1, "mass": 50, "v0": v0, "imperfection": 1e-3},
+                              "model": "first_order", "options": {"history": 0}})
+        p = check_json(solve)["params"]
+        assert (doc["m"], doc["v"], doc["e"]) == (p["m"], p["v"], p["e"]), (doc, p)
+        assert doc["defaults"] == ["alpha", "N"], doc
+        regions.append(doc["region"])
+    assert regions == ["linear", "transition", "collapse"], regions
+    for q, field in (("?%s&v0=1&m=3" % tube, "m"), ("?%s&v0=1&I=1e-8" % tube, "I"),
+                     ("?%s&v0=-1" % tube, "v0"), ("?%s" % tube, "v0")):
+        expect_error(contract, server.request("GET", "/v1/classify" + q), 400, field=field,
+                     path="/v1/classify", method="get")
+
+
 def test_classify_says_which_defaults_it_used(server, contract):
     """e, alpha and N left out are 0, 0 and 1, and the answer lists them:
     ?m=6&v=1 is a perfect column (e = 0), which never bends."""
@@ -1082,6 +1107,7 @@ def test_classify_says_which_defaults_it_used(server, contract):
 
 
 def test_classify_bad_query(server, contract):
-    for q, field in (("?v=1", "m"), ("?m=abc&v=1", "m"), ("?m=6&v=-1", "v"), ("?m=6&v=1&N=1.5", "N")):
+    for q, field in (("?v=1", "m"), ("?m=6", "v"), ("?m=abc&v=1", "m"), ("?m=6&v=-1", "v"),
+                     ("?m=6&v=1&N=1.5", "N")):
         r = server.request("GET", "/v1/classify" + q)
         expect_error(contract, r, 400, field=field, path="/v1/classify", method="get")

@@ -362,7 +362,9 @@ SCHEMA_REFUSES = [
                                                 "fixed": {"v": 1}}),
     (400, "requests", "POST", "/v1/batch", [{"params": {"m": 6, "v": 1}}]),
     (400, "m", "GET", "/v1/classify?m=0&v=1", None),
-    (400, "v", "GET", "/v1/classify?m=6", None),
+    # (?m=6 without v: the server's 400 naming v; the schema cannot say
+    #  "m and v, or the SI members" of query parameters, so both are optional
+    #  there: tests/integration/test_http.py test_classify_bad_query)
     (400, "m", "GET", "/v1/classify?m=six&v=1", None),
     (400, "N", "GET", "/v1/classify?m=6&v=1&N=1.5", None),
     (415, "Content-Type", "POST", "/v1/solve", "text"),
