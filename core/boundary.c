@@ -113,14 +113,7 @@ static ci_status check_request(const ci_boundary_req *rq, ci_boundary *b, ci_par
     if (rq->threads < 0 || rq->threads > CI_THREADS_MAX)
         return err_fail(err, CI_EINVAL, "threads", "threads = %d must be in [0, %d]", rq->threads,
                         CI_THREADS_MAX);
-    *opt = rq->solve;
-    if (opt->tolerance == 0.0)
-        opt->tolerance = opt->integrator == CI_INT_ADAPTIVE ? CI_REGIONS_TOLERANCE_DEFAULT
-                                                            : CI_REGIONS_TOLERANCE_STEPPER;
-    if (opt->max_steps == 0)
-        opt->max_steps = CI_STEPS_DEFAULT_MAX;
-    opt->history = 0;
-    opt->cr_only = 1;
+    *opt = rg_cr_options(&rq->solve);
     b->tolerance = opt->tolerance;
     b->integrator = opt->integrator;
     b->n_scan = scan_nodes(b->lo, b->hi, b->scan);
@@ -299,12 +292,7 @@ void ci_boundary_estimate(const ci_boundary_req *rq, ci_work *w)
     int refine = (int)ceil(40.0 * levels * fmax(1.0, 0.5 * decades));
     int total = n + refine > CI_SWEEP_MAX ? CI_SWEEP_MAX : n + refine;
     double *x = malloc((size_t)total * sizeof *x);
-    ci_options opt = rq->solve;
-    if (opt.tolerance == 0.0)
-        opt.tolerance = opt.integrator == CI_INT_ADAPTIVE ? CI_REGIONS_TOLERANCE_DEFAULT
-                                                          : CI_REGIONS_TOLERANCE_STEPPER;
-    if (opt.max_steps == 0)
-        opt.max_steps = CI_STEPS_DEFAULT_MAX;
+    ci_options opt = rg_cr_options(&rq->solve);
     ci_params base = {rq->fixed, rq->fixed, rq->e, rq->alpha, rq->N, 0.0};
     if (!x) { /* no sample: the scan at its first node's price */
         ci_estimate_work(CI_MODEL_FIRST_ORDER, &base, &opt, w);

@@ -3,7 +3,7 @@
  * intervals where the target region holds, and the accuracy of their
  * ends.  See design.h. */
 #include "colimpact/design.h"
-#include "core_int.h"
+#include "regions_int.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -64,11 +64,7 @@ static ci_status region_at(const ci_boundary_req *b, double x, ci_region *r, ci_
                    b->alpha,
                    b->N,
                    0.0};
-    ci_options o = b->solve;
-    o.history = 0;
-    o.cr_only = 1;
-    if (o.tolerance == 0.0)
-        o.tolerance = CI_REGIONS_TOLERANCE_DEFAULT;
+    ci_options o = rg_cr_options(&b->solve);
     ci_result res;
     ci_status st = ci_solve(CI_MODEL_FIRST_ORDER, &p, &o, &res, err);
     if (st == CI_OK) {
@@ -129,11 +125,7 @@ static void end_accuracy(const ci_design *d, const ci_boundary_req *b, ci_target
         q.m = p->x;
     else
         q.v = p->x;
-    ci_options o = b->solve;
-    o.history = 0;
-    o.cr_only = 1;
-    if (o.tolerance == 0.0)
-        o.tolerance = CI_REGIONS_TOLERANCE_DEFAULT;
+    ci_options o = rg_cr_options(&b->solve);
     ci_result r;
     if (ci_solve(CI_MODEL_FIRST_ORDER, &q, &o, &r, NULL) == CI_OK) {
         e->cr_error = r.error_estimate;
@@ -298,11 +290,7 @@ static double cr_at_si(const ci_design_req *q, double x)
         ph.mass = x;
     ci_params p;
     ci_scales sc;
-    ci_options o = q->solve;
-    o.history = 0;
-    o.cr_only = 1;
-    if (o.tolerance == 0.0)
-        o.tolerance = CI_REGIONS_TOLERANCE_DEFAULT;
+    ci_options o = rg_cr_options(&q->solve);
     ci_result r;
     double cr = NAN;
     if (ci_physical_to_params(&ph, &p, &sc, NULL) == CI_OK &&

@@ -55,14 +55,7 @@ static ci_status check_request(const ci_regions_req *rq, ci_options *opt, ci_err
                         rq->tol_m, CI_REGIONS_TOL_M_MIN, CI_REGIONS_TOL_M_MAX);
     if (rq->threads < 0)
         return err_fail(err, CI_EINVAL, "threads", "threads = %d must be >= 0", rq->threads);
-    *opt = rq->solve;
-    if (opt->tolerance == 0.0)
-        opt->tolerance = opt->integrator == CI_INT_ADAPTIVE ? CI_REGIONS_TOLERANCE_DEFAULT
-                                                            : CI_REGIONS_TOLERANCE_STEPPER;
-    if (opt->max_steps == 0)
-        opt->max_steps = CI_STEPS_DEFAULT_MAX;
-    opt->history = 0;
-    opt->cr_only = 1;
+    *opt = rg_cr_options(&rq->solve);
     return ci_options_check(opt, err);
 }
 

@@ -41,6 +41,23 @@ typedef struct {
     int solves;
 } rg_edge_task;
 
+/* The options of the C_R-only solves of maps, lines and designs: in's
+   with tolerance 0 the integrator's region default (adaptive
+   CI_REGIONS_TOLERANCE_DEFAULT, the others CI_REGIONS_TOLERANCE_STEPPER),
+   max_steps 0 the default, no history, stopped at the C_R moment. */
+static inline ci_options rg_cr_options(const ci_options *in)
+{
+    ci_options o = *in;
+    if (o.tolerance == 0.0)
+        o.tolerance = o.integrator == CI_INT_ADAPTIVE ? CI_REGIONS_TOLERANCE_DEFAULT
+                                                      : CI_REGIONS_TOLERANCE_STEPPER;
+    if (o.max_steps == 0)
+        o.max_steps = CI_STEPS_DEFAULT_MAX;
+    o.history = 0;
+    o.cr_only = 1;
+    return o;
+}
+
 /* 1 when a refined edge lies on its level's curve: a crossing or a jump. */
 static inline int rg_on_curve(const rg_edge_task *t)
 {

@@ -36,11 +36,11 @@ static int get_physical_line(const cJSON *root, const cJSON *physical, ci_bounda
                              si_line *si, hd_reply *err)
 {
     static const char *const nd[] = {"e", "alpha", "N", "v", "m"};
-    for (int k = 0; k < 5; k++)
-        if (cJSON_GetObjectItemCaseSensitive(root, nd[k]))
-            return fd_bad(err, "invalid_value", nd[k],
+    if (fd_refuse_present(root, nd, 5,
                           "give the line nondimensional (e, alpha, N, v or m) or in SI "
-                          "(physical), not both");
+                          "(physical), not both",
+                          err) < 0)
+        return -1;
     ci_physical ph;
     ci_vary free;
     ci_scales sc;
@@ -114,14 +114,7 @@ static int parse_boundary(const char *json, size_t len, ci_boundary_req *rq, si_
     int rc = -1, has_physical = 0;
     memset(si, 0, sizeof *si);
     ci_boundary_req_default(rq);
-    if (hd_parse_json(json, len, &root, out) < 0)
-        return -1;
-    if (!cJSON_IsObject(root)) {
-        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
-               fd_type_name(root));
-        goto done;
-    }
-    if (fd_check_keys(root, "", boundary_keys, out) < 0 ||
+    if (hd_parse_request(json, len, boundary_keys, &root, out) < 0 ||
         (has_physical = fd_get_object(root, "", "physical", &physical, out)) < 0 ||
         fd_get_range(root, "range", &rq->lo, &rq->hi, out) < 0 || get_levels(root, rq, out) < 0 ||
         fd_get_number(root, "", "tolerance", 0, &rq->tol, out) < 0 ||
@@ -160,10 +153,7 @@ static char *boundary_key(const ci_boundary_req *rq, const si_line *si)
     if (si->on) /* the SI values of the answer scale with it */
         jw_num(&w, "per_si", si->per_si);
     jw_end_obj(&w);
-    jw_obj(&w, "versions");
-    jw_str(&w, "service", CI_VERSION, 32);
-    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
-    jw_end_obj(&w);
+    hd_put_fo_versions(&w);
     jw_end_obj(&w);
     return sb_finish(&b);
 }
@@ -225,17 +215,7 @@ static char *boundary_json(const ci_boundary_req *rq, const si_line *si, const c
     jw_num(&w, "solve_tolerance", b->tolerance);
     jw_str(&w, "integrator", ci_integrator_name(b->integrator), 16);
     jw_end_obj(&w);
-    jw_obj(&w, "cost");
-    jw_long(&w, "solves", b->solves);
-    jw_long(&w, "threads", threads);
-    jw_num(&w, "compute_ms", ms);
-    jw_end_obj(&w);
-    jw_bool(&w, "cached", 0);
-    jw_obj(&w, "versions");
-    jw_str(&w, "service", CI_VERSION, 32);
-    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
-    jw_end_obj(&w);
-    jw_end_obj(&w);
+    hd_put_analysis_tail(&w, b->solves, threads, ms);
     return sb_finish(&sb);
 }
 

@@ -29,29 +29,6 @@ typedef struct {
     int ranged;
 } design_in;
 
-/* physical.<key> as [min, max] (removed from physical, so that the
-   physical reader sees the column without it): 1 with *lo, *hi, 0 when it
-   is not an array, -1 with err set. */
-static int take_range(cJSON *physical, const char *key, double *lo, double *hi, hd_reply *err)
-{
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(physical, key);
-    if (!cJSON_IsArray(v))
-        return 0;
-    char field[48];
-    snprintf(field, sizeof field, "physical.%s", key);
-    if (cJSON_GetArraySize(v) != 2 || !cJSON_IsNumber(v->child) || !cJSON_IsNumber(v->child->next))
-        return fd_bad(err, "invalid_type", field,
-                      "%s is a number or a range [min, max] of two numbers", field);
-    if (!isfinite(v->child->valuedouble) || !isfinite(v->child->next->valuedouble) ||
-        v->child->valuedouble > v->child->next->valuedouble)
-        return fd_bad(err, "invalid_value", field, "%s = [min, max] needs finite min <= max",
-                      field);
-    *lo = v->child->valuedouble;
-    *hi = v->child->next->valuedouble;
-    cJSON_Delete(cJSON_DetachItemFromObjectCaseSensitive(physical, key));
-    return 1;
-}
-
 static const char *target_name(int i)
 {
     return i == CI_TARGET_LINEAR ? "linear" : "no_collapse";
@@ -65,14 +42,7 @@ static int parse_design(const char *json, size_t len, design_in *in, hd_reply *o
     int rc = -1, target = 0, has_target, has_physical, ri = 0, ra = 0;
     ci_design_req_default(rq);
     memset(&in->rg, 0, sizeof in->rg);
-    if (hd_parse_json(json, len, &root, out) < 0)
-        return -1;
-    if (!cJSON_IsObject(root)) {
-        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
-               fd_type_name(root));
-        goto done;
-    }
-    if (fd_check_keys(root, "", design_keys, out) < 0 ||
+    if (hd_parse_request(json, len, design_keys, &root, out) < 0 ||
         (has_physical = fd_get_object(root, "", "physical", &physical, out)) < 0 ||
         (has_target = fd_get_choice(root, "", "target", 2, target_name, &target, out)) < 0 ||
         fd_get_range(root, "range", &rq->lo, &rq->hi, out) < 0 ||
@@ -92,8 +62,10 @@ static int parse_design(const char *json, size_t len, design_in *in, hd_reply *o
         goto done;
     }
     cJSON *ph = cJSON_GetObjectItemCaseSensitive(root, "physical"); /* ours to edit */
-    if ((ri = take_range(ph, "imperfection", &in->rg.imp_lo, &in->rg.imp_hi, out)) < 0 ||
-        (ra = take_range(ph, "angle_deg", &in->rg.ang_lo, &in->rg.ang_hi, out)) < 0 ||
+    if ((ri = hd_take_range(ph, "physical", "imperfection", &in->rg.imp_lo, &in->rg.imp_hi, out)) <
+            0 ||
+        (ra = hd_take_range(ph, "physical", "angle_deg", &in->rg.ang_lo, &in->rg.ang_hi, out)) <
+            0 ||
         hd_parse_physical(physical, 1, &rq->ph, &rq->free, out) < 0)
         goto done;
     in->ranged = ri || ra;
@@ -135,23 +107,15 @@ static char *design_key(const design_in *in)
     strbuf b = STRBUF_INIT;
     jwriter w;
     const ci_design_req *rq = &in->rq;
-    const ci_physical *x = &rq->ph;
+    ci_physical x = rq->ph;
+    if (rq->free == CI_VARY_M) /* the free quantity is not part of the request */
+        x.mass = 0.0;
+    else
+        x.v0 = 0.0;
     jw_init(&w, &b);
     jw_obj(&w, NULL);
     jw_obj(&w, "design");
-    jw_obj(&w, "physical");
-    jw_num(&w, "E", x->E);
-    jw_num(&w, "rho", x->rho);
-    jw_num(&w, "A", x->A);
-    jw_num(&w, "I", x->I);
-    jw_num(&w, "r", x->r);
-    jw_num(&w, "L", x->L);
-    jw_long(&w, "N", x->N);
-    jw_num(&w, "mass", rq->free == CI_VARY_M ? 0.0 : x->mass);
-    jw_num(&w, "v0", rq->free == CI_VARY_V ? 0.0 : x->v0);
-    jw_num(&w, "angle_deg", x->angle_deg);
-    jw_num(&w, "imperfection", x->imperfection);
-    jw_end_obj(&w);
+    hd_put_physical(&w, &x);
     jw_str(&w, "free", free_name(rq->free), 8);
     jw_str(&w, "target", target_name(rq->target), 16);
     jw_num(&w, "lo", rq->lo);
@@ -165,10 +129,7 @@ static char *design_key(const design_in *in)
         jw_long(&w, "samples", in->rg.samples);
     }
     jw_end_obj(&w);
-    jw_obj(&w, "versions");
-    jw_str(&w, "service", CI_VERSION, 32);
-    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
-    jw_end_obj(&w);
+    hd_put_fo_versions(&w);
     jw_end_obj(&w);
     return sb_finish(&b);
 }
@@ -329,17 +290,7 @@ static char *design_json(const design_in *in, const ci_design *d, const ci_desig
         put_worst(&w, in, wc);
     jw_num(&w, "tolerance", d->line.tol);
     jw_long(&w, "scan", d->line.scan);
-    jw_obj(&w, "cost");
-    jw_long(&w, "solves", wc ? wc->solves : d->line.solves + 2L * d->n_ok);
-    jw_long(&w, "threads", threads);
-    jw_num(&w, "compute_ms", ms);
-    jw_end_obj(&w);
-    jw_bool(&w, "cached", 0);
-    jw_obj(&w, "versions");
-    jw_str(&w, "service", CI_VERSION, 32);
-    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
-    jw_end_obj(&w);
-    jw_end_obj(&w);
+    hd_put_analysis_tail(&w, wc ? wc->solves : d->line.solves + 2L * d->n_ok, threads, ms);
     return sb_finish(&sb);
 }
 

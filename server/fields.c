@@ -227,3 +227,12 @@ int fd_get_range(const cJSON *obj, const char *key, double *lo, double *hi, hd_r
         return fd_bad(err, "invalid_value", key, "%s must be [lo, hi] with 0 < lo < hi", key);
     return 1;
 }
+
+int fd_refuse_present(const cJSON *obj, const char *const keys[], int n, const char *why,
+                      hd_reply *err)
+{
+    for (int k = 0; k < n; k++)
+        if (cJSON_GetObjectItemCaseSensitive(obj, keys[k]))
+            return fd_bad(err, "invalid_value", keys[k], "%s", why);
+    return 0;
+}

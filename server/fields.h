@@ -43,6 +43,11 @@ int fd_get_number(const cJSON *obj, const char *path, const char *key, int requi
 /* An integer within int (6, 6.0 and 6e0 are all 6). */
 int fd_get_int(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err);
 int fd_get_bool(const cJSON *obj, const char *path, const char *key, int *out, hd_reply *err);
+/* The first of the n keys that obj has: a 400 "invalid_value" naming it,
+   the message why (two ways of giving the same thing, mixed); 0 when obj
+   has none. */
+int fd_refuse_present(const cJSON *obj, const char *const keys[], int n, const char *why,
+                      hd_reply *err);
 /* key: [lo, hi] with 0 < lo < hi, both finite (obj's member at the top
    level). */
 int fd_get_range(const cJSON *obj, const char *key, double *lo, double *hi, hd_reply *err);

@@ -30,6 +30,26 @@ char *hd_mark_cached(char *body)
     return body;
 }
 
+void hd_put_fo_versions(jwriter *w)
+{
+    jw_obj(w, "versions");
+    jw_str(w, "service", CI_VERSION, 32);
+    jw_str(w, "first_order", CI_MODEL_VERSION_FO, 32);
+    jw_end_obj(w);
+}
+
+void hd_put_analysis_tail(jwriter *w, long solves, int threads, double ms)
+{
+    jw_obj(w, "cost");
+    jw_long(w, "solves", solves);
+    jw_long(w, "threads", threads);
+    jw_num(w, "compute_ms", ms);
+    jw_end_obj(w);
+    jw_bool(w, "cached", 0);
+    hd_put_fo_versions(w);
+    jw_end_obj(w);
+}
+
 int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cache_state *state)
 {
     char *hit = NULL;

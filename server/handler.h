@@ -28,6 +28,7 @@
 #include "budget.h"
 #include "colimpact/colimpact.h"
 #include "output.h"
+#include "jsonw.h"
 #include "reply.h"
 #include "request.h"
 
@@ -71,6 +72,15 @@ void hd_solve_as(const char *json, size_t len, struct cache_db *db, hd_accept ac
 /* A stored answer's "cached":false (its last occurrence) made true, in
    place; returns body. */
 char *hd_mark_cached(char *body);
+
+/* "versions": {service, first_order}: what an analysis answer (and its
+   cache key) depends on. */
+void hd_put_fo_versions(jwriter *w);
+
+/* The end of an analysis answer (a map, a line, a design): cost {solves,
+   threads, compute_ms}, "cached": false, versions {service, first_order},
+   and the closing brace of the answer. */
+void hd_put_analysis_tail(jwriter *w, long solves, int threads, double ms);
 
 /* The cached JSON answer of key (db and key may be NULL: none): 1 with
    out a 200 of the stored body marked cached and *state HD_CACHE_HIT; 0

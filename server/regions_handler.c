@@ -44,11 +44,11 @@ static int get_physical_plane(const cJSON *root, const cJSON *physical, ci_regio
                               si_plane *si, hd_reply *err)
 {
     static const char *const nd[] = {"e", "alpha", "N", "m_range", "v_range"};
-    for (int k = 0; k < 5; k++)
-        if (cJSON_GetObjectItemCaseSensitive(root, nd[k]))
-            return fd_bad(err, "invalid_value", nd[k],
+    if (fd_refuse_present(root, nd, 5,
                           "give the map nondimensional (e, alpha, N, m_range, v_range) or in SI "
-                          "(physical, mass_range, v0_range), not both");
+                          "(physical, mass_range, v0_range), not both",
+                          err) < 0)
+        return -1;
     ci_physical ph;
     if (hd_parse_physical(physical, HD_PHYSICAL_PLANE, &ph, NULL, err) < 0)
         return -1;
@@ -302,17 +302,7 @@ static char *regions_json(const ci_regions_req *rq, const si_plane *si, const ci
     jw_long(&w, "failed_edges", r->failed_edges);
     jw_long(&w, "euler_skipped", r->euler_skipped);
     jw_end_obj(&w);
-    jw_obj(&w, "cost");
-    jw_long(&w, "solves", r->solves);
-    jw_long(&w, "threads", threads);
-    jw_num(&w, "compute_ms", ms);
-    jw_end_obj(&w);
-    jw_bool(&w, "cached", 0);
-    jw_obj(&w, "versions");
-    jw_str(&w, "service", CI_VERSION, 32);
-    jw_str(&w, "first_order", CI_MODEL_VERSION_FO, 32);
-    jw_end_obj(&w);
-    jw_end_obj(&w);
+    hd_put_analysis_tail(&w, r->solves, threads, ms);
     return sb_finish(&b);
 }
 
@@ -325,14 +315,7 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, si_pl
     int fmt = 0, rc = -1, has_physical = 0;
     ci_regions_req_default(rq);
     memset(si, 0, sizeof *si);
-    if (hd_parse_json(json, len, &root, out) < 0)
-        return -1;
-    if (!cJSON_IsObject(root)) {
-        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
-               fd_type_name(root));
-        goto done;
-    }
-    if (fd_check_keys(root, "", regions_keys, out) < 0 ||
+    if (hd_parse_request(json, len, regions_keys, &root, out) < 0 ||
         (has_physical = fd_get_object(root, "", "physical", &physical, out)) < 0)
         goto done;
     if (has_physical) {

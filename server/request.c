@@ -358,11 +358,8 @@ static int parse_root(const cJSON *root, hd_solve_req *req, hd_reply *err)
     return 0;
 }
 
-/* obj.key as a range [min, max] (min <= max, finite): replaced by min in
-   obj, so that the parsers read the request at its low end; 1 when it was
-   a range, 0 when not, -1 with err set. */
-static int take_one_range(cJSON *obj, const char *path, const char *key, double *lo, double *hi,
-                          hd_reply *err)
+int hd_take_range(cJSON *obj, const char *path, const char *key, double *lo, double *hi,
+                  hd_reply *err)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     if (!cJSON_IsArray(v))
@@ -394,12 +391,23 @@ static int take_ranges(cJSON *root, hd_ranges *r, hd_reply *err)
     const char *path = o == params ? "params" : "physical";
     const char *keys[2] = {o == params ? "e" : "imperfection", o == params ? "alpha" : "angle_deg"};
     for (int k = 0; k < 2; k++) {
-        int rc = take_one_range(o, path, keys[k], &r->lo[k], &r->hi[k], err);
+        int rc = hd_take_range(o, path, keys[k], &r->lo[k], &r->hi[k], err);
         if (rc < 0)
             return -1;
         r->on[k] = rc;
     }
     return 0;
+}
+
+int hd_parse_request(const char *json, size_t len, const char *const keys[], cJSON **root,
+                     hd_reply *err)
+{
+    if (hd_parse_json(json, len, root, err) < 0)
+        return -1;
+    if (!cJSON_IsObject(*root))
+        return fd_bad(err, "invalid_type", "body", "the request must be a JSON object, not %s",
+                      fd_type_name(*root));
+    return fd_check_keys(*root, "", keys, err) < 0 ? -1 : 0;
 }
 
 int hd_parse_json(const char *json, size_t len, cJSON **root, hd_reply *err)
@@ -438,6 +446,23 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
 }
 
 /* ---- canonical form --------------------------------------------------------- */
+
+void hd_put_physical(jwriter *w, const ci_physical *x)
+{
+    jw_obj(w, "physical");
+    jw_num(w, "E", x->E);
+    jw_num(w, "rho", x->rho);
+    jw_num(w, "A", x->A);
+    jw_num(w, "I", x->I);
+    jw_num(w, "r", x->r);
+    jw_num(w, "L", x->L);
+    jw_long(w, "N", x->N);
+    jw_num(w, "mass", x->mass);
+    jw_num(w, "v0", x->v0);
+    jw_num(w, "angle_deg", x->angle_deg);
+    jw_num(w, "imperfection", x->imperfection);
+    jw_end_obj(w);
+}
 
 /* The output choices, only when they differ from the default answer: the
    key of a request that gives none is what it was before they existed. */
@@ -502,20 +527,7 @@ char *hd_canonical_request(const hd_solve_req *req)
     jw_bool(&w, "fe_scaled_inertia", o->fe_scaled_inertia);
     jw_end_obj(&w);
     if (req->physical) {
-        const ci_physical *x = &req->phys;
-        jw_obj(&w, "physical");
-        jw_num(&w, "E", x->E);
-        jw_num(&w, "rho", x->rho);
-        jw_num(&w, "A", x->A);
-        jw_num(&w, "I", x->I);
-        jw_num(&w, "r", x->r);
-        jw_num(&w, "L", x->L);
-        jw_long(&w, "N", x->N);
-        jw_num(&w, "mass", x->mass);
-        jw_num(&w, "v0", x->v0);
-        jw_num(&w, "angle_deg", x->angle_deg);
-        jw_num(&w, "imperfection", x->imperfection);
-        jw_end_obj(&w);
+        hd_put_physical(&w, &req->phys);
     } else {
         jw_null(&w, "physical");
     }

@@ -9,6 +9,7 @@
 
 #include "colimpact/colimpact.h"
 #include "colimpact/sweep.h"
+#include "jsonw.h"
 #include "output.h"
 #include "reply.h"
 
@@ -47,6 +48,9 @@ int hd_parse_solve(const char *json, size_t len, hd_solve_req *req, hd_reply *er
    answer carries warning_codes. */
 #define HD_ANSWER_VERSION "2"
 
+/* Every member of x as the object "physical" (a cache key's). */
+void hd_put_physical(jwriter *w, const ci_physical *x);
+
 /* Canonical text of a validated request: fixed key order, every default
    written out, numbers in their shortest exact form, the service, model and
    answer versions included.  Two requests get the same text exactly when they ask
@@ -60,6 +64,16 @@ struct cJSON;
 /* Strict syntax (413 above HD_MAX_BODY, 400 bad_json) then cJSON; *root
    to be freed with cJSON_Delete.  0 or -1 with err set. */
 int hd_parse_json(const char *json, size_t len, struct cJSON **root, hd_reply *err);
+/* hd_parse_json, then the body must be an object with only the keys of
+   the NULL-terminated keys (400 naming the first other).  0, or -1 with
+   err set; *root, possibly set on failure too, is the caller's to delete. */
+int hd_parse_request(const char *json, size_t len, const char *const keys[], struct cJSON **root,
+                     hd_reply *err);
+/* obj.key as a range [min, max] (two finite numbers, min <= max): replaced
+   by min in obj, so that the parsers read the request at its low end; 1
+   when it was a range, 0 when not, -1 with err set (field path.key). */
+int hd_take_range(struct cJSON *obj, const char *path, const char *key, double *lo, double *hi,
+                  hd_reply *err);
 /* A params object at path (keys m, v, e, alpha, N, eps_E; m and v required
    except the one named optional, may be NULL).  No range checks. */
 /* A request's physical object (SI) into *ph, checked for its members and

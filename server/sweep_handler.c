@@ -420,14 +420,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     out->body = NULL;
     out->content_type = NULL;
     memset(&cerr, 0, sizeof cerr);
-    if (hd_parse_json(json, len, &root, out) < 0)
-        return;
-    if (!cJSON_IsObject(root)) {
-        fd_bad(out, "invalid_type", "body", "the request must be a JSON object, not %s",
-               fd_type_name(root));
-        goto done;
-    }
-    if (fd_check_keys(root, "", sweep_keys, out) < 0 ||
+    if (hd_parse_request(json, len, sweep_keys, &root, out) < 0 ||
         fd_get_choice(root, "", "vary", 4, vary_name, &vary, out) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0 ||
