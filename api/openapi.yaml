@@ -2432,7 +2432,7 @@ components:
           required: [service, model]
           properties:
             service: {type: string, example: 0.1.0}
-            model: {type: string, example: fo-1, description: "Version of the model's numbers (lin-1, fo-1)."}
+            model: {type: string, example: fo-3, description: "Version of the numbers of the model that answered (GET /v1/version lists them: lin-1, fo-3, fe-3)."}
     Derived:
       type: object
       description: Physical input only. Derived quantities and the nondimensional -> SI factors.
@@ -2468,13 +2468,23 @@ components:
         names (so none is required by itself).
       minProperties: 1
       properties:
-        tau: {type: array, items: {type: number}}
-        u0: {type: array, items: {type: number}, description: "Mass-end axial displacement u_bar."}
-        du0: {type: array, items: {type: number}, description: "Mass velocity u0'."}
-        f: {type: array, items: {type: number}, description: "Flexural amplitude f / r."}
-        P: {type: array, items: {type: number}, description: "Average axial load / P_E (negative = compression)."}
-        P1: {type: array, items: {type: number}, description: "Wall-end load / P_E (0 off the wall)."}
-        contact: {type: array, items: {type: integer, enum: [0, 1]}}
+        tau: {type: array, items: {type: number}, description: "Nondimensional time tau (impact at 0)."}
+        u0: {type: array, items: {type: number}, description: "Mass-end axial displacement u_bar (negative: toward the wall)."}
+        du0: {type: array, items: {type: number}, description: "Mass velocity u0' (units of the impact speed; -1 at impact)."}
+        f: {type: array, items: {type: number}, description: "Flexural amplitude f / r: the half-sine amplitude of the first-order and linear models, the mid-bay deflection from the chord for finite elements."}
+        P: {type: array, items: {type: number}, description: "Average axial load / P_E (negative = compression): the load the wall carries in the first-order and linear models, the mean element axial force for finite elements."}
+        P1:
+          type: array
+          items: {type: number}
+          description: |
+            Per model (docs/model.md, what a solve reports): first-order:
+            the load read off the assumed strain field at the wall end,
+            P + (f^2 - e^2)/4, whose return to zero from compression marks
+            the C_R moment; it is not a wall force and goes tensile while in
+            contact (+1.29 at tau = 6.35 in the worked example, contact 1);
+            linear: equal to P; finite elements: the wall's reaction on the
+            wall node.  0 off the wall.
+        contact: {type: array, items: {type: integer, enum: [0, 1]}, description: "1 while the column end is on the wall."}
     HistorySI:
       type: object
       description: |

@@ -13,7 +13,7 @@ int hd_threads(void);
 
 struct cache_db;
 
-/* Regions request (interface.md): {"e", "alpha", "N", "m_range": [lo, hi],
+/* Regions request (api/openapi.yaml RegionsRequest): {"e", "alpha", "N", "m_range": [lo, hi],
    "v_range": [lo, hi], "grid": [nodes m, nodes v], "tol_m", "format":
    "json"|"svg", "options"} -> the interaction curves as JSON, or the map as
    SVG (*svg = 1).  Cached in db (may be NULL) by the canonical request and

@@ -6,7 +6,7 @@
 
 #include "handler.h"
 
-/* Sweep request (interface.md): {"vary": "m"|"v", "values": [...] or
+/* Sweep request (api/openapi.yaml SweepRequest): {"vary": "m"|"v", "values": [...] or
    {"from", "to", "points", "log"}, "fixed": {params, the varied one
    omitted}, "model", "options"} -> {"points": [{m, v, cr, cr_raw, region,
    peak_load (primary), linear_peak_load} or {m, v, error}], ...}.  Always
