@@ -2481,7 +2481,8 @@ components:
             the load read off the assumed strain field at the wall end,
             P + (f^2 - e^2)/4, whose return to zero from compression marks
             the C_R moment; it is not a wall force and goes tensile while in
-            contact (+1.29 at tau = 6.35 in the worked example, contact 1);
+            contact (up to +1.34 near tau = 6.37 in the worked example, m = 6,
+            v = 1, e = 0.01, with contact 1);
             linear: equal to P; finite elements: the wall's reaction on the
             wall node.  0 off the wall.
         contact: {type: array, items: {type: integer, enum: [0, 1]}, description: "1 while the column end is on the wall."}
