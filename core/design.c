@@ -229,6 +229,9 @@ void ci_design_estimate(const ci_design_req *rq, ci_work *w)
     b.threads = rq->threads;
     b.solve = rq->solve;
     ci_boundary_estimate(&b, w);
+    /* and the solves at the intervals' ends, priced like the line's */
+    if (w->product > 0.0)
+        w->seconds += 8.0 * w->seconds / w->product;
 }
 
 void ci_design_free(ci_design *d)

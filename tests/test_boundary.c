@@ -212,3 +212,58 @@ Test(boundary, checks_name_the_field)
     EXPECT(rq.threads = -1, "threads");
 #undef EXPECT
 }
+
+/* The estimate before any work covers the work a line does, in the core's
+   units of work (ci_meter_seconds prices the metered counts as the
+   estimate prices its own): over 40 random lines of the practical box
+   (along m or v, e up to 0.1, alpha up to 0.05, parts of the default
+   range, 1 to 4 levels, scan 10 to 80 per decade). */
+Test(boundary, estimate_covers_the_work)
+{
+    unsigned long long s = 20261222ULL;
+#define U()                                                                                        \
+    ((double)((s = s * 6364136223846793005ULL + 1442695040888963407ULL) >> 11) / 9007199254740992.0)
+    double worst = INFINITY;
+    for (int k = 0; k < 40; k++) {
+        ci_boundary_req rq;
+        ci_boundary_req_default(&rq);
+        rq.vary = U() < 0.5 ? CI_VARY_M : CI_VARY_V;
+        rq.e = 0.1 * U();
+        rq.alpha = U() < 0.5 ? 0.0 : 0.05 * U();
+        rq.fixed = rq.vary == CI_VARY_M ? 0.03 * pow(1000.0, U()) : 0.05 * pow(2e4, U());
+        if (U() < 0.5) {
+            double a = U(), b = U();
+            double lo = fmin(a, b), hi = fmax(a, b) + 0.05;
+            rq.lo = rq.vary == CI_VARY_M ? fmax(0.01, 4 * rq.alpha * rq.alpha) * pow(1e5, lo / 1.05)
+                                         : 0.03 * pow(1000.0, lo / 1.05);
+            rq.hi = rq.vary == CI_VARY_M ? 1000.0 * pow(1e-5, 1.0 - hi / 1.05)
+                                         : 30.0 * pow(1e-3, 1.0 - hi / 1.05);
+        }
+        rq.n_levels = 1 + (int)(U() * 4);
+        for (int l = 0; l < rq.n_levels; l++)
+            rq.levels[l] = 1.0 - 1.2 * U();
+        rq.scan = 10 + (int)(U() * 70);
+        if (rq.vary == CI_VARY_V && 2 * rq.alpha * rq.alpha >= rq.fixed)
+            rq.alpha = 0.0;
+        ci_work w;
+        ci_boundary_estimate(&rq, &w);
+        ci_meter mt;
+        ci_meter_reset(&mt);
+        rq.solve.meter = &mt;
+        ci_boundary b;
+        ci_error err;
+        ci_status st = ci_boundary_find(&rq, &b, &err);
+        if (st != CI_OK) {
+            cr_log_info("line %d refused: %s (%s)", k, err.message, err.field);
+            continue;
+        }
+        double r = w.seconds / ci_meter_seconds(&mt);
+        worst = fmin(worst, r);
+        cr_assert(r >= 1.0, "line %d (%s at %g, %d levels, scan %d): estimate %g s, work %g s", k,
+                  rq.vary == CI_VARY_M ? "m" : "v", rq.fixed, rq.n_levels, rq.scan, w.seconds,
+                  ci_meter_seconds(&mt));
+        ci_boundary_free(&b);
+    }
+#undef U
+    cr_log_info("boundary estimate / work: smallest %.3g over 40 lines", worst);
+}

@@ -212,3 +212,34 @@ Test(design, worst_case_over_imperfection_and_angle)
     cr_assert_eq(ci_design_worst_case(&rq, &bad, &w, &err), CI_EINVAL);
     cr_assert_str_eq(err.field, "physical.imperfection");
 }
+
+/* The estimate before any work covers a design's work (the line and the
+   solves at its ends), in the core's units of work: the four designs of
+   the tube, and the mass line over a wide range. */
+Test(design, estimate_covers_the_work)
+{
+    for (int k = 0; k < 5; k++) {
+        ci_design_req rq;
+        ci_design_req_default(&rq);
+        rq.ph = tube();
+        rq.free = k % 2 ? CI_VARY_M : CI_VARY_V;
+        rq.target = k / 2 % 2 ? CI_TARGET_NO_COLLAPSE : CI_TARGET_LINEAR;
+        if (k == 4) { /* the mass line, 0.1 kg to 5 t */
+            rq.free = CI_VARY_M;
+            rq.lo = 0.1;
+            rq.hi = 5000.0;
+        }
+        ci_work w;
+        ci_design_estimate(&rq, &w);
+        ci_meter mt;
+        ci_meter_reset(&mt);
+        rq.solve.meter = &mt;
+        ci_design d;
+        ci_error err;
+        cr_assert_eq(ci_design_find(&rq, &d, &err), CI_OK, "%s", err.message);
+        cr_assert(w.seconds >= ci_meter_seconds(&mt), "design %d: estimate %g, work %g", k,
+                  w.seconds, ci_meter_seconds(&mt));
+        cr_log_info("design %d: estimate / work %.3g", k, w.seconds / ci_meter_seconds(&mt));
+        ci_design_free(&d);
+    }
+}

@@ -91,7 +91,8 @@ ci_status ci_design_find(const ci_design_req *rq, ci_design *out, ci_error *err)
 /* Validate rq as ci_design_find does (the same errors), without any work. */
 ci_status ci_design_check(const ci_design_req *rq, ci_error *err);
 
-/* The estimated cost (ci_boundary_estimate of the line). */
+/* The estimated cost: ci_boundary_estimate of the line and 8 more of its
+   solves (the ends' accuracy). */
 void ci_design_estimate(const ci_design_req *rq, ci_work *w);
 
 void ci_design_free(ci_design *d);
