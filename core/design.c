@@ -244,9 +244,6 @@ void ci_design_free(ci_design *d)
 
 /* ---- worst case over ranges of imperfection and angle -------------------- */
 
-#define DESIGN_SAMPLES_DEFAULT 9
-#define DESIGN_SAMPLES_MAX     33
-
 static ci_status check_ranges(const ci_design_ranges *rg, int *per, ci_error *err)
 {
     if (!isfinite(rg->imp_lo) || !isfinite(rg->imp_hi) || rg->imp_lo > rg->imp_hi)
@@ -255,10 +252,11 @@ static ci_status check_ranges(const ci_design_ranges *rg, int *per, ci_error *er
     if (!(rg->ang_lo >= 0.0) || !(rg->ang_hi < 90.0) || rg->ang_lo > rg->ang_hi)
         return err_fail(err, CI_EINVAL, "physical.angle_deg",
                         "physical.angle_deg = [lo, hi] needs 0 <= lo <= hi < 90");
-    *per = rg->samples ? rg->samples : DESIGN_SAMPLES_DEFAULT;
-    if (*per < 2 || *per > DESIGN_SAMPLES_MAX)
-        return err_fail(err, CI_EINVAL, "samples", "samples = %d must be 0 (default) or in [2, %d]",
-                        rg->samples, DESIGN_SAMPLES_MAX);
+    *per = rg->samples ? rg->samples : CI_DESIGN_SAMPLES_DEFAULT;
+    if (*per < CI_DESIGN_SAMPLES_MIN || *per > CI_DESIGN_SAMPLES_MAX)
+        return err_fail(err, CI_EINVAL, "samples",
+                        "samples = %d must be 0 (default) or in [%d, %d]", rg->samples,
+                        CI_DESIGN_SAMPLES_MIN, CI_DESIGN_SAMPLES_MAX);
     return CI_OK;
 }
 

@@ -298,6 +298,17 @@ static char *design_json(const design_in *in, const ci_design *d, const ci_desig
    would cost (a range's ends both checked). */
 static ci_status design_check(const design_in *in, ci_error *err)
 {
+    if (in->ranged && in->rg.samples != 0 &&
+        (in->rg.samples < CI_DESIGN_SAMPLES_MIN || in->rg.samples > CI_DESIGN_SAMPLES_MAX)) {
+        if (err) {
+            err->status = CI_EINVAL;
+            snprintf(err->field, sizeof err->field, "samples");
+            snprintf(err->message, sizeof err->message,
+                     "samples = %d must be 0 (default) or in [%d, %d]", in->rg.samples,
+                     CI_DESIGN_SAMPLES_MIN, CI_DESIGN_SAMPLES_MAX);
+        }
+        return CI_EINVAL;
+    }
     ci_design_req q = in->rq;
     for (int k = 0; k < 2; k++) {
         q.ph.imperfection = k ? in->rg.imp_hi : in->rg.imp_lo;
@@ -357,7 +368,7 @@ void hd_design(const char *json, size_t len, int threads, struct cache_db *db, h
     ci_work work;
     ci_design_estimate(&in.rq, &work);
     /* the samples of a range: each a design */
-    int per = in.rg.samples ? in.rg.samples : 9;
+    int per = in.rg.samples ? in.rg.samples : CI_DESIGN_SAMPLES_DEFAULT;
     work.seconds *=
         (in.rg.imp_hi > in.rg.imp_lo ? per : 1) * (in.rg.ang_hi > in.rg.ang_lo ? per : 1);
     char *body = NULL;

@@ -25,6 +25,10 @@
 
 typedef enum { CI_TARGET_LINEAR = 0, CI_TARGET_NO_COLLAPSE } ci_target;
 
+#define CI_DESIGN_SAMPLES_DEFAULT 9 /* samples per ranged quantity */
+#define CI_DESIGN_SAMPLES_MIN     2
+#define CI_DESIGN_SAMPLES_MAX     33
+
 /* One interval of the free quantity where the target holds: lo and hi in
    SI (m/s or kg) and nondimensional (v or m).  lo_end (hi_end) is 1 where
    the end is the search range's, not a boundary; then the target may hold

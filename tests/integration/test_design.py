@@ -186,6 +186,8 @@ def test_worst_case_over_ranges(contract):
         (lambda d: d["physical"].update(angle_deg=[0, 95]), "physical.angle_deg"),
         (lambda d: d["physical"].update(imperfection=[1e-3]), "physical.imperfection"),
         (lambda d: d.update(samples=5), "samples"),
+        (lambda d: (d["physical"].update(imperfection=[1e-3, 2e-3]), d.update(samples=1000)),
+         "samples"),
     ],
 )
 def test_ranges_bad_requests(edit, field):

@@ -37,6 +37,7 @@ HEADERS = [
     "include/colimpact/regions.h",
     "include/colimpact/sweep.h",
     "include/colimpact/boundary.h",
+    "include/colimpact/design.h",
     "server/batch.h",
     "server/request.h",
 ]
@@ -593,6 +594,9 @@ ANSWER_AND_PROSE = {
     "HD_BATCH_MAX_REPLY": lambda c, v: "bounded to %d MiB" % (v >> 20) in _text(c).replace("\n", " ").replace("  ", " "),
     "HD_MAX_BODY": lambda c, v: "(%d bytes)" % v in c.doc["info"]["description"],
     "HD_RANGE_SAMPLES": lambda c, v: "%d evenly spaced" % v in c.schema_of("RangedParams")["description"],
+    "CI_DESIGN_SAMPLES_DEFAULT": lambda c, v: _prop(c, "DesignRequest", "samples")["default"] == v,
+    "CI_DESIGN_SAMPLES_MIN": lambda c, v: _prop(c, "DesignRequest", "samples")["minimum"] == v,
+    "CI_DESIGN_SAMPLES_MAX": lambda c, v: _prop(c, "DesignRequest", "samples")["maximum"] == v,
     "CI_BOUNDARY_LEVELS_MAX": lambda c, v: _prop(c, "BoundaryRequest", "levels")["maxItems"] == v,
     "CI_BOUNDARY_SCAN_DEFAULT": lambda c, v: _prop(c, "BoundaryRequest", "scan")["default"] == v,
     "CI_BOUNDARY_SCAN_MIN": lambda c, v: _prop(c, "BoundaryRequest", "scan")["not"]["maximum"] + 1 == v,
