@@ -27,7 +27,8 @@ LDLIBS   = -lgsl -lgslcblas -lm -lpthread
 APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev libmicrohttpd-dev \
-           libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml
+           libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml \
+           librsvg2-bin
 BENCH_PKGS = wrk
 PYTHON   = /usr/bin/python3
 
@@ -252,6 +253,8 @@ docs: $(BUILD)/colimpact
 	mkdir -p docs
 	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
 	  $(BUILD)/colimpact regions > docs/regions_fig10.svg
+	echo '{"model":"first_order","params":{"m":6,"v":1,"e":0.01},"format":"svg"}' | \
+	  $(BUILD)/colimpact solve > docs/history_m6.svg
 
 # The speed-accuracy chart and the failure map (a few minutes on 2 cores).
 chart: $(BUILD)/chart $(BUILD)/failure_map

@@ -145,7 +145,18 @@ paths:
             It needs a history (`options.history` >= 2; 0 is a 400 naming
             `options.history`) and takes no `options.fields`; errors stay
             JSON.  `/v1/batch` and `colimpact batch` answer JSON only
-            (`"format": "csv"` there is an item error naming `format`).
+            (`"format": "csv"` or `"svg"` there is an item error naming
+            `format`).
+
+            `"format": "svg"` (or `Accept: image/svg+xml` with the request
+            not saying another format) answers the history as a picture
+            (`image/svg+xml`): four panels over one time axis (u0, u0', f,
+            P), the contact intervals shaded, the C_R moment dashed, the
+            primary peak circled, the linear solution of the same scene
+            dashed beside another model's, model, parameters and C_R in the
+            caption; axes in ms, mm, m/s and kN for physical input.  It
+            needs a history as csv does and takes neither `options.fields`
+            nor `options.history_series` (a 400 naming it).
           headers:
             X-Cache:
               description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full).  Absent while the cache is off (see /healthz): the answer is computed and not stored."
@@ -158,6 +169,10 @@ paths:
               schema:
                 type: string
                 description: "The history table (\"format\": \"csv\" or Accept: text/csv)."
+            image/svg+xml:
+              schema:
+                type: string
+                description: "The history as a picture (\"format\": \"svg\" or Accept: image/svg+xml)."
         '400':
           description: |
             Malformed or invalid request (command line: exit 2). Codes:
@@ -1823,12 +1838,13 @@ components:
       properties:
         format:
           type: string
-          enum: [json, csv]
+          enum: [json, csv, svg]
           default: json
           example: json
           description: |
-            `csv`: the history as a table (see the 200 answer); without
-            `format`, `Accept: text/csv` asks for the same.
+            `csv`: the history as a table; `svg`: the history as a picture
+            (see the 200 answer); without `format`, `Accept: text/csv` or
+            `Accept: image/svg+xml` asks for the same.
         model:
           type: string
           enum: [auto, linear, first_order, fe]

@@ -8,6 +8,7 @@
 #include "clock.h"
 #include "response.h"
 #include "solve_ranges.h"
+#include "svg_history.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,22 +79,67 @@ void hd_cache_keep(struct cache_db *db, const char *key, const hd_reply *out, hd
 static int choose_format(hd_solve_req *req, hd_accept accept, hd_reply *out)
 {
     hd_output *o = &req->output;
-    if (!o->format_given)
+    if (!o->format_given) {
         o->format = accept == HD_ACCEPT_CSV ? HD_FORMAT_CSV : HD_FORMAT_JSON;
-    if (o->format != HD_FORMAT_CSV)
+        /* a picture is of the whole answer: a request for parts stays JSON */
+        if (accept == HD_ACCEPT_SVG && !o->fields_given && !o->series_given)
+            o->format = HD_FORMAT_SVG;
+    }
+    if (o->format == HD_FORMAT_JSON)
         return 0;
+    const char *name = o->format == HD_FORMAT_CSV ? "csv" : "svg";
     if (accept == HD_ACCEPT_JSON_ONLY) {
         hd_reply_error(out, 400, "invalid_value", "format",
-                       "format \"csv\" is not available here: every answer is a JSON line");
+                       "format \"%s\" is not available here: every answer is a JSON line", name);
         return -1;
     }
     if (req->options.history == 0) {
         hd_reply_error(out, 400, "invalid_value", "options.history",
-                       "a csv answer is the history table: options.history must be at least 2 "
-                       "samples (0 asks for none)");
+                       "a%s %s answer is the history %s: options.history must be at least 2 "
+                       "samples (0 asks for none)",
+                       o->format == HD_FORMAT_CSV ? "" : "n", name,
+                       o->format == HD_FORMAT_CSV ? "table" : "picture");
         return -1;
     }
     return 0;
+}
+
+/* The media type of an answer in format f (NULL: JSON). */
+static const char *type_of(hd_format f)
+{
+    return f == HD_FORMAT_CSV ? HD_CSV_TYPE : f == HD_FORMAT_SVG ? HD_SVG_TYPE : NULL;
+}
+
+/* The stored answer of key, if any: 1 with out the hit (a JSON one marked
+   cached; a table or picture as stored). */
+static int solve_hit(cache_db *db, const char *key, hd_format f, hd_reply *out,
+                     hd_cache_state *state)
+{
+    char *hit = NULL;
+    size_t hit_len = 0;
+    if (cache_get(db, key, &hit, &hit_len) != CACHE_OK) {
+        if (state)
+            *state = HD_CACHE_MISS;
+        return 0;
+    }
+    out->body = f == HD_FORMAT_JSON ? hd_mark_cached(hit) : hit;
+    out->http_status = 200;
+    out->content_type = type_of(f);
+    if (state)
+        *state = HD_CACHE_HIT;
+    return 1;
+}
+
+/* The computed answer of req in its format (worst: the ranges' worst case,
+   or NULL); NULL when out of memory. */
+static char *solve_body(const hd_solve_req *req, const ci_result *res, double ms,
+                        const hd_worst *worst)
+{
+    hd_format f = req->output.format;
+    char *body = f == HD_FORMAT_CSV   ? hd_solve_csv(req, res)
+                 : f == HD_FORMAT_SVG ? svg_history(req, res)
+                                      : hd_solve_response(req, res, ms);
+    return worst && body ? hd_worst_insert(body, req, worst) : body;
 }
 
 void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, hd_reply *out,
@@ -102,8 +148,6 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     hd_solve_req req;
     ci_result res;
     ci_error err;
-    ci_status st;
-    double t0, ms;
     char *key = NULL;
 
     if (state)
@@ -113,34 +157,21 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     out->content_type = NULL;
     if (hd_parse_solve(json, len, &req, out) != 0 || choose_format(&req, accept, out) != 0)
         return;
-    int csv = req.output.format == HD_FORMAT_CSV;
-    if (db && (key = hd_canonical_request(&req)) != NULL) {
-        char *hit = NULL;
-        size_t hit_len = 0;
-        if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
-            free(key);
-            out->body = csv ? hit : hd_mark_cached(hit);
-            out->http_status = 200;
-            out->content_type = csv ? HD_CSV_TYPE : NULL;
-            if (state)
-                *state = HD_CACHE_HIT;
-            return;
-        }
-        if (state)
-            *state = HD_CACHE_MISS;
-    }
-
-    hd_worst worst;
-    int ranged = req.ranges.on[0] || req.ranges.on[1];
-    if (ranged && hd_solve_worst(&req, out, &worst) != 0) { /* req is now the worst sample */
+    if (db && (key = hd_canonical_request(&req)) != NULL &&
+        solve_hit(db, key, req.output.format, out, state)) {
         free(key);
-        if (state && *state == HD_CACHE_MISS)
-            *state = HD_CACHE_NONE;
         return;
     }
-    ci_work work;
-    ci_estimate_work(req.model, &req.params, &req.options, &work);
-    if (hd_budget_admit(&req.options, &work, out) != 0) {
+    hd_worst worst;
+    int ranged = req.ranges.on[0] || req.ranges.on[1];
+    /* with ranges req becomes the worst sample's request */
+    int refused = ranged && hd_solve_worst(&req, out, &worst) != 0;
+    if (!refused) {
+        ci_work work;
+        ci_estimate_work(req.model, &req.params, &req.options, &work);
+        refused = hd_budget_admit(&req.options, &work, out) != 0;
+    }
+    if (refused) {
         free(key);
         if (state && *state == HD_CACHE_MISS)
             *state = HD_CACHE_NONE;
@@ -148,21 +179,19 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
     }
     memset(&res, 0, sizeof res);
     memset(&err, 0, sizeof err);
-    t0 = clock_ms();
-    st = ci_solve(req.model, &req.params, &req.options, &res, &err);
-    ms = clock_ms() - t0;
+    double t0 = clock_ms();
+    ci_status st = ci_solve(req.model, &req.params, &req.options, &res, &err);
+    double ms = clock_ms() - t0;
     if (st != CI_OK) {
         free(key);
         hd_reply_core_error(out, st, &err);
         return;
     }
-    out->body = csv ? hd_solve_csv(&req, &res) : hd_solve_response(&req, &res, ms);
+    out->body = solve_body(&req, &res, ms, ranged ? &worst : NULL);
     ci_result_free(&res);
-    if (ranged && out->body)
-        out->body = hd_worst_insert(out->body, &req, &worst);
     if (out->body) {
         out->http_status = 200;
-        out->content_type = csv ? HD_CSV_TYPE : NULL;
+        out->content_type = type_of(req.output.format);
         /* A failed cache write still answers the request. */
         if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
             *state = HD_CACHE_WRITE_FAILED;

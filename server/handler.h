@@ -56,11 +56,15 @@ void hd_solve_cached(const char *json, size_t len, struct cache_db *db, hd_reply
 /* The media type of the CSV answers. */
 #define HD_CSV_TYPE "text/csv; charset=utf-8; header=present"
 
+/* The media type of the pictures. */
+#define HD_SVG_TYPE "image/svg+xml"
+
 /* Which answer formats a transport takes. */
 typedef enum {
-    HD_ACCEPT_JSON = 0, /* JSON unless the request says "format": "csv" */
-    HD_ACCEPT_CSV,      /* CSV unless the request says "format": "json" (Accept: text/csv) */
-    HD_ACCEPT_JSON_ONLY /* JSON lines only (batch): "format": "csv" is a 400 */
+    HD_ACCEPT_JSON = 0,  /* JSON unless the request says "format": "csv" or "svg" */
+    HD_ACCEPT_CSV,       /* CSV unless the request says another format (Accept: text/csv) */
+    HD_ACCEPT_JSON_ONLY, /* JSON lines only (batch): "format": "csv" or "svg" is a 400 */
+    HD_ACCEPT_SVG        /* SVG unless the request says another (Accept: image/svg+xml) */
 } hd_accept;
 
 /* hd_solve_cached for a transport that takes the formats accept says.  A

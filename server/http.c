@@ -212,7 +212,8 @@ static char *health_body(server *sv)
 static hd_accept accept_of(struct MHD_Connection *conn)
 {
     const char *a = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, MHD_HTTP_HEADER_ACCEPT);
-    return hd_format_from_accept(a) == HD_FORMAT_CSV ? HD_ACCEPT_CSV : HD_ACCEPT_JSON;
+    hd_format f = hd_format_from_accept(a);
+    return f == HD_FORMAT_CSV ? HD_ACCEPT_CSV : f == HD_FORMAT_SVG ? HD_ACCEPT_SVG : HD_ACCEPT_JSON;
 }
 
 /* The connection's read-deadline record (on_connection), or NULL. */

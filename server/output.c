@@ -77,8 +77,12 @@ static double qvalue(const char *p, const char *end)
 
 hd_format hd_format_from_accept(const char *accept)
 {
-    double q_csv = 0, q_json = 0;
-    int best_csv = 0, best_json = 0;
+    /* per format: the most specific range that matches it and its q
+       (RFC 9110, 12.5.1) */
+    static const char *const types[3][2] = {
+        {"application", "json"}, {"text", "csv"}, {"image", "svg+xml"}};
+    double q[3] = {0, 0, 0};
+    int best[3] = {0, 0, 0};
     const char *p = accept;
     while (p && *p) {
         const char *end = strchr(p, ','), *semi;
@@ -92,19 +96,20 @@ hd_format hd_format_from_accept(const char *accept)
         const char *rend = semi;
         while (rend > p && isspace((unsigned char)rend[-1]))
             rend--;
-        double q = qvalue(semi, end);
-        int mc = match(p, (size_t)(rend - p), "text", "csv");
-        int mj = match(p, (size_t)(rend - p), "application", "json");
-        /* The most specific range that matches decides (RFC 9110, 12.5.1). */
-        if (mc > best_csv) {
-            best_csv = mc;
-            q_csv = q;
-        }
-        if (mj > best_json) {
-            best_json = mj;
-            q_json = q;
+        double qv = qvalue(semi, end);
+        for (int k = 0; k < 3; k++) {
+            int mk = match(p, (size_t)(rend - p), types[k][0], types[k][1]);
+            if (mk > best[k]) {
+                best[k] = mk;
+                q[k] = qv;
+            }
         }
         p = *end ? end + 1 : end;
     }
-    return best_csv && q_csv > 0 && q_csv > q_json ? HD_FORMAT_CSV : HD_FORMAT_JSON;
+    /* csv or svg only when asked for by name above json's q */
+    if (best[1] && q[1] > 0 && q[1] > q[0] && q[1] >= q[2])
+        return HD_FORMAT_CSV;
+    if (best[2] && q[2] > 0 && q[2] > q[0])
+        return HD_FORMAT_SVG;
+    return HD_FORMAT_JSON;
 }

@@ -8,9 +8,10 @@
  * before they existed, byte for byte, under the same cache key.
  *
  *   "format": "json" (default) | "csv"   csv: the history table, one row
- *                                        per sample, a header line, SI
+ *             | "svg"                    per sample, a header line, SI
  *                                        columns after the others when
- *                                        the request was physical
+ *                                        the request was physical; svg:
+ *                                        the history as a picture
  *   options.fields: ["cr", "region", ...]   the top-level members written
  *                                        (model, warnings and cached are
  *                                        always written; a member that does
@@ -27,7 +28,7 @@
 
 struct cJSON;
 
-typedef enum { HD_FORMAT_JSON = 0, HD_FORMAT_CSV = 1 } hd_format;
+typedef enum { HD_FORMAT_JSON = 0, HD_FORMAT_CSV = 1, HD_FORMAT_SVG = 2 } hd_format;
 
 /* The top-level members of a solve answer, in the order they are written. */
 // clang-format off
@@ -93,7 +94,8 @@ const char *hd_series_name(hd_series s);
 const char *hd_series_si_name(hd_series s);
 
 /* The Accept header's choice: HD_FORMAT_CSV when text/csv is preferred
-   (highest q) over application/json and *, else HD_FORMAT_JSON.  accept may
+   (highest q) over application/json and *, HD_FORMAT_SVG when
+   image/svg+xml is (csv winning a tie), else HD_FORMAT_JSON.  accept may
    be NULL. */
 hd_format hd_format_from_accept(const char *accept);
 

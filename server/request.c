@@ -279,7 +279,7 @@ static const char *series_name(int i)
 }
 static const char *format_name(int i)
 {
-    return i == HD_FORMAT_CSV ? "csv" : "json";
+    return i == HD_FORMAT_CSV ? "csv" : i == HD_FORMAT_SVG ? "svg" : "json";
 }
 
 /* The output part of a solve request (output.h). */
@@ -288,7 +288,7 @@ static int parse_output(const cJSON *root, const cJSON *options, hd_output *out,
     int format = HD_FORMAT_JSON, rc;
     uint64_t bits = 0;
     hd_output_default(out);
-    if ((rc = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, format_name, &format, err)) < 0)
+    if ((rc = fd_get_choice(root, "", "format", HD_FORMAT_SVG + 1, format_name, &format, err)) < 0)
         return -1;
     out->format_given = rc;
     out->format = (hd_format)format;
@@ -304,6 +304,11 @@ static int parse_output(const cJSON *root, const cJSON *options, hd_output *out,
         return fd_bad(err, "invalid_value", "options.fields",
                       "options.fields chooses the members of a JSON answer; a csv answer is the "
                       "history table (choose its columns with options.history_series)");
+    if (out->format == HD_FORMAT_SVG && (out->fields_given || out->series_given))
+        return fd_bad(err, "invalid_value",
+                      out->fields_given ? "options.fields" : "options.history_series",
+                      "an svg answer is the picture of the whole history: options.fields and "
+                      "options.history_series choose parts of a JSON or csv answer");
     return 0;
 }
 

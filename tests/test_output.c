@@ -222,6 +222,13 @@ Test(output, accept_header_prefers_what_it_ranks_highest)
         {"text/html, image/png", HD_FORMAT_JSON},
         {"text/csvx", HD_FORMAT_JSON},
         {" text/csv ;q=1.0 ", HD_FORMAT_CSV},
+        {"image/svg+xml", HD_FORMAT_SVG},
+        {"IMAGE/SVG+XML", HD_FORMAT_SVG},
+        {"image/*", HD_FORMAT_SVG},
+        {"image/svg+xml, application/json", HD_FORMAT_JSON}, /* a tie: JSON */
+        {"image/svg+xml, text/csv", HD_FORMAT_CSV},          /* a tie: the table */
+        {"image/svg+xml;q=0.5, application/json;q=0.4", HD_FORMAT_SVG},
+        {"image/svg+xml;q=0, */*", HD_FORMAT_JSON},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
         cr_expect_eq(hd_format_from_accept(cases[i].accept), cases[i].want, "Accept: %s",
