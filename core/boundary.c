@@ -225,7 +225,8 @@ static ci_status collect(ci_boundary *b, const bd_task *tasks, int n, int fixed_
                                  ci_region_of(t->cr_a),
                                  ci_region_of(t->cr_b)};
     }
-    qsort(b->pts, (size_t)b->n, sizeof *b->pts, point_order);
+    if (b->n > 1)
+        qsort(b->pts, (size_t)b->n, sizeof *b->pts, point_order);
     return CI_OK;
 }
 
