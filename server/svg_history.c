@@ -180,6 +180,15 @@ char *svg_history(const hd_solve_req *req, const ci_result *r)
     static const double si_unit[N_PANEL] = {1e3, 1.0, 1e3, 1e-3}; /* m -> mm, N -> kN */
     const int si = req->physical;
     const ci_scales *sc = &req->scales;
+    if (r->n_hist < 2 || !(r->h_tau[r->n_hist - 1] > 0.0)) { /* a run stopped at its start */
+        strbuf e = STRBUF_INIT;
+        sb_printf(&e,
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"60\" "
+                  "font-family=\"sans-serif\"><text x=\"20\" y=\"35\" font-size=\"14\">%s: "
+                  "the run ended at tau = %g, no history to draw</text></svg>\n",
+                  W, ci_model_name(r->model), r->tau_end);
+        return sb_finish(&e);
+    }
     ci_result lin;
     memset(&lin, 0, sizeof lin);
     int has_lin = linear_beside(req, r, &lin);
