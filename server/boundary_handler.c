@@ -238,9 +238,9 @@ void hd_boundary(const char *json, size_t len, int threads, struct cache_db *db,
     }
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
+    /* the checks before the estimate: a bad request is a 400, whatever it costs */
     ci_status st = ci_boundary_check(&rq, &cerr);
-    if (st !=
-        CI_OK) { /* the checks before the estimate: a bad request is a 400, whatever it costs */
+    if (st != CI_OK) {
         free(key);
         if (state)
             *state = HD_CACHE_NONE;

@@ -365,17 +365,19 @@ void hd_design(const char *json, size_t len, int threads, struct cache_db *db, h
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
     ci_status st = design_check(&in, &cerr);
-    ci_work work;
-    ci_design_estimate(&in.rq, &work);
-    /* the samples of a range: each a design */
-    int per = in.rg.samples ? in.rg.samples : CI_DESIGN_SAMPLES_DEFAULT;
-    work.seconds *=
-        (in.rg.imp_hi > in.rg.imp_lo ? per : 1) * (in.rg.ang_hi > in.rg.ang_lo ? per : 1);
     char *body = NULL;
-    if (st != CI_OK)
+    if (st != CI_OK) {
         hd_reply_core_error(out, st, &cerr);
-    else if (hd_budget_admit(&in.rq.solve, &work, out) == 0)
-        body = design_compute(&in, threads, out);
+    } else { /* estimated only once checked */
+        ci_work work;
+        ci_design_estimate(&in.rq, &work);
+        /* the samples of a range: each a design */
+        int per = in.rg.samples ? in.rg.samples : CI_DESIGN_SAMPLES_DEFAULT;
+        work.seconds *=
+            (in.rg.imp_hi > in.rg.imp_lo ? per : 1) * (in.rg.ang_hi > in.rg.ang_lo ? per : 1);
+        if (hd_budget_admit(&in.rq.solve, &work, out) == 0)
+            body = design_compute(&in, threads, out);
+    }
     if (!body) {
         free(key);
         if (state)
