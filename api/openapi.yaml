@@ -1928,8 +1928,14 @@ components:
           example: 0.001
           description: |
             Euler strain (N pi r / l)^2, 0 < eps_E < 1, or 0 when unknown.
-            Only used for the validity warnings (axial-wave parameter w and
-            axial transits per contact), and needed by model `fe`.
+            The linear and first-order equations do not contain it (they
+            neglect axial inertia); it measures what they neglect: the
+            validity warnings (axial-wave parameter w = N pi v sqrt(eps_E)
+            and axial transits per contact), the first-order
+            `error_estimate` (its axial inertia term) and so `auto`'s model
+            choice (without it `auto` takes axial inertia as negligible and
+            cannot choose `fe`). Model `fe` needs it (400 without it): it sets the
+            column's slenderness and the axial wave speed.
     RangedParams:
       type: object
       additionalProperties: false
@@ -1987,8 +1993,14 @@ components:
           example: 0.001
           description: |
             Euler strain (N pi r / l)^2, 0 < eps_E < 1, or 0 when unknown.
-            Only used for the validity warnings (axial-wave parameter w and
-            axial transits per contact), and needed by model `fe`.
+            The linear and first-order equations do not contain it (they
+            neglect axial inertia); it measures what they neglect: the
+            validity warnings (axial-wave parameter w = N pi v sqrt(eps_E)
+            and axial transits per contact), the first-order
+            `error_estimate` (its axial inertia term) and so `auto`'s model
+            choice (without it `auto` takes axial inertia as negligible and
+            cannot choose `fe`). Model `fe` needs it (400 without it): it sets the
+            column's slenderness and the axial wave speed.
     Physical:
       type: object
       additionalProperties: false
