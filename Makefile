@@ -28,6 +28,7 @@ APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev libmicrohttpd-dev \
            libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml \
+           python3-prometheus-client \
            librsvg2-bin
 BENCH_PKGS = wrk
 PYTHON   = /usr/bin/python3

@@ -160,8 +160,9 @@ print(size, rows)
 ' "$work/hist.db")
 read -r cache_bytes cache_rows <<<"$cache_line"
 
-hits=$(cat "$work/server.log" "$work/server_hist.log" | grep -c ' hit$' || true)
-misses=$(cat "$work/server.log" "$work/server_hist.log" | grep -c ' miss$' || true)
+# The request log's 8th field is the cache's outcome (server/reqlog.h).
+hits=$(cat "$work/server.log" "$work/server_hist.log" | awk '$8 == "hit"' | wc -l)
+misses=$(cat "$work/server.log" "$work/server_hist.log" | awk '$8 == "miss"' | wc -l)
 
 # The verdict of workload $1: at least $2 req/s, p99 under $3 ms, no errors;
 # $4 says the target.  "met (...)" or "MISSED by ... (...)".

@@ -95,8 +95,10 @@ struct cache_db {
     cc_codec *codec;        /* this connection's zstd contexts */
     const cache_sink *sink; /* not owned; NULL: puts commit synchronously */
     void *sink_ctx;
-    unsigned long gen; /* the file generation it was opened on (cache_set_generation) */
-    int code;          /* extended SQLite code of the last failure (0: none or not SQLite) */
+    unsigned long gen;   /* the file generation it was opened on (cache_set_generation) */
+    long long put_rows;  /* the last cache_put_batch: rows added (new minus evicted) */
+    long long put_bytes; /* and the stored bytes it left (-1: none committed yet) */
+    int code;            /* extended SQLite code of the last failure (0: none or not SQLite) */
     char err[CACHE_ERR_LEN];
 };
 
@@ -651,6 +653,7 @@ cache_db *cache_open(const char *path, long max_rows)
         return NULL;
     c->max_rows = max_rows;
     c->keep = max_rows - max_rows / 10;
+    c->put_bytes = -1;
     snprintf(c->err, sizeof c->err, "no error");
     if (!(c->codec = cc_new())) {
         free(c);
@@ -810,6 +813,8 @@ static int evict_upto(cache_db *c, sqlite3_int64 cutoff, sqlite3_int64 *total)
     if (rc != SQLITE_DONE)
         set_err(c, "put: eviction");
     sqlite3_reset(c->evict);
+    if (rc == SQLITE_DONE)
+        c->put_rows -= sqlite3_changes(c->db);
     *total -= freed;
     return rc == SQLITE_DONE ? 0 : -1;
 }
@@ -858,6 +863,7 @@ static int insert_row(cache_db *c, const char *key, int enc, const void *data, s
     sqlite3_clear_bindings(c->old_size);
     if (rc != SQLITE_ROW && rc != SQLITE_DONE)
         return -1;
+    c->put_rows += rc == SQLITE_DONE; /* no row replaced: one more */
 
     rc = sqlite3_bind_int64(c->put, 1, (sqlite3_int64)time(NULL));
     if (rc == SQLITE_OK)
@@ -897,6 +903,7 @@ cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
     if (n == 0)
         return CACHE_OK;
     c->code = 0;
+    c->put_rows = 0;
 
     /* Compress before taking the write lock: other writers wait only for
        the inserts. */
@@ -945,6 +952,7 @@ cache_rc cache_put_batch(cache_db *c, const cache_item *items, size_t n)
 
     if (step_retry(c, c->commit, deadline, "put: commit") != SQLITE_DONE)
         goto fail;
+    c->put_bytes = total;
     ret = CACHE_OK;
     goto done;
 
@@ -986,6 +994,12 @@ long cache_count(cache_db *c)
         set_err(c, "count");
     sqlite3_reset(c->count);
     return n;
+}
+
+void cache_put_totals(const cache_db *c, long long *rows_added, long long *stored_bytes)
+{
+    *rows_added = c ? c->put_rows : 0;
+    *stored_bytes = c ? c->put_bytes : -1;
 }
 
 long long cache_stored_bytes(cache_db *c)

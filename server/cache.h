@@ -104,6 +104,12 @@ long cache_count(cache_db *db);
  * plus stored bodies; -1 on error). */
 long long cache_stored_bytes(cache_db *db);
 
+/* What the last committed cache_put_batch of this connection did: the rows
+   it added (new rows less evicted ones; a replaced row adds none) and the
+   stored bytes it left (-1 before any commit).  For gauges that must not
+   count the table (cache_count scans it). */
+void cache_put_totals(const cache_db *c, long long *rows_added, long long *stored_bytes);
+
 /* The last SQLite error message of this connection. */
 const char *cache_last_error(const cache_db *db);
 

@@ -49,8 +49,9 @@ struct cache_writer {
     pthread_cond_t wake; /* submitters -> writer */
     pthread_cond_t idle; /* writer -> cw_flush */
     entry *ring;
-    size_t head, count, bytes; /* bytes: of the queued keys and bodies */
-    atomic_size_t pending;     /* = count, readable without the lock */
+    size_t head, count, bytes;    /* bytes: of the queued keys and bodies */
+    atomic_size_t pending;        /* = count, readable without the lock */
+    atomic_llong g_rows, g_bytes; /* the gauges of cw_stats (written by the writer thread) */
     int stopping;
     int dropping;       /* inside a burst of drops (reset by an accepted put) */
     double drop_logged; /* ms of the last drop line */
@@ -252,6 +253,9 @@ static int open_conn(cache_writer *w, char *why, size_t len)
     w->dev = after.st_dev;
     w->ino = after.st_ino;
     w->size = after.st_size;
+    /* The gauges' start: one count per open, never per scrape. */
+    atomic_store(&w->g_rows, cache_count(w->db));
+    atomic_store(&w->g_bytes, cache_stored_bytes(w->db));
     return 0;
 }
 
@@ -260,6 +264,8 @@ static void turn_off(cache_writer *w, const char *reason)
 {
     cache_close_moved(w->db);
     w->db = NULL;
+    atomic_store(&w->g_rows, -1);
+    atomic_store(&w->g_bytes, -1);
     set_state(w, 0, reason, 1);
     w->retry_ms = FIRST_RETRY_MS;
     w->next_check = clock_ms() + w->retry_ms;
@@ -417,6 +423,11 @@ static void *writer_main(void *arg)
         w->st.batches++;
         if (rc == CACHE_OK) {
             w->st.committed += n;
+            long long added, bytes;
+            cache_put_totals(w->db, &added, &bytes);
+            if (atomic_load(&w->g_rows) >= 0)
+                atomic_fetch_add(&w->g_rows, added);
+            atomic_store(&w->g_bytes, bytes);
         } else {
             w->st.failed += n;
             double t = clock_ms();
@@ -478,6 +489,8 @@ static cache_writer *new_writer(const char *path, const cw_config *cfg_in)
     atomic_init(&w->pending, 0);
     atomic_init(&w->on, 0);
     atomic_init(&w->gen, 1);
+    atomic_init(&w->g_rows, -1);
+    atomic_init(&w->g_bytes, -1);
     w->drop_logged = w->fail_logged = -LOG_EVERY_MS;
     w->retry_ms = FIRST_RETRY_MS;
     return w;
@@ -617,12 +630,15 @@ void cw_flush(cache_writer *w)
 void cw_get_stats(cache_writer *w, cw_stats *out)
 {
     memset(out, 0, sizeof *out);
+    out->rows = out->bytes = -1;
     if (!w)
         return;
     pthread_mutex_lock(&w->mu);
     *out = w->st;
     out->queued = w->count;
     pthread_mutex_unlock(&w->mu);
+    out->rows = atomic_load(&w->g_rows);
+    out->bytes = atomic_load(&w->g_bytes);
 }
 
 void cw_stop(cache_writer *w)

@@ -73,6 +73,10 @@ typedef struct {
     unsigned long long failed;    /* rows of failed transactions */
     unsigned long long batches;   /* transactions attempted */
     size_t queued;                /* accepted, not yet committed or failed, now */
+    long long rows;               /* rows in the table: counted when the writer opens the
+                                     file, then kept by its commits (another process's
+                                     writes show at the next open); -1: unknown or off */
+    long long bytes;              /* stored bytes as its last commit left them; -1: unknown */
 } cw_stats;
 
 /* The defaults above, with max_rows 100000 and no byte bound. */

@@ -10,6 +10,7 @@
 #include "jsonw.h"
 #include "colimpact/boundary.h"
 #include "colimpact/regions.h"
+#include "note.h"
 #include "regions_handler.h"
 
 #include <cjson/cJSON.h>
@@ -262,6 +263,7 @@ static int solve_point(verdict *vd, hd_reply *out)
         hd_reply_core_error(out, st, &cerr);
         return -1;
     }
+    hd_note_solves(CI_MODEL_FIRST_ORDER, 1);
     vd->method = "solved";
     vd->cr = r.cr_raw;
     vd->region = r.region;

@@ -6,6 +6,7 @@
 
 #include "cache.h"
 #include "clock.h"
+#include "note.h"
 #include "response.h"
 #include "solve_ranges.h"
 #include "svg_history.h"
@@ -49,6 +50,7 @@ void hd_put_analysis_tail(jwriter *w, long solves, int threads, double ms)
     jw_bool(w, "cached", 0);
     hd_put_fo_versions(w);
     jw_end_obj(w);
+    hd_note_solves(CI_MODEL_FIRST_ORDER, solves); /* every analysis solves first-order */
 }
 
 int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cache_state *state)
@@ -64,6 +66,7 @@ int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cach
     }
     out->body = hd_mark_cached(hit);
     out->http_status = 200;
+    hd_note_cache_hit();
     if (state)
         *state = HD_CACHE_HIT;
     return 1;
@@ -71,7 +74,10 @@ int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cach
 
 void hd_cache_keep(struct cache_db *db, const char *key, const hd_reply *out, hd_cache_state *state)
 {
-    if (db && key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
+    if (!db || !key)
+        return;
+    hd_note_cache_miss();
+    if (cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
         *state = HD_CACHE_WRITE_FAILED;
 }
 
@@ -125,6 +131,7 @@ static int solve_hit(cache_db *db, const char *key, hd_format f, hd_reply *out,
     out->body = f == HD_FORMAT_JSON ? hd_mark_cached(hit) : hit;
     out->http_status = 200;
     out->content_type = type_of(f);
+    hd_note_cache_hit();
     if (state)
         *state = HD_CACHE_HIT;
     return 1;
@@ -187,14 +194,13 @@ void hd_solve_as(const char *json, size_t len, cache_db *db, hd_accept accept, h
         hd_reply_core_error(out, st, &err);
         return;
     }
+    hd_note_solves(res.model, 1);
     out->body = solve_body(&req, &res, ms, ranged ? &worst : NULL);
     ci_result_free(&res);
     if (out->body) {
         out->http_status = 200;
         out->content_type = type_of(req.output.format);
-        /* A failed cache write still answers the request. */
-        if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
-            *state = HD_CACHE_WRITE_FAILED;
+        hd_cache_keep(db, key, out, state); /* a failed cache write still answers */
     } else {
         hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
     }

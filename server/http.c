@@ -1,9 +1,9 @@
 /*
  * http.c - libmicrohttpd transport only: routing, body limits, the cap on
  * concurrent solves, one cache connection per worker thread, one log line
- * per request, clean shutdown.  Every answer is the handler's JSON.
- * What is refused before routing (framing, request target, Host, media
- * type) is decided by http_strict.h.
+ * (reqlog.h) and the metrics (metrics.h) per answer, clean shutdown.  Every answer is the handler's
+ * JSON. What is refused before routing (framing, request target, Host, media type) is decided by
+ * http_strict.h.
  */
 #include "http.h"
 
@@ -16,6 +16,9 @@
 #include "http_strict.h"
 #include "jsonw.h"
 #include "lane.h"
+#include "metrics.h"
+#include "note.h"
+#include "reqlog.h"
 #include "strbuf.h"
 #include "watchdog.h"
 
@@ -62,6 +65,8 @@ struct server {
     watchdog *wd;         /* deadlines of computations and of arriving requests */
     lane *long_lane;      /* long work, its connections suspended meanwhile */
     double short_s;       /* estimated seconds above which work goes to the long lane */
+    metrics *mx;          /* the counters of GET /metrics */
+    rl_ids ids;           /* the request ids made here */
 };
 
 /* A response header beside Content-Type (name NULL: none). */
@@ -92,9 +97,15 @@ struct request {
     wd_slot *slot;               /* the computation's budget */
     struct MHD_Connection *conn; /* for the long lane's resume */
     server *sv;
-    int suspended;      /* waiting for the long lane */
-    atomic_int replied; /* the long lane's answer is in rep */
-    header extra;       /* a header the answer carries (Allow, Accept-Post, ...) */
+    int suspended;          /* waiting for the long lane */
+    atomic_int replied;     /* the long lane's answer is in rep */
+    header extra;           /* a header the answer carries (Allow, Accept-Post, ...) */
+    hd_note note;           /* what the handler did (solves, cache), for the log and metrics */
+    int reason;             /* a refusal decided here: mx_refusal + 1; 0: from the answer */
+    int cancel;             /* the budget's cancel flag when the answer went out */
+    char *target;           /* the raw request target, path and query (on_uri), or NULL */
+    char addr[RL_ADDR_MAX]; /* the client's address */
+    char id[RL_ID_MAX + 1]; /* the request id (X-Request-Id) */
 };
 
 void http_config_default(http_config *cfg)
@@ -130,28 +141,13 @@ static int method_allowed(const char *allow, const char *method)
     return 0;
 }
 
-static void log_line(const char *method, const char *url, int status, double ms, hd_cache_state cs)
-{
-    char when[32];
-    time_t t = time(NULL);
-    struct tm tm;
-    gmtime_r(&t, &tm);
-    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    const char *c = cs == HD_CACHE_HIT            ? "hit"
-                    : cs == HD_CACHE_MISS         ? "miss"
-                    : cs == HD_CACHE_WRITE_FAILED ? "miss(write-failed)"
-                                                  : "-";
-    fprintf(stderr, "%s %s %s %d %.3fms %s\n", when, method, url, status, ms, c);
-}
-
 /* Queue body (malloc'd, taken over) as the answer, with n headers. */
-static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body,
+static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body, size_t len,
                               const char *ctype, const header *h, int n)
 {
     if (!body)
         return MHD_NO;
-    struct MHD_Response *r =
-        MHD_create_response_from_buffer_with_free_callback(strlen(body), body, free);
+    struct MHD_Response *r = MHD_create_response_from_buffer_with_free_callback(len, body, free);
     if (!r) {
         free(body);
         return MHD_NO;
@@ -216,6 +212,21 @@ static hd_accept accept_of(struct MHD_Connection *conn)
     return f == HD_FORMAT_CSV ? HD_ACCEPT_CSV : f == HD_FORMAT_SVG ? HD_ACCEPT_SVG : HD_ACCEPT_JSON;
 }
 
+/* The client's address as text into addr ("" when unknown). */
+static void client_addr(struct MHD_Connection *conn, char *addr, size_t n)
+{
+    const union MHD_ConnectionInfo *ad =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
+    const struct sockaddr *sa = ad ? ad->client_addr : NULL;
+    addr[0] = '\0';
+    if (sa && sa->sa_family == AF_INET)
+        inet_ntop(AF_INET, &((const struct sockaddr_in *)(const void *)sa)->sin_addr, addr,
+                  (socklen_t)n);
+    else if (sa && sa->sa_family == AF_INET6)
+        inet_ntop(AF_INET6, &((const struct sockaddr_in6 *)(const void *)sa)->sin6_addr, addr,
+                  (socklen_t)n);
+}
+
 /* The connection's read-deadline record (on_connection), or NULL. */
 static wd_conn *conn_watch(struct MHD_Connection *conn)
 {
@@ -228,6 +239,38 @@ static void run_health(server *sv, request *rq)
 {
     rq->rep.http_status = 200;
     rq->rep.body = health_body(sv);
+}
+
+/* GET /metrics: the counters and what the lanes and the cache say now
+   (never cached; answered in the thread that read it, whatever the long
+   lane holds). */
+static void run_metrics(server *sv, request *rq)
+{
+    mx_gauges g;
+    memset(&g, 0, sizeof g);
+    g.short_in_flight = atomic_load(&sv->inflight);
+    g.short_limit = sv->cfg->max_inflight;
+    g.long_threads = sv->cfg->long_threads;
+    g.long_queue = sv->cfg->long_queue;
+    if (sv->long_lane) {
+        g.long_running = lane_running(sv->long_lane);
+        g.long_waiting = lane_waiting(sv->long_lane);
+    }
+    g.requests_open = atomic_load(&sv->active);
+    g.cache_on = cw_state(sv->writer, NULL, 0);
+    cw_stats st;
+    cw_get_stats(sv->writer, &st);
+    g.cache_rows = st.rows;
+    g.cache_bytes = st.bytes;
+    g.writes_committed = st.committed;
+    g.writes_dropped = st.dropped;
+    g.writes_failed = st.failed;
+    g.writes_queued = (long long)st.queued;
+    rq->rep.body = mx_render(sv->mx, &g);
+    rq->rep.http_status = rq->rep.body ? 200 : 500;
+    rq->rep.content_type = MX_CONTENT_TYPE;
+    if (!rq->rep.body)
+        rq->rep.body = hd_error_body("out_of_memory", "the metrics could not be written", NULL);
 }
 
 static void run_version(server *sv, request *rq)
@@ -291,12 +334,14 @@ static const route routes[] = {
     {"/v1/solve", "POST", 1, 1, run_solve},      {"/v1/sweep", "POST", 1, 1, run_sweep},
     {"/v1/regions", "POST", 1, 1, run_regions},  {"/v1/classify", "GET, HEAD", 0, 1, run_classify},
     {"/v1/batch", "POST", 1, 1, run_batch},      {"/v1/boundary", "POST", 1, 1, run_boundary},
-    {"/v1/design", "POST", 1, 1, run_design},
+    {"/v1/design", "POST", 1, 1, run_design},    {"/metrics", "GET, HEAD", 0, 0, run_metrics},
 };
+
+enum { N_ROUTES = sizeof routes / sizeof routes[0] };
 
 static const route *route_of(const char *url)
 {
-    for (size_t i = 0; i < sizeof routes / sizeof routes[0]; i++)
+    for (size_t i = 0; i < N_ROUTES; i++)
         if (strcmp(url, routes[i].path) == 0)
             return &routes[i];
     return NULL;
@@ -310,7 +355,9 @@ static void compute(server *sv, request *rq)
     rq->rep = (hd_reply){500, NULL, NULL};
     rq->cs = HD_CACHE_NONE;
     rq->svg = 0;
+    hd_note_bind(&rq->note);
     rq->route->run(sv, rq);
+    hd_note_bind(NULL);
 }
 
 /* A long-lane worker's job: the request's computation, then its connection
@@ -373,6 +420,7 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     b->estimated = 0.0;
     if (lane_reserve(sv->long_lane) != 0) {
         rq->cs = HD_CACHE_NONE;
+        rq->reason = MX_REFUSAL_LONG_LANE_FULL + 1;
         rq->extra = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
         hd_reply_error(&rq->rep, 503, "overloaded", NULL,
                        "the long lane is full (%d running, %d waiting); retry shortly",
@@ -387,30 +435,109 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     return 1;
 }
 
+/* Whether an error answer's body says code ({"error":{"code":"...). */
+static int error_code_is(const char *body, const char *code)
+{
+    static const char pre[] = "{\"error\":{\"code\":\"";
+    size_t n = strlen(code);
+    return strncmp(body, pre, sizeof pre - 1) == 0 &&
+           strncmp(body + sizeof pre - 1, code, n) == 0 && body[sizeof pre - 1 + n] == '"';
+}
+
+/* Why an answer of status >= 300 refused: the transport's own reason, else
+   the status and the body's error code. */
+static mx_refusal reason_of(const request *rq, int status, const char *body)
+{
+    if (rq->reason > 0)
+        return (mx_refusal)(rq->reason - 1);
+    switch (status) {
+    case 400:
+        return MX_REFUSAL_BAD_REQUEST;
+    case 404:
+        return MX_REFUSAL_NOT_FOUND;
+    case 405:
+        return MX_REFUSAL_METHOD;
+    case 413:
+        return MX_REFUSAL_TOO_LARGE;
+    case 415:
+        return MX_REFUSAL_MEDIA_TYPE;
+    case 422:
+        return error_code_is(body, "limit_exceeded") ? MX_REFUSAL_BUDGET : MX_REFUSAL_UNANSWERABLE;
+    case 500:
+        return MX_REFUSAL_INTERNAL;
+    case 503:
+        if (error_code_is(body, "deadline_exceeded"))
+            return rq->cancel == 2 ? MX_REFUSAL_CLIENT_GONE : MX_REFUSAL_DEADLINE;
+        return error_code_is(body, "overloaded") ? MX_REFUSAL_BUSY : MX_REFUSAL_OTHER;
+    default:
+        return MX_REFUSAL_OTHER;
+    }
+}
+
+static const char *cache_word(hd_cache_state cs)
+{
+    return cs == HD_CACHE_HIT            ? "hit"
+           : cs == HD_CACHE_MISS         ? "miss"
+           : cs == HD_CACHE_WRITE_FAILED ? "miss(write-failed)"
+                                         : NULL;
+}
+
+/* The answer counted (metrics.h) and logged (reqlog.h): len bytes of body
+   with status. */
+static void account(server *sv, const request *rq, const char *url, const char *method, int status,
+                    const char *body, size_t len)
+{
+    double ms = clock_ms() - rq->t0;
+    const route *r = route_of(url);
+    mx_request(sv->mx, r ? (int)(r - routes) : -1, status, ms / 1e3);
+    if (status < 200 || status > 299)
+        mx_refused(sv->mx, reason_of(rq, status, body));
+    mx_noted(sv->mx, &rq->note);
+    struct timespec now;
+    clock_gettime(CLOCK_REALTIME, &now);
+    rl_entry e = {(double)now.tv_sec + now.tv_nsec / 1e9,
+                  rq->addr,
+                  method,
+                  rq->target ? rq->target : url,
+                  status,
+                  strcmp(method, "HEAD") == 0 ? 0 : (long long)len,
+                  ms,
+                  cache_word(rq->cs),
+                  hd_note_model(&rq->note),
+                  rq->id};
+    rl_write(STDERR_FILENO, &e, sv->cfg->log_json ? RL_JSON : RL_TEXT);
+}
+
 /* Queue the answer in rq->rep (taken over), with rq->extra (Allow,
-   Retry-After, ...) and X-Cache when the cache was asked; log it. */
-static enum MHD_Result send_answer(struct MHD_Connection *conn, const char *url, const char *method,
-                                   request *rq)
+   Retry-After, ...), X-Request-Id, and X-Cache when the cache was asked;
+   count and log it. */
+static enum MHD_Result send_answer(server *sv, struct MHD_Connection *conn, const char *url,
+                                   const char *method, request *rq)
 {
     int status = rq->rep.http_status;
     char *body = rq->rep.body;
     const char *ctype = rq->rep.content_type;
-    header h[2] = {rq->extra, {NULL, NULL}};
+    header h[3] = {rq->extra, {"X-Request-Id", rq->id}, {NULL, NULL}};
+    hd_budget *b = wd_slot_budget(rq->slot);
+    rq->cancel = b ? atomic_load(&b->cancel) : 0;
     rq->rep.body = NULL;
     wd_slot_end(rq->slot, method, url, status);
     rq->slot = NULL;
     hd_cache_state cs = rq->cs;
     if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED)
-        h[1] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
+        h[2] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
     if (!body) { /* out of memory even for the error text */
         status = 500;
         body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
                        "\"field\":null}}");
+        if (!body)
+            return MHD_NO;
     }
-    log_line(method, url, status, clock_ms() - rq->t0, cs);
+    size_t len = strlen(body);
+    account(sv, rq, url, method, status, body, len);
     if (rq->svg && status == 200)
         ctype = "image/svg+xml";
-    return answer(conn, status, body, ctype ? ctype : "application/json", h, 2);
+    return answer(conn, status, body, len, ctype ? ctype : "application/json", h, 3);
 }
 
 /* An error answer decided here, not by a handler. */
@@ -428,6 +555,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     wd_conn_reading(conn_watch(conn), 0); /* the request is in: computing and answering */
     if (rq->early.status) {               /* the framing or the target: nothing to route */
         refuse(rq, rq->early.status, rq->early.code, rq->early.message, rq->early.field);
+        rq->reason = MX_REFUSAL_PROTOCOL + 1;
         rq->extra = (header){MHD_HTTP_HEADER_CONNECTION, "close"};
     } else if (!r) {
         refuse(rq, 404, "not_found", "no such endpoint", "path");
@@ -444,6 +572,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
     } else if (atomic_fetch_add(&sv->inflight, 1) >= sv->cfg->max_inflight) {
         atomic_fetch_sub(&sv->inflight, 1);
         refuse(rq, 503, "overloaded", "too many solves in progress; retry shortly", NULL);
+        rq->reason = MX_REFUSAL_BUSY + 1;
         rq->extra = (header){MHD_HTTP_HEADER_RETRY_AFTER, "1"};
     } else {
         int deferred = start_compute(sv, conn, rq);
@@ -451,7 +580,7 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         if (deferred)
             return MHD_YES;
     }
-    return send_answer(conn, url, method, rq);
+    return send_answer(sv, conn, url, method, rq);
 }
 
 /* A request's state, counted in sv->active until on_completed. */
@@ -478,6 +607,7 @@ static void *on_uri(void *cls, const char *uri, struct MHD_Connection *conn)
         size_t n = strlen(uri);
         hs_check_target(uri, n, &rq->early);
         rq->target_end = (uintptr_t)uri + n;
+        rq->target = dup_str(uri); /* for the log: the path with its query */
     }
     return rq;
 }
@@ -508,10 +638,13 @@ static int target_cut(const request *rq, const char *version)
  * must go now (a refusal or 413), which makes the library close the
  * connection after it; every other error waits for the body, so keep-alive
  * survives it. */
-static int intake(struct MHD_Connection *conn, const char *url, const char *method,
+static int intake(server *sv, struct MHD_Connection *conn, const char *url, const char *method,
                   const char *version, request *rq)
 {
     rq->started = 1;
+    rl_request_id(&sv->ids, MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "X-Request-Id"),
+                  rq->id);
+    client_addr(conn, rq->addr, sizeof rq->addr);
     hs_headers h;
     memset(&h, 0, sizeof h);
     MHD_get_connection_values(conn, MHD_HEADER_KIND, count_header, &h);
@@ -543,7 +676,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
     if (!rq)
         return MHD_NO;
     if (!rq->started) {
-        if (intake(conn, url, method, version, rq)) {
+        if (intake(sv, conn, url, method, version, rq)) {
             rq->answered = 1;
             return dispatch(sv, conn, url, method, rq);
         }
@@ -553,7 +686,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *conn, const 
         if (!atomic_load(&rq->replied))
             return MHD_YES;
         rq->suspended = 0;
-        return send_answer(conn, url, method, rq);
+        return send_answer(sv, conn, url, method, rq);
     }
     if (rq->answered) { /* discard what still arrives */
         *upload_size = 0;
@@ -588,6 +721,7 @@ static void on_completed(void *cls, struct MHD_Connection *conn, void **con_cls,
         /* no answer was sent */
         wd_slot_end(rq->slot, "(closed)", rq->route ? rq->route->path : "-", 0);
         hd_query_free(&rq->query);
+        free(rq->target);
         free(rq->rep.body);
         sb_free(&rq->body);
         free(rq);
@@ -606,17 +740,8 @@ static void on_connection(void *cls, struct MHD_Connection *conn, void **socket_
     if (toe == MHD_CONNECTION_NOTIFY_STARTED) {
         const union MHD_ConnectionInfo *fd =
             MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
-        const union MHD_ConnectionInfo *ad =
-            MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
-        char addr[INET6_ADDRSTRLEN] = "";
-        if (ad && ad->client_addr && ad->client_addr->sa_family == AF_INET)
-            inet_ntop(AF_INET,
-                      &((const struct sockaddr_in *)(const void *)ad->client_addr)->sin_addr, addr,
-                      sizeof addr);
-        else if (ad && ad->client_addr && ad->client_addr->sa_family == AF_INET6)
-            inet_ntop(AF_INET6,
-                      &((const struct sockaddr_in6 *)(const void *)ad->client_addr)->sin6_addr,
-                      addr, sizeof addr);
+        char addr[INET6_ADDRSTRLEN];
+        client_addr(conn, addr, sizeof addr);
         *socket_context = fd ? wd_conn_open(sv->wd, fd->connect_fd, addr) : NULL;
     } else {
         wd_conn_close(sv->wd, *socket_context);
@@ -740,6 +865,31 @@ static void shut_down(server *sv, struct MHD_Daemon *d)
     pthread_key_delete(sv->db_key);
 }
 
+/* Block the shutdown signals (into *sigs) in every thread started from
+   now on; the main thread waits for them.  SIGPIPE is ignored. */
+static void block_signals(sigset_t *sigs)
+{
+    sigemptyset(sigs);
+    sigaddset(sigs, SIGINT);
+    sigaddset(sigs, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, sigs, NULL);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+/* The metrics of sv's routes and its request ids, seeded with the start
+   time; 0, or 1 when out of memory. */
+static int start_metrics(server *sv)
+{
+    struct timespec born;
+    clock_gettime(CLOCK_REALTIME, &born);
+    rl_ids_init(&sv->ids, (uint64_t)born.tv_sec * 1000000000u + (uint64_t)born.tv_nsec);
+    const char *paths[N_ROUTES];
+    for (int i = 0; i < N_ROUTES; i++)
+        paths[i] = routes[i].path;
+    sv->mx = mx_new(paths, N_ROUTES, (double)born.tv_sec + (double)born.tv_nsec / 1e9);
+    return sv->mx ? 0 : 1;
+}
+
 int http_serve(const http_config *cfg_in)
 {
     http_config cfg = *cfg_in;
@@ -767,8 +917,9 @@ int http_serve(const http_config *cfg_in)
     sv.short_s = cfg.short_lane_ms / 1e3;
     atomic_init(&sv.inflight, 0);
     atomic_init(&sv.active, 0);
-    if (pthread_key_create(&sv.db_key, close_thread_cache) != 0) {
-        fprintf(stderr, "colimpact: pthread_key_create failed\n");
+    if (start_metrics(&sv) != 0 || pthread_key_create(&sv.db_key, close_thread_cache) != 0) {
+        fprintf(stderr, "colimpact: cannot start (out of memory, or pthread_key_create failed)\n");
+        mx_free(sv.mx);
         return 1;
     }
     cw_config wc;
@@ -777,18 +928,14 @@ int http_serve(const http_config *cfg_in)
     wc.max_bytes = cfg.cache_bytes;
     wc.queue_rows = cfg.cache_queue > 0 ? (size_t)cfg.cache_queue : CW_QUEUE_ROWS;
     sv.writer = NULL;
-    /* Block the shutdown signals in every thread; the main thread waits. */
     sigset_t sigs;
-    sigemptyset(&sigs);
-    sigaddset(&sigs, SIGINT);
-    sigaddset(&sigs, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &sigs, NULL);
-    signal(SIGPIPE, SIG_IGN);
+    block_signals(&sigs);
     /* Started after the signals are blocked: the writer thread inherits the
        mask, so sigwait below is the one that takes SIGTERM. */
     if (!(sv.writer = start_cache(cfg.db, &wc))) {
         fprintf(stderr, "colimpact: cannot start the cache writer (out of memory?)\n");
         pthread_key_delete(sv.db_key);
+        mx_free(sv.mx);
         return 1;
     }
     /* A slot for every computation that can be under way: the short lane's
@@ -800,6 +947,7 @@ int http_serve(const http_config *cfg_in)
         wd_stop(sv.wd);
         cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
+        mx_free(sv.mx);
         return 1;
     }
 
@@ -821,6 +969,7 @@ int http_serve(const http_config *cfg_in)
         wd_stop(sv.wd);
         cw_stop(sv.writer);
         pthread_key_delete(sv.db_key);
+        mx_free(sv.mx);
         return 1;
     }
     const union MHD_DaemonInfo *info = MHD_get_daemon_info(d, MHD_DAEMON_INFO_BIND_PORT);
@@ -838,6 +987,7 @@ int http_serve(const http_config *cfg_in)
     fprintf(stderr, "colimpact: %s: finishing in-flight requests\n",
             sig == SIGINT ? "SIGINT" : "SIGTERM");
     shut_down(&sv, d);
+    mx_free(sv.mx);
     fprintf(stderr, "colimpact: stopped\n");
     return 0;
 }

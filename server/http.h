@@ -32,6 +32,7 @@ typedef struct {
     int request_read_s;         /* a request's headers and body must arrive within it, counted
                                    from the connection's start or the previous answer (so an
                                    idle keep-alive connection lasts it too); 0 = none; default 10 */
+    int log_json;               /* the request log: 0 text lines, 1 JSON objects (reqlog.h) */
     int max_request_s;          /* work budget of a request, seconds (default 30; 0 = none): the
                                    estimate is refused above it, the computation cancelled at it */
 } http_config;

@@ -40,6 +40,7 @@ static const char usage_text[] =
     "                         [--long-threads N] [--long-queue N] [--short-lane-ms X]\n"
     "                         [--max-connections N] [--max-connections-per-ip N]\n"
     "                         [--request-read-seconds N] [--idle-answer-seconds N]\n"
+    "                         [--log-format text|json]\n"
     "         --max-request-seconds N  work budget of one request (default 30; 0 = none):\n"
     "                          refused before any work when its estimate is over\n"
     "                          (422 limit_exceeded), stopped at the deadline (503\n"
@@ -62,6 +63,8 @@ static const char usage_text[] =
     "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
     "                          more are served but not cached)\n"
     "         past --cache-rows or --cache-mb the oldest rows are evicted\n"
+    "         --log-format F   the request log on stderr, one line per answer: text\n"
+    "                          (default) or json (one object a line)\n"
     "       colimpact --version\n"
     "       colimpact --warning-codes   the names of warning_codes, one a line\n"
     "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
@@ -203,6 +206,33 @@ static int parse_ms(const char *s, double *out)
     return 0;
 }
 
+/* --log-format: 0 text, 1 json, -1 neither. */
+static int parse_log_format(const char *s)
+{
+    return strcmp(s, "text") == 0 ? 0 : strcmp(s, "json") == 0 ? 1 : -1;
+}
+
+/* The options of connections and the log: 1 when opt is one of them and
+   val valid (cfg set), else 0. */
+static int connection_option(http_config *cfg, const char *opt, const char *val)
+{
+    long n = 0;
+    if (strcmp(opt, "--max-connections") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
+        cfg->max_connections = (int)n;
+    else if (strcmp(opt, "--max-connections-per-ip") == 0 &&
+             (n = parse_count(val, 0, 1000000L)) >= 0)
+        cfg->max_connections_per_ip = (int)n;
+    else if (strcmp(opt, "--request-read-seconds") == 0 && (n = parse_count(val, 0, 3600)) >= 0)
+        cfg->request_read_s = (int)n;
+    else if (strcmp(opt, "--idle-answer-seconds") == 0 && (n = parse_count(val, 1, 3600)) >= 0)
+        cfg->conn_timeout_s = (int)n;
+    else if (strcmp(opt, "--log-format") == 0 && (n = parse_log_format(val)) >= 0)
+        cfg->log_json = (int)n;
+    else
+        return 0;
+    return 1;
+}
+
 static int cmd_serve(int argc, char **argv)
 {
     http_config cfg;
@@ -245,15 +275,8 @@ static int cmd_serve(int argc, char **argv)
             cfg.long_queue = (int)n;
         else if (strcmp(opt, "--short-lane-ms") == 0 && parse_ms(val, &cfg.short_lane_ms) == 0)
             ;
-        else if (strcmp(opt, "--max-connections") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
-            cfg.max_connections = (int)n;
-        else if (strcmp(opt, "--max-connections-per-ip") == 0 &&
-                 (n = parse_count(val, 0, 1000000L)) >= 0)
-            cfg.max_connections_per_ip = (int)n;
-        else if (strcmp(opt, "--request-read-seconds") == 0 && (n = parse_count(val, 0, 3600)) >= 0)
-            cfg.request_read_s = (int)n;
-        else if (strcmp(opt, "--idle-answer-seconds") == 0 && (n = parse_count(val, 1, 3600)) >= 0)
-            cfg.conn_timeout_s = (int)n;
+        else if (connection_option(&cfg, opt, val))
+            ;
         else {
             fprintf(stderr, "colimpact serve: bad option or value: %s %s\n", opt, val);
             fputs(usage_text, stderr);

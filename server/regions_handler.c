@@ -8,6 +8,7 @@
 #include "cache.h"
 #include "clock.h"
 #include "fields.h"
+#include "note.h"
 #include "request.h"
 #include "jsonw.h"
 #include "colimpact/regions.h"
@@ -390,6 +391,7 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
             free(key);
             out->body = *svg ? hit : hd_mark_cached(hit);
             out->http_status = 200;
+            hd_note_cache_hit();
             if (state)
                 *state = HD_CACHE_HIT;
             return;
@@ -415,6 +417,8 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
         return;
     }
     out->body = *svg ? svg_regions(&r, &rq) : regions_json(&rq, &si, &r, threads, ms);
+    if (*svg) /* the JSON answer's tail notes its solves */
+        hd_note_solves(CI_MODEL_FIRST_ORDER, r.solves);
     ci_regions_free(&r);
     if (!out->body) {
         free(key);
@@ -422,7 +426,6 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
         return;
     }
     out->http_status = 200;
-    if (key && cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
-        *state = HD_CACHE_WRITE_FAILED;
+    hd_cache_keep(db, key, out, state);
     free(key);
 }

@@ -8,6 +8,7 @@
 
 #include "budget.h"
 #include "jsonw.h"
+#include "note.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -89,6 +90,7 @@ int hd_solve_worst(hd_solve_req *req, hd_reply *out, hd_worst *w)
                 hd_reply_core_error(out, st, &err);
                 return -1;
             }
+            hd_note_solves(res.model, 1);
             if (res.cr_raw < w->cr_min) {
                 w->cr_min = res.cr_raw;
                 w->at[0] = value_at(r, 0, i);

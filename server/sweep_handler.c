@@ -9,6 +9,7 @@
 #include "jsonw.h"
 #include "colimpact/design.h"
 #include "colimpact/sweep.h"
+#include "note.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -456,6 +457,8 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
+    for (int i = 0; i < n; i++) /* every point was solved, answered or not */
+        hd_note_solves(pts[i].model, 1);
     sweep_answer a = {(ci_model)model,
                       along,
                       &base,

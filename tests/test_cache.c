@@ -335,6 +335,30 @@ Test(cache, count)
     cache_close(c);
 }
 
+/* The totals a put leaves (cache_put_totals, the writer's gauges): rows
+   added (new less evicted, a replacement none) add up to cache_count, and
+   the bytes are cache_stored_bytes. */
+Test(cache, put_totals_follow_the_table)
+{
+    char path[PATH_LEN];
+    tpath(path, "c.db");
+    cache_db *c = prepared(path, 20);
+    long long added = 0, bytes = 0, rows = 0;
+    cache_put_totals(c, &added, &bytes);
+    cr_assert_eq(bytes, -1, "bytes before any commit: %lld", bytes);
+    char key[64], body[300];
+    for (int i = 0; i < 60; i++) {
+        snprintf(key, sizeof key, "t-%d", i % 45); /* some replaced */
+        put_ok(c, key, body, body_for(key, body, sizeof body));
+        cache_put_totals(c, &added, &bytes);
+        rows += added;
+        cr_assert_eq(rows, cache_count(c), "after put %d: %lld rows kept, %ld counted", i, rows,
+                     cache_count(c));
+        cr_assert_eq(bytes, cache_stored_bytes(c));
+    }
+    cache_close(c);
+}
+
 /* ---------------------------------------------------------------- eviction */
 
 Test(cache, eviction_bounded_keeps_newest)

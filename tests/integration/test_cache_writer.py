@@ -68,7 +68,7 @@ def test_full_queue_drops_but_answers(make_server, tmp_path):
             assert r.status == 200 and r.header("X-Cache") == "miss", r
             assert time.monotonic() - t0 < 2, "a solve waited for the held-up writer"
         lines = s.wait_lines(lambda l: " /v1/solve 200 " in l, 12, since=mark)
-        assert [l.rsplit(" ", 1)[1] for l in lines] == ["miss"] * 4 + ["miss(write-failed)"] * 8, lines
+        assert [l.split(" ")[7] for l in lines] == ["miss"] * 4 + ["miss(write-failed)"] * 8, lines
         full = [l for l in s.log_lines(mark) if "writer queue full" in l]
         assert len(full) == 1 and "1 dropped so far" in full[0], s.log_lines(mark)
         # The 4 queued answers hit while SQLite cannot have them yet.

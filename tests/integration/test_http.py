@@ -848,8 +848,9 @@ def test_keepalive_after_errors(server):
 # The request log
 
 LOG_RE = re.compile(
-    r"(?P<time>\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(?:[.,]\d+)?(?:Z|[+-]\d\d:?\d\d)?) "
-    r"(?P<method>[A-Z]+) (?P<path>/\S*) (?P<status>\d{3}) (?P<ms>\d+(?:\.\d+)?)ms (?P<cache>hit|miss|-)"
+    r"(?P<time>\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z) (?P<client>\S+) "
+    r"(?P<method>[A-Z]+) (?P<path>/\S*) (?P<status>\d{3}) (?P<bytes>\d+) (?P<ms>\d+(?:\.\d+)?)ms "
+    r"(?P<cache>hit|miss|-) (?P<model>\S+) (?P<id>[!-~]{1,128})"
 )
 
 
@@ -880,7 +881,8 @@ def test_log_lines(make_server):
     before = datetime.datetime.now(datetime.timezone.utc) - datetime.timedelta(minutes=10)
     for line in lines:
         m = LOG_RE.fullmatch(line)
-        assert m, "log line not in the format '<ISO time> <METHOD> <path> <status> <ms>ms <hit|miss|->': %r" % line
+        assert m, ("log line not in the format '<ISO time> <client> <METHOD> <target> <status> "
+                   "<bytes> <ms>ms <hit|miss|-> <model> <id>': %r" % line)
         t = datetime.datetime.fromisoformat(m.group("time").replace(",", ".").replace("Z", "+00:00"))
         if t.tzinfo is None:
             t = t.astimezone()  # local time
@@ -951,7 +953,7 @@ def test_failed_cache_write_still_answers(make_server, tmp_path):
             lines = s.wait_lines(failed, 1, since=mark)
             assert len(lines) == 1 and "no such table" in lines[0], s.log_lines(mark)
     lines = s.wait_lines(lambda l: "/v1/solve 200" in l, 2, since=mark)
-    assert len(lines) == 2 and all(l.endswith(" miss") for l in lines), lines
+    assert len(lines) == 2 and all(l.split(" ")[7] == "miss" for l in lines), lines
 
 
 SWEEP = "/v1/sweep"

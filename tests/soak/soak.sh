@@ -135,7 +135,7 @@ get() { echo "$line" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 stop_server
 # The request log of the soak (after the warm-up): answers by status.
 tail -n +"$((log0 + 1))" "$work/server.log" >"$work/soak.log"
-n503=$(awk '$4 == 503' "$work/soak.log" | wc -l)
+n503=$(awk '$5 == 503' "$work/soak.log" | wc -l)
 cancelled=$(grep -c 'computation cancelled' "$work/soak.log" || true)
 
 requests=$(get requests)

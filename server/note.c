@@ -1,0 +1,45 @@
+/*
+ * note.c - the thread's bound note (note.h).
+ */
+#include "note.h"
+
+#include <stddef.h>
+
+static _Thread_local hd_note *tl_note;
+
+void hd_note_bind(hd_note *n)
+{
+    tl_note = n;
+}
+
+void hd_note_solves(ci_model m, long long count)
+{
+    int i = (int)m - (int)CI_MODEL_LINEAR;
+    if (tl_note && i >= 0 && i < HD_NOTE_MODELS && count > 0)
+        tl_note->solves[i] += count;
+}
+
+void hd_note_cache_hit(void)
+{
+    if (tl_note)
+        tl_note->cache_hits++;
+}
+
+void hd_note_cache_miss(void)
+{
+    if (tl_note)
+        tl_note->cache_misses++;
+}
+
+const char *hd_note_model(const hd_note *n)
+{
+    const char *name = "-";
+    for (int i = 0; i < HD_NOTE_MODELS; i++) {
+        if (n->solves[i] <= 0)
+            continue;
+        if (name[0] != '-')
+            return "mixed";
+        name = ci_model_name((ci_model)(i + (int)CI_MODEL_LINEAR));
+    }
+    return name;
+}
