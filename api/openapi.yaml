@@ -68,6 +68,10 @@ info:
     `Allow` lists the methods).  Every error answer is the `Error` object;
     the statuses each operation can give are listed with it.
 
+    Every answer carries `X-Request-Id`: the request's own when it is 1
+    to 128 printable ASCII characters without spaces, else one the server
+    made; the server's log line for the request has it too.
+
     Numbers in responses read back to exactly the double the service
     computed (shortest of 15, 16 or 17 significant digits); a value that is
     not finite is written as null.
@@ -118,6 +122,8 @@ paths:
                   model: first_order
                   params: {"m": 6, "v": 1, "e": 0.01, "alpha": 0}
                   options: {"integrator": "paper", "step": 0.001, "history": 0}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: |
@@ -158,6 +164,8 @@ paths:
             needs a history as csv does and takes neither `options.fields`
             nor `options.history_series` (a 400 naming it).
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             X-Cache:
               description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full).  Absent while the cache is off (see /healthz): the answer is computed and not stored."
               schema: {type: string, enum: [hit, miss]}
@@ -187,6 +195,9 @@ paths:
             the file cannot be read; field `file`), `bad_request` (the HTTP
             framing or target, see Strict HTTP: the header's name or `path`
             as `field`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -200,6 +211,9 @@ paths:
                                     "message": "params.m = 0 must be > 0"}}
         '413':
           description: Body larger than 1 MiB (code `too_large`, field `body`; command line exit 2).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -223,6 +237,9 @@ paths:
             (`options.fe_elements` or `params.N` for fe, `options.tolerance`
             for auto / fe to a tolerance, `options.step`,
             `options.tolerance` or `params.m` for first-order).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -261,6 +278,8 @@ paths:
             client that disconnects has its computation stopped the same way
             (the server's log says so).
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             Retry-After:
               description: "Seconds to wait before retrying; sent with `overloaded` only."
               schema: {type: integer, minimum: 1}
@@ -293,9 +312,14 @@ paths:
         truncated while running, or found corrupt by a lookup or a write, is
         replaced by a new one (a corrupt, truncated or foreign file is moved
         aside to `<db>.corrupt`) without turning the cache off.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: The server answers.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -329,24 +353,43 @@ paths:
       summary: Liveness, headers only
       operationId: healthzHead
       description: The GET's status and headers (`Content-Type`, `Content-Length`), no body.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '400':
           description: As GET (a refused request target or header), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '501':
           description: As GET (a transfer coding other than chunked), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
   /v1/version:
     get:
       summary: Versions of the service and of each model (part of every cache key)
       operationId: version
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: Versions.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -372,17 +415,31 @@ paths:
       summary: Versions, headers only
       operationId: versionHead
       description: The GET's status and headers (`Content-Type`, `Content-Length`), no body.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '400':
           description: As GET (a refused request target or header), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '500':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '501':
           description: As GET (a transfer coding other than chunked), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
   /v1/regions:
     post:
       summary: Region boundaries (the paper's interaction curves, Figs. 10-11)
@@ -411,10 +468,14 @@ paths:
               fig10:
                 summary: Normal impact (api/examples/regions_fig10.json)
                 value: {"e": 0.01, "alpha": 0, "N": 1, "m_range": [0.01, 1000], "v_range": [0.03, 30]}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: The curves (JSON), or the map (SVG) when format is svg.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -431,6 +492,9 @@ paths:
             max_seconds steer its solves; anything else, such as
             `options.step` or `options.history`, is refused naming it), or a
             strict-HTTP `bad_request`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -443,12 +507,18 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
           description: Body larger than 1 MiB.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
         '422':
           description: A valid request the model cannot answer, or `limit_exceeded` before any work when the grid size times the estimated cost of a solve exceeds the work budget (field `grid`; see /v1/solve).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -479,6 +549,8 @@ paths:
                 summary: C_R against m at v = 1 (api/examples/sweep_m.json)
                 value: {"vary": "m", "values": {"from": 1, "to": 30, "points": 12, "log": true},
                         "fixed": {"v": 1, "e": 0.01, "alpha": 0}, "model": "first_order"}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: |
@@ -488,6 +560,9 @@ paths:
             the header `m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error`,
             one row per point, empty cells where a point has no value (a
             point the model cannot answer has m, v and its error code).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -503,6 +578,9 @@ paths:
             tolerance, max_steps, allow_unstable, damping and max_seconds
             steer its solves; `options.history`, `options.fields` and the
             others are refused naming them), or a strict-HTTP `bad_request`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -515,6 +593,9 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
           description: Body larger than 1 MiB.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -523,6 +604,9 @@ paths:
           description: |
             `limit_exceeded` before any work: the points times the model's
             estimated cost per point exceed the work budget (field `points`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -560,9 +644,14 @@ paths:
                 summary: Six scenes (api/examples/batch.json)
                 value: {"requests": [{"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01}, "options": {"history": 0}},
                                      {"model": "linear", "params": {"m": 6, "v": 1}, "options": {"history": 0}}]}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: One result per request, in order (each a solve response or an item error).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -574,6 +663,9 @@ paths:
             missing, not an array or longer than 1000 items (field
             `requests`), or a strict-HTTP `bad_request`.  A bad item is not
             a 400: it is answered by its own item error inside the 200.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -586,6 +678,9 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
           description: Body larger than 1 MiB.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -602,6 +697,8 @@ paths:
             `items`), items cut by the deadline 503 `deadline_exceeded`, each
             in its place inside a 200.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             Retry-After:
               description: "Seconds to wait before retrying; sent with `overloaded` only."
               schema: {type: integer, minimum: 1}
@@ -639,10 +736,14 @@ paths:
               grazing:
                 summary: Along m at v = 0.1 (api/examples/boundary_v01.json)
                 value: {"e": 0.01, "alpha": 0, "v": 0.1}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: The boundary points.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -657,12 +758,18 @@ paths:
             every m of the line), more than 8 levels or one outside [-1, 1],
             `tolerance` outside [1e-9, 0.05], `scan` outside [4, 400]; or a
             strict-HTTP `bad_request`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
         '413':
           description: Body larger than 1 MiB.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -673,6 +780,9 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '422':
           description: "`limit_exceeded` before any work when the scan and its refinements are estimated over the work budget (field `range`; see /v1/solve)."
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -713,10 +823,14 @@ paths:
               tube:
                 summary: The README's aluminium tube (api/examples/design_tube.json)
                 value: {"physical": {"E": 7.0e+10, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1, "mass": 50, "imperfection": 1.0e-3}, "target": "no_collapse"}
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: The allowable intervals.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -731,12 +845,18 @@ paths:
             /v1/solve), a `range` whose nondimensional image leaves the
             limits of params.m or params.v (field `range`), `tolerance` or
             `scan` as for /v1/boundary; or a strict-HTTP `bad_request`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
         '413':
           description: Body larger than 1 MiB.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -747,6 +867,9 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '422':
           description: "`limit_exceeded` before any work (field `range`; see /v1/boundary)."
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -792,10 +915,13 @@ paths:
         - $ref: '#/components/parameters/ClassifySIV0'
         - $ref: '#/components/parameters/ClassifySIAngleDeg'
         - $ref: '#/components/parameters/ClassifySIImperfection'
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: The region.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             X-Cache:
               description: "`hit` or `miss`: the region map of (e, alpha, N) was in the cache or computed now.  Absent while the cache is off."
               schema: {type: string, enum: [hit, miss]}
@@ -827,6 +953,9 @@ paths:
             parameter (named in `field`: `m`, `v`, `e`, `alpha`, `N`, or the
             unknown name; the limits of `params`, and 2 alpha^2 < m), or a
             strict-HTTP `bad_request`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -846,6 +975,9 @@ paths:
             instance `limit_exceeded` when its estimated cost exceeds the
             work budget, see /v1/solve), or a region map that cannot be
             computed.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
           content:
             application/json:
               schema:
@@ -876,26 +1008,151 @@ paths:
         - $ref: '#/components/parameters/ClassifySIV0'
         - $ref: '#/components/parameters/ClassifySIAngleDeg'
         - $ref: '#/components/parameters/ClassifySIImperfection'
+        - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '400':
           description: As GET (a bad query parameter, a refused request target or header), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '422':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '500':
           description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '501':
           description: As GET (a transfer coding other than chunked), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '503':
           description: As GET (`Retry-After` with `overloaded`), without the body.
           headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
             Retry-After:
               schema: {type: integer, minimum: 1}
+  /metrics:
+    get:
+      summary: Counters and gauges of the server, in the Prometheus text format
+      operationId: metrics
+      description: |
+        The Prometheus text exposition format 0.0.4 (HELP and TYPE lines,
+        one sample a line), for a Prometheus server or any scraper.  Never
+        cached; answered at once in the thread that read it, also while the
+        long lane is full.  The names (README, "Operations"):
+        `colimpact_requests_total{endpoint,code}` (answers sent, by
+        endpoint path, `other` for no such path, and status code),
+        `colimpact_request_duration_seconds{endpoint}` (histogram, buckets
+        0.0005 to 30 s and +Inf, from arrival to answer),
+        `colimpact_solves_total{model}` (solves computed, by the model that
+        answered: `linear`, `first_order`, `fe`),
+        `colimpact_refusals_total{reason}` (every answer other than 2xx has
+        one reason: `bad_request`, `protocol`, `not_found`,
+        `method_not_allowed`, `too_large`, `media_type`, `budget`,
+        `unanswerable`, `busy`, `long_lane_full`, `deadline`,
+        `client_gone`, `internal`, `other`),
+        `colimpact_cache_hits_total`, `colimpact_cache_misses_total`,
+        `colimpact_cache_write_drops_total`,
+        `colimpact_cache_write_failures_total`,
+        `colimpact_cache_writes_total`, the gauges
+        `colimpact_cache_write_queue`, `colimpact_cache_rows`,
+        `colimpact_cache_bytes`, `colimpact_cache_enabled`,
+        `colimpact_lane_in_flight{lane}`,
+        `colimpact_lane_in_flight_limit{lane}`,
+        `colimpact_lane_queue_depth{lane}`,
+        `colimpact_lane_queue_limit{lane}` (`lane`: `short` or `long`),
+        `colimpact_requests_in_progress`,
+        `colimpact_build_info{version,api,linear,first_order,fe}` (1) and
+        `process_start_time_seconds`.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The exposition.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            text/plain; version=0.0.4; charset=utf-8:
+              schema:
+                type: string
+                description: The Prometheus text format, version 0.0.4.
+              example: |
+                # HELP colimpact_requests_total HTTP answers sent, by endpoint ("other": no such path) and status code.
+                # TYPE colimpact_requests_total counter
+                colimpact_requests_total{endpoint="/v1/solve",code="200"} 2
+        '400':
+          $ref: '#/components/responses/BadHttp'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '501':
+          $ref: '#/components/responses/NotImplementedCoding'
+    head:
+      summary: The metrics' headers only
+      operationId: metricsHead
+      description: The GET's status and headers, no body.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '400':
+          description: As GET (a refused request target or header), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          description: As GET, without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '501':
+          description: As GET (a transfer coding other than chunked), without the body.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
 components:
+  headers:
+    RequestId:
+      description: >
+        The request's id: the request's own `X-Request-Id` when it is 1 to
+        128 printable ASCII characters without spaces (`!` to `~`), else one
+        made by the server (16 lowercase hex digits, unique within the
+        process).  Sent on every answer, errors included, and written in the
+        request's log line.
+      schema: {type: string, minLength: 1, maxLength: 128, pattern: '^[!-~]+$'}
   parameters:
+    RequestId:
+      name: X-Request-Id
+      in: header
+      required: false
+      description: >
+        An id for the request, kept when it is 1 to 128 printable ASCII
+        characters without spaces, echoed in the answer's `X-Request-Id`
+        and the log line; anything else is replaced by a made one (never
+        refused).
+      schema: {type: string}
+      example: req-42
     ClassifyM:
       name: m
       in: query
@@ -994,6 +1251,9 @@ components:
         A request refused before any route is looked at (see Strict HTTP):
         code `bad_request`, the header's name or `path` as `field`; the
         connection closes.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       content:
         application/json:
           schema:
@@ -1002,6 +1262,9 @@ components:
             {"error": {"code": "bad_request", "field": "Host", "message": "more than one Host header"}}
     Internal:
       description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       content:
         application/json:
           schema:
@@ -1012,6 +1275,8 @@ components:
         or the computation passed its deadline (`deadline_exceeded`, field
         `options.max_seconds`, no `Retry-After`; see /v1/solve).
       headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
         Retry-After:
           description: "Seconds to wait before retrying; sent with `overloaded` only."
           schema: {type: integer, minimum: 1}
@@ -1034,6 +1299,8 @@ components:
         `unsupported_media_type`, field `Content-Type`.  The body is not
         read as a request; the connection is kept.
       headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
         Accept-Post:
           description: "What a POST may send: `application/json, application/*+json`."
           schema: {type: string}
@@ -1048,6 +1315,9 @@ components:
       description: |
         A transfer coding other than `chunked` (code `not_implemented`,
         field `Transfer-Encoding`), answered at once; the connection closes.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
       content:
         application/json:
           schema:
@@ -1055,6 +1325,8 @@ components:
     MethodNotAllowed:
       description: "The path exists with another method (code `method_not_allowed`; `Allow` lists the methods: `POST`, or `GET, HEAD`)."
       headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
         Allow:
           schema: {type: string}
       content:
