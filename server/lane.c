@@ -123,9 +123,11 @@ int lane_waiting(lane *l)
 int lane_running(lane *l)
 {
     pthread_mutex_lock(&l->mu);
-    int n = l->running;
+    /* places taken and not waiting: a job counts until its lane_release,
+       which comes before its answer is handed on */
+    int n = l->reserved - l->count;
     pthread_mutex_unlock(&l->mu);
-    return n;
+    return n > 0 ? n : 0;
 }
 
 void lane_stop(lane *l)

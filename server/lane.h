@@ -37,7 +37,9 @@ void lane_release(lane *l);
    lane_release(l) once. */
 void lane_submit(lane *l, void (*fn)(void *), void *arg);
 
-/* Jobs waiting and running now (for logs and metrics). */
+/* Jobs waiting, and running now (for logs and metrics): running counts a
+   job from the end of its wait to its lane_release (so a job whose answer
+   is out no longer counts), and a place reserved but not yet submitted. */
 int lane_waiting(lane *l);
 int lane_running(lane *l);
 

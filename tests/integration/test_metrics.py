@@ -230,11 +230,7 @@ def test_answers_while_the_long_lane_is_full(make_server):
     assert diff(before, after, "colimpact_refusals_total", reason="long_lane_full") == 1
     assert diff(before, after, "colimpact_requests_total", endpoint=REGIONS, code="200") == 2
     assert diff(before, after, "colimpact_requests_total", endpoint=REGIONS, code="503") == 1
-    # The worker counts itself out just after it hands the answer on.
-    deadline = time.monotonic() + 2
-    while after.value("colimpact_lane_in_flight", lane="long") != 0 and time.monotonic() < deadline:
-        time.sleep(0.02)
-        after = scrape(s)
+    # A job counts itself out before its answer is handed on.
     assert after.value("colimpact_lane_in_flight", lane="long") == 0
     hist = check_histograms(after)
     slow = [le for le, v in hist[REGIONS]["buckets"] if v >= 2]
