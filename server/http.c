@@ -1,9 +1,9 @@
 /*
  * http.c - libmicrohttpd transport only: routing, body limits, the cap on
  * concurrent solves, one cache connection per worker thread, one log line
- * (reqlog.h) and the metrics (metrics.h) per answer, clean shutdown.  Every answer is the handler's
- * JSON. What is refused before routing (framing, request target, Host, media type) is decided by
- * http_strict.h.
+ * (reqlog.h) and the counters (metrics.h) per answer, clean shutdown.
+ * Every answer is the handler's JSON.  What is refused before routing
+ * (framing, request target, Host, media type) is decided by http_strict.h.
  */
 #include "http.h"
 
@@ -267,10 +267,10 @@ static void run_metrics(server *sv, request *rq)
     g.writes_failed = st.failed;
     g.writes_queued = (long long)st.queued;
     rq->rep.body = mx_render(sv->mx, &g);
-    rq->rep.http_status = rq->rep.body ? 200 : 500;
+    rq->rep.http_status = 200;
     rq->rep.content_type = MX_CONTENT_TYPE;
     if (!rq->rep.body)
-        rq->rep.body = hd_error_body("out_of_memory", "the metrics could not be written", NULL);
+        hd_reply_error(&rq->rep, 500, "out_of_memory", NULL, "the metrics could not be written");
 }
 
 static void run_version(server *sv, request *rq)
