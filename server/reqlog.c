@@ -171,7 +171,7 @@ void rl_write(int fd, const rl_entry *e, rl_format f)
     if (!line)
         return;
     size_t n = strlen(line);
-    ssize_t w = write(fd, line, n); /* one write: lines of threads never interleave */
+    ssize_t w = write(fd, line, n); /* one write: the lines of two threads do not mix */
     (void)w;
     free(line);
 }

@@ -11,7 +11,8 @@
  * "cache", "model", "request_id"} (cache and model null where the text says "-"; a target's bytes
  * outside printable ASCII written \u00HH).
  *
- * Each line is formatted whole and written with one write(2).
+ * Each line is formatted whole and written with one write(2): the lines
+ * of two threads do not mix (on a pipe, while a line is within PIPE_BUF).
  * Thread-safe; the id source is the server's, explicit (no global state).
  */
 #ifndef COLIMPACT_REQLOG_H
