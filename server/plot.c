@@ -380,7 +380,7 @@ static void key_sample(strbuf *b, const plot_key *k, double x, double y, double 
     if (k->fill)
         sb_printf(b, "<rect x=\"%.1f\" y=\"%.1f\" width=\"20\" height=\"%.1f\" fill=\"%s\"/>\n", x,
                   y - 0.8 * size, 0.9 * size, k->fill);
-    if (k->style.colour) {
+    if (k->style.colour && k->style.width != PLOT_NO_LINE) {
         sb_printf(b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"", x, mid, x + 20, mid);
         style_attrs(b, k->style);
         sb_puts(b, "/>\n");
@@ -414,49 +414,124 @@ double plot_legend(strbuf *b, double x, double top, double width, double size, c
     return rows * row;
 }
 
-/* Writes text[0..n) as one line at (x, y), escaped. */
-static void caption_line(strbuf *b, double x, double y, double size, const char *text, size_t n)
+/* Where wrapped lines go: x (the centre when anchor is "middle"), the
+   width they are broken to, their size and colour; anchor NULL: a caption
+   line (start, #333). */
+typedef struct {
+    double x, width, size;
+    const char *anchor, *colour;
+} text_box;
+
+/* Writes text[0..n) as one line at (t->x, y), escaped. */
+static void wrapped_line(strbuf *b, const text_box *t, double y, const char *text, size_t n)
 {
-    sb_printf(b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%g\" fill=\"#333\">", x, y, size);
-    strbuf t = STRBUF_INIT;
-    sb_put(&t, text, n);
-    if (t.s)
-        plot_escape(b, t.s);
-    sb_free(&t);
-    sb_puts(b, "</text>\n");
+    strbuf one = STRBUF_INIT;
+    sb_put(&one, text, n);
+    const char *s = one.s ? one.s : "";
+    if (t->anchor)
+        plot_text(b, t->x, y, t->size, t->anchor, t->colour, s);
+    else {
+        sb_printf(b, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%g\" fill=\"#333\">", t->x, y,
+                  t->size);
+        plot_escape(b, s);
+        sb_puts(b, "</text>\n");
+    }
+    sb_free(&one);
+}
+
+/* How much of s (up to its end) fits within width at size: the part up to
+   the last space that keeps it within, or up to the first space when no
+   part fits. */
+static size_t fitting(const char *s, double width, double size)
+{
+    size_t len = strlen(s), cut = len;
+    char probe[512];
+    while (cut > 0) {
+        size_t m = cut < sizeof probe - 1 ? cut : sizeof probe - 1;
+        memcpy(probe, s, m);
+        probe[m] = 0;
+        if (plot_text_width(probe, size) <= width || !strchr(probe, ' '))
+            break;
+        const char *sp = s + cut - 1;
+        while (sp > s && *sp != ' ')
+            sp--;
+        cut = (size_t)(sp - s);
+    }
+    return cut == 0 ? len : cut;
+}
+
+/* s broken into lines from baseline y down: returns the baseline after the
+   last. */
+static double wrapped(strbuf *b, const text_box *t, double y, const char *s)
+{
+    const double row = 1.4 * t->size;
+    do {
+        size_t cut = fitting(s, t->width, t->size);
+        wrapped_line(b, t, y, s, cut);
+        y += row;
+        s += cut;
+        while (*s == ' ')
+            s++;
+    } while (*s);
+    return y;
 }
 
 double plot_caption(strbuf *b, double x, double top, double width, double size,
                     const char *const *lines, int n)
 {
-    const double row = 1.4 * size;
+    const text_box t = {x, width, size, NULL, NULL};
     double y = top + size;
     sb_puts(b, "<g class=\"caption\">\n");
-    for (int i = 0; i < n; i++) {
-        const char *s = lines[i];
-        do { /* break at the last space that keeps the line within width */
-            size_t len = strlen(s), cut = len;
-            char probe[512];
-            while (cut > 0) {
-                size_t m = cut < sizeof probe - 1 ? cut : sizeof probe - 1;
-                memcpy(probe, s, m);
-                probe[m] = 0;
-                if (plot_text_width(probe, size) <= width || !strchr(probe, ' '))
-                    break;
-                const char *sp = s + cut - 1;
-                while (sp > s && *sp != ' ')
-                    sp--;
-                cut = (size_t)(sp - s);
-            }
-            if (cut == 0)
-                cut = len;
-            caption_line(b, x, y, size, s, cut);
-            y += row;
-            s += cut;
-            while (*s == ' ')
-                s++;
-        } while (*s);
-    }
+    for (int i = 0; i < n; i++)
+        y = wrapped(b, &t, y, lines[i]);
     sb_puts(b, "</g>\n");
     return y - size - top;
+}
+
+void plot_group_begin(strbuf *b, const char *cls)
+{
+    sb_printf(b, "<g class=\"%s\">\n", cls);
+}
+
+void plot_group_end(strbuf *b)
+{
+    sb_puts(b, "</g>\n");
+}
+
+double plot_title(strbuf *b, double x, double top, double width, double size, const char *text)
+{
+    const text_box t = {x + width / 2, width, size, "middle", NULL};
+    plot_group_begin(b, "title");
+    double y = wrapped(b, &t, top + size, text);
+    plot_group_end(b);
+    return y - size - top;
+}
+
+void plot_box(strbuf *b, const plot_area *a, double x0, double x1, double y0, double y1,
+              plot_style s)
+{
+    double p0 = fmax(plot_px(a, fmin(x0, x1)), a->x),
+           p1 = fmin(plot_px(a, fmax(x0, x1)), a->x + a->w);
+    double q0 = fmax(plot_py(a, fmax(y0, y1)), a->y),
+           q1 = fmin(plot_py(a, fmin(y0, y1)), a->y + a->h);
+    if (!(p1 >= p0) || !(q1 >= q0))
+        return;
+    sb_printf(b, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\"", p0, q0,
+              p1 - p0, q1 - q0);
+    style_attrs(b, s);
+    sb_puts(b, "/>\n");
+}
+
+char *plot_document(strbuf *body, double W, double H, const char *title)
+{
+    strbuf doc = STRBUF_INIT;
+    sb_reserve(&doc, body->len + 512);
+    plot_begin(&doc, W, H, title);
+    if (body->len > 0)
+        sb_put(&doc, body->s, body->len);
+    if (body->fail)
+        doc.fail = 1;
+    sb_free(body);
+    plot_end(&doc);
+    return sb_finish(&doc);
 }

@@ -122,4 +122,28 @@ double plot_legend(strbuf *b, double x, double top, double width, double size, c
 double plot_caption(strbuf *b, double x, double top, double width, double size,
                     const char *const *lines, int n);
 
+/* Added for the pictures built on this module (all general): */
+
+/* A legend key's style.width of PLOT_NO_LINE: no line sample, the marker
+   alone, in style.colour. */
+#define PLOT_NO_LINE (-1.0)
+
+/* <g class="cls"> and its end: the parts of a picture ("plot", "legend",
+   "caption", "title") as groups a reader or a test can pick out. */
+void plot_group_begin(strbuf *b, const char *cls);
+void plot_group_end(strbuf *b);
+/* A title centred over [x, x + width] from top down, size px, in
+   <g class="title">, broken at spaces to fit width: returns the height
+   used. */
+double plot_title(strbuf *b, double x, double top, double width, double size, const char *text);
+/* The outline of the data box [x0, x1] x [y0, y1] in style s, cut to the
+   area (nothing when it lies outside). */
+void plot_box(strbuf *b, const plot_area *a, double x0, double x1, double y0, double y1,
+              plot_style s);
+/* The W x H document (plot_begin, title escaped) around what body holds,
+   and plot_end: malloc'd text (caller frees), or NULL when out of memory.
+   body is emptied.  Lets a picture lay out its parts first and size the
+   document from the heights they return. */
+char *plot_document(strbuf *body, double W, double H, const char *title);
+
 #endif

@@ -1,33 +1,31 @@
 /*
- * svg.c - the region map as an SVG picture: log-log axes with decade ticks
- * and labels, the three regions shaded (from the C_R grid, interpolated in
- * log coordinates) and named, the refined interaction curves drawn over
- * them, the Euler line dashed, the parameters in a caption.
+ * svg.c - the region map as an SVG picture, drawn with plot.h: log-log
+ * axes, the three regions shaded (from the C_R grid, interpolated in log
+ * coordinates) and named, the refined interaction curves drawn over them
+ * (jump stretches dotted), the Euler line dashed, the boxes the grid does
+ * not resolve dashed; the title, a legend and a caption below the plot,
+ * each placed under the one before by the height it used.
  */
 #include "svg.h"
 
+#include "plot.h"
 #include "strbuf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-/* Plot geometry: the box in log10 coordinates mapped to pixels. */
-typedef struct {
-    double x0, y0, w, h;       /* plot area, px (y0 top) */
-    double lm0, lm1, lv0, lv1; /* log10 of the box */
-} frame;
-
-static double px(const frame *f, double m)
-{
-    return f->x0 + (log10(m) - f->lm0) / (f->lm1 - f->lm0) * f->w;
-}
-static double py(const frame *f, double v)
-{
-    return f->y0 + f->h - (log10(v) - f->lv0) / (f->lv1 - f->lv0) * f->h;
-}
+#define W       760.0
+#define MARGIN  20.0
+#define AREA_X  90.0
+#define AREA_W  620.0
+#define AREA_H  420.0
+#define GREEN   "#1b6e1b"
+#define RED     "#a3231a"
+#define F_LIN   "#cfe8cf" /* linear: green */
+#define F_TRANS "#fbe3b4" /* transition: amber */
+#define F_COLL  "#f4c7c3" /* collapse: red */
+#define F_NONE  "#dddddd" /* no C_R (a failed node) */
 
 /* C_R at (lm, lv) by bilinear interpolation of the grid in log coordinates;
    NaN outside or next to a failed node. */
@@ -53,142 +51,111 @@ static double cr_at(const ci_regions *r, double lm, double lv)
     return (1 - t) * ((1 - s) * c00 + s * c10) + t * ((1 - s) * c01 + s * c11);
 }
 
-static const char *fill_of(double cr)
+/* The region of a C_R value: 0 linear, 1 transition, 2 collapse, 3 none. */
+static int region_of(double cr)
 {
-    if (!isfinite(cr))
-        return "#dddddd";
-    if (cr >= CI_CR_LINEAR)
-        return "#cfe8cf"; /* linear: green */
-    if (cr > 0.0)
-        return "#fbe3b4"; /* transition: amber */
-    return "#f4c7c3";     /* collapse: red */
+    return !isfinite(cr) ? 3 : cr >= CI_CR_LINEAR ? 0 : cr > 0.0 ? 1 : 2;
 }
 
-static void polyline(strbuf *b, const frame *f, const ci_curve *c, const char *style)
-{
-    if (c->n < 2)
-        return;
-    sb_printf(b, "<polyline fill=\"none\" %s points=\"", style);
-    for (int k = 0; k < c->n; k++)
-        sb_printf(b, "%.2f,%.2f ", px(f, c->pts[k].m), py(f, c->pts[k].v));
-    sb_printf(b, "\"/>\n");
-}
-
-static void decade_label(strbuf *b, double x, double y, int e, const char *anchor)
-{
-    sb_printf(b,
-              "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\">10<tspan dy=\"-6\" "
-              "font-size=\"10\">%d</tspan></text>\n",
-              x, y, anchor, e);
-}
+static const char *const fills[4] = {F_LIN, F_TRANS, F_COLL, F_NONE};
 
 /* Where each region's shaded sub-cells lie: their centres summed, to name
-   the region at its centre. */
+   the region at its centre (index 3: cells without C_R, counted only). */
 typedef struct {
-    double sum_x[3], sum_y[3];
-    long cnt[3];
+    double sum_x[4], sum_y[4];
+    long cnt[4];
 } region_centres;
 
-static void svg_head(strbuf *b, double W, double H)
+/* The region of sub-cell (i, j) of an nx by ny raster over area a, its
+   centre counted in rc. */
+static int cell_region(const ci_regions *r, const plot_area *a, int i, int j, int nx, int ny,
+                       region_centres *rc)
 {
-    sb_printf(b,
-              "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" "
-              "viewBox=\"0 0 %.0f %.0f\" font-family=\"Helvetica, Arial, sans-serif\" "
-              "font-size=\"13\">\n",
-              W, H, W, H);
-    sb_printf(b,
-              "<title>colimpact response regions</title>\n<rect width=\"100%%\" height=\"100%%\" "
-              "fill=\"white\"/>\n");
-}
-
-/* The fill of sub-cell (i, j) of an nx by ny raster, its centre counted
-   in rc when C_R is known there. */
-static const char *cell_fill(const ci_regions *r, const frame *f, int i, int j, int nx, int ny,
-                             region_centres *rc)
-{
-    double y = f->y0 + f->h - (double)(j + 1) / ny * f->h;
-    double lm = f->lm0 + (i + 0.5) / nx * (f->lm1 - f->lm0);
-    double lv = f->lv0 + (j + 0.5) / ny * (f->lv1 - f->lv0);
-    double cr = cr_at(r, lm, lv);
-    if (isfinite(cr)) {
-        int k = cr >= CI_CR_LINEAR ? 0 : cr > 0.0 ? 1 : 2;
-        rc->sum_x[k] += f->x0 + (i + 0.5) / nx * f->w;
-        rc->sum_y[k] += y + 0.5 * f->h / ny;
-        rc->cnt[k]++;
-    }
-    return fill_of(cr);
+    double lm0 = log10(a->x_lo), lm1 = log10(a->x_hi), lv0 = log10(a->y_lo), lv1 = log10(a->y_hi);
+    double lm = lm0 + (i + 0.5) / nx * (lm1 - lm0), lv = lv0 + (j + 0.5) / ny * (lv1 - lv0);
+    int k = region_of(cr_at(r, lm, lv));
+    rc->sum_x[k] += a->x + (i + 0.5) / nx * a->w;
+    rc->sum_y[k] += a->y + a->h - (j + 0.5) / ny * a->h;
+    rc->cnt[k]++;
+    return k;
 }
 
 /* Shading: 4 sub-cells per grid cell, C_R interpolated in log-log, one
    rect per run of equal colour along a row. */
-static void shade_regions(strbuf *b, const ci_regions *r, const frame *f, region_centres *rc)
+static void shade_regions(strbuf *b, const ci_regions *r, const plot_area *a, region_centres *rc)
 {
     int nx = 4 * (r->grid_m - 1), ny = 4 * (r->grid_v - 1);
-    sb_printf(b, "<g shape-rendering=\"crispEdges\">\n");
+    sb_puts(b, "<g shape-rendering=\"crispEdges\">\n");
     for (int j = 0; j < ny; j++) {
-        double y = f->y0 + f->h - (double)(j + 1) / ny * f->h;
-        const char *run = NULL;
-        int run_start = 0;
+        double y = a->y + a->h - (double)(j + 1) / ny * a->h;
+        int run = -1, run_start = 0;
         for (int i = 0; i <= nx; i++) {
-            const char *fill = i < nx ? cell_fill(r, f, i, j, nx, ny, rc) : NULL;
-            if (run && fill != run) {
+            int k = i < nx ? cell_region(r, a, i, j, nx, ny, rc) : -1;
+            if (run >= 0 && k != run)
                 sb_printf(b,
                           "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" "
                           "fill=\"%s\"/>\n",
-                          f->x0 + (double)run_start / nx * f->w, y,
-                          (double)(i - run_start) / nx * f->w + 0.3, f->h / ny + 0.3, run);
-                run = NULL;
-            }
-            if (!run && fill) {
-                run = fill;
+                          a->x + (double)run_start / nx * a->w, y,
+                          (double)(i - run_start) / nx * a->w + 0.3, a->h / ny + 0.3, fills[run]);
+            if (k != run)
                 run_start = i;
-            }
+            run = k;
         }
     }
-    sb_printf(b, "</g>\n");
+    sb_puts(b, "</g>\n");
+}
+
+/* The n points of pts as one line in style s. */
+static void points_line(strbuf *b, const plot_area *a, const ci_mv *pts, int n, plot_style s)
+{
+    if (n < 2)
+        return;
+    double *x = malloc(2 * (size_t)n * sizeof *x);
+    if (!x) {
+        b->fail = 1;
+        return;
+    }
+    double *y = x + n;
+    for (int k = 0; k < n; k++) {
+        x[k] = pts[k].m;
+        y[k] = pts[k].v;
+    }
+    plot_line(b, a, x, y, n, s);
+    free(x);
 }
 
 /* A level's branch in runs of one style: solid where C_R crosses the
    level, dotted where the boundary is a line of jumps (a segment between
    two jump points). */
-static void level_curve(strbuf *b, const frame *f, const ci_curve *c, const char *colour)
+static void level_curve(strbuf *b, const plot_area *a, const ci_curve *c, const char *colour)
 {
     int i = 0;
     while (i + 1 < c->n) {
         int jump = c->pts[i].jump && c->pts[i + 1].jump, j = i + 1;
         while (j + 1 < c->n && (c->pts[j].jump && c->pts[j + 1].jump) == jump)
             j++;
-        char style[160];
-        snprintf(style, sizeof style, "stroke=\"%s\" stroke-width=\"%s\"%s", colour,
-                 jump ? "3" : "2",
-                 jump ? " stroke-dasharray=\"1.5 3\" stroke-linecap=\"round\"" : "");
-        const ci_curve run = {j - i + 1, c->pts + i};
-        polyline(b, f, &run, style);
+        plot_style s = {colour, jump ? 3.0 : 2.0, jump ? "1.5 3" : NULL};
+        points_line(b, a, c->pts + i, j - i + 1, s);
         i = j;
     }
 }
 
-/* The interaction curves and the Euler line over the shading. */
-static void draw_curves(strbuf *b, const ci_regions *r, const frame *f)
+static const plot_style euler_style = {"#222222", 1.5, "7 5"};
+static const plot_style box_style = {"#555555", 1.0, "3 3"};
+
+/* The interaction curves, the Euler line and the unresolved boxes. */
+static void draw_curves(strbuf *b, const ci_regions *r, const plot_area *a)
 {
     for (int k = 0; k < r->n_lt; k++)
-        level_curve(b, f, &r->lt[k], "#1b6e1b");
+        level_curve(b, a, &r->lt[k], GREEN);
     for (int k = 0; k < r->n_tc; k++)
-        level_curve(b, f, &r->tc[k], "#a3231a");
+        level_curve(b, a, &r->tc[k], RED);
     for (int k = 0; k < r->n_euler; k++)
-        polyline(b, f, &r->euler[k],
-                 "stroke=\"#222222\" stroke-width=\"1.5\" stroke-dasharray=\"7 5\"");
+        points_line(b, a, r->euler[k].pts, r->euler[k].n, euler_style);
     /* where the grid does not resolve a curve (both levels' boxes alike) */
     for (int k = 0; k < r->n_unresolved; k++) {
         const ci_box *x = &r->unresolved[k];
-        double x0 = px(f, fmax(x->m_lo, pow(10, f->lm0))),
-               x1 = px(f, fmin(x->m_hi, pow(10, f->lm1)));
-        double y0 = py(f, fmin(x->v_hi, pow(10, f->lv1))),
-               y1 = py(f, fmax(x->v_lo, pow(10, f->lv0)));
-        sb_printf(b,
-                  "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\" "
-                  "stroke=\"#555555\" stroke-width=\"1\" stroke-dasharray=\"3 3\"/>\n",
-                  x0, y0, x1 - x0, y1 - y0);
+        plot_box(b, a, x->m_lo, x->m_hi, x->v_lo, x->v_hi, box_style);
     }
 }
 
@@ -204,76 +171,42 @@ static void name_regions(strbuf *b, const region_centres *rc)
                       rc->sum_x[k] / rc->cnt[k], rc->sum_y[k] / rc->cnt[k], names[k]);
 }
 
-static void tick(strbuf *b, double x1, double y1, double x2, double y2)
+/* The plot group: shading, curves, names, frame and axes. */
+static void draw_plot(strbuf *b, const ci_regions *r, const plot_area *a, region_centres *rc)
 {
-    sb_printf(b, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"black\"/>\n", x1,
-              y1, x2, y2);
+    plot_group_begin(b, "plot");
+    plot_clip_begin(b, a);
+    shade_regions(b, r, a, rc);
+    draw_curves(b, r, a);
+    plot_clip_end(b);
+    name_regions(b, rc);
+    plot_frame(b, a);
+    plot_x_axis(b, a, "mass parameter m");
+    plot_y_axis(b, a, "velocity parameter v");
+    plot_group_end(b);
 }
 
-/* The m axis: decade ticks with labels, minor ticks between. */
-static void m_axis(strbuf *b, const frame *f)
+/* The legend from top: returns its height. */
+static double legend(strbuf *b, const ci_regions *r, const region_centres *rc, double top)
 {
-    for (int e = (int)ceil(f->lm0 - 1e-9); e <= (int)floor(f->lm1 + 1e-9); e++) {
-        double x = px(f, pow(10.0, e));
-        tick(b, x, f->y0 + f->h, x, f->y0 + f->h + 6);
-        decade_label(b, x, f->y0 + f->h + 22, e, "middle");
-        for (int s = 2; s < 10; s++) {
-            double lm = e + log10((double)s);
-            if (lm < f->lm1)
-                tick(b, px(f, pow(10.0, lm)), f->y0 + f->h, px(f, pow(10.0, lm)), f->y0 + f->h + 3);
-        }
-    }
-}
-
-/* The v axis, as the m axis. */
-static void v_axis(strbuf *b, const frame *f)
-{
-    for (int e = (int)ceil(f->lv0 - 1e-9); e <= (int)floor(f->lv1 + 1e-9); e++) {
-        double y = py(f, pow(10.0, e));
-        tick(b, f->x0 - 6, y, f->x0, y);
-        decade_label(b, f->x0 - 10, y + 5, e, "end");
-        for (int s = 2; s < 10; s++) {
-            double lv = e + log10((double)s);
-            if (lv < f->lv1)
-                tick(b, f->x0 - 3, py(f, pow(10.0, lv)), f->x0, py(f, pow(10.0, lv)));
-        }
-    }
-}
-
-/* Frame, both axes and their titles. */
-static void draw_axes(strbuf *b, const frame *f)
-{
-    sb_printf(b,
-              "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"none\" "
-              "stroke=\"black\"/>\n",
-              f->x0, f->y0, f->w, f->h);
-    m_axis(b, f);
-    v_axis(b, f);
-    sb_printf(b, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">mass parameter m</text>\n",
-              f->x0 + f->w / 2, f->y0 + f->h + 44);
-    sb_printf(b,
-              "<text transform=\"translate(28 %.1f) rotate(-90)\" text-anchor=\"middle\">velocity "
-              "parameter v</text>\n",
-              f->y0 + f->h / 2);
-}
-
-/* Caption and legend. */
-static void caption_legend(strbuf *b, const ci_regions *r, const ci_regions_req *rq, const frame *f,
-                           double W, double H)
-{
-    sb_printf(b,
-              "<text x=\"%.1f\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">Response regions: "
-              "e = %g, alpha = %g, N = %d (first-order model)</text>\n",
-              W / 2, rq->e, rq->alpha, rq->N);
-    sb_printf(b,
-              "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">"
-              "<tspan fill=\"#1b6e1b\">&#8212; C_R = 0.98</tspan>   "
-              "<tspan fill=\"#a3231a\">&#8212; C_R = 0</tspan>   "
-              "&#183;&#183;&#183; C_R jumps across the level (the end grazing the wall)   "
-              "- - Euler line (linear peak load = P_E)</text>\n"
-              "<text x=\"%.1f\" y=\"%.1f\" font-size=\"11\">grid %d x %d, boundary points to "
-              "%.2g in m, %ld solves; dashed boxes: not resolved by the grid</text>\n",
-              f->x0, H - 26, f->x0, H - 12, r->grid_m, r->grid_v, r->tol_m, r->solves);
+    plot_key k[9] = {
+        {"C_R = 0.98 (linear | transition)", {GREEN, 2.0, NULL}, PLOT_MARK_NONE, NULL},
+        {"C_R = 0 (transition | collapse)", {RED, 2.0, NULL}, PLOT_MARK_NONE, NULL},
+        {"C_R jumps across the level (the end grazing the wall)",
+         {"#555555", 3.0, "1.5 3"},
+         PLOT_MARK_NONE,
+         NULL},
+        {"Euler line (linear peak load = P_E)", euler_style, PLOT_MARK_NONE, NULL},
+        {"linear", {NULL, 0, NULL}, PLOT_MARK_NONE, F_LIN},
+        {"transition", {NULL, 0, NULL}, PLOT_MARK_NONE, F_TRANS},
+        {"collapse", {NULL, 0, NULL}, PLOT_MARK_NONE, F_COLL},
+    };
+    int n = 7;
+    if (r->n_unresolved > 0)
+        k[n++] = (plot_key){"not resolved by the grid", box_style, PLOT_MARK_NONE, NULL};
+    if (rc->cnt[3] > 0)
+        k[n++] = (plot_key){"no C_R (solve failed)", {NULL, 0, NULL}, PLOT_MARK_NONE, F_NONE};
+    return plot_legend(b, MARGIN, top, W - 2 * MARGIN, 11, k, n);
 }
 
 char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
@@ -281,16 +214,22 @@ char *svg_regions(const ci_regions *r, const ci_regions_req *rq)
     strbuf b = STRBUF_INIT;
     if (sb_reserve(&b, 1 << 16) != 0)
         return NULL;
-    const double W = 760, H = 560;
-    frame f = {
-        90, 40, 620, 420, log10(rq->m_lo), log10(rq->m_hi), log10(rq->v_lo), log10(rq->v_hi)};
-    region_centres rc = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-    svg_head(&b, W, H);
-    shade_regions(&b, r, &f, &rc);
-    draw_curves(&b, r, &f);
-    name_regions(&b, &rc);
-    draw_axes(&b, &f);
-    caption_legend(&b, r, rq, &f, W, H);
-    sb_printf(&b, "</svg>\n");
-    return sb_finish(&b);
+    char title[160], facts[256];
+    snprintf(title, sizeof title,
+             "Response regions: e = %g, alpha = %g, N = %d (first-order model)", rq->e, rq->alpha,
+             rq->N);
+    snprintf(facts, sizeof facts,
+             "Grid %d x %d, boundary points refined to %.2g in m, %ld solves; the shading "
+             "interpolates C_R between grid nodes in log coordinates.",
+             r->grid_m, r->grid_v, r->tol_m, r->solves);
+    double y = MARGIN + plot_title(&b, MARGIN, MARGIN, W - 2 * MARGIN, 14, title) + 16;
+    plot_area a = {AREA_X,   y,        AREA_W,   AREA_H,   rq->m_lo, rq->m_hi,
+                   rq->v_lo, rq->v_hi, PLOT_LOG, PLOT_LOG, 0};
+    region_centres rc = {{0}, {0}, {0}};
+    draw_plot(&b, r, &a, &rc);
+    y = a.y + a.h + 50;
+    y += legend(&b, r, &rc, y) + 8;
+    const char *lines[1] = {facts};
+    y += plot_caption(&b, MARGIN, y, W - 2 * MARGIN, 11, lines, 1) + MARGIN;
+    return plot_document(&b, W, y, "colimpact response regions");
 }

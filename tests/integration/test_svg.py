@@ -1,24 +1,26 @@
-"""A solve answered as a picture ("format": "svg" or Accept:
-image/svg+xml): for the first-order, linear and finite element models and
-for physical input, an SVG document of four panels, rendered by a real
-renderer (librsvg's rsvg-convert) and checked as a reader sees it: the
-picture is not blank, the model's series (blue) and the C_R moment (red)
-are drawn where the data says, the legend and caption lie below the plot;
-and the format's refusals named."""
+"""The pictures of the service as a reader sees them, rendered by a real
+renderer (librsvg's rsvg-convert, render.py): a solve's history ("format":
+"svg" or Accept: image/svg+xml) for the first-order, linear and finite
+element models and for physical input, the region map (/v1/regions with
+"format": "svg").  Each is checked for a plot that is not blank, series
+of the expected colours where the data says, and its plot, legend,
+caption and title each drawn inside the picture and clear of each other
+(every part rendered alone, the others hidden); and the format's refusals
+named."""
 import json
-import re
-import shutil
-import struct
+import math
 import subprocess
-import zlib
 
 import pytest
 
-from conftest import BIN, TOP, check_json
+from conftest import BIN, TOP, check_json, top_path
+from render import RSVG, assert_clear_layout, colour, count, frames, near, render
 
 SOLVE = "/v1/solve"
+REGIONS = "/v1/regions"
 JSON_HEADERS = {"Content-Type": "application/json"}
-RSVG = shutil.which("rsvg-convert")
+needs_rsvg = pytest.mark.skipif(not RSVG, reason="rsvg-convert is not installed (Debian "
+                                "package librsvg2-bin): the pictures cannot be rendered")
 
 SCENES = [
     ("first_order", {"model": "first_order", "params": {"m": 6, "v": 1, "e": 0.01}}),
@@ -31,40 +33,18 @@ SCENES = [
 ]
 
 
-def png_pixels(data):
-    """(width, height, rows of (r, g, b)) of an 8-bit RGB or RGBA PNG."""
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat = 8, b""
-    w = h = ctype = 0
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, ctype = struct.unpack(">IIBB", body[:10])
-            assert depth == 8 and ctype in (2, 6), (depth, ctype)
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    bpp = 4 if ctype == 6 else 3
-    raw, stride, rows, prev = zlib.decompress(idat), w * bpp, [], bytearray(w * bpp)
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
-            if f == 1:
-                line[i] = (line[i] + a) & 255
-            elif f == 2:
-                line[i] = (line[i] + b) & 255
-            elif f == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(w)])
-        prev = line
-    return w, h, rows
+def dark(p):
+    return min(p) < 200
+
+
+def blue(p):  # the model's series, #1f4e9c
+    r, g, b = p
+    return b - r > 60 and b - g > 30
+
+
+def red(p):  # the C_R moment and the primary peak, #a3231a
+    r, g, b = p
+    return r - g > 60 and r - b > 60
 
 
 def svg_of(server, doc, headers=JSON_HEADERS):
@@ -76,6 +56,7 @@ def svg_of(server, doc, headers=JSON_HEADERS):
     return text
 
 
+@needs_rsvg
 @pytest.mark.parametrize("name,doc", SCENES, ids=[s[0] for s in SCENES])
 def test_history_picture_as_a_reader_sees_it(server, name, doc, tmp_path):
     doc = dict(doc, format="svg")
@@ -87,27 +68,27 @@ def test_history_picture_as_a_reader_sees_it(server, name, doc, tmp_path):
     assert ("C_R = %.4g" % answer["cr_raw"]) in text and answer["model"] in text, name
     if name == "physical":
         assert "time t (ms)" in text and "P (kN)" in text
-    # the legend and the caption lie below the last panel and its axis
-    panels = [float(y) for y in re.findall(r'<rect x="90.00" y="([0-9.]+)" width="[0-9.]+" '
-                                           r'height="140.00" fill="none"', text)]
-    assert len(panels) == 4
-    texts = [float(y) for y in re.findall(r'<text x="90.0" y="([0-9.]+)" font-size="11"', text)]
-    assert texts and min(texts) > panels[-1] + 140 + 36, (texts, panels[-1])
-    if not RSVG:
-        pytest.skip("rsvg-convert is not installed (Debian package librsvg2-bin): the picture "
-                    "was checked as text only")
-    svg, png = tmp_path / "a.svg", tmp_path / "a.png"
-    svg.write_text(text)
-    subprocess.run([RSVG, "-w", "760", str(svg), "-o", str(png)], check=True, timeout=60)
-    w, h, rows = png_pixels(png.read_bytes())
-    plot = [px for row in rows[int(h * 0.06):int(h * 0.88)] for px in row[int(w * 0.13):]]
-    ink = sum(1 for p in plot if min(p) < 200) / len(plot)
-    blue = sum(1 for r, g, b in plot if b - r > 60 and b - g > 30)  # the series, #1f4e9c
-    red = sum(1 for r, g, b in plot if r - g > 60 and r - b > 60)  # the C_R moment, #a3231a
+    boxes = assert_clear_layout(text, tmp_path)
+    w, h, rows = render(text, tmp_path)
+    plot = boxes["plot"]
+    area = (plot[2] - plot[0] + 1) * (plot[3] - plot[1] + 1)
+    ink = count(rows, plot, dark) / area
     assert ink > 0.02, "the plot area is nearly blank (%.3f inked)" % ink
-    assert blue > 50, "no series drawn in the model's colour (%d pixels)" % blue
-    if answer.get("cr_by") != "none":
-        assert red > 5, "no C_R moment marked (%d red pixels)" % red
+    panels = frames(text)
+    assert len(panels) == 4, panels
+    tau = answer["history"]["tau"]
+    for x, y, pw, ph in panels:  # the series runs the whole time, in every panel
+        left, right = (x + 2, y, x + 0.1 * pw, y + ph), (x + 0.9 * pw, y, x + pw - 2, y + ph)
+        assert count(rows, left, blue) > 3 and count(rows, right, blue) > 3, \
+            "the model's series (blue) does not span the panel at y %.0f" % y
+        if answer.get("cr_by") != "none":  # the C_R moment, dashed, at its time
+            xc = x + pw * answer["tau_cr"] / tau[-1]
+            assert count(rows, (xc - 2, y, xc + 2, y + ph), red) > 10, \
+                "no C_R moment marked at x %.0f in the panel at y %.0f" % (xc, y)
+    if answer.get("peak_load_primary", 0) > 0:  # the primary peak, circled on P
+        x, y, pw, ph = panels[3]
+        xp = x + pw * answer["tau_peak_primary"] / tau[-1]
+        assert count(rows, (xp - 6, y, xp + 6, y + ph), red) > 10, "no primary peak at x %.0f" % xp
 
 
 def test_accept_header_asks_for_the_picture(server):
@@ -149,3 +130,44 @@ def test_batch_answers_json_only(server):
         {"params": {"m": 6, "v": 1}, "format": "svg"}]}).encode(), JSON_HEADERS)
     (item,) = check_json(r)["results"]
     assert item["status"] == 400 and item["error"]["field"] == "format", item
+
+
+def region_curve_points(answer, key):
+    return [(p["m"], p["v"]) for branch in answer[key] for p in branch]
+
+
+@needs_rsvg
+def test_region_map_as_a_reader_sees_it(server, tmp_path):
+    """The Fig. 10 map: the three regions shaded, both curves drawn where the
+    answer's points lie, the parts clear of each other."""
+    with open(top_path("api", "examples", "regions_fig10.json")) as f:
+        req = json.load(f)
+    r = server.request("POST", REGIONS, json.dumps(req).encode(), JSON_HEADERS)
+    answer = check_json(r)
+    p = server.request("POST", REGIONS, json.dumps(dict(req, format="svg")).encode(), JSON_HEADERS)
+    assert p.status == 200 and p.header("Content-Type").startswith("image/svg+xml")
+    text = p.body.decode()
+    for word in ("linear", "transition", "collapse", "e = 0.01", "Euler line"):
+        assert word in text, word
+    boxes = assert_clear_layout(text, tmp_path)
+    w, h, rows = render(text, tmp_path)
+    (x, y, fw, fh), = frames(text)
+    inside = (x + 2, y + 2, x + fw - 2, y + fh - 2)
+    area = (fw - 4) * (fh - 4)
+    for shade, name in (("#cfe8cf", "linear"), ("#fbe3b4", "transition"), ("#f4c7c3", "collapse")):
+        share = count(rows, inside, colour(shade, 6)) / area
+        assert share > 0.03, "the %s region is not shaded (%.3f of the plot)" % (name, share)
+    (m0, m1), (v0, v1) = req["m_range"], req["v_range"]
+
+    def pixel(m, v):
+        return (x + fw * math.log(m / m0) / math.log(m1 / m0),
+                y + fh * (1 - math.log(v / v0) / math.log(v1 / v0)))
+
+    for key, ink in (("linear_transition", "#1b6e1b"), ("transition_collapse", "#a3231a")):
+        pts = [pixel(m, v) for m, v in region_curve_points(answer, key)]
+        pts = [(px, py) for px, py in pts if x + 3 < px < x + fw - 3 and y + 3 < py < y + fh - 3]
+        assert len(pts) > 10, key
+        hit = sum(1 for px, py in pts if near(rows, px, py, colour(ink, 50)))
+        assert hit >= 0.8 * len(pts), "%s drawn at %d of its %d points" % (key, hit, len(pts))
+    assert boxes["legend"][1] > boxes["plot"][3]
+
