@@ -12,6 +12,7 @@
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
+#   make chart-svg docs/chart.svg drawn again from docs/chart.csv (no timing runs)
 #   make format    clang-format every C file (.clang-format); make format-check: CI's check
 #   make structure-check  no symbol cycle, no function over the size limits (CI)
 #   make clean
@@ -44,7 +45,7 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart contract contract-deps property
+        format docs chart chart-svg contract contract-deps property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -96,8 +97,9 @@ $(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o $(BUILD)
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
-$(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_svg.o $(BUILD)/bench/pareto.o \
-                $(BUILD)/libcolimpact.a
+$(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_data.o $(BUILD)/bench/chart_svg.o \
+                $(BUILD)/bench/pareto.o $(BUILD)/server/plot.o $(BUILD)/server/strbuf.o \
+                $(BUILD)/server/jsonutil.o $(BUILD)/server/dtoa.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
 $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
@@ -261,6 +263,10 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 	mkdir -p docs
 	$(BUILD)/chart docs
 	$(BUILD)/failure_map docs
+
+# The chart's picture drawn again from the committed docs/chart.csv (seconds).
+chart-svg: $(BUILD)/chart
+	$(BUILD)/chart --svg-from docs/chart.csv docs
 
 # server/dtoa_tables.h is generated (tools/gen_dtoa_tables.py), aligned as a table.
 FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard include/colimpact/*.h core/*.[ch] server/*.[ch] tests/*.[ch] \

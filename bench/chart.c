@@ -1,7 +1,9 @@
 /* chart.c - the speed-accuracy chart: every method and setting of the
  * service measured on one fixed set of scenes, cost against error.
  * `make chart` (or `build/chart [outdir]`) writes outdir/chart.csv and
- * outdir/chart.svg (outdir defaults to docs).
+ * outdir/chart.svg (outdir defaults to docs); `build/chart --svg-from CSV
+ * [outdir]` (make chart-svg) draws outdir/chart.svg again from a chart.csv
+ * without running anything.
  *
  * Scenes (54): e = 0.01, N = 1, alpha_bar in {0, 0.05}, eps_E in {1e-4,
  * 1e-3, 5e-3}, and three (m, v) pairs per region (regions as the first-order
@@ -38,7 +40,7 @@
 #include "colimpact/colimpact.h"
 
 #include "bench_util.h"
-#include "chart_svg.h"
+#include "chart_data.h"
 #include "machine_info.h"
 #include "pareto.h"
 
@@ -297,9 +299,34 @@ static int make_scenes(scene *sc)
     return n;
 }
 
+/* --svg-from CSV: the picture drawn again from a chart.csv (seconds, not
+   the minutes of a run; the numbers as the CSV rounds them). */
+static int svg_from(const char *csv_path, const char *dir)
+{
+    static chart_data d;
+    FILE *csv = fopen(csv_path, "r");
+    if (!csv) {
+        perror(csv_path);
+        return 1;
+    }
+    int bad = chart_data_read(csv, &d);
+    fclose(csv);
+    if (bad) {
+        fprintf(stderr, "%s: not a chart.csv\n", csv_path);
+        return 1;
+    }
+    FILE *svg = bench_open_out(dir, "chart.svg");
+    int rc = chart_data_svg(&d, svg);
+    fclose(svg);
+    printf("wrote %s/chart.svg from %s\n", dir, csv_path);
+    return rc ? 1 : 0;
+}
+
 int main(int argc, char **argv)
 {
     gsl_set_error_handler_off();
+    if (argc > 2 && strcmp(argv[1], "--svg-from") == 0)
+        return svg_from(argv[2], argc > 3 ? argv[3] : "docs");
     const char *dir = argc > 1 ? argv[1] : "docs";
     const double t_start = now_s();
     /* The methods.  Fixed first-order steps are fractions of the scene's
@@ -428,54 +455,24 @@ int main(int argc, char **argv)
     fclose(csv);
 
     /* The picture: one series per method, the fronts as staircases. */
-    double xs[MAX_SET], yfe[MAX_SET], yfo[MAX_SET];
-    chart_series ser_fe[8], ser_fo[8];
-    int nser = 0, pos = 0;
-    for (int f = 0; f < nf; f++) {
-        int start = pos;
-        for (int k = 0; k < ns; k++)
-            if (strcmp(set[k].method, fam[f].name) == 0) {
-                xs[pos] = cost[k];
-                yfe[pos] = efe[k];
-                yfo[pos] = efo[k];
-                pos++;
-            }
-        ser_fe[nser] = (chart_series){fam[f].name, pos - start, xs + start, yfe + start};
-        ser_fo[nser] = (chart_series){fam[f].name, pos - start, xs + start, yfo + start};
-        nser++;
+    static chart_data d;
+    d.ns = ns;
+    for (int k = 0; k < ns; k++) {
+        snprintf(d.method[k], sizeof d.method[k], "%s", set[k].method);
+        d.cost[k] = cost[k];
+        d.efe[k] = efe[k];
+        d.efo[k] = efo[k];
+        d.on_fe[k] = on_fe[k];
+        d.on_fo[k] = on_fo[k];
     }
-    double fx_fe[MAX_SET], fy_fe[MAX_SET], fx_fo[MAX_SET], fy_fo[MAX_SET];
-    for (int i = 0; i < nfe; i++) {
-        fx_fe[i] = cost[ffe[i]];
-        fy_fe[i] = efe[ffe[i]];
-    }
-    for (int i = 0; i < nfo; i++) {
-        fx_fo[i] = cost[ffo[i]];
-        fy_fo[i] = efo[ffo[i]];
-    }
-    chart_panel pan[2] = {
-        {"worst C_R error vs converged finite elements", "median time per solve, us",
-         "worst |C_R error|", nser, ser_fe, nfe, fx_fe, fy_fe, 1e-13},
-        {"worst C_R error vs converged first-order", "median time per solve, us",
-         "worst |C_R error|", nser, ser_fo, nfo, fx_fo, fy_fo, 1e-13},
-    };
-    char cap[5][400];
-    snprintf(cap[0], sizeof cap[0],
-             "%d scenes (e = 0.01, N = 1, alpha_bar 0 and 0.05, eps_E 1e-4, 1e-3, 5e-3; 3 (m, v) "
-             "per region), listed in docs/chart.csv.",
-             n);
-    snprintf(cap[1], sizeof cap[1],
-             "Each marker is one setting (tolerance, fixed step, mesh); settings that failed on a "
-             "scene are not drawn (n_ok in the CSV). Errors below 1e-13 drawn at 1e-13.");
-    snprintf(cap[2], sizeof cap[2],
-             "References: finite elements %d el/bay (own error vs %d: worst %.1e in C_R); "
-             "first-order adaptive rtol 1e-12. First-order C_R vs FE is cr_liftoff.",
-             FE_REF_EL, FE_CHECK_EL, chk_cr_max);
-    snprintf(cap[3], sizeof cap[3], "Regenerate: %s.", cmd);
-    snprintf(cap[4], sizeof cap[4], "Machine: %s.", machine);
-    const char *caps[5] = {cap[0], cap[1], cap[2], cap[3], cap[4]};
+    d.n_scenes = n;
+    d.fe_ref = FE_REF_EL;
+    d.fe_check = FE_CHECK_EL;
+    d.chk_cr_max = chk_cr_max;
+    snprintf(d.machine, sizeof d.machine, "%s", machine);
+    snprintf(d.cmd, sizeof d.cmd, "%s", cmd);
     FILE *svg = bench_open_out(dir, "chart.svg");
-    int rc = chart_svg_write(svg, "colimpact: speed against accuracy", pan, 2, caps, 5);
+    int rc = chart_data_svg(&d, svg);
     fclose(svg);
     for (int i = 0; i < n; i++)
         free(sc[i].fe_lim);

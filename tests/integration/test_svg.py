@@ -2,13 +2,17 @@
 renderer (librsvg's rsvg-convert, render.py): a solve's history ("format":
 "svg" or Accept: image/svg+xml) for the first-order, linear and finite
 element models and for physical input, the region map (/v1/regions with
-"format": "svg").  Each is checked for a plot that is not blank, series
+"format": "svg") and the speed-accuracy chart (build/chart --svg-from the
+committed docs/chart.csv: the picture `make chart` draws, without its
+minutes of timing).  Each is checked for a plot that is not blank, series
 of the expected colours where the data says, and its plot, legend,
 caption and title each drawn inside the picture and clear of each other
 (every part rendered alone, the others hidden); and the format's refusals
 named."""
+import csv
 import json
 import math
+import os
 import subprocess
 
 import pytest
@@ -19,6 +23,7 @@ from render import RSVG, assert_clear_layout, colour, count, frames, near, rende
 SOLVE = "/v1/solve"
 REGIONS = "/v1/regions"
 JSON_HEADERS = {"Content-Type": "application/json"}
+CHART = os.path.join(os.path.dirname(BIN), "chart")
 needs_rsvg = pytest.mark.skipif(not RSVG, reason="rsvg-convert is not installed (Debian "
                                 "package librsvg2-bin): the pictures cannot be rendered")
 
@@ -171,3 +176,36 @@ def test_region_map_as_a_reader_sees_it(server, tmp_path):
         assert hit >= 0.8 * len(pts), "%s drawn at %d of its %d points" % (key, hit, len(pts))
     assert boxes["legend"][1] > boxes["plot"][3]
 
+
+@needs_rsvg
+def test_chart_as_a_reader_sees_it(tmp_path):
+    """The speed-accuracy chart drawn again from docs/chart.csv: every
+    method's markers in its colour, the cheapest setting (linear) where the
+    CSV puts it, the parts clear of each other."""
+    if not os.access(CHART, os.X_OK):
+        pytest.skip("%s not built (make all)" % CHART)
+    subprocess.run([CHART, "--svg-from", top_path("docs", "chart.csv"), str(tmp_path)],
+                   check=True, capture_output=True, timeout=30)
+    text = (tmp_path / "chart.svg").read_text()
+    assert_clear_layout(text, tmp_path)
+    w, h, rows = render(text, tmp_path)
+    with open(top_path("docs", "chart.csv")) as f:
+        table = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    methods = list(dict.fromkeys(row["method"] for row in table))
+    tab10 = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+    panels = frames(text)
+    assert len(panels) == 2, panels
+    for k, method in enumerate(methods):
+        for x, y, fw, fh in panels:
+            n = count(rows, (x, y, x + fw, y + fh), colour(tab10[k], 50))
+            assert n > 10, "no %s markers (%s) in the panel at x %.0f" % (method, tab10[k], x)
+    (lin,) = [row for row in table if row["method"] == "linear"]
+    for (x, y, fw, fh), err in zip(panels, ("cr_err_fe_worst", "cr_err_fo_worst")):
+        xs = [float(r["median_us"]) for r in table if r["n_ok"] == r["n_scenes"]]
+        ys = [max(float(r[err]), 1e-13) for r in table if r["n_ok"] == r["n_scenes"]]
+        lx0, lx1 = math.floor(math.log10(min(xs))), math.ceil(math.log10(max(xs)))
+        ly0, ly1 = math.floor(math.log10(min(ys))), math.ceil(math.log10(max(ys)))
+        px = x + fw * (math.log10(float(lin["median_us"])) - lx0) / (lx1 - lx0)
+        py = y + fh * (1 - (math.log10(float(lin[err])) - ly0) / (ly1 - ly0))
+        assert near(rows, px, py, colour(tab10[0], 50), 5), "no linear marker at (%.0f, %.0f)" % (
+            px, py)
