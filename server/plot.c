@@ -190,7 +190,8 @@ static void each_tick(strbuf *b, const plot_area *a, double lo, double hi, plot_
         return;
     }
     int k0 = (int)floor(log10(lo) + 1e-9), k1 = (int)ceil(log10(hi) - 1e-9);
-    int few = k1 - k0<2, every = k1 - k0> 8 ? 2 : 1;
+    /* the range's own span, not its whole decades: 0.17 .. 2.6 spans 1.2 */
+    int few = log10(hi / lo)<2.0 - 1e-9, every = k1 - k0> 8 ? 2 : 1;
     for (int k = k0; k <= k1; k++)
         for (int d = 1; d < 10; d++) {
             double v = d * pow(10.0, k);

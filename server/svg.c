@@ -186,26 +186,33 @@ static void draw_plot(strbuf *b, const ci_regions *r, const plot_area *a, region
     plot_group_end(b);
 }
 
-/* The legend from top: returns its height. */
+/* The legend from top, a key for what the map shows: returns its height. */
 static double legend(strbuf *b, const ci_regions *r, const region_centres *rc, double top)
 {
-    plot_key k[9] = {
-        {"C_R = 0.98 (linear | transition)", {GREEN, 2.0, NULL}, PLOT_MARK_NONE, NULL},
-        {"C_R = 0 (transition | collapse)", {RED, 2.0, NULL}, PLOT_MARK_NONE, NULL},
-        {"C_R jumps across the level (the end grazing the wall)",
-         {"#555555", 3.0, "1.5 3"},
-         PLOT_MARK_NONE,
-         NULL},
-        {"Euler line (linear peak load = P_E)", euler_style, PLOT_MARK_NONE, NULL},
-        {"linear", {NULL, 0, NULL}, PLOT_MARK_NONE, F_LIN},
-        {"transition", {NULL, 0, NULL}, PLOT_MARK_NONE, F_TRANS},
-        {"collapse", {NULL, 0, NULL}, PLOT_MARK_NONE, F_COLL},
-    };
-    int n = 7;
+    static const char *const names[4] = {"linear", "transition", "collapse",
+                                         "no C_R (solve failed)"};
+    const plot_style none = {NULL, 0, NULL};
+    plot_key k[9];
+    int n = 0;
+    if (r->n_lt > 0)
+        k[n++] = (plot_key){
+            "C_R = 0.98 (linear | transition)", {GREEN, 2.0, NULL}, PLOT_MARK_NONE, NULL};
+    if (r->n_tc > 0)
+        k[n++] =
+            (plot_key){"C_R = 0 (transition | collapse)", {RED, 2.0, NULL}, PLOT_MARK_NONE, NULL};
+    if (r->n_jumps > 0)
+        k[n++] = (plot_key){"C_R jumps across the level (the end grazing the wall)",
+                            {"#555555", 3.0, "1.5 3"},
+                            PLOT_MARK_NONE,
+                            NULL};
+    if (r->n_euler > 0)
+        k[n++] =
+            (plot_key){"Euler line (linear peak load = P_E)", euler_style, PLOT_MARK_NONE, NULL};
     if (r->n_unresolved > 0)
         k[n++] = (plot_key){"not resolved by the grid", box_style, PLOT_MARK_NONE, NULL};
-    if (rc->cnt[3] > 0)
-        k[n++] = (plot_key){"no C_R (solve failed)", {NULL, 0, NULL}, PLOT_MARK_NONE, F_NONE};
+    for (int i = 0; i < 4; i++)
+        if (rc->cnt[i] > 0)
+            k[n++] = (plot_key){names[i], none, PLOT_MARK_NONE, fills[i]};
     return plot_legend(b, MARGIN, top, W - 2 * MARGIN, 11, k, n);
 }
 
