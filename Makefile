@@ -11,6 +11,7 @@
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
 #   make docs      regenerate docs/ (the README's region map)
+#   make figures   the paper's figures and their statement table (docs/figures/)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
 #   make format    clang-format every C file (.clang-format); make format-check: CI's check
 #   make structure-check  no symbol cycle, no function over the size limits (CI)
@@ -44,11 +45,12 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart contract contract-deps property
+        format docs chart figures contract contract-deps property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa $(BUILD)/bench_estimate
+     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa $(BUILD)/bench_estimate \
+     $(BUILD)/paper_figures
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -99,6 +101,16 @@ $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 $(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_svg.o $(BUILD)/bench/pareto.o \
                 $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
+
+# The paper's figures (figures/): the core library and the plotting module.
+FIG_SRC = $(wildcard figures/*.c)
+$(BUILD)/paper_figures: $(FIG_SRC:%.c=$(BUILD)/%.o) $(BUILD)/server/plot.o $(BUILD)/server/strbuf.o \
+                  $(BUILD)/server/jsonutil.o $(BUILD)/server/dtoa.o $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ -lcjson $(LDLIBS) $(LDFLAGS) -o $@
+
+figures: $(BUILD)/paper_figures
+	mkdir -p docs/figures
+	$(BUILD)/paper_figures --out docs/figures
 
 $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@

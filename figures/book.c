@@ -1,0 +1,60 @@
+/* book.c - the statement book of the figures (figures.h). */
+#include "figures.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void copy(char *dst, size_t cap, const char *src)
+{
+    snprintf(dst, cap, "%s", src ? src : "");
+}
+
+int fig_state(fig_book *b, const char *fig, const char *said, const char *paper, int holds,
+              const char *fmt, ...)
+{
+    if (b->n == b->cap) {
+        int cap = b->cap ? 2 * b->cap : 64;
+        fig_statement *s = realloc(b->s, (size_t)cap * sizeof *s);
+        if (!s)
+            return 0;
+        b->s = s;
+        b->cap = cap;
+    }
+    fig_statement *st = &b->s[b->n++];
+    copy(st->fig, sizeof st->fig, fig);
+    copy(st->said, sizeof st->said, said);
+    copy(st->paper, sizeof st->paper, paper);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(st->computed, sizeof st->computed, fmt, ap);
+    va_end(ap);
+    st->holds = holds;
+    return holds;
+}
+
+ci_params fig_params(double m, double v, double e, double alpha, double eps_E)
+{
+    ci_params p;
+    memset(&p, 0, sizeof p);
+    p.N = 1;
+    p.m = m;
+    p.v = v;
+    p.e = e;
+    p.alpha = alpha;
+    p.eps_E = eps_E;
+    return p;
+}
+
+ci_status fig_solve(ci_model model, const ci_params *p, int n_hist, double tau_end, int fe_elements,
+                    ci_result *res)
+{
+    ci_options o;
+    ci_options_default(&o);
+    o.history = n_hist;
+    o.tau_end = tau_end;
+    o.fe_elements = fe_elements;
+    memset(res, 0, sizeof *res);
+    return ci_solve(model, p, &o, res, NULL);
+}
