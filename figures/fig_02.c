@@ -16,7 +16,8 @@ static void statements(fig_book *b, const ci_params *p, const ci_result *r)
 {
     const double vm = p->v * sqrt(p->m), td = 0.5 * PANEL_PI * vm;
     const double tc = r->n_contacts > 0 ? r->contacts[0].end : NAN, tr = tc - r->tau_deformation;
-    fig_state(b, FIG, "the linear solution: a deformation and a restitution phase of equal duration",
+    fig_state(b, FIG,
+              "the linear solution: a deformation and a restitution phase of equal duration",
               "equal, (pi/2) v sqrt(m) each", fabs(tr - r->tau_deformation) < 1e-3 * td,
               "deformation %.4f, restitution %.4f ((pi/2) v sqrt(m) = %.4f; equal to 1e-3)",
               r->tau_deformation, tr, td);

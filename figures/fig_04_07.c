@@ -113,15 +113,15 @@ static int transition_figure(fig_book *b, strbuf *svg, const transition_case *tc
              "First-order: C_R = %.4f (linear 1), deformation phase %.3f (linear %.3f), primary "
              "lift-off at tau %.3f (linear %.3f), %d rebound%s before the column leaves for good "
              "at tau %.3f; primary peak load %.4f (linear %.4f).",
-             fo.cr_raw, fo.tau_deformation, lin.tau_deformation, fo.tau_liftoff,
-             lin.tau_liftoff, fo.rebounds, fo.rebounds == 1 ? "" : "s", fo.tau_separation,
-             fo.peak_load_primary, fo.linear_peak_load);
+             fo.cr_raw, fo.tau_deformation, lin.tau_deformation, fo.tau_liftoff, lin.tau_liftoff,
+             fo.rebounds, fo.rebounds == 1 ? "" : "s", fo.tau_separation, fo.peak_load_primary,
+             fo.linear_peak_load);
     const char *const cap[] = {l1, l2};
     static const panel_kind kinds[] = {PANEL_U0, PANEL_DU0, PANEL_F, PANEL_P};
     const panel_series s[] = {{&fo, "first-order", {plot_colour(0), 1.6, NULL}},
                               {&lin, "linear", {"#555", 1.3, "6 4"}}};
-    panel_history h = {title, kinds, 4, TAU_HI, s, 2, 0, "in contact (first-order)", NULL, 0,
-                       cap,   2};
+    panel_history h = {title, kinds, 4,   TAU_HI, s, 2, 0, "in contact (first-order)",
+                       NULL,  0,     cap, 2};
     int rc = panels_history(svg, &h);
     ci_result_free(&fo);
     ci_result_free(&lin);

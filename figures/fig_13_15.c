@@ -133,8 +133,9 @@ static void fig15_phases(fig_book *b, const compare_runs *c)
     const ci_result *fo = &c->fo, *fe = &c->fe;
     const char *F = "Fig. 15";
     const double td15 = 0.5 * PANEL_PI * sqrt(15.0), td14 = 0.5 * PANEL_PI * sqrt(14.0);
-    fig_state(b, F, "collapse region: the primary C_R is negative (the mass still moving "
-                    "towards the wall)",
+    fig_state(b, F,
+              "collapse region: the primary C_R is negative (the mass still moving "
+              "towards the wall)",
               "negative", fo->cr_raw < 0.0 && fe->cr_found && fe->cr_raw < 0.0,
               "first-order %.4f, FE %.4f (%s, %s)", fo->cr_raw, fe->cr_raw,
               ci_region_name(fo->region), ci_region_name(fe->region));
@@ -152,8 +153,8 @@ static void fig15_phases(fig_book *b, const compare_runs *c)
     char v_fo[128], v_fe[128];
     liftoff_velocities(fo, v_fo, sizeof v_fo);
     liftoff_velocities(fe, v_fe, sizeof v_fe);
-    fig_state(b, F, "both analyses reveal a sequence of small rebounds (plateaus in u0)",
-              "several", fo->rebounds >= 3 && fe->rebounds >= 3,
+    fig_state(b, F, "both analyses reveal a sequence of small rebounds (plateaus in u0)", "several",
+              fo->rebounds >= 3 && fe->rebounds >= 3,
               "rebounds: first-order %d (u0' at lift-off %s), FE %d (%s)", fo->rebounds, v_fo,
               fe->rebounds, v_fe);
 }
@@ -169,8 +170,8 @@ static void fig15_contact(fig_book *b, const compare_runs *c)
               c->lin.contacts[0].end);
     fig_state(b, F, "the duration of contact is about 18.0 (first-order)", "about 18.0",
               fo->separated == 1 && fabs(fo->tau_separation - 18.0) < 0.5,
-              "%.3f (last lift-off, separation %s; rounding to 18: within 0.5)",
-              fo->tau_separation, fo->separated == 1 ? "proven" : "not proven");
+              "%.3f (last lift-off, separation %s; rounding to 18: within 0.5)", fo->tau_separation,
+              fo->separated == 1 ? "proven" : "not proven");
     fig_state(b, F, "the duration of contact is about 18.0 (finite elements)", "about 18.0",
               fabs(fe->tau_separation - 18.0) < 0.5,
               "%.3f (last lift-off, separation judged from the motion; within 0.5)",
@@ -184,8 +185,8 @@ static int compare_draw(strbuf *svg, const compare_runs *c, const char *title, d
     const panel_series s[] = {{&c->fo, "first-order", {plot_colour(0), 2.6, NULL}},
                               {&c->fe, "finite elements (8 per bay)", {plot_colour(1), 1.0, NULL}},
                               {&c->lin, "linear", {"#555", 1.3, "6 4"}}};
-    panel_history h = {title, kinds, 4, tau_hi, s, 3, 0, "in contact (first-order)", NULL, 0,
-                       cap,   3};
+    panel_history h = {title, kinds, 4,   tau_hi, s, 3, 0, "in contact (first-order)",
+                       NULL,  0,     cap, 3};
     return panels_history(svg, &h);
 }
 

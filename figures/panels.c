@@ -32,8 +32,7 @@ static void y_range(const panel_def *d, double *lo, double *hi)
 
 /* One area in its own group: the name, the shaded intervals, the curves
    (clipped), the frame and the axes. */
-static void draw_area(strbuf *b, const panel_def *d, double x, double y, double w, double h,
-                      int id)
+static void draw_area(strbuf *b, const panel_def *d, double x, double y, double w, double h, int id)
 {
     plot_area a = {x, y, w, h, d->x_lo, d->x_hi, 0.0, 1.0, PLOT_LINEAR, PLOT_LINEAR, id};
     y_range(d, &a.y_lo, &a.y_hi);
@@ -140,10 +139,10 @@ int panels_history(strbuf *svg, const panel_history *h)
         panel_kind kind = h->kinds[i];
         snprintf(name[i], sizeof name[i], names[kind], 'a' + i);
         for (int k = 0; k < ns; k++)
-            c[i][k] = (panel_curve){h->s[k].r->h_tau, series_of(h->s[k].r, kind),
-                                    h->s[k].r->n_hist, h->s[k].style};
-        d[i] = (panel_def){name[i], "tau", y_titles[kind], 0.0, h->tau_hi, c[i], ns, NULL, 0,
-                           PANEL_CONTACT_FILL, h->vx, h->n_vx};
+            c[i][k] = (panel_curve){h->s[k].r->h_tau, series_of(h->s[k].r, kind), h->s[k].r->n_hist,
+                                    h->s[k].style};
+        d[i] = (panel_def){name[i], "tau", y_titles[kind],     0.0,   h->tau_hi, c[i], ns,
+                           NULL,    0,     PANEL_CONTACT_FILL, h->vx, h->n_vx};
         if (sh) {
             d[i].band = sh->contacts;
             d[i].n_band = sh->n_contacts < CI_MAX_CONTACTS ? sh->n_contacts : CI_MAX_CONTACTS;
@@ -154,8 +153,8 @@ int panels_history(strbuf *svg, const panel_history *h)
     for (int k = 0; k < ns; k++)
         keys[nk++] = (plot_key){h->s[k].label, h->s[k].style, PLOT_MARK_NONE, NULL};
     if (sh && h->shade_label)
-        keys[nk++] = (plot_key){h->shade_label, {NULL, 0.0, NULL}, PLOT_MARK_NONE,
-                                PANEL_CONTACT_FILL};
+        keys[nk++] =
+            (plot_key){h->shade_label, {NULL, 0.0, NULL}, PLOT_MARK_NONE, PANEL_CONTACT_FILL};
     const int cols = na == 4 ? 2 : 1;
     panel_layout lay = {cols == 2 ? 980.0 : 720.0,
                         cols == 2 ? 190.0 : 150.0,
