@@ -126,7 +126,7 @@ static void draw(strbuf *svg, const ci_params *p, const ci_result *drop, const c
                              {wall->h_tau, s->wall_mean, wall->n_hist, st_wall},
                              {drop->h_tau, s->drop_mean, drop->n_hist, st_mean}};
     const double vx[] = {drop->contacts[0].end};
-    const panel_def d = {NULL,
+    const panel_def d = {"axial strain against tau, the mass in contact shaded",
                          "tau",
                          "axial strain (1e-6, compression > 0)",
                          0.0,
