@@ -42,6 +42,10 @@ int fig_02(fig_book *b, strbuf *svg)
     ci_result r;
     if (fig_solve(CI_MODEL_LINEAR, &p, 801, tau_hi, 0, &r) != CI_OK)
         return -1;
+    if (r.n_contacts < 1) {
+        ci_result_free(&r);
+        return -1;
+    }
     statements(b, &p, &r);
     const double vx[2] = {r.tau_deformation, r.n_contacts > 0 ? r.contacts[0].end : 0.0};
     char l1[320];

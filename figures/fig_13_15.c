@@ -35,6 +35,8 @@ static int runs_solve(compare_runs *c, double m, double tau_hi)
     int ok = fig_solve(CI_MODEL_FIRST_ORDER, &p, N_HIST, tau_hi, 0, &c->fo) == CI_OK;
     ok &= fig_solve(CI_MODEL_FE, &p, N_HIST, tau_hi, FE_EL, &c->fe) == CI_OK;
     ok &= fig_solve(CI_MODEL_LINEAR, &p, N_HIST, tau_hi, 0, &c->lin) == CI_OK;
+    /* every history drawn and every contact read below */
+    ok &= c->fo.n_contacts > 0 && c->fe.n_contacts > 0 && c->lin.n_contacts > 0;
     return ok ? 0 : -1;
 }
 
