@@ -276,7 +276,7 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 
 # server/dtoa_tables.h is generated (tools/gen_dtoa_tables.py), aligned as a table.
 FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard include/colimpact/*.h core/*.[ch] server/*.[ch] tests/*.[ch] \
-               tests/bench/*.c bench/*.[ch] fuzz/*.[ch]))
+               tests/bench/*.c bench/*.[ch] fuzz/*.[ch] figures/*.[ch]))
 
 format:
 	clang-format -i $(FORMAT_FILES)

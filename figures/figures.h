@@ -20,6 +20,8 @@ typedef struct {
     char paper[64];     /* the paper's number or claim ("1 rebound", "about 8.3") */
     char computed[128]; /* colimpact's number, with what decides it */
     int holds;          /* 1 when colimpact's number agrees with the statement */
+    char differs[256];  /* a statement colimpact does not reproduce, known and explained
+                           here (fig_differs); empty otherwise */
 } fig_statement;
 
 /* The statements booked so far.  Owned by main.c; figures append through
@@ -38,6 +40,16 @@ __attribute__((format(printf, 6, 7)))
 #endif
 int fig_state(fig_book *b, const char *fig, const char *said, const char *paper, int holds,
               const char *fmt, ...);
+
+/* Books a statement that colimpact does not reproduce (holds is 0): why
+   says what was measured to explain it (other integrators, meshes,
+   nearby parameters).  Such a statement stays in the table, marked, with
+   colimpact's number, and does not fail --check. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 6, 7)))
+#endif
+void fig_differs(fig_book *b, const char *fig, const char *said, const char *paper,
+                 const char *why, const char *fmt, ...);
 
 /* A figure: name (the file docs/figures/<name>.svg), what it shows, and the
    function that computes it, appends the SVG document to svg and books its

@@ -5,7 +5,8 @@
  *
  * Computes each figure of figures/list.c, writes DIR/<name>.svg and the
  * statement table DIR/README.md (DIR default docs/figures), and prints the
- * statements.  --check: exits 1 when a statement does not hold (make test);
+ * statements.  --check: exits 1 when a statement does not hold (make test;
+ * those booked with fig_differs, known and explained, do not count);
  * without --out nothing is written then.  --only: just those figures.
  */
 #include "figures.h"
@@ -55,12 +56,13 @@ static void cell(strbuf *b, const char *s)
 static char *statement_table(const fig_book *bk, const char *only)
 {
     strbuf b = STRBUF_INIT;
-    sb_puts(&b, "# The paper's figures, regenerated\n\n"
-                "Written by `make figures` (`build/paper_figures --out docs/figures`); do not edit by "
-                "hand.\nEach figure is computed by the core library and drawn by the project's "
-                "plotting module (server/plot.c).  `make test` checks that every statement below "
-                "still holds (tests/integration/test_figures.py), not that the pictures are "
-                "unchanged.  The physics and the definitions are in [docs/model.md](../model.md).\n\n");
+    sb_puts(&b,
+            "# The paper's figures, regenerated\n\n"
+            "Written by `make figures` (`build/paper_figures --out docs/figures`); do not edit by "
+            "hand.\nEach figure is computed by the core library and drawn by the project's "
+            "plotting module (server/plot.c).  `make test` checks that every statement below "
+            "still holds (tests/integration/test_figures.py), not that the pictures are "
+            "unchanged.  The physics and the definitions are in [docs/model.md](../model.md).\n\n");
     for (int i = 0; i < fig_count; i++)
         if (wanted(only, fig_list[i].name))
             sb_printf(&b, "- [%s](%s.svg): %s\n", fig_list[i].name, fig_list[i].name,
@@ -76,7 +78,12 @@ static char *statement_table(const fig_book *bk, const char *only)
         cell(&b, s->paper);
         sb_puts(&b, " | ");
         cell(&b, s->computed);
-        sb_printf(&b, " | %s |\n", s->holds ? "yes" : "**no**");
+        if (s->differs[0]) {
+            sb_puts(&b, " | no, known: ");
+            cell(&b, s->differs);
+            sb_puts(&b, " |\n");
+        } else
+            sb_printf(&b, " | %s |\n", s->holds ? "yes" : "**no**");
     }
     sb_puts(&b, "\nRegenerate one figure: `build/paper_figures --out docs/figures --only NAME` "
                 "(that rewrites this table with its statements only; run the whole set before "
@@ -121,13 +128,19 @@ int main(int argc, char **argv)
             failed = 1;
         free(text);
     }
-    int broken = 0;
+    int broken = 0, known = 0;
     for (int i = 0; i < bk.n; i++) {
-        printf("%-8s %-4s %s | paper: %s | colimpact: %s\n", bk.s[i].fig,
-               bk.s[i].holds ? "ok" : "NO", bk.s[i].said, bk.s[i].paper, bk.s[i].computed);
-        broken += !bk.s[i].holds;
+        const fig_statement *s = &bk.s[i];
+        printf("%-8s %-5s %s | paper: %s | colimpact: %s%s%s\n", s->fig,
+               s->differs[0] ? "KNOWN"
+               : s->holds    ? "ok"
+                             : "NO",
+               s->said, s->paper, s->computed, s->differs[0] ? " | why: " : "", s->differs);
+        known += s->differs[0] != '\0';
+        broken += !s->holds && !s->differs[0];
     }
-    printf("%d statements, %d hold, %d do not\n", bk.n, bk.n - broken, broken);
+    printf("%d statements: %d hold, %d known not to (explained), %d do not\n", bk.n,
+           bk.n - broken - known, known, broken);
     if (out) {
         char *table = statement_table(&bk, only);
         if (!table || write_file(out, "README", ".md", table) != 0)

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Functions of core/ and server/ over the size and complexity limits.
+"""Functions of core/, server/ and figures/ over the size and complexity limits.
 
     complexity.py [--write]
 
 Runs clang-tidy's readability-function-cognitive-complexity (threshold 40)
 and readability-function-size (100 lines, 7 parameters) over every C file
-of core/ and server/, and compares what it finds with
+of core/, server/ and figures/, and compares what it finds with
 tools/complexity_allow.txt, one `file function  # reason` per line: a
 function over a limit and not listed fails (exit 1); a listed one that is
 now within the limits is reported so that its line can go.  --write
@@ -28,7 +28,7 @@ NOTE = re.compile(r"^(.*?):(\d+):\d+: note: (\d+) (lines including|parameters)")
 
 
 def scan():
-    files = sorted(os.path.join(d, f) for d in ("core", "server")
+    files = sorted(os.path.join(d, f) for d in ("core", "server", "figures")
                    for f in os.listdir(os.path.join(TOP, d)) if f.endswith(".c"))
     cmd = ["clang-tidy", "-quiet", "--checks=-*,readability-function-cognitive-complexity,"
            "readability-function-size", "--config=" + CONFIG] + files + \
