@@ -150,7 +150,7 @@ static void book(fig_book *b, const cr_m_fig *f)
               "first-order and finite element C_R agree very well (max |dC_R| at the finite "
               "element points with v <= 3 and m <= 30 within 0.03)",
               "very good", d_lo <= 0.03,
-              "%.3f against the first-order lift-off velocity (%.3f against its C_R), %d points",
+              "%.4f against the first-order lift-off velocity (%.3f against its C_R), %d points",
               d_lo, d_lo_cr, n_lo);
     fig_state(b, f->fig,
               "the first-order model may lose validity at high v or m (max |dC_R| at v = 10 or "
