@@ -92,7 +92,7 @@ void fc_page_start(fc_page *pg, double W, const char *title)
     sb_puts(&pg->body, "<g class=\"title\">\n");
     plot_text(&pg->body, W / 2, 12 + TITLE_SIZE, TITLE_SIZE, "middle", NULL, title);
     sb_puts(&pg->body, "</g>\n");
-    pg->y = 12 + TITLE_SIZE + 16;
+    pg->y = 12 + TITLE_SIZE + 20;
 }
 
 plot_area fc_page_area(fc_page *pg, double h, plot_scale xs, double x_lo, double x_hi,

@@ -84,19 +84,22 @@ static void draw(const cr_m_fig *f, strbuf *svg, const char *title)
     for (int k = 0; k < NV; k++) {
         plot_style s = {plot_colour(k), 1.8, NULL};
         plot_line(&pg.body, &a, f->ms, f->c[k].cr, NM, s);
+        plot_markers(&pg.body, &a, f->c[k].m_fe, f->c[k].lift_fo, NFE, PLOT_MARK_CROSS, "#000");
         plot_markers(&pg.body, &a, f->c[k].m_fe, f->c[k].cr_fe, NFE, PLOT_MARK_CIRCLE,
                      plot_colour(k));
     }
     fc_area_close(&pg, &a, "mass parameter m", "primary coefficient of restitution C_R");
     char lab[NV][32];
-    plot_key keys[NV + 2];
+    plot_key keys[NV + 3];
     for (int k = 0; k < NV; k++) {
         snprintf(lab[k], sizeof lab[k], "v = %g", vs[k]);
         keys[k] = (plot_key){lab[k], {plot_colour(k), 1.8, NULL}, PLOT_MARK_NONE, NULL};
     }
     keys[NV] = (plot_key){"finite elements", {NULL, 0, NULL}, PLOT_MARK_CIRCLE, NULL};
-    keys[NV + 1] = (plot_key){"C_R = 0.98 and C_R = 0", grid, PLOT_MARK_NONE, NULL};
-    fc_page_legend(&pg, keys, NV + 2);
+    keys[NV + 1] = (plot_key){"first-order lift-off velocity", {NULL, 0, NULL}, PLOT_MARK_CROSS,
+                              NULL};
+    keys[NV + 2] = (plot_key){"C_R = 0.98 and C_R = 0", grid, PLOT_MARK_NONE, NULL};
+    fc_page_legend(&pg, keys, NV + 3);
     char l0[200];
     snprintf(l0, sizeof l0, "e = 0.01, alpha = %g, N = 1.  Lines: first-order model, %d m per v.",
              f->alpha, NM);
@@ -130,14 +133,18 @@ static void book(fig_book *b, const cr_m_fig *f)
               "(collapse); m where each curve crosses 0.98 / 0",
               "both levels crossed", f->alpha == 0.0 ? both == NV : (zero == NV && both >= 1),
               "%s", t);
-    double d_lo = 0.0, d_lo_cr = 0.0, d_hi = 0.0, m_hi = 0.0, v_hi = 0.0;
+    double d_lo = 0.0, d_lo_cr = 0.0, d_hi = 0.0, m_hi = 0.0, v_hi = 0.0, m_lo = 0.0, v_lo = 0.0;
     int n_lo = 0;
     for (int k = 0; k < NV; k++)
         for (int j = 0; j < NFE; j++) {
             const v_curve *c = &f->c[k];
             double d = fabs(c->cr_fe[j] - c->lift_fo[j]), dc = fabs(c->cr_fe[j] - c->cr_fo[j]);
             if (vs[k] <= 3.0 && c->m_fe[j] <= 30.0) {
-                d_lo = fmax(d_lo, d);
+                if (d > d_lo) {
+                    d_lo = d;
+                    m_lo = c->m_fe[j];
+                    v_lo = vs[k];
+                }
                 d_lo_cr = fmax(d_lo_cr, dc);
                 n_lo++;
             } else if (d > d_hi) {
@@ -150,8 +157,9 @@ static void book(fig_book *b, const cr_m_fig *f)
               "first-order and finite element C_R agree very well (max |dC_R| at the finite "
               "element points with v <= 3 and m <= 30 within 0.03)",
               "very good", d_lo <= 0.03,
-              "%.4f against the first-order lift-off velocity (%.3f against its C_R), %d points",
-              d_lo, d_lo_cr, n_lo);
+              "%.4f (m = %.3g, v = %g) against the first-order lift-off velocity, %.3f against its "
+              "C_R; %d points",
+              d_lo, m_lo, v_lo, d_lo_cr, n_lo);
     fig_state(b, f->fig,
               "the first-order model may lose validity at high v or m (max |dC_R| at v = 10 or "
               "m > 30 over twice that at v <= 3, m <= 30)",

@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define M_LO 0.01
@@ -41,19 +42,38 @@ static double grid_cr(const ci_regions *r, double lm, double lv)
            t * ((1 - s) * g[(j + 1) * gm + i] + s * g[(j + 1) * gm + i + 1]);
 }
 
+static int region_k(double cr)
+{
+    return cr >= CI_CR_LINEAR ? 0 : cr > 0.0 ? 1 : 2;
+}
+
+/* The sub-cell raster of the shading: nx by ny cells over the area. */
+typedef struct {
+    const plot_area *a;
+    const ci_regions *r;
+    int nx, ny;
+} raster;
+
+static double raster_cr(const raster *g, int i, int j)
+{
+    double l0 = log10(g->a->x_lo), l1 = log10(g->a->x_hi);
+    double k0 = log10(g->a->y_lo), k1 = log10(g->a->y_hi);
+    return grid_cr(g->r, l0 + (i + 0.5) / g->nx * (l1 - l0), k0 + (j + 0.5) / g->ny * (k1 - k0));
+}
+
 /* The regions shaded: 4 x 4 sub-cells a grid cell, one rect per run of one
    colour along a row (a static helper: plot.h has no raster). */
-static void shade(strbuf *b, const plot_area *a, const ci_regions *r)
+static void shade(strbuf *b, const raster *g)
 {
-    int nx = 4 * (r->grid_m - 1), ny = 4 * (r->grid_v - 1);
-    double l0 = log10(a->x_lo), l1 = log10(a->x_hi), k0 = log10(a->y_lo), k1 = log10(a->y_hi);
+    const plot_area *a = g->a;
+    int nx = g->nx, ny = g->ny;
     sb_puts(b, "<g shape-rendering=\"crispEdges\">\n");
     for (int j = 0; j < ny; j++) {
-        double lv = k0 + (j + 0.5) / ny * (k1 - k0), y = a->y + a->h * (1.0 - (j + 1.0) / ny);
+        double y = a->y + a->h * (1.0 - (j + 1.0) / ny);
         int start = 0;
-        const char *run = fill_of(grid_cr(r, l0 + 0.5 / nx * (l1 - l0), lv));
+        const char *run = fill_of(raster_cr(g, 0, j));
         for (int i = 1; i <= nx; i++) {
-            const char *f = i < nx ? fill_of(grid_cr(r, l0 + (i + 0.5) / nx * (l1 - l0), lv)) : NULL;
+            const char *f = i < nx ? fill_of(raster_cr(g, i, j)) : NULL;
             if (f == run)
                 continue;
             sb_printf(b, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n",
@@ -64,6 +84,94 @@ static void shade(strbuf *b, const plot_area *a, const ci_regions *r)
         }
     }
     sb_puts(b, "</g>\n");
+}
+
+/* 1 when every sub-cell within di columns and dj rows of (i, j) is in
+   region k (ks: the raster's regions, -1 where unknown). */
+static int interior(const signed char *ks, const raster *g, int i, int j, int k, int di, int dj)
+{
+    if (i < di || j < dj || i + di >= g->nx || j + dj >= g->ny)
+        return 0;
+    for (int y = j - dj; y <= j + dj; y++)
+        for (int x = i - di; x <= i + di; x++)
+            if (ks[y * g->nx + x] != k)
+                return 0;
+    return 1;
+}
+
+/* Where region k's name goes: the sub-cell nearest the middle of the
+   region's sub-cells that has room around it for the name (as much as
+   there is). */
+static void name_cell(const signed char *ks, const raster *g, int k, int *bi, int *bj)
+{
+    double si = 0, sj = 0;
+    long n = 0;
+    for (int j = 0; j < g->ny; j++)
+        for (int i = 0; i < g->nx; i++)
+            if (ks[j * g->nx + i] == k) {
+                si += i;
+                sj += j;
+                n++;
+            }
+    *bi = *bj = -1;
+    if (n == 0)
+        return;
+    double ci = si / n, cj = sj / n;
+    /* the name's half width and half height in sub-cells, then less */
+    int di = (int)ceil(40.0 / (g->a->w / g->nx)), dj = (int)ceil(9.0 / (g->a->h / g->ny));
+    double best = INFINITY;
+    for (int j = 0; j < g->ny; j++)
+        for (int i = 0; i < g->nx; i++) {
+            double d = (i - ci) * (i - ci) + (j - cj) * (j - cj);
+            if (d < best && interior(ks, g, i, j, k, di, dj)) {
+                best = d;
+                *bi = i;
+                *bj = j;
+            }
+        }
+    if (*bi >= 0)
+        return;
+    /* no room anywhere: the middle of the widest stretch with room above
+       and below */
+    int wide = -1;
+    for (int j = dj; j + dj < g->ny; j++)
+        for (int i = 0, run = 0; i <= g->nx; i++) {
+            if (i < g->nx && interior(ks, g, i, j, k, 0, dj)) {
+                run++;
+                continue;
+            }
+            if (run > wide) {
+                wide = run;
+                *bi = i - (run + 1) / 2;
+                *bj = j;
+            }
+            run = 0;
+        }
+}
+
+/* Each region's name inside it. */
+static int name_regions(strbuf *b, const raster *g)
+{
+    static const char *const names[3] = {"linear", "transition", "collapse"};
+    signed char *ks = malloc((size_t)g->nx * (size_t)g->ny);
+    if (!ks)
+        return -1;
+    for (int j = 0; j < g->ny; j++)
+        for (int i = 0; i < g->nx; i++) {
+            double cr = raster_cr(g, i, j);
+            ks[j * g->nx + i] = (signed char)(isfinite(cr) ? region_k(cr) : -1);
+        }
+    for (int k = 0; k < 3; k++) {
+        int bi, bj;
+        name_cell(ks, g, k, &bi, &bj);
+        if (bi < 0)
+            continue;
+        double x = g->a->x + g->a->w * (bi + 0.5) / g->nx;
+        double y = g->a->y + g->a->h * (1.0 - (bj + 0.5) / g->ny);
+        plot_text(b, x, y + 4, 13, "middle", "#333", names[k]);
+    }
+    free(ks);
+    return 0;
 }
 
 static void curve(strbuf *b, const plot_area *a, const ci_curve *c, plot_style s)
@@ -248,7 +356,8 @@ static void draw(strbuf *svg, const ci_regions *r, double alpha, const char *tit
     fc_page_start(&pg, 680, title);
     plot_area a = fc_page_area(&pg, 380, PLOT_LOG, M_LO, M_HI, PLOT_LOG, V_LO, V_HI);
     fc_area_open(&pg, &a);
-    shade(&pg.body, &a, r);
+    raster g = {&a, r, 4 * (r->grid_m - 1), 4 * (r->grid_v - 1)};
+    shade(&pg.body, &g);
     plot_style lt = {"#1b6e1b", 2.2, NULL}, tc = {"#a3231a", 2.2, NULL}, eu = {"#222", 1.6, "7 5"};
     for (int k = 0; k < r->n_lt; k++)
         curve(&pg.body, &a, &r->lt[k], lt);
@@ -256,6 +365,8 @@ static void draw(strbuf *svg, const ci_regions *r, double alpha, const char *tit
         curve(&pg.body, &a, &r->tc[k], tc);
     for (int k = 0; k < r->n_euler; k++)
         curve(&pg.body, &a, &r->euler[k], eu);
+    if (name_regions(&pg.body, &g) != 0)
+        pg.body.fail = 1;
     fc_area_close(&pg, &a, "mass parameter m", "velocity parameter v");
     const plot_key keys[] = {
         {"linear (C_R >= 0.98)", {NULL, 0, NULL}, PLOT_MARK_NONE, "#cfe8cf"},
