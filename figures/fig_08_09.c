@@ -72,7 +72,7 @@ static int compute_v(cr_m_fig *f, int k)
     return 0;
 }
 
-static void draw(const cr_m_fig *f, strbuf *svg, const char *title)
+static int draw(const cr_m_fig *f, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
@@ -111,28 +111,32 @@ static void draw(const cr_m_fig *f, strbuf *svg, const char *title)
         "the finite element C_R follows.",
         "C_R >= 0.98: linear region; 0 < C_R < 0.98: transition; C_R <= 0: collapse."};
     fc_page_caption(&pg, lines, 3);
-    fc_page_finish(&pg, svg, title);
+    return fc_page_finish(&pg, svg, title);
 }
 
 /* The statements of Figs. 8 and 9. */
 static void book(fig_book *b, const cr_m_fig *f)
 {
     char t[128];
-    int len = 0, both = 0, zero = 0;
+    int len = 0, ok = 1;
     for (int k = 0; k < NV; k++) {
         const v_curve *c = &f->c[k];
-        both += isfinite(c->m98) && isfinite(c->m0);
-        zero += isfinite(c->m0);
+        int reach = 0;
+        for (int i = 0; i < NM; i++)
+            reach |= c->cr[i] >= CI_CR_LINEAR;
+        ok &= isfinite(c->m0) && (!reach || isfinite(c->m98)) && (f->alpha > 0.0 || reach);
         len += snprintf(t + len, sizeof t - (size_t)len, "%sv %g: %.3g/%.3g", k ? "; " : "",
                         vs[k], c->m98, c->m0);
         if (len >= (int)sizeof t)
             len = (int)sizeof t - 1;
     }
     fig_state(b, f->fig,
-              "C_R against m has two critical values: 0.98 (linear/transition) and 0 "
-              "(collapse); m where each curve crosses 0.98 / 0",
-              "both levels crossed", f->alpha == 0.0 ? both == NV : (zero == NV && both >= 1),
-              "%s", t);
+              f->alpha == 0.0
+                  ? "C_R against m shows two critical values, 0.98 (linear/transition) and 0 "
+                    "(collapse): every curve crosses both (m at 0.98 / at 0)"
+                  : "C_R against m shows two critical values, 0.98 and 0: every curve crosses 0, "
+                    "and 0.98 where it reaches it (m at 0.98 / at 0; nan: C_R never >= 0.98)",
+              "both levels crossed", ok, "%s", t);
     double d_lo = 0.0, d_lo_cr = 0.0, d_hi = 0.0, m_hi = 0.0, v_hi = 0.0, m_lo = 0.0, v_lo = 0.0;
     int n_lo = 0;
     for (int k = 0; k < NV; k++)
@@ -177,9 +181,8 @@ static int make(fig_book *b, strbuf *svg, const char *fig, double alpha, const c
     for (int k = 0; k < NV; k++)
         if (compute_v(&f, k) != 0)
             return -1;
-    draw(&f, svg, title);
     book(b, &f);
-    return 0;
+    return draw(&f, svg, title);
 }
 
 int fig_08(fig_book *b, strbuf *svg)

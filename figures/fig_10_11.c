@@ -350,7 +350,7 @@ static void book(fig_book *b, const map_facts *f)
               f->eu_min, f->eu_max, f->eu_tr_lo, f->eu_tr_hi);
 }
 
-static void draw(strbuf *svg, const ci_regions *r, double alpha, const char *title)
+static int draw(strbuf *svg, const ci_regions *r, double alpha, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
@@ -382,9 +382,11 @@ static void draw(strbuf *svg, const ci_regions *r, double alpha, const char *tit
              "grid (shading), its crossings refined to 0.1%% in m (curves); %ld solves.",
              alpha, r->grid_m, r->grid_v, r->solves);
     const char *lines[] = {l0, "Where the end grazes the wall C_R jumps across both levels at "
-                               "once: there the two curves run together."};
+                               "once: there the two curves run together.  At large m the "
+                               "lift-off velocity and the finite element C_R can stay near 1 "
+                               "above them (Figs. 8-9)."};
     fc_page_caption(&pg, lines, 2);
-    fc_page_finish(&pg, svg, title);
+    return fc_page_finish(&pg, svg, title);
 }
 
 static int make(fig_book *b, strbuf *svg, const char *fig, double alpha, const char *title)
@@ -408,8 +410,8 @@ static int make(fig_book *b, strbuf *svg, const char *fig, double alpha, const c
     f.alpha = alpha;
     int rc = facts(&r, &f);
     if (rc == 0) {
-        draw(svg, &r, alpha, title);
         book(b, &f);
+        rc = draw(svg, &r, alpha, title);
     }
     ci_regions_free(&r);
     return rc;

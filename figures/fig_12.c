@@ -36,7 +36,7 @@ static int compute(fig12_data *d)
     return 0;
 }
 
-static void draw(const fig12_data *d, strbuf *svg, const char *title)
+static int draw(const fig12_data *d, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
@@ -64,7 +64,7 @@ static void draw(const fig12_data *d, strbuf *svg, const char *title)
                            "With e = alpha = 0 the column stays straight: C_R = 1, the linear "
                            "answer."};
     fc_page_caption(&pg, lines, 2);
-    fc_page_finish(&pg, svg, title);
+    return fc_page_finish(&pg, svg, title);
 }
 
 static void book(fig_book *b, const fig12_data *d)
@@ -110,7 +110,6 @@ int fig_12(fig_book *b, strbuf *svg)
     fig12_data d;
     if (compute(&d) != 0)
         return -1;
-    draw(&d, svg, "Fig. 12: primary C_R against v for alpha from 0 to 0.05, m = 10, e = 0");
     book(b, &d);
-    return 0;
+    return draw(&d, svg, "Fig. 12: primary C_R against v for alpha from 0 to 0.05, m = 10, e = 0");
 }

@@ -59,7 +59,7 @@ static int compute(fig14_data *d)
     return 0;
 }
 
-static void draw(const fig14_data *d, strbuf *svg, const char *title)
+static int draw(const fig14_data *d, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
@@ -97,7 +97,7 @@ static void draw(const fig14_data *d, strbuf *svg, const char *title)
         "The paper does not state the finite elements' eps_E; axial inertia, which the "
         "first-order model neglects, grows with it (w = pi v sqrt(eps_E))."};
     fc_page_caption(&pg, lines, 2);
-    fc_page_finish(&pg, svg, title);
+    return fc_page_finish(&pg, svg, title);
 }
 
 /* max over the finite element points of v index k, eps index q of
@@ -213,8 +213,8 @@ int fig_14(fig_book *b, strbuf *svg)
     fig14_data d;
     if (compute(&d) != 0)
         return -1;
-    draw(&d, svg, "Fig. 14: primary peak load against the mass parameter, v = 1 and 10, e = 0.01");
     book_models(b, &d);
     book_limits(b, &d);
-    return 0;
+    return draw(&d, svg,
+                "Fig. 14: primary peak load against the mass parameter, v = 1 and 10, e = 0.01");
 }
