@@ -44,8 +44,8 @@ int fig_state(fig_book *b, const char *fig, const char *said, const char *paper,
     return holds;
 }
 
-void fig_differs(fig_book *b, const char *fig, const char *said, const char *paper, const char *why,
-                 const char *fmt, ...)
+void fig_differs(fig_book *b, const char *fig, const char *said, const char *paper, int holds,
+                 const char *why, const char *fmt, ...)
 {
     fig_statement *st = book(b, fig, said, paper);
     if (!st)
@@ -54,7 +54,9 @@ void fig_differs(fig_book *b, const char *fig, const char *said, const char *pap
     va_start(ap, fmt);
     vsnprintf(st->computed, sizeof st->computed, fmt, ap);
     va_end(ap);
-    copy(st->differs, sizeof st->differs, why);
+    st->holds = holds;
+    if (!holds)
+        copy(st->differs, sizeof st->differs, why);
 }
 
 ci_params fig_params(double m, double v, double e, double alpha, double eps_E)

@@ -89,35 +89,22 @@ void fc_page_start(fc_page *pg, double W, const char *title)
 {
     memset(pg, 0, sizeof *pg);
     pg->W = W;
-    sb_puts(&pg->body, "<g class=\"title\">\n");
-    plot_text(&pg->body, W / 2, 12 + TITLE_SIZE, TITLE_SIZE, "middle", NULL, title);
-    sb_puts(&pg->body, "</g>\n");
-    pg->y = 12 + TITLE_SIZE + 20;
+    pg->y = 12 + plot_title(&pg->body, 12, 12, W - 24, TITLE_SIZE, title) + 20;
 }
 
-plot_area fc_page_area(fc_page *pg, double h, plot_scale xs, double x_lo, double x_hi,
-                       plot_scale ys, double y_lo, double y_hi)
+void fc_page_place(fc_page *pg, double h, plot_area *a)
 {
-    plot_area a;
-    memset(&a, 0, sizeof a);
-    a.x = PAGE_LEFT;
-    a.y = pg->y;
-    a.w = pg->W - PAGE_LEFT - PAGE_RIGHT;
-    a.h = h;
-    a.x_lo = x_lo;
-    a.x_hi = x_hi;
-    a.y_lo = y_lo;
-    a.y_hi = y_hi;
-    a.xs = xs;
-    a.ys = ys;
-    a.id = pg->n_areas + 1;
-    return a;
+    a->x = PAGE_LEFT;
+    a->y = pg->y;
+    a->w = pg->W - PAGE_LEFT - PAGE_RIGHT;
+    a->h = h;
+    a->id = pg->n_areas + 1;
 }
 
 void fc_area_open(fc_page *pg, const plot_area *a)
 {
     pg->n_areas++;
-    sb_puts(&pg->body, "<g class=\"plot\">\n");
+    plot_group_begin(&pg->body, "plot");
     plot_clip_begin(&pg->body, a);
 }
 
@@ -127,7 +114,7 @@ void fc_area_close(fc_page *pg, const plot_area *a, const char *x_title, const c
     plot_frame(&pg->body, a);
     plot_x_axis(&pg->body, a, x_title);
     plot_y_axis(&pg->body, a, y_title);
-    sb_puts(&pg->body, "</g>\n");
+    plot_group_end(&pg->body);
     pg->y = a->y + a->h + 46;
 }
 
@@ -147,13 +134,11 @@ void fc_page_caption(fc_page *pg, const char *const *lines, int n)
 
 int fc_page_finish(fc_page *pg, strbuf *svg, const char *title)
 {
-    char *body = sb_finish(&pg->body);
-    if (!body)
+    char *doc = plot_document(&pg->body, pg->W, ceil(pg->y + 6), title);
+    if (!doc)
         return -1;
-    plot_begin(svg, pg->W, ceil(pg->y + 6), title);
-    sb_puts(svg, body);
-    plot_end(svg);
-    free(body);
+    sb_puts(svg, doc);
+    free(doc);
     return 0;
 }
 

@@ -56,10 +56,10 @@ typedef struct {
 /* A page W px wide with the title (in <g class="title">) at its top. */
 void fc_page_start(fc_page *pg, double W, const char *title);
 
-/* The next plot area: h px high across the page (room for the y axis on
-   the left), x and y range and scales; not drawn yet. */
-plot_area fc_page_area(fc_page *pg, double h, plot_scale xs, double x_lo, double x_hi,
-                       plot_scale ys, double y_lo, double y_hi);
+/* Places area a (its ranges and scales set by the caller) as the next
+   one on the page: h px high across it, room for the y axis on the left;
+   not drawn yet. */
+void fc_page_place(fc_page *pg, double h, plot_area *a);
 
 /* Opens <g class="plot"> with the area's clip path: what follows is drawn
    clipped to the area until fc_area_close(), which draws the frame and the

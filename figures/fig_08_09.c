@@ -76,7 +76,8 @@ static int draw(const cr_m_fig *f, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
-    plot_area a = fc_page_area(&pg, 330, PLOT_LOG, M_LO, M_HI, PLOT_LINEAR, -1.0, 1.05);
+    plot_area a = {0, 0, 0, 0, M_LO, M_HI, -1.0, 1.05, PLOT_LOG, PLOT_LINEAR, 0};
+    fc_page_place(&pg, 330, &a);
     fc_area_open(&pg, &a);
     plot_style grid = {"#888", 1.0, "5 4"};
     plot_hline(&pg.body, &a, CI_CR_LINEAR, grid);
@@ -96,8 +97,8 @@ static int draw(const cr_m_fig *f, strbuf *svg, const char *title)
         keys[k] = (plot_key){lab[k], {plot_colour(k), 1.8, NULL}, PLOT_MARK_NONE, NULL};
     }
     keys[NV] = (plot_key){"finite elements", {NULL, 0, NULL}, PLOT_MARK_CIRCLE, NULL};
-    keys[NV + 1] = (plot_key){"first-order lift-off velocity", {NULL, 0, NULL}, PLOT_MARK_CROSS,
-                              NULL};
+    keys[NV + 1] =
+        (plot_key){"first-order lift-off velocity", {NULL, 0, NULL}, PLOT_MARK_CROSS, NULL};
     keys[NV + 2] = (plot_key){"C_R = 0.98 and C_R = 0", grid, PLOT_MARK_NONE, NULL};
     fc_page_legend(&pg, keys, NV + 3);
     char l0[200];
@@ -125,8 +126,8 @@ static void book(fig_book *b, const cr_m_fig *f)
         for (int i = 0; i < NM; i++)
             reach |= c->cr[i] >= CI_CR_LINEAR;
         ok &= isfinite(c->m0) && (!reach || isfinite(c->m98)) && (f->alpha > 0.0 || reach);
-        len += snprintf(t + len, sizeof t - (size_t)len, "%sv %g: %.3g/%.3g", k ? "; " : "",
-                        vs[k], c->m98, c->m0);
+        len += snprintf(t + len, sizeof t - (size_t)len, "%sv %g: %.3g/%.3g", k ? "; " : "", vs[k],
+                        c->m98, c->m0);
         if (len >= (int)sizeof t)
             len = (int)sizeof t - 1;
     }
@@ -157,13 +158,18 @@ static void book(fig_book *b, const cr_m_fig *f)
                 v_hi = vs[k];
             }
         }
-    fig_state(b, f->fig,
-              "first-order and finite element C_R agree very well (max |dC_R| at the finite "
-              "element points with v <= 3 and m <= 30 within 0.03)",
-              "very good", d_lo <= 0.03,
-              "%.4f (m = %.3g, v = %g) against the first-order lift-off velocity, %.3f against its "
-              "C_R; %d points",
-              d_lo, m_lo, v_lo, d_lo_cr, n_lo);
+    fig_differs(
+        b, f->fig,
+        "first-order and finite element C_R agree very well (max |dC_R| at the finite "
+        "element points with v <= 3 and m <= 30 within 0.03)",
+        "very good", d_lo <= 0.03,
+        "at alpha = 0.05 the largest difference, 0.0302 at m = 23.7, v = 0.3, is one of the "
+        "models: the finite element C_R is 0.782 at 16, 32 and 64 el/bay and 0.781 at "
+        "eps_E = 1e-4 (neither the mesh nor axial inertia), the first-order lift-off "
+        "velocity 0.812",
+        "%.4f (m = %.3g, v = %g) against the first-order lift-off velocity, %.3f against its "
+        "C_R; %d points",
+        d_lo, m_lo, v_lo, d_lo_cr, n_lo);
     fig_state(b, f->fig,
               "the first-order model may lose validity at high v or m (max |dC_R| at v = 10 or "
               "m > 30 over twice that at v <= 3, m <= 30)",

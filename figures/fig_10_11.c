@@ -76,9 +76,9 @@ static void shade(strbuf *b, const raster *g)
             const char *f = i < nx ? fill_of(raster_cr(g, i, j)) : NULL;
             if (f == run)
                 continue;
-            sb_printf(b, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n",
-                      a->x + a->w * start / nx, y, a->w * (i - start) / nx + 0.3, a->h / ny + 0.3,
-                      run);
+            sb_printf(
+                b, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n",
+                a->x + a->w * start / nx, y, a->w * (i - start) / nx + 0.3, a->h / ny + 0.3, run);
             run = f;
             start = i;
         }
@@ -225,10 +225,10 @@ static int v_cross(double m, double e, double alpha, double level, double *v)
 typedef struct {
     const char *fig;
     double alpha;
-    double v98[NMS], v0[NMS];   /* the curves' v at ms[] */
-    double v98_alpha0_m1;       /* Fig. 11: the alpha = 0 curve's v at m = 1 */
-    double eu_min, eu_max;      /* C_R along the Euler line */
-    double eu_tr_lo, eu_tr_hi;  /* m range of the Euler line in the transition region */
+    double v98[NMS], v0[NMS];  /* the curves' v at ms[] */
+    double v98_alpha0_m1;      /* Fig. 11: the alpha = 0 curve's v at m = 1 */
+    double eu_min, eu_max;     /* C_R along the Euler line */
+    double eu_tr_lo, eu_tr_hi; /* m range of the Euler line in the transition region */
 } map_facts;
 
 static int euler_facts(const ci_regions *r, map_facts *f)
@@ -313,13 +313,17 @@ static void book_shape(fig_book *b, const map_facts *f)
     for (int i = 1; i < 4; i++)
         approach &= r98[i] <= r98[i - 1] && r0[i] <= r0[i - 1];
     approach &= r98[3] < 1.1 && r0[3] < 1.1;
-    fig_state(b, f->fig,
-              "as m -> inf and v -> 0 both curves approach the Euler line (their v over the "
-              "Euler v falling with m, within 10% at m = 1e4)",
-              "approach", approach,
-              "v/v_E at m = 10, 100, 1000, 1e4: C_R = 0.98 %.3g %.3g %.3g %.3g; C_R = 0 %.3g "
-              "%.3g %.3g %.3g",
-              r98[0], r98[1], r98[2], r98[3], r0[0], r0[1], r0[2], r0[3]);
+    fig_differs(b, f->fig,
+                "as m -> inf and v -> 0 both curves approach the Euler line (their v over the "
+                "Euler v falling with m, within 10% at m = 1e4)",
+                "approach", approach,
+                "the curves come closest near m = 100 and leave the line again above: from m "
+                "about 300 the first-order C_R (P1 back to zero) jumps to negative values where "
+                "the end grazes the wall, while its lift-off velocity and the finite element C_R "
+                "stay near 1 (m = 1000, v = 0.1: C_R -0.87, lift-off 0.975, FE 0.977)",
+                "v/v_E at m = 10, 100, 1000, 1e4: C_R = 0.98 %.3g %.3g %.3g %.3g; C_R = 0 %.3g "
+                "%.3g %.3g %.3g",
+                r98[0], r98[1], r98[2], r98[3], r0[0], r0[1], r0[2], r0[3]);
 }
 
 static void book(fig_book *b, const map_facts *f)
@@ -330,8 +334,7 @@ static void book(fig_book *b, const map_facts *f)
                   "for alpha = 0 the Euler line lies entirely inside the linear region (C_R >= "
                   "0.98 all along it)",
                   "inside", f->eu_min >= CI_CR_LINEAR,
-                  "C_R along the Euler line, m in [0.01, 1e4]: %.4f to %.4f", f->eu_min,
-                  f->eu_max);
+                  "C_R along the Euler line, m in [0.01, 1e4]: %.4f to %.4f", f->eu_min, f->eu_max);
         return;
     }
     double ratio = f->v98[1] / f->v98_alpha0_m1;
@@ -339,8 +342,8 @@ static void book(fig_book *b, const map_facts *f)
               "for alpha = 0.05 the linear region shrinks at low m (at m = 1 the C_R = 0.98 "
               "velocity under half that at alpha = 0; none at m = 0.1)",
               "shrinks", ratio < 0.5 && !isfinite(f->v98[0]),
-              "v(C_R = 0.98) at m = 1: %.3g against %.3g at alpha = 0; at m = 0.1: %.3g",
-              f->v98[1], f->v98_alpha0_m1, f->v98[0]);
+              "v(C_R = 0.98) at m = 1: %.3g against %.3g at alpha = 0; at m = 0.1: %.3g", f->v98[1],
+              f->v98_alpha0_m1, f->v98[0]);
     fig_state(b, f->fig,
               "for alpha = 0.05 the Euler line may lie in the transition region (0 < C_R < "
               "0.98 somewhere on it)",
@@ -354,7 +357,8 @@ static int draw(strbuf *svg, const ci_regions *r, double alpha, const char *titl
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
-    plot_area a = fc_page_area(&pg, 380, PLOT_LOG, M_LO, M_HI, PLOT_LOG, V_LO, V_HI);
+    plot_area a = {0, 0, 0, 0, M_LO, M_HI, V_LO, V_HI, PLOT_LOG, PLOT_LOG, 0};
+    fc_page_place(&pg, 380, &a);
     fc_area_open(&pg, &a);
     raster g = {&a, r, 4 * (r->grid_m - 1), 4 * (r->grid_v - 1)};
     shade(&pg.body, &g);
@@ -368,13 +372,12 @@ static int draw(strbuf *svg, const ci_regions *r, double alpha, const char *titl
     if (name_regions(&pg.body, &g) != 0)
         pg.body.fail = 1;
     fc_area_close(&pg, &a, "mass parameter m", "velocity parameter v");
-    const plot_key keys[] = {
-        {"linear (C_R >= 0.98)", {NULL, 0, NULL}, PLOT_MARK_NONE, "#cfe8cf"},
-        {"transition", {NULL, 0, NULL}, PLOT_MARK_NONE, "#fbe3b4"},
-        {"collapse (C_R <= 0)", {NULL, 0, NULL}, PLOT_MARK_NONE, "#f4c7c3"},
-        {"C_R = 0.98", lt, PLOT_MARK_NONE, NULL},
-        {"C_R = 0", tc, PLOT_MARK_NONE, NULL},
-        {"Euler line: linear peak load = P_E", eu, PLOT_MARK_NONE, NULL}};
+    const plot_key keys[] = {{"linear (C_R >= 0.98)", {NULL, 0, NULL}, PLOT_MARK_NONE, "#cfe8cf"},
+                             {"transition", {NULL, 0, NULL}, PLOT_MARK_NONE, "#fbe3b4"},
+                             {"collapse (C_R <= 0)", {NULL, 0, NULL}, PLOT_MARK_NONE, "#f4c7c3"},
+                             {"C_R = 0.98", lt, PLOT_MARK_NONE, NULL},
+                             {"C_R = 0", tc, PLOT_MARK_NONE, NULL},
+                             {"Euler line: linear peak load = P_E", eu, PLOT_MARK_NONE, NULL}};
     fc_page_legend(&pg, keys, 6);
     char l0[240];
     snprintf(l0, sizeof l0,
@@ -419,7 +422,8 @@ static int make(fig_book *b, strbuf *svg, const char *fig, double alpha, const c
 
 int fig_10(fig_book *b, strbuf *svg)
 {
-    return make(b, svg, "Fig. 10", 0.0, "Fig. 10: interaction curves and regions, alpha = 0, e = 0.01");
+    return make(b, svg, "Fig. 10", 0.0,
+                "Fig. 10: interaction curves and regions, alpha = 0, e = 0.01");
 }
 
 int fig_11(fig_book *b, strbuf *svg)

@@ -40,7 +40,8 @@ static int draw(const fig12_data *d, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
-    plot_area a = fc_page_area(&pg, 330, PLOT_LINEAR, 0.0, 1.5, PLOT_LINEAR, -1.0, 1.05);
+    plot_area a = {0, 0, 0, 0, 0.0, 1.5, -1.0, 1.05, PLOT_LINEAR, PLOT_LINEAR, 0};
+    fc_page_place(&pg, 330, &a);
     fc_area_open(&pg, &a);
     plot_style grid = {"#888", 1.0, "5 4"};
     plot_hline(&pg.body, &a, CI_CR_LINEAR, grid);
@@ -72,9 +73,10 @@ static void book(fig_book *b, const fig12_data *d)
     double dev = 0.0;
     for (int i = 0; i < NVS; i++)
         dev = fmax(dev, fabs(d->cr[0][i] - 1.0));
-    fig_state(b, "Fig. 12", "when both e and alpha are zero only the linear solution (C_R = 1) "
-                            "is possible", "C_R = 1", dev < 1e-4,
-              "max |C_R - 1| = %.1e over v in [0.01, 1.5]", dev);
+    fig_state(b, "Fig. 12",
+              "when both e and alpha are zero only the linear solution (C_R = 1) "
+              "is possible",
+              "C_R = 1", dev < 1e-4, "max |C_R - 1| = %.1e over v in [0.01, 1.5]", dev);
     int i06 = 59; /* v = 0.6 */
     double drop = d->cr[0][i06] - d->cr[1][i06];
     fig_state(b, "Fig. 12",

@@ -170,18 +170,16 @@ static void fig15_contact(fig_book *b, const compare_runs *c)
               fabs(tc15 - 12.2) < 0.05 && fabs(tc14 - 12.2) >= 0.05,
               "pi v sqrt(m) = %.4f at m = 15, %.4f at m = 14; the linear solve %.4f", tc15, tc14,
               c->lin.contacts[0].end);
-    /* Not reproduced: the first-order answer is the same from every
-       integrator (rk4 16.691, paper 16.689, explicit 16.691, adaptive
-       16.690), the finite element one moves with the mesh (15.90 at 8
-       el/bay, 15.22 at 16), and the caption's m = 14 is shorter still. */
     const char *why =
         "every integrator of the first-order model gives 16.69 (rk4, paper, explicit, "
         "adaptive); the finite element value moves with the mesh (15.90 at 8 el/bay, "
         "15.22 at 16); m = 14 gives 16.08 and 13.53";
-    fig_differs(b, F, "the duration of contact is about 18.0 (first-order)", "about 18.0", why,
+    fig_differs(b, F, "the duration of contact is about 18.0 (first-order)", "about 18.0",
+                fo->separated == 1 && fabs(fo->tau_separation - 18.0) < 0.5, why,
                 "%.3f (last lift-off, separation %s)", fo->tau_separation,
                 fo->separated == 1 ? "proven" : "not proven");
-    fig_differs(b, F, "the duration of contact is about 18.0 (finite elements)", "about 18.0", why,
+    fig_differs(b, F, "the duration of contact is about 18.0 (finite elements)", "about 18.0",
+                fabs(fe->tau_separation - 18.0) < 0.5, why,
                 "%.3f (last lift-off, separation judged from the motion)", fe->tau_separation);
 }
 

@@ -63,7 +63,8 @@ static int draw(const fig14_data *d, strbuf *svg, const char *title)
 {
     fc_page pg;
     fc_page_start(&pg, 680, title);
-    plot_area a = fc_page_area(&pg, 380, PLOT_LOG, 0.01, 1e4, PLOT_LOG, 0.1, 1000.0);
+    plot_area a = {0, 0, 0, 0, 0.01, 1e4, 0.1, 1000.0, PLOT_LOG, PLOT_LOG, 0};
+    fc_page_place(&pg, 380, &a);
     fc_area_open(&pg, &a);
     plot_style lin = {"#777", 1.2, NULL};
     double hx[2] = {0.01, 1e4};
@@ -126,20 +127,23 @@ static void book_models(fig_book *b, const fig14_data *d)
         for (int j = 0; j < NFE; j++)
             if (m_fe[j] >= 1.0)
                 from1[q] = fmax(from1[q], fabs(d->fo[0][j] / d->fe[0][q][j] - 1.0));
-    fig_state(b, "Fig. 14",
-              "for low v (v = 1) the nonlinear solutions agree excellently (max |first-order / "
-              "finite elements - 1| within 5%)",
-              "excellent", lo1 < 0.05 && lo2 < 0.05,
-              "%.1f%% (m = %g) at eps_E 0.01, %.1f%% (m = %g) at 0.001; from m = 1 on %.1f%%, "
-              "%.1f%%",
-              100 * lo1, m1, 100 * lo2, m2, 100 * from1[0], 100 * from1[1]);
+    fig_differs(b, "Fig. 14",
+                "for low v (v = 1) the nonlinear solutions agree excellently (max |first-order / "
+                "finite elements - 1| within 5%)",
+                "excellent", lo1 < 0.05 && lo2 < 0.05,
+                "only at m = 0.1 and eps_E = 0.01, where a contact lasts about 3 axial transits "
+                "(the few_axial_transits warning): the axial inertia the first-order model "
+                "neglects; from m = 1 on within 3.3%",
+                "%.1f%% (m = %g) at eps_E 0.01, %.1f%% (m = %g) at 0.001; from m = 1 on %.1f%%, "
+                "%.1f%%",
+                100 * lo1, m1, 100 * lo2, m2, 100 * from1[0], 100 * from1[1]);
     double hi1 = fe_dev(d, 1, 0, 1, &m3), hi2 = fe_dev(d, 1, 1, 1, &m4);
     fig_state(b, "Fig. 14",
               "for v = 10 the first-order solution is as much as 15% higher than the finite "
               "elements (axial inertia): max within 10-20% at eps_E = 0.01, less at 0.001",
               "15%", hi1 > 0.10 && hi1 < 0.20 && hi2 < hi1,
-              "+%.1f%% (m = %g) at eps_E = 0.01; +%.1f%% (m = %g) at eps_E = 0.001", 100 * hi1,
-              m3, 100 * hi2, m4);
+              "+%.1f%% (m = %g) at eps_E = 0.01; +%.1f%% (m = %g) at eps_E = 0.001", 100 * hi1, m3,
+              100 * hi2, m4);
     int reduce = 1;
     for (int k = 0; k < NV; k++)
         for (int j = 0; j < NFE; j++)
@@ -171,8 +175,8 @@ static void book_limits(fig_book *b, const fig14_data *d)
     fig_state(b, "Fig. 14",
               "as m grows the nonlinear solutions approach ultimate values while the linear one "
               "grows without bound (m = 1000 to 1e4: under 1% against x3.16)",
-              "ultimate values", fabs(g[0]) < 0.01 && fabs(g[1]) < 0.01 && fabs(gfe[0]) < 0.01 &&
-                                     fabs(gfe[1]) < 0.01,
+              "ultimate values",
+              fabs(g[0]) < 0.01 && fabs(g[1]) < 0.01 && fabs(gfe[0]) < 0.01 && fabs(gfe[1]) < 0.01,
               "first-order %+.2f%% (v 1), %+.2f%% (v 10); finite elements eps_E 0.01 %+.2f%%, "
               "%+.2f%%",
               100 * g[0], 100 * g[1], 100 * gfe[0], 100 * gfe[1]);
@@ -197,8 +201,8 @@ static void book_limits(fig_book *b, const fig14_data *d)
     fig_state(b, "Fig. 14",
               "no substantial reduction from the linear peak unless m and v lie in the collapse "
               "region (under 10% wherever C_R > 0)",
-              "none before collapse", red < 0.10, "largest reduction with C_R > 0: %.1f%% (m = %.3g, v = %g)",
-              100 * red, m_red, v_red);
+              "none before collapse", red < 0.10,
+              "largest reduction with C_R > 0: %.1f%% (m = %.3g, v = %g)", 100 * red, m_red, v_red);
     double h0 = d->peak[0][i4] / d->hoff[0] - 1.0, h1 = d->peak[1][i4] / d->hoff[1] - 1.0;
     fig_state(b, "Fig. 14",
               "the first-order primary peak approaches Hoff's ultimate load as m -> inf (within "

@@ -41,14 +41,15 @@ __attribute__((format(printf, 6, 7)))
 int fig_state(fig_book *b, const char *fig, const char *said, const char *paper, int holds,
               const char *fmt, ...);
 
-/* Books a statement that colimpact does not reproduce (holds is 0): why
-   says what was measured to explain it (other integrators, meshes,
-   nearby parameters).  Such a statement stays in the table, marked, with
-   colimpact's number, and does not fail --check. */
+/* Books a statement that colimpact is known not to reproduce: as
+   fig_state when it holds after all; otherwise marked as a known
+   difference, with why saying what was measured to explain it (other
+   integrators, meshes, nearby parameters).  A known difference stays in
+   the table with colimpact's number and does not fail --check. */
 #if defined(__GNUC__)
-__attribute__((format(printf, 6, 7)))
+__attribute__((format(printf, 7, 8)))
 #endif
-void fig_differs(fig_book *b, const char *fig, const char *said, const char *paper,
+void fig_differs(fig_book *b, const char *fig, const char *said, const char *paper, int holds,
                  const char *why, const char *fmt, ...);
 
 /* A figure: name (the file docs/figures/<name>.svg), what it shows, and the

@@ -11,6 +11,8 @@
  */
 #include "figures.h"
 
+#include <gsl/gsl_errno.h>
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -107,6 +109,7 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    gsl_set_error_handler_off(); /* GSL reports errors to the core instead of aborting */
     if (!out && !check)
         out = "docs/figures";
     fig_book bk = {NULL, 0, 0};

@@ -3,10 +3,9 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #define MARGIN     16.0 /* around everything */
-#define TITLE_Y    26.0 /* the title's baseline */
-#define GRID_TOP   46.0 /* the first row of areas */
 #define AREA_LEFT  70.0 /* cell left to area: tick labels and the y title */
 #define AREA_RIGHT 22.0 /* area to cell right: the last x tick label */
 #define NAME_H     20.0 /* the area's name above it */
@@ -36,7 +35,7 @@ static void draw_area(strbuf *b, const panel_def *d, double x, double y, double 
 {
     plot_area a = {x, y, w, h, d->x_lo, d->x_hi, 0.0, 1.0, PLOT_LINEAR, PLOT_LINEAR, id};
     y_range(d, &a.y_lo, &a.y_hi);
-    sb_printf(b, "<g class=\"plot\" id=\"plot%d-area\">\n", id);
+    plot_group_begin(b, "plot");
     if (d->name)
         plot_text(b, x, y - 7.0, 12, "start", NULL, d->name);
     plot_clip_begin(b, &a);
@@ -52,7 +51,7 @@ static void draw_area(strbuf *b, const panel_def *d, double x, double y, double 
     plot_frame(b, &a);
     plot_x_axis(b, &a, d->x_title);
     plot_y_axis(b, &a, d->y_title);
-    sb_puts(b, "</g>\n");
+    plot_group_end(b);
 }
 
 void panels_draw(strbuf *svg, const panel_layout *lay)
@@ -61,26 +60,23 @@ void panels_draw(strbuf *svg, const panel_layout *lay)
     const int cols = lay->cols > 0 ? lay->cols : 1, rows = (lay->n_p + cols - 1) / cols;
     const double cw = inner / cols, ch = NAME_H + lay->area_h + AXIS_H + ROW_GAP;
     strbuf body = STRBUF_INIT;
-    sb_puts(&body, "<g class=\"title\">\n");
-    plot_text(&body, W / 2.0, TITLE_Y, 16, "middle", NULL, lay->title);
-    sb_puts(&body, "</g>\n");
+    const double top = MARGIN + plot_title(&body, MARGIN, MARGIN, inner, 16, lay->title) + 14.0;
     for (int i = 0; i < lay->n_p; i++) {
-        double cx = MARGIN + (i % cols) * cw, cy = GRID_TOP + (i / cols) * ch;
+        double cx = MARGIN + (i % cols) * cw, cy = top + (i / cols) * ch;
         draw_area(&body, &lay->p[i], cx + AREA_LEFT, cy + NAME_H, cw - AREA_LEFT - AREA_RIGHT,
                   lay->area_h, i + 1);
     }
-    double y = GRID_TOP + rows * ch;
+    double y = top + rows * ch;
     y += plot_legend(&body, MARGIN + 8.0, y, inner - 16.0, 12, lay->keys, lay->n_keys);
     y += 10.0;
     /* the caption narrower than the picture: plot_text_width estimates */
     y += plot_caption(&body, MARGIN + 8.0, y, inner - 56.0, 11, lay->caption, lay->n_caption);
-    plot_begin(svg, W, ceil(y + 16.0), lay->title);
-    if (body.s)
-        sb_put(svg, body.s, body.len);
+    char *doc = plot_document(&body, W, ceil(y + 16.0), lay->title);
+    if (doc)
+        sb_puts(svg, doc);
     else
         svg->fail = 1;
-    sb_free(&body);
-    plot_end(svg);
+    free(doc);
 }
 
 double panels_at(const double *x, const double *y, int n, double t)

@@ -78,10 +78,13 @@ def ink_box(rows, light=235):
 
 
 def part_boxes(text, tmp_path):
-    """Each part's ink box, the part rendered alone, and the picture's size."""
+    """Each part's ink box, the part rendered alone, and the picture's size
+    (a picture of several plot areas has one plot group each: their
+    union)."""
     boxes, size = {}, None
     for part in PARTS:
-        assert text.count('<g class="%s">' % part) == 1, "%s: not one group" % part
+        n = text.count('<g class="%s">' % part)
+        assert n == 1 or (part == "plot" and n > 1), "%s: %d groups" % (part, n)
         w, h, rows = render(only(text, part), tmp_path, part)
         size = (w, h)
         boxes[part] = ink_box(rows)
