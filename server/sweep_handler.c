@@ -1,12 +1,14 @@
 /*
  * sweep_handler.c - POST /v1/sweep and `colimpact sweep`: strict parsing of
- * a sweep request, the core's parallel sweep, the answer as JSON or CSV.
+ * a sweep request, the core's parallel sweep, the answer as JSON, CSV or
+ * a picture (svg_sweep.c).
  */
 #include "sweep_handler.h"
 
 #include "clock.h"
 #include "fields.h"
 #include "jsonw.h"
+#include "svg_sweep.h"
 #include "colimpact/design.h"
 #include "colimpact/sweep.h"
 
@@ -149,9 +151,12 @@ typedef struct {
     const ci_params *base;
     const ci_sweep_point *pts;
     int n, threads;
-    double ms;          /* compute time */
-    const double *si;   /* physical input: the varied quantity in SI per point, else NULL */
-    const char *si_key; /* its member: "mass_kg" or "v0_ms" */
+    double ms;               /* compute time */
+    const double *si;        /* physical input: the varied quantity in SI per point, else NULL */
+    const char *si_key;      /* its member: "mass_kg" or "v0_ms" */
+    const ci_physical *phys; /* physical input: the column, else NULL */
+    double load_N;           /* physical input: newtons per unit of P_E */
+    int log_spaced;          /* the values are log-spaced (the picture's axis) */
 } sweep_answer;
 
 static void sweep_json(jwriter *w, const sweep_answer *a)
@@ -256,12 +261,29 @@ static void sweep_csv(strbuf *b, const ci_sweep_point *pts, int n)
     }
 }
 
-static char *sweep_response(const sweep_answer *a, int csv)
+/* The picture of a sweep (svg_sweep.h). */
+static char *sweep_svg(const sweep_answer *a)
+{
+    const svg_sweep_in in = {.model = a->model,
+                             .vary = a->vary,
+                             .base = a->base,
+                             .pts = a->pts,
+                             .n = a->n,
+                             .si = a->si,
+                             .phys = a->phys,
+                             .load_N = a->load_N,
+                             .log_spaced = a->log_spaced};
+    return svg_sweep(&in);
+}
+
+static char *sweep_response(const sweep_answer *a, int format)
 {
     strbuf b = STRBUF_INIT;
     jwriter w;
+    if (format == HD_FORMAT_SVG)
+        return sweep_svg(a);
     sb_reserve(&b, 512 + (size_t)a->n * 200);
-    if (csv) {
+    if (format == HD_FORMAT_CSV) {
         sweep_csv(&b, a->pts, a->n);
     } else {
         jw_init(&w, &b);
@@ -270,21 +292,62 @@ static char *sweep_response(const sweep_answer *a, int csv)
     return sb_finish(&b);
 }
 
-static const char *table_format_name(int i)
+static const char *format_name(int i)
 {
-    return i == HD_FORMAT_CSV ? "csv" : "json";
+    return i == HD_FORMAT_CSV ? "csv" : i == HD_FORMAT_SVG ? "svg" : "json";
 }
+
+/* The answer's format: the request's, else the transport's (Accept).  A
+   transport of JSON lines only refuses the others (400 naming format). */
+static int choose_format(int has_format, hd_accept accept, int *format, hd_reply *out)
+{
+    if (!has_format)
+        *format = accept == HD_ACCEPT_CSV   ? HD_FORMAT_CSV
+                  : accept == HD_ACCEPT_SVG ? HD_FORMAT_SVG
+                                            : HD_FORMAT_JSON;
+    if (*format != HD_FORMAT_JSON && accept == HD_ACCEPT_JSON_ONLY)
+        return fd_bad(out, "invalid_value", "format",
+                      "format \"%s\" is not available here: every answer is a JSON line",
+                      format_name(*format));
+    return 0;
+}
+
+/* The values are log-spaced: asked as a range with log (the default), or
+   given as 3 or more positive values in a constant ratio other than 1. */
+static int log_spaced(const cJSON *root, const double *x, int n)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "values");
+    if (cJSON_IsObject(v)) {
+        const cJSON *lg = cJSON_GetObjectItemCaseSensitive(v, "log");
+        return !lg || cJSON_IsTrue(lg);
+    }
+    if (n < 3 || !(x[0] > 0.0) || !(x[1] > 0.0) || x[1] == x[0])
+        return 0;
+    const double q = log(x[1] / x[0]);
+    for (int i = 2; i < n; i++)
+        if (!(x[i] > 0.0) || fabs(log(x[i] / x[i - 1]) - q) > 1e-6 * fabs(q))
+            return 0;
+    return 1;
+}
+
+/* SI input: the varied quantity's SI values, the column and its scales. */
+typedef struct {
+    double *si; /* malloc'd, the caller's to free */
+    ci_physical ph;
+    ci_scales sc;
+} si_line;
 
 /* physical (SI, without the varied quantity) and values in SI: the base
    point and the values nondimensional, *si the SI values (both the
    caller's to free).  -1 with out set. */
-static int read_points_si(const cJSON *root, int vary, ci_params *base, double **vals, double **si,
-                          int *n, hd_reply *out)
+static int read_points_si(const cJSON *root, int vary, ci_params *base, double **vals,
+                          si_line *line, int *n, hd_reply *out)
 {
     const cJSON *physical = NULL;
-    ci_physical ph;
+    ci_physical *ph = &line->ph;
+    ci_scales *sc = &line->sc;
+    double **si = &line->si;
     ci_vary free;
-    ci_scales sc;
     double per = 1.0;
     const char *other = vary == VARY_V0 ? "mass" : "v0";
     if (cJSON_GetObjectItemCaseSensitive(root, "fixed"))
@@ -298,7 +361,7 @@ static int read_points_si(const cJSON *root, int vary, ci_params *base, double *
                    "physical (the column in SI, without %s) is required", vary_name(vary));
         return -1;
     }
-    if (hd_parse_physical(physical, 1, &ph, &free, out) < 0)
+    if (hd_parse_physical(physical, 1, ph, &free, out) < 0)
         return -1;
     if ((free == CI_VARY_V) != (vary == VARY_V0)) {
         char field[32];
@@ -309,7 +372,7 @@ static int read_points_si(const cJSON *root, int vary, ci_params *base, double *
     }
     ci_error cerr;
     memset(&cerr, 0, sizeof cerr);
-    ci_status st = ci_physical_line(&ph, free, base, &sc, &per, &cerr);
+    ci_status st = ci_physical_line(ph, free, base, sc, &per, &cerr);
     if (st != CI_OK) {
         hd_reply_core_error(out, st, &cerr);
         return -1;
@@ -409,7 +472,8 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
 {
     cJSON *root = NULL;
     const cJSON *options = NULL;
-    double *vals = NULL, *si = NULL;
+    double *vals = NULL;
+    si_line line;
     int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
     ci_params base;
     ci_options opt;
@@ -420,22 +484,22 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     out->body = NULL;
     out->content_type = NULL;
     memset(&cerr, 0, sizeof cerr);
+    memset(&line, 0, sizeof line);
     if (hd_parse_request(json, len, sweep_keys, &root, out) < 0 ||
         fd_get_choice(root, "", "vary", 4, vary_name, &vary, out) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0 ||
-        (has_format = fd_get_choice(root, "", "format", HD_FORMAT_CSV + 1, table_format_name,
-                                    &format, out)) < 0)
+        (has_format =
+             fd_get_choice(root, "", "format", HD_FORMAT_SVG + 1, format_name, &format, out)) < 0 ||
+        choose_format(has_format, accept, &format, out) < 0)
         goto done;
-    if (!has_format && accept == HD_ACCEPT_CSV)
-        format = HD_FORMAT_CSV;
     if (!cJSON_GetObjectItemCaseSensitive(root, "vary")) {
         fd_bad(out, "missing_field", "vary",
                "vary (\"m\" or \"v\"; \"mass\" or \"v0\" with physical) is required");
         goto done;
     }
     const ci_vary along = vary == VARY_M || vary == VARY_MASS ? CI_VARY_M : CI_VARY_V;
-    if ((vary >= VARY_MASS ? read_points_si(root, vary, &base, &vals, &si, &n, out)
+    if ((vary >= VARY_MASS ? read_points_si(root, vary, &base, &vals, &line, &n, out)
                            : read_points(root, vary, &base, &vals, &n, out)) < 0 ||
         read_options(options, along, model, &base, &opt, out) < 0)
         goto done;
@@ -456,25 +520,30 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         hd_reply_core_error(out, st, &cerr);
         goto done;
     }
-    sweep_answer a = {(ci_model)model,
-                      along,
-                      &base,
-                      pts,
-                      n,
-                      threads,
-                      ms,
-                      si,
-                      vary == VARY_MASS ? "mass_kg" : "v0_ms"};
-    out->body = sweep_response(&a, format == HD_FORMAT_CSV);
+    sweep_answer a = {.model = (ci_model)model,
+                      .vary = along,
+                      .base = &base,
+                      .pts = pts,
+                      .n = n,
+                      .threads = threads,
+                      .ms = ms,
+                      .si = line.si,
+                      .si_key = vary == VARY_MASS ? "mass_kg" : "v0_ms",
+                      .phys = line.si ? &line.ph : NULL,
+                      .load_N = line.sc.load_N,
+                      .log_spaced = log_spaced(root, vals, n)};
+    out->body = sweep_response(&a, format);
     if (out->body) {
         out->http_status = 200;
-        out->content_type = format == HD_FORMAT_CSV ? HD_CSV_TYPE : NULL;
+        out->content_type = format == HD_FORMAT_CSV   ? HD_CSV_TYPE
+                            : format == HD_FORMAT_SVG ? HD_SVG_TYPE
+                                                      : NULL;
     } else
         hd_reply_error(out, 500, "out_of_memory", NULL, "the response could not be allocated");
 done:
     free(pts);
     free(vals);
-    free(si);
+    free(line.si);
     cJSON_Delete(root);
 }
 

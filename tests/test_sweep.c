@@ -579,3 +579,138 @@ Test(sweep, peak_approaches_hoff_ultimate_load)
     double ext = 1.0 + (1e4 * da[2] - 1e3 * da[1]) / 9e3;
     cr_assert(fabs(ext - 1.0) < 1e-6, "extrapolated peak / Hoff - 1 = %g", ext - 1.0);
 }
+
+/* POST /v1/sweep answered as a picture: the format chosen by the request,
+   else by the transport's Accept; the refusals named. */
+#include "sweep_handler.h"
+
+static hd_reply sweep_as(const char *json, hd_accept accept)
+{
+    hd_reply r;
+    hd_sweep_as(json, strlen(json), 1, accept, &r);
+    cr_assert(r.body, "no body");
+    return r;
+}
+
+static void expect_refusal(const char *json, hd_accept accept, const char *field)
+{
+    hd_reply r = sweep_as(json, accept);
+    char want[96];
+    snprintf(want, sizeof want, "\"field\":\"%s\"", field);
+    cr_assert_eq(r.http_status, 400, "%s: %d %s", json, r.http_status, r.body);
+    cr_assert(strstr(r.body, want), "%s: %s", json, r.body);
+    cr_assert_null(r.content_type, "an error stays JSON");
+    free(r.body);
+}
+
+#define SWEEP_M                                                                                    \
+    "\"vary\":\"m\",\"values\":[1,2,4,6,8,12,16,24],\"fixed\":{\"v\":1,\"e\":0.01},"               \
+    "\"model\":\"first_order\""
+
+Test(sweep_format, svg_is_the_picture_in_its_groups)
+{
+    hd_reply r = sweep_as("{" SWEEP_M ",\"format\":\"svg\"}", HD_ACCEPT_JSON);
+    cr_assert_eq(r.http_status, 200, "%s", r.body);
+    cr_assert_str_eq(r.content_type, HD_SVG_TYPE);
+    cr_assert(strncmp(r.body, "<svg", 4) == 0 && strstr(r.body, "</svg>\n"));
+    static const char *const parts[] = {"<g class=\"title\">",
+                                        "<g class=\"plot\" id=\"cr\">",
+                                        "<g class=\"plot\" id=\"peak_load\">",
+                                        "<g class=\"legend\">",
+                                        "<g class=\"caption\">",
+                                        "fill=\"#cfe8cf\"",
+                                        "fill=\"#fbe3b4\"",
+                                        "fill=\"#f4c7c3\"",
+                                        "Model first_order; 8 points along m.",
+                                        "Fixed: v = 1, e = 0.01",
+                                        "linear prediction",
+                                        "mass parameter m",
+                                        "primary peak load / P_E"};
+    for (size_t i = 0; i < sizeof parts / sizeof parts[0]; i++)
+        cr_assert(strstr(r.body, parts[i]), "no %s in the picture", parts[i]);
+    free(r.body);
+}
+
+Test(sweep_format, accept_chooses_only_when_the_request_does_not)
+{
+    hd_reply r = sweep_as("{" SWEEP_M "}", HD_ACCEPT_SVG);
+    cr_assert_str_eq(r.content_type, HD_SVG_TYPE);
+    cr_assert(strncmp(r.body, "<svg", 4) == 0);
+    free(r.body);
+    r = sweep_as("{" SWEEP_M ",\"format\":\"json\"}", HD_ACCEPT_SVG);
+    cr_assert_null(r.content_type);
+    cr_assert(r.body[0] == '{' && strstr(r.body, "\"points\""));
+    free(r.body);
+    r = sweep_as("{" SWEEP_M ",\"format\":\"csv\"}", HD_ACCEPT_SVG);
+    cr_assert_str_eq(r.content_type, HD_CSV_TYPE);
+    free(r.body);
+    r = sweep_as("{" SWEEP_M ",\"format\":\"svg\"}", HD_ACCEPT_CSV);
+    cr_assert_str_eq(r.content_type, HD_SVG_TYPE);
+    free(r.body);
+    r = sweep_as("{" SWEEP_M "}", HD_ACCEPT_JSON);
+    cr_assert_null(r.content_type);
+    free(r.body);
+}
+
+Test(sweep_format, refusals_name_the_field)
+{
+    expect_refusal("{" SWEEP_M ",\"format\":\"png\"}", HD_ACCEPT_JSON, "format");
+    expect_refusal("{" SWEEP_M ",\"format\":\"SVG\"}", HD_ACCEPT_SVG, "format");
+    expect_refusal("{" SWEEP_M ",\"format\":2}", HD_ACCEPT_JSON, "format");
+    /* a transport of JSON lines takes no picture and no table */
+    expect_refusal("{" SWEEP_M ",\"format\":\"svg\"}", HD_ACCEPT_JSON_ONLY, "format");
+    expect_refusal("{" SWEEP_M ",\"format\":\"csv\"}", HD_ACCEPT_JSON_ONLY, "format");
+    /* the sweep's own refusals come first as before */
+    expect_refusal("{" SWEEP_M ",\"format\":\"svg\",\"options\":{\"history\":10}}", HD_ACCEPT_JSON,
+                   "options.history");
+}
+
+Test(sweep_format, axis_is_log_when_the_values_span_a_decade_or_are_log_spaced)
+{
+    /* a linear axis labels 2.5 between 1 and 4; a log one labels 1, 2 and 5 only */
+    hd_reply r = sweep_as("{\"vary\":\"m\",\"values\":[1,2,3,4],\"fixed\":{\"v\":1},"
+                          "\"model\":\"linear\",\"format\":\"svg\"}",
+                          HD_ACCEPT_JSON);
+    cr_assert(strstr(r.body, ">2.5</text>"), "linear values on a linear axis");
+    cr_assert(!strstr(r.body, "linear prediction"), "the linear model has no linear beside it");
+    free(r.body);
+    r = sweep_as("{\"vary\":\"m\",\"values\":{\"from\":1,\"to\":4,\"points\":4},"
+                 "\"fixed\":{\"v\":1},\"model\":\"linear\",\"format\":\"svg\"}",
+                 HD_ACCEPT_JSON);
+    cr_assert(!strstr(r.body, ">2.5</text>") && strstr(r.body, ">2</text>"), "a log range");
+    free(r.body);
+    r = sweep_as("{\"vary\":\"m\",\"values\":[1,2,4,8],\"fixed\":{\"v\":1},"
+                 "\"model\":\"linear\",\"format\":\"svg\"}",
+                 HD_ACCEPT_JSON);
+    cr_assert(!strstr(r.body, ">2.5</text>"), "values in a constant ratio are log-spaced");
+    free(r.body);
+}
+
+Test(sweep_format, gaps_models_and_si_in_the_caption)
+{
+    hd_reply r =
+        sweep_as("{" SWEEP_M ",\"options\":{\"max_steps\":35},\"format\":\"svg\"}", HD_ACCEPT_JSON);
+    cr_assert_eq(r.http_status, 200, "%s", r.body);
+    cr_assert(strstr(r.body, "3 without an answer (gaps)") && strstr(r.body, "no answer (gap)"),
+              "%s", r.body);
+    free(r.body);
+    r = sweep_as("{\"vary\":\"m\",\"values\":[2,6,10],\"fixed\":{\"v\":1,\"e\":0.01,"
+                 "\"eps_E\":0.001},\"options\":{\"tolerance\":0.001},\"format\":\"svg\"}",
+                 HD_ACCEPT_JSON);
+    cr_assert(strstr(r.body, "Model auto; 3 points along m; chosen per point: fe at 3."), "%s",
+              r.body);
+    cr_assert(strstr(r.body, "answered by fe"));
+    free(r.body);
+    r = sweep_as("{\"vary\":\"v0\",\"values\":{\"from\":0.02,\"to\":5,\"points\":6},"
+                 "\"physical\":{\"E\":70e9,\"rho\":2700,\"A\":7.54e-5,\"r\":8.49e-3,\"L\":1,"
+                 "\"mass\":50,\"imperfection\":1e-3},\"model\":\"first_order\",\"format\":\"svg\"}",
+                 HD_ACCEPT_JSON);
+    cr_assert_eq(r.http_status, 200, "%s", r.body);
+    static const char *const si[] = {"impact speed v0 (m/s)", "primary peak load (kN)",
+                                     "Column (SI): E = 70 GPa", "mass = 50 kg",
+                                     "Nondimensional (derived): m = "};
+    for (size_t i = 0; i < sizeof si / sizeof si[0]; i++)
+        cr_assert(strstr(r.body, si[i]), "no %s in %s", si[i], r.body);
+    cr_assert(!strstr(r.body, "v0 = "), "the varied quantity is not a fixed parameter");
+    free(r.body);
+}
