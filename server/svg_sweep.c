@@ -253,7 +253,7 @@ static void panel_cr(strbuf *b, const sweep_pic *s, plot_area *a)
     point_marks(b, s, a, s->cr, line.colour, s->in->model == CI_MODEL_AUTO);
     gap_marks(b, s, a);
     plot_clip_end(b);
-    plot_text(b, a->x + a->w - 4, plot_py(a, 0.98) - 3, 9, "end", "#666", "C_R = 0.98");
+    plot_text(b, a->x + a->w - 4, plot_py(a, 0.98) + 10, 9, "end", "#666", "C_R = 0.98");
     plot_text(b, a->x + a->w - 4, plot_py(a, 0.0) - 3, 9, "end", "#666", "C_R = 0");
     plot_frame(b, a);
     plot_x_axis(b, a, NULL);
