@@ -248,13 +248,14 @@ run: deps
 	$(MAKE) $(BUILD)/colimpact
 	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
 
-# The README's region map.
+# The README's pictures (the region map, a history, a sweep).
 docs: $(BUILD)/colimpact
 	mkdir -p docs
 	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
 	  $(BUILD)/colimpact regions > docs/regions_fig10.svg
 	echo '{"model":"first_order","params":{"m":6,"v":1,"e":0.01},"format":"svg"}' | \
 	  $(BUILD)/colimpact solve > docs/history_m6.svg
+	$(BUILD)/colimpact sweep api/examples/sweep_m_svg.json > docs/sweep_m.svg
 
 # The speed-accuracy chart and the failure map (a few minutes on 2 cores).
 chart: $(BUILD)/chart $(BUILD)/failure_map

@@ -488,6 +488,19 @@ paths:
             the header `m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error`,
             one row per point, empty cells where a point has no value (a
             point the model cannot answer has m, v and its error code).
+
+            `"format": "svg"` (or `Accept: image/svg+xml` with the request
+            not saying another format) gives the sweep as a picture
+            (`image/svg+xml`): C_R (raw) and the primary peak load in two
+            panels against the swept parameter (a log axis when the values
+            span more than a decade or are log-spaced), the linear
+            prediction dashed beside another model's, the points' regions
+            shaded along the axis (linear, transition, collapse), the levels
+            C_R = 0.98 and 0 faint, a point without an answer a gap, with
+            model auto a marker per point naming the model that answered;
+            the caption names the model and the fixed parameters, and for
+            SI input the column (axes in kg or m/s, loads in kN).  Errors
+            stay JSON.  Sweeps are not cached (no `X-Cache`), in any format.
           content:
             application/json:
               schema:
@@ -495,6 +508,11 @@ paths:
             text/csv:
               schema:
                 type: string
+                description: "The points as a table (\"format\": \"csv\" or Accept: text/csv)."
+            image/svg+xml:
+              schema:
+                type: string
+                description: "The sweep as a picture (\"format\": \"svg\" or Accept: image/svg+xml)."
         '400':
           description: |
             Malformed or invalid request (field named; `values[i]` for a
@@ -1662,7 +1680,7 @@ components:
         vary: {type: string, enum: [m, v, mass, v0], example: m}
         physical:
           $ref: '#/components/schemas/DesignPhysical'
-        format: {type: string, enum: [json, csv], default: json, example: json, description: "csv: the points as a table."}
+        format: {type: string, enum: [json, csv, svg], default: json, example: json, description: "csv: the points as a table; svg: the sweep as a picture (see the 200 answer); without format, Accept: text/csv or Accept: image/svg+xml asks for the same."}
         values:
           description: |
             The values of the varied parameter (1 to 10000), or a range.
