@@ -275,6 +275,8 @@ static void panel_load(strbuf *b, const sweep_pic *s, plot_area *a)
     a->ys = pos_lo > 0.0 && isfinite(pos_lo) && hi > 50.0 * pos_lo ? PLOT_LOG : PLOT_LINEAR;
     if (a->ys == PLOT_LOG)
         lo = pos_lo;
+    if (!(hi > lo)) /* no load to draw: the range of a unit load */
+        hi = lo + 1.0;
     plot_pad_range(&lo, &hi, 0.05, a->ys);
     a->y_lo = lo;
     a->y_hi = hi;

@@ -505,6 +505,28 @@ Test(cli, sweep_bad_requests)
     }
 }
 
+/* The sweep picture example through the command line: an SVG document
+ * with its two panels, the legend and the caption. */
+Test(cli, sweep_picture_example)
+{
+    char path[2 * PATH_LEN];
+    tp_path(path, sizeof path, "api/examples/sweep_m_svg.json");
+    const char *args[] = {"sweep", path, NULL};
+    tp_run_result r;
+    tp_run(args, NULL, 0, &r);
+    cr_assert_eq(r.status, 0, "exit %d: %.300s", r.status, r.out);
+    cr_assert(strncmp(r.out, "<svg", 4) == 0, "%.200s", r.out);
+    const char *words[] = {"<g class=\"plot\" id=\"cr\">",
+                           "<g class=\"plot\" id=\"peak_load\">",
+                           "<g class=\"legend\">",
+                           "<g class=\"caption\">",
+                           "Model first_order; 24 points along m.",
+                           "</svg>"};
+    for (int k = 0; k < 6; k++)
+        cr_assert(strstr(r.out, words[k]) != NULL, "svg lacks %s", words[k]);
+    tp_run_free(&r);
+}
+
 /* Regions examples through the command line: the curves as JSON, or the
  * map as SVG with its regions named and the Euler line dashed. */
 Test(cli, regions_examples)
