@@ -13,7 +13,7 @@ typedef struct hd_reply_s {
     int http_status;
     char *body;
     /* A media type other than application/json (a static string), or NULL
-       for JSON.  Set only by hd_solve_as on a CSV answer. */
+       for JSON.  Set by a handler on a CSV or SVG answer. */
     const char *content_type;
 } hd_reply;
 
