@@ -961,11 +961,17 @@ SWEEP_EXAMPLES = sorted(glob.glob(top_path("api", "examples", "sweep_*.json")))
 @pytest.mark.parametrize("path", SWEEP_EXAMPLES, ids=[os.path.basename(p) for p in SWEEP_EXAMPLES])
 def test_sweep_examples(server, contract, path):
     """Sweep examples answer 200 with the contract's shape and the command
-    line's numbers."""
+    line's numbers (a picture example: the command line's picture, byte for
+    byte)."""
     with open(path, "rb") as f:
         body = f.read()
     r = server.request("POST", SWEEP, body, JSON_HEADERS)
     assert r.status == 200, r.body[:300]
+    if json.loads(body).get("format") == "svg":
+        assert r.header("Content-Type").startswith("image/svg+xml"), r.header("Content-Type")
+        ref = subprocess.run([BIN, "sweep"], input=body, capture_output=True, cwd=TOP, timeout=120)
+        assert ref.returncode == 0 and ref.stdout.rstrip() == r.body.rstrip()  # the CLI adds a line end
+        return
     doc = check_json(r)
     errs = contract.errors(documented(contract, SWEEP, "post", 200), doc)
     assert not errs, errs[:10]
