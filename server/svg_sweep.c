@@ -31,6 +31,7 @@
 #define LIN_COLOUR   "#7f7f7f"
 #define LEVEL_COLOUR "#999999"
 #define MARK_COLOUR  "#000000"
+#define LEVEL_DASH   "4 3"
 
 static const char *const region_fill[3] = {"#cfe8cf", "#fbe3b4", "#f4c7c3"};
 
@@ -231,8 +232,6 @@ static const char *x_title(const sweep_pic *s)
     return s->in->vary == CI_VARY_M ? "mass parameter m" : "velocity parameter v";
 }
 
-static const char *level_style_dash = "4 3";
-
 /* The upper panel: C_R raw, the levels 0.98 and 0 faint. */
 static void panel_cr(strbuf *b, const sweep_pic *s, plot_area *a)
 {
@@ -242,7 +241,7 @@ static void panel_cr(strbuf *b, const sweep_pic *s, plot_area *a)
     plot_pad_range(&lo, &hi, 0.05, PLOT_LINEAR);
     a->y_lo = lo;
     a->y_hi = hi;
-    const plot_style level = {LEVEL_COLOUR, 0.8, level_style_dash};
+    const plot_style level = {LEVEL_COLOUR, 0.8, LEVEL_DASH};
     const plot_style line = {plot_colour(0), 1.6, NULL};
     sb_puts(b, "<g class=\"plot\" id=\"cr\">\n");
     region_bands(b, s, a);
@@ -315,8 +314,7 @@ static int legend_keys(const sweep_pic *s, plot_key *k, char labels[][48])
                         NULL};
     if (s->has_lin)
         k[n++] = (plot_key){"linear prediction", {LIN_COLOUR, 1.2, "6 4"}, PLOT_MARK_NONE, NULL};
-    k[n++] =
-        (plot_key){"C_R = 0.98 and 0", {LEVEL_COLOUR, 0.8, level_style_dash}, PLOT_MARK_NONE, NULL};
+    k[n++] = (plot_key){"C_R = 0.98 and 0", {LEVEL_COLOUR, 0.8, LEVEL_DASH}, PLOT_MARK_NONE, NULL};
     for (int r = 0; r < 3; r++)
         k[n++] = (plot_key){region_label[r], {NULL, 0, NULL}, PLOT_MARK_NONE, region_fill[r]};
     for (int m = 0; models && m <= CI_MODEL_FE; m++) {
