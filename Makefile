@@ -10,7 +10,7 @@
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
-#   make docs      regenerate docs/ (the README's region map)
+#   make docs      regenerate docs/ pictures (the README's map, history, sweep, chart from its CSV, figures)
 #   make figures   the paper's figures and their statement table (docs/figures/)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
 #   make chart-svg docs/chart.svg drawn again from docs/chart.csv (no timing runs)
@@ -263,7 +263,7 @@ run: deps
 	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
 
 # The README's pictures (the region map, a history, a sweep).
-docs: $(BUILD)/colimpact
+docs: $(BUILD)/colimpact chart-svg figures
 	mkdir -p docs
 	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
 	  $(BUILD)/colimpact regions > docs/regions_fig10.svg

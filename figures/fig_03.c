@@ -33,7 +33,7 @@
 #define FIG    "Fig. 3"
 #define EPS_E  1e-3
 #define FE_EL  8
-#define N_HIST 2001
+#define N_HIST 1001
 #define MICRO  1e6
 
 static ci_status scene_solve(const ci_params *p, int scene, ci_result *r)

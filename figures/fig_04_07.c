@@ -14,7 +14,7 @@
 #include <stdio.h>
 
 #define TAU_HI 16.0 /* the common tau axis of the four figures */
-#define N_HIST 1601
+#define N_HIST 801
 
 /* One of the four figures: its number, m, the rebounds the paper counts
    and the peak load tolerance (relative, below the linear peak). */

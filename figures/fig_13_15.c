@@ -15,7 +15,7 @@
 
 #define EPS_E  1e-3
 #define FE_EL  8
-#define N_HIST 2001
+#define N_HIST 1001
 
 /* The three solves of a comparison figure. */
 typedef struct {

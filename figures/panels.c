@@ -69,8 +69,7 @@ void panels_draw(strbuf *svg, const panel_layout *lay)
     double y = top + rows * ch;
     y += plot_legend(&body, MARGIN + 8.0, y, inner - 16.0, 12, lay->keys, lay->n_keys);
     y += 10.0;
-    /* the caption narrower than the picture: plot_text_width estimates */
-    y += plot_caption(&body, MARGIN + 8.0, y, inner - 56.0, 11, lay->caption, lay->n_caption);
+    y += plot_caption(&body, MARGIN + 8.0, y, inner - 16.0, 11, lay->caption, lay->n_caption);
     char *doc = plot_document(&body, W, ceil(y + 16.0), lay->title);
     if (doc)
         sb_puts(svg, doc);

@@ -78,15 +78,27 @@ void plot_escape(strbuf *b, const char *s)
     }
 }
 
+/* Advances of DejaVu Sans (what librsvg draws for Helvetica on Debian),
+   thousandths of an em, of the printable ASCII characters from ' '. */
+static const short advance[95] = {
+    318, 401, 460, 838, 636, 950, 780, 275, 390, 390, 500, 838, 318, 361,  318, 337, 636, 636, 636,
+    636, 636, 636, 636, 636, 636, 636, 337, 337, 838, 838, 838, 531, 1000, 684, 686, 698, 770, 632,
+    575, 775, 752, 295, 295, 656, 557, 863, 748, 787, 603, 787, 695, 635,  611, 732, 684, 989, 685,
+    611, 685, 390, 337, 390, 838, 500, 500, 613, 635, 550, 635, 615, 352,  635, 634, 278, 278, 579,
+    278, 974, 634, 612, 635, 635, 411, 521, 392, 634, 592, 818, 592, 592,  525, 636, 337, 636, 838,
+};
+
 double plot_text_width(const char *text, double size)
 {
-    /* Helvetica's mean advance is about 0.55 em; UTF-8 continuation bytes
-       take no room of their own. */
+    /* Other characters as a wide letter; UTF-8 continuation bytes take no
+       room of their own. */
     double n = 0.0;
     for (const unsigned char *p = (const unsigned char *)text; *p; p++)
-        if ((*p & 0xC0) != 0x80)
-            n += (*p == ' ' || *p == 'i' || *p == 'l' || *p == '.' || *p == ',') ? 0.3 : 0.58;
-    return n * size;
+        if (*p >= 32 && *p < 127)
+            n += advance[*p - 32];
+        else if ((*p & 0xC0) != 0x80)
+            n += 800;
+    return n * 1e-3 * size;
 }
 
 void plot_begin(strbuf *b, double W, double H, const char *title)

@@ -79,7 +79,8 @@ void plot_text(strbuf *b, double x, double y, double size, const char *anchor, c
 void plot_text_up(strbuf *b, double x, double y, double size, const char *text);
 /* Append s with &, < and > escaped. */
 void plot_escape(strbuf *b, const char *s);
-/* The width in px that text of this size takes, estimated (sans-serif). */
+/* The width in px that text of this size takes (DejaVu Sans, the font
+   Debian's renderers draw sans-serif text in). */
 double plot_text_width(const char *text, double size);
 
 /* The area's frame; its clip path is defined by the first plot_clip_begin. */

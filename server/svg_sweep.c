@@ -23,10 +23,6 @@
 #define AXIS_H    46.0 /* under the lower panel: tick labels and the axis title */
 #define TEXT_SIZE 11.0
 #define MAX_DOTS  60 /* more points than this: lines without dots */
-/* The share of the plots' width the legend and caption are broken to:
-   plot_text_width's estimate runs some 10 % short of a wide sans-serif
-   (DejaVu Sans, where Helvetica is missing). */
-#define TEXT_W 0.86
 
 #define LIN_COLOUR   "#7f7f7f"
 #define LEVEL_COLOUR "#999999"
@@ -434,11 +430,11 @@ static double draw(strbuf *b, const sweep_pic *s, const char *title)
     char labels[CI_MODEL_FE + 1][48];
     int nk = legend_keys(s, keys, labels);
     double y = load.y + load.h + AXIS_H;
-    y += plot_legend(b, LEFT, y, TEXT_W * pw, TEXT_SIZE, keys, nk) + 8;
+    y += plot_legend(b, LEFT, y, pw, TEXT_SIZE, keys, nk) + 8;
     strbuf t = STRBUF_INIT;
     const char *lines[3];
     int nl = caption_lines(&t, s, lines);
-    y += plot_caption(b, LEFT, y, TEXT_W * pw, TEXT_SIZE, lines, nl);
+    y += plot_caption(b, LEFT, y, pw, TEXT_SIZE, lines, nl);
     if (t.fail)
         b->fail = 1;
     sb_free(&t);

@@ -59,11 +59,13 @@ def render(text, tmp_path, name="picture"):
 
 
 def only(text, part):
-    """The document with every part but part hidden."""
-    for other in PARTS:
-        if other != part:
-            text = text.replace('<g class="%s">' % other, '<g class="%s" display="none">' % other)
-    return text
+    """The document with every part but part hidden: part a class ("plot")
+    or a class and an id ("plot#cr", one of several plot areas)."""
+    def hide(m):
+        cls, ident = m.group(1), m.group(3)
+        shown = part == cls if "#" not in part else part == "%s#%s" % (cls, ident)
+        return m.group(0) if shown else m.group(0)[:-1] + ' display="none">'
+    return re.sub(r'<g class="(%s)"( id="([^"]*)")?>' % "|".join(PARTS), hide, text)
 
 
 def ink_box(rows, light=235):
@@ -83,7 +85,7 @@ def part_boxes(text, tmp_path):
     union)."""
     boxes, size = {}, None
     for part in PARTS:
-        n = text.count('<g class="%s">' % part)
+        n = len(re.findall(r'<g class="%s"[ >]' % part, text))
         assert n == 1 or (part == "plot" and n > 1), "%s: %d groups" % (part, n)
         w, h, rows = render(only(text, part), tmp_path, part)
         size = (w, h)

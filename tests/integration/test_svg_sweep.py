@@ -7,7 +7,7 @@ drawn in its colour where the data says (and not where a point has no
 answer), the region bands lie where the points' regions say, and the
 title, plots, legend and caption neither overlap nor run off the picture
 (each rendered alone, the others hidden, and the boxes of their inked
-pixels compared).  The PNG decoder is test_svg.py's (png_pixels)."""
+pixels compared).  The renderer and the PNG decoder are render.py's."""
 import json
 import math
 import re
@@ -16,13 +16,12 @@ import subprocess
 import pytest
 
 from conftest import check_json
-from test_svg import RSVG, png_pixels
+from render import RSVG, colour, disjoint, ink_box, only, render
 
 SWEEP = "/v1/sweep"
 JSON_HEADERS = {"Content-Type": "application/json"}
-CR_COLOUR = (0x1f, 0x77, 0xb4)  # plot_colour(0)
-REGION_FILL = {"linear": (0xcf, 0xe8, 0xcf), "transition": (0xfb, 0xe3, 0xb4),
-               "collapse": (0xf4, 0xc7, 0xc3)}
+IS_CR = colour("#1f77b4")  # plot_colour(0)
+REGION_FILL = {"linear": "#cfe8cf", "transition": "#fbe3b4", "collapse": "#f4c7c3"}
 GROUPS = ("title", "plot", "legend", "caption")
 
 SCENES = [
@@ -53,38 +52,6 @@ def svg_of(server, doc, headers=JSON_HEADERS):
     text = r.body.decode()
     assert text.startswith("<svg") and text.rstrip().endswith("</svg>")
     return text
-
-
-def only(text, keep):
-    """The picture with every group but keep (a class, or class#id) hidden."""
-    def hide(m):
-        cls, ident = m.group(1), m.group(3)
-        shown = keep == cls if "#" not in keep else keep == "%s#%s" % (cls, ident)
-        return m.group(0) if shown else m.group(0)[:-1] + ' display="none">'
-    return re.sub(r'<g class="(%s)"( id="([^"]*)")?>' % "|".join(GROUPS), hide, text)
-
-
-def render(text, tmp_path, name="a"):
-    svg, png = tmp_path / (name + ".svg"), tmp_path / (name + ".png")
-    svg.write_text(text)
-    subprocess.run([RSVG, str(svg), "-o", str(png)], check=True, timeout=60,
-                   capture_output=True)
-    return png_pixels(png.read_bytes())
-
-
-def ink_box(rows):
-    """(x0, y0, x1, y1) of the pixels that are not white, or None."""
-    box = None
-    for y, row in enumerate(rows):
-        xs = [x for x, p in enumerate(row) if min(p) < 235]
-        if xs:
-            b = (xs[0], y, xs[-1], y)
-            box = b if box is None else (min(box[0], b[0]), box[1], max(box[2], b[2]), y)
-    return box
-
-
-def near(p, c, tol=40):
-    return all(abs(a - b) <= tol for a, b in zip(p, c))
 
 
 def frame_of(text, ident):
@@ -157,25 +124,21 @@ def test_sweep_picture_as_a_reader_sees_it(server, name, doc, tmp_path):
     for (px, py), (v, p) in zip(verts, ok):
         win = [rows[j][i] for j in range(int(py) - 3, int(py) + 4)
                for i in range(int(px) - 3, int(px) + 4)]
-        assert any(near(q, CR_COLOUR) for q in win), \
+        assert any(IS_CR(q) for q in win), \
             "no C_R drawn at %s = %g (C_R %g, pixel %.0f, %.0f)" % (answer["vary"], v, p["cr_raw"],
                                                                   px, py)
         # the region band under the point, in the region's colour
         column = [rows[j][int(px) + 1] for j in range(int(y) + 2, int(y + ph) - 2)]
-        share = sum(1 for q in column if near(q, REGION_FILL[p["region"]], 6)) / len(column)
+        share = sum(1 for q in column if colour(REGION_FILL[p["region"]], 6)(q)) / len(column)
         assert share > 0.5, "%s = %g: the %s band covers %.2f of its column" % (
             answer["vary"], v, p["region"], share)
     # a point without an answer is a gap: no C_R drawn in its column, no band
     for v in failed:
         col_x = verts[0][0] + ((math.log10(v) if logx else v) - u[0]) * bx
         column = [rows[j][int(col_x)] for j in range(int(y) + 2, int(y + ph) - 2)]
-        assert not any(near(q, CR_COLOUR) for q in column), "C_R drawn at %g, which failed" % v
-        assert not any(near(q, f, 6) for q in column for f in REGION_FILL.values()), \
+        assert not any(IS_CR(q) for q in column), "C_R drawn at %g, which failed" % v
+        assert not any(colour(f, 6)(q) for q in column for f in REGION_FILL.values()), \
             "a band at %g, which failed" % v
-
-
-def overlaps(a, b):
-    return not (a[2] < b[0] or b[2] < a[0] or a[3] < b[1] or b[3] < a[1])
 
 
 @pytest.mark.skipif(not RSVG, reason="rsvg-convert is not installed (Debian librsvg2-bin)")
@@ -196,7 +159,7 @@ def test_parts_neither_overlap_nor_run_off(server, name, doc, tmp_path):
     parts = list(boxes)
     for i, a in enumerate(parts):
         for b in parts[i + 1:]:
-            assert not overlaps(boxes[a], boxes[b]), "%s %s overlaps %s %s" % (
+            assert disjoint(boxes[a], boxes[b]), "%s %s overlaps %s %s" % (
                 a, boxes[a], b, boxes[b])
 
 
