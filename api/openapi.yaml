@@ -1637,8 +1637,10 @@ components:
       additionalProperties: false
       description: |
         `options.tolerance` is the target error on C_R for model `auto`
-        (in [1e-8, 0.5]) and the integrator's accuracy target for `linear`
-        and `first_order` (in [1e-13, 0.1]).  Nondimensional: vary `m` or
+        and, without `options.fe_elements`, the target the mesh of model
+        `fe` is refined to at each point (in [1e-8, 0.5]), and the
+        integrator's accuracy target for `linear` and `first_order` (in
+        [1e-13, 0.1]).  Nondimensional: vary `m` or
         `v` with `fixed`, which must not hold the varied parameter
         (`values` give it): that is a 400 naming it.  In SI: vary `mass`
         (kg) or `v0` (m/s) with `physical`, the column without the varied
@@ -1673,6 +1675,12 @@ components:
                 tolerance: {maximum: 0.1}
         - properties:
             model: {enum: [auto]}
+            options:
+              properties:
+                tolerance: {minimum: 1.0e-8}
+        - required: [model]
+          properties:
+            model: {enum: [fe]}
             options:
               properties:
                 tolerance: {minimum: 1.0e-8}
@@ -1712,7 +1720,7 @@ components:
             alpha: {type: number, minimum: 0, maximum: 10, default: 0, example: 0}
             N: {type: integer, minimum: 1, maximum: 1000, default: 1, example: 1}
             eps_E: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 1, default: 0, example: 0.001}
-        model: {type: string, enum: [auto, linear, first_order], default: auto, example: first_order}
+        model: {type: string, enum: [auto, linear, first_order, fe], default: auto, example: first_order, description: "fe: every point by finite elements (needs fixed.eps_E, or physical input: a 400 naming fixed.eps_E); options.fe_elements sets the mesh, or options.tolerance refines it per point."}
         options:
           $ref: '#/components/schemas/SweepOptions'
     SweepOptions:
@@ -1742,9 +1750,10 @@ components:
               required: [zeta_f]
               properties:
                 zeta_f: {type: number, minimum: 0, example: 0.05, description: "Flexural damping ratio; only in a sweep along m."}
-        fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model auto (the finite element points it may choose); 400 with the other models."}
-        fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model auto; 400 with the other models."}
-        fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model auto; 400 with the other models."}
+        fe_elements: {type: integer, minimum: 0, maximum: 256, example: 8, description: "Finite elements per bay, as for /v1/solve; only with model fe (0 or absent: 8, or refined per point to options.tolerance); 400 with the other models."}
+        fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model fe or auto (the finite element points it may choose); 400 with the other models."}
+        fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model fe or auto; 400 with the other models."}
+        fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model fe or auto; 400 with the other models."}
     SweepResponse:
       type: object
       required: [vary, model, fixed, points, cost, cached, versions]

@@ -106,16 +106,27 @@ static int refuse_unused(const cJSON *options, ci_model model, ci_integrator int
                     "moment only)"},
         {"tau_end", "is not used by sweeps: each point is solved to its C_R moment only (a later "
                     "end would add work, not answers)"},
-        {"fe_elements", "is not used by sweeps: auto chooses its own mesh from "
-                        "options.tolerance, and the other sweep models have no elements"},
+    };
+    static const fd_unused fe_mesh[] = {
+        {"fe_elements", "is not used by this sweep: only model fe takes a mesh (auto chooses its "
+                        "own from options.tolerance; the other models have no elements)"},
     };
     static const fd_unused fe_only[] = {
-        {"fe_geometric", "is not used by this sweep: only finite elements read it, and only "
-                         "model auto may choose them"},
-        {"fe_scene", "is not used by this sweep: only finite elements read it, and only model "
-                     "auto may choose them"},
-        {"fe_scaled_inertia", "is not used by this sweep: only finite elements read it, and "
-                              "only model auto may choose them"},
+        {"fe_geometric", "is not used by this sweep: only finite elements read it (model fe, or "
+                         "auto, which may choose them)"},
+        {"fe_scene", "is not used by this sweep: only finite elements read it (model fe, or "
+                     "auto, which may choose them)"},
+        {"fe_scaled_inertia", "is not used by this sweep: only finite elements read it (model "
+                              "fe, or auto, which may choose them)"},
+    };
+    static const fd_unused fe_model[] = {
+        {"integrator", "is not used by the finite element model (central differences at its "
+                       "own stable step)"},
+        {"step", "is not used by the finite element model (central differences at its own "
+                 "stable step)"},
+        {"allow_unstable", "is not used by the finite element model (its step is always "
+                           "stable)"},
+        {"damping", "is not used by the finite element model (it has no damping)"},
     };
     static const fd_unused linear[] = {
         {"integrator", "is not used by the linear model (a closed-form or modal solution)"},
@@ -133,9 +144,14 @@ static int refuse_unused(const cJSON *options, ci_model model, ci_integrator int
 #define N_OF(a) ((int)(sizeof(a) / sizeof((a)[0])))
     if (fd_refuse_unused(options, "options", always, N_OF(always), err) < 0)
         return -1;
-    if (model != CI_MODEL_AUTO &&
+    if (model != CI_MODEL_FE &&
+        fd_refuse_unused(options, "options", fe_mesh, N_OF(fe_mesh), err) < 0)
+        return -1;
+    if (model != CI_MODEL_AUTO && model != CI_MODEL_FE &&
         fd_refuse_unused(options, "options", fe_only, N_OF(fe_only), err) < 0)
         return -1;
+    if (model == CI_MODEL_FE)
+        return fd_refuse_unused(options, "options", fe_model, N_OF(fe_model), err);
     if (model == CI_MODEL_LINEAR)
         return fd_refuse_unused(options, "options", linear, N_OF(linear), err);
     if (model == CI_MODEL_FIRST_ORDER && integ == CI_INT_ADAPTIVE)
@@ -487,7 +503,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     memset(&line, 0, sizeof line);
     if (hd_parse_request(json, len, sweep_keys, &root, out) < 0 ||
         fd_get_choice(root, "", "vary", 4, vary_name, &vary, out) < 0 ||
-        fd_get_choice(root, "", "model", CI_MODEL_FIRST_ORDER + 1, model_name, &model, out) < 0 ||
+        fd_get_choice(root, "", "model", CI_MODEL_FE + 1, model_name, &model, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0 ||
         (has_format =
              fd_get_choice(root, "", "format", HD_FORMAT_SVG + 1, format_name, &format, out)) < 0 ||
@@ -503,6 +519,12 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
                            : read_points(root, vary, &base, &vals, &n, out)) < 0 ||
         read_options(options, along, model, &base, &opt, out) < 0)
         goto done;
+    if (model == CI_MODEL_FE && !(base.eps_E > 0.0)) {
+        fd_bad(out, "missing_field", "fixed.eps_E",
+               "model fe needs fixed.eps_E (the Euler strain: it sets the column's slenderness "
+               "and axial wave speed), or physical input");
+        goto done;
+    }
     const ci_sweep_req rq = {(ci_model)model, &base, &opt, along, vals, n, threads};
     ci_work work;
     ci_sweep_estimate(&rq, &work);

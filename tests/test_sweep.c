@@ -150,6 +150,12 @@ Test(sweep, equals_single_solves_in_order)
                          5, o);
     check_matches_single(CI_MODEL_AUTO, (ci_params){10, 1, 0.0, 0.0, 1, 0}, CI_VARY_V, vs, 5,
                          sweep_options());
+    /* finite elements (model fe of /v1/sweep), across the three regions */
+    const double fe_ms[] = {2.0, 6.0, 15.0};
+    o = sweep_options();
+    o.fe_elements = 4;
+    check_matches_single(CI_MODEL_FE, (ci_params){1, 1, 0.01, 0.0, 1, 1e-3}, CI_VARY_M, fe_ms, 3,
+                         o);
 }
 
 /* With model auto each point says which model answered it: along m at

@@ -105,6 +105,10 @@ SWEEP_BASE = {"vary": "m", "values": [4, 8], "fixed": {"v": 1, "e": 0.01}}
         ("linear", {"integrator": "rk4"}, "options.integrator"),
         ("linear", {"damping": {"c_u": 1}}, "options.damping"),
         ("first_order", {"integrator": "adaptive", "step": 0.01}, "options.step"),
+        ("fe", {"integrator": "rk4"}, "options.integrator"),
+        ("fe", {"step": 0.01}, "options.step"),
+        ("fe", {"damping": {"c_u": 1}}, "options.damping"),
+        ("first_order", {"fe_elements": 8}, "options.fe_elements"),
     ],
 )
 def test_sweep_refuses_unusable_options(server, contract, model, options, field):

@@ -29,10 +29,11 @@ SCENES = [
                      "fixed": {"v": 1, "e": 0.01}, "model": "first_order"}),
     ("linear", {"vary": "v", "values": [0.2, 0.6, 1.0, 1.4, 1.8], "fixed": {"m": 2},
                 "model": "linear"}),
-    # sweeps take no fe_elements and no model fe: auto chooses finite
-    # elements (its own mesh) at a tight tolerance with eps_E known
-    ("fe", {"vary": "m", "values": [2, 6, 10], "fixed": {"v": 1, "e": 0.01, "eps_E": 1e-3},
-            "model": "auto", "options": {"tolerance": 1e-3}}),
+    ("fe", {"vary": "m", "values": [2, 4, 6, 10, 15], "fixed": {"v": 1, "e": 0.01, "eps_E": 1e-3},
+            "model": "fe", "options": {"fe_elements": 8}}),
+    # auto chooses finite elements (its own mesh) at a tight tolerance with eps_E known
+    ("auto_fe", {"vary": "m", "values": [2, 6, 10], "fixed": {"v": 1, "e": 0.01, "eps_E": 1e-3},
+                 "model": "auto", "options": {"tolerance": 1e-3}}),
     ("physical", {"vary": "v0", "values": {"from": 0.02, "to": 5, "points": 8},
                   "physical": {"E": 70e9, "rho": 2700, "A": 7.54e-5, "r": 8.49e-3, "L": 1.0,
                                "mass": 50, "imperfection": 1e-3}, "model": "auto"}),
@@ -97,8 +98,10 @@ def test_sweep_picture_as_a_reader_sees_it(server, name, doc, tmp_path):
     assert ok, "no point answered: nothing to check"
     if name == "physical":
         assert "(kN)" in text and "v0 (m/s)" in text and "Column (SI)" in text
-    if name == "fe":
-        assert all(p["model"] == "fe" for _, p in ok) and "answered by fe" in text
+    if name in ("fe", "auto_fe"):
+        assert all(p["model"] == "fe" for _, p in ok)
+    if name == "auto_fe":
+        assert "answered by fe" in text
     if name == "gaps":
         assert failed, "the gaps scene should have points without an answer"
 
@@ -142,8 +145,8 @@ def test_sweep_picture_as_a_reader_sees_it(server, name, doc, tmp_path):
 
 
 @pytest.mark.skipif(not RSVG, reason="rsvg-convert is not installed (Debian librsvg2-bin)")
-@pytest.mark.parametrize("name,doc", [SCENES[0], SCENES[3], SCENES[4]],
-                         ids=["first_order", "physical", "gaps"])
+@pytest.mark.parametrize("name,doc", [SCENES[0], SCENES[2], SCENES[4], SCENES[5]],
+                         ids=["first_order", "fe", "physical", "gaps"])
 def test_parts_neither_overlap_nor_run_off(server, name, doc, tmp_path):
     text = svg_of(server, dict(doc, format="svg"))
     W, H = (int(v) for v in re.match(r'<svg [^>]*width="(\d+)" height="(\d+)"', text).groups())
@@ -186,6 +189,11 @@ def test_same_request_same_picture(server):
     (dict(SCENES[0][1], format="png"), "format"),
     (dict(SCENES[0][1], format=["svg"]), "format"),
     (dict(SCENES[0][1], format="svg", options={"history": 10}), "options.history"),
+    # model fe: the Euler strain needed, the options finite elements do not use refused
+    ({"vary": "m", "values": [2, 6], "fixed": {"v": 1, "e": 0.01}, "model": "fe"}, "fixed.eps_E"),
+    (dict(SCENES[2][1], options={"integrator": "rk4"}), "options.integrator"),
+    (dict(SCENES[2][1], options={"damping": {"c_u": 0.1, "c_f": 0}}), "options.damping"),
+    (dict(SCENES[0][1], options={"fe_elements": 8}), "options.fe_elements"),
 ])
 def test_picture_refusals_name_the_field(server, doc, field):
     r = post(server, doc)
