@@ -494,7 +494,8 @@ Test(cli, sweep_bad_requests)
         {"{\"vary\":\"m\",\"values\":{\"from\":1,\"to\":9,\"points\":1},\"fixed\":{\"v\":1}}",
          "values.points"},
         {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"extra\":1}", "extra"},
-        {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"model\":\"fe\"}", "model"},
+        {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"model\":\"fe\"}", "fixed.eps_E"},
+        {"{\"vary\":\"m\",\"values\":[1],\"fixed\":{\"v\":1},\"model\":\"fem\"}", "model"},
     };
     const char *args[] = {"sweep", NULL};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
