@@ -311,8 +311,13 @@ static int legend_keys(const sweep_pic *s, plot_key *k, char labels[][48])
     if (s->has_lin)
         k[n++] = (plot_key){"linear prediction", {LIN_COLOUR, 1.2, "6 4"}, PLOT_MARK_NONE, NULL};
     k[n++] = (plot_key){"C_R = 0.98 and 0", {LEVEL_COLOUR, 0.8, LEVEL_DASH}, PLOT_MARK_NONE, NULL};
+    int shown[3] = {0, 0, 0}; /* a region's swatch only where it is shaded */
+    for (int i = 0; i < s->n; i++)
+        if (s->p[i]->status == CI_OK && (unsigned)s->p[i]->region < 3)
+            shown[s->p[i]->region] = 1;
     for (int r = 0; r < 3; r++)
-        k[n++] = (plot_key){region_label[r], {NULL, 0, NULL}, PLOT_MARK_NONE, region_fill[r]};
+        if (shown[r])
+            k[n++] = (plot_key){region_label[r], {NULL, 0, NULL}, PLOT_MARK_NONE, region_fill[r]};
     for (int m = 0; models && m <= CI_MODEL_FE; m++) {
         if (!s->n_model[m])
             continue;
