@@ -10,8 +10,10 @@
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
-#   make docs      regenerate docs/ (the README's region map)
+#   make docs      regenerate docs/ pictures (the README's map, history, sweep, chart from its CSV, figures)
+#   make figures   the paper's figures and their statement table (docs/figures/)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
+#   make chart-svg docs/chart.svg drawn again from docs/chart.csv (no timing runs)
 #   make format    clang-format every C file (.clang-format); make format-check: CI's check
 #   make structure-check  no symbol cycle, no function over the size limits (CI)
 #   make clean
@@ -45,11 +47,12 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart contract contract-deps property
+        format docs chart chart-svg figures contract contract-deps property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
-     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa $(BUILD)/bench_estimate
+     $(BUILD)/failure_map $(BUILD)/peer_gsl $(BUILD)/bench_dtoa $(BUILD)/bench_estimate \
+     $(BUILD)/paper_figures
 
 deps:
 	@missing=""; for p in $(DEB_PKGS) $(EXTRA_PKGS); do \
@@ -97,16 +100,27 @@ $(BUILD)/bench_dtoa: $(BUILD)/bench/bench_dtoa.o $(BUILD)/server/dtoa.o $(BUILD)
 $(BUILD)/bench_%: $(BUILD)/bench/bench_%.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
-$(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_svg.o $(BUILD)/bench/pareto.o \
-                $(BUILD)/libcolimpact.a
+$(BUILD)/chart: $(BUILD)/bench/chart.o $(BUILD)/bench/chart_data.o $(BUILD)/bench/chart_svg.o \
+                $(BUILD)/bench/pareto.o $(BUILD)/server/plot.o $(BUILD)/server/strbuf.o \
+                $(BUILD)/server/jsonutil.o $(BUILD)/server/dtoa.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
+
+# The paper's figures (figures/): the core library and the plotting module.
+FIG_SRC = $(wildcard figures/*.c)
+$(BUILD)/paper_figures: $(FIG_SRC:%.c=$(BUILD)/%.o) $(BUILD)/server/plot.o $(BUILD)/server/strbuf.o \
+                  $(BUILD)/server/jsonutil.o $(BUILD)/server/dtoa.o $(BUILD)/libcolimpact.a
+	$(CC) $(CFLAGS) $^ -lcjson $(LDLIBS) $(LDFLAGS) -o $@
+
+figures: $(BUILD)/paper_figures
+	mkdir -p docs/figures
+	$(BUILD)/paper_figures --out docs/figures
 
 $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
 # Tests find the binary and the examples through these variables.  The
 # Criterion suite, then the HTTP integration tests against the real server.
-check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench
+check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/paper_figures
 	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
 	$(BUILD)/test_bench $(TEST_ARGS)
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) PYTHONDONTWRITEBYTECODE=1 \
@@ -249,13 +263,14 @@ run: deps
 	$(MAKE) $(BUILD)/colimpact
 	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
 
-# The README's region map.
-docs: $(BUILD)/colimpact
+# The README's pictures (the region map, a history, a sweep).
+docs: $(BUILD)/colimpact chart-svg figures
 	mkdir -p docs
 	echo '{"e":0.01,"alpha":0,"N":1,"m_range":[0.01,1000],"v_range":[0.03,30],"format":"svg"}' | \
 	  $(BUILD)/colimpact regions > docs/regions_fig10.svg
 	echo '{"model":"first_order","params":{"m":6,"v":1,"e":0.01},"format":"svg"}' | \
 	  $(BUILD)/colimpact solve > docs/history_m6.svg
+	$(BUILD)/colimpact sweep api/examples/sweep_m_svg.json > docs/sweep_m.svg
 
 # The speed-accuracy chart and the failure map (a few minutes on 2 cores).
 chart: $(BUILD)/chart $(BUILD)/failure_map
@@ -263,9 +278,13 @@ chart: $(BUILD)/chart $(BUILD)/failure_map
 	$(BUILD)/chart docs
 	$(BUILD)/failure_map docs
 
+# The chart's picture drawn again from the committed docs/chart.csv (seconds).
+chart-svg: $(BUILD)/chart
+	$(BUILD)/chart --svg-from docs/chart.csv docs
+
 # server/dtoa_tables.h is generated (tools/gen_dtoa_tables.py), aligned as a table.
 FORMAT_FILES = $(filter-out server/dtoa_tables.h,$(wildcard include/colimpact/*.h core/*.[ch] server/*.[ch] tests/*.[ch] \
-               tests/bench/*.c bench/*.[ch] fuzz/*.[ch]))
+               tests/bench/*.c bench/*.[ch] fuzz/*.[ch] figures/*.[ch]))
 
 format:
 	clang-format -i $(FORMAT_FILES)

@@ -560,6 +560,19 @@ paths:
             the header `m,v,cr,cr_raw,region,peak_load,linear_peak_load,model,error`,
             one row per point, empty cells where a point has no value (a
             point the model cannot answer has m, v and its error code).
+
+            `"format": "svg"` (or `Accept: image/svg+xml` with the request
+            not saying another format) gives the sweep as a picture
+            (`image/svg+xml`): C_R (raw) and the primary peak load in two
+            panels against the swept parameter (a log axis when the values
+            span more than a decade or are log-spaced), the linear
+            prediction dashed beside another model's, the points' regions
+            shaded along the axis (linear, transition, collapse), the levels
+            C_R = 0.98 and 0 faint, a point without an answer a gap, with
+            model auto a marker per point naming the model that answered;
+            the caption names the model and the fixed parameters, and for
+            SI input the column (axes in kg or m/s, loads in kN).  Errors
+            stay JSON.  Sweeps are not cached (no `X-Cache`), in any format.
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
@@ -570,6 +583,11 @@ paths:
             text/csv:
               schema:
                 type: string
+                description: "The points as a table (\"format\": \"csv\" or Accept: text/csv)."
+            image/svg+xml:
+              schema:
+                type: string
+                description: "The sweep as a picture (\"format\": \"svg\" or Accept: image/svg+xml)."
         '400':
           description: |
             Malformed or invalid request (field named; `values[i]` for a
@@ -1891,8 +1909,10 @@ components:
       additionalProperties: false
       description: |
         `options.tolerance` is the target error on C_R for model `auto`
-        (in [1e-8, 0.5]) and the integrator's accuracy target for `linear`
-        and `first_order` (in [1e-13, 0.1]).  Nondimensional: vary `m` or
+        and, without `options.fe_elements`, the target the mesh of model
+        `fe` is refined to at each point (in [1e-8, 0.5]), and the
+        integrator's accuracy target for `linear` and `first_order` (in
+        [1e-13, 0.1]).  Nondimensional: vary `m` or
         `v` with `fixed`, which must not hold the varied parameter
         (`values` give it): that is a 400 naming it.  In SI: vary `mass`
         (kg) or `v0` (m/s) with `physical`, the column without the varied
@@ -1930,11 +1950,17 @@ components:
             options:
               properties:
                 tolerance: {minimum: 1.0e-8}
+        - required: [model]
+          properties:
+            model: {enum: [fe]}
+            options:
+              properties:
+                tolerance: {minimum: 1.0e-8}
       properties:
         vary: {type: string, enum: [m, v, mass, v0], example: m}
         physical:
           $ref: '#/components/schemas/DesignPhysical'
-        format: {type: string, enum: [json, csv], default: json, example: json, description: "csv: the points as a table."}
+        format: {type: string, enum: [json, csv, svg], default: json, example: json, description: "csv: the points as a table; svg: the sweep as a picture (see the 200 answer); without format, Accept: text/csv or Accept: image/svg+xml asks for the same."}
         values:
           description: |
             The values of the varied parameter (1 to 10000), or a range.
@@ -1966,7 +1992,7 @@ components:
             alpha: {type: number, minimum: 0, maximum: 10, default: 0, example: 0}
             N: {type: integer, minimum: 1, maximum: 1000, default: 1, example: 1}
             eps_E: {type: number, minimum: 0, exclusiveMaximum: true, maximum: 1, default: 0, example: 0.001}
-        model: {type: string, enum: [auto, linear, first_order], default: auto, example: first_order}
+        model: {type: string, enum: [auto, linear, first_order, fe], default: auto, example: first_order, description: "fe: every point by finite elements (needs fixed.eps_E, or physical input: a 400 naming fixed.eps_E); options.fe_elements sets the mesh, or options.tolerance refines it per point."}
         options:
           $ref: '#/components/schemas/SweepOptions'
     SweepOptions:
@@ -1996,9 +2022,10 @@ components:
               required: [zeta_f]
               properties:
                 zeta_f: {type: number, minimum: 0, example: 0.05, description: "Flexural damping ratio; only in a sweep along m."}
-        fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model auto (the finite element points it may choose); 400 with the other models."}
-        fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model auto; 400 with the other models."}
-        fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model auto; 400 with the other models."}
+        fe_elements: {type: integer, minimum: 0, maximum: 256, example: 8, description: "Finite elements per bay, as for /v1/solve; only with model fe (0 or absent: 8, or refined per point to options.tolerance); 400 with the other models."}
+        fe_geometric: {type: boolean, default: true, example: true, description: "As for /v1/solve; only with model fe or auto (the finite element points it may choose); 400 with the other models."}
+        fe_scaled_inertia: {type: boolean, default: false, example: false, description: "As for /v1/solve; only with model fe or auto; 400 with the other models."}
+        fe_scene: {type: integer, enum: [0, 1, 2], default: 0, example: 0, description: "As for /v1/solve; only with model fe or auto; 400 with the other models."}
     SweepResponse:
       type: object
       required: [vary, model, fixed, points, cost, cached, versions]

@@ -79,7 +79,8 @@ void plot_text(strbuf *b, double x, double y, double size, const char *anchor, c
 void plot_text_up(strbuf *b, double x, double y, double size, const char *text);
 /* Append s with &, < and > escaped. */
 void plot_escape(strbuf *b, const char *s);
-/* The width in px that text of this size takes, estimated (sans-serif). */
+/* The width in px that text of this size takes (DejaVu Sans, the font
+   Debian's renderers draw sans-serif text in). */
 double plot_text_width(const char *text, double size);
 
 /* The area's frame; its clip path is defined by the first plot_clip_begin. */
@@ -121,5 +122,29 @@ double plot_legend(strbuf *b, double x, double top, double width, double size, c
    spaces to fit width px: returns the height used. */
 double plot_caption(strbuf *b, double x, double top, double width, double size,
                     const char *const *lines, int n);
+
+/* Added for the pictures built on this module (all general): */
+
+/* A legend key's style.width of PLOT_NO_LINE: no line sample, the marker
+   alone, in style.colour. */
+#define PLOT_NO_LINE (-1.0)
+
+/* <g class="cls"> and its end: the parts of a picture ("plot", "legend",
+   "caption", "title") as groups a reader or a test can pick out. */
+void plot_group_begin(strbuf *b, const char *cls);
+void plot_group_end(strbuf *b);
+/* A title centred over [x, x + width] from top down, size px, in
+   <g class="title">, broken at spaces to fit width: returns the height
+   used. */
+double plot_title(strbuf *b, double x, double top, double width, double size, const char *text);
+/* The outline of the data box [x0, x1] x [y0, y1] in style s, cut to the
+   area (nothing when it lies outside). */
+void plot_box(strbuf *b, const plot_area *a, double x0, double x1, double y0, double y1,
+              plot_style s);
+/* The W x H document (plot_begin, title escaped) around what body holds,
+   and plot_end: malloc'd text (caller frees), or NULL when out of memory.
+   body is emptied.  Lets a picture lay out its parts first and size the
+   document from the heights they return. */
+char *plot_document(strbuf *body, double W, double H, const char *title);
 
 #endif
