@@ -10,6 +10,7 @@
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
+#   make install   build/colimpact to $(PREFIX)/bin, man/colimpact.1 to $(PREFIX)/share/man/man1
 #   make docs      regenerate docs/ pictures (the README's map, history, sweep, chart from its CSV, figures)
 #   make figures   the paper's figures and their statement table (docs/figures/)
 #   make chart     the speed-accuracy chart and the failure map (docs/chart.*, docs/failure_map.*)
@@ -31,7 +32,7 @@ APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev libmicrohttpd-dev \
            libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml \
            python3-prometheus-client \
-           librsvg2-bin
+           librsvg2-bin groff-base
 BENCH_PKGS = wrk
 PYTHON   = /usr/bin/python3
 
@@ -47,7 +48,7 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart chart-svg figures contract contract-deps property
+        format docs chart chart-svg figures install contract contract-deps property
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -257,6 +258,13 @@ contract: deps
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) COLIMPACT_REQUIRE_CONTRACT_TOOLS=1 \
 	  PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration/test_prism.py
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact $(PYTHON) tests/contract/run_contract.py
+
+# The binary and its man page (PREFIX /usr/local; DESTDIR for a staged install).
+PREFIX ?= /usr/local
+install: $(BUILD)/colimpact
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 755 $(BUILD)/colimpact $(DESTDIR)$(PREFIX)/bin/colimpact
+	install -m 644 man/colimpact.1 $(DESTDIR)$(PREFIX)/share/man/man1/colimpact.1
 
 # Serves on 127.0.0.1:8080 with the cache colimpact.db in this directory.
 run: deps

@@ -7,7 +7,8 @@
  *   colimpact regions [FILE|-]   region map request (regions_handler.h)
  *   colimpact boundary [FILE|-]  boundary points on a line (boundary_handler.h)
  *   colimpact design   [FILE|-]  allowable speed or mass in SI (design_handler.h)
- *   colimpact serve   [flags]    the HTTP server (http.h)
+ *   colimpact serve   [flags]    the HTTP server (http.h; its options serve_config.h)
+ *   colimpact help [COMMAND]     the usage, or one command's
  *   colimpact --version
  *
  * The response goes to stdout with a trailing newline; exit 0 on success,
@@ -18,6 +19,7 @@
 #include "batch.h"
 #include "handler.h"
 #include "http.h"
+#include "serve_config.h"
 
 #include <gsl/gsl_errno.h>
 
@@ -27,47 +29,87 @@
 #include <string.h>
 
 static const char usage_text[] =
-    "usage: colimpact solve   [FILE|-]   solve request (JSON) -> solve response\n"
-    "       colimpact batch   [FILE|-]   JSON lines of solve requests -> one answer line each\n"
-    "                                    (at most 100000 request lines)\n"
-    "       colimpact regions [FILE|-]   regions request -> interaction curves (JSON or SVG)\n"
-    "       colimpact sweep   [FILE|-]   sweep request (JSON) -> C_R and peak loads along m or v\n"
-    "       colimpact boundary [FILE|-]  boundary request -> the boundary points on a line\n"
-    "       colimpact design   [FILE|-]  design request -> allowable impact speed or mass (SI)\n"
-    "       colimpact serve   [--bind 127.0.0.1] [--port 8080] [--db colimpact.db]\n"
-    "                         [--threads N] [--max-inflight N] [--cache-rows N]\n"
-    "                         [--cache-mb N] [--cache-queue N] [--max-request-seconds N]\n"
-    "                         [--long-threads N] [--long-queue N] [--short-lane-ms X]\n"
-    "                         [--max-connections N] [--max-connections-per-ip N]\n"
-    "                         [--request-read-seconds N] [--idle-answer-seconds N]\n"
-    "                         [--log-format text|json]\n"
-    "         --max-request-seconds N  work budget of one request (default 30; 0 = none):\n"
-    "                          refused before any work when its estimate is over\n"
-    "                          (422 limit_exceeded), stopped at the deadline (503\n"
-    "                          deadline_exceeded); a client that leaves stops its work\n"
-    "         --short-lane-ms X  work estimated above X ms (default 20) runs in the long\n"
-    "                          lane, so that it never holds a thread that cheap requests\n"
-    "                          (health, cache hits, small solves) need\n"
-    "         --long-threads N --long-queue N  the long lane's workers (default: --threads)\n"
-    "                          and waiting places (default 16); when both are taken a\n"
-    "                          long request is answered 503 with Retry-After at once\n"
-    "         --max-connections N  open at once (default 8192, or what the open-file\n"
-    "                          limit allows); --max-connections-per-ip N (default 128)\n"
-    "         --request-read-seconds N  a request's headers and body must arrive within\n"
-    "                          N s of the connection's start or of its previous answer\n"
-    "                          (default 10; 0 = no limit); then the connection is closed\n"
-    "         --idle-answer-seconds N  an answer the client does not read for N s is\n"
-    "                          dropped with its connection (default 30)\n"
-    "         --cache-rows N   rows kept in the cache (default 100000)\n"
-    "         --cache-mb N     MiB of keys and compressed bodies kept (default 512)\n"
-    "         --cache-queue N  answers waiting to be written, at most (default 1024;\n"
-    "                          more are served but not cached)\n"
-    "         past --cache-rows or --cache-mb the oldest rows are evicted\n"
-    "         --log-format F   the request log on stderr, one line per answer: text\n"
-    "                          (default) or json (one object a line)\n"
-    "       colimpact --version\n"
-    "       colimpact --warning-codes   the names of warning_codes, one a line\n"
-    "Exit status: 0 ok, 2 bad request, 1 computation failed.\n";
+    "usage: colimpact COMMAND [FILE|-]   answer one request (JSON from FILE, or stdin)\n"
+    "       colimpact serve [OPTION VALUE]...   the HTTP service\n"
+    "       colimpact help [COMMAND]   this text, or what COMMAND reads and writes\n"
+    "       colimpact --version | --warning-codes\n"
+    "Commands:\n"
+    "  solve     solve request -> solve response (JSON, CSV or SVG)\n"
+    "  batch     JSON lines of solve requests -> one answer line each\n"
+    "  sweep     sweep request -> C_R and peak loads along m, v, mass or v0\n"
+    "  regions   regions request -> interaction curves and regions (JSON or SVG)\n"
+    "  boundary  boundary request -> the boundary points on one line of the plane\n"
+    "  design    design request -> allowable impact speed or mass (SI)\n"
+    "  serve     the HTTP service: colimpact serve --help lists its options\n"
+    "Exit status: 0 ok, 2 bad request or usage, 1 computation failed.\n"
+    "The README and man colimpact say more; api/openapi.yaml is the contract.\n";
+
+/* What each request command reads and writes (colimpact help CMD, CMD --help). */
+typedef struct {
+    const char *name, *text;
+} command_help;
+
+static const command_help commands[] = {
+    {"solve", "the answer of POST /v1/solve: C_R, region, peak loads, contacts, warnings and\n"
+              "the histories; \"format\": \"csv\" or \"svg\" for a table or a picture.\n"
+              "Example: api/examples/solve_first_order.json"},
+    {"batch", "one solve request per line (at most 100000 lines), one answer line each, in\n"
+              "order; a bad line is answered by its error object and the rest go on."},
+    {"sweep", "the answer of POST /v1/sweep: C_R, region and primary peak at each value of\n"
+              "m or v (fixed), or mass or v0 (physical); \"format\": \"csv\" or \"svg\".\n"
+              "Example: api/examples/sweep_m.json"},
+    {"regions", "the answer of POST /v1/regions: the interaction curves C_R = 0.98 and 0 and\n"
+                "the Euler line in the m-v plane; \"format\": \"svg\" for the map.\n"
+                "Example: api/examples/regions_fig10.json"},
+    {"boundary", "the answer of POST /v1/boundary: every point where C_R crosses 0.98 or 0\n"
+                 "along one line (v or m fixed).  Example: api/examples/boundary_v01.json"},
+    {"design", "the answer of POST /v1/design: the impact speeds or masses (SI) that keep a\n"
+               "column linear or out of collapse.  Example: api/examples/design_tube.json"},
+};
+
+#define N_COMMANDS (int)(sizeof commands / sizeof commands[0])
+
+/* The help of command name to out: 0, or 2 (to err) when there is none. */
+static int command_usage(const char *name, FILE *out)
+{
+    if (strcmp(name, "serve") == 0) {
+        sc_help(out);
+        return 0;
+    }
+    for (int i = 0; i < N_COMMANDS; i++)
+        if (strcmp(commands[i].name, name) == 0) {
+            fprintf(out,
+                    "usage: colimpact %s [FILE|-]\nReads one JSON request from FILE (stdin "
+                    "without FILE, or with -) and writes\n%s\nExit status: 0 ok, 2 bad "
+                    "request (the error object of HTTP 400/413), 1 computation failed.\n",
+                    name, commands[i].text);
+            return 0;
+        }
+    fprintf(stderr, "colimpact: no command '%s' (colimpact help lists them)\n", name);
+    return 2;
+}
+
+/* A request command's arguments: at most one, a file or "-"; --help or -h
+   asks for its help.  Returns -1 to go on (*path set), else the exit code. */
+static int request_args(int argc, char **argv, const char **path)
+{
+    *path = "-";
+    if (argc > 3) {
+        fprintf(stderr, "colimpact %s: one FILE at most (colimpact help %s)\n", argv[1], argv[1]);
+        return 2;
+    }
+    if (argc < 3)
+        return -1;
+    if (strcmp(argv[2], "--help") == 0 || strcmp(argv[2], "-h") == 0)
+        return command_usage(argv[1], stdout) == 0 && fflush(stdout) == 0 ? 0 : 1;
+    if (argv[2][0] == '-' && argv[2][1] != '\0') {
+        fprintf(stderr, "colimpact %s: unknown option %s (colimpact help %s)\n", argv[1], argv[2],
+                argv[1]);
+        return 2;
+    }
+    *path = argv[2];
+    return -1;
+}
 
 /* Print the reply body and return the exit code for its status. */
 static int emit(const hd_reply *r)
@@ -135,11 +177,10 @@ static int cmd_request(int argc, char **argv, int which)
     size_t len = 0;
     int rc;
 
-    if (argc > 3) {
-        fputs(usage_text, stderr);
-        return 2;
-    }
-    if (read_request(argc == 3 ? argv[2] : "-", &buf, &len, &reply) == 0) {
+    const char *path;
+    if ((rc = request_args(argc, argv, &path)) >= 0)
+        return rc;
+    if (read_request(path, &buf, &len, &reply) == 0) {
         int svg = 0;
         if (which == CMD_SWEEP)
             hd_sweep(buf, len, hd_threads(), &reply);
@@ -161,15 +202,12 @@ static int cmd_request(int argc, char **argv, int which)
 /* JSON lines from the file (or stdin), answered line by line. */
 static int cmd_batch(int argc, char **argv)
 {
-    const char *path = argc == 3 ? argv[2] : "-";
-    int is_stdin = strcmp(path, "-") == 0, rc;
-    FILE *f;
-
-    if (argc > 3) {
-        fputs(usage_text, stderr);
-        return 2;
-    }
-    f = is_stdin ? stdin : fopen(path, "rb");
+    const char *path;
+    int rc = request_args(argc, argv, &path);
+    if (rc >= 0)
+        return rc;
+    int is_stdin = strcmp(path, "-") == 0;
+    FILE *f = is_stdin ? stdin : fopen(path, "rb");
     if (!f) {
         hd_reply err;
         hd_reply_error(&err, 400, "io_error", "file", "cannot open %s: %s", path, strerror(errno));
@@ -183,106 +221,14 @@ static int cmd_batch(int argc, char **argv)
     return rc;
 }
 
-/* A whole decimal number in [lo, hi], or -1. */
-static long parse_count(const char *s, long lo, long hi)
-{
-    char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
-        return -1;
-    return v;
-}
-
-/* A number of milliseconds in [0, 1e7] (--short-lane-ms): 0, or -1. */
-static int parse_ms(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (errno || end == s || *end || !(v >= 0.0 && v <= 1e7))
-        return -1;
-    *out = v;
-    return 0;
-}
-
-/* --log-format: 0 text, 1 json, -1 neither. */
-static int parse_log_format(const char *s)
-{
-    return strcmp(s, "text") == 0 ? 0 : strcmp(s, "json") == 0 ? 1 : -1;
-}
-
-/* The options of connections and the log: 1 when opt is one of them and
-   val valid (cfg set), else 0. */
-static int connection_option(http_config *cfg, const char *opt, const char *val)
-{
-    long n = 0;
-    if (strcmp(opt, "--max-connections") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
-        cfg->max_connections = (int)n;
-    else if (strcmp(opt, "--max-connections-per-ip") == 0 &&
-             (n = parse_count(val, 0, 1000000L)) >= 0)
-        cfg->max_connections_per_ip = (int)n;
-    else if (strcmp(opt, "--request-read-seconds") == 0 && (n = parse_count(val, 0, 3600)) >= 0)
-        cfg->request_read_s = (int)n;
-    else if (strcmp(opt, "--idle-answer-seconds") == 0 && (n = parse_count(val, 1, 3600)) >= 0)
-        cfg->conn_timeout_s = (int)n;
-    else if (strcmp(opt, "--log-format") == 0 && (n = parse_log_format(val)) >= 0)
-        cfg->log_json = (int)n;
-    else
-        return 0;
-    return 1;
-}
-
 static int cmd_serve(int argc, char **argv)
 {
     http_config cfg;
-    http_config_default(&cfg);
-    for (int i = 2; i < argc; i++) {
-        const char *opt = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        long n = 0;
-        if (strcmp(opt, "--help") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
-        if (!val) {
-            fprintf(stderr, "colimpact serve: %s needs a value\n", opt);
-            return 2;
-        }
-        i++;
-        if (strcmp(opt, "--bind") == 0)
-            cfg.bind = val;
-        else if (strcmp(opt, "--db") == 0)
-            cfg.db = val;
-        else if (strcmp(opt, "--port") == 0 && (n = parse_count(val, 0, 65535)) >= 0)
-            cfg.port = (int)n;
-        else if (strcmp(opt, "--threads") == 0 && (n = parse_count(val, 1, 64)) >= 0)
-            cfg.threads = (int)n;
-        else if (strcmp(opt, "--max-inflight") == 0 && (n = parse_count(val, 1, 4096)) >= 0)
-            cfg.max_inflight = (int)n;
-        else if (strcmp(opt, "--cache-rows") == 0 && (n = parse_count(val, 1, 100000000L)) >= 0)
-            cfg.cache_rows = n;
-        else if (strcmp(opt, "--cache-mb") == 0 &&
-                 (n = parse_count(val, 1, 16L * 1024 * 1024)) >= 0)
-            cfg.cache_bytes = (long long)n * 1024 * 1024;
-        else if (strcmp(opt, "--max-request-seconds") == 0 &&
-                 (n = parse_count(val, 0, (long)CI_MAX_SECONDS_MAX)) >= 0)
-            cfg.max_request_s = (int)n;
-        else if (strcmp(opt, "--cache-queue") == 0 && (n = parse_count(val, 1, 1000000L)) >= 0)
-            cfg.cache_queue = (int)n;
-        else if (strcmp(opt, "--long-threads") == 0 && (n = parse_count(val, 1, 64)) >= 0)
-            cfg.long_threads = (int)n;
-        else if (strcmp(opt, "--long-queue") == 0 && (n = parse_count(val, 0, 4096)) >= 0)
-            cfg.long_queue = (int)n;
-        else if (strcmp(opt, "--short-lane-ms") == 0 && parse_ms(val, &cfg.short_lane_ms) == 0)
-            ;
-        else if (connection_option(&cfg, opt, val))
-            ;
-        else {
-            fprintf(stderr, "colimpact serve: bad option or value: %s %s\n", opt, val);
-            fputs(usage_text, stderr);
-            return 2;
-        }
-    }
+    int rc = sc_parse(&cfg, argc - 2, argv + 2, stdout, stderr);
+    if (rc == 1)
+        return fflush(stdout) == 0 ? 0 : 1;
+    if (rc != 0)
+        return 2;
     return http_serve(&cfg);
 }
 
@@ -303,10 +249,13 @@ int main(int argc, char **argv)
             printf("%s\n", ci_warning_name((ci_warning_code)c));
         return fflush(stdout) == 0 ? 0 : 1;
     }
-    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        (strcmp(argv[1], "help") == 0 && argc == 2)) {
         fputs(usage_text, stdout);
-        return 0;
+        return fflush(stdout) == 0 ? 0 : 1;
     }
+    if (strcmp(argv[1], "help") == 0)
+        return argc == 3 ? command_usage(argv[2], stdout) : 2;
     if (strcmp(argv[1], "solve") == 0)
         return cmd_request(argc, argv, CMD_SOLVE);
     if (strcmp(argv[1], "batch") == 0)
