@@ -5,11 +5,15 @@
  *
  * Text (fields separated by one space; a request target's bytes outside
  * printable ASCII, spaces and backslashes written \xHH):
+ *
  *   TIME CLIENT METHOD TARGET STATUS BYTES DURATIONms CACHE MODEL ID
- *   2026-12-22T11:33:17.123Z 127.0.0.1 POST /v1/solve 200 1536 0.812ms miss first_order
- * 5f3a9c0e12ab34cd JSON: {"time", "client", "method", "path", "status", "bytes", "duration_ms",
- * "cache", "model", "request_id"} (cache and model null where the text says "-"; a target's bytes
- * outside printable ASCII written \u00HH).
+ *
+ * for instance "2026-12-22T11:33:17.123Z 127.0.0.1 POST /v1/solve 200 1536
+ * 0.812ms miss first_order 5f3a9c0e12ab34cd" (one line).  JSON: one object
+ * a line, {"time", "client", "method", "path", "status", "bytes",
+ * "duration_ms", "cache", "model", "request_id"}, cache and model null
+ * where the text says "-", a target's bytes outside printable ASCII
+ * written \u00HH.
  *
  * Each line is formatted whole and written with one write(2): the lines
  * of two threads do not mix (on a pipe, while a line is within PIPE_BUF).
