@@ -186,7 +186,8 @@ def test_v1_file_upgraded_rows_hit(make_server, tmp_path):
 
 def test_cache_flags_checked():
     """--cache-mb and --cache-queue take a whole number >= 1 (exit 2
-    otherwise, with the usage); the usage documents both."""
+    otherwise, the flag, the value and the range named); serve --help
+    documents both."""
     import subprocess
 
     from conftest import BIN
@@ -194,6 +195,6 @@ def test_cache_flags_checked():
     for args in (["--cache-mb", "0"], ["--cache-mb", "1.5"], ["--cache-queue", "0"], ["--cache-queue", "x"]):
         r = subprocess.run([BIN, "serve", "--port", "0"] + args, capture_output=True, timeout=10)
         assert r.returncode == 2, (args, r.returncode)
-        assert b"usage" in r.stderr
-    usage = subprocess.run([BIN, "--help"], capture_output=True, timeout=10).stdout.decode()
+        assert (args[0] + " " + args[1]).encode() in r.stderr and b"whole number" in r.stderr
+    usage = subprocess.run([BIN, "serve", "--help"], capture_output=True, timeout=10).stdout.decode()
     assert "--cache-mb N" in usage and "--cache-queue N" in usage and "default 512" in usage

@@ -57,7 +57,7 @@ def nofile():
 def default_per_ip():
     """The per-address limit's default, as `colimpact serve --help` says it."""
     out = subprocess.run([BIN, "serve", "--help"], capture_output=True, text=True, timeout=10).stdout
-    m = re.search(r"--max-connections-per-ip N \(default ([0-9]+)\)", out)
+    m = re.search(r"--max-connections-per-ip N\n.*\n.*; default ([0-9]+); env ", out)
     assert m, "serve --help does not say the default of --max-connections-per-ip:\n%s" % out
     return int(m.group(1))
 
