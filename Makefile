@@ -121,7 +121,7 @@ $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
 
 # Tests find the binary and the examples through these variables.  The
 # Criterion suite, then the HTTP integration tests against the real server.
-check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/paper_figures
+check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/paper_figures $(BUILD)/chart
 	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
 	$(BUILD)/test_bench $(TEST_ARGS)
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) PYTHONDONTWRITEBYTECODE=1 \
