@@ -27,9 +27,9 @@ OPT     ?= -O2 -g -fno-math-errno
 # -MMD -MP: each object's header dependencies, written beside it (.d).
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -Iinclude -Icore -Iserver -MMD -MP
 LDLIBS   = -lgsl -lgslcblas -lm -lpthread
-APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lcjson -lpthread $(LDLIBS)
+APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lz -lcjson -lpthread $(LDLIBS)
 
-DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev libmicrohttpd-dev \
+DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev zlib1g-dev libmicrohttpd-dev \
            libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml \
            python3-prometheus-client \
            librsvg2-bin groff-base

@@ -301,6 +301,8 @@ static void write_verdict(const verdict *vd, hd_reply *out)
     out->http_status = out->body ? 200 : 500;
     if (!out->body)
         hd_reply_error(out, 500, "out_of_memory", NULL, "out of memory");
+    else /* the same bytes for the same point: the same tag */
+        hd_note_answer(out->body, strlen(out->body));
 }
 
 /* The region of the checked point vd->p. */

@@ -64,6 +64,7 @@ int hd_cache_answer(struct cache_db *db, const char *key, hd_reply *out, hd_cach
             *state = HD_CACHE_MISS;
         return 0;
     }
+    hd_note_answer(hit, hit_len);
     out->body = hd_mark_cached(hit);
     out->http_status = 200;
     hd_note_cache_hit();
@@ -77,6 +78,7 @@ void hd_cache_keep(struct cache_db *db, const char *key, const hd_reply *out, hd
     if (!db || !key)
         return;
     hd_note_cache_miss();
+    hd_note_answer(out->body, strlen(out->body));
     if (cache_put(db, key, out->body, strlen(out->body)) != CACHE_OK && state)
         *state = HD_CACHE_WRITE_FAILED;
 }
@@ -128,6 +130,7 @@ static int solve_hit(cache_db *db, const char *key, hd_format f, hd_reply *out,
             *state = HD_CACHE_MISS;
         return 0;
     }
+    hd_note_answer(hit, hit_len);
     out->body = f == HD_FORMAT_JSON ? hd_mark_cached(hit) : hit;
     out->http_status = 200;
     out->content_type = type_of(f);

@@ -13,6 +13,7 @@
 #include "cache_writer.h"
 #include "clock.h"
 #include "handler.h"
+#include "http_nice.h"
 #include "http_strict.h"
 #include "jsonw.h"
 #include "lane.h"
@@ -46,12 +47,14 @@ typedef struct request request;
 
 /* One endpoint (the table `routes` below): its path, the methods it allows
    (the Allow value), whether it reads a request body, whether it computes
-   (then it is budgeted and runs in a lane: start_compute) and the function
-   that answers it into rq->rep (and rq->cs, rq->svg).  A new endpoint is
-   one line of the table and its run function. */
+   (then it is budgeted and runs in a lane: start_compute), whether its 200
+   carries the entity tag of its answer (the cached answers: ETag, and a
+   304 for If-None-Match on GET and HEAD) and the function that answers it
+   into rq->rep (and rq->cs, rq->svg).  A new endpoint is one line of the
+   table and its run function. */
 typedef struct {
     const char *path, *allow;
-    int body, computes;
+    int body, computes, tagged;
     void (*run)(server *sv, request *rq);
 } route;
 
@@ -81,8 +84,9 @@ struct request {
     int method_ok;
     int bad_media; /* a POST body not declared JSON: the 415 in media */
     int too_large;
-    int answered; /* a response is queued (413 on the headers) */
-    strbuf body;  /* the request body as it arrives (at most HD_MAX_BODY) */
+    int preflight; /* a CORS preflight granted: the 204 */
+    int answered;  /* a response is queued (413 on the headers) */
+    strbuf body;   /* the request body as it arrives (at most HD_MAX_BODY) */
     double t0;
     uintptr_t target_end; /* where the raw target's string ends (on_uri) */
     hs_refusal early;     /* refused before routing, answered at once */
@@ -127,6 +131,7 @@ void http_config_default(http_config *cfg)
     cfg->long_queue = HTTP_LONG_QUEUE_DEFAULT;
     cfg->short_lane_ms = HTTP_SHORT_LANE_MS_DEFAULT;
     cfg->max_request_s = HTTP_MAX_REQUEST_S_DEFAULT;
+    cfg->n_cors_origin = 0;
 }
 
 /* Whether method is one of allow's ", "-separated methods (the Allow value). */
@@ -141,7 +146,9 @@ static int method_allowed(const char *allow, const char *method)
     return 0;
 }
 
-/* Queue body (malloc'd, taken over) as the answer, with n headers. */
+/* Queue body (malloc'd, taken over) as the answer, with n headers.  The
+   library sends no body on a HEAD or a 304, only its Content-Length (so a
+   304 keeps the body the 200 would have sent: RFC 9110 8.6). */
 static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *body, size_t len,
                               const char *ctype, const header *h, int n)
 {
@@ -152,7 +159,8 @@ static enum MHD_Result answer(struct MHD_Connection *conn, int status, char *bod
         free(body);
         return MHD_NO;
     }
-    MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, ctype);
+    if (ctype) /* none on a 204 or 304: no body */
+        MHD_add_response_header(r, MHD_HTTP_HEADER_CONTENT_TYPE, ctype);
     for (int i = 0; i < n; i++)
         if (h[i].name)
             MHD_add_response_header(r, h[i].name, h[i].value);
@@ -330,11 +338,16 @@ static void run_batch(server *sv, request *rq)
 }
 
 static const route routes[] = {
-    {"/healthz", "GET, HEAD", 0, 0, run_health}, {"/v1/version", "GET, HEAD", 0, 0, run_version},
-    {"/v1/solve", "POST", 1, 1, run_solve},      {"/v1/sweep", "POST", 1, 1, run_sweep},
-    {"/v1/regions", "POST", 1, 1, run_regions},  {"/v1/classify", "GET, HEAD", 0, 1, run_classify},
-    {"/v1/batch", "POST", 1, 1, run_batch},      {"/v1/boundary", "POST", 1, 1, run_boundary},
-    {"/v1/design", "POST", 1, 1, run_design},    {"/metrics", "GET, HEAD", 0, 0, run_metrics},
+    {"/healthz", "GET, HEAD", 0, 0, 0, run_health},
+    {"/v1/version", "GET, HEAD", 0, 0, 0, run_version},
+    {"/v1/solve", "POST", 1, 1, 1, run_solve},
+    {"/v1/sweep", "POST", 1, 1, 0, run_sweep},
+    {"/v1/regions", "POST", 1, 1, 1, run_regions},
+    {"/v1/classify", "GET, HEAD", 0, 1, 1, run_classify},
+    {"/v1/batch", "POST", 1, 1, 0, run_batch},
+    {"/v1/boundary", "POST", 1, 1, 1, run_boundary},
+    {"/v1/design", "POST", 1, 1, 1, run_design},
+    {"/metrics", "GET, HEAD", 0, 0, 0, run_metrics},
 };
 
 enum { N_ROUTES = sizeof routes / sizeof routes[0] };
@@ -490,7 +503,7 @@ static void account(server *sv, const request *rq, const char *url, const char *
     double ms = clock_ms() - rq->t0;
     const route *r = route_of(url);
     mx_request(sv->mx, r ? (int)(r - routes) : -1, status, ms / 1e3);
-    if (status < 200 || status > 299)
+    if ((status < 200 || status > 299) && status != 304) /* a 304 is the answer, not a refusal */
         mx_refused(sv->mx, reason_of(rq, status, body));
     mx_noted(sv->mx, &rq->note);
     struct timespec now;
@@ -500,7 +513,7 @@ static void account(server *sv, const request *rq, const char *url, const char *
                   method,
                   rq->target ? rq->target : url,
                   status,
-                  strcmp(method, "HEAD") == 0 ? 0 : (long long)len,
+                  strcmp(method, "HEAD") == 0 || status == 304 ? 0 : (long long)len,
                   ms,
                   cache_word(rq->cs),
                   hd_note_model(&rq->note),
@@ -508,36 +521,156 @@ static void account(server *sv, const request *rq, const char *url, const char *
     rl_write(STDERR_FILENO, &e, sv->cfg->log_json ? RL_JSON : RL_TEXT);
 }
 
+/* The headers of an answer beside Content-Type. */
+enum { MAX_HEADERS = 12 };
+typedef struct {
+    header h[MAX_HEADERS];
+    int n;
+    int vary_encoding;      /* a 200 large enough to be sent gzip-coded */
+    char etag[HN_ETAG_MAX]; /* the ETag's value */
+    char vary[32];          /* the Vary value */
+} out_headers;
+
+static void add_header(out_headers *o, const char *name, const char *value)
+{
+    if (name && o->n < MAX_HEADERS)
+        o->h[o->n++] = (header){name, value};
+}
+
+/* An answer's status and body (malloc'd), len bytes. */
+typedef struct {
+    int status;
+    char *body;
+    size_t len;
+} payload;
+
+static const char *request_header(struct MHD_Connection *conn, const char *name)
+{
+    return MHD_lookup_connection_value(conn, MHD_HEADER_KIND, name);
+}
+
+/* What the client may read across origins (CORS), and send. */
+#define CORS_EXPOSE        "X-Cache, X-Request-Id, Retry-After, ETag, Allow, Accept-Post"
+#define CORS_ALLOW_HEADERS "Content-Type, Accept, X-Request-Id, If-None-Match, Accept-Encoding"
+#define CORS_MAX_AGE       "600"
+
+/* Whether the request's Origin is one of --cors-origin's: 0 no, 1 named, 2 by "*". */
+static int cors_match(const server *sv, struct MHD_Connection *conn)
+{
+    const char *origin = request_header(conn, "Origin");
+    int m = 0;
+    for (int i = 0; i < sv->cfg->n_cors_origin && m != 1; i++) {
+        int k = hn_origin_match(sv->cfg->cors_origin[i], origin);
+        m = k > m || k == 1 ? k : m;
+    }
+    return m;
+}
+
+/* A CORS preflight the service grants: OPTIONS with Access-Control-Request-Method
+   from an origin --cors-origin names. */
+static int is_preflight(const server *sv, struct MHD_Connection *conn, const char *method)
+{
+    return sv->cfg->n_cors_origin > 0 && strcmp(method, "OPTIONS") == 0 &&
+           request_header(conn, "Access-Control-Request-Method") && cors_match(sv, conn);
+}
+
+/* The CORS headers of an answer to a matching origin (none otherwise). */
+static void cors_headers(const server *sv, struct MHD_Connection *conn, const request *rq,
+                         out_headers *o)
+{
+    int m = sv->cfg->n_cors_origin > 0 ? cors_match(sv, conn) : 0;
+    if (!m)
+        return;
+    add_header(o, "Access-Control-Allow-Origin", m == 2 ? "*" : request_header(conn, "Origin"));
+    if (rq->preflight) {
+        add_header(o, "Access-Control-Allow-Methods", rq->route->allow);
+        add_header(o, "Access-Control-Allow-Headers", CORS_ALLOW_HEADERS);
+        add_header(o, "Access-Control-Max-Age", CORS_MAX_AGE);
+    } else {
+        add_header(o, "Access-Control-Expose-Headers", CORS_EXPOSE);
+    }
+}
+
+static int is_get_or_head(const char *method)
+{
+    return strcmp(method, "GET") == 0 || strcmp(method, "HEAD") == 0;
+}
+
+/* A 200's entity tag (the cached answers), If-None-Match (GET and HEAD:
+   a 304 without a body; ignored on POST, README) and gzip (when accepted
+   and at least HN_GZIP_MIN bytes; its own tag). */
+static void nice_body(struct MHD_Connection *conn, const char *method, const request *rq,
+                      out_headers *o, payload *p)
+{
+    int big = p->len >= HN_GZIP_MIN;
+    int gz = big && hn_accepts_gzip(request_header(conn, MHD_HTTP_HEADER_ACCEPT_ENCODING));
+    int tagged = rq->route && rq->route->tagged && rq->note.has_answer;
+    o->vary_encoding = big;
+    char *z = NULL;
+    size_t zn = 0;
+    if (gz && hn_gzip(p->body, p->len, &z, &zn) == 0) {
+        free(p->body);
+        p->body = z;
+        p->len = zn;
+    } else {
+        gz = 0; /* out of memory: sent plain after all */
+    }
+    if (tagged) {
+        hn_etag(rq->note.answer_hash, gz, o->etag);
+        add_header(o, MHD_HTTP_HEADER_ETAG, o->etag);
+    }
+    if (tagged && is_get_or_head(method) &&
+        hn_none_match(request_header(conn, MHD_HTTP_HEADER_IF_NONE_MATCH), o->etag))
+        p->status = 304; /* the body stays for its length: answer() */
+    else if (gz) {
+        add_header(o, MHD_HTTP_HEADER_CONTENT_ENCODING, "gzip");
+    }
+}
+
 /* Queue the answer in rq->rep (taken over), with rq->extra (Allow,
-   Retry-After, ...), X-Request-Id, and X-Cache when the cache was asked;
-   count and log it. */
+   Retry-After, ...), X-Request-Id, X-Cache when the cache was asked,
+   ETag, gzip and CORS (nice_body, cors_headers); count and log it. */
 static enum MHD_Result send_answer(server *sv, struct MHD_Connection *conn, const char *url,
                                    const char *method, request *rq)
 {
-    int status = rq->rep.http_status;
-    char *body = rq->rep.body;
+    payload p = {rq->rep.http_status, rq->rep.body, 0};
     const char *ctype = rq->rep.content_type;
-    header h[3] = {rq->extra, {"X-Request-Id", rq->id}, {NULL, NULL}};
+    out_headers o;
+    memset(&o, 0, sizeof o);
+    add_header(&o, rq->extra.name, rq->extra.value);
+    add_header(&o, "X-Request-Id", rq->id);
     hd_budget *b = wd_slot_budget(rq->slot);
     rq->cancel = b ? atomic_load(&b->cancel) : 0;
     rq->rep.body = NULL;
-    wd_slot_end(rq->slot, method, url, status);
+    wd_slot_end(rq->slot, method, url, p.status);
     rq->slot = NULL;
     hd_cache_state cs = rq->cs;
     if (cs == HD_CACHE_HIT || cs == HD_CACHE_MISS || cs == HD_CACHE_WRITE_FAILED)
-        h[2] = (header){"X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss"};
-    if (!body) { /* out of memory even for the error text */
-        status = 500;
-        body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
-                       "\"field\":null}}");
-        if (!body)
+        add_header(&o, "X-Cache", cs == HD_CACHE_HIT ? "hit" : "miss");
+    if (!p.body) { /* out of memory even for the error text */
+        p.status = 500;
+        p.body = dup_str("{\"error\":{\"code\":\"internal\",\"message\":\"out of memory\","
+                         "\"field\":null}}");
+        if (!p.body)
             return MHD_NO;
     }
-    size_t len = strlen(body);
-    account(sv, rq, url, method, status, body, len);
-    if (rq->svg && status == 200)
+    p.len = strlen(p.body);
+    if (rq->svg && p.status == 200)
         ctype = "image/svg+xml";
-    return answer(conn, status, body, len, ctype ? ctype : "application/json", h, 3);
+    if (p.status == 200)
+        nice_body(conn, method, rq, &o, &p);
+    cors_headers(sv, conn, rq, &o);
+    snprintf(o.vary, sizeof o.vary, "%s%s%s", sv->cfg->n_cors_origin ? "Origin" : "",
+             sv->cfg->n_cors_origin && o.vary_encoding ? ", " : "",
+             o.vary_encoding ? "Accept-Encoding" : "");
+    if (o.vary[0])
+        add_header(&o, MHD_HTTP_HEADER_VARY, o.vary);
+    account(sv, rq, url, method, p.status, p.body, p.len);
+    if (p.status == 204 || p.status == 304)
+        ctype = NULL;
+    else if (!ctype)
+        ctype = "application/json";
+    return answer(conn, p.status, p.body, p.len, ctype, o.h, o.n);
 }
 
 /* An error answer decided here, not by a handler. */
@@ -559,6 +692,10 @@ static enum MHD_Result dispatch(server *sv, struct MHD_Connection *conn, const c
         rq->extra = (header){MHD_HTTP_HEADER_CONNECTION, "close"};
     } else if (!r) {
         refuse(rq, 404, "not_found", "no such endpoint", "path");
+    } else if (!rq->method_ok && is_preflight(sv, conn, method)) {
+        rq->rep = (hd_reply){204, dup_str(""), NULL}; /* its headers: cors_headers */
+        rq->cs = HD_CACHE_NONE;
+        rq->preflight = 1;
     } else if (!rq->method_ok) {
         refuse(rq, 405, "method_not_allowed", "method not allowed here (see Allow)", "method");
         rq->extra = (header){MHD_HTTP_HEADER_ALLOW, r->allow};

@@ -13,6 +13,7 @@
 #define HTTP_PER_IP_DEFAULT          128  /* open at once from one address */
 #define HTTP_READ_S_DEFAULT          10   /* for a request's headers and body to arrive */
 #define HTTP_FD_RESERVE              128  /* descriptors kept for all but connections */
+#define HTTP_CORS_MAX                16   /* --cors-origin given at most this often */
 
 typedef struct {
     const char *bind;           /* listen address, IPv4 or IPv6 literal; default 127.0.0.1 */
@@ -35,6 +36,9 @@ typedef struct {
     int log_json;               /* the request log: 0 text lines, 1 JSON objects (reqlog.h) */
     int max_request_s;          /* work budget of a request, seconds (default 30; 0 = none): the
                                    estimate is refused above it, the computation cancelled at it */
+    const char *cors_origin[HTTP_CORS_MAX]; /* comma-separated lists of the origins whose
+                                               pages may call (http_nice.h; "*": any) */
+    int n_cors_origin;                      /* 0: CORS off, no CORS header ever sent */
 } http_config;
 
 /* Defaults as documented (threads from the machine). */

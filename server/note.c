@@ -31,6 +31,21 @@ void hd_note_cache_miss(void)
         tl_note->cache_misses++;
 }
 
+void hd_note_answer(const char *body, size_t len)
+{
+    if (!tl_note || !body)
+        return;
+    /* FNV-1a, 64 bits: fast, stable across builds and restarts; a tag
+       needs no resistance to a client that wants to collide with itself */
+    unsigned long long h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < len; i++) {
+        h ^= (unsigned char)body[i];
+        h *= 0x100000001b3ull;
+    }
+    tl_note->answer_hash = h;
+    tl_note->has_answer = 1;
+}
+
 const char *hd_note_model(const hd_note *n)
 {
     const char *name = "-";

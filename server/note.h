@@ -13,6 +13,8 @@
 
 #include "colimpact/colimpact.h"
 
+#include <stddef.h>
+
 /* The models a solve is answered by (auto always picks one of them). */
 enum { HD_NOTE_MODELS = 3 };
 
@@ -20,6 +22,8 @@ typedef struct {
     long long solves[HD_NOTE_MODELS]; /* by model: ci_model - CI_MODEL_LINEAR */
     long long cache_hits;             /* answers found in the cache */
     long long cache_misses;           /* answers computed and offered to the cache */
+    int has_answer;                   /* answer_hash is set (hd_note_answer) */
+    unsigned long long answer_hash;   /* of the answer as stored: its entity tag (http_nice.h) */
 } hd_note;
 
 /* Bind n (NULL: none) to the calling thread; the caller owns it and keeps
@@ -37,6 +41,12 @@ void hd_note_cache_hit(void);
    dropped): a miss.  A lookup that finds nothing and is then refused (over
    the budget, deferred) is no miss. */
 void hd_note_cache_miss(void);
+
+/* The answer as it is (or would be) stored in the cache, len bytes: its
+   hash becomes the answer's entity tag (the last one noted wins).  A hit
+   notes the stored body before it is marked "cached": true, so the first
+   answer and its repeats share the tag, across restarts too. */
+void hd_note_answer(const char *body, size_t len);
 
 /* The model of the solves n counts: its name when they are all of one
    model, "mixed" when of several, "-" when there were none. */

@@ -389,6 +389,7 @@ void hd_regions(const char *json, size_t len, int threads, struct cache_db *db, 
         size_t hit_len = 0;
         if (cache_get(db, key, &hit, &hit_len) == CACHE_OK) {
             free(key);
+            hd_note_answer(hit, hit_len);
             out->body = *svg ? hit : hd_mark_cached(hit);
             out->http_status = 200;
             hd_note_cache_hit();

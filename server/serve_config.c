@@ -6,6 +6,7 @@
 #include "serve_config.h"
 
 #include "colimpact/colimpact.h"
+#include "http_nice.h"
 
 #include <errno.h>
 #include <stddef.h>
@@ -18,7 +19,8 @@ typedef enum {
     SC_LONG,   /* long in [lo, hi] */
     SC_MIB,    /* long long bytes, given as whole MiB in [lo, hi] */
     SC_MS,     /* double milliseconds in [lo, hi] */
-    SC_FORMAT  /* int: 0 "text", 1 "json" */
+    SC_FORMAT, /* int: 0 "text", 1 "json" */
+    SC_ORIGINS /* the cors_origin lists: repeatable, each a comma-separated list */
 } sc_kind;
 
 typedef struct {
@@ -75,6 +77,13 @@ static const sc_option options[] = {
      "an answer the client does not read for N s is dropped with its connection"},
     {"--log-format", "COLIMPACT_LOG_FORMAT", "text|json", SC_FORMAT, 0, 1, AT(log_json), NULL,
      "the request log on stderr, one line per answer: text, or json (one object a line)"},
+    {"--cors-origin", "COLIMPACT_CORS_ORIGIN", "ORIGINS", SC_ORIGINS, 0, 0, AT(cors_origin),
+     "none (CORS off)",
+     "web pages of these origins (scheme://host[:port], comma-separated, the flag repeatable) "
+     "may call the service from a browser: their requests get Access-Control-Allow-Origin and "
+     "OPTIONS preflights a 204; * lets a page of any origin read every answer (the service "
+     "has no credentials to leak, but any site a user visits can then use a service the "
+     "user's browser reaches, on localhost too); a POST still needs a JSON Content-Type"},
 };
 
 #define N_OPTIONS (int)(sizeof options / sizeof options[0])
@@ -124,6 +133,11 @@ static int set(const sc_option *o, const char *s, http_config *cfg)
         memcpy(field, &v, sizeof v);
         return 0;
     }
+    case SC_ORIGINS:
+        if (!hn_origin_list_ok(s) || cfg->n_cors_origin >= HTTP_CORS_MAX)
+            return -1;
+        cfg->cors_origin[cfg->n_cors_origin++] = s;
+        return 0;
     case SC_MS: {
         char *end;
         errno = 0;
@@ -157,6 +171,9 @@ static void range_text(const sc_option *o, char *buf, size_t cap)
         snprintf(buf, cap, "a non-empty %s", o->meta);
     else if (o->kind == SC_FORMAT)
         snprintf(buf, cap, "text or json");
+    else if (o->kind == SC_ORIGINS)
+        snprintf(buf, cap, "* or origins scheme://host[:port], comma-separated (%d times at most)",
+                 HTTP_CORS_MAX);
     else if (o->kind == SC_MS)
         snprintf(buf, cap, "a number of ms in [%ld, %ld]", o->lo, o->hi);
     else
@@ -194,6 +211,7 @@ int sc_parse(http_config *cfg, int n, char **args, FILE *out, FILE *err)
     http_config_default(cfg);
     if (from_environment(cfg, err) < 0)
         return 2;
+    int listed = 0; /* the first --cors-origin flag replaces the variable's list */
     for (int i = 0; i < n; i++) {
         if (strcmp(args[i], "--help") == 0 || strcmp(args[i], "-h") == 0) {
             sc_help(out);
@@ -209,6 +227,8 @@ int sc_parse(http_config *cfg, int n, char **args, FILE *out, FILE *err)
             fprintf(err, "colimpact serve: %s needs a value (%s)\n", o->flag, o->meta);
             return 2;
         }
+        if (o->kind == SC_ORIGINS && !listed++)
+            cfg->n_cors_origin = 0;
         if (set(o, args[++i], cfg) < 0) {
             char r[96];
             range_text(o, r, sizeof r);
@@ -262,6 +282,8 @@ static void default_text(const sc_option *o, const http_config *d, char *buf, si
         snprintf(buf, cap, "%g", v);
         break;
     }
+    case SC_ORIGINS: /* its dflt says it */
+        break;
     }
 }
 

@@ -34,7 +34,7 @@ Test(metrics, histogram_cumulative_and_counts)
     mx_request(m, 7, 404, 0.001); /* no such endpoint: "other" */
     mx_refused(m, MX_REFUSAL_BAD_REQUEST);
     mx_refused(m, MX_REFUSAL_NOT_FOUND);
-    hd_note n = {{0, 2, 1}, 3, 4};
+    hd_note n = {{0, 2, 1}, 3, 4, 0, 0};
     mx_noted(m, &n);
     mx_gauges g;
     memset(&g, 0, sizeof g);
