@@ -53,7 +53,8 @@ info:
     `Content-Type` (the connection is kept): a web page can send
     `text/plain`, a form or a typeless body to a local server without a
     CORS preflight, but not JSON, and no preflight is granted (`OPTIONS` is
-    a 405).  HEAD is answered on every GET endpoint: the GET's status and
+    a 405) unless the server was started with `--cors-origin` naming the
+    page's origin (CORS below; the 415 holds then too).  HEAD is answered on every GET endpoint: the GET's status and
     headers, no body.  A few malformed requests are refused by
     libmicrohttpd itself before the service sees them, with its own small
     HTML page, and close the connection: a malformed request line (400),
@@ -72,6 +73,33 @@ info:
     to 128 printable ASCII characters without spaces, else one the server
     made; the server's log line for the request has it too.
 
+    CORS is off unless the server runs with `--cors-origin ORIGINS`
+    (comma-separated `scheme://host[:port]`, or `*`): then a request whose
+    `Origin` is listed gets `Access-Control-Allow-Origin` (its origin, or
+    `*` for `*`) and `Access-Control-Expose-Headers` (X-Cache,
+    X-Request-Id, Retry-After, ETag, Allow, Accept-Post), every answer says
+    `Vary: Origin`, and `OPTIONS` with `Access-Control-Request-Method` from
+    a listed origin is the preflight's 204 (each path's `options`).  Any
+    other origin gets no CORS header, and `OPTIONS` stays a 405.
+
+    gzip: an answer of 1024 bytes or more with status 200 is sent
+    `Content-Encoding: gzip` when `Accept-Encoding` takes gzip (`gzip` or
+    `x-gzip` with q > 0, or `*` with q > 0 when gzip is not named;
+    `gzip;q=0` or `identity` alone do not), and says `Vary:
+    Accept-Encoding` coded or not; smaller answers and errors are plain.
+    `Content-Length` is the coded body's; HEAD answers the GET's headers.
+
+    ETag: the 200 of a cached answer (solve, regions, boundary, design
+    while the cache is on; classify always) carries a strong `ETag`, the
+    hash of the answer as the cache stores it: the same for the first
+    answer and its repeats, across restarts with the same cache file
+    (`"cached"` and how the copy was produced are not part of it); the
+    gzip-coded form has its own (`"<hash>-gzip"`).  `If-None-Match` (a
+    list, weak comparison, or `*`) matching it on a GET or HEAD
+    (`/v1/classify`) is a 304 without a body.  On a POST `If-None-Match` is
+    ignored: the target has no current representation (no GET), so the
+    condition holds and the answer is sent, 200, with its ETag.
+
     Numbers in responses read back to exactly the double the service
     computed (shortest of 15, 16 or 17 significant digits); a value that is
     not finite is written as null.
@@ -82,6 +110,22 @@ servers:
     description: "`colimpact serve` (`make run`)"
 paths:
   /v1/solve:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightSolve
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: Solve one impact
       operationId: solve
@@ -166,6 +210,16 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
             X-Cache:
               description: "`hit` (from the cache) or `miss` (computed now; stored by the cache writer unless its queue is full).  Absent while the cache is off (see /healthz): the answer is computed and not stored."
               schema: {type: string, enum: [hit, miss]}
@@ -295,6 +349,22 @@ paths:
                   value: {"error": {"code": "deadline_exceeded", "field": "options.max_seconds",
                                     "message": "the computation passed its deadline of 30 s and was stopped"}}
   /healthz:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightHealthz
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     get:
       summary: Liveness, and whether the result cache is in use
       operationId: healthz
@@ -320,6 +390,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
           content:
             application/json:
               schema:
@@ -361,6 +439,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
         '400':
           description: As GET (a refused request target or header), without the body.
           headers:
@@ -379,6 +465,22 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
   /v1/version:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightVersion
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     get:
       summary: Versions of the service and of each model (part of every cache key)
       operationId: version
@@ -390,6 +492,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
           content:
             application/json:
               schema:
@@ -423,6 +533,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
         '400':
           description: As GET (a refused request target or header), without the body.
           headers:
@@ -441,6 +559,22 @@ paths:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
   /v1/regions:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightRegions
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: Region boundaries (the paper's interaction curves, Figs. 10-11)
       operationId: regions
@@ -476,6 +610,16 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -528,6 +672,22 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
   /v1/sweep:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightSweep
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: C_R and primary peak load along m or v (the paper's Figs. 8, 9, 12, 14)
       operationId: sweep
@@ -576,6 +736,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
           content:
             application/json:
               schema:
@@ -634,6 +802,22 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
   /v1/batch:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightBatch
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: Many solves in one request (design tools, benchmarks)
       operationId: batch
@@ -670,6 +854,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
           content:
             application/json:
               schema:
@@ -725,6 +917,22 @@ paths:
               schema:
                 $ref: '#/components/schemas/Error'
   /v1/boundary:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightBoundary
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: Every boundary point on one line of the (m, v) plane
       operationId: boundary
@@ -762,6 +970,16 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -812,6 +1030,22 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
   /v1/design:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightDesign
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     post:
       summary: Allowable impact speed or mass of a physical column, in SI
       operationId: design
@@ -849,6 +1083,16 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
             X-Cache:
               schema: {type: string, enum: [hit, miss]}
           content:
@@ -899,6 +1143,22 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
   /v1/classify:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightClassify
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     get:
       summary: Region of a point from the cached boundaries
       operationId: classify
@@ -933,13 +1193,26 @@ paths:
         - $ref: '#/components/parameters/ClassifySIV0'
         - $ref: '#/components/parameters/ClassifySIAngleDeg'
         - $ref: '#/components/parameters/ClassifySIImperfection'
+        - $ref: '#/components/parameters/IfNoneMatch'
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '304':
+          $ref: '#/components/responses/NotModified'
         '200':
           description: The region.
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
             X-Cache:
               description: "`hit` or `miss`: the region map of (e, alpha, N) was in the cache or computed now.  Absent while the cache is off."
               schema: {type: string, enum: [hit, miss]}
@@ -1026,13 +1299,26 @@ paths:
         - $ref: '#/components/parameters/ClassifySIV0'
         - $ref: '#/components/parameters/ClassifySIAngleDeg'
         - $ref: '#/components/parameters/ClassifySIImperfection'
+        - $ref: '#/components/parameters/IfNoneMatch'
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '304':
+          $ref: '#/components/responses/NotModified'
         '200':
           description: As GET, without the body.
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
         '400':
           description: As GET (a bad query parameter, a refused request target or header), without the body.
           headers:
@@ -1063,6 +1349,22 @@ paths:
             Retry-After:
               schema: {type: integer, minimum: 1}
   /metrics:
+    options:
+      summary: CORS preflight (only with --cors-origin)
+      operationId: preflightMetrics
+      description: |
+        A browser's preflight before a cross-origin request: a 204 when
+        the server runs with `--cors-origin` and the `Origin` is listed;
+        otherwise a 405 (`Allow` lists the methods), as without CORS.
+      parameters:
+        - $ref: '#/components/parameters/Origin'
+        - $ref: '#/components/parameters/AccessControlRequestMethod'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
     get:
       summary: Counters and gauges of the server, in the Prometheus text format
       operationId: metrics
@@ -1103,6 +1405,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
           content:
             text/plain; version=0.0.4; charset=utf-8:
               schema:
@@ -1132,6 +1442,14 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+            Vary:
+              $ref: '#/components/headers/Vary'
+            Content-Encoding:
+              $ref: '#/components/headers/ContentEncoding'
+            Access-Control-Allow-Origin:
+              $ref: '#/components/headers/AllowOrigin'
+            Access-Control-Expose-Headers:
+              $ref: '#/components/headers/ExposeHeaders'
         '400':
           description: As GET (a refused request target or header), without the body.
           headers:
@@ -1151,6 +1469,28 @@ paths:
               $ref: '#/components/headers/RequestId'
 components:
   headers:
+    ETag:
+      description: >
+        Strong entity tag of a cached answer: 16 hex digits of the hash of
+        the answer as the cache stores it, `-gzip` added for the gzip-coded
+        form.  The same for the same answer across repeats and restarts.
+        `If-None-Match` with it gives a 304 on GET and HEAD and is ignored on
+        POST.
+      schema: {type: string, pattern: '^"[0-9a-f]{16}(-gzip)?"$'}
+    Vary:
+      description: >
+        `Accept-Encoding` on a 200 of 1024 bytes or more (gzip-coded or not);
+        `Origin` on every answer while `--cors-origin` is set.
+      schema: {type: string}
+    ContentEncoding:
+      description: "`gzip` when the answer is 1024 bytes or more and `Accept-Encoding` takes gzip; absent otherwise."
+      schema: {type: string, enum: [gzip]}
+    AllowOrigin:
+      description: "With `--cors-origin`, to a listed `Origin`: that origin, or `*`.  Absent otherwise."
+      schema: {type: string}
+    ExposeHeaders:
+      description: "With `--cors-origin`, to a listed `Origin`: `X-Cache, X-Request-Id, Retry-After, ETag, Allow, Accept-Post`."
+      schema: {type: string}
     RequestId:
       description: >
         The request's id: the request's own `X-Request-Id` when it is 1 to
@@ -1160,6 +1500,29 @@ components:
         request's log line.
       schema: {type: string, minLength: 1, maxLength: 128, pattern: '^[!-~]+$'}
   parameters:
+    IfNoneMatch:
+      name: If-None-Match
+      in: header
+      required: false
+      description: >
+        Entity tags of answers the client holds (`W/` ignored), or `*`: a
+        match is a 304 Not Modified without a body.
+      schema: {type: string}
+      example: '"0000000000000000"'
+    Origin:
+      name: Origin
+      in: header
+      required: true
+      description: The page's origin; the preflight is granted only to one `--cors-origin` lists.
+      schema: {type: string}
+      example: http://localhost:3000
+    AccessControlRequestMethod:
+      name: Access-Control-Request-Method
+      in: header
+      required: true
+      description: The method the page means to send (what makes OPTIONS a preflight).
+      schema: {type: string}
+      example: POST
     RequestId:
       name: X-Request-Id
       in: header
@@ -1264,6 +1627,42 @@ components:
       schema: {type: number, minimum: -1.0e+30, maximum: 1.0e+30}
       example: 1.0e-3
   responses:
+    Preflight:
+      description: |
+        The CORS preflight granted (the server runs with `--cors-origin`
+        and the `Origin` is listed; otherwise `OPTIONS` is a 405): no body.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+        Access-Control-Allow-Origin:
+          required: true
+          description: "The listed `Origin`, or `*` when `--cors-origin` is `*`."
+          schema: {type: string}
+        Access-Control-Allow-Methods:
+          required: true
+          description: "The path's methods: `POST`, or `GET, HEAD`."
+          schema: {type: string}
+        Access-Control-Allow-Headers:
+          required: true
+          description: "`Content-Type, Accept, X-Request-Id, If-None-Match, Accept-Encoding`."
+          schema: {type: string}
+        Access-Control-Max-Age:
+          required: true
+          description: Seconds the browser may keep the preflight's answer (600).
+          schema: {type: integer, minimum: 1}
+        Vary:
+          $ref: '#/components/headers/Vary'
+    NotModified:
+      description: |
+        `If-None-Match` matched the answer's `ETag` (GET and HEAD only): no
+        body; `Content-Length` is the 200's.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+        ETag:
+          $ref: '#/components/headers/ETag'
+        Vary:
+          $ref: '#/components/headers/Vary'
     BadHttp:
       description: |
         A request refused before any route is looked at (see Strict HTTP):

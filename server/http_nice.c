@@ -99,7 +99,7 @@ int hn_gzip(const char *in, size_t n, char **out, size_t *out_len)
     memset(&z, 0, sizeof z);
     /* 15 + 16: a 32 KiB window with the gzip header and trailer */
     if (n > (size_t)UINT32_MAX ||
-        deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        deflateInit2(&z, HN_GZIP_LEVEL, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
         return -1;
     uLong cap = deflateBound(&z, (uLong)n) + 32; /* the bound is zlib's own header's */
     char *buf = malloc(cap);

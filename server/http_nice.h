@@ -14,6 +14,10 @@
 /* Answers below this many bytes are sent plain: gzip saves too little. */
 #define HN_GZIP_MIN 1024
 
+/* zlib's level: 1 costs a third of 6's time for 2% more bytes on a solve
+   answer (README, The HTTP service: gzip). */
+#define HN_GZIP_LEVEL 1
+
 /* An entity tag as sent: the quotes, 16 hex digits, "-gzip", NUL. */
 #define HN_ETAG_MAX 32
 
@@ -22,7 +26,7 @@
    header, "identity" alone, "gzip;q=0" and "*;q=0" do not. */
 int hn_accepts_gzip(const char *accept_encoding);
 
-/* in[0..n) compressed with zlib's deflate in the gzip format (level 6):
+/* in[0..n) compressed with zlib's deflate in the gzip format (HN_GZIP_LEVEL):
    0 with *out (malloc'd) and *out_len, or -1 (out of memory, zlib
    failure) with nothing allocated. */
 int hn_gzip(const char *in, size_t n, char **out, size_t *out_len);

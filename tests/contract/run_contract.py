@@ -2,7 +2,8 @@
 """Portman contract and fuzz tests from api/openapi.yaml, run by newman
 against the real server (`make contract`).
 
-1. Starts `colimpact serve` on a free port with a temporary cache.
+1. Starts `colimpact serve` on a free port with a temporary cache (and
+   --cors-origin http://localhost:3000, the Origin of the preflights).
 2. Writes the contract for Portman into tests/contract/portman/: the same
    document with OpenAPI 3.0's boolean exclusiveMinimum / exclusiveMaximum
    written also in the numeric form, since Portman validates answers as
@@ -58,7 +59,10 @@ def numeric_exclusive(node):
 
 
 def start_server(db):
-    proc = subprocess.Popen([BIN, "serve", "--bind", "127.0.0.1", "--port", "0", "--db", db],
+    # --cors-origin: the contract's OPTIONS operations are preflights from
+    # its Origin parameter's example, granted only to a listed origin
+    proc = subprocess.Popen([BIN, "serve", "--bind", "127.0.0.1", "--port", "0", "--db", db,
+                             "--cors-origin", "http://localhost:3000"],
                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     lines, found = [], {}
     ready = threading.Event()

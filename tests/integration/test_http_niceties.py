@@ -158,7 +158,7 @@ def test_gzip_large_answer(make_server):
     plain = post(s, BIG)
     assert plain.header("X-Cache") == "hit"
     assert gzip.decompress(z.body) == plain.body
-    assert len(z.body) < len(plain.body) / 2
+    assert len(z.body) < len(plain.body) * 0.6
     for ae in ("br;q=1, gzip;q=0.5", "*", "GZIP"):
         r = post(s, BIG, {"Accept-Encoding": ae})
         assert r.header("Content-Encoding") == "gzip", ae
