@@ -23,7 +23,7 @@ RUN make all
 FROM debian:bookworm-slim
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libcjson1 libgsl27 libgslcblas0 libmicrohttpd12 libsqlite3-0 libzstd1 \
+      libcjson1 libgsl27 libgslcblas0 libmicrohttpd12 libsqlite3-0 libzstd1 zlib1g \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --home-dir /data --shell /usr/sbin/nologin colimpact \
  && mkdir -p /data && chown colimpact /data

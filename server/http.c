@@ -3,7 +3,9 @@
  * concurrent solves, one cache connection per worker thread, one log line
  * (reqlog.h) and the counters (metrics.h) per answer, clean shutdown.
  * Every answer is the handler's JSON.  What is refused before routing
- * (framing, request target, Host, media type) is decided by http_strict.h.
+ * (framing, request target, Host, media type) is decided by http_strict.h;
+ * what an answer gains on its way out (gzip, ETag and 304, the opt-in CORS
+ * headers and preflight) by http_nice.h.
  */
 #include "http.h"
 
