@@ -3,27 +3,13 @@
  */
 #include "http_nice.h"
 
+#include "http_strict.h"
+
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <zlib.h>
-
-/* ASCII only: the locale must not change what a name matches. */
-static int lower(int c)
-{
-    return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
-}
-
-static int eq_nocase(const char *a, size_t n, const char *b)
-{
-    if (strlen(b) != n)
-        return 0;
-    for (size_t i = 0; i < n; i++)
-        if (lower((unsigned char)a[i]) != lower((unsigned char)b[i]))
-            return 0;
-    return 1;
-}
 
 static int is_ows(int c)
 {
@@ -66,7 +52,7 @@ static int element_q(const char *p, size_t n)
         size_t len = semi ? (size_t)(semi - p) : n;
         size_t plen = len - 1;
         const char *par = trim(p + 1, &plen);
-        if (plen >= 2 && lower((unsigned char)par[0]) == 'q' && par[1] == '=')
+        if (plen >= 2 && hs_lower((unsigned char)par[0]) == 'q' && par[1] == '=')
             q = qvalue(par + 2, plen - 2); /* another parameter is ignored */
         p += len;
         n -= len;
@@ -84,9 +70,9 @@ int hn_accepts_gzip(const char *ae)
         size_t nlen = semi ? (size_t)(semi - p) : len;
         const char *name = trim(p, &nlen);
         int q = semi ? element_q(semi, len - (size_t)(semi - p)) : 1000;
-        if (eq_nocase(name, nlen, "gzip") || eq_nocase(name, nlen, "x-gzip"))
+        if (hs_eq_nocase(name, nlen, "gzip") || hs_eq_nocase(name, nlen, "x-gzip"))
             gzip_q = q < 0 ? 0 : q;
-        else if (eq_nocase(name, nlen, "*"))
+        else if (hs_eq_nocase(name, nlen, "*"))
             star_q = q < 0 ? 0 : q;
         p += len + (comma ? 1 : 0);
     }
@@ -195,12 +181,12 @@ int hn_origin_match(const char *list, const char *origin)
             if (len < sizeof buf) {
                 memcpy(buf, s, len);
                 buf[len] = '\0';
-                named |= eq_nocase(origin, on, buf);
+                named |= hs_eq_nocase(origin, on, buf);
             }
         }
         p = comma ? comma + 1 : p + strlen(p);
     }
-    if (named && !eq_nocase(origin, on, "null"))
+    if (named && !hs_eq_nocase(origin, on, "null"))
         return 1;
     return star ? 2 : 0;
 }
@@ -210,7 +196,7 @@ static int origin_ok(const char *s, size_t n)
 {
     if (n == 1 && s[0] == '*')
         return 1;
-    if (n == 0 || n >= 256 || eq_nocase(s, n, "null"))
+    if (n == 0 || n >= 256 || hs_eq_nocase(s, n, "null"))
         return 0;
     const char *sep = NULL;
     for (size_t i = 0; i + 2 < n; i++)

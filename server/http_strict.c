@@ -9,17 +9,17 @@
 #include <string.h>
 
 /* ASCII only: the locale must not change what a header name matches. */
-static int lower(int c)
+int hs_lower(int c)
 {
     return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
 }
 
-static int eq_nocase(const char *a, size_t n, const char *b)
+int hs_eq_nocase(const char *a, size_t n, const char *b)
 {
     if (strlen(b) != n)
         return 0;
     for (size_t i = 0; i < n; i++)
-        if (lower((unsigned char)a[i]) != lower((unsigned char)b[i]))
+        if (hs_lower((unsigned char)a[i]) != hs_lower((unsigned char)b[i]))
             return 0;
     return 1;
 }
@@ -46,14 +46,14 @@ void hs_headers_add(hs_headers *h, const char *name, const char *value)
         h->bad_name = name;
     /* A name with whitespace is not one of these even if it spells one:
        it is refused above, not counted. */
-    if (eq_nocase(name, n, "content-length"))
+    if (hs_eq_nocase(name, n, "content-length"))
         h->n_content_length++;
-    else if (eq_nocase(name, n, "transfer-encoding")) {
+    else if (hs_eq_nocase(name, n, "transfer-encoding")) {
         if (h->n_transfer_encoding++ == 0)
             h->transfer_encoding = value;
-    } else if (eq_nocase(name, n, "host"))
+    } else if (hs_eq_nocase(name, n, "host"))
         h->n_host++;
-    else if (eq_nocase(name, n, "content-type")) {
+    else if (hs_eq_nocase(name, n, "content-type")) {
         if (h->n_content_type++ == 0)
             h->content_type = value;
     }
@@ -114,7 +114,7 @@ static int check_codings(const char *te, hs_refusal *out)
         size_t n = (size_t)(p - s);
         while (n > 0 && is_ows((unsigned char)s[n - 1]))
             n--;
-        if (!eq_nocase(s, n, "chunked")) {
+        if (!hs_eq_nocase(s, n, "chunked")) {
             char name[41];
             return refuse(out, 501, "not_implemented", "Transfer-Encoding",
                           "transfer coding \"%s\" is not supported: send Content-Length or "
@@ -124,7 +124,7 @@ static int check_codings(const char *te, hs_refusal *out)
     }
     /* The library frames the body as chunked only for this exact value
        (any case); any other spelling of it would leave the body unread. */
-    if (!eq_nocase(te, strlen(te), "chunked"))
+    if (!hs_eq_nocase(te, strlen(te), "chunked"))
         return refuse(out, 400, "bad_request", "Transfer-Encoding",
                       "Transfer-Encoding must be exactly \"chunked\"");
     return 0;
@@ -189,13 +189,13 @@ int hs_is_json_type(const char *ct)
     const char *type = p;
     while (is_tchar((unsigned char)*p))
         p++;
-    if (!eq_nocase(type, (size_t)(p - type), "application") || *p++ != '/')
+    if (!hs_eq_nocase(type, (size_t)(p - type), "application") || *p++ != '/')
         return 0;
     const char *sub = p;
     while (is_tchar((unsigned char)*p))
         p++;
     size_t n = (size_t)(p - sub);
-    if (!(eq_nocase(sub, n, "json") || (n > 5 && eq_nocase(sub + n - 5, 5, "+json"))))
+    if (!(hs_eq_nocase(sub, n, "json") || (n > 5 && hs_eq_nocase(sub + n - 5, 5, "+json"))))
         return 0;
     /* Parameters: *( OWS ";" OWS [ name "=" value ] ) */
     for (;;) {
@@ -232,7 +232,7 @@ int hs_is_json_type(const char *ct)
             if (vlen == 0)
                 return 0;
         }
-        if (eq_nocase(name, nlen, "charset") && !eq_nocase(val, vlen, "utf-8"))
+        if (hs_eq_nocase(name, nlen, "charset") && !hs_eq_nocase(val, vlen, "utf-8"))
             return 0;
     }
 }

@@ -72,4 +72,10 @@ int hs_is_json_type(const char *content_type);
  * connection kept) when refused, else 0. */
 int hs_check_media(const hs_headers *h, hs_refusal *out);
 
+/* c in lower case, ASCII only (the locale must not change what a header
+   name or token matches). */
+int hs_lower(int c);
+/* 1 when the n bytes at a equal the string b, ASCII case ignored. */
+int hs_eq_nocase(const char *a, size_t n, const char *b);
+
 #endif
