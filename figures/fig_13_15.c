@@ -173,7 +173,8 @@ static void fig15_contact(fig_book *b, const compare_runs *c)
     const char *why =
         "every integrator of the first-order model gives 16.69 (rk4, paper, explicit, "
         "adaptive); the finite element value moves with the mesh (15.90 at 8 el/bay, "
-        "15.22 at 16); m = 14 gives 16.08 and 13.53";
+        "15.22 at 16); m = 14 gives 16.08 (first-order) and 13.51 (finite elements, 8 el/bay; "
+        "16.17 when the run is taken on to tau = 22: their late response is not converged)";
     fig_differs(b, F, "the duration of contact is about 18.0 (first-order)", "about 18.0",
                 fo->separated == 1 && fabs(fo->tau_separation - 18.0) < 0.5, why,
                 "%.3f (last lift-off, separation %s)", fo->tau_separation,
