@@ -348,6 +348,131 @@ paths:
                 deadline_exceeded:
                   value: {"error": {"code": "deadline_exceeded", "field": "options.max_seconds",
                                     "message": "the computation passed its deadline of 30 s and was stopped"}}
+  /v1/jobs/{id}:
+    get:
+      summary: A job's state, progress and, when done, its result
+      operationId: getJob
+      description: |
+        `state`: queued, running, done, failed or cancelled.  `progress`
+        counts the model runs done against the solves the job's work
+        expects (an upper bound: `fraction` stays below 1 until the end),
+        with the time elapsed since it started and the time remaining at
+        the rate so far.  When the job has ended: its `status` (the HTTP
+        status the synchronous request would have had), `result_url`, and
+        the answer itself as `result` (a 2xx JSON answer) or
+        `error_result` (an error); a CSV or SVG answer only by
+        `result_url`.  `restarts` counts the times the server died while
+        the job ran (each time it runs again from the start; after 2 it
+        fails with `interrupted`).  Jobs are kept in the job store of the
+        instance that took them (SQLite, beside the cache) until deleted
+        or past the newest `--jobs-keep` finished ones.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          description: The id of the 202 answer (32 hex digits).
+          schema: {type: string, pattern: '^[0-9a-f]{32}$'}
+          example: 00000000000000000000000000000a01
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The job.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobState'
+        '404':
+          $ref: '#/components/responses/NoSuchJob'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/JobsOff'
+    delete:
+      summary: Cancel a job, or remove a finished one
+      operationId: deleteJob
+      description: |
+        A queued or running job is cancelled (its computation stops within
+        about a millisecond; 200 with its state `cancelled`); a finished
+        job (done, failed, cancelled) is removed with its result (204).
+      parameters:
+        - name: id
+          in: path
+          required: true
+          description: The id of the 202 answer (32 hex digits).
+          schema: {type: string, pattern: '^[0-9a-f]{32}$'}
+          example: 00000000000000000000000000000d01
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The job, cancelled.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobState'
+        '204':
+          description: The finished job and its result are removed.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NoSuchJob'
+        '500':
+          $ref: '#/components/responses/Internal'
+        '503':
+          $ref: '#/components/responses/JobsOff'
+  /v1/jobs/{id}/result:
+    get:
+      summary: A finished job's answer, exactly as the synchronous request has it
+      operationId: getJobResult
+      description: |
+        The answer of the job's request with its status and media type
+        (JSON, CSV or SVG), as the same request without `async` answers
+        (its `cost.compute_ms` is the job's).  409 `not_ready` while the
+        job is queued or running, or when it was cancelled.
+      parameters:
+        - name: id
+          in: path
+          required: true
+          description: The id of the 202 answer (32 hex digits).
+          schema: {type: string, pattern: '^[0-9a-f]{32}$'}
+          example: 00000000000000000000000000000a01
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The answer (the schema of the job's endpoint).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema: {type: object}
+            text/csv:
+              schema: {type: string}
+            image/svg+xml:
+              schema: {type: string}
+        '404':
+          $ref: '#/components/responses/NoSuchJob'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '409':
+          description: The job has no result (queued, running or cancelled).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          $ref: '#/components/responses/JobsOff'
   /healthz:
     options:
       summary: CORS preflight (only with --cors-origin)
@@ -605,6 +730,8 @@ paths:
       parameters:
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '202':
+          $ref: '#/components/responses/JobAccepted'
         '200':
           description: The curves (JSON), or the map (SVG) when format is svg.
           headers:
@@ -712,6 +839,8 @@ paths:
       parameters:
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '202':
+          $ref: '#/components/responses/JobAccepted'
         '200':
           description: |
             One point per value, in order.  `"format": "csv"` (or `Accept:
@@ -849,6 +978,8 @@ paths:
       parameters:
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '202':
+          $ref: '#/components/responses/JobAccepted'
         '200':
           description: One result per request, in order (each a solve response or an item error).
           headers:
@@ -1677,6 +1808,41 @@ components:
             $ref: '#/components/schemas/Error'
           example:
             {"error": {"code": "bad_request", "field": "Host", "message": "more than one Host header"}}
+    JobAccepted:
+      description: |
+        `"async": true`: the request was checked (a bad one is answered as
+        without async) and kept as a job; poll `Location`.  A request the
+        cache answers is a job done at once (`state` done).  503
+        `overloaded` (with Retry-After) past `--max-jobs`; 422
+        `limit_exceeded` when its estimate is over `--job-max-seconds`.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+        Location:
+          description: /v1/jobs/{id}
+          schema: {type: string}
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/JobAccepted'
+    NoSuchJob:
+      description: No job of that id on this instance (field `id`), or a path below it other than /result (field `path`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+    JobsOff:
+      description: "`jobs_off`: the server's job store could not be opened (its log says why)."
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
     Internal:
       description: Out of memory (code `out_of_memory`) or an internal error (code `internal`).
       headers:
@@ -1839,6 +2005,7 @@ components:
           example: 0.001
           description: "Relative accuracy in m of a boundary point, [1e-6, 0.05]; 0 = the default."
         format: {type: string, enum: [json, svg], default: json, example: json}
+        async: {type: boolean, default: false, example: false, description: "true: answered 202 with a job (Location: /v1/jobs/{id}) once the request is checked; poll GET /v1/jobs/{id} for its progress and result (README, Jobs). false or absent: the answer itself."}
         physical:
           $ref: '#/components/schemas/PlanePhysical'
         mass_range:
@@ -2360,6 +2527,7 @@ components:
         physical:
           $ref: '#/components/schemas/DesignPhysical'
         format: {type: string, enum: [json, csv, svg], default: json, example: json, description: "csv: the points as a table; svg: the sweep as a picture (see the 200 answer); without format, Accept: text/csv or Accept: image/svg+xml asks for the same."}
+        async: {type: boolean, default: false, example: false, description: "true: answered 202 with a job (Location: /v1/jobs/{id}) once the request is checked; poll GET /v1/jobs/{id} for its progress and result (README, Jobs). false or absent: the answer itself."}
         values:
           description: |
             The values of the varied parameter (1 to 10000), or a range.
@@ -2471,6 +2639,7 @@ components:
       required: [requests]
       additionalProperties: false
       properties:
+        async: {type: boolean, default: false, example: false, description: "true: answered 202 with a job (Location: /v1/jobs/{id}) once the request is checked; poll GET /v1/jobs/{id} for its progress and result (README, Jobs). false or absent: the answer itself."}
         requests:
           type: array
           maxItems: 1000
@@ -3227,6 +3396,41 @@ components:
         P_N: {type: array, items: {type: number}, description: "P * load_N."}
         P1_N: {type: array, items: {type: number}, description: "P1 * load_N."}
         contact: {type: array, items: {type: integer, enum: [0, 1]}}
+    JobAccepted:
+      type: object
+      required: [id, state, location]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-9a-f]{32}$'}
+        state: {type: string, enum: [queued, done]}
+        location: {type: string, description: "/v1/jobs/{id}"}
+    JobState:
+      type: object
+      required: [id, state, endpoint, created, started, finished, restarts, progress]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-9a-f]{32}$'}
+        state: {type: string, enum: [queued, running, done, failed, cancelled]}
+        endpoint: {type: string, enum: [/v1/regions, /v1/sweep, /v1/batch]}
+        created: {type: string, format: date-time, description: "RFC 3339, UTC, milliseconds."}
+        started: {type: string, format: date-time, nullable: true, description: "The latest start (a restart starts again); null while queued."}
+        finished: {type: string, format: date-time, nullable: true}
+        restarts: {type: integer, minimum: 0, description: "Times the server died while the job ran."}
+        progress:
+          type: object
+          required: [solves_done, solves_expected, fraction, elapsed_s, remaining_s]
+          additionalProperties: false
+          properties:
+            solves_done: {type: integer, minimum: 0, description: "Model runs done (since the latest start)."}
+            solves_expected: {type: integer, minimum: 0, nullable: true, description: "The solves the admitted work expects (at most); null before its first piece is admitted."}
+            fraction: {type: number, minimum: 0, maximum: 1, description: "solves_done / solves_expected, below 1 until done; 1 when done."}
+            elapsed_s: {type: number, minimum: 0}
+            remaining_s: {type: number, minimum: 0, nullable: true, description: "At the rate so far; null when not known yet."}
+        status: {type: integer, description: "The HTTP status of the job's answer (when it has ended)."}
+        result_url: {type: string, description: "/v1/jobs/{id}/result"}
+        result: {type: object, description: "The JSON answer of a job done (the schema of its endpoint's 200)."}
+        error_result:
+          $ref: '#/components/schemas/Error'
     Error:
       type: object
       required: [error]

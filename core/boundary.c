@@ -298,6 +298,7 @@ void ci_boundary_estimate(const ci_boundary_req *rq, ci_work *w)
     if (!x) { /* no sample: the scan at its first node's price */
         ci_estimate_work(CI_MODEL_FIRST_ORDER, &base, &opt, w);
         w->seconds *= total;
+        w->solves = total;
     } else {
         /* the refining solves priced like scan nodes spread over the range */
         for (int i = 0; i < total; i++)

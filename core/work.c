@@ -240,6 +240,7 @@ static void work_set(ci_work *w, double seconds, double product, const char *fie
     va_list ap;
     w->seconds = seconds;
     w->product = product;
+    w->solves = 1.0;
     snprintf(w->field, sizeof w->field, "%s", field);
     va_start(ap, fmt);
     vsnprintf(w->what, sizeof w->what, fmt, ap);
@@ -803,6 +804,7 @@ void ci_sweep_estimate(const ci_sweep_req *rq, ci_work *w)
              "%d points x %s solves (%.3g s each on average, the slowest %.3g s) on %d "
              "thread(s)",
              n, ci_model_name(model), s / (n > 0 ? n : 1), per_max, threads);
+    w->solves = n;
 }
 
 /* Region maps: the refinement of the crossings takes up to WK_RG_C1 solves
@@ -888,6 +890,7 @@ void ci_regions_estimate(const ci_regions_req *rq, ci_work *w)
              "solves x %.3g s on %d thread(s)",
              gm, gv, gm * gv, refine, tol_m, solves, (grid * per + refine * per_b) / solves,
              threads);
+    w->solves = solves;
 }
 
 void ci_meter_reset(ci_meter *m)

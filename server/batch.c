@@ -199,7 +199,7 @@ static size_t member_value(const char *s, size_t n, int k)
     return n;
 }
 
-static const char *const batch_keys[] = {"requests", NULL};
+static const char *const batch_keys[] = {"requests", "async", NULL};
 
 /* Validate the body; 0 with the number of items and the index of the
    "requests" member, or -1 with out set. */
@@ -220,7 +220,9 @@ static int parse_batch(const char *json, size_t len, int *count, int *member, hd
                "the body must be an object {\"requests\": [...]}, not %s", fd_type_name(root));
         goto done;
     }
-    if (fd_check_keys(root, "", batch_keys, out) < 0)
+    int async = 0; /* the transport's (a job); checked here, not used */
+    if (fd_check_keys(root, "", batch_keys, out) < 0 ||
+        fd_get_bool(root, "", "async", &async, out) < 0)
         goto done;
     for (c = root->child; c && strcmp(c->string, "requests") != 0; c = c->next)
         k++;

@@ -4,15 +4,40 @@
  */
 #include "budget.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 /* The budget of the request this thread handles (handler.h). */
 static _Thread_local hd_budget *tl_budget;
 
+/* The progress this thread reports to (budget.h), or NULL. */
+static _Thread_local hd_progress *tl_progress;
+
 void hd_budget_bind(hd_budget *b)
 {
     tl_budget = b;
+}
+
+void hd_progress_bind(hd_progress *p)
+{
+    tl_progress = p;
+}
+
+void hd_progress_reset(hd_progress *p)
+{
+    ci_meter_reset(&p->meter);
+    atomic_store(&p->solves_expected, 0);
+}
+
+/* Admitted work w under options opt: counted by the bound progress. */
+static void progress_admit(ci_options *opt, const ci_work *w)
+{
+    hd_progress *p = tl_progress;
+    if (!p)
+        return;
+    opt->meter = &p->meter;
+    atomic_fetch_add(&p->solves_expected, (long long)ceil(w->solves));
 }
 
 int hd_budget_deferred(void)
@@ -31,8 +56,10 @@ int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
         hd_reply_core_error(out, CI_ELIMIT, &err);
         return -1;
     }
-    if (!b)
+    if (!b) {
+        progress_admit(opt, w);
         return 0;
+    }
     if (limit > 0.0 && b->estimated + w->seconds > limit) { /* a batch's items together */
         hd_reply_error(out, 422, "limit_exceeded", "items",
                        "the items so far and this one are estimated at %.3g s together, over "
@@ -56,6 +83,7 @@ int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out)
             b->limit_s = limit;
     }
     opt->cancel = &b->cancel;
+    progress_admit(opt, w);
     return 0;
 }
 

@@ -70,6 +70,23 @@ void hd_budget_bind(hd_budget *b);
    may run (the HTTP server's long lane), with defer_above_s 0. */
 int hd_budget_admit(ci_options *opt, const ci_work *w, hd_reply *out);
 
+/*
+ * Progress: a caller that shows how far a long computation is (a job's
+ * state, the command line's progress bar) binds an hd_progress to the
+ * thread; every admitted piece of work then adds its expected solves
+ * (ci_work.solves) and counts its model runs in the meter, read from any
+ * thread.  Independent of the budget: binding one changes no answer.
+ */
+typedef struct {
+    ci_meter meter;               /* the runs done (meter.runs), from any thread */
+    atomic_llong solves_expected; /* the admitted work's ci_work.solves, summed */
+} hd_progress;
+
+/* Bind p (NULL: none) to the calling thread; the caller owns p, zeroed
+   with hd_progress_reset, and keeps it alive while bound. */
+void hd_progress_bind(hd_progress *p);
+void hd_progress_reset(hd_progress *p);
+
 /* 1 when the bound budget has deferred the request (a batch stops at
    once: its items run again elsewhere). */
 int hd_budget_deferred(void);

@@ -18,6 +18,7 @@
 #include "http_nice.h"
 #include "http_strict.h"
 #include "jsonw.h"
+#include "jobs.h"
 #include "lane.h"
 #include "metrics.h"
 #include "note.h"
@@ -27,6 +28,7 @@
 
 #include <arpa/inet.h>
 #include <errno.h>
+#include <float.h>
 #include <microhttpd.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -42,7 +44,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#define SHUTDOWN_WAIT_S 30 /* longest wait for in-flight requests at shutdown */
+#define SHUTDOWN_WAIT_S 30
+#define JOBS_PREFIX     "/v1/jobs/" /* longest wait for in-flight requests at shutdown */
 
 typedef struct server server;
 typedef struct request request;
@@ -71,6 +74,7 @@ struct server {
     lane *long_lane;      /* long work, its connections suspended meanwhile */
     double short_s;       /* estimated seconds above which work goes to the long lane */
     metrics *mx;          /* the counters of GET /metrics */
+    jobs *jobs;           /* long jobs ("async": true), or NULL when their store is off */
     rl_ids ids;           /* the request ids made here */
 };
 
@@ -103,12 +107,14 @@ struct request {
     wd_slot *slot;               /* the computation's budget */
     struct MHD_Connection *conn; /* for the long lane's resume */
     server *sv;
-    int suspended;          /* waiting for the long lane */
-    atomic_int replied;     /* the long lane's answer is in rep */
-    header extra;           /* a header the answer carries (Allow, Accept-Post, ...) */
-    hd_note note;           /* what the handler did (solves, cache), for the log and metrics */
-    int reason;             /* a refusal decided here: mx_refusal + 1; 0: from the answer */
-    int cancel;             /* the budget's cancel flag when the answer went out */
+    int suspended;      /* waiting for the long lane */
+    atomic_int replied; /* the long lane's answer is in rep */
+    header extra;       /* a header the answer carries (Allow, Accept-Post, ...) */
+    hd_note note;       /* what the handler did (solves, cache), for the log and metrics */
+    int reason;         /* a refusal decided here: mx_refusal + 1; 0: from the answer */
+    int cancel;         /* the budget's cancel flag when the answer went out */
+    int del;            /* the method is DELETE (the jobs route) */
+    char location[sizeof "/v1/jobs/" + JS_ID_LEN]; /* a new job's Location */
     char *target;           /* the raw request target, path and query (on_uri), or NULL */
     char addr[RL_ADDR_MAX]; /* the client's address */
     char id[RL_ID_MAX + 1]; /* the request id (X-Request-Id) */
@@ -133,6 +139,11 @@ void http_config_default(http_config *cfg)
     cfg->long_queue = HTTP_LONG_QUEUE_DEFAULT;
     cfg->short_lane_ms = HTTP_SHORT_LANE_MS_DEFAULT;
     cfg->max_request_s = HTTP_MAX_REQUEST_S_DEFAULT;
+    cfg->jobs_db = NULL;
+    cfg->job_threads = JOBS_THREADS_DEFAULT;
+    cfg->max_jobs = JOBS_MAX_ACTIVE_DEFAULT;
+    cfg->jobs_keep = JOBS_KEEP_DEFAULT;
+    cfg->job_max_s = JOBS_MAX_SECONDS_DEFAULT;
     cfg->n_cors_origin = 0;
 }
 
@@ -276,6 +287,10 @@ static void run_metrics(server *sv, request *rq)
     g.writes_dropped = st.dropped;
     g.writes_failed = st.failed;
     g.writes_queued = (long long)st.queued;
+    if (sv->jobs) {
+        g.jobs_on = 1;
+        jobs_counts(sv->jobs, &g.jobs_queued, &g.jobs_running);
+    }
     rq->rep.body = mx_render(sv->mx, &g);
     rq->rep.http_status = 200;
     rq->rep.content_type = MX_CONTENT_TYPE;
@@ -339,6 +354,32 @@ static void run_batch(server *sv, request *rq)
     hd_batch(body_of(rq), rq->body.len, thread_cache(sv), &rq->rep, NULL, NULL);
 }
 
+/* GET /v1/jobs/ID, GET /v1/jobs/ID/result, DELETE /v1/jobs/ID (jobs.h). */
+static void run_jobs(server *sv, request *rq)
+{
+    char id[JS_ID_LEN + 8] = "";
+    const char *t = rq->target ? rq->target + sizeof JOBS_PREFIX - 1 : "";
+    size_t n = strcspn(t, "/?");
+    int result = strncmp(t + n, "/result", 7) == 0 && (t[n + 7] == 0 || t[n + 7] == '?');
+    snprintf(id, sizeof id, "%.*s", (int)(n < sizeof id ? n : sizeof id - 1), t);
+    if (!sv->jobs)
+        hd_reply_error(&rq->rep, 503, "jobs_off", NULL,
+                       "this server keeps no jobs: its job store could not be opened (see its "
+                       "log)");
+    else if (t[n] && t[n] != '?' && !result)
+        hd_reply_error(&rq->rep, 404, "not_found", "path",
+                       "no such endpoint: /v1/jobs/ID or /v1/jobs/ID/result");
+    else if (result && rq->del)
+        hd_reply_error(&rq->rep, 405, "method_not_allowed", "method",
+                       "a result is removed with its job: DELETE /v1/jobs/ID");
+    else if (result)
+        jobs_result(sv->jobs, id, &rq->rep);
+    else if (rq->del)
+        jobs_cancel(sv->jobs, id, &rq->rep);
+    else
+        jobs_get(sv->jobs, id, &rq->rep);
+}
+
 static const route routes[] = {
     {"/healthz", "GET, HEAD", 0, 0, 0, run_health},
     {"/v1/version", "GET, HEAD", 0, 0, 0, run_version},
@@ -350,6 +391,7 @@ static const route routes[] = {
     {"/v1/boundary", "POST", 1, 1, 1, run_boundary},
     {"/v1/design", "POST", 1, 1, 1, run_design},
     {"/metrics", "GET, HEAD", 0, 0, 0, run_metrics},
+    {JOBS_PREFIX, "GET, HEAD, DELETE", 0, 0, 0, run_jobs}, /* and every path below it */
 };
 
 enum { N_ROUTES = sizeof routes / sizeof routes[0] };
@@ -359,7 +401,70 @@ static const route *route_of(const char *url)
     for (size_t i = 0; i < N_ROUTES; i++)
         if (strcmp(url, routes[i].path) == 0)
             return &routes[i];
+    if (strncmp(url, JOBS_PREFIX, sizeof JOBS_PREFIX - 1) == 0 && url[sizeof JOBS_PREFIX - 1])
+        return route_of(JOBS_PREFIX);
     return NULL;
+}
+
+static void compute(server *sv, request *rq);
+
+/* The routes whose requests may be jobs ("async": true). */
+static int takes_jobs(const route *r)
+{
+    return r->run == run_sweep || r->run == run_regions || r->run == run_batch;
+}
+
+/* A job's computation (jobs_run_fn), on a job worker. */
+static void run_job(void *ctx, const char *path, const char *body, size_t len, int accept,
+                    hd_reply *out)
+{
+    request rq;
+    memset(&rq, 0, sizeof rq);
+    rq.route = route_of(path);
+    rq.body.s = (char *)body;
+    rq.body.len = len;
+    rq.accept = (hd_accept)accept;
+    if (!rq.route || !takes_jobs(rq.route)) {
+        hd_reply_error(out, 500, "internal", NULL, "a job of an unknown endpoint %s", path);
+        return;
+    }
+    compute(ctx, &rq);
+    *out = rq.rep;
+    if (rq.svg && out->http_status == 200)
+        out->content_type = HD_SVG_TYPE;
+}
+
+/* "async": true: the request checked here as a synchronous one would be
+   (a bad one is answered at once), then kept as a job: 202 with its
+   Location.  A request the cache answers is a job done at once. */
+static void submit_job(server *sv, request *rq)
+{
+    hd_budget b;
+    memset(&b, 0, sizeof b);
+    b.max_seconds = sv->cfg->job_max_s;
+    b.start_us = clock_us();
+    b.defer_above_s = DBL_MIN; /* every piece of work: checked and estimated, not done */
+    hd_budget_bind(&b);
+    compute(sv, rq);
+    hd_budget_bind(NULL);
+    if (!b.deferred && rq->rep.http_status != 200)
+        return;
+    hd_reply now = rq->rep, out;
+    if (rq->svg)
+        now.content_type = HD_SVG_TYPE;
+    char id[JS_ID_LEN + 1];
+    jobs_request jr = {rq->route->path, body_of(rq), rq->body.len, rq->accept};
+    int rc = jobs_submit(sv->jobs, &jr, b.deferred ? NULL : &now, id, &out);
+    free(now.body);
+    rq->rep = out;
+    rq->cs = HD_CACHE_NONE;
+    rq->svg = 0;
+    if (rc == 0) {
+        snprintf(rq->location, sizeof rq->location, JOBS_PREFIX "%s", id);
+        rq->extra = (header){MHD_HTTP_HEADER_LOCATION, rq->location};
+    } else if (out.http_status == 503) {
+        rq->extra = (header){MHD_HTTP_HEADER_RETRY_AFTER, "5"};
+    }
 }
 
 /* Run the request's handler in the calling thread, its budget bound by
@@ -416,6 +521,15 @@ static int start_compute(server *sv, struct MHD_Connection *conn, request *rq)
     const union MHD_ConnectionInfo *ci =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
     rq->accept = accept_of(conn);
+    if (takes_jobs(rq->route) && jobs_wanted(rq->body.s, rq->body.len)) {
+        if (sv->jobs)
+            submit_job(sv, rq);
+        else
+            hd_reply_error(&rq->rep, 503, "jobs_off", NULL,
+                           "this server keeps no jobs: its job store could not be opened (see "
+                           "its log); ask without \"async\"");
+        return 0;
+    }
     if (rq->route->run == run_classify) /* every parameter, repeats too: the handler checks */
         MHD_get_connection_values_n(conn, MHD_GET_ARGUMENT_KIND, on_query_arg, &rq->query);
     rq->slot = wd_slot_begin(sv->wd, ci ? ci->connect_fd : -1, sv->cfg->max_request_s);
@@ -795,6 +909,7 @@ static int intake(server *sv, struct MHD_Connection *conn, const char *url, cons
         return 1;
     rq->route = route_of(url);
     rq->method_ok = rq->route && method_allowed(rq->route->allow, method);
+    rq->del = strcmp(method, "DELETE") == 0;
     if (rq->method_ok && rq->route->body)
         rq->bad_media = hs_check_media(&h, &rq->media);
     const char *cl =
@@ -997,11 +1112,44 @@ static void shut_down(server *sv, struct MHD_Daemon *d)
     for (int i = 0; i < 100 && atomic_load(&sv->active) > 0; i++)
         nanosleep(&tick, NULL); /* the resumed answers go out */
     MHD_stop_daemon(d);         /* joins the workers: their cache connections close */
+    jobs_stop(sv->jobs);        /* running jobs queued again for the next start */
     wd_stop(sv->wd);
     if (lsock != MHD_INVALID_SOCKET)
         close(lsock);
     cw_stop(sv->writer);
     pthread_key_delete(sv->db_key);
+}
+
+/* Open the job store and start its workers (sv->jobs); a store that
+   cannot be opened leaves jobs off, with a warning: the rest is served. */
+static void start_jobs(server *sv)
+{
+    const http_config *cfg = sv->cfg;
+    char path[4096], why[512];
+    size_t n = strlen(cfg->db);
+    if (cfg->jobs_db)
+        snprintf(path, sizeof path, "%s", cfg->jobs_db);
+    else if (n > 3 && strcmp(cfg->db + n - 3, ".db") == 0)
+        snprintf(path, sizeof path, "%.*s-jobs.db", (int)(n - 3), cfg->db);
+    else
+        snprintf(path, sizeof path, "%s-jobs.db", cfg->db);
+    jobs_config jc = {path, cfg->job_threads, cfg->max_jobs, cfg->jobs_keep, cfg->job_max_s};
+    sv->jobs = jobs_start(&jc, run_job, sv, why, sizeof why);
+    if (!sv->jobs)
+        fprintf(stderr, "warning: no jobs (\"async\": true is answered 503): %s\n", why);
+}
+
+/* A start that failed once the cache writer ran: stop what was started
+   (each part may be NULL); returns 1, the exit status. */
+static int abandon(server *sv)
+{
+    jobs_stop(sv->jobs);
+    lane_stop(sv->long_lane);
+    wd_stop(sv->wd);
+    cw_stop(sv->writer);
+    pthread_key_delete(sv->db_key);
+    mx_free(sv->mx);
+    return 1;
 }
 
 /* Block the shutdown signals (into *sigs) in every thread started from
@@ -1083,13 +1231,10 @@ int http_serve(const http_config *cfg_in)
     sv.long_lane = sv.wd ? lane_start(cfg.long_threads, cfg.long_queue, LANE_NICE) : NULL;
     if (!sv.long_lane) {
         fprintf(stderr, "colimpact: cannot start the watchdog or the long lane\n");
-        wd_stop(sv.wd);
-        cw_stop(sv.writer);
-        pthread_key_delete(sv.db_key);
-        mx_free(sv.mx);
-        return 1;
+        return abandon(&sv);
     }
 
+    start_jobs(&sv);
     struct MHD_Daemon *d = MHD_start_daemon(
         flags, (uint16_t)cfg.port, NULL, NULL, on_request, &sv, MHD_OPTION_SOCK_ADDR, &addr.sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)cfg.threads, MHD_OPTION_CONNECTION_TIMEOUT,
@@ -1104,12 +1249,7 @@ int http_serve(const http_config *cfg_in)
     if (!d) {
         fprintf(stderr, "colimpact: cannot listen on %s:%d (%s)\n", cfg.bind, cfg.port,
                 strerror(errno));
-        lane_stop(sv.long_lane);
-        wd_stop(sv.wd);
-        cw_stop(sv.writer);
-        pthread_key_delete(sv.db_key);
-        mx_free(sv.mx);
-        return 1;
+        return abandon(&sv);
     }
     const union MHD_DaemonInfo *info = MHD_get_daemon_info(d, MHD_DAEMON_INFO_BIND_PORT);
     int port = info ? info->port : cfg.port;

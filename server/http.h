@@ -39,6 +39,11 @@ typedef struct {
     const char *cors_origin[HTTP_CORS_MAX]; /* comma-separated lists of the origins whose
                                                pages may call (http_nice.h; "*": any) */
     int n_cors_origin;                      /* 0: CORS off, no CORS header ever sent */
+    const char *jobs_db; /* the job store (jobs.h); default: db with "-jobs" before its ".db" */
+    int job_threads;     /* job workers; default 1 */
+    int max_jobs;        /* jobs queued or running at once; default 64 */
+    long jobs_keep;      /* finished jobs kept; default 1000 */
+    int job_max_s;       /* a job's work budget, seconds (its estimate; 0 = none); default 3600 */
 } http_config;
 
 /* Defaults as documented (threads from the machine). */

@@ -28,14 +28,16 @@ struct lane {
     pthread_t *threads;
 };
 
+void lane_nice_self(int incr)
+{
+    if (incr > 0)
+        setpriority(PRIO_PROCESS, (id_t)gettid(), getpriority(PRIO_PROCESS, (id_t)gettid()) + incr);
+}
+
 static void *worker(void *arg)
 {
     lane *l = arg;
-    /* Per thread on Linux; the threads this one starts (a region map's
-       solvers) inherit it. */
-    if (l->nice_incr > 0)
-        setpriority(PRIO_PROCESS, (id_t)gettid(),
-                    getpriority(PRIO_PROCESS, (id_t)gettid()) + l->nice_incr);
+    lane_nice_self(l->nice_incr);
     pthread_mutex_lock(&l->mu);
     for (;;) {
         while (l->count == 0 && !l->stop)

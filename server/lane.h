@@ -43,6 +43,10 @@ void lane_submit(lane *l, void (*fn)(void *), void *arg);
 int lane_waiting(lane *l);
 int lane_running(lane *l);
 
+/* Lower the calling thread's priority by incr (> 0; per thread on Linux;
+   the threads it starts, a region map's solvers, inherit it). */
+void lane_nice_self(int incr);
+
 /* Run what is queued, then join the workers and free the lane. */
 void lane_stop(lane *l);
 

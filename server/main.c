@@ -19,6 +19,7 @@
 #include "batch.h"
 #include "handler.h"
 #include "http.h"
+#include "progress_bar.h"
 #include "serve_config.h"
 
 #include <gsl/gsl_errno.h>
@@ -27,6 +28,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static const char usage_text[] =
     "usage: colimpact COMMAND [FILE|-]   answer one request (JSON from FILE, or stdin)\n"
@@ -182,6 +185,10 @@ static int cmd_request(int argc, char **argv, int which)
         return rc;
     if (read_request(path, &buf, &len, &reply) == 0) {
         int svg = 0;
+        hd_progress prog;
+        hd_progress_reset(&prog);
+        hd_progress_bind(&prog);
+        progress_bar *bar = which == CMD_SOLVE ? NULL : pb_start(&prog, STDERR_FILENO, argv[1], 0);
         if (which == CMD_SWEEP)
             hd_sweep(buf, len, hd_threads(), &reply);
         else if (which == CMD_REGIONS)
@@ -192,11 +199,35 @@ static int cmd_request(int argc, char **argv, int which)
             hd_design(buf, len, hd_threads(), NULL, &reply, NULL);
         else
             hd_solve(buf, len, &reply);
+        pb_stop(bar);
+        hd_progress_bind(NULL);
         free(buf);
     }
     rc = emit(&reply);
     free(reply.body);
     return rc;
+}
+
+/* The lines of a regular file (each a solve at least), read ahead for the
+   progress bar; f is rewound.  0 for anything else (a pipe or a FIFO
+   cannot be read twice). */
+static long lines_of(FILE *f)
+{
+    char buf[65536];
+    long n = 0;
+    size_t got;
+    struct stat st;
+    if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode))
+        return 0;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0)
+        for (size_t i = 0; i < got; i++)
+            n += buf[i] == '\n';
+    if (fseek(f, 0, SEEK_SET) != 0) {
+        clearerr(f);
+        return 0;
+    }
+    clearerr(f);
+    return n;
 }
 
 /* JSON lines from the file (or stdin), answered line by line. */
@@ -215,7 +246,15 @@ static int cmd_batch(int argc, char **argv)
         free(err.body);
         return rc;
     }
+    hd_progress prog;
+    hd_progress_reset(&prog);
+    hd_progress_bind(&prog);
+    progress_bar *bar = isatty(STDERR_FILENO)
+                            ? pb_start(&prog, STDERR_FILENO, "batch", is_stdin ? 0 : lines_of(f))
+                            : NULL;
     rc = hd_batch_stream(f, stdout, HD_BATCH_MAX_LINES);
+    pb_stop(bar);
+    hd_progress_bind(NULL);
     if (!is_stdin)
         fclose(f);
     return rc;

@@ -263,6 +263,12 @@ static void write_gauges(strbuf *b, const mx_gauges *g)
     one(b, "colimpact_requests_in_progress", "gauge",
         "Requests from their arrival to the end of their answer, this one included.",
         (double)g->requests_open);
+    if (g->jobs_on) {
+        one(b, "colimpact_jobs_queued", "gauge", "Long jobs waiting for a job worker.",
+            (double)g->jobs_queued);
+        one(b, "colimpact_jobs_running", "gauge", "Long jobs running now.",
+            (double)g->jobs_running);
+    }
 }
 
 char *mx_render(metrics *m, const mx_gauges *g)

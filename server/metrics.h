@@ -73,6 +73,8 @@ typedef struct {
     long long cache_bytes;
     unsigned long long writes_committed, writes_dropped, writes_failed;
     long long writes_queued;
+    int jobs_on;                   /* 1: the job store is open */
+    int jobs_queued, jobs_running; /* long jobs ("async": true) now */
 } mx_gauges;
 
 /* The exposition text (malloc'd; free it), or NULL when out of memory. */

@@ -29,8 +29,8 @@ int hd_threads(void)
 }
 
 static const char *const regions_keys[] = {
-    "e",      "alpha",   "N",        "m_range",    "v_range",  "grid", "tol_m",
-    "format", "options", "physical", "mass_range", "v0_range", NULL};
+    "e",      "alpha",   "N",        "m_range",    "v_range",  "grid",  "tol_m",
+    "format", "options", "physical", "mass_range", "v0_range", "async", NULL};
 
 /* A map given in SI: m per kg of mass and v per m/s of impact speed. */
 typedef struct {
@@ -313,7 +313,7 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, si_pl
 {
     cJSON *root = NULL;
     const cJSON *options = NULL, *physical = NULL;
-    int fmt = 0, rc = -1, has_physical = 0;
+    int fmt = 0, rc = -1, has_physical = 0, async = 0; /* async: the transport's (a job) */
     ci_regions_req_default(rq);
     memset(si, 0, sizeof *si);
     if (hd_parse_request(json, len, regions_keys, &root, out) < 0 ||
@@ -340,6 +340,7 @@ static int parse_regions(const char *json, size_t len, ci_regions_req *rq, si_pl
     if (get_grid(root, &rq->grid_m, &rq->grid_v, out) < 0 ||
         fd_get_number(root, "", "tol_m", 0, &rq->tol_m, out) < 0 ||
         fd_get_choice(root, "", "format", 2, format_name, &fmt, out) < 0 ||
+        fd_get_bool(root, "", "async", &async, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0)
         goto done;
     ci_params p0 = {rq->m_lo, rq->v_lo, rq->e, rq->alpha, rq->N, 0.0};

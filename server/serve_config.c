@@ -84,6 +84,19 @@ static const sc_option options[] = {
      "OPTIONS preflights a 204; * lets a page of any origin read every answer (the service "
      "has no credentials to leak, but any site a user visits can then use a service the "
      "user's browser reaches, on localhost too); a POST still needs a JSON Content-Type"},
+    {"--jobs-db", "COLIMPACT_JOBS_DB", "FILE", SC_STRING, 0, 0, AT(jobs_db),
+     "the --db file with -jobs before its .db",
+     "the SQLite file of the long jobs (made when missing)"},
+    {"--job-threads", "COLIMPACT_JOB_THREADS", "N", SC_INT, 1, 64, AT(job_threads), NULL,
+     "workers running jobs (\"async\": true), at the lowest priority"},
+    {"--max-jobs", "COLIMPACT_MAX_JOBS", "N", SC_INT, 1, 100000L, AT(max_jobs), NULL,
+     "jobs queued or running at once; past it a job is answered 503 with Retry-After"},
+    {"--jobs-keep", "COLIMPACT_JOBS_KEEP", "N", SC_LONG, 1, 100000000L, AT(jobs_keep), NULL,
+     "finished jobs kept with their results; past it the oldest are removed"},
+    {"--job-max-seconds", "COLIMPACT_JOB_MAX_SECONDS", "N", SC_INT, 0, (long)CI_MAX_SECONDS_MAX,
+     AT(job_max_s), NULL,
+     "work budget of one job (0 = none): refused at submission when its estimate is over (422 "
+     "limit_exceeded)"},
 };
 
 #define N_OPTIONS (int)(sizeof options / sizeof options[0])

@@ -55,7 +55,7 @@ int hd_solve_worst(hd_solve_req *req, hd_reply *out, hd_worst *w)
     ci_options o = req->options;
     o.history = 0;
     o.cr_only = 1;
-    ci_work sum = {0.0, 0.0, "", ""}, one;
+    ci_work sum = {0.0, 0.0, 0.0, "", ""}, one;
     ci_error err;
     memset(&err, 0, sizeof err);
     for (int j = 0; j < nj; j++) /* every sample within the limits, and its price */
@@ -69,6 +69,7 @@ int hd_solve_worst(hd_solve_req *req, hd_reply *out, hd_worst *w)
             ci_estimate_work(q.model, &q.params, &o, &one);
             sum.seconds += one.seconds;
             sum.product += one.product;
+            sum.solves += one.solves;
             if (i == 0 && j == 0)
                 memcpy(sum.field, one.field, sizeof sum.field);
         }

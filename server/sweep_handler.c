@@ -19,8 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const sweep_keys[] = {"vary",    "values", "fixed",    "model",
-                                         "options", "format", "physical", NULL};
+static const char *const sweep_keys[] = {"vary",   "values",   "fixed", "model", "options",
+                                         "format", "physical", "async", NULL};
 static const char *const range_keys[] = {"from", "to", "points", "log", NULL};
 
 /* The varied quantity: m, v (nondimensional, with fixed) or mass, v0 (SI,
@@ -492,6 +492,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
     double *vals = NULL;
     si_line line;
     int n = 0, vary = 0, model = CI_MODEL_AUTO, format = HD_FORMAT_JSON, has_format;
+    int async = 0; /* the transport's (a job): checked here, not used */
     ci_params base;
     ci_options opt;
     ci_sweep_point *pts = NULL;
@@ -506,6 +507,7 @@ void hd_sweep_as(const char *json, size_t len, int threads, hd_accept accept, hd
         fd_get_choice(root, "", "vary", 4, vary_name, &vary, out) < 0 ||
         fd_get_choice(root, "", "model", CI_MODEL_FE + 1, model_name, &model, out) < 0 ||
         fd_get_object(root, "", "options", &options, out) < 0 ||
+        fd_get_bool(root, "", "async", &async, out) < 0 ||
         (has_format =
              fd_get_choice(root, "", "format", HD_FORMAT_SVG + 1, format_name, &format, out)) < 0 ||
         choose_format(has_format, accept, &format, out) < 0)

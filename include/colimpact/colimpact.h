@@ -337,6 +337,9 @@ typedef struct {
     double product; /* the dominant product: element-steps (fe), steps (first-order
                        rk4, explicit, paper; linear: scan steps), right-hand side
                        evaluations (adaptive), solves (regions), points (sweeps) */
+    double solves;  /* the model runs it expects (1 for one solve, the points of a sweep,
+                       the grid and refining solves of a map, at most): what a progress
+                       report counts ci_meter.runs against */
     char field[64]; /* the request field that drives it ("options.fe_elements", "params.N",
                        "options.tolerance", "points", "grid", ...) */
     char what[256]; /* the product in words, for a refusal */
