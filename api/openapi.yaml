@@ -408,6 +408,11 @@ paths:
           example: 00000000000000000000000000000d01
         - $ref: '#/components/parameters/RequestId'
       responses:
+        '204':
+          description: The finished job and its result are removed.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
         '200':
           description: The job, cancelled.
           headers:
@@ -417,11 +422,6 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobState'
-        '204':
-          description: The finished job and its result are removed.
-          headers:
-            X-Request-Id:
-              $ref: '#/components/headers/RequestId'
         '404':
           $ref: '#/components/responses/NoSuchJob'
         '500':

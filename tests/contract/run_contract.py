@@ -15,7 +15,13 @@ against the real server (`make contract`).
    schema and headers; for every operation fuzz variations that drop each
    required member and set each number below its minimum and above its
    maximum, each expected to be a 400 matching the Error schema).
-4. Drops the requests tool-limitations.json names under "tool" (Portman's
+4. The job operations' example ids stand for jobs this script submits
+   before newman runs: GET /v1/jobs/{id} and its /result a small sweep
+   waited for until done, DELETE /v1/jobs/{id} a finite element sweep of
+   about a minute, still running when newman cancels it.  Each example id
+   in the collection is replaced by the real one, so those operations
+   answer their 200.
+5. Drops the requests tool-limitations.json names under "tool" (Portman's
    limits, each with why), runs newman, and fails on any failed assertion
    except those tool-limitations.json names under "server" (findings
    against the server not fixed yet, each with the failure it must show).
@@ -23,6 +29,7 @@ against the real server (`make contract`).
 Prints "N passed, N failed" (assertions) and exits 1 on a failure.
 """
 
+import http.client
 import json
 import os
 import re
@@ -84,6 +91,38 @@ def start_server(db):
     return proc, found["url"], lines
 
 
+# The example ids of api/openapi.yaml's job operations -> the job each is
+# replaced by: a small sweep, finished (the GETs); ~200 finite element
+# solves of ~0.3 s, running (the DELETE cancels it).
+SMALL_SWEEP = {"vary": "m", "values": [2, 4], "fixed": {"v": 1, "e": 0.01}}
+LONG_SWEEP = {"vary": "v", "model": "fe", "values": [0.5 + k / 100 for k in range(200)],
+              "fixed": {"m": 100, "e": 0.01, "eps_E": 1e-4}, "options": {"fe_elements": 64}}
+JOB_EXAMPLES = {"00000000000000000000000000000a01": (SMALL_SWEEP, "done"),
+                "00000000000000000000000000000d01": (LONG_SWEEP, "running")}
+
+
+def job_in_state(url, sweep, want):
+    """The id of sweep submitted as a job, once it is in state want."""
+    host, port = url[len("http://"):].split(":")
+    conn = http.client.HTTPConnection(host, int(port), timeout=30)
+    body = json.dumps(dict(sweep, **{"async": True}))
+    conn.request("POST", "/v1/sweep", body, {"Content-Type": "application/json"})
+    r = conn.getresponse()
+    doc = json.loads(r.read())
+    if r.status != 202:
+        sys.exit("a job for the contract's examples was refused: %d %r" % (r.status, doc))
+    for _ in range(600):
+        conn.request("GET", "/v1/jobs/" + doc["id"])
+        state = json.loads(conn.getresponse().read())["state"]
+        if state == want:
+            conn.close()
+            return doc["id"]
+        if state not in ("queued", "running"):
+            sys.exit("the contract's example job ended %s, not %s" % (state, want))
+        time.sleep(0.1)
+    sys.exit("the contract's example job was not %s within 60 s" % want)
+
+
 def requests_of(items):
     for it in items:
         if "item" in it:
@@ -135,7 +174,12 @@ def main():
         if gen.returncode != 0 or "skipped" in gen.stdout + gen.stderr:
             sys.exit("portman failed or skipped a schema (see above)")
         with open(collection, encoding="utf-8") as f:
-            doc = json.load(f)
+            text = f.read()
+        for example, (sweep, want) in JOB_EXAMPLES.items():
+            if example not in text:
+                sys.exit("the collection has no job example id %s any more" % example)
+            text = text.replace(example, job_in_state(url, sweep, want))
+        doc = json.loads(text)
         names = {it["name"] for it in requests_of(doc["item"])}
         stale = sorted(set(tool) - names) + sorted(set(server_known) - names)
         if stale:
