@@ -10,6 +10,8 @@
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
+#   make cluster   3 instances behind HAProxy on 127.0.0.1:18080 (deploy/; README "Running several
+#                  instances"); make cluster-status, make cluster-stop
 #   make install   build/colimpact to $(PREFIX)/bin, man/colimpact.1 to $(PREFIX)/share/man/man1
 #   make docs      regenerate docs/ pictures (the README's map, history, sweep, chart from its CSV, figures)
 #   make figures   the paper's figures and their statement table (docs/figures/)
@@ -32,7 +34,9 @@ APP_LIBS = -lmicrohttpd -lsqlite3 -lzstd -lz -lcjson -lpthread $(LDLIBS)
 DEB_PKGS = gcc make pkg-config libcjson-dev libsqlite3-dev libzstd-dev zlib1g-dev libmicrohttpd-dev \
            libcriterion-dev libgsl-dev curl python3 python3-pytest python3-jsonschema python3-yaml \
            python3-prometheus-client \
-           librsvg2-bin groff-base
+           librsvg2-bin groff-base haproxy wrk
+# haproxy and wrk: the scale-out tests (tests/integration/test_cluster.py) put
+# wrk's load through HAProxy in front of three instances (make cluster).
 BENCH_PKGS = wrk
 PYTHON   = /usr/bin/python3
 
@@ -48,7 +52,8 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart chart-svg figures install contract contract-deps property
+        format docs chart chart-svg figures install contract contract-deps property \
+        cluster cluster-stop cluster-status
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -270,6 +275,21 @@ install: $(BUILD)/colimpact
 run: deps
 	$(MAKE) $(BUILD)/colimpact
 	$(BUILD)/colimpact serve --bind 127.0.0.1 --port 8080 --db colimpact.db
+
+# Three instances (ports CLUSTER_PORT+1..+3, caches CLUSTER_RUN/s1.db..) behind
+# HAProxy (deploy/haproxy.cfg) on 127.0.0.1:CLUSTER_PORT, in the background:
+# deploy/cluster.sh; README "Running several instances".
+CLUSTER_PORT ?= 18080
+CLUSTER_RUN  ?= $(BUILD)/cluster
+cluster: deps
+	$(MAKE) $(BUILD)/colimpact
+	COLIMPACT_BIN=$(BUILD)/colimpact CLUSTER_PORT=$(CLUSTER_PORT) CLUSTER_RUN=$(CLUSTER_RUN) deploy/cluster.sh start
+
+cluster-stop:
+	CLUSTER_PORT=$(CLUSTER_PORT) CLUSTER_RUN=$(CLUSTER_RUN) deploy/cluster.sh stop
+
+cluster-status:
+	CLUSTER_PORT=$(CLUSTER_PORT) CLUSTER_RUN=$(CLUSTER_RUN) deploy/cluster.sh status
 
 # The README's pictures (the region map, a history, a sweep).
 docs: $(BUILD)/colimpact chart-svg figures
