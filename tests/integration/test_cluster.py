@@ -459,3 +459,29 @@ def test_cluster_script(tmp_path):
     assert not pids, "pid files left after stop: %r" % pids
     for name in NAMES:
         assert os.path.exists(os.path.join(run, name + ".db")), "no cache file %s.db" % name
+
+
+def test_container_files_match_the_config():
+    """deploy/compose.yaml and deploy/pod.sh are not run here (no container
+    engine in CI): they must at least set only variables haproxy.cfg reads,
+    give every instance its own cache volume, and name the instances the
+    config routes to."""
+    import yaml
+
+    cfg = open(CONFIG).read()
+    code = "\n".join(l for l in cfg.splitlines() if not l.lstrip().startswith("#"))
+    read = set(re.findall(r"\$\{(COLIMPACT_[A-Z0-9_]+)\}", code))
+    servers = re.findall(r"^\s*server (s\d+) ", cfg, re.M)
+    assert servers == list(NAMES), servers
+    doc = yaml.safe_load(open(os.path.join(TOP, "deploy", "compose.yaml")))
+    lb = doc["services"]["haproxy"]
+    assert set(lb["environment"]) <= read, set(lb["environment"]) - read
+    assert {"COLIMPACT_S%d" % i for i in (1, 2, 3)} <= set(lb["environment"])
+    vols = [doc["services"][n]["volumes"][0].split(":")[0] for n in NAMES]
+    assert len(set(vols)) == 3, vols
+    pod = open(os.path.join(TOP, "deploy", "pod.sh")).read()
+    assert set(re.findall(r"-e (COLIMPACT_[A-Z0-9_]+)=", pod)) <= read
+    # the pod's instances listen where the config's defaults point
+    defaults = dict(re.findall(r"presetenv (COLIMPACT_S\d) 127\.0\.0\.1:(\d+)", cfg))
+    assert sorted(defaults.values()) == ["18081", "18082", "18083"], defaults
+    assert '--port "1808$i"' in pod
