@@ -18,14 +18,21 @@ tests run in order on it:
 3. test_killed_instance_takes_its_share_back: the instance started again with
    its cache file, on its port: HAProxy marks it up, the bodies it owned go to
    it again and are hits there (its cache survived the kill).
-4. test_throughput_vs_one_instance: wrk on one instance directly (A) and
-   through HAProxy (B), A B A B, same settings; the ratio B / A is printed
-   with the CPU each process used per request, and checked (see there).
+4. the `throughput` fixture: wrk on one instance directly (A) and through
+   HAProxy (B), A B A B, the same settings and cached bodies; the ratio B / A
+   is printed with the CPU each process used per request.
+   test_throughput_floor asserts B / A >= FLOOR_RATIO (what these 2 cores
+   allow, with margin); test_throughput_within_20_percent is the issue's
+   B / A >= 0.8, an xfail where it does not hold (here: see the README).
+   Both are skipped for a sanitizer build (the ratio measures ASan there).
 5. test_cluster_script: deploy/cluster.sh start / status / stop (make
    cluster) on other free ports.
+6. test_container_files_match_the_config: deploy/compose.yaml and pod.sh
+   against haproxy.cfg (they are not run: no container engine in CI).
 
 Skipped, saying so, without haproxy or wrk.  Bounded: every wait has a
-timeout; about 40 s in all.
+timeout; about 30 s in all.  COLIMPACT_CLUSTER_HISTORY=1 runs it all on
+solves with their default history (~47 KB answers instead of ~1.5 KB).
 """
 
 import http.client
@@ -52,7 +59,7 @@ REPEATS = 4  # times each is asked again
 WRK_ARGS = ["-t1", "-c8", "--timeout", "10s"]  # the same for every run
 THROUGHPUT_SECONDS = 3  # each of the four runs
 ISSUE_RATIO = 0.8  # the issue's target: within 20 % of one instance direct
-FLOOR_RATIO = 0.35  # what these 2 cores give with margin (see test 4)
+FLOOR_RATIO = 0.25  # under what these 2 cores give, 0.39-0.53 (see test_throughput_floor)
 
 
 def needs_tools():
@@ -84,10 +91,17 @@ def free_ports(n):
     return ports
 
 
+# COLIMPACT_CLUSTER_HISTORY=1: the solves with their default history (the
+# answer ~47 KB instead of ~1.5 KB; README "Running several instances").
+HISTORY = os.environ.get("COLIMPACT_CLUSTER_HISTORY") == "1"
+
+
 def body(i):
-    # history 0: the answer is small and cheap to compute; m distinct per body
-    return json.dumps({"model": "first_order", "params": {"m": 3 + 0.37 * i, "v": 1.1, "e": 0.01},
-                       "options": {"history": 0}})
+    # m distinct per body; history 0 (by default): a small answer, cheap to compute
+    b = {"model": "first_order", "params": {"m": 3 + 0.37 * i, "v": 1.1, "e": 0.01}}
+    if not HISTORY:
+        b["options"] = {"history": 0}
+    return json.dumps(b)
 
 
 def post(port, b, timeout=30):
@@ -309,12 +323,12 @@ def test_kill9_under_load(cluster):
     errors = res["n4xx"] + res["n5xx"] + res["nother"] + res["connect"] + res["read"] + res["write"] + res["timeout"]
     logged = [l for l in cluster.lb.log_text().splitlines() if "instances/" in l]
     print("\ncluster: kill -9 %s (%d requests served before) under wrk %s -d%ds: %d requests, %.0f req/s, "
-          "%d failed (non-2xx %d, socket errors %d); HAProxy counted retries %d, redispatches %d, "
+          "%d failed (non-2xx %d, socket errors %d), %.2f %% cache hits; HAProxy counted retries %d, redispatches %d, "
           "connection errors %d, response errors %d, 5xx %d; %d abnormal exchanges in its log"
           % (victim, served, " ".join(WRK_ARGS), seconds, res["requests"], res["rps"], errors,
              res["n4xx"] + res["n5xx"] + res["nother"],
              res["connect"] + res["read"] + res["write"] + res["timeout"],
-             counted["wretr"], counted["wredis"], counted["econ"], counted["eresp"], counted["hrsp_5xx"],
+             100.0 * res["hits"] / max(res["requests"], 1), counted["wretr"], counted["wredis"], counted["econ"], counted["eresp"], counted["hrsp_5xx"],
              len(logged)))
     for line in logged[:5]:
         print("  haproxy: " + line)
@@ -374,28 +388,38 @@ def throughput(cluster):
     b = sum(r["rps"] for r in runs["B"]) / 2
     us = {kind: {k: 1e6 * v / cpu[kind]["requests"] for k, v in cpu[kind].items() if k != "requests"}
           for kind in "AB"}
-    report = ("cluster throughput, wrk %s -d%ds, %d cached solves (history 0), %d cores: "
+    report = ("cluster throughput, wrk %s -d%ds, %d cached solves (%s), %d cores: "
               "A (s1 direct) %s req/s, B (HAProxy + 3) %s req/s; B / A = %.2f; CPU us per request "
               "in A: s1 %.0f; in B: haproxy %.0f, instances %.0f%s"
-              % (" ".join(WRK_ARGS), THROUGHPUT_SECONDS, BODIES, os.cpu_count(),
+              % (" ".join(WRK_ARGS), THROUGHPUT_SECONDS, BODIES,
+                 "default history" if HISTORY else "history 0", os.cpu_count(),
                  " / ".join("%.0f" % r["rps"] for r in runs["A"]),
                  " / ".join("%.0f" % r["rps"] for r in runs["B"]), b / a, us["A"]["s1"],
                  us["B"]["haproxy"], sum(us["B"][n] for n in NAMES),
                  " (sanitizer build)" if sanitized() else ""))
     print("\n" + report)
-    return {"ratio": b / a, "report": report, "us": us}
+    return {"ratio": b / a, "report": report, "us": us, "sanitized": sanitized()}
+
+
+def skip_sanitized(tp):
+    if tp["sanitized"]:
+        pytest.skip("sanitizer build: a cached solve costs the instance %.0f us of CPU (about 30 us in a "
+                    "plain build) against HAProxy's %.0f, so B / A measures ASan, not the proxy: %s"
+                    % (tp["us"]["A"]["s1"], tp["us"]["B"]["haproxy"], tp["report"]))
 
 
 def test_throughput_floor(throughput):
-    """On these 2 cores wrk, HAProxy and the instances share the CPU: a cached
-    solve costs the instance ~30 us of CPU and HAProxy as much again (its own
-    four socket operations a request), so B / A is about 0.5 (0.45-0.65
-    measured) and 3 instances add no capacity.  Under FLOOR_RATIO something
-    costs more than the hop: a new connection to the instance per request, a
-    request log line each, a body hashed twice..."""
-    if sanitized():
-        pytest.skip("sanitizer build: the instances run 2-3x slower than HAProxy, so the ratio measures "
-                    "ASan, not the proxy (%s)" % throughput["report"])
+    """On these 2 cores wrk, HAProxy and the instances share the CPU, and
+    three instances add no capacity: the hop is all cost.  A cached solve
+    costs one instance ~30 us of CPU when asked directly; through HAProxy it
+    costs HAProxy 37-69 us (its four socket operations a request, on a
+    Firecracker VM where each syscall is dear) and the instances 46-120 us
+    between them (each gets a third of the load: fewer requests per wake-up),
+    so B / A is 0.39-0.53 (history 0) and ~0.5 with the default history,
+    measured.  Under FLOOR_RATIO the hop costs more than it does now: a new
+    connection to the instance per request, a log line each, a body hashed
+    twice..."""
+    skip_sanitized(throughput)
     assert throughput["ratio"] >= FLOOR_RATIO, throughput["report"]
 
 
@@ -403,8 +427,7 @@ def test_throughput_within_20_percent(throughput):
     """The issue's target, B / A >= 0.8.  Not met with wrk on the same 2
     cores (see test_throughput_floor and the README): marked xfail, not
     passed, until it holds; it shows as XPASS where it does."""
-    if sanitized():
-        pytest.skip("sanitizer build: the ratio measures ASan, not the proxy (%s)" % throughput["report"])
+    skip_sanitized(throughput)
     if throughput["ratio"] < ISSUE_RATIO:
         pytest.xfail("B / A = %.2f < %.1f on %d cores: %s" % (throughput["ratio"], ISSUE_RATIO,
                                                             os.cpu_count(), throughput["report"]))
