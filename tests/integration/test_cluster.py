@@ -11,6 +11,8 @@ tests run in order on it:
    asked 1 + REPEATS times; the repeats must be cache hits on the instance
    that answered first (X-Served-By, set by HAProxy) >= 95 % of the time, and
    every instance must own some of the bodies.
+   test_body_over_the_buffer: bodies of ~312 KB (over HAProxy's 16 KB
+   buffer) are answered, routed by their first ~15 KB, hits when repeated.
 2. test_kill9_under_load: wrk through HAProxy (the bodies, all cached), one
    instance killed with SIGKILL 2 s in; no request may fail (wrk's non-2xx and
    socket errors), HAProxy must have counted the retries / redispatches that
@@ -281,6 +283,28 @@ def test_repeat_is_a_hit_on_the_same_instance(cluster):
     assert same_hit >= 0.95 * asked, "only %d of %d repeats were hits on the first instance: %r" % (
         same_hit, asked, misses[:10])
     assert all(share[n] > 0 for n in NAMES), "an instance owns none of the %d bodies: %r" % (BODIES, share)
+
+
+def test_body_over_the_buffer(cluster):
+    """A body over HAProxy's buffer (tune.bufsize 16384: ~15 KB of body) is
+    forwarded whole and answered, and routed by the hash of its first ~15 KB:
+    its repeats reach the same instance (hits), and two distinct bodies whose
+    first 20 KB are the same (here: spaces, valid JSON whitespace) reach the
+    same instance whatever follows."""
+    pad = " " * 20000
+    big = [pad + body(200 + i) + " " * 300000 for i in range(6)]  # ~320 KB each
+    first = []
+    for b in big:
+        status, by, cache, data = post(cluster.lb.port, b)
+        assert status == 200, (status, data[:300])
+        assert json.loads(data)["cached"] is False, data[:300]
+        first.append(by)
+    assert len(set(first)) == 1, "bodies with the same first 20 KB went to %r" % first
+    for b in big:
+        status, by, cache, data = post(cluster.lb.port, b)
+        assert (status, by, cache) == (200, first[0], "hit"), (status, by, cache, data[:300])
+    print("\ncluster: 6 bodies of %d KB with the same first 20 KB: all on %s, repeats hits there"
+          % (len(big[0]) // 1024, first[0]))
 
 
 def test_kill9_under_load(cluster):
