@@ -47,9 +47,12 @@ alive() { # name: its pid file names a live process
 
 stats_csv() { curl -sS --max-time 2 "http://$stats/;csv" 2>/dev/null || true; }
 
-# "s1 UP" ... from HAProxy's stats, one line per instance.
+# "s1 UP L7OK" ... from HAProxy's stats, one line per instance: its state
+# and the outcome of its last health check (INI before the first: HAProxy
+# counts an instance up until a check says otherwise).
 server_states() {
-    stats_csv | awk -F, '$1 == "instances" && $2 != "BACKEND" { print $2, $18 }'
+    stats_csv | awk -F, 'NR == 1 { sub(/^# /, ""); for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $1 == "instances" && $2 != "BACKEND" { print $2, $col["status"], $col["check_status"] }'
 }
 
 start_instance() { # name port
@@ -100,7 +103,7 @@ start() {
             cat "$run/haproxy.log" >&2
             die "haproxy exited"
         }
-        up=$(server_states | awk '$2 == "UP"' | wc -l)
+        up=$(server_states | awk '$2 == "UP" && $3 == "L7OK"' | wc -l)
         [ "$up" -eq 3 ] && break
         sleep 0.1
     done

@@ -23,7 +23,9 @@ up() {
     podman pod create --name "$pod" -p 127.0.0.1:18080:18080 -p 127.0.0.1:18090:18090
     for i in 1 2 3; do
         podman volume exists "$pod-cache$i" || podman volume create "$pod-cache$i" >/dev/null
-        podman run -d --pod "$pod" --name "$pod-s$i" -v "$pod-cache$i:/data" "$image" \
+        # --no-healthcheck: the image's HEALTHCHECK asks port 8080, which no
+        # instance of the pod listens on; HAProxy checks each one's /healthz.
+        podman run -d --pod "$pod" --name "$pod-s$i" --no-healthcheck -v "$pod-cache$i:/data" "$image" \
             serve --bind 127.0.0.1 --port "1808$i" --db /data/colimpact.db
     done
     podman run -d --pod "$pod" --name "$pod-haproxy" \

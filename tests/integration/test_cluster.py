@@ -61,7 +61,7 @@ REPEATS = 4  # times each is asked again
 WRK_ARGS = ["-t1", "-c8", "--timeout", "10s"]  # the same for every run
 THROUGHPUT_SECONDS = 3  # each of the four runs
 ISSUE_RATIO = 0.8  # the issue's target: within 20 % of one instance direct
-FLOOR_RATIO = 0.25  # under what these 2 cores give, 0.39-0.53 (see test_throughput_floor)
+FLOOR_RATIO = 0.25  # under what these 2 cores give, 0.34-0.54 (see test_throughput_floor)
 
 
 def needs_tools():
@@ -181,15 +181,18 @@ class HAProxy:
         return rows
 
     def wait_states(self, want, timeout):
-        """Wait until every server in want has its status (UP, DOWN...)."""
+        """Wait until every server in want has its status (UP, DOWN); UP
+        after a health check that passed (HAProxy shows a server UP from its
+        start, before any check: check_status INI)."""
         deadline = time.monotonic() + timeout
         got = {}
         while time.monotonic() < deadline:
             assert self.proc.poll() is None, "haproxy exited %r:\n%s" % (self.proc.returncode, self.log_text())
             try:
                 rows = self.stats()
-                got = {n: rows[n]["status"].split()[0] for n in want}
-                if got == want:
+                got = {n: rows[n]["status"] + ("" if rows[n]["check_status"] == "L7OK" else " " + rows[n]["check_status"])
+                       for n in want}
+                if all(got[n] == w or (w == "DOWN" and got[n].startswith("DOWN")) for n, w in want.items()):
                     return got
             except OSError:
                 pass
@@ -206,16 +209,21 @@ class Cluster:
     def __init__(self, tmp):
         self.tmp = str(tmp)
         self.servers = {}
+        self.lb = None
         self.owner = {}  # body -> the instance that answered it first
         self.killed = None  # name of the instance killed by test 2
+
+    def start(self):
         lb, stats = free_ports(2)
         for name in NAMES:
             self.servers[name] = Server(os.path.join(self.tmp, name + ".db"), ["--threads", "2"]).start()
         self.ports = {n: s.port for n, s in self.servers.items()}
-        self.lb = HAProxy(self.tmp, lb, stats, self.ports).start()
+        self.lb = HAProxy(self.tmp, lb, stats, self.ports)
+        self.lb.start()
         self.bodies_file = os.path.join(self.tmp, "bodies.jsonl")
         with open(self.bodies_file, "w") as f:
             f.write("".join(body(i) + "\n" for i in range(BODIES)))
+        return self
 
     def restart(self, name):
         """The instance again, same cache file, same port (HAProxy's address)."""
@@ -235,7 +243,8 @@ class Cluster:
         return out
 
     def stop(self):
-        self.lb.stop()
+        if self.lb:
+            self.lb.stop()
         failures = []
         for name, s in self.servers.items():
             if s.proc is not None and s.returncode is None:
@@ -249,8 +258,10 @@ class Cluster:
 def cluster(tmp_path_factory):
     needs_tools()
     c = Cluster(tmp_path_factory.mktemp("cluster"))
-    yield c
-    c.stop()
+    try:  # a start that fails half way stops what it started
+        yield c.start()
+    finally:
+        c.stop()
 
 
 def warm(cluster):
@@ -439,7 +450,7 @@ def test_throughput_floor(throughput):
     costs HAProxy 37-69 us (its four socket operations a request, on a
     Firecracker VM where each syscall is dear) and the instances 46-120 us
     between them (each gets a third of the load: fewer requests per wake-up),
-    so B / A is 0.39-0.53 (history 0) and ~0.5 with the default history,
+    so B / A is 0.34-0.54 (history 0) and 0.53-0.64 with the default history,
     measured.  Under FLOOR_RATIO the hop costs more than it does now: a new
     connection to the instance per request, a log line each, a body hashed
     twice..."""
@@ -489,7 +500,7 @@ def test_cluster_script(tmp_path):
         r = sh("start")
         assert r.returncode == 0, r.stdout + r.stderr
         st = sh("status")
-        assert st.returncode == 0 and sorted(st.stdout.split()) == sorted(["s1", "UP", "s2", "UP", "s3", "UP"]), (
+        assert st.returncode == 0 and st.stdout.split("\n")[:3] == ["%s UP L7OK" % n for n in NAMES], (
             st.stdout + st.stderr)
         seen = set()
         for i in range(12):
