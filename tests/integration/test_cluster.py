@@ -2,10 +2,10 @@
 `make cluster` runs them (README "Running several instances").
 
 The module's cluster: three `colimpact serve --threads 2` (conftest's
-Server, each with its own cache file, on 127.0.0.1 and a free port) and
-haproxy -db -f deploy/haproxy.cfg, unchanged, its addresses given through the
-environment (COLIMPACT_LB_*, COLIMPACT_S1..S3) on free loopback ports.  The
-tests run in order on it:
+Server, each with its own cache file) and haproxy -db -f deploy/haproxy.cfg,
+unchanged, its addresses given through the environment (COLIMPACT_LB_*,
+COLIMPACT_S1..S3), all on free loopback ports below the ephemeral range.
+The tests run in order on it:
 
 1. test_repeat_is_a_hit_on_the_same_instance: BODIES distinct solves, each
    asked 1 + REPEATS times; the repeats must be cache hits on the instance
@@ -40,6 +40,7 @@ solves with their default history (~47 KB answers instead of ~1.5 KB).
 import http.client
 import json
 import os
+import random
 import re
 import shutil
 import signal
@@ -80,17 +81,36 @@ def sanitized():
     return "libasan" in out or "libubsan" in out
 
 
-def free_ports(n):
-    """n distinct ports that were free a moment ago (bound to 0, then closed)."""
-    socks, ports = [], []
-    for _ in range(n):
-        s = socket.socket()
-        s.bind(("127.0.0.1", 0))
-        socks.append(s)
-        ports.append(s.getsockname()[1])
-    for s in socks:
-        s.close()
-    return ports
+def ephemeral_low():
+    try:
+        with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+            return int(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 32768
+
+
+def free_ports(offsets):
+    """A base port such that base + each offset is free, below the ephemeral
+    range (a port from bind(0) is one that outgoing connections, as many as
+    wrk and HAProxy open, may take before the instance listens on it, or
+    while a killed instance is down); None after 50 tries."""
+    rng = random.Random()
+    top = max(ephemeral_low(), 20000 + 2000) - max(offsets) - 1
+    for _ in range(50):
+        base = rng.randrange(20000, top)
+        socks = []
+        try:
+            for off in offsets:
+                sock = socket.socket()
+                socks.append(sock)
+                sock.bind(("127.0.0.1", base + off))
+            return base
+        except OSError:
+            continue
+        finally:
+            for sock in socks:
+                sock.close()
+    return None
 
 
 # COLIMPACT_CLUSTER_HISTORY=1: the solves with their default history (the
@@ -214,10 +234,13 @@ class Cluster:
         self.killed = None  # name of the instance killed by test 2
 
     def start(self):
-        lb, stats = free_ports(2)
+        base = free_ports(range(5))
+        assert base, "no 5 free loopback ports under %d in 50 tries" % ephemeral_low()
+        lb, stats = base, base + 4
+        self.ports = {n: base + 1 + i for i, n in enumerate(NAMES)}
         for name in NAMES:
-            self.servers[name] = Server(os.path.join(self.tmp, name + ".db"), ["--threads", "2"]).start()
-        self.ports = {n: s.port for n, s in self.servers.items()}
+            self.servers[name] = Server(os.path.join(self.tmp, name + ".db"),
+                                        ["--threads", "2", "--port", str(self.ports[name])]).start()
         self.lb = HAProxy(self.tmp, lb, stats, self.ports)
         self.lb.start()
         self.bodies_file = os.path.join(self.tmp, "bodies.jsonl")
@@ -472,24 +495,8 @@ def test_cluster_script(tmp_path):
     """deploy/cluster.sh (make cluster) on free ports: up, routed, stopped."""
     needs_tools()
     run = str(tmp_path / "run")
-    for _ in range(20):
-        base = free_ports(1)[0]
-        if base + 10 > 65535:
-            continue
-        try:
-            probes = []
-            for off in (0, 1, 2, 3, 10):
-                p = socket.socket()
-                p.bind(("127.0.0.1", base + off))
-                probes.append(p)
-        except OSError:
-            continue
-        finally:
-            for p in probes:
-                p.close()
-        break
-    else:
-        pytest.fail("no 5 free loopback ports in 20 tries")
+    base = free_ports((0, 1, 2, 3, 10))
+    assert base, "no free loopback ports for deploy/cluster.sh under %d in 50 tries" % ephemeral_low()
     env = dict(os.environ, COLIMPACT_BIN=BIN, CLUSTER_PORT=str(base), CLUSTER_RUN=run)
     script = os.path.join(TOP, "deploy", "cluster.sh")
 
