@@ -17,7 +17,8 @@ The tests run in order on it:
    instance killed with SIGKILL 2 s in; no request may fail (wrk's non-2xx and
    socket errors), HAProxy must have counted the retries / redispatches that
    hid the kill, and marked the instance down.
-3. test_killed_instance_takes_its_share_back: the instance started again with
+3. test_killed_instance_takes_its_share_back: while it is down, only its
+   keys moved (every other key still a hit on its owner); started again with
    its cache file, on its port: HAProxy marks it up, the bodies it owned go to
    it again and are hits there (its cache survived the kill).
 4. the `throughput` fixture: wrk on one instance directly (A) and through
@@ -288,7 +289,8 @@ def cluster(tmp_path_factory):
 
 
 def warm(cluster):
-    """Every body once through HAProxy (its owner noted), once more (a hit)."""
+    """Every body once through HAProxy, the instance that answered noted as
+    its owner (once per module)."""
     if cluster.owner:
         return
     for i in range(BODIES):
@@ -386,8 +388,8 @@ def test_kill9_under_load(cluster):
           % (victim, served, " ".join(WRK_ARGS), seconds, res["requests"], res["rps"], errors,
              res["n4xx"] + res["n5xx"] + res["nother"],
              res["connect"] + res["read"] + res["write"] + res["timeout"],
-             100.0 * res["hits"] / max(res["requests"], 1), counted["wretr"], counted["wredis"], counted["econ"], counted["eresp"], counted["hrsp_5xx"],
-             len(logged)))
+             100.0 * res["hits"] / max(res["requests"], 1), counted["wretr"], counted["wredis"],
+             counted["econ"], counted["eresp"], counted["hrsp_5xx"], len(logged)))
     for line in logged[:5]:
         print("  haproxy: " + line)
     assert res["requests"] > 1000, res
@@ -401,6 +403,18 @@ def test_killed_instance_takes_its_share_back(cluster):
     if not cluster.killed:
         pytest.skip("test_kill9_under_load did not kill an instance")
     victim = cluster.killed
+    # While it is down: its keys are answered by the others, and only its
+    # keys moved (consistent hashing): every other key on its owner, a hit.
+    moved, kept = [], []
+    for b, owner in cluster.owner.items():
+        status, by, cache, data = post(cluster.lb.port, b)
+        assert status == 200 and by in NAMES and by != victim, (status, by, data[:300])
+        (moved if owner == victim else kept).append((owner, by, cache))
+    print("\ncluster: %s down: its %d keys answered by %r; the %d others on their owner: %d, hits: %d"
+          % (victim, len(moved), sorted({by for _, by, _ in moved}), len(kept),
+             sum(1 for o, by, _ in kept if by == o), sum(1 for o, by, c in kept if by == o and c == "hit")))
+    assert all(by == owner and cache == "hit" for owner, by, cache in kept), (
+        "keys of the instances still up moved when %s went down: %r" % (victim, kept))
     s = cluster.restart(victim)
     cluster.lb.wait_states({n: "UP" for n in NAMES}, 15)
     mine = [b for b, o in cluster.owner.items() if o == victim]
