@@ -475,8 +475,9 @@ def throughput(cluster):
 
 def skip_sanitized(tp):
     if tp["sanitized"]:
-        pytest.skip("sanitizer build: a cached solve costs the instance %.0f us of CPU (about 30 us in a "
-                    "plain build) against HAProxy's %.0f, so B / A measures ASan, not the proxy: %s"
+        pytest.skip("sanitizer build: the instances run under ASan (%.0f us of CPU a cached solve) and "
+                    "HAProxy does not (%.0f us), so B / A weighs the sanitizer, not the shipped service "
+                    "against its proxy: %s"
                     % (tp["us"]["A"]["s1"], tp["us"]["B"]["haproxy"], tp["report"]))
 
 
