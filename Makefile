@@ -10,6 +10,9 @@
 #   make contract  Prism's validating proxy (the integration suite's part) and Portman + newman, against the real server
 #   make property  the property test with PROPERTY_COUNT (20000) requests, PROPERTY_SEED, PROPERTY_BUDGET
 #   make run       deps + build + serve on 127.0.0.1:8080 (cache colimpact.db here)
+#   make image     the service image docker/Dockerfile (podman --format docker, or docker) on a
+#                  Debian 12 base made by debootstrap from Debian's packages (README "The image")
+#   make image-test  image-deps + image + tests/integration/test_image.py (fails where it would skip)
 #   make install   build/colimpact to $(PREFIX)/bin, man/colimpact.1 to $(PREFIX)/share/man/man1
 #   make docs      regenerate docs/ pictures (the README's map, history, sweep, chart from its CSV, figures)
 #   make figures   the paper's figures and their statement table (docs/figures/)
@@ -48,7 +51,8 @@ TEST_OBJ   = $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_TEST_OBJ = $(BENCH_TEST_SRC:%.c=$(BUILD)/%.o)
 
 .PHONY: all deps test check format-check structure-check sanitize fuzz fuzz-build fuzz-run bench soak run clean \
-        format docs chart chart-svg figures install contract contract-deps property
+        format docs chart chart-svg figures install contract contract-deps property \
+        image image-deps image-test
 
 all: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/bench_solve $(BUILD)/bench_sweep \
      $(BUILD)/bench_regions $(BUILD)/bench_fe $(BUILD)/bench_batch $(BUILD)/chart \
@@ -120,12 +124,13 @@ $(BUILD)/failure_map: $(BUILD)/bench/failure_map.o $(BUILD)/libcolimpact.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) $(LDFLAGS) -o $@
 
 # Tests find the binary and the examples through these variables.  The
-# Criterion suite, then the HTTP integration tests against the real server.
+# Criterion suite, then the HTTP integration tests against the real server
+# (-rs: each skipped test's reason is printed).
 check: $(BUILD)/colimpact $(BUILD)/test_all $(BUILD)/test_bench $(BUILD)/paper_figures $(BUILD)/chart
 	COLIMPACT_BIN=$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) $(BUILD)/test_all $(TEST_ARGS)
 	$(BUILD)/test_bench $(TEST_ARGS)
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) PYTHONDONTWRITEBYTECODE=1 \
-	  $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration
+	  $(PYTHON) -m pytest -q -rs -p no:cacheprovider tests/integration
 
 test: deps
 	$(MAKE) all
@@ -258,6 +263,38 @@ contract: deps
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) COLIMPACT_REQUIRE_CONTRACT_TOOLS=1 \
 	  PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -q -p no:cacheprovider tests/integration/test_prism.py
 	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact $(PYTHON) tests/contract/run_contract.py
+
+# The service image (README "The image"), by docker/image.sh.  No registry
+# need be reachable: the Debian 12 base is made from Debian's packages by
+# docker/base.sh (debootstrap --variant=minbase from DEBIAN_MIRROR, whose apt
+# sources the image keeps, then `podman import` as IMAGE_BASE; skipped when
+# that tag exists), then docker/Dockerfile is built FROM it.  The engine is
+# podman when `podman info` works, else docker when its daemon answers
+# (IMAGE_ENGINE=... to choose; docker/engine.sh, which also finds the runtime
+# and limits podman can run containers with here); podman builds with
+# --format docker, since its default OCI format has no HEALTHCHECK and drops
+# it.  With a registry, IMAGE_BASE=debian:bookworm-slim builds on Debian's
+# own image instead.  image-test installs podman, debootstrap, podman's
+# network stack and runc (for hosts whose cgroups crun refuses) where missing,
+# builds, and runs tests/integration/test_image.py with
+# COLIMPACT_REQUIRE_IMAGE=1: there a missing engine fails, not skips.
+IMAGE         ?= localhost/colimpact:latest
+IMAGE_BASE    ?= localhost/colimpact-base:bookworm
+DEBIAN_MIRROR ?= http://deb.debian.org/debian
+IMAGE_PKGS     = podman debootstrap netavark iptables runc
+
+image:
+	IMAGE_ENGINE="$(IMAGE_ENGINE)" bash docker/image.sh $(IMAGE) $(IMAGE_BASE) $(DEBIAN_MIRROR) $(BUILD)/image
+
+image-deps:
+	$(MAKE) deps EXTRA_PKGS="$(IMAGE_PKGS)"
+
+image-test: image-deps
+	$(MAKE) $(BUILD)/colimpact
+	$(MAKE) image
+	COLIMPACT_BIN=$(CURDIR)/$(BUILD)/colimpact COLIMPACT_TOP=$(CURDIR) COLIMPACT_REQUIRE_IMAGE=1 \
+	  COLIMPACT_IMAGE=$(IMAGE) PYTHONDONTWRITEBYTECODE=1 \
+	  $(PYTHON) -m pytest -q -rs -p no:cacheprovider tests/integration/test_image.py tests/integration/test_docker.py
 
 # The binary and its man page (PREFIX /usr/local; DESTDIR for a staged install).
 PREFIX ?= /usr/local

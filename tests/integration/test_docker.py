@@ -1,7 +1,8 @@
-"""docker/Dockerfile stays honest without a Docker engine: its build steps
-are Makefile targets that exist, the file it copies out is what `make all`
-builds, and its runtime packages provide every shared library the binary
-links."""
+"""docker/Dockerfile stays honest without a container engine: its build
+steps are Makefile targets that exist, the file it copies out is what `make
+all` builds, its runtime packages provide every shared library the binary
+links, and its port and health check come from the environment.
+tests/integration/test_image.py builds and runs it where an engine works."""
 import os
 import re
 import subprocess
@@ -27,11 +28,18 @@ def stages():
     return out
 
 
-def test_two_stages_on_debian_12_slim():
+def test_two_stages_on_a_debian_12_base():
+    """Both stages FROM ${BASE}, by default the local base `make image`
+    makes with debootstrap (docker/base.sh), Debian 12 as
+    debian:bookworm-slim is (which --build-arg BASE=... may give instead)."""
     st = stages()
     assert len(st) == 2
     text = open(DOCKERFILE).read()
-    assert text.count("FROM debian:bookworm-slim") == 2
+    assert re.search(r"^ARG BASE=localhost/colimpact-base:bookworm$", text, re.M)
+    assert len(re.findall(r"^FROM \$\{BASE\}", text, re.M)) == 2
+    assert "bookworm" in open(os.path.join(TOP, "docker", "base.sh")).read()
+    mk = open(os.path.join(TOP, "Makefile")).read()
+    assert re.search(r"^IMAGE_BASE\s*\?=\s*localhost/colimpact-base:bookworm$", mk, re.M)
 
 
 def test_build_steps_are_makefile_targets():
@@ -88,9 +96,23 @@ def test_runtime_packages_provide_the_linked_libraries():
     assert not missing, f"runtime stage lacks {sorted(missing)}"
 
 
-def test_healthcheck_asks_healthz_and_serves_on_8080():
-    text = open(DOCKERFILE).read()
+def test_port_from_the_environment_and_health_checked_there():
+    """The server's port is COLIMPACT_PORT (8080 unless the container is run
+    with another), never a flag of CMD, and the HEALTHCHECK asks that port:
+    a check on a fixed 8080 passed while the server listened elsewhere."""
+    text = open(DOCKERFILE).read().replace("\\\n", " ")
     assert "HEALTHCHECK" in text and "/healthz" in text
+    hc = re.search(r"^HEALTHCHECK .*$", text, re.M).group(0)
+    assert "/dev/tcp/127.0.0.1/${COLIMPACT_PORT:-8080}" in hc
+    assert "/8080" not in hc
+    env = re.search(r"^ENV (.*)$", text, re.M).group(1).split()
+    assert {"COLIMPACT_PORT=8080", "COLIMPACT_BIND=0.0.0.0", "COLIMPACT_DB=/data/colimpact.db"} <= set(env)
+    cmd = re.search(r"^CMD (.*)$", text, re.M).group(1)
+    assert cmd == '["serve"]', cmd
+    # The names are the server's own (colimpact serve --help).
+    helptext = subprocess.run([BIN, "serve", "--help"], capture_output=True, text=True).stdout
+    for var in ("COLIMPACT_PORT", "COLIMPACT_BIND", "COLIMPACT_DB"):
+        assert "env " + var in helptext, var
     assert "EXPOSE 8080" in text
     assert re.search(r"USER\s+colimpact", text)
     assert re.search(r"VOLUME\s+/data", text)
