@@ -31,8 +31,22 @@ function init(args)
    n2xx, n4xx, n5xx, nother, hits = 0, 0, 0, 0, 0
 end
 
+-- CLUSTER_FRESH=1: every request a new question instead (the first body
+-- with its "v" replaced by one no other request asks: $CLUSTER_RUN, the
+-- thread index and a counter), so that every answer is computed: the load measures solves
+-- through the service, as users with new questions make it.
+local fresh = os.getenv("CLUSTER_FRESH") == "1"
+local run = tonumber(os.getenv("CLUSTER_RUN") or "0") -- each run its own questions
+local n = 0
+
 local headers = {["Content-Type"] = "application/json"}
 function request()
+   if fresh then
+      n = n + 1
+      local v = string.format("%.12f", 1 + ((run * 64 + (index or 0)) * 1e6 + n) * 1e-9)
+      local b = bodies[1]:gsub('"v": *[0-9.eE+-]+', '"v":' .. v, 1)
+      return wrk.format("POST", "/v1/solve", headers, b)
+   end
    i = i % #bodies + 1
    return wrk.format("POST", "/v1/solve", headers, bodies[i])
 end

@@ -255,9 +255,12 @@ class Cluster:
         self.servers[name] = Server(old.db, ["--threads", "2", "--port", str(self.ports[name])]).start()
         return self.servers[name]
 
-    def wrk(self, port, seconds):
-        """One wrk run of tests/cluster/mix.lua; its CLUSTER line as a dict."""
-        env = dict(os.environ, CLUSTER_BODIES=self.bodies_file)
+    def wrk(self, port, seconds, fresh_file=None, run=0):
+        """One wrk run of tests/cluster/mix.lua; its CLUSTER line as a dict.
+        fresh_file: every request a new question made from its body (run:
+        the runs' questions differ)."""
+        env = dict(os.environ, CLUSTER_BODIES=fresh_file or self.bodies_file,
+                   CLUSTER_FRESH="1" if fresh_file else "0", CLUSTER_RUN=str(run))
         cmd = [WRK] + WRK_ARGS + ["-d%ds" % seconds, "-s", MIX, "http://127.0.0.1:%d" % port]
         r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=seconds + 30)
         m = re.search(r"^CLUSTER (.*)$", r.stdout, re.M)
@@ -504,6 +507,42 @@ def test_throughput_within_20_percent(throughput):
     if throughput["ratio"] < ISSUE_RATIO:
         pytest.xfail("B / A = %.2f < %.1f on %d cores: %s" % (throughput["ratio"], ISSUE_RATIO,
                                                             os.cpu_count(), throughput["report"]))
+
+
+# A question that is computed, not looked up: a finite element solve of the
+# paper's scene with axial waves (eps_E 1e-4: ~4 ms of CPU), each request
+# with a v no other one asks.
+FRESH_BODY = {"model": "fe", "params": {"m": 6, "v": 1, "e": 0.01, "eps_E": 1e-4},
+              "options": {"history": 0}}
+
+
+def test_throughput_of_new_questions_within_20_percent(cluster, tmp_path):
+    """The issue's target for requests that compute: A B A B, wrk on s1
+    directly (A) and through HAProxy (B), every request a new finite
+    element solve (a miss everywhere).  The hop's ~100 us of CPU is then
+    small beside the solve, and the three instances share the same two
+    cores as one: B / A >= 0.8 is asserted."""
+    if sanitized():
+        pytest.skip("sanitizer build: the solves run under ASan, HAProxy does not")
+    fresh = str(tmp_path / "fresh.jsonl")
+    with open(fresh, "w") as f:
+        f.write(json.dumps(FRESH_BODY) + "\n")
+    cluster.wrk(cluster.servers["s1"].port, 1, fresh_file=fresh, run=9)  # warm-up, not counted
+    runs = {"A": [], "B": []}
+    for k, kind in enumerate("ABAB"):
+        port = cluster.servers["s1"].port if kind == "A" else cluster.lb.port
+        res = cluster.wrk(port, THROUGHPUT_SECONDS, fresh_file=fresh, run=k + 1)
+        assert res["errors"] == 0 and res["hits"] == 0 and res["requests"] > 0, (kind, res)
+        runs[kind].append(res)
+    a = sum(r["rps"] for r in runs["A"]) / 2
+    b = sum(r["rps"] for r in runs["B"]) / 2
+    report = ("new questions (fe solves, every one a miss), wrk %s -d%ds, %d cores: A (s1 direct) "
+              "%s req/s, B (HAProxy + 3) %s req/s; B / A = %.2f"
+              % (" ".join(WRK_ARGS), THROUGHPUT_SECONDS, os.cpu_count(),
+                 " / ".join("%.0f" % r["rps"] for r in runs["A"]),
+                 " / ".join("%.0f" % r["rps"] for r in runs["B"]), b / a))
+    print("\n" + report)
+    assert b / a >= ISSUE_RATIO, report
 
 
 def test_cluster_script(tmp_path):
