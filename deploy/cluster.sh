@@ -25,6 +25,8 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/.." && pwd)
+# shellcheck source=../tools/serve_lib.sh
+. "$top/tools/serve_lib.sh" # stop_pid
 bin=${COLIMPACT_BIN:-$top/build/colimpact}
 port=${CLUSTER_PORT:-18080}
 run=${CLUSTER_RUN:-$top/build/cluster}
@@ -124,15 +126,7 @@ stop_one() { # name
         return 0
     }
     pid=$(cat "$run/$1.pid")
-    kill -TERM "$pid" 2>/dev/null || true
-    for _ in $(seq 1 300); do
-        kill -0 "$pid" 2>/dev/null || break
-        sleep 0.1
-    done
-    if kill -0 "$pid" 2>/dev/null; then
-        echo "cluster: $1 (pid $pid) did not stop within 30 s of SIGTERM; killing it" >&2
-        kill -KILL "$pid" 2>/dev/null || true
-    fi
+    stop_pid "cluster: $1 (pid $pid)" "$pid" 30
     rm -f "$run/$1.pid"
     echo "cluster: stopped $1"
 }

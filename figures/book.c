@@ -72,14 +72,19 @@ ci_params fig_params(double m, double v, double e, double alpha, double eps_E)
     return p;
 }
 
+void fig_options(ci_options *o, int n_hist, double tau_end, int fe_elements)
+{
+    ci_options_default(o);
+    o->history = n_hist;
+    o->tau_end = tau_end;
+    o->fe_elements = fe_elements;
+}
+
 ci_status fig_solve(ci_model model, const ci_params *p, int n_hist, double tau_end, int fe_elements,
                     ci_result *res)
 {
     ci_options o;
-    ci_options_default(&o);
-    o.history = n_hist;
-    o.tau_end = tau_end;
-    o.fe_elements = fe_elements;
+    fig_options(&o, n_hist, tau_end, fe_elements);
     memset(res, 0, sizeof *res);
     return ci_solve(model, p, &o, res, NULL);
 }

@@ -39,10 +39,8 @@
 static ci_status scene_solve(const ci_params *p, int scene, ci_result *r)
 {
     ci_options o;
-    ci_options_default(&o);
-    o.history = N_HIST;
-    o.fe_elements = FE_EL;
-    o.fe_scene = scene;
+    fig_options(&o, N_HIST, 0.0, FE_EL);
+    o.fe_scene = scene; /* the one option fig_solve does not take */
     memset(r, 0, sizeof *r);
     return ci_solve(CI_MODEL_FE, p, &o, r, NULL);
 }

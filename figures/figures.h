@@ -73,6 +73,10 @@ extern const int fig_count;
 ci_status fig_solve(ci_model model, const ci_params *p, int n_hist, double tau_end, int fe_elements,
                     ci_result *res);
 
+/* The options fig_solve solves with: the defaults, a history of n_hist
+   samples, tau_end and fe_elements (0: the defaults). */
+void fig_options(ci_options *o, int n_hist, double tau_end, int fe_elements);
+
 /* The paper's scene: N = 1 bay, imperfection e, angle parameter alpha, mass
    m and velocity v, Euler strain eps_E (0: none). */
 ci_params fig_params(double m, double v, double e, double alpha, double eps_E);

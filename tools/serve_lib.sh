@@ -9,6 +9,9 @@
 #   serve_stop NAME
 #       SIGTERM and wait (the server finishes its requests and commits its
 #       cache writes); SIGKILL after 60 s.  Sets server_exit (its status).
+#   stop_pid WHAT PID SECONDS
+#       SIGTERM to PID (any process, not only a child), then wait until it is
+#       gone; SIGKILL after SECONDS, saying so as WHAT.
 
 server_pid=""
 server_exit=""
@@ -35,20 +38,22 @@ serve_start() {
     exit 2
 }
 
+stop_pid() {
+    local what=$1 pid=$2 seconds=$3
+    kill -0 "$pid" 2>/dev/null || return 0
+    kill -TERM "$pid" 2>/dev/null || true
+    for _ in $(seq 1 $((seconds * 10))); do
+        kill -0 "$pid" 2>/dev/null || return 0
+        sleep 0.1
+    done
+    echo "$what did not stop within $seconds s of SIGTERM; killing it" >&2
+    kill -KILL "$pid" 2>/dev/null || true
+}
+
 serve_stop() {
     local name=$1
     [ -n "$server_pid" ] || return 0
-    if kill -0 "$server_pid" 2>/dev/null; then
-        kill -TERM "$server_pid" 2>/dev/null || true
-        for _ in $(seq 1 600); do
-            kill -0 "$server_pid" 2>/dev/null || break
-            sleep 0.1
-        done
-        if kill -0 "$server_pid" 2>/dev/null; then
-            echo "$name: the server did not stop within 60 s of SIGTERM; killing it" >&2
-            kill -KILL "$server_pid" 2>/dev/null || true
-        fi
-    fi
+    stop_pid "$name: the server" "$server_pid" 60
     server_exit=0
     wait "$server_pid" 2>/dev/null || server_exit=$?
     server_pid=""
